@@ -1,0 +1,1 @@
+# Benchmarks live apart from tests; each is its own program.

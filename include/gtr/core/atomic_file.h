@@ -1,0 +1,24 @@
+// Writing an output file so that it is either whole or absent: the bytes go to a temporary name
+// in the same folder, which is renamed onto the final name only after a successful close.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace gtr {
+
+// Throws gtr::InputError naming `path` when the folder does not exist, is not writable, or the
+// disk fills up; the temporary file is removed in every case.
+void write_file_atomically(const std::string& path, std::string_view contents);
+
+// A temporary name beside `path` (same folder, so rename is atomic), unique to this process.
+std::string temporary_name_for(const std::string& path);
+
+// Temporaries in flight, so the app's SIGINT/SIGTERM handler can remove them and an interrupted
+// write leaves nothing behind. Register before creating, unregister after renaming.
+void register_temporary(const std::string& path);
+void unregister_temporary(const std::string& path);
+// Unlinks every registered temporary; async-signal-safe (no allocation, no locks).
+void remove_temporaries_from_signal_handler();
+
+}  // namespace gtr

@@ -1,0 +1,11 @@
+// Each command registers its CLI11 subcommand; the callback runs it. One file per command.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gtr::app {
+
+void register_tab_command(CLI::App& app);
+void register_render_command(CLI::App& app);
+
+}  // namespace gtr::app

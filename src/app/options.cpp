@@ -1,0 +1,98 @@
+#include "options.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "gtr/core/builtin_piece.h"
+#include "gtr/core/error.h"
+#include "gtr/fingering/lowest_fret.h"
+#include "gtr/midi/smf_reader.h"
+
+namespace gtr::app {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+void add_input_options(CLI::App& cmd, InputOptions& o) {
+  cmd.add_option("file", o.file, "MIDI file (.mid); without it, the built-in piece (Romance, bars 1-16)");
+  cmd.add_option("--track", o.track, "Only this MIDI track (0-based chunk index)")->check(CLI::NonNegativeNumber);
+  cmd.add_option("--channel", o.channel, "Only this MIDI channel (1-16)")->check(CLI::Range(1, 16));
+  cmd.add_flag("--drums", o.drums, "Keep channel 10 (drums), left out by default");
+  cmd.add_option("--tempo", o.tempo, "Tempo factor (2 = twice as fast)")->check(CLI::Range(0.05, 20.0));
+}
+
+void add_guitar_options(CLI::App& cmd, GuitarOptions& o) {
+  cmd.add_option("--tuning", o.tuning, "Six strings low to high: E2,A2,D3,G3,B3,E4, MIDI numbers, or letters (DADGBE)");
+  cmd.add_option("--frets", o.frets, "Highest fret (default 20)")->check(CLI::Range(1, 36));
+  cmd.add_option("--capo", o.capo, "Capo fret (0 = none)")->check(CLI::Range(0, 35));
+  cmd.add_option("--guitar", o.preset, "classical (650 mm, nylon) or electric (647.7 mm)")
+      ->check(CLI::IsMember({"classical", "electric"}));
+  cmd.add_option("--out-of-range", o.out_of_range, "Notes no string can play: transpose (by octaves), skip, error")
+      ->check(CLI::IsMember({"transpose", "skip", "error"}));
+}
+
+void add_fingering_options(CLI::App& cmd, FingeringOptions& o) {
+  cmd.add_option("--fingering", o.method, "Fingering method: lowest (the lowest-fret baseline)")
+      ->check(CLI::IsMember({"lowest"}));
+}
+
+Fretboard make_fretboard(const GuitarOptions& g) {
+  GuitarSpec spec = g.preset == "electric" ? GuitarSpec::electric() : GuitarSpec::classical();
+  spec.tuning = Tuning::parse(g.tuning);
+  spec.frets = g.frets;
+  spec.capo = g.capo;
+  return Fretboard(spec);
+}
+
+Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy) {
+  Score score;
+  std::string source = in.file.empty() ? "built-in piece" : in.file;
+  if (in.file.empty()) {
+    score = builtin_romance();
+  } else {
+    const std::string ext = lower_extension(in.file);
+    if (ext == ".mid" || ext == ".midi" || ext == ".kar" || ext == ".smf") {
+      midi::ReadOptions ro;
+      ro.track = in.track;
+      ro.channel = in.channel;
+      ro.include_drums = in.drums;
+      score = midi::read_smf_file(in.file, ro);
+    } else {
+      throw InputError(in.file + ": unknown file type '" + ext + "' (expected .mid)");
+    }
+  }
+  if (in.tempo != 1.0) scale_tempo(score, in.tempo);
+  fit_to_range(score, board, policy, source);
+  print_warnings(source, score.warnings);
+  return score;
+}
+
+fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f) {
+  (void)f;  // one method so far
+  return fingering::plan_lowest_fret(score, board);
+}
+
+void apply_plan(Score& score, const fingering::Plan& plan) {
+  for (std::size_t i = 0; i < score.notes.size() && i < plan.notes.size(); ++i) {
+    score.notes[i].string = plan.notes[i].string;
+    score.notes[i].fret = plan.notes[i].fret;
+    score.notes[i].finger = plan.notes[i].finger;
+  }
+}
+
+void print_warnings(const std::string& source, const std::vector<std::string>& warnings, std::size_t limit) {
+  for (std::size_t i = 0; i < warnings.size() && i < limit; ++i)
+    std::cerr << "guitarist: warning: " << source << ": " << warnings[i] << '\n';
+  if (warnings.size() > limit)
+    std::cerr << "guitarist: warning: " << source << ": ... and " << warnings.size() - limit << " more warnings\n";
+}
+
+}  // namespace gtr::app

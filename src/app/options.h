@@ -1,0 +1,51 @@
+// Options shared by the commands, and the steps every command starts with: read the input into a
+// Score, build the guitar, choose the fingering. Main thread only.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+#include "gtr/fingering/plan.h"
+
+namespace gtr::app {
+
+struct InputOptions {
+  std::string file;  // empty = the built-in piece
+  std::optional<int> track;
+  std::optional<int> channel;
+  bool drums = false;
+  double tempo = 1.0;  // tempo factor: 2 = twice as fast
+};
+
+struct GuitarOptions {
+  std::string tuning = "E2,A2,D3,G3,B3,E4";
+  int frets = 20;
+  int capo = 0;
+  std::string preset = "classical";
+  std::string out_of_range = "transpose";
+};
+
+struct FingeringOptions {
+  std::string method = "lowest";
+};
+
+void add_input_options(CLI::App& cmd, InputOptions& o);
+void add_guitar_options(CLI::App& cmd, GuitarOptions& o);
+void add_fingering_options(CLI::App& cmd, FingeringOptions& o);
+
+// Reads the file (by its extension) or the built-in piece; fits it to the guitar's range.
+// Warnings go to stderr, one line each. Throws InputError.
+Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy);
+Fretboard make_fretboard(const GuitarOptions& g);
+fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f);
+// Copies string, fret and finger of the plan into the score's notes.
+void apply_plan(Score& score, const fingering::Plan& plan);
+
+// Prints each warning on stderr as "guitarist: warning: <source>: <text>", at most `limit`, then a count.
+void print_warnings(const std::string& source, const std::vector<std::string>& warnings, std::size_t limit = 20);
+
+}  // namespace gtr::app

@@ -1,0 +1,24 @@
+# One test executable per stage, mirroring the source tree.
+set(GTR_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding classtab/, classtab-midi/ and midi-edge/ (tests skip when it is absent)")
+
+set(GTR_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+function(gtr_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(test_${name} ${ARG_SOURCES})
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE ${GTR_TEST_SUPPORT_DIR})
+  target_compile_definitions(test_${name} PRIVATE
+    GTR_SHARED_DATA_DIR="${GTR_SHARED_DATA_DIR}"
+    GTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GTR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtr_warnings(test_${name})
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(midi)
+add_subdirectory(fingering)
+add_subdirectory(synth)
+add_subdirectory(app)

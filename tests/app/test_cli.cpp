@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "shared_data.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+// Runs the guitarist binary with `args` (shell words), capturing stdout and stderr.
+Result run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("gtr_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
+  const std::string cmd = gtr::test::guitarist_binary().string() + " " + args + " >" + out + " 2>" + err;
+  const int raw = std::system(cmd.c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+std::string golden_path(const std::string& name) {
+  return std::string(GTR_SOURCE_DIR) + "/tests/app/golden/" + name;
+}
+
+}  // namespace
+
+TEST(Cli, TabCsvOfTheBuiltinPieceMatchesTheGolden) {
+  Result r = run("tab --format csv --fingering lowest");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream f(golden_path("romance_lowest.csv"));
+  ASSERT_TRUE(f) << "missing golden file";
+  std::stringstream golden;
+  golden << f.rdbuf();
+  EXPECT_EQ(r.out, golden.str());
+}
+
+TEST(Cli, TabCsvHasTheContractHeader) {
+  Result r = run("tab --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "onset_s,pitch,string,fret,finger");
+}
+
+TEST(Cli, AsciiTabShowsSixLabelledStrings) {
+  Result r = run("tab");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* label : {"\ne|-", "\nB|-", "\nG|-", "\nD|-", "\nA|-", "\nE|-"})
+    EXPECT_NE(r.out.find(label), std::string::npos) << label;
+  std::istringstream lines(r.out);
+  std::string line;
+  while (std::getline(lines, line)) EXPECT_LE(line.size(), 80u) << line;
+}
+
+TEST(Cli, TabWritesToAFileWithDashO) {
+  const fs::path p = fs::temp_directory_path() / ("gtr_tab_" + std::to_string(::getpid()) + ".csv");
+  Result r = run("tab --format csv -o " + p.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_GT(fs::file_size(p), 100u);
+  fs::remove(p);
+}
+
+TEST(Cli, RenderWritesAWav) {
+  const fs::path p = fs::temp_directory_path() / ("gtr_render_" + std::to_string(::getpid()) + ".wav");
+  Result r = run("render -o " + p.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(p));
+  EXPECT_GT(fs::file_size(p), 48000u * 2 * 20);  // more than 20 s of 16-bit mono
+  fs::remove(p);
+}
+
+TEST(Cli, UnknownOptionIsAOneLineErrorWithNonZeroExit) {
+  Result r = run("tab --no-such-option");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--no-such-option"), std::string::npos);
+}
+
+TEST(Cli, MissingFileNamesTheFile) {
+  Result r = run("tab /nonexistent/song.mid");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/song.mid"), std::string::npos);
+}
+
+TEST(Cli, UnwritableOutputIsAnErrorAndLeavesNothing) {
+  Result r = run("render -o /nonexistent-dir/out.wav");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("/nonexistent-dir/out.wav"), std::string::npos);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(Cli, TabAndRenderWorkOnEveryClassTabMidiFile) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const fs::path wav = fs::temp_directory_path() / ("gtr_ct_" + std::to_string(::getpid()) + ".wav");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".mid") continue;
+    ++files;
+    Result t = run("tab --format csv '" + e.path().string() + "'");
+    EXPECT_EQ(t.status, 0) << e.path() << ": " << t.err;
+    EXPECT_GT(std::count(t.out.begin(), t.out.end(), '\n'), 1) << e.path();
+    Result r = run("render '" + e.path().string() + "' -o " + wav.string());
+    EXPECT_EQ(r.status, 0) << e.path() << ": " << r.err;
+  }
+  fs::remove(wav);
+  EXPECT_GT(files, 0);
+}
