@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything with warnings as errors, and runs the whole suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+GTR_BUILD_DIR=${GTR_BUILD_DIR:-build-ci} ./scripts/build.sh -DGTR_WERROR=ON
+ctest --test-dir "${GTR_BUILD_DIR:-build-ci}" --output-on-failure -j "$(nproc)" --timeout 600
