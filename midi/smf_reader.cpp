@@ -135,6 +135,7 @@ class TrackParser {
     const std::string where = source_ + ": track " + std::to_string(index) + ": byte ";
     std::int64_t tick = 0;
     std::uint8_t running = 0;  // last channel status; kept across meta and sysex (real files rely on it)
+    bool after_meta_or_sysex = false;  // only to say so when a file relies on that
     // Open notes per (channel, pitch), oldest first: a note-off ends the oldest (FIFO).
     std::map<int, std::deque<RawNote>> open;
     bool ended = false;
@@ -163,12 +164,16 @@ class TrackParser {
         cur.take();
       } else if (running != 0) {
         status = running;  // running status: this byte is the first data byte
+        if (after_meta_or_sysex)
+          warn("running-after-meta", where + std::to_string(status_at) +
+                                         ": running status after a meta or sysex event (the spec cancels it there); kept");
       } else {
         warn("no-status",
              where + std::to_string(status_at) + ": data byte " + hex_byte(status) + " without a status; rest of track skipped");
         break;
       }
 
+      after_meta_or_sysex = status >= 0xF0;
       if (status < 0xF0) {
         running = status;
         const int kind = status & 0xF0;
@@ -467,11 +472,13 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
     if (id_is(bytes, at, "MTrk")) {
       const int index = static_cast<int>(tracks.size());
       tracks.push_back(parser.parse(Cursor{bytes, body, body_end}, index));
-    } else {
-      warnings.add("unknown-chunk", source + ": byte " + std::to_string(at) + ": unknown chunk '" +
-                                        std::string(bytes.begin() + static_cast<std::ptrdiff_t>(at),
-                                                    bytes.begin() + static_cast<std::ptrdiff_t>(at + 4)) +
-                                        "' skipped");
+    } else if (!std::all_of(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                            [](std::uint8_t c) { return c >= 0x20 && c < 0x7F; })) {
+      // The spec asks readers to skip unknown chunks quietly; an id that is not text is worth a word.
+      std::string id;
+      for (std::size_t k = 0; k < 4; ++k) id += (k ? " " : "") + hex_byte(bytes[at + k]);
+      warnings.add("unknown-chunk", source + ": byte " + std::to_string(at) + ": chunk id " + id +
+                                        " (not a chunk name) skipped");
     }
     at = body_end;
   }

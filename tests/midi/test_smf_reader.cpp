@@ -82,7 +82,7 @@ TEST(SmfReader, RunningStatusKeptAcrossMetaEvent) {
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_EQ(s.notes[1].pitch, 62);
-  EXPECT_TRUE(s.warnings.empty());
+  EXPECT_TRUE(has_warning(s, "running status after a meta"));
 }
 
 TEST(SmfReader, RunningStatusKeptAcrossSysexAndEscape) {
@@ -268,7 +268,12 @@ TEST(SmfReader, UnknownChunksSkipped) {
                           mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0})), test::chunk("XYZW", {1, 2, 3})});
   const Score s = read(f);
   EXPECT_EQ(s.notes.size(), 1u);
-  EXPECT_TRUE(has_warning(s, "unknown chunk 'Junk'"));
+  EXPECT_TRUE(s.warnings.empty());  // the spec says to skip them quietly
+  const Bytes g = concat({mthd(0, 1, 96), test::chunk("\x01\x02\x03\x04", {9, 9}),
+                          mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+  const Score t = read(g);
+  EXPECT_EQ(t.notes.size(), 1u);
+  EXPECT_TRUE(has_warning(t, "not a chunk name"));
 }
 
 TEST(SmfReader, ChunkLengthPastEndReadAsFarAsDataGoes) {
