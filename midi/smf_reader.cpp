@@ -521,6 +521,8 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
     }
     std::stable_sort(score.tempo.begin(), score.tempo.end(),
                      [](const TempoChange& a, const TempoChange& b) { return a.time_s < b.time_s; });
+    // Set Tempo does not drive SMPTE time, but the map still says what the file meant (120 by default).
+    if (score.tempo.empty() || score.tempo.front().time_s > 0.0) score.tempo.insert(score.tempo.begin(), {0.0, 120.0});
   } else if (header.format == 2) {
     // Independent sequences, one after another: each starts where the previous ended, with the
     // tempo that was in force there until its own Set Tempo events say otherwise. A selected
@@ -574,9 +576,6 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
       score.notes.push_back(n);
     }
     score.length_s = std::max(score.length_s, track_span[t].second);
-  }
-  if (!options.track && header.format != 2) {
-    for (const auto& span : track_span) score.length_s = std::max(score.length_s, span.second);
   }
   if (drums_left_out > 0)
     warnings.add("drums", source + ": " + std::to_string(drums_left_out) +

@@ -106,6 +106,17 @@ TEST(SmfReader, SysexAndEscapeDataAreNotEvents) {
   EXPECT_EQ(s.notes[0].pitch, 60);
 }
 
+TEST(SmfReader, SysexSplitIntoPacketsWithF7Continuation) {
+  // F0 without its closing F7, then the rest in an F7 packet 48 ticks later.
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xF0, 0x03, 0x43, 0x12, 0x00,  //
+                                                          0x30, 0xF7, 0x02, 0x07, 0xF7,        //
+                                                          0x30, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+  const Score s = read(f);
+  ASSERT_EQ(s.notes.size(), 1u);
+  EXPECT_NEAR(s.notes[0].onset_s, 0.5, kEps);  // the deltas of both packets count
+  EXPECT_TRUE(s.warnings.empty());
+}
+
 TEST(SmfReader, ProgramChangeAndChannelPressureTakeOneDataByte) {
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xC0, 24, 0x00, 0xD0, 50, 0x00, 0xE0, 0x00, 0x40,
                                                           0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
@@ -202,6 +213,13 @@ TEST(SmfReader, SmpteTimeDivision) {
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_NEAR(s.notes[0].onset_s, 0.5, kEps);
   EXPECT_NEAR(s.notes[0].duration_s, 1.0, kEps);
+}
+
+TEST(SmfReader, SmpteTempoListStillFilled) {
+  const Bytes f = concat({mthd(0, 1, 0xE728), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+  const Score s = read(f);
+  ASSERT_EQ(s.tempo.size(), 1u);
+  EXPECT_NEAR(s.tempo[0].bpm, 120.0, kEps);
 }
 
 TEST(SmfReader, SmpteDropFrameIs2997FramesPerSecond) {
@@ -379,6 +397,15 @@ TEST(SmfReader, TrackSelectionKeepsTempoOfOtherTracks) {
   ReadOptions o;
   o.track = 1;
   EXPECT_NEAR(read(f, o).notes.at(0).duration_s, 1.0, kEps);
+}
+
+TEST(SmfReader, TrackSelectionLengthIsThatTracksEnd) {
+  const Bytes f = concat({mthd(1, 2, 96), mtrk({0x83, 0x00, 0xFF, 0x2F, 0x00}),  // ends at 2 s
+                          mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+  ReadOptions o;
+  o.track = 1;
+  EXPECT_NEAR(read(f, o).length_s, 0.5, kEps);
+  EXPECT_NEAR(read(f).length_s, 2.0, kEps);
 }
 
 TEST(SmfReader, BadOptionsRejected) {

@@ -19,7 +19,31 @@ struct ReadOptions {
 };
 
 // Parses `bytes`; `source` names the file in errors and warnings. Throws gtr::InputError with the
-// byte offset on input that cannot be read as MIDI at all.
+// byte offset on input that cannot be read as MIDI at all: empty, no MThd, header too short, no
+// MTrk chunk, a time division of 0 or a bad SMPTE one; also for a `track` not in the file or a
+// `channel` outside 1..16.
+//
+// What it makes of the file:
+// - Formats 0 and 1: tracks merged by time; Set Tempo events from any track form one tempo map.
+//   A format-0 header declaring several tracks: all are read (as format 1), with a warning.
+// - Format 2: sequences one after another, each starting where the previous one ended (its End of
+//   Track). A sequence starts with the tempo in force at the end of the previous one; its own Set
+//   Tempo events apply to it alone. A selected `track` plays alone, from 0 at 120 bpm.
+// - SMPTE division (negative high byte): ticks are frames/s x ticks/frame per second (-29 means
+//   29.97); Set Tempo does not change timing then. An SMPTE Offset meta is not applied (warning).
+// - Running status is kept across meta and sysex events (with a warning, as the spec cancels it
+//   there). Sysex F0 and escapes F7 are skipped by their length. F1..FE inside a track are
+//   skipped by their MIDI 1.0 data length (F1 1, F2 2, F3 1, others 0), with a warning.
+// - Note-on with velocity 0 is a note-off; each note-off ends the oldest sounding note of its
+//   pitch and channel; notes still on at the end of a track end there.
+// - Unknown chunks are skipped; a chunk length past the end of the file is read as far as the
+//   data goes; a track that breaks off (missing End of Track, cut message) keeps what came before.
+//   All of these add a line to Score::warnings; repeats of one kind in one track are folded.
+// - Notes sorted with gtr::sort_notes; `tempo` starts at 0 s (120 bpm when the file sets none);
+//   `length_s` is the later of the last note end and the last End of Track of the tracks read;
+//   `title` is the first non-empty Track Name meta, else the stem of `source`.
+// Time in seconds is computed in double from 64-bit ticks, so no tick count overflows it. Nothing
+// is allocated by a size read from the file; memory grows only with the events really present.
 Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, const ReadOptions& options = {});
 
 // Reads the whole file and parses it. Throws gtr::InputError naming the file when it cannot be read.
