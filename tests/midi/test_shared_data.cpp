@@ -14,6 +14,7 @@
 #include "shared_data.h"
 #include "gtr/core/error.h"
 #include "gtr/midi/smf_reader.h"
+#include "gtr/midi/smf_writer.h"
 
 namespace gtr::midi {
 namespace {
@@ -188,6 +189,23 @@ TEST(ClasstabTruth, OnsetsAndPitchesMatchTheTruthCsv) {
     ++checked;
   }
   EXPECT_GT(checked, 0u);
+}
+
+TEST(ClasstabMidi, WriterRoundTripKeepsEveryNote) {
+  GTR_REQUIRE_SHARED(dir, "classtab");
+  const auto files = files_with_extension(dir, ".mid");
+  ASSERT_FALSE(files.empty());
+  for (std::size_t k = 0; k < std::min<std::size_t>(files.size(), 10); ++k) {
+    SCOPED_TRACE(files[k].filename().string());
+    const Score in = read_smf_file(files[k].string());
+    const Score out = read_smf(write_smf(in, 480), "round.mid");
+    ASSERT_EQ(out.notes.size(), in.notes.size());
+    for (std::size_t i = 0; i < in.notes.size(); ++i) {
+      ASSERT_NEAR(out.notes[i].onset_s, in.notes[i].onset_s, 1e-6);
+      ASSERT_NEAR(out.notes[i].duration_s, in.notes[i].duration_s, 1e-6);
+      ASSERT_EQ(out.notes[i].pitch, in.notes[i].pitch);
+    }
+  }
 }
 
 }  // namespace
