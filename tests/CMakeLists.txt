@@ -14,7 +14,8 @@ function(gtr_add_test_suite name)
     GTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GTR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtr_warnings(test_${name})
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+  # Prefixed with the stage, so `ctest -R <stage>` runs one stage.
+  gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
