@@ -1,0 +1,114 @@
+#include "gtr/midi/live_input.h"
+
+#include <rtmidi/RtMidi.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "gtr/core/error.h"
+
+namespace gtr::midi {
+
+struct LiveMidiInput::Impl {
+  std::unique_ptr<RtMidiIn> in;
+  mutable std::mutex error_mutex;  // the error callback is not on the real-time path
+  std::string last_error;
+};
+
+namespace {
+
+double monotonic_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void on_error(RtMidiError::Type, const std::string& text, void* user) {
+  auto* impl = static_cast<LiveMidiInput::Impl*>(user);
+  std::lock_guard lock(impl->error_mutex);
+  impl->last_error = text;
+}
+
+}  // namespace
+
+MidiApi parse_midi_api(const std::string& text) {
+  if (text == "jack") return MidiApi::kJack;
+  if (text == "alsa") return MidiApi::kAlsa;
+  throw InputError("--midi-api: '" + text + "' is not one of jack, alsa");
+}
+
+LiveMidiInput::LiveMidiInput(MidiApi api, const std::string& client_name, std::size_t queue_capacity)
+    : impl_(std::make_unique<Impl>()), queue_(queue_capacity) {
+  const RtMidi::Api rt = api == MidiApi::kJack ? RtMidi::UNIX_JACK : RtMidi::LINUX_ALSA;
+  try {
+    impl_->in = std::make_unique<RtMidiIn>(rt, client_name, 1024);
+  } catch (const RtMidiError& e) {
+    throw InputError(std::string("MIDI input (") + (api == MidiApi::kJack ? "jack" : "alsa") + "): " + e.getMessage());
+  }
+  impl_->in->setErrorCallback(&on_error, impl_.get());
+  impl_->in->ignoreTypes(true, true, true);  // sysex, timing clock, active sensing: not ours
+  impl_->in->setCallback(&LiveMidiInput::on_message, this);
+}
+
+LiveMidiInput::~LiveMidiInput() {
+  if (impl_ && impl_->in) {
+    impl_->in->cancelCallback();
+    impl_->in->closePort();
+  }
+}
+
+std::vector<std::string> LiveMidiInput::port_names() const {
+  std::vector<std::string> names;
+  const unsigned n = impl_->in->getPortCount();
+  for (unsigned i = 0; i < n; ++i) names.push_back(impl_->in->getPortName(i));
+  return names;
+}
+
+void LiveMidiInput::open_virtual(const std::string& port_name) {
+  try {
+    impl_->in->openVirtualPort(port_name);
+  } catch (const RtMidiError& e) {
+    throw InputError("MIDI input: cannot open virtual port '" + port_name + "': " + e.getMessage());
+  }
+}
+
+void LiveMidiInput::open_port(const std::string& name_or_index) {
+  const auto names = port_names();
+  int index = -1;
+  if (!name_or_index.empty() && name_or_index.find_first_not_of("0123456789") == std::string::npos &&
+      name_or_index.size() < 6)
+    index = std::stoi(name_or_index);
+  else
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i].find(name_or_index) != std::string::npos) {
+        index = static_cast<int>(i);
+        break;
+      }
+  if (index < 0 || index >= static_cast<int>(names.size()))
+    throw InputError("--port: no MIDI port '" + name_or_index + "' (" + std::to_string(names.size()) +
+                     " ports; see --list-ports)");
+  try {
+    impl_->in->openPort(static_cast<unsigned>(index), "midi_in");
+  } catch (const RtMidiError& e) {
+    throw InputError("--port: cannot open '" + names[static_cast<std::size_t>(index)] + "': " + e.getMessage());
+  }
+}
+
+std::string LiveMidiInput::last_error() const {
+  std::lock_guard lock(impl_->error_mutex);
+  return impl_->last_error;
+}
+
+void LiveMidiInput::on_message(double, std::vector<unsigned char>* message, void* user) {
+  // RtMidi's thread: copy into a plain struct at once; no allocation, no locks.
+  auto* self = static_cast<LiveMidiInput*>(user);
+  if (!message || message->empty()) return;
+  LiveMidiMessage m;
+  m.arrival_s = monotonic_s();
+  m.size = static_cast<std::uint8_t>(message->size() > 3 ? 3 : message->size());
+  m.status = (*message)[0];
+  if (m.size > 1) m.data1 = (*message)[1];
+  if (m.size > 2) m.data2 = (*message)[2];
+  self->received_.fetch_add(1, std::memory_order_relaxed);
+  if (!self->queue_.push(m)) self->dropped_.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace gtr::midi

@@ -1,0 +1,71 @@
+// A private JACK server on the dummy driver for one test (no sound card needed). Each instance
+// gets its own server name, exported as JACK_DEFAULT_SERVER so clients in this process and its
+// children find it; the destructor stops it, also when the test fails.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+extern char** environ;
+
+namespace gtr::test {
+
+class JackServer {
+ public:
+  explicit JackServer(int period_frames = 64, int rate = 48000) {
+    name_ = "gtrtest" + std::to_string(::getpid()) + "_" + std::to_string(counter()++);
+    ::setenv("JACK_DEFAULT_SERVER", name_.c_str(), 1);
+    ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
+    std::string p = std::to_string(period_frames), r = std::to_string(rate);
+    const char* argv[] = {"jackd", "--no-realtime", "-n", name_.c_str(), "-d", "dummy", "-r", r.c_str(), "-p", p.c_str(), nullptr};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    ok_ = posix_spawnp(&pid_, "jackd", &fa, nullptr, const_cast<char**>(argv), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+    if (!ok_) return;
+    // jack_wait -w blocks until the server answers (or times out).
+    const std::string wait = "jack_wait -s " + name_ + " -w -t 10 >/dev/null 2>&1";
+    ok_ = std::system(wait.c_str()) == 0;
+  }
+  ~JackServer() { stop(); }
+  JackServer(const JackServer&) = delete;
+  JackServer& operator=(const JackServer&) = delete;
+
+  bool ok() const { return ok_; }
+  const std::string& name() const { return name_; }
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 50; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+  std::string name_;
+  pid_t pid_ = -1;
+  bool ok_ = false;
+};
+
+}  // namespace gtr::test
