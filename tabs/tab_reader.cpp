@@ -85,7 +85,7 @@ std::optional<StaffLine> classify(const std::string& s) {
   StaffLine st;
   // The label: the prefix's last token, with ':' or spaces between it and the staff.
   std::size_t p = b;
-  while (p > 0 && (s[p - 1] == ' ' || s[p - 1] == ':')) --p;
+  while (p > 0 && (s[p - 1] == ' ' || s[p - 1] == ':' || s[p - 1] == '*')) --p;
   std::size_t q = p;
   while (q > 0 && (std::isalnum(static_cast<unsigned char>(s[q - 1])) || s[q - 1] == '#')) --q;
   std::string token = s.substr(q, p - q);
@@ -100,23 +100,26 @@ std::optional<StaffLine> classify(const std::string& s) {
     st.label = token;
     st.origin = q;
     st.begin = b;
-  } else if (!token.empty() && p == b && q == s.find_first_not_of(' ') &&
-             std::all_of(token.begin(), token.end(), is_digit)) {
-    st.origin = 0;  // an unlabelled line that starts with a fret
-    st.begin = q;
+  } else if (p == b && s.find_first_not_of(' ') < b &&
+             s.substr(s.find_first_not_of(' '), b - s.find_first_not_of(' ')).find_first_not_of("0123456789()<>*o.:hpbx/\\~") ==
+                 std::string::npos) {
+    st.origin = 0;  // an unlabelled line that starts with a fret: "3---", "(2)---"
+    st.begin = s.find_first_not_of(' ');
   } else {
     return std::nullopt;
   }
-  // The body ends where a run of 3+ spaces starts a comment after the staff.
-  std::size_t e = s.size();
-  std::size_t gap = s.find("   ", st.begin);
-  if (gap != std::string::npos) e = gap;
+  // The body ends at its last dash or bar line (and a fret or mark glued to it); text after that
+  // is a comment ("|---0---|  to bar 17"). Gaps and words inside ("|---|  or  |---|") stay.
+  std::size_t e = s.find_last_of("-|=");
+  if (e == std::string::npos || e < st.begin) return std::nullopt;
+  ++e;
+  while (e < s.size() && s[e] != ' ' && !is_alpha(s[e])) ++e;
   while (e > st.begin && s[e - 1] == ' ') --e;
   st.end = e;
   std::size_t len = e - st.begin, dashes = 0, letters = 0, digits = 0;
   for (std::size_t i = st.begin; i < e; ++i) {
     char c = s[i];
-    if (c == '-' || c == '=') ++dashes;
+    if (c == '-' || c == '=' || c == '~') ++dashes;
     else if (is_digit(c)) ++digits;
     else if (is_alpha(c) && !std::strchr("hpbsrvtgxXHPo", c)) ++letters;
   }
@@ -162,9 +165,14 @@ std::vector<Run> digit_runs(const std::string& s, const StaffLine& st) {
     // The target of a bend: 7b9, 7b(9).
     if (prev == 'b' && (is_digit(prev2) || prev2 == ')')) skip = true;
     if (prev == '(' && prev2 == 'b') skip = true;
-    // A word with digits in it ("2nd", "rit3").
-    if (is_alpha(prev) && is_alpha(prev2)) skip = true;
-    if (is_alpha(next) && j + 1 < st.end && is_alpha(s[j + 1]) && !std::strchr("hpbs", next)) skip = true;
+    // A number standing alone among words ("Dal Segno ... at measure 1").
+    if (prev == ' ' && (next == ' ' || j >= st.end)) skip = true;
+    // An ordinal inside a line ("2nd"); letters before a fret are marks ("3ac2": a grace note).
+    if (j + 2 <= st.end) {
+      std::string suffix = lower(s.substr(j, 2));
+      bool word_after = j + 2 < st.end && is_alpha(s[j + 2]);
+      if ((suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th") && !word_after) skip = true;
+    }
     if (!skip) runs.push_back({i - st.origin, s.substr(i, j - i)});
     i = j;
   }
