@@ -3,6 +3,8 @@
 #include <memory>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
 #include "gtr/core/atomic_file.h"
 #include "gtr/tabs/tab_writer.h"
@@ -18,7 +20,33 @@ struct TabOptions {
   FingeringOptions fingering;
   std::string format = "ascii";
   std::string output;  // empty = stdout
+  bool right_hand = false;  // ascii: p/i/m/a letters above the staff
 };
+
+// Everything the plan knows, one object per note (for tools and the viewer).
+void write_json(std::ostream& out, const Score& score, const fingering::Plan& plan) {
+  nlohmann::ordered_json j;
+  j["title"] = score.title;
+  j["method"] = plan.method;
+  j["warnings"] = plan.warnings;
+  auto& notes = j["notes"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < score.notes.size() && i < plan.notes.size(); ++i) {
+    const Note& n = score.notes[i];
+    const fingering::NoteFingering& f = plan.notes[i];
+    notes.push_back({{"onset_s", n.onset_s},
+                     {"duration_s", n.duration_s},
+                     {"pitch", n.pitch},
+                     {"velocity", n.velocity},
+                     {"string", f.string},
+                     {"fret", f.fret},
+                     {"finger", f.finger},
+                     {"hand_position", f.hand_position},
+                     {"barre", f.barre},
+                     {"pluck", std::string(1, static_cast<char>(f.pluck))},
+                     {"cost", f.cost}});
+  }
+  out << j.dump(1) << '\n';
+}
 
 void run_tab(const TabOptions& o) {
   const Fretboard board = make_fretboard(o.guitar);
@@ -29,9 +57,15 @@ void run_tab(const TabOptions& o) {
   std::ostringstream text;
   if (o.format == "csv") {
     tabs::write_csv(text, score);
+  } else if (o.format == "json") {
+    write_json(text, score, plan);
   } else {
     if (!score.title.empty()) text << score.title << "\n\n";
-    tabs::write_ascii_tab(text, score, board.spec().tuning);
+    std::string picks;
+    for (const auto& f : plan.notes) picks += static_cast<char>(f.pluck);
+    tabs::AsciiTabOptions ao;
+    if (o.right_hand) ao.right_fingers = picks.c_str();
+    tabs::write_ascii_tab(text, score, board.spec().tuning, ao);
   }
   if (o.output.empty()) std::cout << text.str() << std::flush;
   else write_file_atomically(o.output, text.str());
@@ -45,8 +79,10 @@ void register_tab_command(CLI::App& app) {
   add_input_options(*cmd, o->input);
   add_guitar_options(*cmd, o->guitar);
   add_fingering_options(*cmd, o->fingering);
-  cmd->add_option("--format", o->format, "ascii or csv (onset_s,pitch,string,fret,finger)")
-      ->check(CLI::IsMember({"ascii", "csv"}));
+  cmd->add_option("--format", o->format,
+                  "ascii, csv (onset_s,pitch,string,fret,finger) or json (everything the plan holds)")
+      ->check(CLI::IsMember({"ascii", "csv", "json"}));
+  cmd->add_flag("--right-hand", o->right_hand, "ascii: write the plucking fingers (p i m a) above the staff");
   cmd->add_option("-o,--output", o->output, "Write to this file instead of standard output");
   cmd->callback([o] { run_tab(*o); });
 }

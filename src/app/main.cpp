@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "guitarist 0.1.0");
   gtr::app::register_tab_command(app);
   gtr::app::register_render_command(app);
+  gtr::app::register_compare_command(app);
+  gtr::app::register_eval_command(app);
 
   try {
     app.parse(argc, argv);

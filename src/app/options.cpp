@@ -6,6 +6,7 @@
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
+#include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_reader.h"
 
@@ -40,8 +41,22 @@ void add_guitar_options(CLI::App& cmd, GuitarOptions& o) {
 }
 
 void add_fingering_options(CLI::App& cmd, FingeringOptions& o) {
-  cmd.add_option("--fingering", o.method, "Fingering method: lowest (the lowest-fret baseline)")
-      ->check(CLI::IsMember({"lowest"}));
+  cmd.add_option("--fingering", o.method,
+                 "Fingering method: window (Handrix, lookahead W; default), global (exact optimum), "
+                 "live (each note on arrival), lowest (the lowest-fret baseline)")
+      ->check(CLI::IsMember({"window", "global", "live", "lowest"}));
+  cmd.add_option("--skill", o.skill, "Player: novice, intermediate (default) or expert")
+      ->check(CLI::IsMember({"novice", "intermediate", "expert"}));
+  cmd.add_option("--hand-size", o.hand_size_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")
+      ->check(CLI::Range(120.0, 260.0));
+  cmd.add_option("--lookahead", o.lookahead, "Note events the window mode reads ahead (W; skill default 3/8/12)")
+      ->check(CLI::Range(1, 256));
+}
+
+fingering::HandrixOptions make_handrix_options(const FingeringOptions& f) {
+  fingering::HandrixOptions h = fingering::HandrixOptions::preset(fingering::parse_skill(f.skill), f.hand_size_mm);
+  if (f.lookahead) h.lookahead = *f.lookahead;
+  return h;
 }
 
 Fretboard make_fretboard(const GuitarOptions& g) {
@@ -76,8 +91,7 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
 }
 
 fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f) {
-  (void)f;  // one method so far
-  return fingering::plan_lowest_fret(score, board);
+  return fingering::plan_by_name(f.method, score, board, make_handrix_options(f));
 }
 
 void apply_plan(Score& score, const fingering::Plan& plan) {

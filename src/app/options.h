@@ -9,6 +9,7 @@
 
 #include "gtr/core/guitar.h"
 #include "gtr/core/score.h"
+#include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
 
 namespace gtr::app {
@@ -30,8 +31,13 @@ struct GuitarOptions {
 };
 
 struct FingeringOptions {
-  std::string method = "lowest";
+  std::string method = "window";      // window | global | live | lowest
+  std::string skill = "intermediate";  // novice | intermediate | expert
+  std::optional<double> hand_size_mm;  // overrides the skill preset's hand length
+  std::optional<int> lookahead;        // W, overrides the skill preset's
 };
+// The optimiser's settings from the options (skill preset, then --hand-size and --lookahead).
+fingering::HandrixOptions make_handrix_options(const FingeringOptions& f);
 
 void add_input_options(CLI::App& cmd, InputOptions& o);
 void add_guitar_options(CLI::App& cmd, GuitarOptions& o);

@@ -1,1 +1,3 @@
-gtr_add_stage(fingering SOURCES plan.cpp lowest_fret.cpp DEPS gtr::core)
+gtr_add_stage(fingering
+  SOURCES plan.cpp lowest_fret.cpp cost_model.cpp handrix.cpp live.cpp right_hand.cpp evaluate.cpp
+  DEPS gtr::core gtr::midi)

@@ -1,0 +1,120 @@
+// The Handrix fingering optimiser (ElKoura & Singh 2003, as the design paper describes it), with an
+// exact global mode and an incremental live mode beside the windowed one.
+//
+// The model. The hand sits at position c: the fret under the index finger; finger i rests behind
+// fret c + i - 1 (one finger per fret). Pressing string s at fret f with finger i costs
+//     f_i(c) = lambda_i * alpha_i * |d|^m_i   if d_y >= 0   (target toward the body)
+//              lambda_i * beta_i  * |d|^m_i   if d_y <  0,
+// with d = target - rest point of finger i in the fretboard frame, in centimetres from the real
+// fret geometry (Fretboard::press_point), not in fret numbers. resolveFingers(c, t) goes through
+// the sounding strings of event t from high to low, each fretted one taking the cheapest unused
+// finger (g_i = L for a finger already used in the chord); open strings need no finger; a barre
+// (the index across the strings of the chord's lowest fret) is tried as well with its own cost.
+// Chords whose fretted notes span more than the hand can stretch (from `hand_size_mm`) are never
+// chosen while another way exists; a chord with no playable way gets the least bad one and a
+// warning naming its notes and time.
+//
+// Window mode (Handrix): at every event T the hand position minimises
+//     chi(c) = f_wrist(c) + sum_{t=T}^{T+W-1} resolveFingers(c, t),
+// where f_wrist is the cost of moving the wrist from where it is now to c; only event T is
+// committed, then the window slides. Holding c fixed across the window is what keeps a phrase in
+// one position. Global mode: the exact minimum of the same costs over the whole piece by dynamic
+// programming over (hand position x fingering) states. Live mode: each note is decided when it
+// arrives, from the past only.
+//
+// Plain functions over plain data; any thread. LiveFingerer is one object per stream, not shared.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "gtr/fingering/plan.h"
+
+namespace gtr::fingering {
+
+// Parameters of one fretting finger in the cost above.
+struct FingerParams {
+  double alpha = 1.0;   // weight when the finger reaches toward the body (d_y >= 0)
+  double beta = 1.0;    // weight when it reaches toward the nut (d_y < 0)
+  double lambda = 1.0;  // preference between fingers: lower = preferred
+  double m = 2.0;       // how fast the cost grows with the stretch
+};
+
+enum class Skill { kNovice, kIntermediate, kExpert };
+Skill parse_skill(std::string_view text);  // "novice" | "intermediate" | "expert"; InputError otherwise
+const char* to_string(Skill skill);
+
+struct HandModel {
+  // Index (0) .. little (3). Defaults meet alpha1 < beta1, alpha2 < beta2, alpha3 > beta3,
+  // alpha4 > beta4: index and middle reach forward more easily, ring and little backward.
+  std::array<FingerParams, 4> finger{{{0.8, 1.2, 1.00, 2.0},
+                                      {0.9, 1.1, 1.05, 2.0},
+                                      {1.1, 0.9, 1.10, 2.0},
+                                      {1.3, 1.0, 1.25, 2.0}}};
+  double hand_size_mm = 190.0;       // hand length, wrist crease to middle fingertip (adult mean ~190)
+  double span_fraction = 0.62;       // widest index-to-little stretch along the neck / hand length
+  double press_cost = 0.25;          // stopping a string at all (an open string costs nothing)
+  double barre_cost = 1.2;           // laying the index flat across strings
+  double barre_per_string = 0.15;    // ... and for each string it covers
+  double height_cost_per_cm = 0.02;  // the hand sitting up the neck, per cm of the index from the nut
+  double open_in_position_cost = 0.0;  // an open string while the hand is at fret >= 5 (timbre, legato)
+  double shift_cost_per_cm = 0.10;   // f_wrist: moving the hand along the neck, per cm
+  double shift_cost_fixed = 0.6;     // f_wrist: any shift at all (the hand lifts and lands)
+  double finger_move_cost = 0.15;    // a finger that was down elsewhere moves to a new spot
+  double cut_sustain_cost = 1.5;     // a still-sounding note cut short by a new note on its string
+  double large_cost = 1e6;           // L: an impossible assignment
+
+  double span_mm() const { return hand_size_mm * span_fraction; }
+};
+
+struct HandrixOptions {
+  HandModel hand;
+  int lookahead = 8;              // W: note events read ahead (window mode)
+  double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
+
+  // Presets: novice prefers the open position, reads little ahead, stretches little; expert reads
+  // far ahead, shifts cheaply and is at home high on the neck. `hand_size_mm` overrides the preset's.
+  static HandrixOptions preset(Skill skill, std::optional<double> hand_size_mm = std::nullopt);
+};
+
+// Windowed Handrix (method "window").
+Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
+// The exact optimum of the same costs over the whole piece (method "global").
+Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
+// Every note decided on arrival by a LiveFingerer, in onset order (method "live").
+Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
+
+// The plucking hand: thumb (p) for strings 4-6, i m a on the treble with alternation (no finger
+// plucks twice in a row where another can), chords one finger per string. Fills Plan::notes[].pluck.
+void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s = 0.025);
+
+// Incremental fingering for live input: every note is decided when it arrives, from what came
+// before only. Notes whose onsets lie within the chord tolerance of the current event's first note
+// join it as a chord (strings and fingers already used stay taken). No allocation after
+// construction; one thread at a time (the live-input thread), not real-time-callback code only
+// because it is not needed there.
+class LiveFingerer {
+ public:
+  explicit LiveFingerer(const Fretboard& board, const HandrixOptions& options = {});
+  ~LiveFingerer();
+  LiveFingerer(const LiveFingerer&) = delete;
+  LiveFingerer& operator=(const LiveFingerer&) = delete;
+
+  // Decides string, fret, left finger, hand position and right finger for a note starting at
+  // `time_s` (seconds, non-decreasing). A pitch outside the guitar's range comes back with fret -1.
+  NoteFingering on_note(int pitch, double time_s, int velocity = 80);
+  // The note stops sounding: its string is free again and its finger may lift.
+  void on_note_off(int pitch, double time_s);
+  void reset();
+
+  int hand_position() const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace gtr::fingering

@@ -1,0 +1,87 @@
+// `guitarist eval DIR`: every fingering method against human tabs (NAME.mid + NAME.truth.csv),
+// side by side, on the TUNE and HELD-OUT parts of the documented split (gtr::fingering::split_of).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "gtr/fingering/evaluate.h"
+#include "options.h"
+
+namespace gtr::app {
+
+namespace {
+
+struct EvalCmdOptions {
+  std::string dir;
+  FingeringOptions fingering;
+  std::vector<std::string> methods{"lowest", "window", "global", "live"};
+  std::string split = "both";  // tune | held-out | both
+  bool per_piece = false;
+};
+
+void print_rows(std::ostream& out, const char* split, const std::vector<std::string>& methods,
+                const std::vector<fingering::Tally>& t, const fingering::Tally& truth) {
+  char buf[200];
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8.2f %10.2f %8.2f %6ld %10.3f\n", split, methods[m].c_str(),
+                  t[m].pieces, t[m].matched, t[m].string_pct(), t[m].string_fret_pct(), t[m].finger_pct(), t[m].fingered,
+                  t[m].difficulty.mean());
+    out << buf;
+  }
+  std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8s %10s %8s %6ld %10.3f\n", split, "truth", truth.pieces,
+                truth.notes, "", "", "", truth.fingered, truth.difficulty.mean());
+  out << buf;
+}
+
+void run_eval(const EvalCmdOptions& o) {
+  fingering::EvalOptions eo;
+  eo.methods = o.methods;
+  eo.handrix = make_handrix_options(o.fingering);
+  eo.include_tune = o.split != "held-out";
+  eo.include_held_out = o.split != "tune";
+  const fingering::EvalResult r = fingering::evaluate_folder(o.dir, eo);
+  print_warnings(o.dir, r.warnings);
+  std::ostringstream out;
+  if (o.per_piece) {
+    out << "split     piece                                              notes  string% per method\n";
+    for (const auto& p : r.pieces) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%-9s %-50.50s %6ld", fingering::to_string(p.split), p.name.c_str(),
+                    p.per_method.empty() ? 0L : p.per_method[0].matched);
+      out << buf;
+      for (std::size_t m = 0; m < r.methods.size(); ++m) {
+        std::snprintf(buf, sizeof buf, "  %s %6.2f", r.methods[m].c_str(), p.per_method[m].string_pct());
+        out << buf;
+      }
+      out << '\n';
+    }
+    out << '\n';
+  }
+  out << "skill " << o.fingering.skill << ", lookahead W=" << eo.handrix.lookahead << ", hand " << eo.handrix.hand.hand_size_mm
+      << " mm; split: FNV-1a(name) even = tune, odd = held-out\n";
+  out << "split     method  pieces   notes  string%  str+fret%  finger%  (of n) difficulty\n";
+  if (eo.include_tune) print_rows(out, "tune", r.methods, r.pooled(fingering::Split::kTune), r.truth(fingering::Split::kTune));
+  if (eo.include_held_out)
+    print_rows(out, "held-out", r.methods, r.pooled(fingering::Split::kHeldOut), r.truth(fingering::Split::kHeldOut));
+  std::cout << out.str() << std::flush;
+}
+
+}  // namespace
+
+void register_eval_command(CLI::App& app) {
+  auto o = std::make_shared<EvalCmdOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "Score every fingering method against human tabs: a folder of NAME.mid + NAME.truth.csv");
+  cmd->add_option("dir", o->dir, "Folder such as ../shared/data/classtab")->required()->check(CLI::ExistingDirectory);
+  add_fingering_options(*cmd, o->fingering);
+  cmd->add_option("--methods", o->methods, "Methods to compare (default: lowest window global live)")
+      ->check(CLI::IsMember({"window", "global", "live", "lowest"}))
+      ->delimiter(',');
+  cmd->add_option("--split", o->split, "tune, held-out or both (default)")->check(CLI::IsMember({"tune", "held-out", "both"}));
+  cmd->add_flag("--per-piece", o->per_piece, "Also one line per piece");
+  cmd->callback([o] { run_eval(*o); });
+}
+
+}  // namespace gtr::app

@@ -1,0 +1,354 @@
+#include "cost_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace gtr::fingering::detail {
+
+namespace {
+
+// Distances enter the finger cost in units of this length: about one fret's width in the 5th
+// position, so that a stretch of one fret costs about lambda * alpha.
+constexpr double kStretchUnitMm = 30.0;
+// Reaching across the strings is mostly done by curling the finger, far cheaper than stretching
+// along the neck: the across-string component of d is weighted down by this factor.
+constexpr double kAcrossWeight = 0.3;
+// A new note cuts a sounding one only when that one still had this long to ring.
+constexpr double kCutToleranceS = 0.03;
+
+}  // namespace
+
+CostModel::CostModel(const Fretboard& board, const HandModel& hand)
+    : board_(board), hand_(hand), positions_(board.max_fret()), max_fret_(board.max_fret()) {
+  const int capo = board_.spec().capo;
+  // Press point y of every fret (the nut/capo for fret 0), and beyond the last fret for the rest
+  // points of fingers of a hand at the top of the neck.
+  const int far = max_fret_ + kFingers + 2;
+  std::vector<double> y_any(static_cast<std::size_t>(far + 1));
+  for (int f = 0; f <= far; ++f) {
+    if (f == 0) {
+      y_any[0] = board_.fret_y_mm(capo);
+    } else {
+      double wire = board_.fret_y_mm(f + capo), prev = board_.fret_y_mm(f + capo - 1);
+      y_any[static_cast<std::size_t>(f)] = wire - 0.25 * (wire - prev);
+    }
+  }
+  stopped_y_.assign(y_any.begin(), y_any.begin() + max_fret_ + 1);
+  rest_y_.assign(static_cast<std::size_t>(positions_ + 1), 0.0);
+  position_cost_.assign(static_cast<std::size_t>(positions_ + 1), 0.0);
+  for (int c = 1; c <= positions_; ++c) {
+    rest_y_[static_cast<std::size_t>(c)] = y_any[static_cast<std::size_t>(c)];
+    position_cost_[static_cast<std::size_t>(c)] = hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0);
+  }
+  finger_cost_.assign(static_cast<std::size_t>(kFingers) * static_cast<std::size_t>(positions_ + 1) * (kStrings + 1) *
+                          static_cast<std::size_t>(max_fret_ + 1),
+                      hand_.large_cost);
+  for (int fi = 0; fi < kFingers; ++fi) {
+    const FingerParams& p = hand_.finger[static_cast<std::size_t>(fi)];
+    for (int c = 1; c <= positions_; ++c) {
+      // Rest point of finger fi+1: behind fret c + fi, above the middle of the strings (x = 0).
+      const double rest_y = y_any[static_cast<std::size_t>(c + fi)];
+      for (int s = 1; s <= kStrings; ++s) {
+        for (int f = 1; f <= max_fret_; ++f) {
+          const Vec2mm target{board_.string_x_mm(s, stopped_y_[static_cast<std::size_t>(f)]),
+                              stopped_y_[static_cast<std::size_t>(f)]};
+          const double dx = kAcrossWeight * target.x, dy = target.y - rest_y;
+          const double d = std::sqrt(dx * dx + dy * dy) / kStretchUnitMm;
+          const double w = dy >= 0.0 ? p.alpha : p.beta;
+          finger_cost_[index(fi, c, s, f)] = p.lambda * w * std::pow(d, p.m);
+        }
+      }
+    }
+  }
+}
+
+double CostModel::shift_cost(int from, int to) const {
+  if (from <= 0 || from == to) return 0.0;
+  const double cm = std::abs(rest_y_[static_cast<std::size_t>(to)] - rest_y_[static_cast<std::size_t>(from)]) / 10.0;
+  return hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
+}
+
+int CostModel::candidates(int pitch, std::array<StringFret, kStrings>& out) const {
+  int n = 0;
+  for (int s = 1; s <= kStrings; ++s) {
+    const int f = pitch - board_.open_pitch(s);
+    if (f >= 0 && f <= max_fret_) out[static_cast<std::size_t>(n++)] = {s, f};
+  }
+  return n;
+}
+
+bool CostModel::holdable(const Voicing& v) const {
+  if (v.fretted == 0) return true;
+  return stopped_y_[static_cast<std::size_t>(v.fmax)] - stopped_y_[static_cast<std::size_t>(v.fmin)] <= hand_.span_mm();
+}
+
+void CostModel::position_range(const Voicing& v, int& lo, int& hi) const {
+  if (v.fretted == 0) {
+    lo = 1;
+    hi = positions_;
+    return;
+  }
+  // The index at most one fret above the lowest stopped note (reaching back), the little finger
+  // at most one fret short of the highest (reaching forward).
+  lo = std::max(1, std::min(v.fmin, v.fmax - kFingers));
+  hi = std::min(positions_, v.fmin + 1);
+  if (lo > hi) lo = hi;
+}
+
+Fingered CostModel::resolve(int c, const Voicing& v) const {
+  // Strings from high (1) to low (6).
+  std::array<int, kMaxChord> order{};
+  const int n = std::clamp(v.n, 0, kMaxChord);
+  for (int k = 0; k < n; ++k) {  // insertion sort: at most six notes
+    int j = k;
+    while (j > 0 && v.string[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])] > v.string[static_cast<std::size_t>(k)]) {
+      order[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j - 1)];
+      --j;
+    }
+    order[static_cast<std::size_t>(j)] = k;
+  }
+
+  const double L = hand_.large_cost;
+  const double open_cost = c >= 5 ? hand_.open_in_position_cost : 0.0;
+  auto greedy = [&](Fingered& out, unsigned used) {
+    for (int j = 0; j < v.n; ++j) {
+      const int k = order[static_cast<std::size_t>(j)];
+      const auto ks = static_cast<std::size_t>(k);
+      const int s = v.string[ks], f = v.fret[ks];
+      if (f == 0) {
+        out.finger[ks] = 0;
+        out.cost += open_cost;
+        continue;
+      }
+      if (out.barre && out.finger[ks] == 1) continue;  // already under the barre
+      int best = -1;
+      double best_cost = std::numeric_limits<double>::infinity();
+      for (int i = 1; i <= kFingers; ++i) {
+        if (used & (1u << i)) continue;  // g_i = L: already used in this chord
+        const double g = finger_cost(i, c, s, f);
+        if (g < best_cost) best_cost = g, best = i;
+      }
+      if (best < 0) {  // more stopped notes than fingers: the least bad is a doubled little finger
+        out.finger[ks] = static_cast<std::int8_t>(kFingers);
+        out.cost += L;
+        continue;
+      }
+      used |= 1u << best;
+      out.finger[ks] = static_cast<std::int8_t>(best);
+      out.cost += best_cost + hand_.press_cost;
+    }
+  };
+
+  Fingered plain;
+  plain.cost = position_cost(c);
+  greedy(plain, 0);
+
+  // Barre: the index flat across the strings stopped at the lowest fret, when two or more are.
+  int at_min = 0, top = kStrings + 1, bottom = 0;
+  for (int k = 0; k < v.n; ++k)
+    if (v.fret[static_cast<std::size_t>(k)] == v.fmin && v.fmin > 0) {
+      ++at_min;
+      top = std::min(top, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
+      bottom = std::max(bottom, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
+    }
+  if (at_min >= 2) {
+    bool blocked = false;  // an open string under the barre cannot sound
+    for (int k = 0; k < v.n; ++k) {
+      const int s = v.string[static_cast<std::size_t>(k)];
+      if (v.fret[static_cast<std::size_t>(k)] == 0 && s >= top && s <= bottom) blocked = true;
+    }
+    if (!blocked) {
+      Fingered b;
+      b.barre = true;
+      b.cost = position_cost(c) + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
+               finger_cost(1, c, bottom, v.fmin) + hand_.press_cost;
+      for (int k = 0; k < v.n; ++k)
+        if (v.fret[static_cast<std::size_t>(k)] == v.fmin) b.finger[static_cast<std::size_t>(k)] = 1;
+      greedy(b, 1u << 1);
+      if (b.cost < plain.cost) return b;
+    }
+  }
+  return plain;
+}
+
+void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) const {
+  const std::size_t first = out.size();
+  const int m = std::min(n, kMaxChord);
+  std::array<std::array<StringFret, kStrings>, kMaxChord> cands{};
+  std::array<int, kMaxChord> count{};
+  for (int k = 0; k < m; ++k) count[static_cast<std::size_t>(k)] = candidates(pitches[k], cands[static_cast<std::size_t>(k)]);
+
+  Voicing cur;
+  cur.n = m;
+  auto finish = [&](Voicing v) {
+    v.fmin = 0;
+    v.fmax = 0;
+    v.fretted = 0;
+    for (int k = 0; k < v.n; ++k) {
+      const int f = v.fret[static_cast<std::size_t>(k)];
+      if (f == 0) continue;
+      v.fmin = v.fretted == 0 ? f : std::min(v.fmin, f);
+      v.fmax = std::max(v.fmax, f);
+      ++v.fretted;
+    }
+    v.holdable = holdable(v) && !v.doubled;
+    out.push_back(v);
+  };
+  // Depth-first over the notes, each on a string no other note of the chord has taken.
+  auto dfs = [&](auto&& self, int k, std::uint8_t mask) -> void {
+    if (k == m) {
+      cur.string_mask = mask;
+      finish(cur);
+      return;
+    }
+    const auto ks = static_cast<std::size_t>(k);
+    for (int j = 0; j < count[ks]; ++j) {
+      const StringFret sf = cands[ks][static_cast<std::size_t>(j)];
+      const auto bit = static_cast<std::uint8_t>(1u << (sf.string - 1));
+      if (mask & bit) continue;
+      cur.string[ks] = static_cast<std::int8_t>(sf.string);
+      cur.fret[ks] = static_cast<std::int8_t>(sf.fret);
+      self(self, k + 1, static_cast<std::uint8_t>(mask | bit));
+    }
+  };
+  dfs(dfs, 0, 0);
+  if (out.size() == first) {
+    // No way with one note per string: each note on its lowest fret, doubled where it must be.
+    Voicing v;
+    v.n = m;
+    v.doubled = true;
+    for (int k = 0; k < m; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      StringFret best{1, 0};
+      int best_fret = 1 << 20;
+      for (int j = 0; j < count[ks]; ++j)
+        if (cands[ks][static_cast<std::size_t>(j)].fret < best_fret)
+          best = cands[ks][static_cast<std::size_t>(j)], best_fret = best.fret;
+      v.string[ks] = static_cast<std::int8_t>(best.string);
+      v.fret[ks] = static_cast<std::int8_t>(best.fret);
+      v.string_mask = static_cast<std::uint8_t>(v.string_mask | (1u << (best.string - 1)));
+    }
+    finish(v);
+  }
+}
+
+EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s) {
+  EventTable t;
+  t.events = group_events(score, chord_tolerance_s);
+  const std::size_t E = t.events.size();
+  const int C = model.positions();
+  const double L = model.hand().large_cost;
+  t.onset_s.resize(E);
+  t.options.resize(E);
+  t.best_at.assign(E, std::vector<double>(static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity()));
+  t.best_option_at.assign(E, std::vector<int>(static_cast<std::size_t>(C + 1), -1));
+  std::vector<Voicing> vs;
+  std::array<int, kMaxChord> pitches{};
+  for (std::size_t e = 0; e < E; ++e) {
+    const auto& ev = t.events[e];
+    t.onset_s[e] = score.notes[ev.front()].onset_s;
+    const int n = static_cast<int>(std::min<std::size_t>(ev.size(), kMaxChord));
+    for (int k = 0; k < n; ++k) pitches[static_cast<std::size_t>(k)] = score.notes[ev[static_cast<std::size_t>(k)]].pitch;
+    vs.clear();
+    model.voicings(pitches.data(), n, vs);
+    // Which notes still sound when the next event starts (for the cut-sustain context cost).
+    const double next_onset = e + 1 < E ? score.notes[t.events[e + 1].front()].onset_s : 1e300;
+    auto& opts = t.options[e];
+    for (const Voicing& v : vs) {
+      int lo = 1, hi = C;
+      model.position_range(v, lo, hi);
+      std::uint8_t rings = 0;
+      for (int k = 0; k < v.n; ++k) {
+        const Note& note = score.notes[ev[static_cast<std::size_t>(k)]];
+        if (note.onset_s + note.duration_s > next_onset + kCutToleranceS)
+          rings = static_cast<std::uint8_t>(rings | (1u << (v.string[static_cast<std::size_t>(k)] - 1)));
+      }
+      for (int c = lo; c <= hi; ++c) {
+        Option o;
+        o.v = v;
+        o.c = c;
+        o.fing = model.resolve(c, v);
+        o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
+        o.rings_mask = rings;
+        for (int k = 0; k < v.n; ++k) {
+          const int fi = o.fing.finger[static_cast<std::size_t>(k)];
+          if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+        }
+        opts.push_back(o);
+      }
+    }
+    for (std::size_t j = 0; j < opts.size(); ++j) {
+      const auto c = static_cast<std::size_t>(opts[j].c);
+      if (opts[j].cost < t.best_at[e][c]) t.best_at[e][c] = opts[j].cost, t.best_option_at[e][c] = static_cast<int>(j);
+    }
+  }
+  return t;
+}
+
+double context_cost(const CostModel& model, const HandState& h, const Option& o, double onset_s) {
+  const HandModel& hand = model.hand();
+  double cost = model.shift_cost(h.c, o.c);
+  for (int k = 0; k < o.v.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int s = o.v.string[ks];
+    if (h.ringing_until_s[static_cast<std::size_t>(s)] > onset_s + kCutToleranceS) cost += hand.cut_sustain_cost;
+  }
+  for (int i = 0; i < kFingers; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    if (o.spot[is] >= 0 && h.spot[is] >= 0 && h.spot[is] != o.spot[is]) cost += hand.finger_move_cost;
+  }
+  return cost;
+}
+
+void advance(HandState& h, const Option& o, const Score& score, const std::vector<std::size_t>& notes) {
+  h.c = o.c;
+  for (int k = 0; k < o.v.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int s = o.v.string[ks];
+    const Note& n = score.notes[notes[ks]];
+    h.ringing_until_s[static_cast<std::size_t>(s)] = n.onset_s + n.duration_s;
+    // A finger left on this string at another fret has had to lift.
+    for (int i = 0; i < kFingers; ++i) {
+      const auto is = static_cast<std::size_t>(i);
+      if (h.spot[is] >= 0 && (h.spot[is] >> 5) == s && h.spot[is] != o.spot[is]) h.spot[is] = -1;
+    }
+  }
+  for (int i = 0; i < kFingers; ++i)
+    if (o.spot[static_cast<std::size_t>(i)] >= 0) h.spot[static_cast<std::size_t>(i)] = o.spot[static_cast<std::size_t>(i)];
+}
+
+void commit(Plan& plan, const EventTable& table, std::size_t e, const Option& o, double extra_cost) {
+  const auto& ev = table.events[e];
+  const double share = (o.cost + extra_cost) / static_cast<double>(ev.size());
+  for (std::size_t k = 0; k < ev.size(); ++k) {
+    NoteFingering& f = plan.notes[ev[k]];
+    const std::size_t kk = std::min<std::size_t>(k, static_cast<std::size_t>(o.v.n - 1));  // > 6 notes: doubled
+    f.string = o.v.string[kk];
+    f.fret = o.v.fret[kk];
+    f.finger = o.fing.finger[kk];
+    f.hand_position = o.c;
+    f.barre = o.fing.barre && f.finger == 1;
+    f.cost = share;
+  }
+}
+
+void warn_if_impossible(Plan& plan, const Score& score, const EventTable& table, std::size_t e, const Option& o,
+                        const HandModel& hand) {
+  const bool too_many = table.events[e].size() > static_cast<std::size_t>(kMaxChord);
+  if (o.cost < hand.large_cost && !too_many) return;
+  std::string names;
+  for (std::size_t idx : table.events[e]) {
+    if (!names.empty()) names += '+';
+    names += note_name(score.notes[idx].pitch);
+  }
+  const char* why = o.v.doubled || too_many ? "more notes than free strings; doubled a string"
+                    : !o.v.holdable          ? "no hand can hold this chord (span too wide); least bad fingering"
+                                             : "more stopped notes than fingers; least bad fingering";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " at %.3f s: ", table.onset_s[e]);
+  plan.warnings.push_back(names + buf + why);
+}
+
+}  // namespace gtr::fingering::detail

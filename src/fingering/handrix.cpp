@@ -1,0 +1,172 @@
+// Window and global modes, skill presets. See gtr/fingering/handrix.h for the model.
+#include "gtr/fingering/handrix.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "cost_model.h"
+#include "gtr/core/error.h"
+
+namespace gtr::fingering {
+
+using detail::CostModel;
+using detail::EventTable;
+using detail::HandState;
+using detail::Option;
+
+Skill parse_skill(std::string_view text) {
+  if (text == "novice") return Skill::kNovice;
+  if (text == "intermediate") return Skill::kIntermediate;
+  if (text == "expert") return Skill::kExpert;
+  throw InputError("--skill: '" + std::string(text) + "' is not one of novice, intermediate, expert");
+}
+
+const char* to_string(Skill skill) {
+  switch (skill) {
+    case Skill::kNovice: return "novice";
+    case Skill::kIntermediate: return "intermediate";
+    case Skill::kExpert: return "expert";
+  }
+  return "?";
+}
+
+HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_size_mm) {
+  HandrixOptions o;  // the defaults are the intermediate player
+  HandModel& h = o.hand;
+  switch (skill) {
+    case Skill::kNovice:
+      o.lookahead = 3;
+      h.span_fraction = 0.52;
+      h.height_cost_per_cm *= 4.0;  // stays near the nut
+      h.shift_cost_fixed *= 2.0;
+      h.shift_cost_per_cm *= 2.0;
+      h.barre_cost *= 2.5;
+      h.open_in_position_cost = 0.0;
+      break;
+    case Skill::kIntermediate: break;
+    case Skill::kExpert:
+      o.lookahead = 12;
+      h.span_fraction = 0.68;
+      h.height_cost_per_cm *= 0.3;
+      h.shift_cost_fixed *= 0.6;
+      h.shift_cost_per_cm *= 0.6;
+      h.barre_cost *= 0.6;
+      break;
+  }
+  if (hand_size_mm) {
+    if (!(*hand_size_mm >= 120.0 && *hand_size_mm <= 260.0))
+      throw InputError("--hand-size: " + std::to_string(*hand_size_mm) + " mm is not a human hand (120..260)");
+    h.hand_size_mm = *hand_size_mm;
+  }
+  return o;
+}
+
+namespace {
+
+void check(const HandrixOptions& o) {
+  if (o.lookahead < 1 || o.lookahead > 256) throw InputError("--lookahead: must be between 1 and 256");
+}
+
+}  // namespace
+
+Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options) {
+  check(options);
+  const CostModel model(board, options.hand);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s);
+  Plan plan;
+  plan.method = "window";
+  plan.notes.resize(score.notes.size());
+  const std::size_t E = table.events.size();
+  const int C = model.positions();
+  const auto W = static_cast<std::size_t>(options.lookahead);
+  // A position that cannot play a look-ahead event counts this much for it (rather than L, so the
+  // sums stay comparable when every position fails one event).
+  const double unplayable = 1e3;
+  HandState hand;
+  std::vector<double> chi(static_cast<std::size_t>(C + 1));
+  std::vector<int> pick(static_cast<std::size_t>(C + 1));
+  for (std::size_t T = 0; T < E; ++T) {
+    // Event T itself, with its context (shift from the hand now, fingers moving, cut sustains).
+    std::fill(chi.begin(), chi.end(), std::numeric_limits<double>::infinity());
+    std::fill(pick.begin(), pick.end(), -1);
+    const auto& opts = table.options[T];
+    for (std::size_t j = 0; j < opts.size(); ++j) {
+      const Option& o = opts[j];
+      const double cost = o.cost + detail::context_cost(model, hand, o, table.onset_s[T]);
+      const auto c = static_cast<std::size_t>(o.c);
+      if (cost < chi[c]) chi[c] = cost, pick[c] = static_cast<int>(j);
+    }
+    // chi(c) = f_wrist(c) + sum over the window of resolveFingers(c, t).
+    int best_c = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int c = 1; c <= C; ++c) {
+      const auto cs = static_cast<std::size_t>(c);
+      if (pick[cs] < 0) continue;
+      double sum = chi[cs];
+      for (std::size_t t = T + 1; t < std::min(E, T + W); ++t) sum += std::min(table.best_at[t][cs], unplayable);
+      if (sum < best) best = sum, best_c = c;
+    }
+    const Option& o = opts[static_cast<std::size_t>(pick[static_cast<std::size_t>(best_c)])];
+    detail::commit(plan, table, T, o, chi[static_cast<std::size_t>(best_c)] - o.cost);
+    detail::warn_if_impossible(plan, score, table, T, o, options.hand);
+    detail::advance(hand, o, score, table.events[T]);
+  }
+  assign_right_hand(score, plan, options.chord_tolerance_s);
+  return plan;
+}
+
+Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
+  check(options);
+  const CostModel model(board, options.hand);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s);
+  Plan plan;
+  plan.method = "global";
+  plan.notes.resize(score.notes.size());
+  const std::size_t E = table.events.size();
+  if (E == 0) return plan;
+  const HandModel& hm = options.hand;
+  // Transition cost between option a (event e-1) and b (event e): the same context costs as the
+  // window mode, with the hand state that a leaves behind.
+  auto transition = [&](const Option& a, const Option& b) {
+    double cost = model.shift_cost(a.c, b.c);
+    cost += hm.cut_sustain_cost * __builtin_popcount(static_cast<unsigned>(a.rings_mask & b.v.string_mask));
+    for (std::size_t i = 0; i < detail::kFingers; ++i)
+      if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i]) cost += hm.finger_move_cost;
+    return cost;
+  };
+  std::vector<std::vector<double>> acc(E);
+  std::vector<std::vector<int>> from(E);
+  acc[0].resize(table.options[0].size());
+  from[0].assign(table.options[0].size(), -1);
+  for (std::size_t j = 0; j < table.options[0].size(); ++j) acc[0][j] = table.options[0][j].cost;
+  for (std::size_t e = 1; e < E; ++e) {
+    const auto& prev = table.options[e - 1];
+    const auto& cur = table.options[e];
+    acc[e].assign(cur.size(), std::numeric_limits<double>::infinity());
+    from[e].assign(cur.size(), -1);
+    for (std::size_t j = 0; j < cur.size(); ++j) {
+      double best = std::numeric_limits<double>::infinity();
+      int arg = -1;
+      for (std::size_t i = 0; i < prev.size(); ++i) {
+        const double v = acc[e - 1][i] + transition(prev[i], cur[j]);
+        if (v < best) best = v, arg = static_cast<int>(i);
+      }
+      acc[e][j] = best + cur[j].cost;
+      from[e][j] = arg;
+    }
+  }
+  int j = static_cast<int>(std::min_element(acc[E - 1].begin(), acc[E - 1].end()) - acc[E - 1].begin());
+  for (std::size_t e = E; e-- > 0;) {
+    const Option& o = table.options[e][static_cast<std::size_t>(j)];
+    const int i = from[e][static_cast<std::size_t>(j)];
+    const double trans = i >= 0 ? transition(table.options[e - 1][static_cast<std::size_t>(i)], o) : 0.0;
+    detail::commit(plan, table, e, o, trans);
+    detail::warn_if_impossible(plan, score, table, e, o, options.hand);
+    j = i;
+  }
+  std::reverse(plan.warnings.begin(), plan.warnings.end());
+  assign_right_hand(score, plan, options.chord_tolerance_s);
+  return plan;
+}
+
+}  // namespace gtr::fingering

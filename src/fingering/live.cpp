@@ -1,0 +1,199 @@
+// Live mode: each note decided on arrival from the past only (the hand now, the strings still
+// sounding, the chord being built), with the same costs as the window mode at W = 1.
+#include <algorithm>
+#include <limits>
+#include <tuple>
+
+#include "cost_model.h"
+#include "right_hand.h"
+
+namespace gtr::fingering {
+
+using detail::CostModel;
+using detail::HandState;
+
+struct LiveFingerer::Impl {
+  Impl(const Fretboard& board, const HandrixOptions& o) : model(board, o.hand), options(o) {}
+
+  CostModel model;
+  HandrixOptions options;
+  HandState hand;
+  detail::RightHand right;
+  // The event being built: notes whose onsets lie within the chord tolerance of its first note.
+  double event_onset_s = -1e300;
+  int event_c = 0;
+  unsigned event_strings = 0;  // bit s
+  unsigned event_fingers = 0;  // bit i
+  int event_barre_fret = 0;    // fret of the index in this event (for a barre), 0 = none
+  int event_notes = 0;
+  int event_stopped = 0;                    // stopped notes in this event
+  double event_ymin = 0.0, event_ymax = 0.0;  // their press points along the neck (mm)
+  std::array<int, kStrings> event_string_list{};
+  std::array<std::int8_t, 128> string_of_pitch{};  // sounding string per pitch, 0 = silent
+
+  void reset() {
+    hand = HandState{};
+    right.reset();
+    event_onset_s = -1e300;
+    event_c = 0;
+    event_strings = event_fingers = 0;
+    event_barre_fret = event_notes = event_stopped = 0;
+    string_of_pitch.fill(0);
+  }
+
+  double cut_cost(int s, double t) const {
+    return hand.ringing_until_s[static_cast<std::size_t>(s)] > t ? options.hand.cut_sustain_cost : 0.0;
+  }
+
+  NoteFingering on_note(int pitch, double t) {
+    NoteFingering out;
+    std::array<StringFret, kStrings> cands{};
+    const int n = (pitch >= 0 && pitch < 128) ? model.candidates(pitch, cands) : 0;
+    if (n == 0) {
+      out.fret = -1;
+      return out;
+    }
+    const HandModel& hm = options.hand;
+    const bool in_chord = t - event_onset_s <= options.chord_tolerance_s && event_notes < kStrings;
+    double best = std::numeric_limits<double>::infinity();
+    int best_s = cands[0].string, best_f = cands[0].fret, best_c = std::max(1, hand.c), best_finger = 0;
+    bool best_barre = false;
+    for (int k = 0; k < n; ++k) {
+      const int s = cands[static_cast<std::size_t>(k)].string, f = cands[static_cast<std::size_t>(k)].fret;
+      const bool taken = in_chord && (event_strings & (1u << s));
+      const double base = (taken ? hm.large_cost : 0.0) + cut_cost(s, t);
+      int lo = 1, hi = model.positions();
+      if (in_chord) {
+        lo = hi = event_c;
+      } else if (f > 0) {
+        lo = std::max(1, f - detail::kFingers + 1);
+        hi = std::min(model.positions(), f + 1);
+      }
+      for (int c = lo; c <= hi; ++c) {
+        const double shift = in_chord ? 0.0 : model.shift_cost(hand.c, c);
+        double cost = base + shift + (in_chord ? 0.0 : model.position_cost(c));
+        int finger = 0;
+        bool barre = false;
+        if (f == 0) {
+          cost += c >= 5 ? hm.open_in_position_cost : 0.0;
+        } else {
+          double fc = std::numeric_limits<double>::infinity();
+          for (int i = 1; i <= detail::kFingers; ++i) {
+            if (in_chord && (event_fingers & (1u << i))) continue;
+            double g = model.finger_cost(i, c, s, f) + hm.press_cost;
+            const auto spot = hand.spot[static_cast<std::size_t>(i - 1)];
+            if (spot >= 0 && spot != detail::spot_code(s, f)) g += hm.finger_move_cost;
+            if (g < fc) fc = g, finger = i;
+          }
+          // The index already down at this fret in this chord can lie flat: a barre.
+          if (in_chord && event_barre_fret == f && (event_fingers & 2u)) {
+            const double g = hm.barre_cost + hm.barre_per_string + model.finger_cost(1, c, s, f);
+            if (g < fc) fc = g, finger = 1, barre = true;
+          }
+          if (finger == 0) fc = hm.large_cost, finger = detail::kFingers;  // no finger left
+          // The stretch to the chord's other stopped notes must fit the hand.
+          if (in_chord && event_stopped > 0) {
+            const double y = model.stopped_y_mm(f);
+            if (std::max(y, event_ymax) - std::min(y, event_ymin) > hm.span_mm()) fc += hm.large_cost;
+          }
+          cost += fc;
+        }
+        if (cost < best)
+          std::tie(best, best_s, best_f, best_c, best_finger, best_barre) = std::tie(cost, s, f, c, finger, barre);
+      }
+    }
+    if (!in_chord) {
+      event_onset_s = t;
+      event_c = best_c;
+      event_strings = event_fingers = 0;
+      event_barre_fret = 0;
+      event_notes = 0;
+      event_stopped = 0;
+    }
+    if (best_f > 0) {
+      const double y = model.stopped_y_mm(best_f);
+      event_ymin = event_stopped == 0 ? y : std::min(event_ymin, y);
+      event_ymax = event_stopped == 0 ? y : std::max(event_ymax, y);
+      ++event_stopped;
+    }
+    event_strings |= 1u << best_s;
+    if (best_finger > 0) event_fingers |= 1u << best_finger;
+    if (best_finger == 1) event_barre_fret = best_f;
+    event_string_list[static_cast<std::size_t>(event_notes++)] = best_s;
+    // The hand after this note.
+    hand.c = best_c;
+    hand.ringing_until_s[static_cast<std::size_t>(best_s)] = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < detail::kFingers; ++i) {
+      auto& sp = hand.spot[static_cast<std::size_t>(i)];
+      if (sp >= 0 && (sp >> 5) == best_s) sp = -1;  // fingers on this string lift
+    }
+    if (best_finger > 0) hand.spot[static_cast<std::size_t>(best_finger - 1)] = detail::spot_code(best_s, best_f);
+    string_of_pitch[static_cast<std::size_t>(pitch)] = static_cast<std::int8_t>(best_s);
+
+    out.string = best_s;
+    out.fret = best_f;
+    out.finger = best_finger;
+    out.hand_position = best_c;
+    out.barre = best_barre;
+    out.cost = best;
+    // Right hand: a chord note takes the next finger up from the chord's notes so far.
+    if (event_notes == 1) {
+      out.pluck = right.single(best_s);
+    } else {
+      std::array<PluckFinger, kStrings> pl{};
+      detail::RightHand probe;  // re-plan the chord so far; keep the newest note's finger
+      probe.chord(event_string_list.data(), event_notes, pl.data());
+      out.pluck = pl[static_cast<std::size_t>(event_notes - 1)];
+    }
+    return out;
+  }
+
+  void on_note_off(int pitch, double t) {
+    if (pitch < 0 || pitch >= 128) return;
+    const int s = string_of_pitch[static_cast<std::size_t>(pitch)];
+    if (s == 0) return;
+    string_of_pitch[static_cast<std::size_t>(pitch)] = 0;
+    hand.ringing_until_s[static_cast<std::size_t>(s)] = t;
+  }
+};
+
+LiveFingerer::LiveFingerer(const Fretboard& board, const HandrixOptions& options) : impl_(new Impl(board, options)) {}
+LiveFingerer::~LiveFingerer() { delete impl_; }
+NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: not used by the costs*/) {
+  return impl_->on_note(pitch, time_s);
+}
+void LiveFingerer::on_note_off(int pitch, double time_s) { impl_->on_note_off(pitch, time_s); }
+void LiveFingerer::reset() { impl_->reset(); }
+int LiveFingerer::hand_position() const { return impl_->hand.c; }
+
+Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options) {
+  LiveFingerer live(board, options);
+  Plan plan;
+  plan.method = "live";
+  plan.notes.resize(score.notes.size());
+  // Note-ons and note-offs in time order, offs first at equal times (a string re-plucked at the
+  // moment its note ends cuts nothing).
+  struct Ev {
+    double t;
+    int off;  // 0 = off, 1 = on
+    std::size_t note;
+  };
+  std::vector<Ev> evs;
+  evs.reserve(2 * score.notes.size());
+  for (std::size_t i = 0; i < score.notes.size(); ++i) {
+    evs.push_back({score.notes[i].onset_s, 1, i});
+    evs.push_back({score.notes[i].onset_s + score.notes[i].duration_s, 0, i});
+  }
+  std::stable_sort(evs.begin(), evs.end(), [](const Ev& a, const Ev& b) {
+    if (a.t != b.t) return a.t < b.t;
+    return a.off < b.off;
+  });
+  for (const Ev& e : evs) {
+    const Note& n = score.notes[e.note];
+    if (e.off == 0) live.on_note_off(n.pitch, e.t);
+    else plan.notes[e.note] = live.on_note(n.pitch, n.onset_s, n.velocity);
+  }
+  return plan;
+}
+
+}  // namespace gtr::fingering
