@@ -1,1 +1,14 @@
 # Benchmarks live apart from tests; each is its own program.
+
+# synth_bench: our strings against STK's Plucked. STK (Debian's libstk-dev, no pkg-config file)
+# is linked here only; the benchmark is skipped when it is absent.
+find_path(STK_INCLUDE_DIR Plucked.h PATH_SUFFIXES stk)
+find_library(STK_LIBRARY stk)
+if(STK_INCLUDE_DIR AND STK_LIBRARY)
+  add_executable(synth_bench synth_bench.cpp)
+  target_include_directories(synth_bench SYSTEM PRIVATE ${STK_INCLUDE_DIR})
+  target_link_libraries(synth_bench PRIVATE gtr::synth ${STK_LIBRARY} benchmark::benchmark)
+  gtr_warnings(synth_bench)
+else()
+  message(STATUS "STK (libstk-dev) not found: synth_bench skipped")
+endif()

@@ -1,1 +1,7 @@
-gtr_add_stage(synth SOURCES guitar_synth.cpp wav_file.cpp DEPS gtr::core PkgConfig::SNDFILE)
+gtr_add_stage(synth SOURCES guitar_synth.cpp stream_engine.cpp wav_file.cpp DEPS gtr::core PkgConfig::SNDFILE)
+
+# The RtAudio stream lives in its own target so every other part of the synth (and its tests)
+# builds without an audio library.
+if(GTR_WITH_AUDIO)
+  gtr_add_stage(synth_audio SOURCES realtime_output.cpp DEPS gtr::synth PkgConfig::RTAUDIO)
+endif()

@@ -2,97 +2,404 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#define GTR_SYNTH_HAVE_MXCSR 1
+#endif
 
 namespace gtr::synth {
 
 namespace {
 
+constexpr double kPi = std::numbers::pi;
+
+// xorshift32: cheap, deterministic, allocation-free. Returns [-1, 1).
 float next_noise(std::uint32_t& state) {
-  // xorshift32: cheap, deterministic, allocation-free.
   state ^= state << 13;
   state ^= state >> 17;
   state ^= state << 5;
-  return static_cast<float>(state) * (2.0f / 4294967295.0f) - 1.0f;
+  return static_cast<float>(static_cast<double>(state) * (2.0 / 4294967296.0) - 1.0);
 }
 
 double midi_to_hz(int pitch) { return 440.0 * std::pow(2.0, (pitch - 69) / 12.0); }
 
+// Flush denormals to zero while rendering (restored afterwards so the caller's thread is unchanged).
+class DenormalGuard {
+ public:
+#ifdef GTR_SYNTH_HAVE_MXCSR
+  DenormalGuard() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
+  ~DenormalGuard() { _mm_setcsr(saved_); }
+
+ private:
+  unsigned saved_;
+#else
+  DenormalGuard() = default;
+#endif
+};
+
+// Soft limiter: identity below the knee, then a rational curve that approaches but never reaches 1.
+inline float soft_limit(float v) {
+  constexpr float kKnee = 0.9f;
+  const float a = std::fabs(v);
+  if (a <= kKnee) return v;
+  const float u = (a - kKnee) / (1.0f - kKnee);
+  return std::copysign(std::min(kKnee + (1.0f - kKnee) * (u / (1.0f + u)), 0.99999f), v);
+}
+
+struct BodyMode {
+  double hz, q, gain;
+};
+// Main low modes of a classical guitar body (Helmholtz air mode, the top's first modes) and of a
+// steel-string flat-top, which sits a little lower and rings a little less.
+constexpr std::array<BodyMode, 4> kNylonBody{{{100.0, 8.0, 0.6}, {204.0, 14.0, 0.5}, {400.0, 12.0, 0.35},
+                                               {560.0, 14.0, 0.25}}};
+constexpr std::array<BodyMode, 4> kSteelBody{{{98.0, 8.0, 0.5}, {190.0, 13.0, 0.45}, {380.0, 12.0, 0.3},
+                                               {520.0, 14.0, 0.25}}};
+
+// Decay times: nylon strings ring a few seconds and lose their highs fast; steel rings longer and
+// brighter. Index 0 = string 1 (high E).
+constexpr StringSetDecay kNylonDecay{{3.0, 3.6, 4.2, 5.0, 6.0, 7.0}, {0.40, 0.38, 0.35, 0.30, 0.28, 0.25}};
+constexpr StringSetDecay kSteelDecay{{5.0, 6.0, 7.0, 8.0, 10.0, 12.0}, {1.2, 1.1, 1.0, 0.9, 0.8, 0.7}};
+
+constexpr double kFadeSeconds = 0.006;     // crossfade of a note ended by a new pluck
+constexpr double kDampEnvT60 = 0.08;       // output decay after kDamp
+constexpr double kMuteT60 = 0.06, kMuteHighT60 = 0.015;
+constexpr float kSilence = 3e-6f;          // -110 dBFS after the master gain
+
 }  // namespace
 
-void StringVoice::prepare(double sample_rate, std::size_t max_delay_samples) {
-  sample_rate_ = sample_rate;
-  line_.assign(max_delay_samples + 2, 0.0f);
-  active_ = false;
+std::optional<StringSet> parse_string_set(std::string_view text) {
+  if (text == "nylon") return StringSet::kNylon;
+  if (text == "steel") return StringSet::kSteel;
+  return std::nullopt;
 }
 
-void StringVoice::pluck(double frequency_hz, float velocity, std::uint32_t& noise_state) {
-  // The averaging filter adds half a sample of delay to the loop.
-  double period = sample_rate_ / frequency_hz - 0.5;
-  length_ = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(period)), 2, line_.size() - 1);
-  for (std::size_t i = 0; i < length_; ++i) line_[i] = velocity * next_noise(noise_state);
-  pos_ = 0;
-  last_ = 0.0f;
-  damping_ = 1.0f;
-  active_ = true;
+std::optional<Attack> parse_attack(std::string_view text) {
+  if (text == "finger") return Attack::kFinger;
+  if (text == "nail") return Attack::kNail;
+  return std::nullopt;
 }
 
-void StringVoice::damp() { damping_ = 0.9f; }
+const StringSetDecay& decay_times(StringSet set) { return set == StringSet::kSteel ? kSteelDecay : kNylonDecay; }
 
-float StringVoice::tick() {
-  if (!active_) return 0.0f;
-  float current = line_[pos_];
-  float out = current;
-  line_[pos_] = loss_ * damping_ * 0.5f * (current + last_);
-  last_ = current;
-  if (++pos_ >= length_) pos_ = 0;
+GuitarSynth::GuitarSynth(SynthConfig config)
+    : config_(config), rate_(std::clamp(config.sample_rate, 8000.0, 192000.0)), noise_(config.seed ? config.seed : 1u) {
+  // Longest loop: 20 Hz, below the lowest string of any sane tuning.
+  line_size_ = 64;
+  while (static_cast<double>(line_size_) < rate_ / 20.0 + 8.0) line_size_ <<= 1;
+  line_mask_ = line_size_ - 1;
+  lines_.assign(kStrings * line_size_, 0.0f);
+  scratch_.assign(line_size_, 0.0f);
+  fade_frames_ = static_cast<std::size_t>(std::lround(kFadeSeconds * rate_));
+  fades_.assign(kStrings * fade_frames_, 0.0f);
+  env_mul_.fill(1.0f);
+
+  const auto& modes = config_.strings == StringSet::kSteel ? kSteelBody : kNylonBody;
+  for (std::size_t m = 0; m < kModes; ++m) {
+    const double r = std::exp(-kPi * modes[m].hz / (modes[m].q * rate_));
+    const double theta = 2.0 * kPi * modes[m].hz / rate_;
+    mode_p1_[m] = static_cast<float>(2.0 * r * std::cos(theta));
+    mode_p2_[m] = static_cast<float>(r * r);
+    mode_c_[m] = static_cast<float>(modes[m].gain * (1.0 - r * r) / 2.0);  // ~unit gain at the peak
+  }
+  dry_ = 0.8f;
+}
+
+int GuitarSynth::active_voices() const {
+  return static_cast<int>(std::count(active_.begin(), active_.end(), true));
+}
+
+GuitarSynth::LoopDesign GuitarSynth::design_loop(double f0, double t60_f0, double t60_high) const {
+  const double fs = rate_;
+  const double w0 = 2.0 * kPi * f0 / fs;
+  // Loss per period at the fundamental and at a high partial: after T60 seconds (T60 * f0 trips
+  // round the loop) the partial is 60 dB down.
+  double fh = std::max(StringSetDecay::kHighHz, 2.0 * f0);
+  fh = std::min(fh, 0.45 * fs);
+  t60_high = std::min(t60_high * StringSetDecay::kHighHz / std::max(fh, StringSetDecay::kHighHz), 0.9 * t60_f0);
+  const double wh = 2.0 * kPi * fh / fs;
+  const double g0 = std::pow(10.0, -3.0 / (t60_f0 * f0));
+  const double gh = std::pow(10.0, -3.0 / (t60_high * f0));
+  // |H(w)|^2 ∝ 1 / (1 + 2a cos w + a^2); the ratio R = |H(wh)| / |H(w0)| gives a quadratic in a
+  // whose roots are reciprocal: take the one inside the unit circle.
+  const double r2 = (gh / g0) * (gh / g0);
+  const double qa = r2 - 1.0, qb = 2.0 * (r2 * std::cos(wh) - std::cos(w0));
+  double a = 0.0;
+  if (std::fabs(qa) > 1e-12) {
+    const double disc = qb * qb - 4.0 * qa * qa;
+    if (disc <= 0.0) {
+      a = -qb / (2.0 * qa);
+    } else {
+      const double s = std::sqrt(disc);
+      const double r1 = (-qb + s) / (2.0 * qa), rr = (-qb - s) / (2.0 * qa);
+      a = std::fabs(r1) < std::fabs(rr) ? r1 : rr;
+    }
+  }
+  a = std::clamp(a, -0.97, 0.0);
+  // The lowpass peaks at DC with gain g: keep it under 1 or the loop grows (an unreachable pair of
+  // decay times at high f0 / low rates would ask for more).
+  const double g = std::min(g0 * std::sqrt(1.0 + 2.0 * a * std::cos(w0) + a * a) / (1.0 + a), 0.99995);
+
+  // Phase delay of the loss filter at the fundamental: the samples plain KS forgets.
+  const double tau_loss = -std::atan2(a * std::sin(w0), 1.0 + a * std::cos(w0)) / w0;
+  const double period = fs / f0;
+  double whole = std::floor(period - tau_loss - 0.5);
+  whole = std::clamp(whole, 2.0, static_cast<double>(line_size_ - 8));
+  const double d = period - tau_loss - whole;  // in [0.5, 1.5): the allpass's share
+  // First-order allpass with phase delay exactly d at w0: eta = sin(w0 (1 - d) / 2) / sin(w0 (1 + d) / 2)
+  // (tends to Thiran's (1 - d) / (1 + d) as w0 -> 0).
+  const double eta = std::sin(w0 * (1.0 - d) / 2.0) / std::sin(w0 * (1.0 + d) / 2.0);
+
+  LoopDesign out;
+  out.length = static_cast<std::size_t>(whole);
+  out.b0 = static_cast<float>(g * (1.0 + a));
+  out.a1 = static_cast<float>(a);
+  out.eta = static_cast<float>(eta);
   return out;
 }
 
-GuitarSynth::GuitarSynth(SynthConfig config) : config_(config), noise_(config.seed ? config.seed : 1u) {
-  // Longest period: an octave below the lowest open string of any sane tuning (about 20 Hz).
-  const auto max_delay = static_cast<std::size_t>(config_.sample_rate / 20.0);
-  for (StringVoice& v : voices_) v.prepare(config_.sample_rate, max_delay);
+void GuitarSynth::capture_fade(std::size_t k) {
+  float* fade = fades_.data() + k * fade_frames_;
+  // Keep what is left of an earlier fade on this string.
+  const std::size_t left = fade_len_[k] - std::min(fade_pos_[k], fade_len_[k]);
+  std::copy(fade + fade_pos_[k], fade + fade_pos_[k] + left, fade);
+  std::fill(fade + left, fade + fade_frames_, 0.0f);
+  // Run the old note on for fade_frames_ samples under a raised-cosine ramp. It writes delay-line
+  // slots at and after write_, which the new note overwrites before it reads them.
+  float* line = lines_.data() + k * line_size_;
+  float lp = loss_state_[k], yp = ap_state_[k], env = env_[k];
+  const float b0 = b0_[k], a1 = a1_[k], eta = eta_[k], em = env_mul_[k];
+  const std::size_t len = length_[k];
+  std::size_t w = write_;
+  const double n = static_cast<double>(fade_frames_);
+  for (std::size_t i = 0; i < fade_frames_; ++i, ++w) {
+    const float x = line[(w - len) & line_mask_];
+    const float l = b0 * x - a1 * lp;
+    const float y = eta * (l - yp) + lp;
+    lp = l;
+    yp = y;
+    line[w & line_mask_] = y;
+    const auto ramp = static_cast<float>(0.5 * (1.0 + std::cos(kPi * static_cast<double>(i) / n)));
+    fade[i] += env * x * ramp;
+    env *= em;
+  }
+  fade_pos_[k] = 0;
+  fade_len_[k] = fade_frames_;
 }
 
-void GuitarSynth::handle(const SoundEvent& event) {
-  if (event.string < 1 || event.string > kStrings) return;
-  StringVoice& voice = voices_[static_cast<std::size_t>(event.string - 1)];
-  switch (event.kind) {
-    case SoundKind::kPluck: voice.pluck(midi_to_hz(event.pitch), event.velocity, noise_); break;
-    case SoundKind::kMute:
-      voice.pluck(midi_to_hz(event.pitch), event.velocity * 0.3f, noise_);
-      voice.damp();
-      break;
-    case SoundKind::kDamp: voice.damp(); break;
+void GuitarSynth::start_note(int string, int pitch, float velocity, bool muted) {
+  const auto k = static_cast<std::size_t>(string - 1);
+  const double fs = rate_;
+  const double f0 = std::clamp(midi_to_hz(pitch), 20.0, fs / 4.0);
+  const int open = config_.tuning.open(string);
+  const int fret = std::clamp(pitch - open, 0, 36);
+  const double f_open = midi_to_hz(open);
+  const StringSetDecay& decay = decay_times(config_.strings);
+  // Shorter, higher (fretted) notes lose more per second: T60 falls as the square root of f0.
+  double t60 = decay.t60_open_s[k] * std::sqrt(std::min(1.0, f_open / f0));
+  double t60_high = decay.t60_high_s[k];
+  if (muted) {
+    t60 = kMuteT60;
+    t60_high = kMuteHighT60;
+  }
+  if (active_[k]) capture_fade(k);
+  const LoopDesign loop = design_loop(f0, t60, t60_high);
+  const std::size_t len = loop.length;
+
+  // Excitation: seeded noise, the dynamics lowpass (brighter when louder, brighter with a nail),
+  // the pluck-position comb, no DC, scaled to the velocity.
+  const float v = std::clamp(velocity, 0.0f, 1.0f);
+  double cutoff_hz = config_.attack == Attack::kNail ? 1500.0 + 9000.0 * v * v : 700.0 + 4000.0 * v * v;
+  if (muted) cutoff_hz = 400.0 + 600.0 * v;
+  const auto pole = static_cast<float>(std::exp(-2.0 * kPi * std::min(cutoff_hz, 0.45 * fs) / fs));
+  float* s = scratch_.data();
+  for (std::size_t j = 0; j < len; ++j) s[j] = next_noise(noise_);
+  float state = 0.0f;
+  for (int pass = 0; pass < 2; ++pass)  // twice round the period so the filter has no start-up edge
+    for (std::size_t j = 0; j < len; ++j) s[j] = state = (1.0f - pole) * s[j] + pole * state;
+
+  const double vibrating_mm = config_.scale_length_mm * std::pow(2.0, -fret / 12.0);
+  const double beta = std::clamp(config_.pluck_from_bridge_mm / vibrating_mm, 0.02, 0.5);
+  const auto comb = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(beta * static_cast<double>(len))));
+  float* line = lines_.data() + k * line_size_;
+  const std::size_t start = write_ - len;  // the next `len` reads come from here on
+  double mean = 0.0;
+  for (std::size_t j = 0; j < len; ++j) {
+    const float e = s[j] - s[(j + len - comb % len) % len];
+    line[(start + j) & line_mask_] = e;
+    mean += e;
+  }
+  mean /= static_cast<double>(len);
+  double energy = 0.0;
+  for (std::size_t j = 0; j < len; ++j) {
+    float& e = line[(start + j) & line_mask_];
+    e = static_cast<float>(e - mean);
+    energy += static_cast<double>(e) * e;
+  }
+  const double rms = std::sqrt(energy / static_cast<double>(len));
+  const double amplitude = (muted ? 0.6 : 1.0) * v;
+  const auto scale = static_cast<float>(rms > 0.0 ? amplitude / rms : 0.0);
+  for (std::size_t j = 0; j < len; ++j) line[(start + j) & line_mask_] *= scale;
+
+  length_[k] = len;
+  b0_[k] = loop.b0;
+  a1_[k] = loop.a1;
+  eta_[k] = loop.eta;
+  loss_state_[k] = 0.0f;
+  ap_state_[k] = 0.0f;
+  env_[k] = 1.0f;
+  env_mul_[k] = 1.0f;
+  f0_[k] = f0;
+  active_[k] = true;
+}
+
+void GuitarSynth::damp(int string) {
+  const auto k = static_cast<std::size_t>(string - 1);
+  if (!active_[k]) return;
+  // A finger on the string: the output fades on a fast exponential, continuous from the current
+  // level so nothing clicks. (Cutting the loop gain instead would step the output one period later.)
+  // The loop itself rings on unheard until the silence check switches it off.
+  env_mul_[k] = std::min(env_mul_[k], static_cast<float>(std::pow(10.0, -3.0 / (kDampEnvT60 * rate_))));
+}
+
+void GuitarSynth::handle(const SoundEvent& e) {
+  if (e.string < 1 || e.string > kStrings) return;
+  switch (e.kind) {
+    case SoundKind::kPluck: start_note(e.string, e.pitch, e.velocity, false); break;
+    case SoundKind::kMute: start_note(e.string, e.pitch, e.velocity, true); break;
+    case SoundKind::kDamp: damp(e.string); break;
   }
 }
 
-void GuitarSynth::process(float* out, std::size_t frames) {
-  for (std::size_t i = 0; i < frames; ++i) {
+void GuitarSynth::check_silence() {
+  for (std::size_t k = 0; k < kStrings; ++k) {
+    if (!active_[k]) continue;
+    const float* line = lines_.data() + k * line_size_;
+    float peak = 0.0f;
+    const std::size_t start = write_ - length_[k];
+    for (std::size_t j = 0; j < length_[k]; ++j) peak = std::max(peak, std::fabs(line[(start + j) & line_mask_]));
+    if (peak * env_[k] * config_.gain < kSilence) {
+      // Zero gains and states: the loop now computes exact zeros (no denormal tail).
+      b0_[k] = a1_[k] = eta_[k] = 0.0f;
+      loss_state_[k] = ap_state_[k] = env_[k] = 0.0f;
+      env_mul_[k] = 1.0f;
+      active_[k] = false;
+    }
+  }
+}
+
+// The inner loop: all six strings per sample, each an independent recursion, so the CPU overlaps
+// their latencies. Inactive strings run with zero gains (cheaper than a branch per sample).
+void GuitarSynth::run_strings(float* __restrict out, std::size_t frames) {
+  float* __restrict lines = lines_.data();
+  const std::size_t mask = line_mask_, size = line_size_;
+  std::array<float, kStrings> b0 = b0_, a1 = a1_, eta = eta_, lp = loss_state_, yp = ap_state_, env = env_,
+                              em = env_mul_;
+  std::array<std::size_t, kStrings> len = length_;
+  std::size_t w = write_;
+  for (std::size_t i = 0; i < frames; ++i, ++w) {
     float sum = 0.0f;
-    for (StringVoice& v : voices_) sum += v.tick();
-    out[i] = config_.gain * sum;
+#pragma GCC unroll 6
+    for (std::size_t k = 0; k < kStrings; ++k) {
+      float* line = lines + k * size;
+      const float x = line[(w - len[k]) & mask];
+      const float l = b0[k] * x - a1[k] * lp[k];
+      const float y = eta[k] * (l - yp[k]) + lp[k];
+      lp[k] = l;
+      yp[k] = y;
+      line[w & mask] = y;
+      sum += env[k] * x;  // tap before the loss filter: a change of loop gain reaches it a period later
+      env[k] *= em[k];
+    }
+    out[i] += sum;
+  }
+  write_ = w;
+  loss_state_ = lp;
+  ap_state_ = yp;
+  env_ = env;
+}
+
+void GuitarSynth::run_fades(float* out, std::size_t frames) {
+  for (std::size_t k = 0; k < kStrings; ++k) {
+    if (fade_pos_[k] >= fade_len_[k]) continue;
+    const float* fade = fades_.data() + k * fade_frames_ + fade_pos_[k];
+    const std::size_t n = std::min(frames, fade_len_[k] - fade_pos_[k]);
+    for (std::size_t i = 0; i < n; ++i) out[i] += fade[i];
+    fade_pos_[k] += n;
   }
 }
 
-std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config,
-                                  double tail_s) {
+void GuitarSynth::run_output(float* out, std::size_t frames) {
+  const float gain = config_.gain;
+  if (!config_.body) {
+    for (std::size_t i = 0; i < frames; ++i) out[i] = soft_limit(gain * out[i]);
+    return;
+  }
+  std::array<float, kModes> y1 = mode_y1_, y2 = mode_y2_;
+  float x1 = x1_, x2 = x2_;
+  for (std::size_t i = 0; i < frames; ++i) {
+    const float x = out[i];
+    float body = dry_ * x;
+#pragma GCC unroll 4
+    for (std::size_t m = 0; m < kModes; ++m) {
+      const float y = mode_c_[m] * (x - x2) + mode_p1_[m] * y1[m] - mode_p2_[m] * y2[m];
+      y2[m] = y1[m];
+      y1[m] = y;
+      body += y;
+    }
+    x2 = x1;
+    x1 = x;
+    out[i] = soft_limit(gain * body);
+  }
+  mode_y1_ = y1;
+  mode_y2_ = y2;
+  x1_ = x1;
+  x2_ = x2;
+}
+
+std::uint64_t GuitarSynth::frame_of(const SoundEvent& e) const {
+  const double f = std::nearbyint(e.time_s * rate_);
+  return f > 0.0 ? static_cast<std::uint64_t>(f) : 0u;
+}
+
+std::size_t GuitarSynth::render(float* out, std::size_t frames, std::span<const SoundEvent> events) {
+  DenormalGuard guard;
+  std::size_t consumed = 0, i = 0;
+  while (i < frames) {
+    while (consumed < events.size() && frame_of(events[consumed]) <= frame_) handle(events[consumed++]);
+    if (frame_ % kCheckFrames == 0) check_silence();
+    std::uint64_t n = frames - i;
+    n = std::min<std::uint64_t>(n, kCheckFrames - frame_ % kCheckFrames);
+    if (consumed < events.size()) n = std::min(n, frame_of(events[consumed]) - frame_);
+    float* seg = out + i;
+    std::fill(seg, seg + n, 0.0f);
+    run_strings(seg, n);
+    run_fades(seg, n);
+    run_output(seg, n);
+    frame_ += n;
+    i += n;
+  }
+  return consumed;
+}
+
+std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s,
+                                  std::size_t block_frames) {
+  std::vector<SoundEvent> sorted = events;
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   GuitarSynth synth(config);
   double end_s = 0.0;
-  for (const SoundEvent& e : events) end_s = std::max(end_s, e.time_s);
-  const auto total = static_cast<std::size_t>(std::ceil((end_s + tail_s) * config.sample_rate));
+  for (const SoundEvent& e : sorted) end_s = std::max(end_s, e.time_s);
+  const double rate = std::clamp(config.sample_rate, 8000.0, 192000.0);
+  const auto total = static_cast<std::size_t>(std::ceil((end_s + std::max(0.0, tail_s)) * rate));
   std::vector<float> out(total, 0.0f);
-  std::size_t frame = 0, next = 0;
-  while (frame < total) {
-    // Apply every event due at this frame, then render up to the next event's frame.
-    while (next < events.size() &&
-           static_cast<std::size_t>(std::llround(events[next].time_s * config.sample_rate)) <= frame)
-      synth.handle(events[next++]);
-    std::size_t until = total;
-    if (next < events.size())
-      until = std::min(total, static_cast<std::size_t>(std::llround(events[next].time_s * config.sample_rate)));
-    synth.process(out.data() + frame, until - frame);
-    frame = until;
+  block_frames = std::max<std::size_t>(1, block_frames);
+  std::span<const SoundEvent> pending(sorted);
+  for (std::size_t pos = 0; pos < total; pos += block_frames) {
+    const std::size_t n = std::min(block_frames, total - pos);
+    pending = pending.subspan(synth.render(out.data() + pos, n, pending));
   }
   return out;
 }

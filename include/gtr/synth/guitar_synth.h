@@ -1,13 +1,45 @@
-// The guitar's strings: six Karplus-Strong voices, one per string as on a real guitar, driven by
-// SoundEvents. Offline rendering and the real-time stream share this class, so both give the same
-// samples for the same events.
+// The guitar's strings: an extended Karplus-Strong model after Jaffe & Smith (1983) and the
+// plucked-string waveguides of Karjalainen, Välimäki & Tolonen (1998). One voice per string, as on
+// a real guitar, driven by SoundEvents.
 //
-// Threads: construct and configure on any thread; after that, `handle` and `process` are called
-// from one thread only (the audio thread when streaming). Neither allocates, locks, prints or throws.
+// Each string is a delay loop of L whole samples, a one-pole loss filter
+//     H_loss(z) = g (1 + a) / (1 + a z^-1)       (g: loss per period, a <= 0: high notes fade faster)
+// and a first-order Thiran allpass A(z) = (eta + z^-1) / (1 + eta z^-1) for the fraction of a
+// sample. The loop's phase delay at the fundamental, L + tau_loss(w0) + tau_allpass(w0), equals
+// fs / f0 exactly (eta is solved at w0, not from the low-frequency approximation), so the note is
+// in tune to far better than a cent; plain KS and STK's Plucked ignore tau_loss and play flat.
+//
+// g and a come from two decay times per note: T60 at the fundamental and T60 at a few kHz, taken
+// from a nylon (default) or steel string set, shorter for fretted (shorter, higher) notes.
+// The pluck loads the loop with seeded noise shaped by
+//   - a one-pole "dynamics" lowpass whose cutoff rises with velocity (louder = brighter),
+//     higher for a nail than for the flesh of a finger;
+//   - a comb x[n] - x[n - beta L] for the pluck position beta along the vibrating length.
+// The sum of the strings goes through a body (parallel two-pole resonators at the main modes of a
+// classical guitar body: air ~100 Hz, top ~200 Hz, ~400 Hz, ~560 Hz), the master gain and a soft
+// limiter that keeps every sample inside (-1, 1).
+//
+// A new pluck on a sounding string ends its note: the old note's next few milliseconds are computed
+// into a fade buffer and crossfaded out, so nothing clicks. kDamp makes the loop and the output
+// decay fast (a finger landing on the string); kMute is a pluck with a finger touching the string:
+// a short, dark thud at the fretted pitch.
+//
+// Determinism: the noise is a seeded xorshift and every state change happens at an exact frame
+// (events at their frames, silence checks every kCheckFrames frames of the synth's own clock), so
+// the same events give bit-identical samples whatever the block sizes. Denormals are flushed (FTZ/
+// DAZ on x86 while rendering) and silent voices are switched off.
+//
+// Threads: construct and configure on any thread (the only allocations). After that `render`,
+// `handle` and `process` are called from one thread only (the audio thread when streaming); none of
+// them allocates, locks, prints or throws.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include "gtr/core/guitar.h"
@@ -15,50 +47,116 @@
 
 namespace gtr::synth {
 
+enum class StringSet : std::uint8_t { kNylon, kSteel };
+enum class Attack : std::uint8_t { kFinger, kNail };
+
+// "nylon" / "steel"; nullopt otherwise.
+std::optional<StringSet> parse_string_set(std::string_view text);
+// "finger" / "nail"; nullopt otherwise.
+std::optional<Attack> parse_attack(std::string_view text);
+
 struct SynthConfig {
-  double sample_rate = 48000.0;
+  double sample_rate = 48000.0;      // Hz, 8 kHz .. 192 kHz
   std::uint32_t seed = 0x9e3779b9u;  // noise seed of the plucks: same events, same samples
-  float gain = 0.25f;                // master gain, leaves headroom for a six-string chord
+  float gain = 0.11f;                // master gain: a six-string full-velocity chord peaks near -6 dBFS
+  StringSet strings = StringSet::kNylon;
+  Attack attack = Attack::kFinger;
+  // Open-string pitches including any capo: the synth tells the fret from (string, pitch) to know
+  // the vibrating length (pluck position, decay time).
+  Tuning tuning;
+  double scale_length_mm = 650.0;      // nut to saddle
+  double pluck_from_bridge_mm = 110.0; // where the right hand plucks, measured from the saddle
+  bool body = true;                    // the body resonances (off: the bare strings)
 };
 
-// One string: a delay line with a two-point averaging loss filter (plain Karplus-Strong).
-class StringVoice {
- public:
-  void prepare(double sample_rate, std::size_t max_delay_samples);
-  void pluck(double frequency_hz, float velocity, std::uint32_t& noise_state);
-  void damp();
-  float tick();
-  bool active() const { return active_; }
-
- private:
-  std::vector<float> line_;
-  std::size_t length_ = 0, pos_ = 0;
-  float loss_ = 0.996f;
-  float damping_ = 1.0f;  // multiplies the loop gain; < 1 after damp()
-  float last_ = 0.0f;
-  double sample_rate_ = 48000.0;
-  bool active_ = false;
+// Decay times of one string set, index 0 = string 1. Exposed for the tests and the docs.
+struct StringSetDecay {
+  std::array<double, kStrings> t60_open_s;   // T60 of the open string's fundamental
+  std::array<double, kStrings> t60_high_s;   // T60 of partials near kHighHz
+  static constexpr double kHighHz = 2500.0;
 };
+const StringSetDecay& decay_times(StringSet set);
 
 class GuitarSynth {
  public:
+  // Silence checks (a voice below -110 dBFS is switched off) fall on multiples of this many frames
+  // of the synth clock.
+  static constexpr std::size_t kCheckFrames = 1024;
+
   explicit GuitarSynth(SynthConfig config = {});
 
-  // Applies one event now (its time_s is ignored here; callers schedule).
-  void handle(const SoundEvent& event);
-  // Adds `frames` mono samples into out (overwrites).
-  void process(float* out, std::size_t frames);
+  // The shared block function of the offline render and the real-time stream. Renders `frames`
+  // mono samples into `out` (overwrites), starting at frame `frame()`. Applies the leading events
+  // of `events` (sorted by time_s) that are due before the block ends, each at its own frame
+  // llround(time_s * rate) (events already late are applied at the block's first frame), and
+  // returns how many it consumed; the rest are for later blocks.
+  std::size_t render(float* out, std::size_t frames, std::span<const SoundEvent> events);
 
+  // Applies one event now, at frame(), whatever its time_s.
+  void handle(const SoundEvent& event);
+  // Renders `frames` samples with no new events (overwrites out).
+  void process(float* out, std::size_t frames) { render(out, frames, {}); }
+
+  // Frames rendered since construction: the synth's clock.
+  std::uint64_t frame() const { return frame_; }
+  // The frame an event is due at: llround(time_s * rate), 0 for negative times.
+  std::uint64_t frame_of(const SoundEvent& event) const;
+  // Voices sounding (for tests and meters).
+  int active_voices() const;
   const SynthConfig& config() const { return config_; }
 
  private:
+  // The loop parameters of a note (computed at the event, double precision, then stored as float).
+  struct LoopDesign {
+    std::size_t length = 2;  // whole samples of delay line
+    float b0 = 0.0f;         // g (1 + a)
+    float a1 = 0.0f;         // a
+    float eta = 0.0f;        // allpass coefficient
+  };
+  LoopDesign design_loop(double f0_hz, double t60_f0_s, double t60_high_s) const;
+  void start_note(int string, int pitch, float velocity, bool muted);
+  void damp(int string);
+  void capture_fade(std::size_t lane);
+  void run_strings(float* out, std::size_t frames);
+  void run_fades(float* out, std::size_t frames);
+  void run_output(float* out, std::size_t frames);
+  void check_silence();
+
   SynthConfig config_;
-  std::array<StringVoice, kStrings> voices_;
-  std::uint32_t noise_ = 0;
+  double rate_;
+  std::uint64_t frame_ = 0;
+  std::uint32_t noise_ = 1;
+
+  // The six string loops, structure-of-arrays so the inner loop runs all strings per sample
+  // (independent recursions the CPU can overlap) with no branches or virtual calls.
+  std::size_t line_size_ = 0, line_mask_ = 0;  // power of two per string
+  std::vector<float> lines_;                   // kStrings * line_size_
+  std::size_t write_ = 0;                      // shared write counter of all delay lines
+  std::array<std::size_t, kStrings> length_{};
+  std::array<float, kStrings> b0_{}, a1_{}, eta_{};
+  std::array<float, kStrings> loss_state_{}, ap_state_{};  // loss output, allpass output (last sample)
+  std::array<float, kStrings> env_{}, env_mul_{};          // output gain and its per-sample factor
+  std::array<double, kStrings> f0_{};
+  std::array<bool, kStrings> active_{};
+
+  // Crossfade of a note ended by a new pluck on the same string.
+  std::size_t fade_frames_ = 0;
+  std::vector<float> fades_;  // kStrings * fade_frames_
+  std::array<std::size_t, kStrings> fade_pos_{}, fade_len_{};
+
+  std::vector<float> scratch_;  // excitation
+
+  // Body: parallel two-pole resonators y = c (x - x[n-2]) + p1 y[n-1] - p2 y[n-2].
+  static constexpr std::size_t kModes = 4;
+  std::array<float, kModes> mode_c_{}, mode_p1_{}, mode_p2_{};
+  std::array<float, kModes> mode_y1_{}, mode_y2_{};
+  float x1_ = 0.0f, x2_ = 0.0f;
+  float dry_ = 1.0f;
 };
 
-// Renders the events (sorted by time) to mono samples, `tail_s` seconds past the last event.
+// Renders the events (sorted by time) to mono samples, `tail_s` seconds past the last event,
+// through GuitarSynth::render in blocks of `block_frames`.
 std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config,
-                                  double tail_s = 2.0);
+                                  double tail_s = 2.0, std::size_t block_frames = 256);
 
 }  // namespace gtr::synth
