@@ -123,7 +123,7 @@ std::optional<StaffLine> classify(const std::string& s) {
     else if (is_digit(c)) ++digits;
     else if (is_alpha(c) && !std::strchr("hpbsrvtgxXHPo", c)) ++letters;
   }
-  if (dashes < 3 || dashes * 5 < len) return std::nullopt;
+  if (dashes < (st.labelled ? 2u : 3u) || dashes * 5 < len) return std::nullopt;
   if (letters * 4 > len) return std::nullopt;
   (void)digits;
   return st;

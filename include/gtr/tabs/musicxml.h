@@ -1,0 +1,43 @@
+// MusicXML (score-partwise 3.1) tablature out and notes in. Plain functions; any thread.
+//
+// Writer: one guitar part on a tablature staff (TAB clef, six lines, the tuning and capo in
+// <staff-details>), each note with <technical><string/><fret/></technical> and the left-hand
+// finger as <fingering>. Rhythm: onsets and lengths are quantised to a grid (a 16th note by
+// default) at the score's tempo (its first tempo, or, when the score has none, the tempo at which
+// the median step between note events is an eighth note), then written as one voice of chords;
+// a note that would overlap the next event ends there, gaps become rests, values that cross a bar
+// line or have no single (dotted) note value are split into tied notes.
+//
+// Reader (.musicxml / .xml, uncompressed): every part's notes with pitch, onset and length in
+// seconds (divisions, <backup>/<forward>, <chord/>, tempo from <sound tempo>), tied notes merged
+// into one, grace and cue notes left out, and string/fret/fingering from <technical> when present.
+// Where one part holds a notation staff and a tablature staff with the same notes, each note is
+// kept once (with the tablature's string and fret).
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <string_view>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+
+namespace gtr::tabs {
+
+struct MusicXmlWriteOptions {
+  int beats_per_bar = 4;   // time signature
+  int beat_type = 4;
+  int grid_per_quarter = 4;  // quantisation grid: 4 = 16th notes, 2 = eighths, 8 = 32nds
+  int capo = 0;
+  std::string part_name = "Guitar";
+};
+
+// Notes without string/fret get none in <technical> (they still get a pitch).
+void write_musicxml(std::ostream& out, const Score& score, const Tuning& tuning, const MusicXmlWriteOptions& options = {});
+
+// Throws InputError naming `source` and the line of the problem (bad XML, a note without a
+// duration, a file that is not score-partwise).
+Score read_musicxml(std::string_view text, const std::string& source);
+Score read_musicxml_file(const std::string& path);
+
+}  // namespace gtr::tabs
