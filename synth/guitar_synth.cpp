@@ -94,6 +94,9 @@ GuitarSynth::GuitarSynth(SynthConfig config)
   scratch_.assign(line_size_, 0.0f);
   fade_frames_ = static_cast<std::size_t>(std::lround(kFadeSeconds * rate_));
   fades_.assign(kStrings * fade_frames_, 0.0f);
+  fade_ramp_.resize(fade_frames_);
+  for (std::size_t i = 0; i < fade_frames_; ++i)  // raised cosine, 1 -> 0
+    fade_ramp_[i] = static_cast<float>(0.5 * (1.0 + std::cos(kPi * static_cast<double>(i) / static_cast<double>(fade_frames_))));
   env_mul_.fill(1.0f);
 
   const auto& modes = config_.strings == StringSet::kSteel ? kSteelBody : kNylonBody;
@@ -173,7 +176,7 @@ void GuitarSynth::capture_fade(std::size_t k) {
   const float b0 = b0_[k], a1 = a1_[k], eta = eta_[k], em = env_mul_[k];
   const std::size_t len = length_[k];
   std::size_t w = write_;
-  const double n = static_cast<double>(fade_frames_);
+  const float* ramp = fade_ramp_.data();
   for (std::size_t i = 0; i < fade_frames_; ++i, ++w) {
     const float x = line[(w - len) & line_mask_];
     const float l = b0 * x - a1 * lp;
@@ -181,8 +184,7 @@ void GuitarSynth::capture_fade(std::size_t k) {
     lp = l;
     yp = y;
     line[w & line_mask_] = y;
-    const auto ramp = static_cast<float>(0.5 * (1.0 + std::cos(kPi * static_cast<double>(i) / n)));
-    fade[i] += env * x * ramp;
+    fade[i] += env * x * ramp[i];
     env *= em;
   }
   fade_pos_[k] = 0;
@@ -226,8 +228,9 @@ void GuitarSynth::start_note(int string, int pitch, float velocity, bool muted) 
   float* line = lines_.data() + k * line_size_;
   const std::size_t start = write_ - len;  // the next `len` reads come from here on
   double mean = 0.0;
+  const std::size_t lag = comb % len;
   for (std::size_t j = 0; j < len; ++j) {
-    const float e = s[j] - s[(j + len - comb % len) % len];
+    const float e = s[j] - s[j >= lag ? j - lag : j + len - lag];
     line[(start + j) & line_mask_] = e;
     mean += e;
   }
@@ -276,10 +279,13 @@ void GuitarSynth::handle(const SoundEvent& e) {
 void GuitarSynth::check_silence() {
   for (std::size_t k = 0; k < kStrings; ++k) {
     if (!active_[k]) continue;
+    // The loop's contents (the last `length` samples written) as at most two contiguous runs.
     const float* line = lines_.data() + k * line_size_;
+    const std::size_t begin = (write_ - length_[k]) & line_mask_;
+    const std::size_t first = std::min(length_[k], line_size_ - begin);
     float peak = 0.0f;
-    const std::size_t start = write_ - length_[k];
-    for (std::size_t j = 0; j < length_[k]; ++j) peak = std::max(peak, std::fabs(line[(start + j) & line_mask_]));
+    for (std::size_t j = 0; j < first; ++j) peak = std::max(peak, std::fabs(line[begin + j]));
+    for (std::size_t j = 0; j < length_[k] - first; ++j) peak = std::max(peak, std::fabs(line[j]));
     if (peak * env_[k] * config_.gain < kSilence) {
       // Zero gains and states: the loop now computes exact zeros (no denormal tail).
       b0_[k] = a1_[k] = eta_[k] = 0.0f;
@@ -290,35 +296,67 @@ void GuitarSynth::check_silence() {
   }
 }
 
-// The inner loop: all six strings per sample, each an independent recursion, so the CPU overlaps
-// their latencies. Inactive strings run with zero gains (cheaper than a branch per sample).
+// The inner loop: all six strings per sample, as two 4-wide vectors (GCC/Clang vector extensions,
+// SSE on x86-64): the six recursions advance together, with no branches or virtual calls. Only the
+// delay-line reads and writes are scalar (each string has its own length). Inactive strings run
+// with zero gains, cheaper than a branch per sample; lanes 6 and 7 are padding.
+namespace {
+typedef float v4sf __attribute__((vector_size(16)));
+inline v4sf load4(const std::array<float, kStrings>& a, std::size_t base) {
+  v4sf v = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (std::size_t j = 0; j < 4 && base + j < kStrings; ++j) v[j] = a[base + j];
+  return v;
+}
+inline void store4(std::array<float, kStrings>& a, std::size_t base, v4sf v) {
+  for (std::size_t j = 0; j < 4 && base + j < kStrings; ++j) a[base + j] = v[j];
+}
+}  // namespace
+
 void GuitarSynth::run_strings(float* __restrict out, std::size_t frames) {
-  float* __restrict lines = lines_.data();
-  const std::size_t mask = line_mask_, size = line_size_;
-  std::array<float, kStrings> b0 = b0_, a1 = a1_, eta = eta_, lp = loss_state_, yp = ap_state_, env = env_,
-                              em = env_mul_;
-  std::array<std::size_t, kStrings> len = length_;
+  static_assert(kStrings == 6, "the inner loop packs six strings into 4 + 2 lanes");
+  float* __restrict const l0 = lines_.data();
+  float* __restrict const l1 = l0 + line_size_;
+  float* __restrict const l2 = l1 + line_size_;
+  float* __restrict const l3 = l2 + line_size_;
+  float* __restrict const l4 = l3 + line_size_;
+  float* __restrict const l5 = l4 + line_size_;
+  const std::size_t mask = line_mask_;
+  const v4sf b0a = load4(b0_, 0), b0b = load4(b0_, 4), a1a = load4(a1_, 0), a1b = load4(a1_, 4);
+  const v4sf etaa = load4(eta_, 0), etab = load4(eta_, 4), ema = load4(env_mul_, 0), emb = load4(env_mul_, 4);
+  v4sf lpa = load4(loss_state_, 0), lpb = load4(loss_state_, 4), ypa = load4(ap_state_, 0), ypb = load4(ap_state_, 4);
+  v4sf enva = load4(env_, 0), envb = load4(env_, 4);
+  const std::size_t n0 = length_[0], n1 = length_[1], n2 = length_[2], n3 = length_[3], n4 = length_[4],
+                    n5 = length_[5];
   std::size_t w = write_;
   for (std::size_t i = 0; i < frames; ++i, ++w) {
-    float sum = 0.0f;
-#pragma GCC unroll 6
-    for (std::size_t k = 0; k < kStrings; ++k) {
-      float* line = lines + k * size;
-      const float x = line[(w - len[k]) & mask];
-      const float l = b0[k] * x - a1[k] * lp[k];
-      const float y = eta[k] * (l - yp[k]) + lp[k];
-      lp[k] = l;
-      yp[k] = y;
-      line[w & mask] = y;
-      sum += env[k] * x;  // tap before the loss filter: a change of loop gain reaches it a period later
-      env[k] *= em[k];
-    }
-    out[i] += sum;
+    const v4sf xa = {l0[(w - n0) & mask], l1[(w - n1) & mask], l2[(w - n2) & mask], l3[(w - n3) & mask]};
+    const v4sf xb = {l4[(w - n4) & mask], l5[(w - n5) & mask], 0.0f, 0.0f};
+    const v4sf la = b0a * xa - a1a * lpa, lb = b0b * xb - a1b * lpb;  // loss filter
+    const v4sf ya = etaa * (la - ypa) + lpa, yb = etab * (lb - ypb) + lpb;  // fractional-delay allpass
+    lpa = la;
+    lpb = lb;
+    ypa = ya;
+    ypb = yb;
+    const std::size_t wi = w & mask;
+    l0[wi] = ya[0];
+    l1[wi] = ya[1];
+    l2[wi] = ya[2];
+    l3[wi] = ya[3];
+    l4[wi] = yb[0];
+    l5[wi] = yb[1];
+    // Tap before the loss filter: a change of loop gain reaches the output a period later.
+    const v4sf tap = enva * xa + envb * xb;
+    enva *= ema;
+    envb *= emb;
+    out[i] += (tap[0] + tap[1]) + (tap[2] + tap[3]);
   }
   write_ = w;
-  loss_state_ = lp;
-  ap_state_ = yp;
-  env_ = env;
+  store4(loss_state_, 0, lpa);
+  store4(loss_state_, 4, lpb);
+  store4(ap_state_, 0, ypa);
+  store4(ap_state_, 4, ypb);
+  store4(env_, 0, enva);
+  store4(env_, 4, envb);
 }
 
 void GuitarSynth::run_fades(float* out, std::size_t frames) {
@@ -337,24 +375,26 @@ void GuitarSynth::run_output(float* out, std::size_t frames) {
     for (std::size_t i = 0; i < frames; ++i) out[i] = soft_limit(gain * out[i]);
     return;
   }
-  std::array<float, kModes> y1 = mode_y1_, y2 = mode_y2_;
+  static_assert(kModes == 4, "the body runs its four modes as one vector");
+  const v4sf c = {mode_c_[0], mode_c_[1], mode_c_[2], mode_c_[3]};
+  const v4sf p1 = {mode_p1_[0], mode_p1_[1], mode_p1_[2], mode_p1_[3]};
+  const v4sf p2 = {mode_p2_[0], mode_p2_[1], mode_p2_[2], mode_p2_[3]};
+  v4sf y1 = {mode_y1_[0], mode_y1_[1], mode_y1_[2], mode_y1_[3]};
+  v4sf y2 = {mode_y2_[0], mode_y2_[1], mode_y2_[2], mode_y2_[3]};
   float x1 = x1_, x2 = x2_;
   for (std::size_t i = 0; i < frames; ++i) {
     const float x = out[i];
-    float body = dry_ * x;
-#pragma GCC unroll 4
-    for (std::size_t m = 0; m < kModes; ++m) {
-      const float y = mode_c_[m] * (x - x2) + mode_p1_[m] * y1[m] - mode_p2_[m] * y2[m];
-      y2[m] = y1[m];
-      y1[m] = y;
-      body += y;
-    }
+    const v4sf y = c * (x - x2) + p1 * y1 - p2 * y2;
+    y2 = y1;
+    y1 = y;
     x2 = x1;
     x1 = x;
-    out[i] = soft_limit(gain * body);
+    out[i] = soft_limit(gain * (dry_ * x + ((y[0] + y[1]) + (y[2] + y[3]))));
   }
-  mode_y1_ = y1;
-  mode_y2_ = y2;
+  for (std::size_t m = 0; m < kModes; ++m) {
+    mode_y1_[m] = y1[m];
+    mode_y2_[m] = y2[m];
+  }
   x1_ = x1;
   x2_ = x2;
 }

@@ -81,7 +81,7 @@ class GuitarSynth {
  public:
   // Silence checks (a voice below -110 dBFS is switched off) fall on multiples of this many frames
   // of the synth clock.
-  static constexpr std::size_t kCheckFrames = 1024;
+  static constexpr std::size_t kCheckFrames = 4096;
 
   explicit GuitarSynth(SynthConfig config = {});
 
@@ -141,7 +141,8 @@ class GuitarSynth {
 
   // Crossfade of a note ended by a new pluck on the same string.
   std::size_t fade_frames_ = 0;
-  std::vector<float> fades_;  // kStrings * fade_frames_
+  std::vector<float> fades_;      // kStrings * fade_frames_
+  std::vector<float> fade_ramp_;  // fade_frames_ gains, 1 -> 0
   std::array<std::size_t, kStrings> fade_pos_{}, fade_len_{};
 
   std::vector<float> scratch_;  // excitation
