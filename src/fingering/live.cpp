@@ -1,6 +1,7 @@
 // Live mode: each note decided on arrival from the past only (the hand now, the strings still
 // sounding, the chord being built), with the same costs as the window mode at W = 1.
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <tuple>
 
@@ -30,6 +31,7 @@ struct LiveFingerer::Impl {
   double event_ymin = 0.0, event_ymax = 0.0;  // their press points along the neck (mm)
   std::array<int, kStrings> event_string_list{};
   std::array<std::int8_t, 128> string_of_pitch{};  // sounding string per pitch, 0 = silent
+  std::array<char, 160> warning{};                 // last_warning(), fixed storage
 
   void reset() {
     hand = HandState{};
@@ -47,6 +49,7 @@ struct LiveFingerer::Impl {
 
   NoteFingering on_note(int pitch, double t) {
     NoteFingering out;
+    warning[0] = '\0';
     std::array<StringFret, kStrings> cands{};
     const int n = (pitch >= 0 && pitch < 128) ? model.candidates(pitch, cands) : 0;
     if (n == 0) {
@@ -130,6 +133,13 @@ struct LiveFingerer::Impl {
     if (best_finger > 0) hand.spot[static_cast<std::size_t>(best_finger - 1)] = detail::spot_code(best_s, best_f);
     string_of_pitch[static_cast<std::size_t>(pitch)] = static_cast<std::int8_t>(best_s);
 
+    if (best >= hm.large_cost) {
+      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
+      std::snprintf(warning.data(), warning.size(),
+                    "%s%d at %.3f s: no string, finger or stretch left for it in its chord (decided note by note); "
+                    "least bad fingering",
+                    names[pitch % 12], pitch / 12 - 1, event_onset_s);
+    }
     out.string = best_s;
     out.fret = best_f;
     out.finger = best_finger;
@@ -165,6 +175,7 @@ NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: no
 void LiveFingerer::on_note_off(int pitch, double time_s) { impl_->on_note_off(pitch, time_s); }
 void LiveFingerer::reset() { impl_->reset(); }
 int LiveFingerer::hand_position() const { return impl_->hand.c; }
+const char* LiveFingerer::last_warning() const { return impl_->warning.data(); }
 
 Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options) {
   LiveFingerer live(board, options);
@@ -191,7 +202,10 @@ Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions&
   for (const Ev& e : evs) {
     const Note& n = score.notes[e.note];
     if (e.off == 0) live.on_note_off(n.pitch, e.t);
-    else plan.notes[e.note] = live.on_note(n.pitch, n.onset_s, n.velocity);
+    else {
+      plan.notes[e.note] = live.on_note(n.pitch, n.onset_s, n.velocity);
+      if (live.last_warning()[0] != '\0') plan.warnings.emplace_back(live.last_warning());
+    }
   }
   return plan;
 }

@@ -111,6 +111,9 @@ class LiveFingerer {
   void reset();
 
   int hand_position() const;
+  // Why the last on_note could not be played well (a chord no hand can hold as its notes came),
+  // naming the note and time; "" when it could.
+  const char* last_warning() const;
 
  private:
   struct Impl;
