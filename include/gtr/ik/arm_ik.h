@@ -1,0 +1,83 @@
+// One arm and its hand posed by FABRIK: the shoulder-elbow-wrist chain reaches the wrist target,
+// five constrained finger chains reach their fingertip targets, and the palm is the sub-base that
+// joins them (Aristidou & Lasenby's several end effectors: each finger's forward pass proposes a
+// palm position, the palm goes to the centroid of the proposals, the arm follows).
+//
+// Fingers first: the arm is solved to the desired wrist frame, the fingers reach from there, and the
+// palm moves only when a pressing finger cannot reach from where it is. Every position this job
+// reports is forward kinematics of the joint angles it writes, so what the renderer draws, what the
+// BVH holds and what contact() measures are one and the same pose.
+//
+// Finger constraints, applied inside every FABRIK pass (see FingerChainConstraint in arm_ik.cpp):
+// the finger stays in the plane its MCP abduction defines (the PIP and DIP hinge axes), the MCP
+// swing lies in an elliptic cone (flexion 0..90 deg by abduction +-20 deg, Aristidou & Lasenby's
+// quadrant ellipses), PIP is clamped to 0..100 deg, and DIP = 2/3 PIP exactly.
+//
+// All positions are world frame, millimetres. Thread safety: a job only touches its own inputs and
+// the caller-owned pose/result; no allocation.
+#pragma once
+
+#include <array>
+
+#include <glm/glm.hpp>
+
+#include "gtr/ik/frames.h"
+#include "gtr/ik/skeleton.h"
+
+namespace gtr::ik {
+
+enum class FingerGoal {
+  kRelaxed,  // no target: flexed a third of its range
+  kHover,    // reach the target if it can, never moves the palm
+  kPress,    // reach the target; may pull the palm (and so the arm) when it cannot
+};
+
+struct FingerTarget {
+  FingerGoal goal = FingerGoal::kRelaxed;
+  WorldPoint tip_world;  // the fingertip pad centre's goal (world, mm)
+  bool flat = false;     // barre: PIP (and so DIP) held within a few degrees of straight
+};
+
+struct FingerSolve {
+  WorldPoint tip_world;        // where the fingertip really is (forward kinematics)
+  double distance_mm = 0.0;    // to its target (0 for relaxed fingers)
+  int iterations = 0;          // FABRIK iterations of the last finger solve
+  bool reached = false;        // distance_mm <= reach_tolerance_mm
+};
+
+struct ArmSolve {
+  std::array<FingerSolve, kFingers> fingers{};
+  WorldPoint wrist_world;            // where the wrist really is
+  double palm_shift_mm = 0.0;        // how far the sub-base step moved the wrist off its target
+  double wrist_error_mm = 0.0;       // |wrist - wrist target| (limits, reach)
+  int palm_iterations = 0;           // sub-base (centroid) iterations run
+};
+
+struct ArmIkJob {
+  const Skeleton* skeleton = nullptr;  // required
+  Side side = Side::kLeft;
+  // Desired wrist joint frame: rotation world <- wrist local, and the wrist position (world, mm).
+  glm::dmat3 hand_rotation_world{1.0};
+  WorldPoint wrist_world;
+  // Where the elbow should hang (world direction from the shoulder); picks the arm's swivel.
+  glm::dvec3 elbow_hint_world{0, -1, 0};
+  std::array<FingerTarget, kFingers> fingers{};
+  double tolerance_mm = 0.01;        // FABRIK tolerance for each finger chain
+  double reach_tolerance_mm = 0.5;   // a pressing finger closer than this has reached
+  int finger_iterations = 32;        // FABRIK cap per finger solve
+  int palm_iterations = 12;          // cap on sub-base (centroid) iterations
+  Pose* pose = nullptr;              // required: this arm's joints are overwritten
+  ArmSolve* result = nullptr;        // required
+
+  bool Validate() const;
+  bool Run() const;
+};
+
+// The shoulder-elbow-wrist chain alone: FABRIK to the wrist position, then the joint angles by
+// explicit world -> local conversion (shoulder 3, elbow 1, wrist 3 to meet the hand rotation),
+// clamped to their ranges. Writes the shoulder, elbow and wrist angles of `side` into `pose`.
+// Returns the wrist position that forward kinematics gives for the clamped angles.
+WorldPoint solve_arm(const Skeleton& skeleton, Side side, const glm::dmat3& hand_rotation_world,
+                     const WorldPoint& wrist_world, const glm::dvec3& elbow_hint_world, Pose& pose);
+
+}  // namespace gtr::ik

@@ -1,0 +1,415 @@
+#include "gtr/ik/arm_ik.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "gtr/ik/fabrik.h"
+
+namespace gtr::ik {
+
+namespace {
+
+constexpr double kFlatPipMax = 8.0 * std::numbers::pi / 180.0;  // a barre finger stays this straight
+
+glm::dvec3 unit_or(const glm::dvec3& v, const glm::dvec3& fallback) {
+  const double l = glm::length(v);
+  return l > 1e-12 ? v / l : fallback;
+}
+
+double clampd(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+// Aristidou & Lasenby's elliptic cone in (flexion, abduction) angle space: one quarter ellipse per
+// quadrant with the range limits as semi-axes; a point outside is scaled back toward the rest
+// direction onto the ellipse. A zero semi-axis (MCP extension 0) is a plain clamp.
+void clamp_elliptic(double& flex, double& abd, const Dof& flex_dof, const Dof& abd_dof) {
+  const double a = flex >= 0 ? flex_dof.max_rad : -flex_dof.min_rad;
+  const double b = abd >= 0 ? abd_dof.max_rad : -abd_dof.min_rad;
+  if (a <= 0 || b <= 0) {
+    flex = clampd(flex, flex_dof.min_rad, flex_dof.max_rad);
+    abd = clampd(abd, abd_dof.min_rad, abd_dof.max_rad);
+    if (a <= 0 && b > 0) return;
+    return;
+  }
+  const double s = (flex / a) * (flex / a) + (abd / b) * (abd / b);
+  if (s > 1.0) {
+    const double k = 1.0 / std::sqrt(s);
+    flex *= k;
+    abd *= k;
+  }
+}
+
+// Signed angle from unit a to b about unit axis n (both perpendicular to n).
+double signed_angle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& n) {
+  return std::atan2(glm::dot(glm::cross(a, b), n), glm::dot(a, b));
+}
+
+// The constraints of one finger chain [base (MCP or thumb CMC), middle, distal joint, tip], applied
+// inside FABRIK's passes, and the world -> local conversion that turns the chain into joint angles.
+// The backward pass is constrained forward kinematics: after it, the chain is exactly FK of q().
+class FingerChainConstraint final : public FabrikConstraint {
+ public:
+  FingerChainConstraint(const Skeleton& s, Side side, int finger, const glm::dmat3& parent_rotation,
+                        const glm::dvec3& base, bool flat)
+      : g_(parent_rotation), base_(base), thumb_(finger == 0) {
+    for (int k = 0; k < 3; ++k) j_[k] = &s.joint(finger_joint(side, finger, k));
+    d_ = j_[0]->bone_dir;
+    a0_ = j_[0]->dof[0].axis;  // abduction
+    a1_ = j_[0]->dof[1].axis;  // flexion (also the hinge axis of the two distal joints)
+    e2_ = glm::cross(a1_, d_);
+    e3_ = glm::cross(a0_, d_);
+    for (int k = 1; k < 3; ++k) {
+      lo_[k] = j_[k]->dof[0].min_rad;
+      hi_[k] = j_[k]->dof[0].max_rad;
+    }
+    if (!thumb_) {  // the DIP follows the PIP
+      const double r = j_[2]->coupling_ratio;
+      lo_[2] = r * lo_[1];
+      hi_[2] = r * hi_[1];
+    }
+    if (flat) {
+      hi_[1] = std::min(hi_[1], kFlatPipMax);
+      if (!thumb_) hi_[2] = j_[2]->coupling_ratio * hi_[1];
+    }
+    normal_ = g_ * a1_;
+  }
+
+  double length(int k) const { return j_[k]->bone_length_mm; }
+
+  // Chain positions for angles (abduction, flexion), middle, distal: the same FK as Skeleton.
+  void place(const std::array<double, 4>& q, std::span<glm::dvec3> p) {
+    q_ = q;
+    const glm::dmat3 r0 = g_ * axis_angle(a0_, q[0]) * axis_angle(a1_, q[1]);
+    normal_ = g_ * (axis_angle(a0_, q[0]) * a1_);
+    glm::dvec3 b = r0 * d_;
+    p[0] = base_;
+    p[1] = p[0] + b * length(0);
+    b = axis_angle(normal_, q[2]) * b;
+    p[2] = p[1] + b * length(1);
+    b = axis_angle(normal_, q[3]) * b;
+    p[3] = p[2] + b * length(2);
+  }
+
+  void begin_iteration(std::span<glm::dvec3>, const glm::dvec3& target) override {
+    target_ = target;
+    // The finger's plane holds the base, the abduction axis and (within the abduction range) the target.
+    const glm::dvec3 v = glm::transpose(g_) * (target - base_);
+    if (glm::length(v - glm::dot(v, a0_) * a0_) < 1e-9) return;
+    // The plane is the same for abduction phi and phi + pi (a curled finger's tip can lie behind
+    // the knuckle), so take the angle modulo pi.
+    const double vd = glm::dot(v, d_), ve = glm::dot(v, e3_);
+    const double phi = std::abs(vd) > 1e-12 ? std::atan(ve / vd) : (ve > 0 ? 1.0 : -1.0) * std::numbers::pi / 2;
+    const double abd = clampd(phi, j_[0]->dof[0].min_rad, j_[0]->dof[0].max_rad);
+    forward_normal_ = g_ * (axis_angle(a0_, abd) * a1_);
+    have_forward_normal_ = true;
+  }
+
+  void forward(std::span<glm::dvec3> p, int i) override {
+    const glm::dvec3 n = have_forward_normal_ ? forward_normal_ : normal_;
+    const auto I = static_cast<std::size_t>(i);
+    if (!thumb_ && i == 2) {
+      // PIP-DIP-tip move as one rigid unit bent by the current PIP angle (DIP = 2/3 PIP): like a
+      // bone, it is laid from the tip along the line toward the old PIP; the backward pass then
+      // re-aims it at the target and so updates its bend.
+      const glm::dvec3 t = p[3];
+      glm::dvec3 old_pip = p[1] - glm::dot(p[1] - base_, n) * n;
+      // Fingers only flex one way: a PIP on the wrong side of the base-target line would bend the
+      // finger backward, be clamped straight and stay stuck there, so mirror it across that line.
+      const glm::dvec3 line = unit_or(t - base_, bone_);
+      if (glm::dot(glm::cross(old_pip - base_, t - old_pip), n) < 0.0) {
+        const glm::dvec3 rel = old_pip - base_;
+        old_pip = base_ + 2.0 * glm::dot(rel, line) * line - rel;
+      }
+      const glm::dvec3 back = unit_or(old_pip - t, -bone_);
+      const double l2 = length(1), l3 = length(2);
+      const double dip = q_[3];
+      const double reach_len = std::sqrt(l2 * l2 + l3 * l3 + 2.0 * l2 * l3 * std::cos(dip));
+      const double psi = std::atan2(l3 * std::sin(dip), l2 + l3 * std::cos(dip));
+      forward_pip_ = t + back * reach_len;
+      forward_psi_ = psi;
+      const glm::dvec3 middle = axis_angle(n, -psi) * (-back);
+      p[2] = forward_pip_ + middle * l2;
+      have_forward_pip_ = true;
+      return;
+    }
+    if (!thumb_ && i == 1 && have_forward_pip_) {
+      p[1] = forward_pip_;
+      have_forward_pip_ = false;
+      return;
+    }
+    if (i >= 1) {
+      // The chain base -> p[i] -> p[i+1] must turn the way the joints flex (see the PIP above).
+      const glm::dvec3 line = unit_or(p[I + 1] - base_, bone_);
+      if (glm::dot(glm::cross(p[I] - base_, p[I + 1] - p[I]), n) < 0.0) {
+        const glm::dvec3 rel = p[I] - base_;
+        p[I] = base_ + 2.0 * glm::dot(rel, line) * line - rel;
+      }
+    }
+    // Into the finger's plane, keeping the bone length to the joint placed before it.
+    glm::dvec3 w = p[I] - p[I + 1];
+    w -= glm::dot(w, n) * n;
+    w = unit_or(w, glm::normalize(p[I] - p[I + 1]));
+    p[I] = p[I + 1] + w * length(i);
+    if (i + 1 <= 2) {  // the hinge between bone i and bone i+1, seen from the child
+      const glm::dvec3 bi = glm::normalize(p[I + 1] - p[I]);
+      const glm::dvec3 bc = glm::normalize(p[I + 2] - p[I + 1]);
+      const double a = signed_angle(bi, bc, n);
+      const double c = clampd(a, lo_[i + 1], hi_[i + 1]);
+      if (c != a) p[I] = p[I + 1] - (axis_angle(n, -c) * bc) * length(i);
+    }
+  }
+
+  void backward(std::span<glm::dvec3> p, int i) override {
+    const auto I = static_cast<std::size_t>(i);
+    if (i == 0) {
+      // Swing of the base joint, in the palm's local frame.
+      const glm::dvec3 v = glm::transpose(g_) * unit_or(p[1] - p[0], g_ * d_);
+      double flex = std::asin(clampd(glm::dot(v, e2_), -1.0, 1.0));
+      double abd = std::atan2(glm::dot(v, e3_), glm::dot(v, d_));
+      clamp_elliptic(flex, abd, j_[0]->dof[1], j_[0]->dof[0]);
+      q_[0] = abd;
+      q_[1] = flex;
+      const glm::dmat3 ra = axis_angle(a0_, abd);
+      normal_ = g_ * (ra * a1_);
+      bone_ = g_ * (ra * axis_angle(a1_, flex) * d_);
+      p[1] = p[0] + bone_ * length(0);
+      return;
+    }
+    double angle;
+    if (i == 2 && !thumb_) {
+      angle = j_[2]->coupling_ratio * q_[2];  // DIP = 2/3 PIP, exactly
+    } else if (i == 1 && !thumb_) {
+      // The coupled PIP-DIP-tip unit aims its tip at the target (where the forward pass put the tip):
+      // its middle bone is the unit's chord turned back by the unit's own bend.
+      glm::dvec3 w = target_ - p[I];
+      w -= glm::dot(w, normal_) * normal_;
+      const glm::dvec3 middle = axis_angle(normal_, -forward_psi_) * unit_or(w, bone_);
+      angle = clampd(signed_angle(bone_, middle, normal_), lo_[1], hi_[1]);
+    } else {
+      glm::dvec3 w = p[I + 1] - p[I];
+      w -= glm::dot(w, normal_) * normal_;
+      w = unit_or(w, bone_);
+      angle = clampd(signed_angle(bone_, w, normal_), lo_[i], hi_[i]);
+    }
+    q_[static_cast<std::size_t>(i + 1)] = angle;
+    bone_ = axis_angle(normal_, angle) * bone_;
+    p[I + 1] = p[I] + bone_ * length(i);
+  }
+
+  // (abduction, flexion) of the base joint, then the two hinges.
+  const std::array<double, 4>& q() const { return q_; }
+
+ private:
+  const JointDef* j_[3]{};
+  glm::dmat3 g_;
+  glm::dvec3 base_;
+  bool thumb_;
+  glm::dvec3 d_{}, a0_{}, a1_{}, e2_{}, e3_{};
+  std::array<double, 3> lo_{}, hi_{};
+  glm::dvec3 normal_{}, forward_normal_{}, bone_{};
+  bool have_forward_normal_ = false;
+  glm::dvec3 forward_pip_{};
+  double forward_psi_ = 0.0;
+  glm::dvec3 target_{};
+  bool have_forward_pip_ = false;
+  std::array<double, 4> q_{};
+};
+
+struct ArmFrames {
+  glm::dmat3 wrist_rotation{1.0};
+  glm::dvec3 wrist_mm{0.0};
+};
+
+ArmFrames arm_fk(const Skeleton& s, Side side, const Pose& pose) {
+  const int js = joint_index(side, kShoulder), je = joint_index(side, kElbow), jw = joint_index(side, kWrist);
+  const glm::dvec3 ps = s.chest_world_mm() + s.joint(js).offset_mm;
+  const glm::dmat3 gs = s.local_rotation(js, pose.q[static_cast<std::size_t>(js)]);
+  const glm::dvec3 pe = ps + gs * s.joint(je).offset_mm;
+  const glm::dmat3 ge = gs * s.local_rotation(je, pose.q[static_cast<std::size_t>(je)]);
+  ArmFrames f;
+  f.wrist_mm = pe + ge * s.joint(jw).offset_mm;
+  f.wrist_rotation = ge * s.local_rotation(jw, pose.q[static_cast<std::size_t>(jw)]);
+  return f;
+}
+
+std::array<double, 4> relaxed_finger(const Skeleton& s, Side side, int finger) {
+  Pose p;
+  s.relax_fingers(p, side);
+  const auto& q0 = p.q[static_cast<std::size_t>(finger_joint(side, finger, 0))];
+  return {q0[0], q0[1], p.q[static_cast<std::size_t>(finger_joint(side, finger, 1))][0],
+          p.q[static_cast<std::size_t>(finger_joint(side, finger, 2))][0]};
+}
+
+void write_finger(Side side, int finger, const std::array<double, 4>& q, Pose& pose) {
+  auto& q0 = pose.q[static_cast<std::size_t>(finger_joint(side, finger, 0))];
+  q0 = {q[0], q[1], 0.0};
+  pose.q[static_cast<std::size_t>(finger_joint(side, finger, 1))] = {q[2], 0.0, 0.0};
+  pose.q[static_cast<std::size_t>(finger_joint(side, finger, 2))] = {q[3], 0.0, 0.0};
+}
+
+struct FingerOutcome {
+  glm::dvec3 tip{0.0};
+  glm::dvec3 base_proposal{0.0};  // the forward pass's base, for the palm centroid
+  double distance = 0.0;
+  int iterations = 0;
+};
+
+// Solves one finger from the palm frame (rotation g, wrist position w); writes its angles.
+FingerOutcome solve_finger(const ArmIkJob& job, int f, const glm::dmat3& g, const glm::dvec3& w) {
+  const Skeleton& s = *job.skeleton;
+  const FingerTarget& t = job.fingers[static_cast<std::size_t>(f)];
+  const glm::dvec3 base = w + g * s.joint(finger_joint(job.side, f, 0)).offset_mm;
+  FingerChainConstraint c(s, job.side, f, g, base, t.flat);
+  std::array<glm::dvec3, 4> p{};
+  c.place(relaxed_finger(s, job.side, f), p);
+  FingerOutcome out;
+  if (t.goal != FingerGoal::kRelaxed) {
+    const std::array<double, 3> lengths{c.length(0), c.length(1), c.length(2)};
+    FabrikResult r;
+    FabrikChainJob fab;
+    fab.joints_mm = p;
+    fab.lengths_mm = lengths;
+    fab.target_mm = t.tip_world.mm;
+    fab.tolerance_mm = job.tolerance_mm;
+    fab.max_iterations = job.finger_iterations;
+    fab.bend_hint_mm = g * s.joint(finger_joint(job.side, f, 0)).dof[0].axis;
+    fab.constraint = &c;
+    fab.result = &r;
+    fab.Run();
+    out.iterations = r.iterations;
+    // The palm's proposal: one more forward pass from the target, unconstrained by the base.
+    std::array<glm::dvec3, 4> fwd = p;
+    fwd[3] = t.tip_world.mm;
+    for (int i = 2; i >= 0; --i) {
+      const auto I = static_cast<std::size_t>(i);
+      fwd[I] = fwd[I + 1] + unit_or(fwd[I] - fwd[I + 1], glm::dvec3(0, 1, 0)) * lengths[I];
+      c.forward(fwd, i);
+    }
+    out.base_proposal = fwd[0];
+  }
+  // Angles -> positions through the same FK the skeleton uses, so the report is the real pose.
+  c.place(c.q(), p);
+  write_finger(job.side, f, c.q(), *job.pose);
+  out.tip = p[3];
+  out.distance = t.goal == FingerGoal::kRelaxed ? 0.0 : glm::length(p[3] - t.tip_world.mm);
+  return out;
+}
+
+}  // namespace
+
+WorldPoint solve_arm(const Skeleton& s, Side side, const glm::dmat3& hand_rotation, const WorldPoint& wrist_target,
+                     const glm::dvec3& elbow_hint, Pose& pose) {
+  const int js = joint_index(side, kShoulder), je = joint_index(side, kElbow), jw = joint_index(side, kWrist);
+  const JointDef& sh = s.joint(js);
+  const JointDef& el = s.joint(je);
+  const JointDef& wr = s.joint(jw);
+  const double lu = glm::length(el.offset_mm), lf = glm::length(wr.offset_mm);
+  const glm::dvec3 S = s.shoulder_world(side).mm;
+
+  // FABRIK on shoulder-elbow-wrist from an elbow hanging along the hint (it fixes the swivel).
+  std::array<glm::dvec3, 3> p{S, S + unit_or(elbow_hint, {0, -1, 0}) * lu, {}};
+  p[2] = p[1] + unit_or(wrist_target.mm - p[1], {0, -1, 0}) * lf;
+  const std::array<double, 2> lengths{lu, lf};
+  FabrikResult r;
+  FabrikChainJob fab;
+  fab.joints_mm = p;
+  fab.lengths_mm = lengths;
+  fab.target_mm = wrist_target.mm;
+  fab.tolerance_mm = 1e-4;
+  fab.max_iterations = 32;
+  fab.bend_hint_mm = elbow_hint;
+  fab.result = &r;
+  fab.Run();
+
+  // World -> local: the shoulder's rotation carries the rest upper-arm direction onto u and the rest
+  // elbow axis onto the normal of the arm's plane.
+  const glm::dvec3 u = glm::normalize(p[1] - p[0]);
+  const glm::dvec3 f = glm::normalize(p[2] - p[1]);
+  const glm::dvec3 d0 = sh.bone_dir, a_el = el.dof[0].axis;
+  glm::dvec3 n = glm::cross(u, f);
+  if (glm::length(n) < 1e-6) {
+    // A straight arm leaves the swivel free: take the rest elbow axis through the shortest
+    // rotation from the rest upper-arm direction (no twist).
+    const glm::dvec3 axis = glm::cross(d0, u);
+    const double sa = glm::length(axis);
+    n = sa > 1e-12 ? axis_angle(axis / sa, std::atan2(sa, glm::dot(d0, u))) * a_el : a_el;
+    n -= glm::dot(n, u) * u;
+  }
+  n = glm::normalize(n);
+  const glm::dmat3 rest(d0, a_el, glm::cross(d0, a_el));
+  const glm::dmat3 world(u, n, glm::cross(u, n));
+  const glm::dmat3 g_sh = world * glm::transpose(rest);
+  glm::dvec3 qs = decompose_three_axes(g_sh, sh.dof[0].axis, sh.dof[1].axis, sh.dof[2].axis);
+  auto& Qs = pose.q[static_cast<std::size_t>(js)];
+  for (int k = 0; k < 3; ++k) Qs[static_cast<std::size_t>(k)] = clampd(qs[k], sh.dof[static_cast<std::size_t>(k)].min_rad, sh.dof[static_cast<std::size_t>(k)].max_rad);
+  const double qe = clampd(signed_angle(u, f, n), el.dof[0].min_rad, el.dof[0].max_rad);
+  pose.q[static_cast<std::size_t>(je)] = {qe, 0.0, 0.0};
+
+  // The wrist's three angles meet the desired hand rotation from the (clamped) forearm.
+  const glm::dmat3 g_forearm = s.local_rotation(js, Qs) * s.local_rotation(je, pose.q[static_cast<std::size_t>(je)]);
+  const glm::dmat3 rem = glm::transpose(g_forearm) * hand_rotation;
+  const glm::dvec3 qw = decompose_three_axes(rem, wr.dof[0].axis, wr.dof[1].axis, wr.dof[2].axis);
+  auto& Qw = pose.q[static_cast<std::size_t>(jw)];
+  for (int k = 0; k < 3; ++k) Qw[static_cast<std::size_t>(k)] = clampd(qw[k], wr.dof[static_cast<std::size_t>(k)].min_rad, wr.dof[static_cast<std::size_t>(k)].max_rad);
+  return WorldPoint(arm_fk(s, side, pose).wrist_mm);
+}
+
+bool ArmIkJob::Validate() const {
+  if (!skeleton || !pose || !result) return false;
+  if (!(tolerance_mm > 0) || !(reach_tolerance_mm > 0) || finger_iterations < 1 || palm_iterations < 0) return false;
+  const double det = glm::determinant(hand_rotation_world);
+  if (!(std::abs(det - 1.0) < 1e-6)) return false;
+  return std::isfinite(wrist_world.mm.x) && std::isfinite(wrist_world.mm.y) && std::isfinite(wrist_world.mm.z);
+}
+
+bool ArmIkJob::Run() const {
+  if (!Validate()) return false;
+  ArmSolve& out = *result;
+  out = {};
+  solve_arm(*skeleton, side, hand_rotation_world, wrist_world, elbow_hint_world, *pose);
+  ArmFrames fr = arm_fk(*skeleton, side, *pose);
+
+  std::array<FingerOutcome, kFingers> o{};
+  auto solve_all = [&] {
+    bool all = true;
+    for (int f = 0; f < kFingers; ++f) {
+      o[static_cast<std::size_t>(f)] = solve_finger(*this, f, fr.wrist_rotation, fr.wrist_mm);
+      if (fingers[static_cast<std::size_t>(f)].goal == FingerGoal::kPress && o[static_cast<std::size_t>(f)].distance > reach_tolerance_mm)
+        all = false;
+    }
+    return all;
+  };
+  bool reached = solve_all();
+
+  // The palm as sub-base: every pressing finger proposes where the palm should be; the wrist goes
+  // to the centroid, the arm follows, the fingers reach again from there.
+  while (!reached && out.palm_iterations < palm_iterations) {
+    glm::dvec3 sum(0.0);
+    int count = 0;
+    for (int f = 0; f < kFingers; ++f) {
+      if (fingers[static_cast<std::size_t>(f)].goal != FingerGoal::kPress) continue;
+      const glm::dvec3 offset = fr.wrist_rotation * skeleton->joint(finger_joint(side, f, 0)).offset_mm;
+      sum += o[static_cast<std::size_t>(f)].base_proposal - offset;
+      ++count;
+    }
+    const glm::dvec3 centroid = sum / static_cast<double>(count);
+    solve_arm(*skeleton, side, hand_rotation_world, WorldPoint(centroid), elbow_hint_world, *pose);
+    fr = arm_fk(*skeleton, side, *pose);
+    ++out.palm_iterations;
+    reached = solve_all();
+  }
+
+  for (int f = 0; f < kFingers; ++f) {
+    const auto F = static_cast<std::size_t>(f);
+    out.fingers[F].tip_world = WorldPoint(o[F].tip);
+    out.fingers[F].distance_mm = o[F].distance;
+    out.fingers[F].iterations = o[F].iterations;
+    out.fingers[F].reached = fingers[F].goal != FingerGoal::kRelaxed && o[F].distance <= reach_tolerance_mm;
+  }
+  out.wrist_world = WorldPoint(fr.wrist_mm);
+  out.wrist_error_mm = glm::length(fr.wrist_mm - wrist_world.mm);
+  out.palm_shift_mm = out.wrist_error_mm;
+  return true;
+}
+
+}  // namespace gtr::ik

@@ -1,0 +1,89 @@
+#include "gtr/ik/scene.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace gtr::ik {
+
+namespace {
+constexpr double deg(double d) { return d * std::numbers::pi / 180.0; }
+
+// Rest-frame anatomical axes of each hand (see skeleton.h): distal, radial, palmar.
+glm::dmat3 rest_axes(Side side) {
+  const double radial = side == Side::kLeft ? 1.0 : -1.0;
+  return glm::dmat3(glm::dvec3(0, -1, 0), glm::dvec3(radial, 0, 0), glm::dvec3(0, 0, 1));
+}
+
+glm::dvec3 knuckle_reference(const Skeleton& s, Side side) {
+  // Between the middle and ring MCPs: the middle of the knuckle line.
+  return 0.5 * (s.joint(finger_joint(side, 2, 0)).offset_mm + s.joint(finger_joint(side, 3, 0)).offset_mm);
+}
+}  // namespace
+
+Scene::Scene(const Skeleton& skeleton, const Fretboard& board, const GuitarPlacement& g, const HandPlacement& hands)
+    : skeleton_(&skeleton), board_(&board), hands_(hands) {
+  const double e = deg(g.neck_elevation_deg), a = deg(g.neck_yaw_deg), tilt = deg(g.board_tilt_deg);
+  const glm::dvec3 toward_nut(std::cos(e) * std::cos(a), std::sin(e), std::cos(e) * std::sin(a));
+  const glm::dvec3 y = -toward_nut;  // fretboard y: toward the body
+  glm::dvec3 x = glm::dvec3(0, -1, 0) - glm::dot(glm::dvec3(0, -1, 0), y) * y;  // toward string 1: the floor side
+  x = glm::normalize(x);
+  glm::dvec3 z = glm::cross(y, x);  // out of the board, toward the audience (x * y = -z: left-handed)
+  // Turn the board up toward the player's eyes: rotate x and z together about y.
+  const glm::dvec3 xt = std::cos(tilt) * x + std::sin(tilt) * z;
+  const glm::dvec3 zt = std::cos(tilt) * z - std::sin(tilt) * x;
+  world_from_fretboard_.linear = glm::dmat3(xt, y, zt);
+  const glm::dvec3 twelfth = skeleton.shoulder_world(Side::kLeft).mm + g.twelfth_fret_from_left_shoulder_mm;
+  world_from_fretboard_.translation_mm = twelfth - y * board.fret_y_mm(12);
+  fretboard_from_world_ = world_from_fretboard_.inverse();
+}
+
+double Scene::fret_y_mm(double fret) const {
+  const auto& spec = board_->spec();
+  return spec.scale_length_mm * (1.0 - std::pow(2.0, -(fret + spec.capo) / 12.0));
+}
+
+double Scene::string_height_mm(double y_mm) const {
+  // Action: 0.8 mm over the nut, 3.5 mm at the 12th fret (half the scale), straight in between.
+  return 0.8 + 2.7 * y_mm / (0.5 * board_->spec().scale_length_mm);
+}
+
+HandFrame Scene::fretting_hand(double hand_fret, double blend) const {
+  const glm::dmat3& m = world_from_fretboard_.linear;
+  const glm::dvec3 xw = m[0], zw = m[2];
+  const double b = deg(hands_.palm_tilt_deg);
+  const glm::dvec3 d = glm::normalize(-xw * std::cos(b) + zw * std::sin(b));
+  const glm::dvec3 p = glm::normalize(-zw * std::cos(b) - xw * std::sin(b));
+  const glm::dvec3 r = glm::cross(p, d);  // left hand: radial = palmar x distal (toward the nut)
+  const glm::dmat3 world_axes(d, r, p);
+  const JointDef& wrist = skeleton_->joint(joint_index(Side::kLeft, kWrist));
+  const double flex = deg(hands_.high_strings_deg + (hands_.low_strings_deg - hands_.high_strings_deg) * blend);
+  HandFrame h;
+  h.rotation = world_axes * glm::transpose(rest_axes(Side::kLeft)) * axis_angle(wrist.dof[1].axis, flex);
+  // The knuckle line's middle over the middle of the four frets under the fingers.
+  const double lo = std::max(hand_fret, 1.0);
+  auto press_y = [&](double f) { return fret_y_mm(f) - 0.25 * (fret_y_mm(f) - fret_y_mm(f - 1.0)); };
+  const double yc = 0.5 * (press_y(lo) + press_y(lo + 3.0));
+  const FretboardPoint k(board_->string_x_mm(1, yc) + hands_.knuckle_outside_mm, yc, hands_.knuckle_height_mm);
+  h.wrist = WorldPoint(to_world(k).mm - h.rotation * knuckle_reference(*skeleton_, Side::kLeft));
+  return h;
+}
+
+HandFrame Scene::plucking_hand() const {
+  const glm::dmat3& m = world_from_fretboard_.linear;
+  const glm::dvec3 xw = m[0], yw = m[1], zw = m[2];
+  const glm::dvec3 d = glm::normalize(xw + 0.25 * yw);  // toward string 1, a little toward the bridge
+  const glm::dvec3 p = glm::normalize(-zw - glm::dot(-zw, d) * d);
+  const glm::dvec3 r = glm::cross(d, p);  // right hand: radial = distal x palmar (toward the nut)
+  HandFrame h;
+  h.rotation = glm::dmat3(d, r, p) * glm::transpose(rest_axes(Side::kRight));
+  const FretboardPoint k(hands_.pluck_knuckle_x_mm, pluck_y_mm() - 5.0, hands_.pluck_knuckle_height_mm);
+  h.wrist = WorldPoint(to_world(k).mm - h.rotation * knuckle_reference(*skeleton_, Side::kRight));
+  return h;
+}
+
+glm::dvec3 Scene::elbow_hint(Side side) const {
+  // The fretting elbow hangs down and a little out; the plucking forearm lies over the lower bout.
+  return side == Side::kLeft ? glm::normalize(glm::dvec3(0.35, -1.0, -0.15)) : glm::normalize(glm::dvec3(-0.7, -0.6, -0.25));
+}
+
+}  // namespace gtr::ik

@@ -1,0 +1,1 @@
+gtr_add_test_suite(ik SOURCES test_frames.cpp test_fabrik.cpp test_arm_ik.cpp DEPS gtr::ik)
