@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "gtr/core/atomic_file.h"
+#include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_writer.h"
 #include "options.h"
 
@@ -59,6 +60,10 @@ void run_tab(const TabOptions& o) {
     tabs::write_csv(text, score);
   } else if (o.format == "json") {
     write_json(text, score, plan);
+  } else if (o.format == "musicxml") {
+    tabs::MusicXmlWriteOptions mo;
+    mo.capo = board.spec().capo;
+    tabs::write_musicxml(text, score, board.spec().tuning, mo);
   } else {
     if (!score.title.empty()) text << score.title << "\n\n";
     std::string picks;
@@ -80,8 +85,9 @@ void register_tab_command(CLI::App& app) {
   add_guitar_options(*cmd, o->guitar);
   add_fingering_options(*cmd, o->fingering);
   cmd->add_option("--format", o->format,
-                  "ascii, csv (onset_s,pitch,string,fret,finger) or json (everything the plan holds)")
-      ->check(CLI::IsMember({"ascii", "csv", "json"}));
+                  "ascii, csv (onset_s,pitch,string,fret,finger), json (everything the plan holds) or musicxml "
+                  "(a tablature staff, rhythm quantised to 16ths)")
+      ->check(CLI::IsMember({"ascii", "csv", "json", "musicxml"}));
   cmd->add_flag("--right-hand", o->right_hand, "ascii: write the plucking fingers (p i m a) above the staff");
   cmd->add_option("-o,--output", o->output, "Write to this file instead of standard output");
   cmd->callback([o] { run_tab(*o); });

@@ -9,6 +9,8 @@
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_reader.h"
+#include "gtr/tabs/musicxml.h"
+#include "gtr/tabs/tab_reader.h"
 
 namespace gtr::app {
 
@@ -23,7 +25,11 @@ std::string lower_extension(const std::string& path) {
 }  // namespace
 
 void add_input_options(CLI::App& cmd, InputOptions& o) {
-  cmd.add_option("file", o.file, "MIDI file (.mid); without it, the built-in piece (Romance, bars 1-16)");
+  cmd.add_option("file", o.file,
+                 "MIDI file (.mid), ASCII tab (.txt, .tab) or MusicXML (.musicxml, .xml); without it, the built-in "
+                 "piece (Romance, bars 1-16)");
+  cmd.add_option("--durations", o.durations,
+                 "For a tab: file of note lengths in beats, one per note event (else a rhythm line or the spacing)");
   cmd.add_option("--track", o.track, "Only this MIDI track (0-based chunk index)")->check(CLI::NonNegativeNumber);
   cmd.add_option("--channel", o.channel, "Only this MIDI channel (1-16)")->check(CLI::Range(1, 16));
   cmd.add_flag("--drums", o.drums, "Keep channel 10 (drums), left out by default");
@@ -51,6 +57,7 @@ void add_fingering_options(CLI::App& cmd, FingeringOptions& o) {
       ->check(CLI::Range(120.0, 260.0));
   cmd.add_option("--lookahead", o.lookahead, "Note events the window mode reads ahead (W; skill default 3/8/12)")
       ->check(CLI::Range(1, 256));
+  cmd.add_flag("--refinger", o.refinger, "Choose string/fret/finger anew even where the tab or MusicXML gives them");
 }
 
 fingering::HandrixOptions make_handrix_options(const FingeringOptions& f) {
@@ -80,10 +87,18 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
       ro.channel = in.channel;
       ro.include_drums = in.drums;
       score = midi::read_smf_file(in.file, ro);
+    } else if (ext == ".txt" || ext == ".tab") {
+      tabs::TabReadOptions to;
+      if (!in.durations.empty()) to.durations_beats = tabs::read_durations_file(in.durations);
+      score = tabs::read_ascii_tab_file(in.file, to);
+    } else if (ext == ".musicxml" || ext == ".xml" || ext == ".mxl") {
+      score = tabs::read_musicxml_file(in.file);
     } else {
-      throw InputError(in.file + ": unknown file type '" + ext + "' (expected .mid)");
+      throw InputError(in.file + ": unknown file type '" + ext + "' (expected .mid, .txt, .tab, .musicxml or .xml)");
     }
   }
+  if (!in.durations.empty() && lower_extension(in.file) != ".txt" && lower_extension(in.file) != ".tab")
+    throw InputError(in.durations + ": --durations applies to ASCII tabs (.txt, .tab) only");
   if (in.tempo != 1.0) scale_tempo(score, in.tempo);
   fit_to_range(score, board, policy, source);
   print_warnings(source, score.warnings);
@@ -91,7 +106,55 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
 }
 
 fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f) {
+  if (!f.refinger) {
+    std::string why;
+    if (auto given = plan_from_score(score, board, &why)) return *given;
+    if (!why.empty()) {
+      fingering::Plan p = fingering::plan_by_name(f.method, score, board, make_handrix_options(f));
+      p.warnings.insert(p.warnings.begin(), "the file's fingering is not used: " + why);
+      return p;
+    }
+  }
   return fingering::plan_by_name(f.method, score, board, make_handrix_options(f));
+}
+
+std::optional<fingering::Plan> plan_from_score(const Score& score, const Fretboard& board, std::string* why) {
+  auto fail = [&](const std::string& w) -> std::optional<fingering::Plan> {
+    if (why) *why = w;
+    return std::nullopt;
+  };
+  if (score.notes.empty()) return std::nullopt;
+  std::size_t given = 0;
+  for (const Note& n : score.notes) given += n.string >= 1 && n.fret >= 0;
+  if (given == 0) return std::nullopt;  // nothing stated: not a failure
+  fingering::Plan plan;
+  plan.method = "given";
+  plan.notes.resize(score.notes.size());
+  bool index_next = true;
+  for (const auto& event : fingering::group_events(score)) {
+    int low = 0;  // lowest fretted fret of the event: where the index finger lies
+    for (std::size_t i : event) {
+      const Note& n = score.notes[i];
+      if (n.string < 1 || n.string > kStrings || n.fret < 0)
+        return fail("the note at " + std::to_string(n.onset_s) + " s has no string/fret (use --refinger)");
+      if (n.fret > board.max_fret() || board.pitch(n.string, n.fret) != n.pitch)
+        return fail("string " + std::to_string(n.string) + " fret " + std::to_string(n.fret) + " does not sound " +
+                    note_name(n.pitch) + " on this guitar at " + std::to_string(n.onset_s) +
+                    " s (check --tuning and --capo against the file's)");
+      if (n.fret > 0 && (low == 0 || n.fret < low)) low = n.fret;
+    }
+    for (std::size_t i : event) {
+      const Note& n = score.notes[i];
+      fingering::NoteFingering& f = plan.notes[i];
+      f.string = n.string;
+      f.fret = n.fret;
+      f.hand_position = low > 0 ? low : 1;
+      f.finger = n.finger >= 0 ? n.finger : n.fret == 0 ? 0 : std::clamp(n.fret - f.hand_position + 1, 1, 4);
+      if (n.string >= 4) f.pluck = fingering::PluckFinger::kThumb;
+      else f.pluck = index_next ? fingering::PluckFinger::kIndex : fingering::PluckFinger::kMiddle, index_next = !index_next;
+    }
+  }
+  return plan;
 }
 
 void apply_plan(Score& score, const fingering::Plan& plan) {

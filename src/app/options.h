@@ -20,6 +20,7 @@ struct InputOptions {
   std::optional<int> channel;
   bool drums = false;
   double tempo = 1.0;  // tempo factor: 2 = twice as fast
+  std::string durations;  // --durations FILE: one length per note event of a tab, in beats
 };
 
 struct GuitarOptions {
@@ -35,6 +36,7 @@ struct FingeringOptions {
   std::string skill = "intermediate";  // novice | intermediate | expert
   std::optional<double> hand_size_mm;  // overrides the skill preset's hand length
   std::optional<int> lookahead;        // W, overrides the skill preset's
+  bool refinger = false;               // --refinger: optimise even where the file gives string/fret
 };
 // The optimiser's settings from the options (skill preset, then --hand-size and --lookahead).
 fingering::HandrixOptions make_handrix_options(const FingeringOptions& f);
@@ -48,6 +50,11 @@ void add_fingering_options(CLI::App& cmd, FingeringOptions& o);
 Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy);
 Fretboard make_fretboard(const GuitarOptions& g);
 fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f);
+// The fingering the file itself states (a tab, MusicXML with <technical>), when every note has a
+// string and fret that sound its pitch on this guitar; missing left fingers follow the hand
+// position (lowest fret of the event = index finger), plucking: thumb on strings 4-6, i/m
+// alternating above. Otherwise nullopt, with the reason in `why` when given.
+std::optional<fingering::Plan> plan_from_score(const Score& score, const Fretboard& board, std::string* why = nullptr);
 // Copies string, fret and finger of the plan into the score's notes.
 void apply_plan(Score& score, const fingering::Plan& plan);
 
