@@ -32,7 +32,9 @@ struct MusicXmlWriteOptions {
   std::string part_name = "Guitar";
 };
 
-// Notes without string/fret get none in <technical> (they still get a pitch).
+// Notes without string/fret get none in <technical> (they still get a pitch). MuseScore 3.2.3
+// (Debian 12's musescore3) opens the file and keeps pitches and rhythm, but assigns strings and
+// frets itself (lowest fret) instead of importing <string>/<fret>.
 void write_musicxml(std::ostream& out, const Score& score, const Tuning& tuning, const MusicXmlWriteOptions& options = {});
 
 // Throws InputError naming `source` and the line of the problem (bad XML, a note without a
