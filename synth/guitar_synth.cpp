@@ -180,7 +180,7 @@ void GuitarSynth::capture_fade(std::size_t k) {
   for (std::size_t i = 0; i < fade_frames_; ++i, ++w) {
     const float x = line[(w - len) & line_mask_];
     const float l = b0 * x - a1 * lp;
-    const float y = eta * (l - yp) + lp;
+    const float y = (eta * l + lp) - eta * yp;
     lp = l;
     yp = y;
     line[w & line_mask_] = y;
@@ -331,8 +331,11 @@ void GuitarSynth::run_strings(float* __restrict out, std::size_t frames) {
   for (std::size_t i = 0; i < frames; ++i, ++w) {
     const v4sf xa = {l0[(w - n0) & mask], l1[(w - n1) & mask], l2[(w - n2) & mask], l3[(w - n3) & mask]};
     const v4sf xb = {l4[(w - n4) & mask], l5[(w - n5) & mask], 0.0f, 0.0f};
-    const v4sf la = b0a * xa - a1a * lpa, lb = b0b * xb - a1b * lpb;  // loss filter
-    const v4sf ya = etaa * (la - ypa) + lpa, yb = etab * (lb - ypb) + lpb;  // fractional-delay allpass
+    // Written so each recursion's critical path is one multiply and one add (no -ffast-math, so the
+    // compiler keeps this order): the loss filter l = b0 x - a l', then the allpass
+    // y = (eta l + l') - eta y'.
+    const v4sf la = b0a * xa - a1a * lpa, lb = b0b * xb - a1b * lpb;
+    const v4sf ya = (etaa * la + lpa) - etaa * ypa, yb = (etab * lb + lpb) - etab * ypb;
     lpa = la;
     lpb = lb;
     ypa = ya;
@@ -384,7 +387,7 @@ void GuitarSynth::run_output(float* out, std::size_t frames) {
   float x1 = x1_, x2 = x2_;
   for (std::size_t i = 0; i < frames; ++i) {
     const float x = out[i];
-    const v4sf y = c * (x - x2) + p1 * y1 - p2 * y2;
+    const v4sf y = (c * (x - x2) - p2 * y2) + p1 * y1;  // only p1 * y1 + ... on the critical path
     y2 = y1;
     y1 = y;
     x2 = x1;

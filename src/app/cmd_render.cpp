@@ -19,6 +19,8 @@ struct RenderOptions {
   FingeringOptions fingering;
   std::string output;
   double rate = 48000.0;
+  std::string strings = "nylon";
+  std::string attack = "finger";
 };
 
 void run_render(const RenderOptions& o) {
@@ -29,6 +31,11 @@ void run_render(const RenderOptions& o) {
   const auto events = perform::ideal_performance(score, plan, board);
   synth::SynthConfig config;
   config.sample_rate = o.rate;
+  config.strings = *synth::parse_string_set(o.strings);
+  config.attack = *synth::parse_attack(o.attack);
+  for (int s = 1; s <= kStrings; ++s)  // sounding open strings, capo included
+    config.tuning.open_pitch[static_cast<std::size_t>(s - 1)] = board.open_pitch(s);
+  config.scale_length_mm = board.spec().scale_length_mm;
   const auto samples = synth::render_offline(events, config);
   synth::write_wav(o.output, samples, o.rate);
   std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, "
@@ -45,6 +52,10 @@ void register_render_command(CLI::App& app) {
   add_fingering_options(*cmd, o->fingering);
   cmd->add_option("-o,--output", o->output, "Output file (.wav)")->required();
   cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000)")->check(CLI::Range(8000.0, 192000.0));
+  cmd->add_option("--strings", o->strings, "String set: nylon (default) or steel")
+      ->check(CLI::IsMember({"nylon", "steel"}));
+  cmd->add_option("--attack", o->attack, "Right hand: finger (default) or nail")
+      ->check(CLI::IsMember({"finger", "nail"}));
   cmd->callback([o] { run_render(*o); });
 }
 
