@@ -12,3 +12,8 @@ if(STK_INCLUDE_DIR AND STK_LIBRARY)
 else()
   message(STATUS "STK (libstk-dev) not found: synth_bench skipped")
 endif()
+
+# fingering_bench: window (W = 8) and global modes on a 10,000-note piece, live p99 per note.
+add_executable(fingering_bench fingering_bench.cpp)
+target_link_libraries(fingering_bench PRIVATE gtr::fingering benchmark::benchmark)
+gtr_warnings(fingering_bench)

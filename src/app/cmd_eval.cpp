@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
 #include "options.h"
 
@@ -19,6 +20,7 @@ struct EvalCmdOptions {
   std::vector<std::string> methods{"lowest", "window", "global", "live"};
   std::string split = "both";  // tune | held-out | both
   bool per_piece = false;
+  std::vector<std::string> params;  // name=value
 };
 
 void print_rows(std::ostream& out, const char* split, const std::vector<std::string>& methods,
@@ -39,6 +41,11 @@ void run_eval(const EvalCmdOptions& o) {
   fingering::EvalOptions eo;
   eo.methods = o.methods;
   eo.handrix = make_handrix_options(o.fingering);
+  for (const std::string& p : o.params) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos) throw InputError("--param: expected name=value, got '" + p + "'");
+    fingering::set_parameter(eo.handrix, p.substr(0, eq), std::stod(p.substr(eq + 1)));
+  }
   eo.include_tune = o.split != "held-out";
   eo.include_held_out = o.split != "tune";
   const fingering::EvalResult r = fingering::evaluate_folder(o.dir, eo);
@@ -80,6 +87,7 @@ void register_eval_command(CLI::App& app) {
       ->check(CLI::IsMember({"window", "global", "live", "lowest"}))
       ->delimiter(',');
   cmd->add_option("--split", o->split, "tune, held-out or both (default)")->check(CLI::IsMember({"tune", "held-out", "both"}));
+  cmd->add_option("--param", o->params, "Override a model parameter, name=value (repeatable; see handrix.h)");
   cmd->add_flag("--per-piece", o->per_piece, "Also one line per piece");
   cmd->callback([o] { run_eval(*o); });
 }

@@ -284,6 +284,24 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       if (opts[j].cost < t.best_at[e][c]) t.best_at[e][c] = opts[j].cost, t.best_option_at[e][c] = static_cast<int>(j);
     }
   }
+  // The held-position chains, one per c.
+  t.held_at.assign(E, std::vector<double>(static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity()));
+  for (int c = 1; c <= C; ++c) {
+    HandState h;
+    h.c = c;
+    for (std::size_t e = 0; e < E; ++e) {
+      const Option* best = nullptr;
+      double best_cost = std::numeric_limits<double>::infinity();
+      for (const Option& o : t.options[e]) {
+        if (o.c != c) continue;
+        const double v = o.cost + context_cost(model, h, o, t.onset_s[e]);
+        if (v < best_cost) best_cost = v, best = &o;
+      }
+      if (!best) continue;
+      t.held_at[e][static_cast<std::size_t>(c)] = best_cost;
+      advance(h, *best, score, t.events[e]);
+    }
+  }
   return t;
 }
 

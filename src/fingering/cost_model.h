@@ -110,6 +110,10 @@ struct EventTable {
   std::vector<std::vector<Option>> options;       // per event
   std::vector<std::vector<double>> best_at;       // [event][c] cheapest static cost at c
   std::vector<std::vector<int>> best_option_at;   // [event][c] its index in options, -1 if none
+  // [event][c] what the event costs if the hand has stayed at c since the start: each event
+  // played by its best option at c given the strings still ringing and fingers still down from
+  // the events before it, also at c. The window mode's look-ahead cost (a shape held at c).
+  std::vector<std::vector<double>> held_at;
 };
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s);

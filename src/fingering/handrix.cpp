@@ -61,6 +61,47 @@ HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_si
   return o;
 }
 
+void set_parameter(HandrixOptions& o, std::string_view name, double value) {
+  HandModel& h = o.hand;
+  struct Field {
+    const char* name;
+    double* field;
+  };
+  const Field fields[] = {{"hand_size_mm", &h.hand_size_mm},
+                          {"span_fraction", &h.span_fraction},
+                          {"press_cost", &h.press_cost},
+                          {"barre_cost", &h.barre_cost},
+                          {"barre_per_string", &h.barre_per_string},
+                          {"height_cost_per_cm", &h.height_cost_per_cm},
+                          {"open_in_position_cost", &h.open_in_position_cost},
+                          {"shift_cost_per_cm", &h.shift_cost_per_cm},
+                          {"shift_cost_fixed", &h.shift_cost_fixed},
+                          {"finger_move_cost", &h.finger_move_cost},
+                          {"cut_sustain_cost", &h.cut_sustain_cost},
+                          {"window_decay", &h.window_decay},
+                          {"window_escape_cost", &h.window_escape_cost},
+                          {"chord_tolerance_s", &o.chord_tolerance_s}};
+  for (const Field& f : fields)
+    if (name == f.name) {
+      *f.field = value;
+      return;
+    }
+  if (name == "lookahead") {
+    o.lookahead = static_cast<int>(value);
+    return;
+  }
+  // finger1.alpha .. finger4.m
+  if (name.size() > 8 && name.substr(0, 6) == "finger" && name[6] >= '1' && name[6] <= '4' && name[7] == '.') {
+    FingerParams& p = h.finger[static_cast<std::size_t>(name[6] - '1')];
+    const std::string_view what = name.substr(8);
+    if (what == "alpha") return void(p.alpha = value);
+    if (what == "beta") return void(p.beta = value);
+    if (what == "lambda") return void(p.lambda = value);
+    if (what == "m") return void(p.m = value);
+  }
+  throw InputError("--param: unknown parameter '" + std::string(name) + "'");
+}
+
 namespace {
 
 void check(const HandrixOptions& o) {
@@ -82,6 +123,13 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   // A position that cannot play a look-ahead event counts this much for it (rather than L, so the
   // sums stay comparable when every position fails one event).
   const double unplayable = 1e3;
+  // Per look-ahead event: its best cost anywhere, plus the escape cost.
+  std::vector<double> escape(E);
+  for (std::size_t t = 0; t < E; ++t)
+    escape[t] = std::min(unplayable, *std::min_element(table.held_at[t].begin() + 1, table.held_at[t].end()) +
+                                         options.hand.window_escape_cost);
+  std::vector<double> weight(W, 1.0);
+  for (std::size_t k = 1; k < W; ++k) weight[k] = weight[k - 1] * options.hand.window_decay;
   HandState hand;
   std::vector<double> chi(static_cast<std::size_t>(C + 1));
   std::vector<int> pick(static_cast<std::size_t>(C + 1));
@@ -103,7 +151,8 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
       const auto cs = static_cast<std::size_t>(c);
       if (pick[cs] < 0) continue;
       double sum = chi[cs];
-      for (std::size_t t = T + 1; t < std::min(E, T + W); ++t) sum += std::min(table.best_at[t][cs], unplayable);
+      for (std::size_t t = T + 1; t < std::min(E, T + W); ++t)
+        sum += weight[t - T] * std::min(table.held_at[t][cs], escape[t]);
       if (sum < best) best = sum, best_c = c;
     }
     const Option& o = opts[static_cast<std::size_t>(pick[static_cast<std::size_t>(best_c)])];

@@ -56,15 +56,20 @@ struct HandModel {
                                       {1.3, 1.0, 1.25, 2.0}}};
   double hand_size_mm = 190.0;       // hand length, wrist crease to middle fingertip (adult mean ~190)
   double span_fraction = 0.62;       // widest index-to-little stretch along the neck / hand length
-  double press_cost = 0.25;          // stopping a string at all (an open string costs nothing)
-  double barre_cost = 1.2;           // laying the index flat across strings
+  double press_cost = 0.1;           // stopping a string at all (an open string costs nothing)
+  double barre_cost = 0.5;           // laying the index flat across strings
   double barre_per_string = 0.15;    // ... and for each string it covers
-  double height_cost_per_cm = 0.02;  // the hand sitting up the neck, per cm of the index from the nut
-  double open_in_position_cost = 0.0;  // an open string while the hand is at fret >= 5 (timbre, legato)
+  double height_cost_per_cm = 0.035;  // the hand sitting up the neck, per cm of the index from the nut
+  double open_in_position_cost = 1.0;  // an open string while the hand is at fret >= 5 (timbre, legato)
   double shift_cost_per_cm = 0.10;   // f_wrist: moving the hand along the neck, per cm
-  double shift_cost_fixed = 0.6;     // f_wrist: any shift at all (the hand lifts and lands)
-  double finger_move_cost = 0.15;    // a finger that was down elsewhere moves to a new spot
-  double cut_sustain_cost = 1.5;     // a still-sounding note cut short by a new note on its string
+  double shift_cost_fixed = 0.4;     // f_wrist: any shift at all (the hand lifts and lands)
+  double finger_move_cost = 0.1;     // a finger that was down elsewhere moves to a new spot
+  double cut_sustain_cost = 3.0;     // a still-sounding note cut short by a new note on its string
+  // Window mode: weight of the look-ahead event t is window_decay^(t-T); a look-ahead event
+  // that position c plays badly counts at most its best cost elsewhere + window_escape_cost (the
+  // hand may still shift before it), so a phrase that moves does not drag the hand too early.
+  double window_decay = 1.0;
+  double window_escape_cost = 1.0;
   double large_cost = 1e6;           // L: an impossible assignment
 
   double span_mm() const { return hand_size_mm * span_fraction; }
@@ -72,13 +77,17 @@ struct HandModel {
 
 struct HandrixOptions {
   HandModel hand;
-  int lookahead = 8;              // W: note events read ahead (window mode)
+  int lookahead = 6;              // W: note events read ahead (window mode)
   double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
 
   // Presets: novice prefers the open position, reads little ahead, stretches little; expert reads
   // far ahead, shifts cheaply and is at home high on the neck. `hand_size_mm` overrides the preset's.
   static HandrixOptions preset(Skill skill, std::optional<double> hand_size_mm = std::nullopt);
 };
+
+// Sets one model parameter by its field name ("shift_cost_fixed", "lookahead", "finger2.alpha",
+// ...), for experiments (`guitarist eval --param name=value`). InputError for an unknown name.
+void set_parameter(HandrixOptions& options, std::string_view name, double value);
 
 // Windowed Handrix (method "window").
 Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
