@@ -277,15 +277,18 @@ FingerOutcome solve_finger(const ArmIkJob& job, int f, const glm::dmat3& g, cons
     fab.result = &r;
     fab.Run();
     out.iterations = r.iterations;
-    // The palm's proposal: one more forward pass from the target, unconstrained by the base.
-    std::array<glm::dvec3, 4> fwd = p;
-    fwd[3] = t.tip_world.mm;
-    for (int i = 2; i >= 0; --i) {
-      const auto I = static_cast<std::size_t>(i);
-      fwd[I] = fwd[I + 1] + unit_or(fwd[I] - fwd[I + 1], glm::dvec3(0, 1, 0)) * lengths[I];
-      c.forward(fwd, i);
-    }
-    out.base_proposal = fwd[0];
+    // The palm's proposal (the sub-base step of FABRIK with several end effectors): one more
+    // forward pass from the target, without the base pinned, on the finger's solved shape. The
+    // shape is first relaxed toward a third of its range so that a finger stretched toward an
+    // unreachable target proposes a palm from which it reaches comfortably, not at full stretch.
+    std::array<glm::dvec3, 4> fwd{};
+    FingerChainConstraint shape(s, job.side, f, g, base, t.flat);
+    std::array<double, 4> q = c.q();
+    const std::array<double, 4> relaxed = relaxed_finger(s, job.side, f);
+    for (int k = 1; k < 4; ++k) q[static_cast<std::size_t>(k)] = std::max(q[static_cast<std::size_t>(k)], relaxed[static_cast<std::size_t>(k)]);
+    if (t.flat) q = c.q();
+    shape.place(q, fwd);
+    out.base_proposal = base + (t.tip_world.mm - fwd[3]);
   }
   // Angles -> positions through the same FK the skeleton uses, so the report is the real pose.
   c.place(c.q(), p);
@@ -374,7 +377,8 @@ bool ArmIkJob::Run() const {
     bool all = true;
     for (int f = 0; f < kFingers; ++f) {
       o[static_cast<std::size_t>(f)] = solve_finger(*this, f, fr.wrist_rotation, fr.wrist_mm);
-      if (fingers[static_cast<std::size_t>(f)].goal == FingerGoal::kPress && o[static_cast<std::size_t>(f)].distance > reach_tolerance_mm)
+      if (fingers[static_cast<std::size_t>(f)].goal == FingerGoal::kPress && fingers[static_cast<std::size_t>(f)].weight > 0.0 &&
+          o[static_cast<std::size_t>(f)].distance > reach_tolerance_mm)
         all = false;
     }
     return all;
@@ -385,14 +389,16 @@ bool ArmIkJob::Run() const {
   // to the centroid, the arm follows, the fingers reach again from there.
   while (!reached && out.palm_iterations < palm_iterations) {
     glm::dvec3 sum(0.0);
-    int count = 0;
+    double count = 0.0;
     for (int f = 0; f < kFingers; ++f) {
-      if (fingers[static_cast<std::size_t>(f)].goal != FingerGoal::kPress) continue;
+      const FingerTarget& t = fingers[static_cast<std::size_t>(f)];
+      if (t.goal != FingerGoal::kPress || !(t.weight > 0.0)) continue;
       const glm::dvec3 offset = fr.wrist_rotation * skeleton->joint(finger_joint(side, f, 0)).offset_mm;
-      sum += o[static_cast<std::size_t>(f)].base_proposal - offset;
-      ++count;
+      sum += t.weight * (o[static_cast<std::size_t>(f)].base_proposal - offset);
+      count += t.weight;
     }
-    const glm::dvec3 centroid = sum / static_cast<double>(count);
+    if (count <= 0.0) break;
+    const glm::dvec3 centroid = sum / count;
     solve_arm(*skeleton, side, hand_rotation_world, WorldPoint(centroid), elbow_hint_world, *pose);
     fr = arm_fk(*skeleton, side, *pose);
     ++out.palm_iterations;

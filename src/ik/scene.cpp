@@ -1,7 +1,11 @@
 #include "gtr/ik/scene.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
+
+#include "gtr/ik/arm_ik.h"
 
 namespace gtr::ik {
 
@@ -49,35 +53,61 @@ double Scene::string_height_mm(double y_mm) const {
 
 HandFrame Scene::fretting_hand(double hand_fret, double blend) const {
   const glm::dmat3& m = world_from_fretboard_.linear;
-  const glm::dvec3 xw = m[0], zw = m[2];
-  const double b = deg(hands_.palm_tilt_deg);
-  const glm::dvec3 d = glm::normalize(-xw * std::cos(b) + zw * std::sin(b));
-  const glm::dvec3 p = glm::normalize(-zw * std::cos(b) - xw * std::sin(b));
-  const glm::dvec3 r = glm::cross(p, d);  // left hand: radial = palmar x distal (toward the nut)
-  const glm::dmat3 world_axes(d, r, p);
-  const JointDef& wrist = skeleton_->joint(joint_index(Side::kLeft, kWrist));
-  const double flex = deg(hands_.high_strings_deg + (hands_.low_strings_deg - hands_.high_strings_deg) * blend);
-  HandFrame h;
-  h.rotation = world_axes * glm::transpose(rest_axes(Side::kLeft)) * axis_angle(wrist.dof[1].axis, flex);
+  const glm::dvec3 xw = m[0], yw = m[1], zw = m[2];
   // The knuckle line's middle over the middle of the four frets under the fingers.
   const double lo = std::max(hand_fret, 1.0);
   auto press_y = [&](double f) { return fret_y_mm(f) - 0.25 * (fret_y_mm(f) - fret_y_mm(f - 1.0)); };
   const double yc = 0.5 * (press_y(lo) + press_y(lo + 3.0));
-  const FretboardPoint k(board_->string_x_mm(1, yc) + hands_.knuckle_outside_mm, yc, hands_.knuckle_height_mm);
-  h.wrist = WorldPoint(to_world(k).mm - h.rotation * knuckle_reference(*skeleton_, Side::kLeft));
+  const WorldPoint k = to_world(FretboardPoint(board_->string_x_mm(1, yc) + hands_.knuckle_outside_mm, yc, hands_.knuckle_height_mm));
+  const glm::dvec3 ref = knuckle_reference(*skeleton_, Side::kLeft);
+  const JointDef& wrist = skeleton_->joint(joint_index(Side::kLeft, kWrist));
+  const double flex = deg(hands_.high_strings_deg + (hands_.low_strings_deg - hands_.high_strings_deg) * blend);
+  // The knuckle line parallel to the neck (radial toward the nut); the hand's distal axis is the
+  // one nearest the forearm's line (a straight wrist), found from a first arm solve.
+  const glm::dvec3 r = -yw;
+  auto frame = [&](glm::dvec3 distal) {
+    distal = glm::normalize(distal - glm::dot(distal, r) * r);
+    const glm::dvec3 p = glm::cross(distal, r);  // left hand: palmar = distal x radial
+    return glm::dmat3(distal, r, p) * glm::transpose(rest_axes(Side::kLeft)) * axis_angle(wrist.dof[1].axis, flex);
+  };
+  const double b = deg(hands_.palm_tilt_deg);
+  HandFrame h;
+  h.rotation = frame(-xw * std::cos(b) + zw * std::sin(b));
+  h.wrist = WorldPoint(k.mm - h.rotation * ref);
+  Pose pose;
+  solve_arm(*skeleton_, Side::kLeft, h.rotation, h.wrist, elbow_hint(Side::kLeft), pose);
+  const auto js = static_cast<std::size_t>(joint_index(Side::kLeft, kShoulder));
+  const glm::dvec3 elbow = skeleton_->shoulder_world(Side::kLeft).mm +
+                           skeleton_->local_rotation(joint_index(Side::kLeft, kShoulder), pose.q[js]) *
+                               skeleton_->joint(joint_index(Side::kLeft, kElbow)).offset_mm;
+  h.rotation = frame(k.mm - elbow);
+  h.wrist = WorldPoint(k.mm - h.rotation * ref);
   return h;
 }
 
 HandFrame Scene::plucking_hand() const {
   const glm::dmat3& m = world_from_fretboard_.linear;
   const glm::dvec3 xw = m[0], yw = m[1], zw = m[2];
-  const glm::dvec3 d = glm::normalize(xw + 0.25 * yw);  // toward string 1, a little toward the bridge
-  const glm::dvec3 p = glm::normalize(-zw - glm::dot(-zw, d) * d);
-  const glm::dvec3 r = glm::cross(d, p);  // right hand: radial = distal x palmar (toward the nut)
+  const glm::dvec3 p = -zw;  // the palm faces the strings
+  const WorldPoint k = to_world(FretboardPoint(hands_.pluck_knuckle_x_mm, pluck_y_mm() - 5.0, hands_.pluck_knuckle_height_mm));
+  const glm::dvec3 ref = knuckle_reference(*skeleton_, Side::kRight);
+  auto frame = [&](glm::dvec3 distal) {
+    distal = glm::normalize(distal - glm::dot(distal, p) * p);
+    const glm::dvec3 r = glm::cross(distal, p);  // right hand: radial = distal x palmar
+    return glm::dmat3(distal, r, p) * glm::transpose(rest_axes(Side::kRight));
+  };
   HandFrame h;
-  h.rotation = glm::dmat3(d, r, p) * glm::transpose(rest_axes(Side::kRight));
-  const FretboardPoint k(hands_.pluck_knuckle_x_mm, pluck_y_mm() - 5.0, hands_.pluck_knuckle_height_mm);
-  h.wrist = WorldPoint(to_world(k).mm - h.rotation * knuckle_reference(*skeleton_, Side::kRight));
+  h.rotation = frame(xw + 0.25 * yw);  // toward string 1, a little toward the bridge
+  h.wrist = WorldPoint(k.mm - h.rotation * ref);
+  // Then the distal axis nearest the forearm's line (a straight wrist), from a first arm solve.
+  Pose pose;
+  solve_arm(*skeleton_, Side::kRight, h.rotation, h.wrist, elbow_hint(Side::kRight), pose);
+  const auto js = static_cast<std::size_t>(joint_index(Side::kRight, kShoulder));
+  const glm::dvec3 elbow = skeleton_->shoulder_world(Side::kRight).mm +
+                           skeleton_->local_rotation(joint_index(Side::kRight, kShoulder), pose.q[js]) *
+                               skeleton_->joint(joint_index(Side::kRight, kElbow)).offset_mm;
+  h.rotation = frame(k.mm - elbow);
+  h.wrist = WorldPoint(k.mm - h.rotation * ref);
   return h;
 }
 

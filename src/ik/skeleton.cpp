@@ -24,8 +24,9 @@ constexpr std::array<std::array<double, 4>, kFingers> kBuchholz{{
     {0.336, 0.259, 0.165, 0.107},
     {0.295, 0.206, 0.117, 0.093},
 }};
-// Where each MCP sits across the palm (toward the thumb, fraction of hand length).
-constexpr std::array<double, kFingers> kMcpRadial{0.0, 0.115, 0.035, -0.045, -0.120};
+// Where each MCP sits across the palm (toward the thumb, fraction of hand length): index to little
+// about 0.32 L apart, the knuckle breadth (~0.45 L) less one finger width.
+constexpr std::array<double, kFingers> kMcpRadial{0.0, 0.165, 0.055, -0.055, -0.160};
 const char* kFingerNames[kFingers] = {"Thumb", "Index", "Middle", "Ring", "Little"};
 
 // Mirror in the sagittal plane: positions flip x; rotation axes are pseudo-vectors and flip y, z,

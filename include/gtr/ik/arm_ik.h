@@ -36,6 +36,7 @@ struct FingerTarget {
   FingerGoal goal = FingerGoal::kRelaxed;
   WorldPoint tip_world;  // the fingertip pad centre's goal (world, mm)
   bool flat = false;     // barre: PIP (and so DIP) held within a few degrees of straight
+  double weight = 1.0;   // kPress: its share in the palm's centroid (0..1; ramps keep the palm smooth)
 };
 
 struct FingerSolve {

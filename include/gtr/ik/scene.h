@@ -30,8 +30,8 @@ struct HandFrame {
 
 struct HandPlacement {
   // Fretting hand: its knuckle (MCP) line, relative to the board.
-  double knuckle_height_mm = 24.0;    // above the board (fretboard z)
-  double knuckle_outside_mm = 22.0;   // beyond string 1 (fretboard x past string 1)
+  double knuckle_height_mm = 30.0;    // above the board (fretboard z)
+  double knuckle_outside_mm = 20.0;   // beyond string 1 (fretboard x past string 1)
   double palm_tilt_deg = 30.0;        // the hand's distal axis rises this much out of the board plane
   // Wrist flexion(+)/extension(-) blended from the strings played (the design's heuristic):
   // `high_strings_deg` when only string 1 is played, `low_strings_deg` when only string 6.

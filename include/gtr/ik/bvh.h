@@ -1,0 +1,50 @@
+// BVH export of the animation (the Biovision Hierarchy format animators and Blender's importer
+// read): HIERARCHY with every joint of both arms and hands (OFFSETs from the rest pose, CHANNELS),
+// then MOTION with one frame per 1/fps.
+//
+// Units are millimetres (in Blender's BVH import set Scale to 0.001 for metres); the world frame is
+// Y up, as BVH expects (frames.h: +x the player's left, +z forward). The root (Chest) has six
+// channels (position then Zrotation Xrotation Yrotation), every other joint three rotations in the
+// order "Zrotation Xrotation Yrotation": R_local = Rz Rx Ry, in degrees, exactly the skeleton's local
+// rotation (skeleton.h), so Blender shows the pose the solver computed.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gtr/ik/motion.h"
+#include "gtr/ik/skeleton.h"
+
+namespace gtr::ik {
+
+// The whole animation as BVH text: frames at t = k / fps for k = 0 .. ceil(duration * fps).
+std::string bvh_text(const Motion& motion, double fps = 60.0);
+// The same, written through gtr::write_file_atomically (throws InputError naming the path).
+void write_bvh(const std::string& path, const Motion& motion, double fps = 60.0);
+// One frame's channel values (the MOTION line) of a pose, in HIERARCHY order.
+std::vector<double> bvh_channels(const Skeleton& skeleton, const Pose& pose);
+
+// A parsed BVH file (enough of the format to check what we write and to read others' files).
+struct BvhJoint {
+  std::string name;
+  int parent = -1;
+  glm::dvec3 offset{0.0};
+  std::vector<std::string> channels;  // e.g. "Xposition", "Zrotation"
+  bool end_site = false;              // an End Site (no channels)
+};
+struct BvhDocument {
+  std::vector<BvhJoint> joints;  // in file order; End Sites included with end_site = true
+  int frame_count = 0;
+  double frame_time_s = 0.0;
+  std::vector<std::vector<double>> frames;  // frame_count rows of all channels
+  int channel_count() const;
+};
+// Throws gtr::InputError naming `source` and the line of the first problem.
+BvhDocument parse_bvh(std::string_view text, const std::string& source);
+// World positions of every joint (End Sites included) in one frame of a parsed document.
+std::vector<glm::dvec3> bvh_forward_kinematics(const BvhDocument& doc, int frame);
+
+}  // namespace gtr::ik

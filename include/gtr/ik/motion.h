@@ -1,0 +1,170 @@
+// Motion over time: both arms and hands of the seated player, from a Score and its fingering Plan.
+//
+// Built once (it schedules hand shifts, finger presses and plucking strokes), then queried:
+// `pose(t)` for any t solves both arms with FABRIK (arm_ik.h) for the targets at t, with constant
+// memory per query (nothing is allocated; the same t always gives the same pose). The schedule:
+//  - Hand shifts follow a minimum-jerk path, timed to arrive `press_s + press_lead_s` before the
+//    next event but never faster than `hand_speed_mm_s` / `hand_accel_mm_s2` allow; if there is not
+//    enough time the hand leaves right after the previous onset and arrives late, and the fingers
+//    press late — the pose shows where they really are.
+//  - A fretting finger hovers over its next target (anticipation), presses in `press_s` (minimum
+//    jerk) so that it is down `press_lead_s` before the onset, holds until the note ends (or until
+//    the finger or the hand is needed elsewhere), and lifts in `lift_s`. Idle fingers hover over
+//    their home fret (one finger per fret from the hand position).
+//  - Collisions: fingertips (radius `fingertip_radius_mm`) on neighbouring strings may not overlap;
+//    the finger on the lower-pitched string (higher string number) gives way toward the nut,
+//    staying inside its fret. A barre (plan's `barre`) lays the index flat across its strings.
+//  - Plucking: the thumb takes the strings the plan gives it, i m a the others (if the plan gives
+//    one treble finger two strings of a chord, they are spread over i m a from the lowest string);
+//    each pluck is a minimum-jerk stroke across the string whose midpoint crosses it exactly at the
+//    onset. One finger given several strings of one chord sweeps them in order (a strum).
+//
+// `contact(t)` and `crossings(t0, t1)` measure the posed fingertips, not the plan: the perform stage
+// decides from them what sounds. Times in seconds, lengths in mm, fretboard frame of guitar.h.
+// Thread safety: const queries may run concurrently from several threads.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+#include "gtr/fingering/plan.h"
+#include "gtr/ik/arm_ik.h"
+#include "gtr/ik/scene.h"
+#include "gtr/ik/skeleton.h"
+
+namespace gtr::ik {
+
+struct MotionOptions {
+  double press_s = 0.030;          // hover -> pressed
+  double press_lead_s = 0.010;     // pressed this long before the onset
+  double lift_s = 0.025;           // pressed -> hover after the note
+  double hover_mm = 8.0;           // fingertip pad above its string while hovering
+  double fingertip_radius_mm = 6.0;  // pad radius: the chain's tip is the pad centre
+  double fret_height_mm = 1.2;     // a pressed string touches the fret wire at this height
+  double press_tolerance_mm = 0.6; // pad within this of the wire height counts as pressing
+  double hand_speed_mm_s = 1500.0;
+  double hand_accel_mm_s2 = 40000.0;
+  double min_shift_s = 0.060;
+  double finger_speed_mm_s = 1500.0;  // fastest fingertip transit between hover points
+  double stroke_s = 0.040;            // one pluck stroke; it crosses the string at its midpoint
+  double stroke_half_width_mm = 6.0;  // stroke starts/ends this far either side of the string
+  double approach_s = 0.120;          // plucking finger: rest -> stroke start, stroke end -> rest
+  double strum_spread_s = 0.008;      // one finger sweeping several strings: about this apart
+};
+
+enum class PressState { kNone, kTouching, kPressing };
+
+// What the fretting hand does to one string at time t.
+struct StringContact {
+  int finger = 0;                   // 1 index .. 4 little; 0 = no finger on this string
+  int fret = 0;                     // the fret space the fingertip is in (counted from the capo)
+  PressState state = PressState::kNone;
+  double target_distance_mm = -1.0; // fingertip to its planned target on this string; -1 if none
+};
+
+struct Contact {
+  double time_s = 0.0;
+  std::array<StringContact, kStrings> strings{};  // index 0 = string 1
+};
+
+// A plucking finger crossing a string.
+struct Crossing {
+  int string = 0;         // 1..6
+  char finger = 'i';      // p i m a
+  double time_s = 0.0;    // when the fingertip crossed the string's line
+  double depth_mm = 0.0;  // how far below the string's height the pad centre passed (>= 0 = touched it)
+};
+
+struct Crossings {
+  static constexpr int kMax = 32;  // per query; query shorter windows for dense music
+  std::array<Crossing, kMax> items{};
+  int count = 0;
+};
+
+struct MotionFrame {
+  double time_s = 0.0;
+  Pose pose;
+  PoseState state;                    // forward kinematics of `pose` (world frame)
+  std::array<ArmSolve, 2> solve{};    // [Side]: per finger where it is and how far from its target
+  std::array<std::array<FingerTarget, kFingers>, 2> targets{};  // what each finger aimed at
+};
+
+class Motion {
+ public:
+  Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body = {},
+         const MotionOptions& options = {}, const GuitarPlacement& guitar = {}, const HandPlacement& hands = {});
+  Motion(const Motion&) = delete;  // holds a Scene that points into itself
+  Motion& operator=(const Motion&) = delete;
+
+  const Skeleton& skeleton() const { return skeleton_; }
+  const Scene& scene() const { return scene_; }
+  const MotionOptions& options() const { return options_; }
+  double duration_s() const { return duration_s_; }
+
+  void pose(double t, MotionFrame& out) const;
+  MotionFrame pose(double t) const {
+    MotionFrame f;
+    pose(t, f);
+    return f;
+  }
+  Contact contact(double t) const;
+  Contact contact(const MotionFrame& frame) const;
+  // Strings the plucking fingers cross in [t0, t1), measured on the posed fingertips at the planned
+  // strokes (a finger that never gets to its string crosses nothing).
+  Crossings crossings(double t0, double t1) const;
+
+  // The planned fretted targets (for tests and reports): finger, string, fret, onset.
+  struct FretTarget {
+    int finger, string, fret;
+    double onset_s, end_s;
+    bool barre;
+    double hand_fret, blend;  // the hand position planned for its event
+  };
+  const std::vector<FretTarget>& fret_targets() const { return fret_targets_; }
+  // Fretboard point of a planned press (after collision adjustment), pad centre.
+  FretboardPoint press_point(std::size_t target) const;
+  // The fretting hand's frame at time t (during shifts, on its minimum-jerk path).
+  HandFrame fretting_hand_at(double t) const;
+
+ private:
+  struct HandKey {
+    double t0, t1;   // minimum-jerk from (fret0, blend0) at t0 to (fret1, blend1) at t1
+    double fret0, fret1, blend0, blend1;
+  };
+  struct Press {
+    int finger, string, fret;
+    bool barre;
+    double x_mm, y_mm;  // press point on the board (collision-adjusted)
+    double press_start, pressed_at, release_start, release_end;
+    double onset, end;
+  };
+  struct Stroke {
+    int finger;  // 0 thumb, 1 i, 2 m, 3 a
+    std::array<int, kStrings> strings{};
+    int string_count = 0;
+    double start, end;          // the stroke's own motion
+    double x0, x1, y, z;        // fretboard: across x0 -> x1 at (y, z)
+    std::array<double, kStrings> cross_time{};
+  };
+
+  void hand_at(double t, double& fret, double& blend) const;
+  FingerTarget fretting_target(int finger, double t, double hand_fret) const;
+  FingerTarget plucking_target(int finger, double t) const;
+
+  Skeleton skeleton_;
+  const Fretboard* board_;
+  Scene scene_;
+  MotionOptions options_;
+  double duration_s_ = 0.0;
+  std::vector<HandKey> hand_;
+  std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
+  std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
+  std::vector<FretTarget> fret_targets_;
+  std::vector<std::pair<int, std::size_t>> fret_target_press_;  // (finger, index in presses_)
+  std::array<glm::dvec3, kFingers> pluck_rest_fretboard_{};       // relaxed right fingertips
+  HandFrame plucking_hand_;
+};
+
+}  // namespace gtr::ik

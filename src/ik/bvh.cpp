@@ -1,0 +1,232 @@
+#include "gtr/ik/bvh.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
+
+namespace gtr::ik {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.6f", std::abs(v) < 5e-7 ? 0.0 : v);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+std::vector<std::vector<int>> children_of(const Skeleton& s) {
+  std::vector<std::vector<int>> c(kJoints);
+  for (int j = 1; j < kJoints; ++j) c[static_cast<std::size_t>(s.joint(j).parent)].push_back(j);
+  return c;
+}
+
+void write_joint(const Skeleton& s, const std::vector<std::vector<int>>& children, int j, int depth, std::string& out) {
+  const std::string pad(static_cast<std::size_t>(2 * depth), ' ');
+  const JointDef& d = s.joint(j);
+  glm::dvec3 offset = j == 0 ? s.chest_world_mm() : d.offset_mm;
+  out += pad + (j == 0 ? "ROOT " : "JOINT ") + d.name + "\n" + pad + "{\n" + pad + "  OFFSET ";
+  for (int k = 0; k < 3; ++k) {
+    append_number(out, offset[k]);
+    out += k < 2 ? " " : "\n";
+  }
+  out += pad + (j == 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                       : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+  for (int c : children[static_cast<std::size_t>(j)]) write_joint(s, children, c, depth + 1, out);
+  if (d.has_tip) {
+    const glm::dvec3 tip = d.bone_dir * d.bone_length_mm;
+    out += pad + "  End Site\n" + pad + "  {\n" + pad + "    OFFSET ";
+    for (int k = 0; k < 3; ++k) {
+      append_number(out, tip[k]);
+      out += k < 2 ? " " : "\n";
+    }
+    out += pad + "  }\n";
+  }
+  out += pad + "}\n";
+}
+
+// Joints in HIERARCHY (depth-first) order.
+void order(const std::vector<std::vector<int>>& children, int j, std::vector<int>& out) {
+  out.push_back(j);
+  for (int c : children[static_cast<std::size_t>(j)]) order(children, c, out);
+}
+
+}  // namespace
+
+std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose) {
+  std::vector<int> seq;
+  order(children_of(s), 0, seq);
+  std::vector<double> v;
+  v.reserve(3 + 3 * kJoints);
+  for (int j : seq) {
+    if (j == 0) {
+      v.insert(v.end(), {0.0, 0.0, 0.0});  // the chest does not move; its OFFSET places it
+    }
+    const glm::dvec3 e = to_euler_zxy(s.local_rotation(j, pose.q[static_cast<std::size_t>(j)]));
+    v.insert(v.end(), {e.x * kRadToDeg, e.y * kRadToDeg, e.z * kRadToDeg});
+  }
+  return v;
+}
+
+std::string bvh_text(const Motion& motion, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError("--fps: must be a positive number");
+  const Skeleton& s = motion.skeleton();
+  std::string out = "HIERARCHY\n";
+  write_joint(s, children_of(s), 0, 0, out);
+  const int frames = static_cast<int>(std::ceil(motion.duration_s() * fps)) + 1;
+  out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
+  append_number(out, 1.0 / fps);
+  out += "\n";
+  MotionFrame f;
+  for (int k = 0; k < frames; ++k) {
+    motion.pose(k / fps, f);
+    const auto ch = bvh_channels(s, f.pose);
+    for (std::size_t i = 0; i < ch.size(); ++i) {
+      if (i) out += ' ';
+      append_number(out, ch[i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_bvh(const std::string& path, const Motion& motion, double fps) { write_file_atomically(path, bvh_text(motion, fps)); }
+
+int BvhDocument::channel_count() const {
+  int n = 0;
+  for (const auto& j : joints) n += static_cast<int>(j.channels.size());
+  return n;
+}
+
+BvhDocument parse_bvh(std::string_view text, const std::string& source) {
+  BvhDocument doc;
+  std::size_t pos = 0, line = 1;
+  auto skip_space = [&] {
+    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) {
+      if (text[pos] == '\n') ++line;
+      ++pos;
+    }
+  };
+  auto token = [&]() -> std::string_view {
+    skip_space();
+    const std::size_t b = pos;
+    while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
+    return text.substr(b, pos - b);
+  };
+  auto fail = [&](const std::string& what) { return InputError::at_line(source, line, what); };
+  auto expect = [&](std::string_view want) {
+    const auto t = token();
+    if (t != want) throw fail("expected '" + std::string(want) + "', found '" + std::string(t) + "'");
+  };
+  auto number = [&]() {
+    const auto t = token();
+    double v = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size()) throw fail("expected a number, found '" + std::string(t) + "'");
+    return v;
+  };
+  expect("HIERARCHY");
+  std::vector<int> stack;
+  auto t = token();
+  if (t != "ROOT") throw fail("expected 'ROOT', found '" + std::string(t) + "'");
+  for (;;) {
+    // At a ROOT/JOINT/End keyword.
+    BvhJoint j;
+    j.parent = stack.empty() ? -1 : stack.back();
+    if (t == "End") {
+      expect("Site");
+      j.end_site = true;
+      j.name = doc.joints[static_cast<std::size_t>(j.parent)].name + "_End";
+    } else {
+      j.name = std::string(token());
+      if (j.name.empty()) throw fail("joint without a name");
+    }
+    expect("{");
+    expect("OFFSET");
+    for (int k = 0; k < 3; ++k) j.offset[k] = number();
+    if (!j.end_site) {
+      expect("CHANNELS");
+      const double n = number();
+      if (n < 0 || n > 6 || n != std::floor(n)) throw fail("bad channel count");
+      for (int k = 0; k < static_cast<int>(n); ++k) {
+        const std::string c(token());
+        static const char* kKnown[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+        if (std::none_of(std::begin(kKnown), std::end(kKnown), [&](const char* k2) { return c == k2; })) throw fail("unknown channel '" + c + "'");
+        j.channels.push_back(c);
+      }
+    }
+    doc.joints.push_back(j);
+    stack.push_back(static_cast<int>(doc.joints.size()) - 1);
+    // Children or closing braces.
+    for (;;) {
+      t = token();
+      if (t == "}") {
+        stack.pop_back();
+        if (stack.empty()) break;
+        continue;
+      }
+      if (t == "JOINT" || t == "End") break;
+      throw fail("expected JOINT, End Site or '}', found '" + std::string(t) + "'");
+    }
+    if (stack.empty()) break;
+  }
+  expect("MOTION");
+  expect("Frames:");
+  const double frames = number();
+  if (frames < 0 || frames != std::floor(frames)) throw fail("bad frame count");
+  doc.frame_count = static_cast<int>(frames);
+  expect("Frame");
+  expect("Time:");
+  doc.frame_time_s = number();
+  if (!(doc.frame_time_s > 0)) throw fail("frame time must be positive");
+  const int channels = doc.channel_count();
+  doc.frames.reserve(static_cast<std::size_t>(doc.frame_count));
+  for (int f = 0; f < doc.frame_count; ++f) {
+    std::vector<double> row(static_cast<std::size_t>(channels));
+    for (double& v : row) v = number();
+    doc.frames.push_back(std::move(row));
+  }
+  skip_space();
+  if (pos != text.size()) throw fail("unexpected text after the last frame");
+  return doc;
+}
+
+std::vector<glm::dvec3> bvh_forward_kinematics(const BvhDocument& doc, int frame) {
+  const auto& row = doc.frames.at(static_cast<std::size_t>(frame));
+  std::vector<glm::dvec3> pos(doc.joints.size());
+  std::vector<glm::dmat3> rot(doc.joints.size(), glm::dmat3(1.0));
+  std::size_t c = 0;
+  for (std::size_t j = 0; j < doc.joints.size(); ++j) {
+    const BvhJoint& J = doc.joints[j];
+    glm::dvec3 translate(0.0);
+    glm::dmat3 local(1.0);
+    for (const auto& name : J.channels) {
+      const double v = row[c++];
+      if (name == "Xposition") translate.x = v;
+      else if (name == "Yposition") translate.y = v;
+      else if (name == "Zposition") translate.z = v;
+      else {
+        const glm::dvec3 axis = name == "Xrotation" ? glm::dvec3(1, 0, 0) : name == "Yrotation" ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+        local = local * axis_angle(axis, v / kRadToDeg);
+      }
+    }
+    if (J.parent < 0) {
+      pos[j] = J.offset + translate;
+      rot[j] = local;
+    } else {
+      const auto p = static_cast<std::size_t>(J.parent);
+      pos[j] = pos[p] + rot[p] * (J.offset + translate);
+      rot[j] = rot[p] * local;
+    }
+  }
+  return pos;
+}
+
+}  // namespace gtr::ik

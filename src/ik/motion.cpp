@@ -1,0 +1,503 @@
+#include "gtr/ik/motion.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gtr::ik {
+
+namespace {
+
+// Minimum-jerk profile (Flash & Hogan 1985): s(0)=0, s(1)=1, zero velocity and acceleration at
+// both ends; s(1/2) = 1/2 exactly, which puts a stroke's string crossing at its midpoint.
+double min_jerk(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+// Inverse of min_jerk by bisection (it is monotone).
+double min_jerk_inverse(double s) {
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (min_jerk(mid) < s ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+// Peak speed of a minimum-jerk move of length D over T is 1.875 D/T, peak acceleration 5.774 D/T^2.
+double shift_duration(double d_mm, const MotionOptions& o) {
+  return std::max({o.min_shift_s, 1.875 * d_mm / o.hand_speed_mm_s, std::sqrt(5.774 * d_mm / o.hand_accel_mm_s2)});
+}
+
+glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a + (b - a) * s; }
+
+}  // namespace
+
+Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
+               const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
+    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options) {
+  const MotionOptions& o = options_;
+  const auto events = fingering::group_events(score);
+  const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
+  for (std::size_t i = 0; i < n_notes; ++i)
+    duration_s_ = std::max(duration_s_, score.notes[i].onset_s + score.notes[i].duration_s);
+  duration_s_ = std::max(duration_s_, score.length_s);
+
+  // --- Hand shifts -------------------------------------------------------------------------
+  double cur_fret = -1.0, cur_blend = 0.5, prev_onset = -1e9;
+  std::vector<double> event_arrival(events.size(), -1e9);
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const double onset = score.notes[events[e][0]].onset_s;
+    int hp = 0, s_hi = 7, s_lo = 0;
+    for (std::size_t idx : events[e]) {
+      if (idx >= n_notes) continue;
+      const auto& f = plan.notes[idx];
+      if (f.fret <= 0) continue;
+      if (hp == 0) hp = std::max(1, f.hand_position);
+      s_hi = std::min(s_hi, f.string);
+      s_lo = std::max(s_lo, f.string);
+    }
+    if (hp == 0) {  // open strings only: the hand stays
+      prev_onset = onset;
+      continue;
+    }
+    const double blend = std::clamp((s_hi + s_lo - 2) / 10.0, 0.0, 1.0);
+    if (cur_fret < 0) {
+      cur_fret = hp;
+      cur_blend = blend;
+      hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
+    } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
+      const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
+      const double T = shift_duration(d, o);
+      double arrive = onset - o.press_lead_s - o.press_s;
+      double start = arrive - T;
+      const double earliest = std::max(prev_onset + 0.02, hand_.back().t1);
+      if (start < earliest) {
+        start = earliest;
+        arrive = start + T;  // late: the fingers will press late
+      }
+      hand_.push_back({start, arrive, cur_fret, static_cast<double>(hp), cur_blend, blend});
+      cur_fret = hp;
+      cur_blend = blend;
+    }
+    event_arrival[e] = hand_.back().t1;
+    prev_onset = onset;
+  }
+  if (hand_.empty()) hand_.push_back({-1e9, -1e9, 1.0, 1.0, 0.5, 0.5});
+
+  // --- Fretting presses ---------------------------------------------------------------------
+  const double r = o.fingertip_radius_mm;
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const double onset = score.notes[events[e][0]].onset_s;
+    std::vector<std::pair<int, std::size_t>> in_event;  // (finger, index in presses_)
+    double cur_hand_fret = 1.0, cur_hand_blend = 0.5;
+    hand_at(std::max(onset, event_arrival[e]), cur_hand_fret, cur_hand_blend);  // once arrived
+    int barre_fret = -1, barre_string = 0;
+    for (std::size_t idx : events[e]) {
+      if (idx >= n_notes) continue;
+      const auto& f = plan.notes[idx];
+      if (f.barre && f.fret > 0 && (f.finger == 1 || f.finger == 0) && f.string > barre_string) {
+        barre_fret = f.fret;
+        barre_string = f.string;
+      }
+    }
+    for (std::size_t idx : events[e]) {
+      if (idx >= n_notes) continue;
+      const auto& f = plan.notes[idx];
+      if (f.fret <= 0) continue;
+      int finger = f.finger;
+      if (finger < 1 || finger > 4) finger = std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
+      const bool barre = f.barre && f.fret == barre_fret && finger == 1;
+      const Note& note = score.notes[idx];
+      fret_targets_.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, cur_hand_fret, cur_hand_blend});
+      // A barre is one press of the index, its tip on the barre's lowest-pitched string.
+      if (barre) {
+        auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
+          return p.first == 1 && presses_[1][p.second].barre;
+        });
+        if (it != in_event.end()) {
+          Press& b = presses_[1][it->second];
+          b.end = std::max(b.end, note.onset_s + note.duration_s);
+          fret_target_press_.push_back(*it);
+          continue;
+        }
+      }
+      const int string = barre ? barre_string : f.string;
+      const Vec2mm pp = board.press_point(string, f.fret);
+      Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
+      p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + o.press_s);
+      p.press_start = p.pressed_at - o.press_s;
+      presses_[static_cast<std::size_t>(finger)].push_back(p);
+      in_event.emplace_back(finger, presses_[static_cast<std::size_t>(finger)].size() - 1);
+      fret_target_press_.push_back(in_event.back());
+    }
+    // Collisions: pads on neighbouring strings may not overlap; the lower-pitched string's finger
+    // gives way toward the nut, inside its own fret. High strings first, so shifts cascade.
+    std::sort(in_event.begin(), in_event.end(), [&](auto& a, auto& b) {
+      return presses_[static_cast<std::size_t>(a.first)][a.second].string < presses_[static_cast<std::size_t>(b.first)][b.second].string;
+    });
+    for (std::size_t a = 0; a < in_event.size(); ++a)
+      for (std::size_t b = a + 1; b < in_event.size(); ++b) {
+        const Press& hi = presses_[static_cast<std::size_t>(in_event[a].first)][in_event[a].second];
+        Press& lo = presses_[static_cast<std::size_t>(in_event[b].first)][in_event[b].second];
+        if (hi.finger == lo.finger || lo.string - hi.string != 1) continue;
+        const double dx = std::abs(hi.x_mm - lo.x_mm), dy = hi.y_mm - lo.y_mm;
+        if (dx * dx + dy * dy >= 4 * r * r) continue;
+        const double need = std::sqrt(std::max(0.0, 4 * r * r - dx * dx));
+        const double floor_y = scene_.fret_y_mm(lo.fret - 1) + 1.0;
+        lo.y_mm = std::max(floor_y, std::min(lo.y_mm, hi.y_mm - need));
+        lo.x_mm = board.string_x_mm(lo.string, lo.y_mm);
+      }
+  }
+  for (auto& list : presses_) {
+    std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
+  }
+  // fret_target_press_ indices were taken before sorting: rebuild them by matching.
+  for (std::size_t i = 0; i < fret_targets_.size(); ++i) {
+    const FretTarget& t = fret_targets_[i];
+    const auto& list = presses_[static_cast<std::size_t>(t.finger)];
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (list[k].onset == t.onset_s && list[k].fret == t.fret && (list[k].string == t.string || (list[k].barre && t.barre))) {
+        fret_target_press_[i] = {t.finger, k};
+        break;
+      }
+  }
+  for (auto& list : presses_)
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      Press& p = list[k];
+      p.release_start = std::max(p.end, p.pressed_at);
+      p.release_end = p.release_start + o.lift_s;
+      // The hand leaving, or the same finger needed next, cuts the note short.
+      for (const HandKey& h : hand_)
+        if (h.t0 > p.onset && h.t0 < p.release_end) {
+          p.release_end = std::max(p.pressed_at + 0.005, h.t0);
+          break;
+        }
+      if (k + 1 < list.size()) p.release_end = std::min(p.release_end, std::max(p.pressed_at + 0.005, list[k + 1].press_start - 0.02));
+      p.release_start = std::clamp(p.release_end - o.lift_s, p.pressed_at, p.release_end);
+    }
+
+  // --- Plucking strokes ---------------------------------------------------------------------
+  const double py = scene_.pluck_y_mm();
+  for (const auto& ev : events) {
+    const double onset = score.notes[ev[0]].onset_s;
+    std::vector<int> thumb, treble;
+    std::array<int, 4> treble_finger_count{};
+    for (std::size_t idx : ev) {
+      if (idx >= n_notes) continue;
+      const auto& f = plan.notes[idx];
+      if (f.pluck == fingering::PluckFinger::kThumb) {
+        thumb.push_back(f.string);
+      } else {
+        treble.push_back(f.string);
+        const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
+        ++treble_finger_count[static_cast<std::size_t>(k)];
+      }
+    }
+    std::vector<std::pair<int, std::vector<int>>> groups;  // (finger, strings in crossing order)
+    if (!thumb.empty()) {
+      std::sort(thumb.begin(), thumb.end(), std::greater<>());  // the thumb moves toward string 1
+      groups.push_back({0, thumb});
+    }
+    if (!treble.empty()) {
+      const bool distinct = *std::max_element(treble_finger_count.begin(), treble_finger_count.end()) <= 1;
+      if (distinct) {
+        for (std::size_t idx : ev) {
+          if (idx >= n_notes) continue;
+          const auto& f = plan.notes[idx];
+          if (f.pluck == fingering::PluckFinger::kThumb) continue;
+          const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
+          groups.push_back({k, {f.string}});
+        }
+      } else {
+        std::sort(treble.begin(), treble.end(), std::greater<>());  // i on the lowest treble string
+        for (std::size_t k = 0; k < treble.size(); ++k) {
+          const int finger = static_cast<int>(std::min<std::size_t>(k, 2)) + 1;
+          if (k < 3) groups.push_back({finger, {treble[k]}});
+          else groups.back().second.insert(groups.back().second.begin(), treble[k]);
+        }
+        for (auto& g : groups)
+          if (g.first > 0) std::sort(g.second.begin(), g.second.end());  // i m a move toward string 6
+      }
+    }
+    for (auto& [finger, strings] : groups) {
+      Stroke s{};
+      s.finger = finger;
+      s.y = finger == 0 ? py - 20.0 : py;
+      s.z = scene_.string_height_mm(s.y);
+      const double dir = finger == 0 ? 1.0 : -1.0;  // thumb toward string 1 (+x), fingers toward string 6
+      const double A = o.stroke_half_width_mm;
+      s.x0 = board.string_x_mm(strings.front(), s.y) - dir * A;
+      s.x1 = board.string_x_mm(strings.back(), s.y) + dir * A;
+      s.string_count = static_cast<int>(std::min<std::size_t>(strings.size(), kStrings));
+      std::array<double, kStrings> tau{};
+      for (int j = 0; j < s.string_count; ++j) {
+        s.strings[static_cast<std::size_t>(j)] = strings[static_cast<std::size_t>(j)];
+        const double xs = board.string_x_mm(strings[static_cast<std::size_t>(j)], s.y);
+        tau[static_cast<std::size_t>(j)] = min_jerk_inverse((xs - s.x0) / (s.x1 - s.x0));
+      }
+      double T = o.stroke_s;
+      if (s.string_count > 1) {
+        const double span = tau[static_cast<std::size_t>(s.string_count - 1)] - tau[0];
+        T = std::max(T, (s.string_count - 1) * o.strum_spread_s / span);
+      }
+      s.start = onset - tau[0] * T;  // the first string is crossed at the onset
+      s.end = s.start + T;
+      for (int j = 0; j < s.string_count; ++j) s.cross_time[static_cast<std::size_t>(j)] = s.start + tau[static_cast<std::size_t>(j)] * T;
+      strokes_[static_cast<std::size_t>(finger)].push_back(s);
+    }
+  }
+  for (auto& list : strokes_)
+    std::stable_sort(list.begin(), list.end(), [](const Stroke& a, const Stroke& b) { return a.start < b.start; });
+
+  // The plucking hand stays put; its relaxed fingertips are where strokes start from and end at.
+  plucking_hand_ = scene_.plucking_hand();
+  Pose rest;
+  solve_arm(skeleton_, Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, scene_.elbow_hint(Side::kRight), rest);
+  skeleton_.relax_fingers(rest, Side::kRight);
+  PoseState st;
+  skeleton_.forward(rest, st);
+  for (int f = 0; f < kFingers; ++f)
+    pluck_rest_fretboard_[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+}
+
+FretboardPoint Motion::press_point(std::size_t target) const {
+  const auto [finger, k] = fret_target_press_[target];
+  const Press& p = presses_[static_cast<std::size_t>(finger)][k];
+  return FretboardPoint(p.x_mm, p.y_mm, options_.fret_height_mm + options_.fingertip_radius_mm);
+}
+
+HandFrame Motion::fretting_hand_at(double t) const {
+  double fret, blend;
+  hand_at(t, fret, blend);
+  return scene_.fretting_hand(fret, blend);
+}
+
+void Motion::hand_at(double t, double& fret, double& blend) const {
+  auto it = std::upper_bound(hand_.begin(), hand_.end(), t, [](double v, const HandKey& k) { return v < k.t0; });
+  if (it == hand_.begin()) {
+    fret = hand_.front().fret0;
+    blend = hand_.front().blend0;
+    return;
+  }
+  const HandKey& k = *(it - 1);
+  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
+  fret = k.fret0 + (k.fret1 - k.fret0) * s;
+  blend = k.blend0 + (k.blend1 - k.blend0) * s;
+}
+
+FingerTarget Motion::fretting_target(int finger, double t, double hand_fret) const {
+  const MotionOptions& o = options_;
+  const auto& list = presses_[static_cast<std::size_t>(finger)];
+  const double pad = o.fingertip_radius_mm;
+  auto hover = [&](double x, double y) { return glm::dvec3(x, y, scene_.string_height_mm(y) + pad + o.hover_mm); };
+  auto home = [&]() {
+    const double fret = std::max(1.0, hand_fret + finger - 1);
+    const double y = scene_.fret_y_mm(fret) - 0.25 * (scene_.fret_y_mm(fret) - scene_.fret_y_mm(fret - 1.0));
+    return hover(0.5 * (board_->string_x_mm(3, y) + board_->string_x_mm(4, y)), y);
+  };
+  FingerTarget out;
+  // A finger on its way to, on, or lifting from a target may pull the palm when it cannot reach
+  // (from the start of its travel, so the palm's shift builds up smoothly rather than jumping at
+  // the press); a finger drifting home only hovers.
+  out.goal = FingerGoal::kPress;
+  auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
+  const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
+  const Press* next = it == list.end() ? nullptr : &*it;
+  glm::dvec3 at;
+  if (cur && t < cur->release_end) {
+    const glm::dvec3 P(cur->x_mm, cur->y_mm, o.fret_height_mm + pad), H = hover(cur->x_mm, cur->y_mm);
+    out.flat = cur->barre;
+    // A note about to end lets go of the palm gradually, so the next press can take it.
+    constexpr double kLetGo = 0.06;
+    out.weight = 1.0 - min_jerk((t - (cur->release_start - kLetGo)) / kLetGo);
+    if (t < cur->pressed_at) {
+      at = lerp(H, P, min_jerk((t - cur->press_start) / (cur->pressed_at - cur->press_start)));
+    } else if (t < cur->release_start) {
+      at = P;
+    } else {
+      at = lerp(P, H, min_jerk((t - cur->release_start) / std::max(1e-6, cur->release_end - cur->release_start)));
+      out.goal = FingerGoal::kHover;
+    }
+  } else {
+    // Between presses: drift home after a release, then anticipate: travel to hover over the
+    // next target so as to be there when its press starts.
+    glm::dvec3 from = home();
+    if (cur) {
+      const glm::dvec3 h = hover(cur->x_mm, cur->y_mm);
+      from = lerp(h, from, min_jerk((t - cur->release_end) / 0.15));
+    }
+    at = from;
+    out.goal = FingerGoal::kHover;
+    if (next) {
+      const glm::dvec3 to = hover(next->x_mm, next->y_mm);
+      const double T = std::clamp(1.875 * glm::length(to - home()) / o.finger_speed_mm_s, 0.05, 0.30);
+      const double start = next->press_start - T;
+      if (t >= start) {
+        // Where the drift was when the anticipation began, so the path stays continuous.
+        glm::dvec3 p0 = home();
+        if (cur) p0 = lerp(hover(cur->x_mm, cur->y_mm), p0, min_jerk((start - cur->release_end) / 0.15));
+        at = lerp(p0, to, min_jerk((t - start) / T));
+        out.goal = FingerGoal::kPress;
+        out.weight = min_jerk((t - start) / T);
+      }
+    }
+  }
+  out.tip_world = scene_.to_world(FretboardPoint(at));
+  return out;
+}
+
+FingerTarget Motion::plucking_target(int finger, double t) const {
+  const MotionOptions& o = options_;
+  FingerTarget out;
+  if (finger > 3) return out;
+  const auto& list = strokes_[static_cast<std::size_t>(finger)];
+  const glm::dvec3 rest = pluck_rest_fretboard_[static_cast<std::size_t>(finger)];
+  auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Stroke& s) { return v < s.start; });
+  const Stroke* cur = it == list.begin() ? nullptr : &*(it - 1);
+  const Stroke* next = it == list.end() ? nullptr : &*it;
+  glm::dvec3 at;
+  if (cur && t <= cur->end) {
+    const double s = min_jerk((t - cur->start) / (cur->end - cur->start));
+    at = glm::dvec3(cur->x0 + (cur->x1 - cur->x0) * s, cur->y, cur->z);
+    out.goal = FingerGoal::kPress;  // may pull the plucking palm when the stroke is out of reach
+  } else {
+    const glm::dvec3 after = cur ? glm::dvec3(cur->x1, cur->y, cur->z + o.hover_mm) : rest;
+    const double since = cur ? t - cur->end : 1e9;
+    if (next && next->start - t <= o.approach_s) {
+      // Approach the next stroke's start from wherever the recovery was.
+      const double a0 = next->start - o.approach_s;
+      glm::dvec3 p0 = cur ? lerp(after, rest, min_jerk((a0 - cur->end) / o.approach_s)) : rest;
+      if (cur && a0 < cur->end) p0 = glm::dvec3(cur->x1, cur->y, cur->z);
+      const double a_start = std::max(a0, cur ? cur->end : a0);
+      const glm::dvec3 target(next->x0, next->y, next->z);
+      at = lerp(p0, target, min_jerk((t - a_start) / std::max(1e-6, next->start - a_start)));
+      out.goal = FingerGoal::kHover;
+    } else if (since <= o.approach_s) {
+      at = lerp(glm::dvec3(cur->x1, cur->y, cur->z), rest, min_jerk(since / o.approach_s));
+      out.goal = FingerGoal::kHover;
+    } else {
+      return out;  // relaxed
+    }
+  }
+  out.tip_world = scene_.to_world(FretboardPoint(at));
+  return out;
+}
+
+void Motion::pose(double t, MotionFrame& out) const {
+  out.time_s = t;
+  out.pose = Pose{};
+  double fret, blend;
+  hand_at(t, fret, blend);
+  const HandFrame left = scene_.fretting_hand(fret, blend);
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    auto& targets = out.targets[static_cast<std::size_t>(s)];
+    for (int f = 0; f < kFingers; ++f)
+      targets[static_cast<std::size_t>(f)] = side == Side::kLeft ? (f == 0 ? FingerTarget{} : fretting_target(f, t, fret)) : plucking_target(f, t);
+    ArmIkJob job;
+    job.skeleton = &skeleton_;
+    job.side = side;
+    const HandFrame& h = side == Side::kLeft ? left : plucking_hand_;
+    job.hand_rotation_world = h.rotation;
+    job.wrist_world = h.wrist;
+    job.elbow_hint_world = scene_.elbow_hint(side);
+    job.fingers = targets;
+    job.pose = &out.pose;
+    job.result = &out.solve[static_cast<std::size_t>(s)];
+    job.Run();
+  }
+  skeleton_.forward(out.pose, out.state);
+}
+
+Contact Motion::contact(double t) const { return contact(pose(t)); }
+
+Contact Motion::contact(const MotionFrame& frame) const {
+  const MotionOptions& o = options_;
+  Contact c;
+  c.time_s = frame.time_s;
+  const double pad = o.fingertip_radius_mm;
+  auto fret_space = [&](double y) {
+    if (y <= scene_.fret_y_mm(0)) return 0;
+    for (int n = 1; n <= board_->max_fret(); ++n)
+      if (y <= scene_.fret_y_mm(n)) return n;
+    return board_->max_fret() + 1;
+  };
+  auto record = [&](int string, int finger, int fret, PressState state, double dist) {
+    StringContact& sc = c.strings[static_cast<std::size_t>(string - 1)];
+    const bool better = state > sc.state || (state == sc.state && fret > sc.fret);
+    if (!better) return;
+    sc = {finger, fret, state, dist};
+  };
+  for (int f = 1; f < kFingers; ++f) {
+    const auto& list = presses_[static_cast<std::size_t>(f)];
+    auto it = std::upper_bound(list.begin(), list.end(), frame.time_s, [](double v, const Press& p) { return v < p.press_start; });
+    const Press* cur = (it != list.begin() && frame.time_s < (it - 1)->release_end) ? &*(it - 1) : nullptr;
+    auto check_point = [&](const glm::dvec3& p, bool tip) {
+      int best = 1;
+      double best_d = 1e9;
+      for (int s = 1; s <= kStrings; ++s) {
+        const double d = std::abs(p.x - board_->string_x_mm(s, p.y));
+        if (d < best_d) best_d = d, best = s;
+      }
+      const double half_spacing = 0.5 * (board_->string_x_mm(1, p.y) - board_->string_x_mm(2, p.y));
+      if (best_d > half_spacing) return;
+      const double bottom = p.z - pad;
+      PressState state = PressState::kNone;
+      if (bottom <= o.fret_height_mm + o.press_tolerance_mm) state = PressState::kPressing;
+      else if (bottom <= scene_.string_height_mm(p.y)) state = PressState::kTouching;
+      if (state == PressState::kNone) return;
+      double dist = -1.0;
+      if (tip && cur && cur->string == best)
+        dist = glm::length(p - glm::dvec3(cur->x_mm, cur->y_mm, o.fret_height_mm + pad));
+      record(best, f, fret_space(p.y), state, dist);
+    };
+    const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(frame.state.tip_world_mm[0][static_cast<std::size_t>(f)])).mm;
+    check_point(tip, true);
+    if (cur && cur->barre) {
+      // The flat index presses every string its middle and distal phalanges lie on.
+      const glm::dvec3 a = scene_.to_fretboard(WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, 1))])).mm;
+      const glm::dvec3 b = scene_.to_fretboard(WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, 2))])).mm;
+      for (int s = 1; s < cur->string; ++s)
+        for (const auto& [p0, p1] : {std::pair{a, b}, std::pair{b, tip}}) {
+          const double xs0 = board_->string_x_mm(s, p0.y), xs1 = board_->string_x_mm(s, p1.y);
+          const double d0 = p0.x - xs0, d1 = p1.x - xs1;
+          if (d0 * d1 > 0 || d0 == d1) continue;
+          check_point(lerp(p0, p1, d0 / (d0 - d1)), false);
+        }
+    }
+  }
+  return c;
+}
+
+Crossings Motion::crossings(double t0, double t1) const {
+  Crossings out;
+  const double pad = options_.fingertip_radius_mm;
+  MotionFrame a, b;
+  for (int f = 0; f < 4; ++f) {
+    const auto& list = strokes_[static_cast<std::size_t>(f)];
+    auto it = std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
+    for (; it != list.end() && it->start < t1; ++it) {
+      for (int j = 0; j < it->string_count; ++j) {
+        const double tc = it->cross_time[static_cast<std::size_t>(j)];
+        if (tc < t0 || tc >= t1 || out.count >= Crossings::kMax) continue;
+        const int string = it->strings[static_cast<std::size_t>(j)];
+        const double dt = std::min(0.25 * (it->end - it->start), 0.5 * options_.strum_spread_s + 1e-3);
+        pose(tc - dt, a);
+        pose(tc + dt, b);
+        const glm::dvec3 pa = scene_.to_fretboard(WorldPoint(a.state.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+        const glm::dvec3 pb = scene_.to_fretboard(WorldPoint(b.state.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+        const double da = pa.x - board_->string_x_mm(string, pa.y), db = pb.x - board_->string_x_mm(string, pb.y);
+        if (da * db > 0 || da == db) continue;
+        const double u = da / (da - db);
+        const glm::dvec3 p = lerp(pa, pb, u);
+        const double depth = scene_.string_height_mm(p.y) + pad - p.z;
+        if (depth < 0) continue;  // passed above the string
+        static constexpr char kNames[4] = {'p', 'i', 'm', 'a'};
+        out.items[static_cast<std::size_t>(out.count++)] = {string, kNames[f], tc - dt + 2 * dt * u, depth};
+      }
+    }
+  }
+  std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
+  return out;
+}
+
+}  // namespace gtr::ik
