@@ -242,8 +242,8 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
   const double L = model.hand().large_cost;
   t.onset_s.resize(E);
   t.options.resize(E);
-  t.best_at.assign(E, std::vector<double>(static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity()));
-  t.best_option_at.assign(E, std::vector<int>(static_cast<std::size_t>(C + 1), -1));
+  t.positions = C;
+  t.c_start.assign(E * static_cast<std::size_t>(C + 2), 0);
   std::vector<Voicing> vs;
   std::array<int, kMaxChord> pitches{};
   for (std::size_t e = 0; e < E; ++e) {
@@ -256,6 +256,15 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     // Which notes still sound when the next event starts (for the cut-sustain context cost).
     const double next_onset = e + 1 < E ? score.notes[t.events[e + 1].front()].onset_s : 1e300;
     auto& opts = t.options[e];
+    {
+      std::size_t n_opts = 0;
+      for (const Voicing& v : vs) {
+        int lo = 1, hi = C;
+        model.position_range(v, lo, hi);
+        n_opts += static_cast<std::size_t>(hi - lo + 1);
+      }
+      opts.reserve(n_opts);
+    }
     for (const Voicing& v : vs) {
       int lo = 1, hi = C;
       model.position_range(v, lo, hi);
@@ -279,26 +288,39 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
         opts.push_back(o);
       }
     }
-    for (std::size_t j = 0; j < opts.size(); ++j) {
-      const auto c = static_cast<std::size_t>(opts[j].c);
-      if (opts[j].cost < t.best_at[e][c]) t.best_at[e][c] = opts[j].cost, t.best_option_at[e][c] = static_cast<int>(j);
+    // Options far costlier than the event's best can never pay for themselves through the
+    // context costs (a shift across the whole neck and cut notes on every string cost less).
+    double cheapest = std::numeric_limits<double>::infinity();
+    for (const Option& o : opts) cheapest = std::min(cheapest, o.cost);
+    const double keep_below = cheapest + model.hand().prune_margin;
+    opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }), opts.end());
+    std::stable_sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) { return a.c < b.c; });
+    {
+      std::size_t j = 0;
+      for (int c = 0; c <= C + 1; ++c) {
+        while (j < opts.size() && opts[j].c < c) ++j;
+        t.c_start[e * static_cast<std::size_t>(C + 2) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(j);
+      }
     }
   }
   // The held-position chains, one per c.
-  t.held_at.assign(E, std::vector<double>(static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity()));
-  for (int c = 1; c <= C; ++c) {
-    HandState h;
-    h.c = c;
-    for (std::size_t e = 0; e < E; ++e) {
+  t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
+  // Event-major, so that each event's options are read once while they are in cache.
+  std::vector<HandState> held(static_cast<std::size_t>(C + 1));
+  for (int c = 1; c <= C; ++c) held[static_cast<std::size_t>(c)].c = c;
+  for (std::size_t e = 0; e < E; ++e) {
+    for (int c = 1; c <= C; ++c) {
+      HandState& h = held[static_cast<std::size_t>(c)];
       const Option* best = nullptr;
       double best_cost = std::numeric_limits<double>::infinity();
-      for (const Option& o : t.options[e]) {
-        if (o.c != c) continue;
+      const std::size_t row = e * static_cast<std::size_t>(C + 2) + static_cast<std::size_t>(c);
+      for (std::uint32_t j = t.c_start[row]; j < t.c_start[row + 1]; ++j) {
+        const Option& o = t.options[e][j];
         const double v = o.cost + context_cost(model, h, o, t.onset_s[e]);
         if (v < best_cost) best_cost = v, best = &o;
       }
       if (!best) continue;
-      t.held_at[e][static_cast<std::size_t>(c)] = best_cost;
+      t.held_at[e * static_cast<std::size_t>(C + 1) + static_cast<std::size_t>(c)] = best_cost;
       advance(h, *best, score, t.events[e]);
     }
   }

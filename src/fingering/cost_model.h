@@ -107,13 +107,16 @@ struct Option {
 struct EventTable {
   std::vector<std::vector<std::size_t>> events;  // note indices per event (score order)
   std::vector<double> onset_s;                    // per event
-  std::vector<std::vector<Option>> options;       // per event
-  std::vector<std::vector<double>> best_at;       // [event][c] cheapest static cost at c
-  std::vector<std::vector<int>> best_option_at;   // [event][c] its index in options, -1 if none
+  std::vector<std::vector<Option>> options;       // per event, sorted by hand position c
+  std::vector<std::uint32_t> c_start;             // [event * (C + 2) + c]: first option with position >= c
   // [event][c] what the event costs if the hand has stayed at c since the start: each event
   // played by its best option at c given the strings still ringing and fingers still down from
   // the events before it, also at c. The window mode's look-ahead cost (a shape held at c).
-  std::vector<std::vector<double>> held_at;
+  std::vector<double> held_at;  // [event * (C + 1) + c], infinity where c cannot play the event
+  int positions = 0;            // C
+  double held(std::size_t e, int c) const {
+    return held_at[e * static_cast<std::size_t>(positions + 1) + static_cast<std::size_t>(c)];
+  }
 };
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s);

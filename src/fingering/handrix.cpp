@@ -126,8 +126,11 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   // Per look-ahead event: its best cost anywhere, plus the escape cost.
   std::vector<double> escape(E);
   for (std::size_t t = 0; t < E; ++t)
-    escape[t] = std::min(unplayable, *std::min_element(table.held_at[t].begin() + 1, table.held_at[t].end()) +
-                                         options.hand.window_escape_cost);
+  {
+    double m = std::numeric_limits<double>::infinity();
+    for (int c = 1; c <= C; ++c) m = std::min(m, table.held(t, c));
+    escape[t] = std::min(unplayable, m + options.hand.window_escape_cost);
+  }
   std::vector<double> weight(W, 1.0);
   for (std::size_t k = 1; k < W; ++k) weight[k] = weight[k - 1] * options.hand.window_decay;
   HandState hand;
@@ -152,7 +155,7 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
       if (pick[cs] < 0) continue;
       double sum = chi[cs];
       for (std::size_t t = T + 1; t < std::min(E, T + W); ++t)
-        sum += weight[t - T] * std::min(table.held_at[t][cs], escape[t]);
+        sum += weight[t - T] * std::min(table.held(t, c), escape[t]);
       if (sum < best) best = sum, best_c = c;
     }
     const Option& o = opts[static_cast<std::size_t>(pick[static_cast<std::size_t>(best_c)])];

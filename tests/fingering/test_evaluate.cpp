@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Measured by `guitarist eval ../shared/data/classtab` (see the fingering report); pinned below.
-constexpr double kHeldWindowString = 80.37, kHeldWindowFinger = 50.10, kHeldGlobalString = 84.64,
-                 kHeldLiveString = 72.63, kTuneWindowString = 80.91;
+constexpr double kHeldWindowString = 87.58, kHeldWindowFinger = 58.75, kHeldGlobalString = 87.26,
+                 kHeldLiveString = 72.82, kTuneWindowString = 89.52;
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);
@@ -89,8 +89,8 @@ TEST(ClassTab, EvaluationFiguresDoNotFallBelowTheMeasured) {
   const double tol = 0.3;  // percentage points
   for (const auto* part : {&held, &tune}) {
     EXPECT_GT((*part)[kLowest].matched, 30000);
-    // The baseline is what it is; the optimiser must beat it.
-    EXPECT_GT((*part)[kWindow].string_pct(), (*part)[kLowest].string_pct());
+    // The baseline is what it is; the default mode must beat it by the 6 points.
+    EXPECT_GE((*part)[kWindow].string_pct(), (*part)[kLowest].string_pct() + 6.0);
   }
   // Held-out figures (measured at the commit of this test; see the report).
   EXPECT_GE(held[kLowest].string_pct(), 81.13 - tol);

@@ -71,6 +71,9 @@ struct HandModel {
   double window_decay = 1.0;
   double window_escape_cost = 1.0;
   double large_cost = 1e6;           // L: an impossible assignment
+  // Options of an event costing more than its best by this much are dropped before the search
+  // (bigger than any context cost can be: a shift across the neck plus six cut notes).
+  double prune_margin = 30.0;
 
   double span_mm() const { return hand_size_mm * span_fraction; }
 };
