@@ -3,5 +3,5 @@
 find_package(ZLIB REQUIRED)
 gtr_add_stage(render
   SOURCES gl_loader.cpp font.cpp png.cpp geometry.cpp camera.cpp renderer.cpp offscreen.cpp window.cpp
-          video.cpp frame_builder.cpp
+          video.cpp frame_builder.cpp performance_frames.cpp
   DEPS gtr::ik gtr::fingering gtr::core glm::glm glfw OpenGL::GL ZLIB::ZLIB)

@@ -34,7 +34,8 @@ struct HudInfo {
   std::string method;    // the fingering method
 };
 
-// Everything about the piece that does not depend on the pose, indexed once.
+// Everything about the piece that does not depend on the pose, indexed once. Keeps pointers to
+// score, plan and board: they must outlive it.
 class PerformanceView {
  public:
   // `sounded`: what the strings were told to do (perform stage output), sorted by time. A note is
@@ -47,6 +48,11 @@ class PerformanceView {
 
   // Per score note: +1 hit, -1 missed.
   const std::vector<int>& outcomes() const { return outcome_; }
+  // Replaces the matched outcomes with a verdict from elsewhere (the perform stage's report);
+  // ignored unless it has one entry per score note.
+  void set_outcomes(std::vector<int> outcomes) {
+    if (outcomes.size() == outcome_.size()) outcome_ = std::move(outcomes);
+  }
   int hits_until(double t_s) const;
   int misses_until(double t_s) const;
   // The vibration of string s (1..6) at t from the sounded events (tests use it directly).

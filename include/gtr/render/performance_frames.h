@@ -1,0 +1,40 @@
+// One performance as a sequence of frames, for the video job and the `play` window alike: the
+// pose comes from ik::Motion::pose(t) (the same object perform and the BVH export use), the rest
+// from PerformanceView. build once, then frame(t) for any t.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "gtr/ik/motion.h"
+#include "gtr/render/frame_builder.h"
+#include "gtr/render/video.h"
+
+namespace gtr::render {
+
+class PerformanceFrames {
+ public:
+  // `motion` may be null (e.g. the ideal performance): one is built from score, plan and board.
+  // `outcomes`: per score note +1 hit, -1 missed (the perform stage's verdict); empty = matched
+  // from `sounded`. score, plan, board and motion must outlive this object.
+  PerformanceFrames(const Score& score, const fingering::Plan& plan, const Fretboard& board, const ik::Motion* motion,
+                    std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes = {});
+
+  const ik::Scene& scene() const { return motion_->scene(); }
+  const ik::Motion& motion() const { return *motion_; }
+  const PerformanceView& view() const { return view_; }
+  // Everything drawn at time t (seconds).
+  void frame(double t_s, FrameInput& out) const;
+
+ private:
+  std::unique_ptr<ik::Motion> owned_;
+  const ik::Motion* motion_;
+  PerformanceView view_;
+};
+
+// The whole video of a performance: frames 0 .. ceil(duration * fps) - 1 through render_video.
+inline VideoStats render_performance_video(const PerformanceFrames& frames, const VideoOptions& options) {
+  return render_video(frames.scene(), options, [&](double t, FrameInput& out) { frames.frame(t, out); });
+}
+
+}  // namespace gtr::render
