@@ -1,0 +1,88 @@
+// Rendered audio against a reference: a MIDI score or another recording, note by note.
+//
+// Against a score, every expected note is checked where it should start: the onset-aware check
+// takes the candidate onsets of the audio within the onset tolerance of the note (detected
+// onsets, or the expected time itself), measures the rise of the spectrum there and splits it
+// into pitches with harmonic templates (see analysis.h); the note counts as found when its pitch
+// carries enough of that rise. A transcription of the same decompositions at every detected
+// onset finds what was played but not expected (extra notes). Against audio, both recordings are
+// transcribed the same way, the audio's time is mapped onto the reference's by dynamic time
+// warping on chroma, and the two note lists are scored.
+//
+// Scores follow mir_eval (metrics.h). Errors name what went wrong where: a missing note and an
+// extra note starting together are reported as one wrong note.
+// Plain functions; any thread.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gtr/compare/analysis.h"
+#include "gtr/compare/metrics.h"
+#include "gtr/core/score.h"
+
+namespace gtr::compare {
+
+enum class ErrorKind { kWrong, kMissing, kExtra };
+enum class NoteStatus { kMatched, kWrong, kMissing, kExtra };
+const char* to_string(ErrorKind kind);
+
+struct NoteError {
+  double time_s = 0.0;      // reference time: the expected onset (wrong, missing) or the found one (extra)
+  ErrorKind kind = ErrorKind::kMissing;
+  int expected_pitch = -1;  // MIDI; -1 for extra notes
+  int found_pitch = -1;     // MIDI; -1 for missing notes
+};
+
+// A note heard in the audio, in reference time.
+struct FoundNote {
+  double onset_s = 0.0;
+  double offset_s = 0.0;   // where its band falls 14 dB below its peak (or the next onset of that pitch)
+  int pitch = 60;
+  float strength = 0.0f;   // template amplitude relative to the piece's typical note
+};
+
+struct CompareOptions {
+  MatchOptions match;              // mir_eval tolerances
+  AnalysisOptions analysis;
+  bool estimate_lag = true;        // against a score: find a constant delay of the audio (up to max_lag_s)
+  double max_lag_s = 0.3;
+  // Thresholds, as shares of the piece's typical note strength (median of the strongest pitch
+  // at each detected onset).
+  float expected_threshold = 0.06f;  // an expected note is heard above this
+  float extra_threshold = 0.30f;     // an unexpected note: harmonic salience, share of the typical onset's
+  float transcribe_threshold = 0.2f; // a transcribed note (audio reference): salience share, as above
+};
+
+struct Comparison {
+  std::string reference_kind;            // "midi" or "audio"
+  Scores scores;                         // onset + pitch
+  std::optional<Scores> with_offsets;    // when options.match.use_offsets
+  std::vector<NoteError> errors;         // by time
+  std::vector<TimedPitch> reference;     // reference notes (from the score, or transcribed), reference time
+  std::vector<FoundNote> found;          // notes heard in the audio, reference time
+  std::vector<long> reference_match;     // per reference note: index into found, or -1
+  std::vector<long> found_match;         // per found note: index into reference, or -1
+  std::vector<NoteStatus> reference_status;  // kMatched, kWrong or kMissing
+  std::vector<NoteStatus> found_status;      // kMatched, kWrong or kExtra
+  Spectrogram audio_spectrogram;         // of the audio, audio time
+  Spectrogram reference_spectrogram;     // of the reference audio, or a picture of the score's harmonics
+  double lag_s = 0.0;                    // against a score: audio time = reference time + lag_s
+  std::vector<std::pair<double, double>> alignment;  // against audio: (audio s, reference s) along the path
+  double audio_duration_s = 0.0, reference_duration_s = 0.0;
+};
+
+Comparison compare_to_score(const MonoAudio& audio, const Score& reference, const CompareOptions& options = {});
+Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& options = {});
+
+// The notes of a recording (onset detection + template decomposition), audio time.
+std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& options = {});
+
+// Dynamic time warping of chroma: pairs (audio s, reference s) along the optimal path, both ascending.
+std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio, const Spectrogram& reference);
+// Maps a time through a path from align_by_chroma (piecewise linear; clamped at the ends).
+double map_time(const std::vector<std::pair<double, double>>& path, double audio_s);
+
+}  // namespace gtr::compare

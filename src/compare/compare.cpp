@@ -1,0 +1,432 @@
+#include "gtr/compare/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gtr::compare {
+
+namespace {
+
+struct Event {
+  double time_s = 0.0;  // audio time
+  bool detected = false;
+  PitchActivations act;
+  float strongest = 0.0f;
+  std::vector<float> rise;
+  std::vector<float> level;         // band magnitudes after the onset
+  std::vector<float> level_before;  // ... and before it, at the same peaks
+};
+
+// The median peak salience of the detected onsets: a typical note's level in this recording.
+float typical_salience(const std::vector<Event>& events) {
+  std::vector<float> v;
+  for (const Event& e : events)
+    if (e.detected) v.push_back(peak_salience(e.rise));
+  if (v.empty()) return 1e-9f;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return std::max(1e-9f, v[v.size() / 2]);
+}
+
+std::size_t pitch_index(int pitch) { return static_cast<std::size_t>(pitch - kLowestPitch); }
+bool in_pitch_range(int pitch) { return pitch >= kLowestPitch && pitch <= kHighestPitch; }
+
+// The L1 penalty that keeps decompositions sparse, per pitch, in the rise's units. Expected
+// pitches are cheaper: the score says they may be there.
+std::vector<float> penalties(const std::vector<float>& rise, const std::vector<int>& expected) {
+  const float peak = *std::max_element(rise.begin(), rise.end());
+  std::vector<float> pen(kPitches, 1.0f * peak);
+  for (int p : expected)
+    if (in_pitch_range(p)) pen[pitch_index(p)] = 0.0f;
+  return pen;
+}
+
+float typical_strength(const std::vector<Event>& events) {
+  std::vector<float> v;
+  for (const Event& e : events)
+    if (e.detected && e.strongest > 0) v.push_back(e.strongest);
+  if (v.empty())
+    for (const Event& e : events)
+      if (e.strongest > 0) v.push_back(e.strongest);
+  if (v.empty()) return 1e-9f;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return std::max(1e-9f, v[v.size() / 2]);
+}
+
+void finish_event(Event& e) { e.strongest = *std::max_element(e.act.begin(), e.act.end()); }
+
+// Where a found note's band falls 14 dB under its peak in the spectrogram (or `limit_s`).
+double estimate_offset(const Spectrogram& s, int pitch, double onset_s, double limit_s) {
+  if (s.frames == 0 || pitch < kLowestBand || pitch > kHighestBand) return onset_s + 0.1;
+  const int band = pitch - kLowestBand;
+  auto frame_of = [&](double t) {
+    return std::min(s.frames - 1, static_cast<std::size_t>(std::max(0.0, std::lround(t / s.hop_s) * 1.0)));
+  };
+  const std::size_t start = frame_of(onset_s), peak_end = frame_of(onset_s + 0.1), end = frame_of(limit_s);
+  float peak = -200.0f;
+  for (std::size_t f = start; f <= peak_end; ++f) peak = std::max(peak, s.at(f, band));
+  for (std::size_t f = peak_end; f <= end; ++f)
+    if (s.at(f, band) < peak - 14.0f) return std::max(onset_s + s.hop_s, static_cast<double>(f) * s.hop_s);
+  return std::max(onset_s + s.hop_s, limit_s);
+}
+
+void set_offsets(std::vector<FoundNote>& notes, const Spectrogram& s, double end_s) {
+  // Limit: the next onset of the same pitch.
+  std::vector<std::size_t> order(notes.size());
+  for (std::size_t i = 0; i < notes.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return notes[a].pitch != notes[b].pitch ? notes[a].pitch < notes[b].pitch : notes[a].onset_s < notes[b].onset_s;
+  });
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    FoundNote& n = notes[order[k]];
+    double limit = end_s;
+    if (k + 1 < order.size() && notes[order[k + 1]].pitch == n.pitch) limit = notes[order[k + 1]].onset_s;
+    n.offset_s = estimate_offset(s, n.pitch, n.onset_s, std::max(limit, n.onset_s + 0.02));
+  }
+}
+
+// A picture of what the score should sound like: each note's template partials, decaying.
+Spectrogram score_spectrogram(const Score& score, double hop_s, double length_s) {
+  Spectrogram s;
+  s.hop_s = hop_s;
+  s.frames = static_cast<std::size_t>(std::ceil(length_s / hop_s)) + 1;
+  std::vector<float> lin(s.frames * kBands, 0.0f);
+  const auto& w = template_weights();
+  const auto& off = template_offsets();
+  for (const Note& n : score.notes) {
+    const auto first = static_cast<std::size_t>(std::max(0.0, n.onset_s / hop_s));
+    const auto last = std::min(s.frames - 1, static_cast<std::size_t>((n.onset_s + std::max(n.duration_s, hop_s)) / hop_s));
+    const float amp = 0.3f * static_cast<float>(n.velocity) / 127.0f;
+    for (std::size_t f = first; f <= last; ++f) {
+      const float decay = std::exp(-static_cast<float>(static_cast<double>(f - first) * hop_s) * 1.5f);
+      for (std::size_t h = 0; h < w.size(); ++h) {
+        const int band = n.pitch + off[h] - kLowestBand;
+        if (band < 0 || band >= kBands) continue;
+        lin[f * kBands + static_cast<std::size_t>(band)] += amp * decay * static_cast<float>(w[h]);
+      }
+    }
+  }
+  s.db.resize(lin.size());
+  for (std::size_t i = 0; i < lin.size(); ++i) s.db[i] = 20.0f * std::log10(std::max(lin[i], 1e-6f));
+  return s;
+}
+
+double estimate_lag(const std::vector<double>& detected, const std::vector<double>& expected, double max_lag) {
+  if (detected.empty() || expected.empty()) return 0.0;
+  auto hits = [&](double lag) {
+    std::size_t count = 0;
+    for (double t : expected) {
+      const auto it = std::lower_bound(detected.begin(), detected.end(), t + lag - 0.02);
+      if (it != detected.end() && *it <= t + lag + 0.02) ++count;
+    }
+    return count;
+  };
+  double best = 0.0;
+  std::size_t best_hits = hits(0.0);
+  for (double lag = -max_lag; lag <= max_lag + 1e-9; lag += 0.002) {
+    const std::size_t h = hits(lag);
+    if (h > best_hits || (h == best_hits && std::abs(lag) < std::abs(best))) {
+      best = lag;
+      best_hits = h;
+    }
+  }
+  // Refine: the median residual of the onsets that agree at that lag.
+  std::vector<double> residual;
+  for (double t : expected) {
+    const auto it = std::lower_bound(detected.begin(), detected.end(), t + best - 0.02);
+    if (it != detected.end() && *it <= t + best + 0.02) residual.push_back(*it - (t + best));
+  }
+  if (residual.empty()) return best;
+  std::nth_element(residual.begin(), residual.begin() + static_cast<long>(residual.size() / 2), residual.end());
+  return best + residual[residual.size() / 2];
+}
+
+// Turns unmatched pairs into errors: a missing and an extra note starting within the onset
+// tolerance of each other become one wrong note (the nearest pitch is paired first).
+void collect_errors(Comparison& c, double tolerance_s) {
+  std::vector<char> extra_used(c.found.size(), 0);
+  c.reference_status.assign(c.reference.size(), NoteStatus::kMatched);
+  c.found_status.assign(c.found.size(), NoteStatus::kMatched);
+  for (std::size_t r = 0; r < c.reference.size(); ++r) {
+    if (c.reference_match[r] >= 0) continue;
+    long best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < c.found.size(); ++e) {
+      if (c.found_match[e] >= 0 || extra_used[e]) continue;
+      const double dt = std::abs(c.found[e].onset_s - c.reference[r].onset_s);
+      if (dt > tolerance_s) continue;
+      const double cost = std::abs(c.found[e].pitch - c.reference[r].pitch) + dt;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = static_cast<long>(e);
+      }
+    }
+    NoteError err;
+    err.time_s = c.reference[r].onset_s;
+    err.expected_pitch = static_cast<int>(std::lround(c.reference[r].pitch));
+    if (best >= 0) {
+      extra_used[static_cast<std::size_t>(best)] = 1;
+      err.kind = ErrorKind::kWrong;
+      err.found_pitch = c.found[static_cast<std::size_t>(best)].pitch;
+      c.reference_status[r] = NoteStatus::kWrong;
+      c.found_status[static_cast<std::size_t>(best)] = NoteStatus::kWrong;
+    } else {
+      err.kind = ErrorKind::kMissing;
+      c.reference_status[r] = NoteStatus::kMissing;
+    }
+    c.errors.push_back(err);
+  }
+  for (std::size_t e = 0; e < c.found.size(); ++e) {
+    if (c.found_match[e] >= 0 || extra_used[e]) continue;
+    c.found_status[e] = NoteStatus::kExtra;
+    c.errors.push_back({c.found[e].onset_s, ErrorKind::kExtra, -1, c.found[e].pitch});
+  }
+  std::sort(c.errors.begin(), c.errors.end(), [](const NoteError& a, const NoteError& b) {
+    return a.time_s != b.time_s ? a.time_s < b.time_s : a.expected_pitch > b.expected_pitch;
+  });
+}
+
+void score_and_collect(Comparison& c, const CompareOptions& o) {
+  std::vector<TimedPitch> est;
+  for (const FoundNote& n : c.found) est.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
+  const auto pairs = match_notes(c.reference, est, o.match);
+  c.reference_match.assign(c.reference.size(), -1);
+  c.found_match.assign(c.found.size(), -1);
+  for (const auto& [r, e] : pairs) {
+    c.reference_match[r] = static_cast<long>(e);
+    c.found_match[e] = static_cast<long>(r);
+  }
+  c.scores = make_scores(pairs.size(), c.reference.size(), est.size());
+  if (o.match.use_offsets) {
+    MatchOptions with = o.match;
+    with.use_offsets = true;
+    c.with_offsets = make_scores(match_notes(c.reference, est, with).size(), c.reference.size(), est.size());
+  }
+  collect_errors(c, o.match.onset_tolerance_s);
+}
+
+// Drops the weaker of two found notes of one pitch closer than `gap_s` (one note seen twice).
+void drop_doubles(std::vector<FoundNote>& notes, double gap_s) {
+  std::sort(notes.begin(), notes.end(), [](const FoundNote& a, const FoundNote& b) {
+    return a.pitch != b.pitch ? a.pitch < b.pitch : a.onset_s < b.onset_s;
+  });
+  std::vector<FoundNote> kept;
+  for (const FoundNote& n : notes) {
+    if (!kept.empty() && kept.back().pitch == n.pitch && n.onset_s - kept.back().onset_s < gap_s) {
+      if (n.strength > kept.back().strength) kept.back() = n;
+      continue;
+    }
+    kept.push_back(n);
+  }
+  std::sort(kept.begin(), kept.end(), [](const FoundNote& a, const FoundNote& b) {
+    return a.onset_s != b.onset_s ? a.onset_s < b.onset_s : a.pitch > b.pitch;
+  });
+  notes = std::move(kept);
+}
+
+}  // namespace
+
+const char* to_string(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::kWrong: return "wrong";
+    case ErrorKind::kMissing: return "missing";
+    case ErrorKind::kExtra: return "extra";
+  }
+  return "?";
+}
+
+std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& o) {
+  const Analyser analyser(audio, o.analysis);
+  std::vector<Event> events;
+  for (double t : analyser.onsets()) events.push_back({t, true, {}, 0.0f, analyser.rise_at(t), {}, {}});
+  const float typical = typical_salience(events);
+  std::vector<FoundNote> notes;
+  for (const Event& e : events)
+    for (const PitchSalience& ps : find_pitches(e.rise, {}, o.transcribe_threshold * typical, analyser.bin_hz()))
+      notes.push_back({e.time_s, e.time_s + 0.1, ps.pitch, ps.salience / typical});
+  drop_doubles(notes, 0.1);
+  set_offsets(notes, analyser.spectrogram(), audio.duration_s());
+  return notes;
+}
+
+Comparison compare_to_score(const MonoAudio& audio, const Score& reference, const CompareOptions& o) {
+  Comparison c;
+  c.reference_kind = "midi";
+  c.audio_duration_s = audio.duration_s();
+  c.reference_duration_s = reference.length_s;
+  const Analyser analyser(audio, o.analysis);
+  const double tol = o.match.onset_tolerance_s;
+
+  std::vector<double> expected_onsets;
+  for (const Note& n : reference.notes) {
+    c.reference.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+    expected_onsets.push_back(n.onset_s);
+  }
+  std::sort(expected_onsets.begin(), expected_onsets.end());
+  expected_onsets.erase(std::unique(expected_onsets.begin(), expected_onsets.end()), expected_onsets.end());
+
+  const std::vector<double> detected = analyser.onsets();
+  c.lag_s = o.estimate_lag ? estimate_lag(detected, expected_onsets, o.max_lag_s) : 0.0;
+
+  // Candidate onsets: every detected one, plus each expected onset with none detected near it
+  // (a soft note under loud ones may not move the broadband onset function).
+  std::vector<Event> events;
+  for (double t : detected) events.push_back({t, true, {}, 0.0f, {}, {}, {}});
+  for (double t : expected_onsets) {
+    const double at = t + c.lag_s;
+    const auto it = std::lower_bound(detected.begin(), detected.end(), at - 0.03);
+    if (it == detected.end() || *it > at + 0.03) events.push_back({std::max(0.0, at), false, {}, 0.0f, {}, {}, {}});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.time_s < b.time_s; });
+
+  // Sorted note onsets for window look-ups.
+  std::vector<std::size_t> by_onset(reference.notes.size());
+  for (std::size_t i = 0; i < by_onset.size(); ++i) by_onset[i] = i;
+  std::sort(by_onset.begin(), by_onset.end(),
+            [&](std::size_t a, std::size_t b) { return reference.notes[a].onset_s < reference.notes[b].onset_s; });
+  std::vector<double> sorted_onsets;
+  for (std::size_t i : by_onset) sorted_onsets.push_back(reference.notes[i].onset_s);
+  auto notes_near = [&](double ref_time, double window) {
+    std::vector<std::size_t> out;
+    auto it = std::lower_bound(sorted_onsets.begin(), sorted_onsets.end(), ref_time - window);
+    for (; it != sorted_onsets.end() && *it <= ref_time + window; ++it)
+      out.push_back(by_onset[static_cast<std::size_t>(it - sorted_onsets.begin())]);
+    return out;
+  };
+
+  for (Event& e : events) {
+    std::vector<int> expected;
+    for (std::size_t i : notes_near(e.time_s - c.lag_s, tol)) expected.push_back(reference.notes[i].pitch);
+    e.rise = analyser.rise_at(e.time_s, &e.level, &e.level_before);
+    e.act = analyser.decompose(e.rise, penalties(e.rise, expected));
+    finish_event(e);
+  }
+  const float typical = typical_strength(events);
+  const float typical_sal = typical_salience(events);
+
+  // The onset-aware check: each expected note takes the candidate onset within tolerance where
+  // its pitch rises most; one found note per (onset, pitch).
+  std::vector<std::vector<int>> used(events.size());
+  std::vector<char> confirmed(reference.notes.size(), 0);
+  std::vector<double> event_times;
+  for (const Event& e : events) event_times.push_back(e.time_s);
+  for (std::size_t i : by_onset) {
+    const Note& n = reference.notes[i];
+    if (!in_pitch_range(n.pitch)) continue;
+    const double at = n.onset_s + c.lag_s;
+    long best = -1;
+    float best_a = -1.0f;
+    auto it = std::lower_bound(event_times.begin(), event_times.end(), at - tol);
+    for (; it != event_times.end() && *it <= at + tol; ++it) {
+      const auto k = static_cast<std::size_t>(it - event_times.begin());
+      if (std::find(used[k].begin(), used[k].end(), n.pitch) != used[k].end()) continue;
+      const float a = events[k].act[pitch_index(n.pitch)];
+      if (a > best_a) {
+        best_a = a;
+        best = static_cast<long>(k);
+      }
+    }
+    if (best >= 0) {
+      // The note's own lowest partials (fundamental, octave) must rise, unless every one of them
+      // is also a partial of another note of this onset: then (an octave above a lower note) the
+      // templates give its energy to the lower note, and its band rising is all the evidence.
+      const auto k = static_cast<std::size_t>(best);
+      const auto near = notes_near(n.onset_s, tol);
+      auto shared = [&](int band_pitch) {
+        for (std::size_t j : near) {
+          if (j == i) continue;
+          for (int off : template_offsets())
+            if (reference.notes[j].pitch + off == band_pitch) return true;
+        }
+        return false;
+      };
+      float own = -1.0f, any = 0.0f;
+      for (int band_pitch : {n.pitch, n.pitch + 12}) {
+        if (band_pitch > kHighestBand) continue;
+        const float r = events[k].rise[static_cast<std::size_t>(band_pitch - kLowestBand)];
+        any = std::max(any, r);
+        if (!shared(band_pitch)) own = std::max(own, r);
+      }
+      const float floor = 0.05f * typical;
+      // Re-plucked while the same pitch still rang: a fresh pluck need not be louder than the
+      // ringing one, so what sounds after the (detected) onset is the evidence instead.
+      bool repeated = false;
+      for (std::size_t j : notes_near(n.onset_s, 2.0))
+        repeated = repeated || (j != i && reference.notes[j].pitch == n.pitch && reference.notes[j].onset_s < n.onset_s - tol &&
+                                reference.notes[j].onset_s + reference.notes[j].duration_s > n.onset_s - tol);
+      // The ringing note was to stop here; if nothing plucked the pitch again it fades across
+      // the onset, a re-pluck holds it up.
+      if (repeated && events[k].detected) {
+        for (int band_pitch : {n.pitch, n.pitch + 12}) {
+          if (band_pitch > kHighestBand) continue;
+          const auto b = static_cast<std::size_t>(band_pitch - kLowestBand);
+          if (events[k].level[b] >= 0.8f * events[k].level_before[b]) {
+            own = std::max(own, events[k].level[b]);
+            best_a = std::max(best_a, o.expected_threshold * typical);
+          }
+        }
+      }
+      if (own >= 0.0f ? own < floor : any < 2.0f * floor) best_a = 0.0f;
+      else if (own < 0.0f) best_a = std::max(best_a, o.expected_threshold * typical);
+    }
+    if (best < 0 || best_a < o.expected_threshold * typical) continue;
+    const auto k = static_cast<std::size_t>(best);
+    used[k].push_back(n.pitch);
+    confirmed[i] = 1;
+    c.found.push_back({events[k].time_s - c.lag_s, 0.0, n.pitch, best_a / typical});
+  }
+
+  // Extra notes: strong pitches at detected onsets that no expected note explains.
+  std::vector<FoundNote> extras;
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const Event& e = events[k];
+    if (!e.detected) continue;
+    const double ref_time = e.time_s - c.lag_s;
+    // What the score explains here: the notes found at this onset and those expected near it.
+    std::vector<int> known = used[k];
+    for (std::size_t i : notes_near(ref_time, 2.0 * tol))
+      if (confirmed[i]) known.push_back(reference.notes[i].pitch);
+    for (const PitchSalience& ps : find_pitches(e.rise, known, o.extra_threshold * typical_sal, analyser.bin_hz()))
+      extras.push_back({ref_time, 0.0, ps.pitch, ps.salience / typical_sal});
+  }
+  drop_doubles(extras, 0.1);
+  c.found.insert(c.found.end(), extras.begin(), extras.end());
+  std::sort(c.found.begin(), c.found.end(), [](const FoundNote& a, const FoundNote& b) {
+    return a.onset_s != b.onset_s ? a.onset_s < b.onset_s : a.pitch > b.pitch;
+  });
+
+  c.audio_spectrogram = analyser.spectrogram();
+  // Offsets are measured in audio time, then brought back to reference time.
+  for (FoundNote& n : c.found) n.onset_s += c.lag_s;
+  set_offsets(c.found, c.audio_spectrogram, audio.duration_s());
+  for (FoundNote& n : c.found) {
+    n.onset_s -= c.lag_s;
+    n.offset_s -= c.lag_s;
+  }
+  c.reference_spectrogram = score_spectrogram(reference, c.audio_spectrogram.hop_s, reference.length_s + 0.5);
+  score_and_collect(c, o);
+  return c;
+}
+
+Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& o) {
+  Comparison c;
+  c.reference_kind = "audio";
+  c.audio_duration_s = audio.duration_s();
+  c.reference_duration_s = reference.duration_s();
+  {
+    const Analyser a(audio, o.analysis), r(reference, o.analysis);
+    c.audio_spectrogram = a.spectrogram();
+    c.reference_spectrogram = r.spectrogram();
+  }
+  for (const FoundNote& n : transcribe(reference, o)) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
+  c.alignment = align_by_chroma(c.audio_spectrogram, c.reference_spectrogram);
+  for (FoundNote n : transcribe(audio, o)) {
+    n.onset_s = map_time(c.alignment, n.onset_s);
+    n.offset_s = std::max(n.onset_s, map_time(c.alignment, n.offset_s));
+    c.found.push_back(n);
+  }
+  score_and_collect(c, o);
+  return c;
+}
+
+}  // namespace gtr::compare

@@ -1,0 +1,239 @@
+// Planted errors: renders of a small piece with a wrong note, a missing chord tone, a chord tone
+// moved to another pitch and one moved in time are each caught at their time, and the correct
+// render raises no alarm. Then the same with FluidSynth as the instrument, audio against audio,
+// and the command end to end.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "gtr/compare/compare.h"
+#include "gtr/compare/report.h"
+#include "render_helpers.h"
+#include "shared_data.h"
+
+using namespace gtr;
+using compare::ErrorKind;
+
+namespace {
+
+void add(Score& s, double t, double dur, std::initializer_list<int> pitches) {
+  for (int p : pitches) s.notes.push_back({t, dur, p, 90, 0, 0});
+}
+
+// Eight bars of chords and a melody between them, 0.4 s per beat.
+Score test_piece() {
+  Score s;
+  s.title = "planted";
+  s.tempo = {{0.0, 150.0}};
+  add(s, 0.0, 1.2, {45, 52, 57, 60, 64});      // Am
+  add(s, 0.4, 0.4, {69});
+  add(s, 0.8, 0.4, {67});
+  add(s, 1.2, 0.4, {64});
+  add(s, 1.6, 1.2, {48, 55, 60, 64});          // C
+  add(s, 2.0, 0.4, {62});
+  add(s, 2.4, 0.4, {60});
+  add(s, 2.8, 0.4, {59});
+  add(s, 3.2, 1.2, {43, 50, 55, 59, 67});      // G
+  add(s, 3.6, 0.4, {71});
+  add(s, 4.0, 0.4, {74});
+  add(s, 4.4, 0.4, {72});
+  add(s, 4.8, 1.2, {40, 47, 52, 56, 59, 64});  // E
+  add(s, 5.2, 0.4, {68});
+  add(s, 5.6, 0.4, {71});
+  add(s, 6.0, 0.4, {76});
+  add(s, 6.4, 1.2, {50, 57, 62, 65});          // Dm
+  add(s, 6.8, 0.4, {69});
+  add(s, 7.2, 0.4, {65});
+  add(s, 7.6, 0.4, {62});
+  add(s, 8.0, 1.5, {45, 52, 57, 60, 64});      // Am
+  sort_notes(s);
+  update_length(s);
+  return s;
+}
+
+Note* find_note(Score& s, double t, int pitch) {
+  for (Note& n : s.notes)
+    if (std::abs(n.onset_s - t) < 1e-9 && n.pitch == pitch) return &n;
+  return nullptr;
+}
+
+std::string describe(const compare::Comparison& c) {
+  std::ostringstream o;
+  o << "F1 " << c.scores.f1 << ", errors:";
+  for (const auto& e : c.errors)
+    o << " [" << e.time_s << " " << compare::to_string(e.kind) << " " << e.expected_pitch << "->" << e.found_pitch << "]";
+  return o.str();
+}
+
+struct Planted {
+  std::string name;
+  Score played;
+  std::vector<compare::NoteError> expected;  // the errors, in time order
+};
+
+std::vector<Planted> planted_cases() {
+  const Score ref = test_piece();
+  std::vector<Planted> cases;
+  {
+    Planted p{"wrong melody note", ref, {{2.0, ErrorKind::kWrong, 62, 65}}};
+    find_note(p.played, 2.0, 62)->pitch = 65;
+    cases.push_back(p);
+  }
+  {
+    Planted p{"missing chord tone", ref, {{3.2, ErrorKind::kMissing, 59, -1}}};
+    p.played.notes.erase(std::find_if(p.played.notes.begin(), p.played.notes.end(),
+                                      [](const Note& n) { return std::abs(n.onset_s - 3.2) < 1e-9 && n.pitch == 59; }));
+    cases.push_back(p);
+  }
+  {
+    Planted p{"chord tone moved in pitch", ref, {{4.8, ErrorKind::kWrong, 56, 57}}};
+    find_note(p.played, 4.8, 56)->pitch = 57;
+    cases.push_back(p);
+  }
+  {
+    Planted p{"chord tone moved in time", ref, {{6.4, ErrorKind::kMissing, 65, -1}, {6.6, ErrorKind::kExtra, -1, 65}}};
+    find_note(p.played, 6.4, 65)->onset_s = 6.6;
+    find_note(p.played, 6.6, 65)->duration_s = 0.2;
+    sort_notes(p.played);
+    cases.push_back(p);
+  }
+  return cases;
+}
+
+void expect_errors(const compare::Comparison& c, const std::vector<compare::NoteError>& expected, const std::string& what) {
+  ASSERT_EQ(c.errors.size(), expected.size()) << what << ": " << describe(c);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(c.errors[i].kind, expected[i].kind) << what << ": " << describe(c);
+    EXPECT_EQ(c.errors[i].expected_pitch, expected[i].expected_pitch) << what << ": " << describe(c);
+    EXPECT_EQ(c.errors[i].found_pitch, expected[i].found_pitch) << what << ": " << describe(c);
+    // Wrong and missing notes are reported at the reference onset; extras where they were heard.
+    EXPECT_NEAR(c.errors[i].time_s, expected[i].time_s, expected[i].kind == ErrorKind::kExtra ? 0.03 : 1e-6) << what;
+  }
+}
+
+}  // namespace
+
+TEST(CompareToScore, CorrectRenderRaisesNoAlarm) {
+  const Score ref = test_piece();
+  const auto c = compare::compare_to_score(test::render_with_our_synth(ref), ref);
+  EXPECT_TRUE(c.errors.empty()) << describe(c);
+  EXPECT_DOUBLE_EQ(c.scores.f1, 1.0);
+  EXPECT_NEAR(c.lag_s, 0.0, 0.01);
+}
+
+TEST(CompareToScore, PlantedErrorsAreCaughtAtTheirTimes) {
+  const Score ref = test_piece();
+  for (const Planted& p : planted_cases()) {
+    const auto c = compare::compare_to_score(test::render_with_our_synth(p.played), ref);
+    expect_errors(c, p.expected, p.name);
+    EXPECT_LT(c.scores.f1, 1.0) << p.name;
+  }
+}
+
+TEST(CompareToScore, DelayedAudioIsFoundAndForgiven) {
+  const Score ref = test_piece();
+  compare::MonoAudio audio = test::render_with_our_synth(ref);
+  audio.samples.insert(audio.samples.begin(), static_cast<std::size_t>(0.12 * audio.sample_rate), 0.0f);
+  const auto c = compare::compare_to_score(audio, ref);
+  EXPECT_NEAR(c.lag_s, 0.12, 0.01);
+  EXPECT_TRUE(c.errors.empty()) << describe(c);
+}
+
+TEST(CompareToScore, SilenceMissesEverything) {
+  const Score ref = test_piece();
+  compare::MonoAudio silence;
+  silence.samples.assign(48000 * 10, 0.0f);
+  const auto c = compare::compare_to_score(silence, ref);
+  EXPECT_EQ(c.scores.matched, 0u);
+  EXPECT_EQ(c.errors.size(), ref.notes.size());
+  for (const auto& e : c.errors) EXPECT_EQ(e.kind, ErrorKind::kMissing);
+}
+
+TEST(CompareToScore, FluidSynthRenderAndPlantedErrors) {
+  if (!test::have_fluidsynth()) GTEST_SKIP() << "fluidsynth or " << test::kSoundFont << " not installed";
+  const Score ref = test_piece();
+  const auto c = compare::compare_to_score(test::render_with_fluidsynth(ref, "planted_ok"), ref);
+  EXPECT_GE(c.scores.f1, 0.9) << describe(c);
+  EXPECT_TRUE(c.errors.empty()) << describe(c);
+  int k = 0;
+  for (const Planted& p : planted_cases()) {
+    const auto cp = compare::compare_to_score(test::render_with_fluidsynth(p.played, "planted_" + std::to_string(k++)), ref);
+    expect_errors(cp, p.expected, "fluidsynth: " + p.name);
+  }
+}
+
+TEST(CompareToAudio, OurRenderAgainstFluidSynthEvenAtAnotherTempo) {
+  if (!test::have_fluidsynth()) GTEST_SKIP() << "fluidsynth or " << test::kSoundFont << " not installed";
+  const Score ref = test_piece();
+  const auto reference = test::render_with_fluidsynth(ref, "audio_ref");
+  const auto same = compare::compare_to_audio(test::render_with_our_synth(ref), reference);
+  EXPECT_GE(same.scores.f1, 0.85) << describe(same);
+  // 10% slower and starting 0.3 s late: the chroma alignment has to undo both.
+  Score slow = ref;
+  scale_tempo(slow, 1.0 / 1.1);
+  for (Note& n : slow.notes) n.onset_s += 0.3;
+  update_length(slow);
+  const auto slower = compare::compare_to_audio(test::render_with_our_synth(slow), reference);
+  EXPECT_GE(slower.scores.f1, 0.8) << describe(slower);
+  // The planted wrong note is still told apart, at its reference time.
+  Score wrong = slow;
+  for (Note& n : wrong.notes)
+    if (n.pitch == 62 && std::abs(n.onset_s - (2.0 * 1.1 + 0.3)) < 1e-6) n.pitch = 65;
+  const auto cw = compare::compare_to_audio(test::render_with_our_synth(wrong), reference);
+  const bool caught = std::any_of(cw.errors.begin(), cw.errors.end(), [](const compare::NoteError& e) {
+    return std::abs(e.time_s - 2.0) < 0.06 && (e.found_pitch == 65 || e.expected_pitch == 62);
+  });
+  EXPECT_TRUE(caught) << describe(cw);
+}
+
+TEST(Report, JsonAndHtmlSayWhatWentWrong) {
+  const Score ref = test_piece();
+  const auto c = compare::compare_to_score(test::render_with_our_synth(planted_cases()[0].played), ref);
+  const auto j = nlohmann::json::parse(compare::to_json(c));
+  EXPECT_LT(j["f1"].get<double>(), 1.0);
+  ASSERT_EQ(j["errors"].size(), 1u);
+  EXPECT_EQ(j["errors"][0]["kind"], "wrong");
+  EXPECT_EQ(j["errors"][0]["expected_pitch"], 62);
+  EXPECT_EQ(j["errors"][0]["found_pitch"], 65);
+  EXPECT_NEAR(j["errors"][0]["time_s"].get<double>(), 2.0, 1e-6);
+  const std::string html = compare::html_report(c, "a.wav", "b.mid");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);  // readable without the program, or any script
+  // Two spectrograms.
+  std::size_t images = 0;
+  for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1))
+    ++images;
+  EXPECT_EQ(images, 2u);
+  // The wrong note is drawn in the wrong-note colour.
+  EXPECT_NE(compare::piano_roll_svg(c).find("#8e44ad"), std::string::npos);
+}
+
+TEST(CompareCommand, RenderThenCompareWithJsonAndReport) {
+  const auto dir = test::scratch_dir();
+  const auto mid = dir / "cli.mid", wav = dir / "cli.wav", html = dir / "cli.html", out = dir / "cli.json";
+  Score played = planted_cases()[0].played;
+  const auto bytes = midi::write_smf(test_piece());
+  std::ofstream(mid, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  const auto played_mid = dir / "played.mid";
+  const auto pbytes = midi::write_smf(played);
+  std::ofstream(played_mid, std::ios::binary).write(reinterpret_cast<const char*>(pbytes.data()), static_cast<std::streamsize>(pbytes.size()));
+  const std::string bin = test::guitarist_binary().string();
+  ASSERT_EQ(std::system((bin + " render '" + played_mid.string() + "' -o '" + wav.string() + "' 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((bin + " compare '" + wav.string() + "' '" + mid.string() + "' --json --report '" + html.string() +
+                         "' > '" + out.string() + "' 2>/dev/null").c_str()), 0);
+  std::ifstream jf(out);
+  const auto j = nlohmann::json::parse(jf);
+  ASSERT_EQ(j["errors"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["errors"][0]["kind"], "wrong");
+  EXPECT_TRUE(std::filesystem::exists(html));
+  EXPECT_GT(std::filesystem::file_size(html), 1000u);
+  // A reference that is not there: exit 1 and a message naming it.
+  EXPECT_NE(std::system((bin + " compare '" + wav.string() + "' '" + (dir / "nope.mid").string() + "' 2>/dev/null").c_str()), 0);
+  std::filesystem::remove_all(dir);
+}
