@@ -17,3 +17,8 @@ endif()
 add_executable(fingering_bench fingering_bench.cpp)
 target_link_libraries(fingering_bench PRIVATE gtr::fingering benchmark::benchmark)
 gtr_warnings(fingering_bench)
+
+# ik_bench: FABRIK vs CCD on the FABRIK paper's 10-joint chain; a full two-arm ten-finger pose.
+add_executable(ik_bench ik_bench.cpp)
+target_link_libraries(ik_bench PRIVATE gtr::ik benchmark::benchmark)
+gtr_warnings(ik_bench)

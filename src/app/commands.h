@@ -9,5 +9,6 @@ void register_tab_command(CLI::App& app);
 void register_render_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
+void register_pose_command(CLI::App& app);
 
 }  // namespace gtr::app

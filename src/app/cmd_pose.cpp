@@ -1,0 +1,61 @@
+// `guitarist pose [FILE] --bvh out.bvh`: both arms and hands posed by FABRIK over the whole piece,
+// written as a BVH animation (Blender: File > Import > Motion Capture, scale 0.001 for metres).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "gtr/ik/bvh.h"
+#include "gtr/ik/motion.h"
+#include "options.h"
+
+namespace gtr::app {
+
+namespace {
+
+struct PoseOptions {
+  InputOptions input;
+  GuitarOptions guitar;
+  FingeringOptions fingering;
+  std::string bvh;
+  double fps = 60.0;
+  double hand_length_mm = 190.0;
+};
+
+void run_pose(const PoseOptions& o) {
+  const Fretboard board = make_fretboard(o.guitar);
+  const Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
+  const fingering::Plan plan = make_plan(score, board, o.fingering);
+  print_warnings(o.input.file.empty() ? "built-in piece" : o.input.file, plan.warnings);
+  ik::Anthropometry body;
+  body.hand_length_mm = o.hand_length_mm;
+  const ik::Motion motion(score, plan, board, body);
+  ik::write_bvh(o.bvh, motion, o.fps);
+  // What the hands actually did: fretted targets within 1 mm of their press point at the onset.
+  int hit = 0;
+  const auto& targets = motion.fret_targets();
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const ik::MotionFrame f = motion.pose(targets[i].onset_s);
+    const glm::dvec3 want = motion.scene().to_world(motion.press_point(i)).mm;
+    if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] - want) <= 1.0) ++hit;
+  }
+  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(motion.duration_s() * o.fps) + 1 << " frames at " << o.fps
+            << " fps; fretted targets reached at their onset: " << hit << " / " << targets.size() << ")\n";
+}
+
+}  // namespace
+
+void register_pose_command(CLI::App& app) {
+  auto o = std::make_shared<PoseOptions>();
+  CLI::App* cmd = app.add_subcommand("pose", "Pose both arms and hands over the piece and write a BVH animation");
+  add_input_options(*cmd, o->input);
+  add_guitar_options(*cmd, o->guitar);
+  add_fingering_options(*cmd, o->fingering);
+  cmd->add_option("--bvh", o->bvh, "Output animation (.bvh), one frame per 1/fps")->required();
+  cmd->add_option("--fps", o->fps, "Frames per second (default 60)")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--hand-length", o->hand_length_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")
+      ->check(CLI::Range(120.0, 260.0));
+  cmd->callback([o] { run_pose(*o); });
+}
+
+}  // namespace gtr::app
