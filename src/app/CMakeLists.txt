@@ -1,3 +1,3 @@
-add_executable(guitarist main.cpp options.cpp cmd_tab.cpp cmd_render.cpp cmd_compare.cpp cmd_eval.cpp cmd_pose.cpp)
+add_executable(guitarist main.cpp options.cpp pipeline.cpp cmd_tab.cpp cmd_render.cpp cmd_compare.cpp cmd_eval.cpp cmd_pose.cpp)
 target_link_libraries(guitarist PRIVATE gtr::midi gtr::compare gtr::tabs gtr::fingering gtr::ik gtr::perform gtr::synth gtr::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 gtr_warnings(guitarist)

@@ -1,0 +1,56 @@
+#include "pipeline.h"
+
+#include <iostream>
+
+#include "gtr/core/atomic_file.h"
+#include "gtr/perform/ideal_performance.h"
+#include "gtr/perform/report.h"
+
+namespace gtr::app {
+
+void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
+  cmd.add_option("--performance", o.mode,
+                 "hands (default): a note sounds only if the posed fingertips reach it; ideal: every planned note sounds")
+      ->check(CLI::IsMember({"hands", "ideal"}));
+  cmd.add_option("--report", o.report, "Write the note-by-note report (planned vs sounded) as JSON");
+  cmd.add_option("--strings", o.strings, "String set: nylon (default) or steel")->check(CLI::IsMember({"nylon", "steel"}));
+  cmd.add_option("--attack", o.attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
+}
+
+std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
+                                       const PerformanceOptions& perf) {
+  auto p = std::make_unique<Pipeline>(Pipeline{make_fretboard(guitar), {}, {}, nullptr, {}});
+  const std::string source = in.file.empty() ? "built-in piece" : in.file;
+  p->score = load_score(in, p->board, parse_out_of_range(guitar.out_of_range));
+  p->plan = make_plan(p->score, p->board, fingering);
+  print_warnings(source, p->plan.warnings);
+  if (perf.mode == "ideal") {
+    p->performance.events = perform::ideal_performance(p->score, p->plan, p->board);
+    perform::NoteOutcome as_planned;
+    as_planned.status = perform::NoteStatus::kHit;
+    p->performance.notes.assign(p->score.notes.size(), as_planned);
+    p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
+  } else {
+    ik::Anthropometry body;
+    if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
+    p->motion = std::make_unique<ik::Motion>(p->score, p->plan, p->board, body);
+    p->performance = perform::perform(p->score, p->plan, *p->motion, p->board);
+    perform::print_summary(std::cerr, p->score, p->plan, p->performance);
+  }
+  if (!perf.report.empty())
+    write_file_atomically(perf.report, perform::report_json(p->score, p->plan, p->performance));
+  return p;
+}
+
+synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf) {
+  synth::SynthConfig config;
+  config.sample_rate = rate;
+  config.strings = *synth::parse_string_set(perf.strings);
+  config.attack = *synth::parse_attack(perf.attack);
+  for (int s = 1; s <= kStrings; ++s)  // sounding open strings, capo included
+    config.tuning.open_pitch[static_cast<std::size_t>(s - 1)] = board.open_pitch(s);
+  config.scale_length_mm = board.spec().scale_length_mm;
+  return config;
+}
+
+}  // namespace gtr::app

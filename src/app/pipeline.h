@@ -1,0 +1,42 @@
+// The whole offline pipeline shared by render, play and the video path: input -> Score ->
+// fingering Plan -> Motion of the hands -> what sounds (Performance). Main thread only.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+#include "gtr/fingering/plan.h"
+#include "gtr/ik/motion.h"
+#include "gtr/perform/performance.h"
+#include "gtr/synth/guitar_synth.h"
+#include "options.h"
+
+namespace gtr::app {
+
+struct PerformanceOptions {
+  std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned
+  std::string report;          // --report FILE.json
+  std::string strings = "nylon";
+  std::string attack = "finger";
+};
+
+void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
+
+struct Pipeline {
+  Fretboard board;
+  Score score;
+  fingering::Plan plan;
+  std::unique_ptr<ik::Motion> motion;  // null in ideal mode
+  perform::Performance performance;    // events for the synth, and per-note outcomes
+};
+
+// Runs every stage up to the synth's input; prints warnings and, in hands mode, the one-screen
+// summary on stderr; writes the JSON report when asked. Throws InputError.
+std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
+                                       const PerformanceOptions& perf);
+
+synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf);
+
+}  // namespace gtr::app

@@ -1,0 +1,198 @@
+#include "gtr/perform/performance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "voices.h"
+
+namespace gtr::perform {
+
+const char* to_string(NoteStatus s) {
+  switch (s) {
+    case NoteStatus::kHit: return "hit";
+    case NoteStatus::kWrong: return "wrong";
+    case NoteStatus::kMissed: return "missed";
+    case NoteStatus::kLate: return "late";
+  }
+  return "?";
+}
+
+const char* to_string(MissCause c) {
+  switch (c) {
+    case MissCause::kNone: return "none";
+    case MissCause::kOutOfReach: return "out of reach";
+    case MissCause::kTooFast: return "too fast";
+    case MissCause::kJointLimit: return "joint limit";
+    case MissCause::kCollision: return "collision";
+    case MissCause::kNotPlucked: return "not plucked";
+  }
+  return "?";
+}
+
+namespace {
+
+// A string set sounding by a plucking finger, as measured on the posed hands.
+struct Sounded {
+  double time_s;
+  int string;
+  int pitch;
+  bool muted;
+  std::size_t note = SIZE_MAX;  // the planned note this stroke was for
+};
+
+// Fastest minimum-jerk shift of `distance_mm` the hand model allows (peak speed 1.875 d/T,
+// peak acceleration 5.77 d/T^2).
+double min_shift_time_s(double distance_mm, const ik::MotionOptions& o) {
+  if (distance_mm <= 0.0) return 0.0;
+  return std::max({o.min_shift_s, 1.875 * distance_mm / o.hand_speed_mm_s, std::sqrt(5.77 * distance_mm / o.hand_accel_mm_s2)});
+}
+
+}  // namespace
+
+Summary score_events(const Score& score, const std::vector<SoundEvent>& events, double tol) {
+  Summary s;
+  s.notes = score.notes.size();
+  std::vector<const SoundEvent*> plucks;
+  for (const SoundEvent& e : events)
+    if (e.kind == SoundKind::kPluck || e.kind == SoundKind::kMute) plucks.push_back(&e);
+  s.sounded = plucks.size();
+  // One-to-one, per pitch in time order: with equal pitches and a symmetric window, taking the
+  // earliest unmatched candidate within the window is a maximum matching.
+  std::vector<bool> used(plucks.size(), false);
+  std::size_t matched = 0;
+  std::vector<std::size_t> order(score.notes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::size_t lo = 0;
+  for (std::size_t i : order) {
+    const Note& n = score.notes[i];
+    while (lo < plucks.size() && plucks[lo]->time_s < n.onset_s - tol) ++lo;
+    for (std::size_t k = lo; k < plucks.size() && plucks[k]->time_s <= n.onset_s + tol; ++k) {
+      if (used[k] || plucks[k]->kind != SoundKind::kPluck || plucks[k]->pitch != n.pitch) continue;
+      used[k] = true;
+      ++matched;
+      break;
+    }
+  }
+  s.hits = matched;
+  s.precision = s.sounded ? static_cast<double>(matched) / static_cast<double>(s.sounded) : (s.notes ? 0.0 : 1.0);
+  s.recall = s.notes ? static_cast<double>(matched) / static_cast<double>(s.notes) : 1.0;
+  s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  return s;
+}
+
+Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
+                    const PerformOptions& options) {
+  Performance out;
+  const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
+  out.notes.resize(score.notes.size());
+
+  // Planned notes per string, by onset, to tell which note a stroke was meant for.
+  std::array<std::vector<std::size_t>, kStrings + 1> by_string;
+  for (std::size_t i = 0; i < n_notes; ++i) by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
+
+  // 1. What the plucking hand crosses, and what the fretting hand does there at that instant.
+  std::vector<Sounded> sounded;
+  const double end_s = std::max(motion.duration_s(), score.length_s) + options.late_limit_s;
+  for (double t0 = 0.0; t0 < end_s; t0 += options.scan_window_s) {
+    const ik::Crossings crossings = motion.crossings(t0, t0 + options.scan_window_s);
+    for (int k = 0; k < crossings.count; ++k) {
+      const ik::Crossing& c = crossings.items[static_cast<std::size_t>(k)];
+      if (c.depth_mm < 0.0 || c.string < 1 || c.string > kStrings) continue;  // passed over it
+      const ik::StringContact sc = motion.contact(c.time_s).strings[static_cast<std::size_t>(c.string - 1)];
+      Sounded s{c.time_s, c.string, board.open_pitch(c.string), false};
+      if (sc.state == ik::PressState::kPressing) s.pitch = board.pitch(c.string, sc.fret);
+      else if (sc.state == ik::PressState::kTouching) s.pitch = board.pitch(c.string, sc.fret), s.muted = true;
+      // The planned note on this string nearest in time.
+      double best = options.late_limit_s;
+      for (std::size_t i : by_string[static_cast<std::size_t>(c.string)]) {
+        double d = std::abs(score.notes[i].onset_s - c.time_s);
+        if (d <= best) best = d, s.note = i;
+      }
+      sounded.push_back(s);
+    }
+  }
+
+  // 2. Events for the synth: each sound lasts as long as its note was meant to.
+  std::vector<Sound> sounds;
+  sounds.reserve(sounded.size());
+  for (const Sounded& s : sounded) {
+    SoundEvent e;
+    e.time_s = s.time_s;
+    e.string = s.string;
+    e.pitch = s.pitch;
+    e.kind = s.muted ? SoundKind::kMute : SoundKind::kPluck;
+    double end = s.time_s + options.unmatched_ring_s;
+    if (s.note != SIZE_MAX) {
+      const Note& n = score.notes[s.note];
+      e.velocity = static_cast<float>(std::clamp(n.velocity, 1, 127)) / 127.0f;
+      end = std::max(n.onset_s + n.duration_s, s.time_s + 0.05);
+    }
+    sounds.push_back({e, end});
+  }
+  out.events = schedule_voices(sounds);
+
+  // 3. Each input note against what sounded on its string.
+  std::vector<std::vector<const Sounded*>> for_note(score.notes.size());
+  for (const Sounded& s : sounded)
+    if (s.note != SIZE_MAX) for_note[s.note].push_back(&s);
+  for (std::size_t i = 0; i < n_notes; ++i) {
+    const Note& n = score.notes[i];
+    const fingering::NoteFingering& f = plan.notes[i];
+    NoteOutcome& o = out.notes[i];
+    const Sounded* s = nullptr;
+    for (const Sounded* cand : for_note[i])
+      if (!s || std::abs(cand->time_s - n.onset_s) < std::abs(s->time_s - n.onset_s)) s = cand;
+    const ik::Contact at_onset = motion.contact(n.onset_s);
+    const ik::StringContact& sc = at_onset.strings[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings) - 1)];
+    o.fingertip_error_mm = f.fret > 0 ? std::max(0.0, sc.target_distance_mm) : 0.0;
+    if (s) {
+      o.sounded_pitch = s->pitch;
+      o.sounded_onset_s = s->time_s;
+      o.sounded_muted = s->muted;
+      const bool right_pitch = !s->muted && s->pitch == n.pitch;
+      const double dt = std::abs(s->time_s - n.onset_s);
+      o.status = right_pitch ? (dt <= options.onset_tolerance_s ? NoteStatus::kHit : NoteStatus::kLate) : NoteStatus::kWrong;
+    } else {
+      o.status = NoteStatus::kMissed;
+    }
+    if (o.status == NoteStatus::kHit) continue;
+    // Why, as far as the hands tell.
+    if (!s) {
+      o.cause = MissCause::kNotPlucked;
+    } else if (sc.finger != 0 && sc.finger != f.finger && f.fret > 0) {
+      o.cause = MissCause::kCollision;
+    } else {
+      // Did the hand have time to get here from the previous event's position?
+      double gap = 1e9, shift_mm = 0.0;
+      for (std::size_t j = i; j-- > 0;) {
+        if (score.notes[j].onset_s < n.onset_s - 1e-4) {
+          gap = n.onset_s - score.notes[j].onset_s;
+          shift_mm = std::abs(board.fret_y_mm(plan.notes[j].hand_position) - board.fret_y_mm(f.hand_position));
+          break;
+        }
+      }
+      const ik::MotionOptions& mo = motion.options();
+      if (f.fret > 0 && shift_mm > 0.0 && gap < min_shift_time_s(shift_mm, mo) + mo.press_s + mo.press_lead_s)
+        o.cause = MissCause::kTooFast;
+      else if (f.fret > 0 && motion.pose(n.onset_s).solve[static_cast<std::size_t>(ik::Side::kLeft)].wrist_error_mm > 1.0)
+        o.cause = MissCause::kJointLimit;
+      else if (f.fret > 0)
+        o.cause = MissCause::kOutOfReach;
+      else
+        o.cause = MissCause::kNotPlucked;
+    }
+  }
+
+  // 4. Summary over notes.
+  out.summary = score_events(score, out.events, options.onset_tolerance_s);
+  out.summary.hits = 0;
+  for (const NoteOutcome& o : out.notes) {
+    out.summary.hits += o.status == NoteStatus::kHit;
+    out.summary.wrong += o.status == NoteStatus::kWrong;
+    out.summary.missed += o.status == NoteStatus::kMissed;
+    out.summary.late += o.status == NoteStatus::kLate;
+  }
+  return out;
+}
+
+}  // namespace gtr::perform
