@@ -142,9 +142,14 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
     const Sounded* s = nullptr;
     for (const Sounded* cand : for_note[i])
       if (!s || std::abs(cand->time_s - n.onset_s) < std::abs(s->time_s - n.onset_s)) s = cand;
-    const ik::Contact at_onset = motion.contact(n.onset_s);
+    // The posed hand at the onset: what its fingertip really does, and how far it is from the target.
+    ik::MotionFrame frame;
+    motion.pose(n.onset_s, frame);
+    const ik::Contact at_onset = motion.contact(frame);
     const ik::StringContact& sc = at_onset.strings[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings) - 1)];
-    o.fingertip_error_mm = f.fret > 0 ? std::max(0.0, sc.target_distance_mm) : 0.0;
+    const auto& left = frame.solve[static_cast<std::size_t>(ik::Side::kLeft)];
+    if (f.fret > 0 && f.finger >= 1 && f.finger <= 4)
+      o.fingertip_error_mm = left.fingers[static_cast<std::size_t>(f.finger)].distance_mm;
     if (s) {
       o.sounded_pitch = s->pitch;
       o.sounded_onset_s = s->time_s;
@@ -171,10 +176,19 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
           break;
         }
       }
+      // How far apart along the neck this note and the others fretted with it are.
+      double span_mm = 0.0;
+      for (std::size_t j = 0; j < n_notes; ++j) {
+        if (j == i || plan.notes[j].fret <= 0 || std::abs(score.notes[j].onset_s - n.onset_s) > 1e-3) continue;
+        span_mm = std::max(span_mm, std::abs(board.press_point(plan.notes[j].string, plan.notes[j].fret).y -
+                                             board.press_point(f.string, f.fret).y));
+      }
       const ik::MotionOptions& mo = motion.options();
-      if (f.fret > 0 && shift_mm > 0.0 && gap < min_shift_time_s(shift_mm, mo) + mo.press_s + mo.press_lead_s)
+      if (f.fret > 0 && span_mm > options.max_span_mm)
+        o.cause = MissCause::kOutOfReach;
+      else if (f.fret > 0 && shift_mm > 0.0 && gap < min_shift_time_s(shift_mm, mo) + mo.press_s + mo.press_lead_s)
         o.cause = MissCause::kTooFast;
-      else if (f.fret > 0 && motion.pose(n.onset_s).solve[static_cast<std::size_t>(ik::Side::kLeft)].wrist_error_mm > 1.0)
+      else if (f.fret > 0 && left.wrist_error_mm > 1.0)
         o.cause = MissCause::kJointLimit;
       else if (f.fret > 0)
         o.cause = MissCause::kOutOfReach;
