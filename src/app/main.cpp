@@ -2,36 +2,21 @@
 // the program with a one-line message naming the file and a non-zero exit.
 #include <CLI/CLI.hpp>
 
-#include <csignal>
-#include <cstdlib>
 #include <iostream>
-#include <unistd.h>
 
 #include "commands.h"
-#include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
-
-namespace {
-
-extern "C" void on_terminate_signal(int sig) {
-  // Only async-signal-safe calls here: unlink the half-written outputs, then leave.
-  gtr::remove_temporaries_from_signal_handler();
-  const char msg[] = "guitarist: interrupted\n";
-  [[maybe_unused]] auto n = ::write(2, msg, sizeof msg - 1);
-  ::_exit(128 + sig);
-}
-
-}  // namespace
+#include "signals.h"
 
 int main(int argc, char** argv) {
-  std::signal(SIGINT, on_terminate_signal);
-  std::signal(SIGTERM, on_terminate_signal);
+  gtr::app::install_signal_handlers();
 
   CLI::App app{"guitarist: an animated guitarist that plays MIDI and tablature, and sounds only what its hands reach"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "guitarist 0.1.0");
   gtr::app::register_tab_command(app);
   gtr::app::register_render_command(app);
+  gtr::app::register_play_command(app);
   gtr::app::register_compare_command(app);
   gtr::app::register_eval_command(app);
   gtr::app::register_pose_command(app);
