@@ -13,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libstk-dev
   # headless devices and tools the tests use: JACK's dummy driver, Xvfb with Mesa, ffmpeg, FluidSynth
   jackd2 libjack-jackd2-dev xvfb xauth ffmpeg fluidsynth fluid-soundfont-gm
+  # MuseScore 3 opens our MusicXML in a test (headless, QT_QPA_PLATFORM=offscreen)
+  musescore3
 )
 
 missing=()

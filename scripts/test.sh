@@ -4,4 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 GTR_BUILD_DIR=${GTR_BUILD_DIR:-build-ci} ./scripts/build.sh -DGTR_WERROR=ON
-ctest --test-dir "${GTR_BUILD_DIR:-build-ci}" --output-on-failure -j "$(nproc)" --timeout 600
+# The renderer's tests need a display: a private Xvfb with Mesa's llvmpipe when there is none.
+run=()
+[[ -n "${DISPLAY:-}" ]] || run=(xvfb-run -a -s "-screen 0 1920x1080x24")
+"${run[@]}" ctest --test-dir "${GTR_BUILD_DIR:-build-ci}" --output-on-failure -j "$(nproc)" --timeout 600
