@@ -20,6 +20,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(midi)
+add_subdirectory(readers)
 if(GTR_WITH_LIVE_MIDI)
   add_subdirectory(midi_live)
 endif()
