@@ -22,3 +22,8 @@ gtr_warnings(fingering_bench)
 add_executable(ik_bench ik_bench.cpp)
 target_link_libraries(ik_bench PRIVATE gtr::ik benchmark::benchmark)
 gtr_warnings(ik_bench)
+# ik_perform_sweep: notes hit through the perform stage, built-in piece and every classtab-midi file.
+add_executable(ik_perform_sweep ik_perform_sweep.cpp)
+target_link_libraries(ik_perform_sweep PRIVATE gtr::perform gtr::ik gtr::midi gtr::fingering)
+target_compile_definitions(ik_perform_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
+gtr_warnings(ik_perform_sweep)

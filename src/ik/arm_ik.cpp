@@ -254,12 +254,130 @@ struct FingerOutcome {
   int iterations = 0;
 };
 
+// The in-plane chain of the closed form: three links l1 l2 l3 at angles theta1, theta1 + theta2,
+// theta1 + theta2 + theta3, theta3 = clamp(k theta2, lo3, hi3). Its MCP-tip distance squared and its
+// derivative in theta2; both flexion sums stay below pi over the ranges used, so r^2 is monotone
+// decreasing in theta2.
+struct PlanarChain {
+  double l1, l2, l3, k, lo3, hi3;
+  double theta3(double t2) const { return clampd(k * t2, lo3, hi3); }
+  double r2(double t2) const {
+    const double t3 = theta3(t2);
+    return l1 * l1 + l2 * l2 + l3 * l3 + 2 * l1 * l2 * std::cos(t2) + 2 * l1 * l3 * std::cos(t2 + t3) + 2 * l2 * l3 * std::cos(t3);
+  }
+  double dr2(double t2) const {
+    const double t3 = theta3(t2);
+    const double k3 = (k * t2 > lo3 && k * t2 < hi3) ? k : 0.0;
+    return -2 * l1 * l2 * std::sin(t2) - 2 * l1 * l3 * std::sin(t2 + t3) * (1 + k3) - 2 * l2 * l3 * std::sin(t3) * k3;
+  }
+  // theta2 in [lo2, hi2] with r2(theta2) = R2 (the nearest end when out of range): safeguarded Newton.
+  double solve(double R2, double lo2, double hi2) const {
+    double flo = r2(lo2) - R2, fhi = r2(hi2) - R2;  // decreasing: flo >= fhi
+    if (flo <= 0) return lo2;
+    if (fhi >= 0) return hi2;
+    double a = lo2, b = hi2;
+    // Start from the two-link estimate (l2 + l3 as one link).
+    const double l23 = l2 + l3;
+    double x = std::acos(clampd((R2 - l1 * l1 - l23 * l23) / (2 * l1 * l23), -1.0, 1.0));
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
+    for (int it = 0; it < 30; ++it) {
+      const double fx = r2(x) - R2;
+      if (std::abs(fx) < 1e-9 * R2) break;
+      (fx > 0 ? a : b) = x;
+      const double d = dr2(x);
+      double nx = d < 0 ? x - fx / d : 0.5 * (a + b);
+      if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
+      if (std::abs(nx - x) < 1e-13) {
+        x = nx;
+        break;
+      }
+      x = nx;
+    }
+    return x;
+  }
+};
+
+// Closed-form solve of one finger (see arm_ik.h): the angles (abduction, base flexion, middle,
+// distal) that put the tip on `target` (world), or the nearest within the limits.
+std::array<double, 4> closed_form_angles(const Skeleton& s, Side side, int f, const glm::dmat3& g, const glm::dvec3& base,
+                                         const glm::dvec3& target, bool flat) {
+  const JointDef& j0 = s.joint(finger_joint(side, f, 0));
+  const JointDef& j1 = s.joint(finger_joint(side, f, 1));
+  const JointDef& j2 = s.joint(finger_joint(side, f, 2));
+  const glm::dvec3 d = j0.bone_dir, a0 = j0.dof[0].axis, a1 = j0.dof[1].axis;
+  const glm::dvec3 e = glm::cross(a0, d);   // abduction turns d toward e
+  const glm::dvec3 q0 = glm::cross(a1, d);  // flexion turns the bone toward q0 (parallel to a0)
+  const glm::dvec3 v = glm::transpose(g) * (target - base);  // palm (wrist-local) frame
+  const double vd = glm::dot(v, d), ve = glm::dot(v, e);
+  // The plane through the target; the same plane for phi and phi + pi (a tip behind the knuckle).
+  double phi = std::abs(vd) > 1e-9 ? std::atan(ve / vd) : 0.0;
+  const Dof& abd = j0.dof[0];
+  const Dof& flex = j0.dof[1];
+  phi = clampd(phi, abd.min_rad, abd.max_rad);
+  const glm::dvec3 D = std::cos(phi) * d + std::sin(phi) * e;
+  const double tx = glm::dot(v, D), ty = glm::dot(v, q0);
+  const double R2 = tx * tx + ty * ty;
+  const bool thumb = f == 0;
+  const double l1 = j0.bone_length_mm, l2 = j1.bone_length_mm, l3 = j2.bone_length_mm;
+  double hi2 = j1.dof[0].max_rad;
+  if (flat) hi2 = std::min(hi2, kFlatPipMax);
+  const double lo2 = j1.dof[0].min_rad;
+  auto finish = [&](const PlanarChain& c, double t2, std::array<double, 4>& q, double& miss2) {
+    const double t3 = c.theta3(t2);
+    const double cx = l1 + l2 * std::cos(t2) + l3 * std::cos(t2 + t3), cy = l2 * std::sin(t2) + l3 * std::sin(t2 + t3);
+    double t1 = std::atan2(ty, tx) - std::atan2(cy, cx);
+    t1 = std::remainder(t1, 2.0 * std::numbers::pi);
+    double p = phi;
+    const double t1_free = t1;
+    clamp_elliptic(t1, p, flex, abd);
+    q = {p, t1, t2, t3};
+    // How far the tip ends from the target (in-plane rotation error plus the radial one): for
+    // choosing among thumb candidates only.
+    const double r = std::sqrt(c.r2(t2));
+    const double dang = t1 - t1_free;
+    miss2 = (std::sqrt(R2) - r) * (std::sqrt(R2) - r) + 2 * R2 * (1 - std::cos(dang)) + (p - phi) * (p - phi) * R2;
+  };
+  if (!thumb) {
+    const double k = j2.coupling_ratio;
+    const PlanarChain c{l1, l2, l3, k, k * lo2, k * hi2};
+    std::array<double, 4> q{};
+    double miss2 = 0;
+    finish(c, c.solve(R2, lo2, hi2), q, miss2);
+    return q;
+  }
+  // Thumb: IP = k MCP for a few k, the first within every limit, else the nearest.
+  static constexpr double kRatios[] = {1.0, 0.6, 1.5, 0.3, 2.2, 0.0};
+  std::array<double, 4> best{};
+  double best_miss = 1e300;
+  for (double k : kRatios) {
+    const PlanarChain c{l1, l2, l3, k, j2.dof[0].min_rad, j2.dof[0].max_rad};
+    std::array<double, 4> q{};
+    double miss2 = 0;
+    finish(c, c.solve(R2, lo2, hi2), q, miss2);
+    if (miss2 < best_miss - 1e-12) best_miss = miss2, best = q;
+    if (miss2 < 1e-8) break;
+  }
+  return best;
+}
+
 // Solves one finger from the palm frame (rotation g, wrist position w); writes its angles.
 FingerOutcome solve_finger(const ArmIkJob& job, int f, const glm::dmat3& g, const glm::dvec3& w) {
   const Skeleton& s = *job.skeleton;
   const FingerTarget& t = job.fingers[static_cast<std::size_t>(f)];
   const glm::dvec3 base = w + g * s.joint(finger_joint(job.side, f, 0)).offset_mm;
   FingerChainConstraint c(s, job.side, f, g, base, t.flat);
+  if (job.solver == FingerSolver::kClosedForm) {
+    std::array<glm::dvec3, 4> p{};
+    const std::array<double, 4> q =
+        t.goal == FingerGoal::kRelaxed ? relaxed_finger(s, job.side, f) : closed_form_angles(s, job.side, f, g, base, t.tip_world.mm, t.flat);
+    c.place(q, p);
+    write_finger(job.side, f, q, *job.pose);
+    FingerOutcome out;
+    out.tip = p[3];
+    out.distance = t.goal == FingerGoal::kRelaxed ? 0.0 : glm::length(p[3] - t.tip_world.mm);
+    out.base_proposal = base + (t.tip_world.mm - p[3]);  // the palm moved by the finger's miss
+    return out;
+  }
   std::array<glm::dvec3, 4> p{};
   c.place(relaxed_finger(s, job.side, f), p);
   FingerOutcome out;
@@ -384,6 +502,7 @@ bool ArmIkJob::Run() const {
     return all;
   };
   bool reached = solve_all();
+  glm::dvec3 wrist_target = wrist_world.mm;
 
   // The palm as sub-base: every pressing finger proposes where the palm should be; the wrist goes
   // to the centroid, the arm follows, the fingers reach again from there.
@@ -399,6 +518,7 @@ bool ArmIkJob::Run() const {
     }
     if (count <= 0.0) break;
     const glm::dvec3 centroid = sum / count;
+    wrist_target = centroid;
     solve_arm(*skeleton, side, hand_rotation_world, WorldPoint(centroid), elbow_hint_world, *pose);
     fr = arm_fk(*skeleton, side, *pose);
     ++out.palm_iterations;
@@ -413,8 +533,9 @@ bool ArmIkJob::Run() const {
     out.fingers[F].reached = fingers[F].goal != FingerGoal::kRelaxed && o[F].distance <= reach_tolerance_mm;
   }
   out.wrist_world = WorldPoint(fr.wrist_mm);
-  out.wrist_error_mm = glm::length(fr.wrist_mm - wrist_world.mm);
-  out.palm_shift_mm = out.wrist_error_mm;
+  out.wrist_target_world = WorldPoint(wrist_target);
+  out.wrist_error_mm = glm::length(fr.wrist_mm - wrist_target);
+  out.palm_shift_mm = glm::length(wrist_target - wrist_world.mm);
   return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace gtr::ik {
 
@@ -66,7 +67,11 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
       const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
-      const double T = shift_duration(d, o);
+      // The wrist's flexion follows the blend: keep it under ~70 % of the wrist's top speed too.
+      const HandPlacement& hpl = scene_.hands();
+      const double flex_rad = std::abs(blend - cur_blend) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
+      const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
+      const double T = std::max(shift_duration(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
       double arrive = onset - o.press_lead_s - o.press_s;
       double start = arrive - T;
       const double earliest = std::max(prev_onset + 0.02, hand_.back().t1);
@@ -160,11 +165,25 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         break;
       }
   }
+  // Onsets per string: a finger still on a string when it is plucked again would change the note.
+  // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
+  std::array<std::vector<std::pair<double, int>>, kStrings + 1> string_onsets;  // (onset, fret)
+  for (std::size_t i = 0; i < n_notes; ++i)
+    string_onsets[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
+  for (auto& v : string_onsets) std::sort(v.begin(), v.end());
   for (auto& list : presses_)
     for (std::size_t k = 0; k < list.size(); ++k) {
       Press& p = list[k];
       p.release_start = std::max(p.end, p.pressed_at);
       p.release_end = p.release_start + o.lift_s;
+      // Off the string (lifted) before that string's next pluck; the strings a barre covers too.
+      for (int s = p.barre ? 1 : p.string; s <= p.string; ++s) {
+        const auto& on = string_onsets[static_cast<std::size_t>(s)];
+        auto nx = std::upper_bound(on.begin(), on.end(), std::pair{p.onset + 1e-6, -1});
+        while (nx != on.end() && nx->second >= p.fret && nx->first < p.release_end) ++nx;
+        if (nx != on.end() && nx->first < p.release_end)
+          p.release_end = std::max(p.pressed_at + 0.005, nx->first - 0.005);
+      }
       // The hand leaving, or the same finger needed next, cuts the note short.
       for (const HandKey& h : hand_)
         if (h.t0 > p.onset && h.t0 < p.release_end) {
@@ -220,6 +239,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     }
     for (auto& [finger, strings] : groups) {
       Stroke s{};
+      s.onset = onset;
       s.finger = finger;
       s.y = finger == 0 ? py - 20.0 : py;
       s.z = scene_.string_height_mm(s.y);
@@ -257,6 +277,134 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   skeleton_.forward(rest, st);
   for (int f = 0; f < kFingers; ++f)
     pluck_rest_fretboard_[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+
+  std::vector<double> onsets;
+  onsets.reserve(events.size());
+  for (const auto& ev : events) onsets.push_back(score.notes[ev[0]].onset_s);
+  plan_palm(onsets);
+}
+
+void Motion::plan_palm(const std::vector<double>& onsets) {
+  const MotionOptions& o = options_;
+  const glm::dmat3 to_board = glm::transpose(scene_.world_from_fretboard().linear);
+  struct Want {
+    double onset, arrive_by;
+    glm::dvec3 offset;  // fretboard frame
+  };
+  std::array<std::vector<Want>, 2> wants;
+  Pose pose;
+  for (const double t : onsets) {
+    // Fretting hand: the fingers pressing a note of this onset must reach; held notes if they can.
+    {
+      double fret, blend;
+      hand_at(t, fret, blend);
+      const HandFrame h = scene_.fretting_hand(fret, blend);
+      ArmIkJob job;
+      job.skeleton = &skeleton_;
+      job.side = Side::kLeft;
+      job.solver = o.finger_solver;
+      job.hand_rotation_world = h.rotation;
+      job.wrist_world = h.wrist;
+      job.elbow_hint_world = scene_.elbow_hint(Side::kLeft);
+      job.palm_iterations = o.palm_plan_iterations;
+      job.pose = &pose;
+      std::array<bool, kFingers> is_new{};
+      bool any_new = false;
+      for (int f = 1; f < kFingers; ++f) {
+        FingerTarget ft = fretting_target(f, t, fret);
+        const auto& list = presses_[static_cast<std::size_t>(f)];
+        auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
+        const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
+        ft.weight = 0.0;
+        if (ft.goal == FingerGoal::kPress && cur && t < cur->release_start) {
+          if (std::abs(cur->onset - t) < 1e-6) ft.weight = 1.0, is_new[static_cast<std::size_t>(f)] = any_new = true;
+          else if (cur->onset < t) ft.weight = o.held_weight;
+        }
+        if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
+        job.fingers[static_cast<std::size_t>(f)] = ft;
+      }
+      if (any_new) {
+        ArmSolve r;
+        job.result = &r;
+        job.Run();
+        bool new_missed = false;
+        for (int f = 1; f < kFingers; ++f)
+          new_missed |= is_new[static_cast<std::size_t>(f)] && r.fingers[static_cast<std::size_t>(f)].distance_mm > job.reach_tolerance_mm;
+        if (new_missed) {  // the note pressed now comes first: held fingers lift if they must
+          for (int f = 1; f < kFingers; ++f) {
+            FingerTarget& ft = job.fingers[static_cast<std::size_t>(f)];
+            if (!is_new[static_cast<std::size_t>(f)] && ft.goal == FingerGoal::kPress) ft.weight = 0.0, ft.goal = FingerGoal::kHover;
+          }
+          job.wrist_world = r.wrist_target_world;
+          job.Run();
+        }
+        wants[0].push_back({t, t - o.press_lead_s, to_board * (r.wrist_target_world.mm - h.wrist.mm)});
+      }
+    }
+    // Plucking hand: every finger stroking at this onset must cross its string.
+    {
+      ArmIkJob job;
+      job.skeleton = &skeleton_;
+      job.side = Side::kRight;
+      job.solver = o.finger_solver;
+      job.hand_rotation_world = plucking_hand_.rotation;
+      job.wrist_world = plucking_hand_.wrist;
+      job.elbow_hint_world = scene_.elbow_hint(Side::kRight);
+      job.palm_iterations = o.palm_plan_iterations;
+      job.pose = &pose;
+      double first_start = t;
+      bool any = false;
+      for (int f = 0; f < 4; ++f) {
+        FingerTarget ft = plucking_target(f, t);
+        ft.weight = 0.0;
+        for (const Stroke& st : strokes_[static_cast<std::size_t>(f)])
+          if (std::abs(st.onset - t) < 1e-6) {
+            ft.weight = 1.0;
+            any = true;
+            first_start = std::min(first_start, st.start);
+          }
+        if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
+        job.fingers[static_cast<std::size_t>(f)] = ft;
+      }
+      if (any) {
+        ArmSolve r;
+        job.result = &r;
+        job.Run();
+        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - plucking_hand_.wrist.mm)});
+      }
+    }
+  }
+  // Minimum-jerk moves between the planned offsets, as fast as needed but no faster than allowed.
+  for (int s = 0; s < 2; ++s) {
+    auto& keys = palm_[static_cast<std::size_t>(s)];
+    glm::dvec3 prev(0.0);
+    double prev_onset = -1e9, last_end = -1e9;
+    for (const Want& w : wants[static_cast<std::size_t>(s)]) {
+      const double d = glm::length(w.offset - prev);
+      if (d > 1e-6) {
+        const double T = std::max({o.min_palm_move_s, 1.875 * d / o.palm_speed_mm_s, std::sqrt(5.774 * d / o.palm_accel_mm_s2)});
+        double arrive = w.arrive_by, start = arrive - T;
+        const double earliest = std::max(prev_onset + 0.005, last_end);
+        if (start < earliest) {
+          start = earliest;
+          arrive = start + T;  // late: the fingers reach late
+        }
+        keys.push_back({start, arrive, prev, w.offset});
+        prev = w.offset;
+        last_end = arrive;
+      }
+      prev_onset = w.onset;
+    }
+  }
+}
+
+FretboardVector Motion::palm_offset(Side side, double t) const {
+  const auto& keys = palm_[static_cast<std::size_t>(side)];
+  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
+  if (it == keys.begin()) return FretboardVector(0, 0, 0);
+  const PalmKey& k = *(it - 1);
+  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
+  return FretboardVector(lerp(k.off0, k.off1, s));
 }
 
 FretboardPoint Motion::press_point(std::size_t target) const {
@@ -398,7 +546,9 @@ void Motion::pose(double t, MotionFrame& out) const {
     job.side = side;
     const HandFrame& h = side == Side::kLeft ? left : plucking_hand_;
     job.hand_rotation_world = h.rotation;
-    job.wrist_world = h.wrist;
+    job.wrist_world = WorldPoint(h.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v);
+    job.solver = options_.finger_solver;
+    job.palm_iterations = 0;  // the palm correction is planned (plan_palm), not searched per query
     job.elbow_hint_world = scene_.elbow_hint(side);
     job.fingers = targets;
     job.pose = &out.pose;

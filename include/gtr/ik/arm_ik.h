@@ -8,10 +8,22 @@
 // reports is forward kinematics of the joint angles it writes, so what the renderer draws, what the
 // BVH holds and what contact() measures are one and the same pose.
 //
-// Finger constraints, applied inside every FABRIK pass (see FingerChainConstraint in arm_ik.cpp):
-// the finger stays in the plane its MCP abduction defines (the PIP and DIP hinge axes), the MCP
-// swing lies in an elliptic cone (flexion 0..90 deg by abduction +-20 deg, Aristidou & Lasenby's
-// quadrant ellipses), PIP is clamped to 0..100 deg, and DIP = 2/3 PIP exactly.
+// Finger constraints (see FingerChainConstraint in arm_ik.cpp): the finger stays in the plane its
+// MCP abduction defines (the PIP and DIP hinge axes), the MCP swing lies in an elliptic cone
+// (flexion 0..90 deg by abduction +-20 deg, Aristidou & Lasenby's quadrant ellipses), PIP is clamped
+// to 0..100 deg, and DIP = 2/3 PIP exactly.
+//
+// Two finger solvers (FingerSolver): the paper's FABRIK with those constraints applied inside every
+// pass, and a closed form (the default). Why the closed form: a long finger has exactly three free
+// angles once DIP = 2/3 PIP (abduction, MCP flexion, PIP) for a three-dimensional target, and all its
+// flexion axes are parallel, so the abduction picks the plane through the target, the PIP follows
+// from the MCP-tip distance (monotone in the PIP over its range: one safeguarded Newton solve) and
+// the MCP flexion from the angle. It is exact wherever the target is reachable, a continuous
+// function of the target where it is not (the nearest pose within the limits), which keeps joint
+// speeds bounded between frames, and an order of magnitude cheaper than iterating. The thumb
+// (CMC 2, MCP, IP, all flexions parallel too) is the same with one redundant angle, resolved by
+// trying a few IP/MCP ratios. FABRIK stays the solver of the arm chain and of the palm as the
+// sub-base of several end effectors, and can be selected for the fingers.
 //
 // All positions are world frame, millimetres. Thread safety: a job only touches its own inputs and
 // the caller-owned pose/result; no allocation.
@@ -49,9 +61,15 @@ struct FingerSolve {
 struct ArmSolve {
   std::array<FingerSolve, kFingers> fingers{};
   WorldPoint wrist_world;            // where the wrist really is
-  double palm_shift_mm = 0.0;        // how far the sub-base step moved the wrist off its target
-  double wrist_error_mm = 0.0;       // |wrist - wrist target| (limits, reach)
+  WorldPoint wrist_target_world;     // the wrist target of the final arm solve (after the sub-base steps)
+  double palm_shift_mm = 0.0;        // |wrist_target_world - job's wrist_world|: how far the sub-base moved it
+  double wrist_error_mm = 0.0;       // |wrist_world - wrist_target_world|: the arm's joint limits
   int palm_iterations = 0;           // sub-base (centroid) iterations run
+};
+
+enum class FingerSolver {
+  kClosedForm,  // exact where reachable, continuous where not (see above); the default
+  kFabrik,      // Aristidou & Lasenby's FABRIK with the finger constraints inside each pass
 };
 
 struct ArmIkJob {
@@ -63,10 +81,14 @@ struct ArmIkJob {
   // Where the elbow should hang (world direction from the shoulder); picks the arm's swivel.
   glm::dvec3 elbow_hint_world{0, -1, 0};
   std::array<FingerTarget, kFingers> fingers{};
-  double tolerance_mm = 0.01;        // FABRIK tolerance for each finger chain
+  FingerSolver solver = FingerSolver::kClosedForm;
+  double tolerance_mm = 0.01;        // FABRIK tolerance for each finger chain (kFabrik)
   double reach_tolerance_mm = 0.5;   // a pressing finger closer than this has reached
-  int finger_iterations = 32;        // FABRIK cap per finger solve
-  int palm_iterations = 12;          // cap on sub-base (centroid) iterations
+  int finger_iterations = 32;        // FABRIK cap per finger solve (kFabrik)
+  // Cap on sub-base iterations: while a pressing finger (weight > 0) misses, the wrist moves to the
+  // weighted centroid of every pressing finger's proposal (its base moved by its miss), the arm
+  // follows and the fingers reach again. 0 = the wrist stays where asked.
+  int palm_iterations = 12;
   Pose* pose = nullptr;              // required: this arm's joints are overwritten
   ArmSolve* result = nullptr;        // required
 

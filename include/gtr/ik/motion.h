@@ -11,6 +11,13 @@
 //    jerk) so that it is down `press_lead_s` before the onset, holds until the note ends (or until
 //    the finger or the hand is needed elsewhere), and lifts in `lift_s`. Idle fingers hover over
 //    their home fret (one finger per fret from the hand position).
+//  - The palm (both hands): where the fingers cannot reach a note's targets from the hand's planned
+//    frame, the wrist is moved — planned once per note event, not per query. At each onset the
+//    static arm solve (arm_ik.h, the palm as FABRIK's sub-base) finds the wrist offset from which
+//    every finger pressing a new note reaches it; fingers still holding an earlier note count with
+//    `held_weight` and give way (lift) when both cannot be had. The offset then follows a
+//    minimum-jerk path between events (bounded by `palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
+//    `press_lead_s` before the onset, so pose(t) never jumps and joints stay within human speed.
 //  - Collisions: fingertips (radius `fingertip_radius_mm`) on neighbouring strings may not overlap;
 //    the finger on the lower-pitched string (higher string number) gives way toward the nut,
 //    staying inside its fret. A barre (plan's `barre`) lays the index flat across its strings.
@@ -52,6 +59,12 @@ struct MotionOptions {
   double stroke_half_width_mm = 6.0;  // stroke starts/ends this far either side of the string
   double approach_s = 0.120;          // plucking finger: rest -> stroke start, stroke end -> rest
   double strum_spread_s = 0.008;      // one finger sweeping several strings: about this apart
+  double held_weight = 0.25;          // a finger holding an earlier note, in the palm's centroid (new = 1)
+  double palm_speed_mm_s = 600.0;     // peak speed of the planned palm (wrist) correction
+  double palm_accel_mm_s2 = 20000.0;
+  double min_palm_move_s = 0.040;
+  int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
+  FingerSolver finger_solver = FingerSolver::kClosedForm;
 };
 
 enum class PressState { kNone, kTouching, kPressing };
@@ -125,8 +138,11 @@ class Motion {
   const std::vector<FretTarget>& fret_targets() const { return fret_targets_; }
   // Fretboard point of a planned press (after collision adjustment), pad centre.
   FretboardPoint press_point(std::size_t target) const;
-  // The fretting hand's frame at time t (during shifts, on its minimum-jerk path).
+  // The fretting hand's frame at time t (during shifts, on its minimum-jerk path), before the
+  // planned palm correction.
   HandFrame fretting_hand_at(double t) const;
+  // The planned palm (wrist) correction of a hand at time t, fretboard frame (mm).
+  FretboardVector palm_offset(Side side, double t) const;
 
  private:
   struct HandKey {
@@ -140,7 +156,12 @@ class Motion {
     double press_start, pressed_at, release_start, release_end;
     double onset, end;
   };
+  struct PalmKey {
+    double t0, t1;           // minimum-jerk from off0 at t0 to off1 at t1
+    glm::dvec3 off0, off1;   // wrist offset, fretboard frame (mm)
+  };
   struct Stroke {
+    double onset;  // the note event's onset
     int finger;  // 0 thumb, 1 i, 2 m, 3 a
     std::array<int, kStrings> strings{};
     int string_count = 0;
@@ -150,6 +171,7 @@ class Motion {
   };
 
   void hand_at(double t, double& fret, double& blend) const;
+  void plan_palm(const std::vector<double>& onsets);
   FingerTarget fretting_target(int finger, double t, double hand_fret) const;
   FingerTarget plucking_target(int finger, double t) const;
 
@@ -159,6 +181,7 @@ class Motion {
   MotionOptions options_;
   double duration_s_ = 0.0;
   std::vector<HandKey> hand_;
+  std::array<std::vector<PalmKey>, 2> palm_;  // [Side], by time
   std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
   std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
   std::vector<FretTarget> fret_targets_;

@@ -1,0 +1,111 @@
+// ik_perform_sweep: how many notes the posed hands really hit, through the perform stage (a string
+// sounds only when a plucking finger crosses it; its pitch is what the fretting hand does there).
+// Runs the built-in piece and every .mid file of ../shared/data/classtab-midi (or the files/folder
+// given) at their written tempo and prints hit % per file, the misses by cause, and a total.
+//   ik_perform_sweep [--fingering window|global|lowest|live] [--misses] [--tempo F] [FILE.mid|FOLDER ...]
+// `--builtin` runs only the built-in piece. Exit code 0 always (a figure, not a gate: the tests gate).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gtr/core/builtin_piece.h"
+#include "gtr/core/guitar.h"
+#include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/handrix.h"
+#include "gtr/ik/motion.h"
+#include "gtr/midi/smf_reader.h"
+#include "gtr/perform/performance.h"
+
+namespace {
+
+struct Totals {
+  std::size_t notes = 0, hits = 0;
+  std::map<std::string, std::size_t> causes;
+};
+
+void run(const std::string& name, gtr::Score score, const std::string& method, double tempo, bool misses, Totals& all) {
+  const gtr::Fretboard board;
+  if (tempo != 1.0) gtr::scale_tempo(score, tempo);
+  gtr::fit_to_range(score, board, gtr::OutOfRange::kTranspose, name);
+  const auto t0 = std::chrono::steady_clock::now();
+  const gtr::fingering::Plan plan = gtr::fingering::plan_by_name(
+      method, score, board, gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate));
+  const gtr::ik::Motion motion(score, plan, board);
+  const gtr::perform::Performance perf = gtr::perform::perform(score, plan, motion, board);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::map<std::string, std::size_t> causes;
+  std::size_t hits = 0;
+  for (std::size_t i = 0; i < perf.notes.size(); ++i) {
+    const auto& o = perf.notes[i];
+    if (o.status == gtr::perform::NoteStatus::kHit) {
+      ++hits;
+      continue;
+    }
+    const std::string key = std::string(gtr::perform::to_string(o.status)) + ": " + gtr::perform::to_string(o.cause);
+    ++causes[key];
+    if (misses && i < plan.notes.size()) {
+      const auto& f = plan.notes[i];
+      std::printf("    %8.3f s  pitch %3d  s%d f%-2d finger %d hp %-2d pluck %c: %s, sounded %d, tip off %.1f mm\n", score.notes[i].onset_s,
+                  score.notes[i].pitch, f.string, f.fret, f.finger, f.hand_position, static_cast<char>(f.pluck), key.c_str(),
+                  o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
+    }
+  }
+  const std::size_t n = perf.notes.size();
+  std::printf("%-58s %6zu notes %6.2f %% hit  (%.1f s)", name.c_str(), n, n ? 100.0 * static_cast<double>(hits) / static_cast<double>(n) : 100.0, secs);
+  for (const auto& [k, v] : causes) std::printf("  [%s %zu]", k.c_str(), v);
+  std::printf("\n");
+  std::fflush(stdout);
+  all.notes += n;
+  all.hits += hits;
+  for (const auto& [k, v] : causes) all.causes[k] += v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string method = "window";
+  bool misses = false, builtin_only = false;
+  double tempo = 1.0;
+  std::vector<std::filesystem::path> inputs;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--fingering") && i + 1 < argc) method = argv[++i];
+    else if (!std::strcmp(argv[i], "--tempo") && i + 1 < argc) tempo = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--misses")) misses = true;
+    else if (!std::strcmp(argv[i], "--builtin")) builtin_only = true;
+    else inputs.emplace_back(argv[i]);
+  }
+  if (inputs.empty() && !builtin_only) inputs.emplace_back(GTR_SHARED_CLASSTAB_MIDI);
+  std::vector<std::filesystem::path> files;
+  for (const auto& in : inputs) {
+    if (std::filesystem::is_directory(in)) {
+      for (const auto& e : std::filesystem::directory_iterator(in))
+        if (e.path().extension() == ".mid") files.push_back(e.path());
+    } else {
+      files.push_back(in);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  Totals all;
+  std::printf("fingering %s, tempo x%.2f\n", method.c_str(), tempo);
+  run("built-in Romance", gtr::builtin_romance(), method, tempo, misses, all);
+  Totals files_only;
+  for (const auto& f : files) {
+    try {
+      run(f.filename().string(), gtr::midi::read_smf_file(f.string()), method, tempo, misses, files_only);
+    } catch (const std::exception& e) {
+      std::printf("%-58s error: %s\n", f.filename().c_str(), e.what());
+    }
+  }
+  if (!files.empty()) {
+    std::printf("classtab-midi: %zu files, %zu notes, %.2f %% hit", files.size(), files_only.notes,
+                files_only.notes ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(files_only.notes) : 100.0);
+    for (const auto& [k, v] : files_only.causes) std::printf("  [%s %zu]", k.c_str(), v);
+    std::printf("\n");
+  }
+  return 0;
+}
