@@ -235,8 +235,9 @@ const char* to_string(ErrorKind kind) {
   return "?";
 }
 
-std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& o) {
-  const Analyser analyser(audio, o.analysis);
+namespace {
+
+std::vector<FoundNote> transcribe_with(const Analyser& analyser, const Spectrogram& spectrogram, const CompareOptions& o) {
   std::vector<Event> events;
   for (double t : analyser.onsets()) events.push_back({t, true, {}, 0.0f, analyser.rise_at(t), {}, {}});
   const float typical = typical_salience(events);
@@ -245,8 +246,15 @@ std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& 
     for (const PitchSalience& ps : find_pitches(e.rise, {}, o.transcribe_threshold * typical, analyser.bin_hz()))
       notes.push_back({e.time_s, e.time_s + 0.1, ps.pitch, ps.salience / typical});
   drop_doubles(notes, 0.1);
-  set_offsets(notes, analyser.spectrogram(), audio.duration_s());
+  set_offsets(notes, spectrogram, analyser.audio().duration_s());
   return notes;
+}
+
+}  // namespace
+
+std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& o) {
+  const Analyser analyser(audio, o.analysis);
+  return transcribe_with(analyser, analyser.spectrogram(), o);
 }
 
 Comparison compare_to_score(const MonoAudio& audio, const Score& reference, const CompareOptions& o) {
@@ -327,7 +335,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
       }
     }
     if (best >= 0) {
-      // The note's own lowest partials (fundamental, octave) must rise, unless every one of them
+      // The note's own lowest partials (harmonics 1 to 4) must rise, unless every one of them
       // is also a partial of another note of this onset: then (an octave above a lower note) the
       // templates give its energy to the lower note, and its band rising is all the evidence.
       const auto k = static_cast<std::size_t>(best);
@@ -341,7 +349,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
         return false;
       };
       float own = -1.0f, any = 0.0f;
-      for (int band_pitch : {n.pitch, n.pitch + 12}) {
+      for (int band_pitch : {n.pitch, n.pitch + 12, n.pitch + 19, n.pitch + 24}) {
         if (band_pitch > kHighestBand) continue;
         const float r = events[k].rise[static_cast<std::size_t>(band_pitch - kLowestBand)];
         any = std::max(any, r);
@@ -413,14 +421,13 @@ Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, 
   c.reference_kind = "audio";
   c.audio_duration_s = audio.duration_s();
   c.reference_duration_s = reference.duration_s();
-  {
-    const Analyser a(audio, o.analysis), r(reference, o.analysis);
-    c.audio_spectrogram = a.spectrogram();
-    c.reference_spectrogram = r.spectrogram();
-  }
-  for (const FoundNote& n : transcribe(reference, o)) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
+  const Analyser a(audio, o.analysis), r(reference, o.analysis);
+  c.audio_spectrogram = a.spectrogram();
+  c.reference_spectrogram = r.spectrogram();
+  for (const FoundNote& n : transcribe_with(r, c.reference_spectrogram, o))
+    c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
   c.alignment = align_by_chroma(c.audio_spectrogram, c.reference_spectrogram);
-  for (FoundNote n : transcribe(audio, o)) {
+  for (FoundNote n : transcribe_with(a, c.audio_spectrogram, o)) {
     n.onset_s = map_time(c.alignment, n.onset_s);
     n.offset_s = std::max(n.onset_s, map_time(c.alignment, n.offset_s));
     c.found.push_back(n);

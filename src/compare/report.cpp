@@ -51,7 +51,7 @@ Layout layout_of(const Comparison& c) {
   l.duration_s = std::max({c.reference_duration_s, 0.5});
   for (const auto& n : c.reference) l.duration_s = std::max(l.duration_s, n.offset_s);
   for (const auto& n : c.found) l.duration_s = std::max(l.duration_s, n.offset_s);
-  l.px_per_s = std::clamp(8000.0 / l.duration_s, 8.0, 80.0);
+  l.px_per_s = std::clamp(4000.0 / l.duration_s, 4.0, 40.0);
   return l;
 }
 
@@ -148,7 +148,7 @@ std::string piano_roll_svg(const Comparison& c) {
 std::string spectrogram_png(const Spectrogram& sp, double px_per_s, int low, int high) {
   low = std::max(low, kLowestBand);
   high = std::min(high, kHighestBand);
-  const int rows_per_band = 3;
+  const int rows_per_band = 2;
   const double duration = static_cast<double>(sp.frames) * sp.hop_s;
   const int width = std::max(1, static_cast<int>(std::ceil(duration * px_per_s)));
   const int height = (high - low + 1) * rows_per_band;

@@ -52,7 +52,7 @@ struct CompareOptions {
   // Thresholds, as shares of the piece's typical note strength (median of the strongest pitch
   // at each detected onset).
   float expected_threshold = 0.06f;  // an expected note is heard above this
-  float extra_threshold = 0.30f;     // an unexpected note: harmonic salience, share of the typical onset's
+  float extra_threshold = 0.40f;     // an unexpected note: harmonic salience, share of the typical onset's
   float transcribe_threshold = 0.2f; // a transcribed note (audio reference): salience share, as above
 };
 

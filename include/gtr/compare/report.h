@@ -21,7 +21,7 @@ std::string html_report(const Comparison& c, const std::string& audio_name, cons
 std::string piano_roll_svg(const Comparison& c);
 
 // A spectrogram as an 8-bit RGB PNG file's bytes (time left to right, pitch upwards),
-// `px_per_s` columns per second, 3 rows per semitone band from MIDI `low` to `high`.
+// `px_per_s` columns per second, 2 rows per semitone band from MIDI `low` to `high`.
 std::string spectrogram_png(const Spectrogram& s, double px_per_s, int low, int high);
 
 }  // namespace gtr::compare

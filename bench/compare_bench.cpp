@@ -1,0 +1,63 @@
+// How long `compare` takes on a 3-minute piece (the target: under 5 s). The piece is a chord and
+// melody study of ~2.6 notes a second, repeated to 180 s, rendered once by our synth.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "compare_common.h"
+
+namespace {
+
+gtr::Score three_minute_piece() {
+  gtr::Score s;
+  const std::vector<std::vector<int>> chords{{45, 52, 57, 60, 64}, {48, 55, 60, 64}, {43, 50, 55, 59, 67}, {40, 47, 52, 56, 59, 64}};
+  const std::vector<std::vector<int>> tunes{{69, 67, 64}, {62, 60, 59}, {71, 74, 72}, {68, 71, 76}};
+  for (double bar = 0; bar * 1.6 < 180.0; ++bar) {
+    const auto k = static_cast<std::size_t>(bar) % chords.size();
+    const double t = bar * 1.6;
+    for (int p : chords[k]) s.notes.push_back({t, 1.2, p, 90, 0, 0});
+    for (std::size_t i = 0; i < 3; ++i) s.notes.push_back({t + 0.4 * static_cast<double>(i + 1), 0.4, tunes[k][i], 90, 0, 0});
+  }
+  gtr::sort_notes(s);
+  gtr::update_length(s);
+  return s;
+}
+
+const gtr::Score& piece() {
+  static const gtr::Score s = three_minute_piece();
+  return s;
+}
+const gtr::compare::MonoAudio& audio() {
+  static const gtr::compare::MonoAudio a = gtr::bench::render_with_our_synth(piece());
+  return a;
+}
+
+void BM_CompareToScore_3min(benchmark::State& state) {
+  const auto& a = audio();
+  double f1 = 0.0;
+  for (auto _ : state) {
+    auto c = gtr::compare::compare_to_score(a, piece());
+    f1 = c.scores.f1;
+    benchmark::DoNotOptimize(f1);
+  }
+  state.SetLabel("f1 " + std::to_string(f1));
+  state.counters["audio_s"] = a.duration_s();
+  state.counters["notes"] = static_cast<double>(piece().notes.size());
+}
+BENCHMARK(BM_CompareToScore_3min)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_CompareToAudio_3min(benchmark::State& state) {
+  const auto& a = audio();
+  double f1 = 0.0;
+  for (auto _ : state) {
+    auto c = gtr::compare::compare_to_audio(a, a);
+    f1 = c.scores.f1;
+    benchmark::DoNotOptimize(f1);
+  }
+  state.SetLabel("f1 " + std::to_string(f1));
+}
+BENCHMARK(BM_CompareToAudio_3min)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
