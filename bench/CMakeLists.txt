@@ -38,3 +38,10 @@ add_executable(compare_sweep compare_sweep.cpp)
 target_link_libraries(compare_sweep PRIVATE gtr::compare gtr::midi gtr::fingering gtr::perform gtr::synth)
 target_compile_definitions(compare_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
 gtr_warnings(compare_sweep)
+
+# render_bench: 720p frames per second (llvmpipe) and the real-time factor of the whole video job.
+if(GTR_WITH_RENDER)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE gtr::render gtr::fingering gtr::perform gtr::synth benchmark::benchmark)
+  gtr_warnings(render_bench)
+endif()

@@ -35,6 +35,14 @@ Camera Camera::looking(const glm::vec3& eye, const glm::vec3& target, float fov_
   return c;
 }
 
+std::optional<CameraPreset> parse_camera_preset(std::string_view n) {
+  if (n == "audience") return CameraPreset::kAudience;
+  if (n == "player") return CameraPreset::kPlayer;
+  if (n == "closeup" || n == "close-up") return CameraPreset::kCloseUp;
+  if (n == "side") return CameraPreset::kSide;
+  return std::nullopt;
+}
+
 Camera camera_preset(CameraPreset preset, const ik::Scene& scene, const glm::vec3& hand) {
   const auto fb = [&](double x, double y, double z) { return glm::vec3(scene.to_world(ik::FretboardPoint(x, y, z)).mm); };
   const auto& board = scene.board();

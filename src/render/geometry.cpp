@@ -285,27 +285,6 @@ std::vector<Vertex> unit_cylinder(int slices) {
   return v;
 }
 
-std::vector<Vertex> floor_disc(float radius_mm, int rings, int slices) {
-  std::vector<Vertex> v;
-  const glm::vec3 up(0, 1, 0);
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < slices; ++j) {
-      const float r0 = radius_mm * static_cast<float>(i) / static_cast<float>(rings);
-      const float r1 = radius_mm * static_cast<float>(i + 1) / static_cast<float>(rings);
-      const float a0 = 2 * kPi * static_cast<float>(j) / static_cast<float>(slices);
-      const float a1 = 2 * kPi * static_cast<float>(j + 1) / static_cast<float>(slices);
-      auto at = [&](float r, float a) {
-        // A faint wood-plank look: alternate the boards' shade along x.
-        const glm::vec3 p(r * std::cos(a), 0.0f, r * std::sin(a));
-        return p;
-      };
-      const glm::vec3 col(0.16f, 0.12f, 0.09f);
-      for (const glm::vec3& q : {at(r0, a0), at(r1, a0), at(r1, a1), at(r0, a0), at(r1, a1), at(r0, a1)})
-        v.push_back({q, up, col, 6.0f});
-    }
-  return v;
-}
-
 void append_tube(std::vector<Vertex>& out, const std::vector<glm::vec3>& pts, const glm::vec3& side_axis, float r,
                  const glm::vec3& color, float shininess, int sides) {
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {

@@ -38,8 +38,6 @@ std::vector<Vertex> build_guitar(const ik::Scene& scene);
 // Unit sphere (radius 1) and cylinder (radius 1, z from 0 to 1, no caps): colour white.
 std::vector<Vertex> unit_sphere(int stacks, int slices);
 std::vector<Vertex> unit_cylinder(int slices);
-// A floor disc at y = 0 around the origin.
-std::vector<Vertex> floor_disc(float radius_mm, int rings, int slices);
 
 // Appends a tube of radius r along the polyline (world mm) with per-point frames; for strings.
 void append_tube(std::vector<Vertex>& out, const std::vector<glm::vec3>& points, const glm::vec3& side_axis, float radius_mm,

@@ -1,7 +1,6 @@
 #include "gtr/render/offscreen.h"
 
 #include <cstdlib>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -124,15 +123,23 @@ struct OffscreenRenderer::Impl {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    const std::size_t row = static_cast<std::size_t>(width) * 3;
-    rows.resize(row * static_cast<std::size_t>(height));
-    glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
-    // GL's rows run bottom to top; images run top to bottom.
+    // RGBA is the format Mesa reads back with a plain copy (RGB goes through a slow per-pixel
+    // conversion); the alpha is dropped here, and GL's bottom-to-top rows are flipped.
+    const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+    rows.resize(w * h * 4);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
     out.width = width;
     out.height = height;
-    out.rgb.resize(rows.size());
-    for (int y = 0; y < height; ++y)
-      std::memcpy(&out.rgb[static_cast<std::size_t>(y) * row], &rows[static_cast<std::size_t>(height - 1 - y) * row], row);
+    out.rgb.resize(w * h * 3);
+    for (std::size_t y = 0; y < h; ++y) {
+      const std::uint8_t* src = &rows[(h - 1 - y) * w * 4];
+      std::uint8_t* dst = &out.rgb[y * w * 3];
+      for (std::size_t x = 0; x < w; ++x) {
+        dst[3 * x] = src[4 * x];
+        dst[3 * x + 1] = src[4 * x + 1];
+        dst[3 * x + 2] = src[4 * x + 2];
+      }
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 };

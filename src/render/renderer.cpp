@@ -56,7 +56,6 @@ uniform vec3 u_eye;
 uniform vec4 u_color;      // rgb albedo; a > 0.5: use it instead of the vertex colour
 uniform vec2 u_material;   // x shininess (when u_color.a > 0.5), y wrap (0 plain, ~0.4 skin)
 uniform vec3 u_emissive;
-uniform vec3 u_fade;       // floor: centre x, z and radius of the fade into the background (radius 0 = none)
 out vec4 frag;
 vec3 light(vec3 n, vec3 v, vec3 l, vec3 col, float sh, float wrap, float ks) {
   float d = max((dot(n, l) + wrap) / (1.0 + wrap), 0.0);
@@ -83,9 +82,38 @@ void main() {
   c += u_emissive;
   c = c / (1.0 + c) * 1.18;
   c = pow(max(c, vec3(0.0)), vec3(1.0 / 2.2));
-  float a = 1.0;
-  if (u_fade.z > 0.0) a = 1.0 - smoothstep(0.45 * u_fade.z, u_fade.z, length(v_world.xz - u_fade.xy));
-  frag = vec4(c, a);
+  frag = vec4(c, 1.0);
+})";
+
+// The backdrop in one full-screen pass: each pixel's view ray meets the floor (y = 0) under a soft
+// spotlight with a contact shadow below the player, or shows the studio's vertical gradient. No
+// floor mesh and no blending: on llvmpipe, fill rate is what a frame costs.
+const char* kBackdropVs = R"(#version 330 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(p * 2.0 - 1.0, 1.0, 1.0);
+})";
+
+const char* kBackdropFs = R"(#version 330 core
+uniform mat4 u_inv_view_proj;
+uniform vec3 u_eye;
+uniform vec2 u_screen;
+out vec4 frag;
+void main() {
+  vec2 ndc = gl_FragCoord.xy / u_screen * 2.0 - 1.0;
+  vec4 far = u_inv_view_proj * vec4(ndc, 1.0, 1.0);
+  vec3 dir = normalize(far.xyz / far.w - u_eye);
+  float sy = gl_FragCoord.y / u_screen.y;
+  vec3 c = mix(vec3(0.07, 0.065, 0.07), vec3(0.20, 0.22, 0.27), sy);
+  if (dir.y < -1e-4 && u_eye.y > 0.0) {
+    vec3 hit = u_eye + dir * (-u_eye.y / dir.y);
+    float d = length(hit.xz - vec2(0.0, 150.0));
+    float spot = exp(-d * d / (1500.0 * 1500.0));
+    float shadow = 1.0 - 0.45 * exp(-d * d / (430.0 * 430.0));
+    vec3 floor_col = vec3(0.55, 0.47, 0.40) * (0.22 + 0.85 * spot) * shadow;
+    c = mix(c, floor_col, 1.0 - smoothstep(1900.0, 3300.0, d));
+  }
+  frag = vec4(c, 1.0);
 })";
 
 // Additive glows in the world: discs, rings and the blur band of a vibrating string.
@@ -251,8 +279,9 @@ const std::array<glm::vec3, kStrings> kStringColor{glm::vec3(0.80f, 0.78f, 0.72f
 struct Renderer::Impl {
   const ik::Scene& scene;
   detail::GuitarDims dims;
-  GLuint lit = 0, glow = 0, ui = 0, font_tex = 0;
-  Buffer guitar, sphere, cylinder, floor, strings, glows, overlay;
+  GLuint lit = 0, glow = 0, ui = 0, backdrop = 0, font_tex = 0, empty_vao = 0;
+  Buffer guitar, sphere, small_sphere, cylinder, strings, glows, overlay;
+  std::vector<glm::vec4> drawn_spheres;  // centre + radius of the joint spheres already drawn this frame
   std::vector<Vertex> string_verts;
   std::vector<GlowVertex> glow_verts;
   std::vector<UiVertex> ui_verts;
@@ -262,13 +291,16 @@ struct Renderer::Impl {
     lit = program(kLitVs, kLitFs);
     glow = program(kGlowVs, kGlowFs);
     ui = program(kUiVs, kUiFs);
-    for (Buffer* b : {&guitar, &sphere, &cylinder, &floor, &strings}) b->create({3, 3, 3, 1});
+    backdrop = program(kBackdropVs, kBackdropFs);
+    glGenVertexArrays(1, &empty_vao);
+    for (Buffer* b : {&guitar, &sphere, &small_sphere, &cylinder, &strings}) b->create({3, 3, 3, 1});
     glows.create({3, 3, 4});
     overlay.create({2, 2, 4});
     guitar.upload(detail::build_guitar(scene), GL_STATIC_DRAW);
+    // Vertex work matters on llvmpipe too: fingers (a few pixels wide) get a coarse sphere.
     sphere.upload(detail::unit_sphere(14, 24), GL_STATIC_DRAW);
-    cylinder.upload(detail::unit_cylinder(24), GL_STATIC_DRAW);
-    floor.upload(detail::floor_disc(3200.0f, 8, 64), GL_STATIC_DRAW);
+    small_sphere.upload(detail::unit_sphere(7, 12), GL_STATIC_DRAW);
+    cylinder.upload(detail::unit_cylinder(16), GL_STATIC_DRAW);
     // Font atlas: glyph i in cell i of a (95 * 6) x 8 single-channel texture.
     const int w = detail::kGlyphCount * 6, h = 8;
     std::vector<std::uint8_t> pixels(static_cast<std::size_t>(w * h), 0);
@@ -288,7 +320,9 @@ struct Renderer::Impl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   ~Impl() {
-    for (Buffer* b : {&guitar, &sphere, &cylinder, &floor, &strings, &glows, &overlay}) b->destroy();
+    for (Buffer* b : {&guitar, &sphere, &small_sphere, &cylinder, &strings, &glows, &overlay}) b->destroy();
+    glDeleteVertexArrays(1, &empty_vao);
+    glDeleteProgram(backdrop);
     glDeleteProgram(lit);
     glDeleteProgram(glow);
     glDeleteProgram(ui);
@@ -303,8 +337,6 @@ struct Renderer::Impl {
     glUniform3fv(glGetUniformLocation(lit, "u_eye"), 1, glm::value_ptr(cam.eye_world_mm()));
     set_object(glm::mat4(1.0f), glm::mat3(1.0f));
     set_material(glm::vec4(0.0f), glm::vec2(0.0f), glm::vec3(0.0f));
-    const glm::vec3 nofade(0.0f);
-    glUniform3fv(glGetUniformLocation(lit, "u_fade"), 1, glm::value_ptr(nofade));
   }
   void set_object(const glm::mat4& model, const glm::mat3& normal) {
     glUniformMatrix4fv(glGetUniformLocation(lit, "u_model"), 1, GL_FALSE, glm::value_ptr(model));
@@ -319,7 +351,14 @@ struct Renderer::Impl {
   void draw_sphere(const glm::vec3& c, const glm::vec3& radii) {
     const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.0f), c), radii);
     set_object(model, glm::mat3(glm::scale(glm::mat4(1.0f), 1.0f / radii)));
-    sphere.draw();
+    (std::max({radii.x, radii.y, radii.z}) > 30.0f ? sphere : small_sphere).draw();
+  }
+  // A capsule's end cap; chained segments share their joints, so each joint is drawn once.
+  void draw_joint(const glm::vec3& c, float r) {
+    for (const glm::vec4& d : drawn_spheres)
+      if (d.w == r && glm::length(glm::vec3(d) - c) < 1e-3f) return;
+    drawn_spheres.emplace_back(c, r);
+    draw_sphere(c, glm::vec3(r));
   }
   void draw_cylinder(const glm::vec3& a, const glm::vec3& b, float r) {
     const glm::vec3 d = b - a;
@@ -499,45 +538,32 @@ void Renderer::Impl::draw(const FrameInput& f, const Camera& cam, int w, int h) 
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_CULL_FACE);
 
-  // Background: a dim studio gradient (never black, so an empty scene shows something).
-  glDisable(GL_DEPTH_TEST);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glUseProgram(ui);
+  // Backdrop: studio gradient and the lit floor (never black, so an empty scene shows something).
   const glm::vec2 screen(static_cast<float>(w), static_cast<float>(h));
-  glUniform1i(glGetUniformLocation(ui, "u_font"), 0);
-  glUniform2f(glGetUniformLocation(ui, "u_screen"), screen.x, screen.y);
-  {
-    ui_verts.clear();
-    const glm::vec4 top(0.20f, 0.22f, 0.27f, 1.0f), bottom(0.07f, 0.065f, 0.07f, 1.0f);
-    const UiVertex a{{0, 0}, {-1, -1}, top}, b{{screen.x, 0}, {-1, -1}, top}, c{{screen.x, screen.y}, {-1, -1}, bottom},
-        d{{0, screen.y}, {-1, -1}, bottom};
-    for (const UiVertex& q : {a, b, c, a, c, d}) ui_verts.push_back(q);
-    overlay.upload(ui_verts, GL_STREAM_DRAW);
-    overlay.draw();
-  }
+  view_proj = cam.projection(screen.x / screen.y) * cam.view();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glUseProgram(backdrop);
+  const glm::mat4 inv = glm::inverse(view_proj);
+  glUniformMatrix4fv(glGetUniformLocation(backdrop, "u_inv_view_proj"), 1, GL_FALSE, glm::value_ptr(inv));
+  glUniform3fv(glGetUniformLocation(backdrop, "u_eye"), 1, glm::value_ptr(cam.eye_world_mm()));
+  glUniform2f(glGetUniformLocation(backdrop, "u_screen"), screen.x, screen.y);
+  glBindVertexArray(empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
-  view_proj = cam.projection(screen.x / screen.y) * cam.view();
   set_lit_common(cam);
-  {
-    const glm::vec3 fade(0.0f, 0.0f, 3200.0f);
-    glUniform3fv(glGetUniformLocation(lit, "u_fade"), 1, glm::value_ptr(fade));
-    floor.draw();
-    const glm::vec3 nofade(0.0f);
-    glUniform3fv(glGetUniformLocation(lit, "u_fade"), 1, glm::value_ptr(nofade));
-  }
-  glDisable(GL_BLEND);
   guitar.draw();
   build_strings(f);
   strings.draw();
+  drawn_spheres.clear();
   for (const Capsule& c : f.capsules) {
     const MaterialLook m = look(c.material);
     set_material(glm::vec4(m.albedo, 1.0f), {m.shininess, m.wrap}, glm::vec3(0.0f));
     draw_cylinder(c.a_world_mm, c.b_world_mm, c.radius_mm);
-    draw_sphere(c.a_world_mm, glm::vec3(c.radius_mm));
-    draw_sphere(c.b_world_mm, glm::vec3(c.radius_mm));
+    draw_joint(c.a_world_mm, c.radius_mm);
+    draw_joint(c.b_world_mm, c.radius_mm);
   }
   for (const Sphere& s : f.spheres) {
     const MaterialLook m = look(s.material);
@@ -559,6 +585,8 @@ void Renderer::Impl::draw(const FrameInput& f, const Camera& cam, int w, int h) 
   glDisable(GL_DEPTH_TEST);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glUseProgram(ui);
+  glUniform1i(glGetUniformLocation(ui, "u_font"), 0);
+  glUniform2f(glGetUniformLocation(ui, "u_screen"), screen.x, screen.y);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, font_tex);
   build_overlay(f, w, h);

@@ -2,6 +2,9 @@
 // presets the window switches between with keys 1-4. All lengths mm, angles radians.
 #pragma once
 
+#include <optional>
+#include <string_view>
+
 #include <glm/glm.hpp>
 
 #include "gtr/ik/scene.h"
@@ -32,6 +35,9 @@ struct Camera {
   // The orbit that puts the eye at `eye` looking at `target`.
   static Camera looking(const glm::vec3& eye_world_mm, const glm::vec3& target_world_mm, float fov_y_rad);
 };
+
+// "audience", "player", "closeup", "side"; nullopt otherwise.
+std::optional<CameraPreset> parse_camera_preset(std::string_view name);
 
 // The preset for this scene; the close-up is centred on `fretting_hand_world_mm`.
 Camera camera_preset(CameraPreset preset, const ik::Scene& scene, const glm::vec3& fretting_hand_world_mm);
