@@ -174,6 +174,10 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   for (auto& list : presses_)
     for (std::size_t k = 0; k < list.size(); ++k) {
       Press& p = list[k];
+      // Whatever cuts a note short, it is still pressed when its string is plucked, and a lift takes
+      // at least 12 ms (a finger is no faster).
+      const double hold_until = std::max(p.pressed_at, p.onset) + 0.005;
+      const double min_end = hold_until + 0.012;
       p.release_start = std::max(p.end, p.pressed_at);
       p.release_end = p.release_start + o.lift_s;
       // Off the string (lifted) before that string's next pluck; the strings a barre covers too.
@@ -182,16 +186,17 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         auto nx = std::upper_bound(on.begin(), on.end(), std::pair{p.onset + 1e-6, -1});
         while (nx != on.end() && nx->second >= p.fret && nx->first < p.release_end) ++nx;
         if (nx != on.end() && nx->first < p.release_end)
-          p.release_end = std::max(p.pressed_at + 0.005, nx->first - 0.005);
+          p.release_end = std::max(min_end, nx->first - 0.005);
       }
-      // The hand leaving, or the same finger needed next, cuts the note short.
+      // The hand leaving for another fret, or the same finger needed next, cuts the note short (a
+      // change of the wrist's blend alone does not: the fingers follow it).
       for (const HandKey& h : hand_)
-        if (h.t0 > p.onset && h.t0 < p.release_end) {
-          p.release_end = std::max(p.pressed_at + 0.005, h.t0);
+        if (h.t0 > p.onset && h.t0 < p.release_end && std::abs(h.fret1 - h.fret0) > 1e-9) {
+          p.release_end = std::max(min_end, h.t0);
           break;
         }
-      if (k + 1 < list.size()) p.release_end = std::min(p.release_end, std::max(p.pressed_at + 0.005, list[k + 1].press_start - 0.02));
-      p.release_start = std::clamp(p.release_end - o.lift_s, p.pressed_at, p.release_end);
+      if (k + 1 < list.size()) p.release_end = std::min(p.release_end, std::max(min_end, list[k + 1].press_start - 0.02));
+      p.release_start = std::clamp(p.release_end - o.lift_s, hold_until, p.release_end);
     }
 
   // --- Plucking strokes ---------------------------------------------------------------------
@@ -359,6 +364,10 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         ft.weight = 0.0;
         for (const Stroke& st : strokes_[static_cast<std::size_t>(f)])
           if (std::abs(st.onset - t) < 1e-6) {
+            // Halfway between the stroke's start (its outermost point) and its first crossing.
+            ft.goal = FingerGoal::kPress;
+            const double x_cross = board_->string_x_mm(st.strings[0], st.y);
+            ft.tip_world = scene_.to_world(FretboardPoint(0.5 * (st.x0 + x_cross), st.y, st.z));
             ft.weight = 1.0;
             any = true;
             first_start = std::min(first_start, st.start);
@@ -552,8 +561,28 @@ void Motion::pose(double t, MotionFrame& out) const {
     job.elbow_hint_world = scene_.elbow_hint(side);
     job.fingers = targets;
     job.pose = &out.pose;
-    job.result = &out.solve[static_cast<std::size_t>(s)];
+    ArmSolve& res = out.solve[static_cast<std::size_t>(s)];
+    job.result = &res;
     job.Run();
+    if (side == Side::kLeft) {
+      // A fretting finger that cannot get to its target (out of reach from where the hand is) is
+      // held up off the strings rather than left pressing whatever string its nearest pose lands
+      // on: its target rises with its miss (continuously, so joint speeds stay bounded).
+      const glm::dvec3 up = scene_.world_from_fretboard().linear[2];
+      bool lifted = false;
+      for (int f = 1; f < kFingers; ++f) {
+        const double d = res.fingers[static_cast<std::size_t>(f)].distance_mm;
+        if (targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed || d <= 2.5) continue;
+        job.fingers[static_cast<std::size_t>(f)].tip_world.mm += up * std::min(options_.hover_mm + 4.0, 1.5 * (d - 2.5));
+        lifted = true;
+      }
+      if (lifted) {
+        job.Run();
+        for (int f = 1; f < kFingers; ++f)
+          res.fingers[static_cast<std::size_t>(f)].distance_mm =
+              targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed ? 0.0 : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm - targets[static_cast<std::size_t>(f)].tip_world.mm);
+      }
+    }
   }
   skeleton_.forward(out.pose, out.state);
 }
