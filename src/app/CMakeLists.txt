@@ -1,8 +1,13 @@
-add_executable(guitarist main.cpp options.cpp pipeline.cpp signals.cpp terminal_keys.cpp cmd_play.cpp cmd_tab.cpp cmd_render.cpp cmd_compare.cpp cmd_eval.cpp cmd_pose.cpp)
+add_executable(guitarist main.cpp options.cpp pipeline.cpp signals.cpp terminal_keys.cpp cmd_play.cpp cmd_tab.cpp cmd_render.cpp cmd_compare.cpp cmd_eval.cpp cmd_pose.cpp cmd_live.cpp)
 target_link_libraries(guitarist PRIVATE gtr::midi gtr::compare gtr::tabs gtr::fingering gtr::ik gtr::perform gtr::synth gtr::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 gtr_warnings(guitarist)
 # Real-time audio for `play` (and `live`) when built with it.
 if(GTR_WITH_AUDIO)
   target_link_libraries(guitarist PRIVATE gtr::synth_audio)
   target_compile_definitions(guitarist PRIVATE GTR_WITH_AUDIO)
+endif()
+# `live` needs the MIDI input too (and the audio output above).
+if(GTR_WITH_LIVE_MIDI)
+  target_link_libraries(guitarist PRIVATE gtr::midi_live)
+  target_compile_definitions(guitarist PRIVATE GTR_WITH_LIVE_MIDI)
 endif()

@@ -11,5 +11,6 @@ void register_play_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_pose_command(CLI::App& app);
+void register_live_command(CLI::App& app);
 
 }  // namespace gtr::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   gtr::app::register_compare_command(app);
   gtr::app::register_eval_command(app);
   gtr::app::register_pose_command(app);
+  gtr::app::register_live_command(app);
 
   try {
     app.parse(argc, argv);

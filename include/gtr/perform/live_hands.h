@@ -1,0 +1,119 @@
+// The live performance: what sounds, and when, as a keyboard plays into `guitarist live`.
+//
+// Each note-on has already been fingered by fingering::LiveFingerer (no future notes). This model
+// says when that fingering can sound, given where the fretting hand is:
+//  - an open string, or a fret the hand already covers (the fingerer kept the hand position, so a
+//    finger hovers over that fret: one finger per fret), sounds at once;
+//  - a fret at another hand position needs a shift along the neck. The shift takes as long as the
+//    offline motion allows it (ik::Motion, same MotionOptions): a minimum-jerk move of D mm lasts
+//        T = max(min_shift_s, 1.875 D / hand_speed_mm_s, sqrt(5.774 D / hand_accel_mm_s2))
+//    (peak speed and peak acceleration of a minimum-jerk move). The finger presses as the hand
+//    lands, so the note sounds at the hand's arrival;
+//  - but never later than `max_delay_s` after the note-on: past it the player plucks anyway, and
+//    what sounds is what the finger frets at that moment — the fret space it is over on the hand's
+//    path — a wrong note (status kWrong, cause kTooFast), unless the path happens to have it there.
+// A shift lifts the fingers: strings fretted at the old position stop at the shift's start.
+// Note-off damps its string, unless the sustain pedal (CC 64 >= 64) is down: then the string rings
+// until the pedal comes up (or the string is plucked again). All-notes-off (CC 123) and all-sound-
+// off (CC 120) damp every string at once and lift the pedal's hold.
+//
+// The hand starts unplaced: the first fretted note finds it already there (a player sets the hand
+// before playing), so the first note is never wrong for want of a shift.
+//
+// Times are seconds on one clock the caller chooses (the audio stream's clock in `guitarist live`);
+// positions along the neck in mm in the fretboard frame (y from the nut toward the body).
+// Plain logic, no threads, no allocation after construction: one object per performance, used by
+// one thread (the performer loop).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/sound_event.h"
+#include "gtr/fingering/plan.h"
+#include "gtr/ik/motion.h"
+#include "gtr/perform/performance.h"
+
+namespace gtr::perform {
+
+struct LiveHandsOptions {
+  double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
+  double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
+  ik::MotionOptions motion;           // the hand's human limits (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s)
+};
+
+// Duration of a hand shift of `distance_mm` along the neck under the limits of `o` (the formula
+// above, the one ik::Motion uses).
+double shift_duration_s(double distance_mm, const ik::MotionOptions& o);
+
+// Up to this many SoundEvents come out of one call (damps of lifted strings plus one pluck).
+inline constexpr int kMaxLiveEvents = kStrings + 2;
+
+struct LiveEvents {
+  std::array<SoundEvent, kMaxLiveEvents> items{};
+  int count = 0;
+  void add(const SoundEvent& e) {
+    if (count < kMaxLiveEvents) items[static_cast<std::size_t>(count++)] = e;
+  }
+};
+
+// What became of one note-on.
+struct LiveNote {
+  double asked_s = 0.0;       // the note-on
+  int pitch = 60;             // asked
+  int velocity = 80;
+  fingering::NoteFingering fingering;  // the LiveFingerer's decision (fret -1: no string plays it)
+  bool needs_shift = false;   // the hand had to move along the neck
+  double arrival_s = 0.0;     // when the finger is (or would have been) on its fret
+  double sounded_s = 0.0;     // when the string is plucked: min(arrival, asked + max_delay)
+  int sounded_fret = 0;       // what the finger frets at sounded_s (== fingering.fret unless wrong)
+  int sounded_pitch = 60;
+  NoteStatus status = NoteStatus::kHit;  // kHit, kLate (right pitch past the tolerance), kWrong, kMissed (no string)
+  MissCause cause = MissCause::kNone;    // kTooFast for a shift that could not arrive in time
+  double fingertip_error_mm = 0.0;       // along the neck, from the fret it sounded to the fret asked
+};
+
+class LiveHands {
+ public:
+  explicit LiveHands(const Fretboard& board, const LiveHandsOptions& options = {});
+
+  // A note-on at `t_s` fingered as `f`. Fills `note` and appends the events to `out` (times >= the
+  // ones given before, except that a delayed pluck may be later than a following note's events:
+  // the caller keeps them sorted).
+  void on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note, LiveEvents& out);
+  // A note-off: damps the string sounding `pitch` (or holds it while the pedal is down).
+  void on_note_off(int pitch, double t_s, LiveEvents& out);
+  // CC 64.
+  void on_sustain(bool down, double t_s, LiveEvents& out);
+  // CC 123 / CC 120.
+  void all_notes_off(double t_s, LiveEvents& out);
+
+  // Where the index finger's fret is along the neck at t (mm from the nut, fretboard y), on the
+  // shift path; and the hand position it is at or heading to. -1 while unplaced.
+  double hand_y_mm(double t_s) const;
+  int hand_position() const { return target_position_; }
+  bool sustain() const { return sustain_; }
+  const LiveHandsOptions& options() const { return options_; }
+
+ private:
+  // The fret space (1..max) whose wire is the first at or beyond y (mm from the nut).
+  int fret_space_at(double y_mm) const;
+  void damp(int string, double t_s, LiveEvents& out);
+
+  const Fretboard* board_;
+  LiveHandsOptions options_;
+  // The hand's path: from y0 (at t0) to y1 (at t1), minimum jerk; constant outside.
+  double y0_mm_ = 0.0, y1_mm_ = 0.0, t0_s_ = 0.0, t1_s_ = 0.0;
+  int target_position_ = -1;
+  bool sustain_ = false;
+  struct StringState {
+    int pitch = -1;         // asked pitch the string is sounding for, -1 silent
+    int fret = 0;           // fret it sounds at (0 open)
+    double plucked_s = 0.0;
+    bool held_by_pedal = false;  // its key is up, the pedal keeps it ringing
+  };
+  std::array<StringState, kStrings> strings_{};  // index 0 = string 1
+};
+
+}  // namespace gtr::perform

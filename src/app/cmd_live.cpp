@@ -1,0 +1,445 @@
+// `guitarist live`: play the guitarist from a MIDI keyboard in real time.
+//
+// Threads (only the app starts any, and this command starts none of its own):
+//   - RtMidi's thread (JACK's process thread with --midi-api jack) copies each message into a
+//     plain LiveMidiMessage and pushes it onto LiveMidiInput's lock-free queue; nothing else;
+//   - the main thread is the performer: it pops the messages, fingers each note (LiveFingerer),
+//     asks the live hands when and what it sounds (perform::LiveHands), keeps the resulting
+//     SoundEvents in time order and pushes each onto RealtimeOutput's queue shortly before it is
+//     due. It also renders the recording (a second synth fed the same events, see Recorder) and
+//     watches the audio clock: a clock that stops (the JACK server died) ends the performance;
+//   - RtAudio's callback only renders (stream_engine.h): no allocation, locks, prints or throws.
+// Ctrl-C (SIGINT/SIGTERM) is a soft stop: the loop ends, the strings are damped, the recording and
+// the report are written whole (temporary name, then rename).
+#include <sndfile.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "commands.h"
+#include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
+#include "gtr/fingering/handrix.h"
+#include "gtr/perform/live_hands.h"
+#include "gtr/perform/report.h"
+#include "options.h"
+#include "pipeline.h"
+#include "signals.h"
+
+#if defined(GTR_WITH_AUDIO) && defined(GTR_WITH_LIVE_MIDI)
+#include "gtr/midi/live_input.h"
+#include "gtr/synth/guitar_synth.h"
+#include "gtr/synth/realtime_output.h"
+#endif
+
+namespace gtr::app {
+
+namespace {
+
+struct LiveOptions {
+  std::string midi_api = "jack";
+  bool list_ports = false;
+  std::string port;  // empty: a virtual input port
+  std::string audio_api = "jack";
+  unsigned buffer = 128;
+  std::string device;
+  double rate = 48000.0;
+  bool no_window = false;
+  std::string record;
+  std::string report;
+  double max_delay_ms = 50.0;
+  std::size_t midi_queue = 4096;
+  GuitarOptions guitar;
+  std::string skill = "intermediate";
+  std::optional<double> hand_size_mm;
+  std::string strings = "nylon";
+  std::string attack = "finger";
+  bool quiet = false;
+};
+
+#if defined(GTR_WITH_AUDIO) && defined(GTR_WITH_LIVE_MIDI)
+
+double steady_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// What was played, as a WAV file: the same synth fed the same events as the stream (GuitarSynth is
+// deterministic, so the samples are those the stream rendered; an event that raced the audio
+// callback sounds up to one buffer later in the stream than in the file). Rendered on the performer
+// thread up to the stream's clock and written as it goes, to a temporary name with the header kept
+// valid, so whatever ends the performance (Ctrl-C, a dead JACK server) leaves the recording so far;
+// finish() renames it into place.
+class Recorder {
+ public:
+  Recorder(const std::string& path, const synth::SynthConfig& config)
+      : path_(path), temp_(temporary_name_for(path)), synth_(config), block_(1024) {
+    SF_INFO info{};
+    info.samplerate = static_cast<int>(config.sample_rate);
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_24;
+    register_temporary(temp_);
+    file_ = sf_open(temp_.c_str(), SFM_WRITE, &info);
+    if (!file_) {
+      unregister_temporary(temp_);
+      throw InputError(path + ": cannot write the recording (" + sf_strerror(nullptr) + ")");
+    }
+    sf_command(file_, SFC_SET_UPDATE_HEADER_AUTO, nullptr, SF_TRUE);
+    sf_command(file_, SFC_SET_CLIPPING, nullptr, SF_TRUE);
+  }
+  ~Recorder() {
+    if (file_) {
+      sf_close(file_);
+      std::remove(temp_.c_str());
+      unregister_temporary(temp_);
+    }
+  }
+  void add(const SoundEvent& e) { pending_.push_back(e); }
+  // Renders and writes up to `frame` of the stream clock.
+  void advance_to(std::uint64_t frame) {
+    while (synth_.frame() < frame) {
+      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(block_.size(), frame - synth_.frame()));
+      const std::size_t used = synth_.render(block_.data(), n, pending_);
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(used));
+      if (sf_writef_float(file_, block_.data(), static_cast<sf_count_t>(n)) != static_cast<sf_count_t>(n))
+        throw InputError(path_ + ": writing the recording failed (" + sf_strerror(file_) + ")");
+      frames_ += n;
+    }
+  }
+  void finish() {
+    if (sf_close(file_) != 0) throw InputError(path_ + ": closing the recording failed");
+    file_ = nullptr;
+    if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+      std::remove(temp_.c_str());
+      unregister_temporary(temp_);
+      throw InputError(path_ + ": cannot rename the recording into place");
+    }
+    unregister_temporary(temp_);
+  }
+  std::uint64_t frames() const { return frames_; }
+
+ private:
+  std::string path_, temp_;
+  synth::GuitarSynth synth_;
+  std::vector<float> block_;
+  std::vector<SoundEvent> pending_;  // handed to the stream, not yet rendered here
+  SNDFILE* file_ = nullptr;
+  std::uint64_t frames_ = 0;
+};
+
+// Asked against sounded, for --report: kept only when a report is asked for (memory stays flat
+// otherwise), in the perform report's format.
+struct Ledger {
+  bool keep = false;
+  Score score;
+  fingering::Plan plan;
+  perform::Performance performance;
+  std::array<int, 128> open_note{};  // index+1 of the sounding note of each pitch, 0 none
+  perform::Summary counts;           // kept always: notes, hits, wrong, missed, late
+
+  void add(const perform::LiveNote& n) {
+    ++counts.notes;
+    counts.hits += n.status == perform::NoteStatus::kHit;
+    counts.wrong += n.status == perform::NoteStatus::kWrong;
+    counts.missed += n.status == perform::NoteStatus::kMissed;
+    counts.late += n.status == perform::NoteStatus::kLate;
+    if (!keep) return;
+    Note note;
+    note.onset_s = n.asked_s;
+    note.pitch = n.pitch;
+    note.velocity = n.velocity;
+    note.string = n.fingering.string;
+    note.fret = n.fingering.fret;
+    note.finger = n.fingering.finger;
+    score.notes.push_back(note);
+    plan.notes.push_back(n.fingering);
+    perform::NoteOutcome o;
+    o.status = n.status;
+    o.cause = n.cause;
+    o.fingertip_error_mm = n.fingertip_error_mm;
+    if (n.status != perform::NoteStatus::kMissed) {
+      o.sounded_pitch = n.sounded_pitch;
+      o.sounded_onset_s = n.sounded_s;
+    }
+    performance.notes.push_back(o);
+    if (n.pitch >= 0 && n.pitch < 128) open_note[static_cast<std::size_t>(n.pitch)] = static_cast<int>(score.notes.size());
+  }
+  void note_off(int pitch, double t_s) {
+    if (!keep || pitch < 0 || pitch >= 128) return;
+    int& k = open_note[static_cast<std::size_t>(pitch)];
+    if (k > 0) score.notes[static_cast<std::size_t>(k - 1)].duration_s = std::max(0.0, t_s - score.notes[static_cast<std::size_t>(k - 1)].onset_s);
+    k = 0;
+  }
+  void sounded(const SoundEvent& e) {
+    if (keep) performance.events.push_back(e);
+  }
+  void write(const std::string& path, double end_s) {
+    for (std::size_t p = 0; p < open_note.size(); ++p)
+      if (open_note[p] > 0) note_off(static_cast<int>(p), end_s);
+    update_length(score);
+    score.title = "live";
+    plan.method = "live";
+    std::vector<SoundEvent> ev = performance.events;
+    std::stable_sort(ev.begin(), ev.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+    performance.summary = perform::score_events(score, ev, 0.05);
+    performance.summary.hits = counts.hits;
+    performance.summary.wrong = counts.wrong;
+    performance.summary.missed = counts.missed;
+    performance.summary.late = counts.late;
+    write_file_atomically(path, perform::report_json(score, plan, performance));
+  }
+};
+
+void list_ports(const LiveOptions& o) {
+  midi::LiveMidiInput in(midi::parse_midi_api(o.midi_api), "guitarist");
+  const auto names = in.port_names();
+  std::cout << "MIDI input ports (" << o.midi_api << "): " << names.size() << '\n';
+  for (std::size_t i = 0; i < names.size(); ++i) std::cout << "  " << i << ": " << names[i] << '\n';
+}
+
+void run_live(const LiveOptions& o) {
+  if (o.list_ports) return list_ports(o);
+  const midi::MidiApi midi_api = midi::parse_midi_api(o.midi_api);
+  const Fretboard board = make_fretboard(o.guitar);
+  const bool transpose = o.guitar.out_of_range == "transpose";
+  FingeringOptions fo;
+  fo.skill = o.skill;
+  fo.hand_size_mm = o.hand_size_mm;
+  fingering::LiveFingerer fingerer(board, make_handrix_options(fo));
+  perform::LiveHandsOptions ho;
+  ho.max_delay_s = o.max_delay_ms / 1000.0;
+  perform::LiveHands hands(board, ho);
+
+  PerformanceOptions po;
+  po.strings = o.strings;
+  po.attack = o.attack;
+  const synth::SynthConfig config = make_synth_config(board, o.rate, po);
+  synth::AudioOutputOptions ao;
+  ao.api = o.audio_api;
+  ao.buffer_frames = o.buffer;
+  ao.stream_name = "guitarist";
+  if (!o.device.empty()) {
+    if (o.device.find_first_not_of("0123456789") == std::string::npos && o.device.size() < 9)
+      ao.device = static_cast<unsigned>(std::stoul(o.device));
+    else
+      ao.device_name = o.device;
+  }
+
+  // Audio first, so the JACK client "guitarist" is the one with the output ports; the MIDI
+  // client gets the next free name JACK gives (guitarist-01).
+  std::unique_ptr<synth::RealtimeOutput> out;
+  try {
+    out = std::make_unique<synth::RealtimeOutput>(config, ao);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(std::string("no audio output (") + e.what() + ")");
+  }
+  midi::LiveMidiInput in(midi_api, "guitarist", o.midi_queue);
+  if (o.port.empty())
+    in.open_virtual("midi_in");
+  else
+    in.open_port(o.port);
+
+  std::unique_ptr<Recorder> recorder;
+  if (!o.record.empty()) recorder = std::make_unique<Recorder>(o.record, config);
+  Ledger ledger;
+  ledger.keep = !o.report.empty();
+
+  ::signal(SIGPIPE, SIG_IGN);  // a dead JACK server must not kill us through its socket
+  set_soft_stop(true);
+  out->start();
+  const double rate = config.sample_rate;
+  const double buffer_s = static_cast<double>(out->buffer_frames()) / rate;
+  std::cerr << "guitarist: live: MIDI in through " << o.midi_api << (o.port.empty() ? " (virtual port midi_in)" : " (port " + o.port + ")")
+            << ", audio out through " << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << rate
+            << " Hz), max delay " << o.max_delay_ms << " ms; Ctrl-C stops" << std::endl;
+  if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
+
+  // Events decided but not yet handed to the stream, sorted by time (a delayed pluck may come
+  // after the immediate events of later notes).
+  std::vector<SoundEvent> pending;
+  pending.reserve(1024);
+  double last_pushed_s = 0.0, last_asked_s = 0.0;
+  std::uint64_t pushed = 0, dropped_events = 0, transposed = 0, messages = 0;
+  std::array<int, 128> sounding_pitch{};  // fingerer pitch per key (after transposing), -1 none
+  sounding_pitch.fill(-1);
+  perform::LiveNote note;
+  perform::LiveEvents events;
+
+  auto add_events = [&](const perform::LiveEvents& ev) {
+    for (int i = 0; i < ev.count; ++i) {
+      const SoundEvent& e = ev.items[static_cast<std::size_t>(i)];
+      pending.insert(std::upper_bound(pending.begin(), pending.end(), e,
+                                      [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; }),
+                     e);
+    }
+  };
+
+  double last_clock_s = out->time_s(), last_progress_steady = steady_s();
+  bool audio_lost = false;
+  auto last_status = std::chrono::steady_clock::now();
+  while (!stop_requested()) {
+    const double now = out->time_s();
+    const double wall = steady_s();
+    // The audio clock stands still only when the stream is gone (JACK server killed, device lost).
+    if (now != last_clock_s) {
+      last_clock_s = now;
+      last_progress_steady = wall;
+    } else if (wall - last_progress_steady > std::max(1.0, 50 * buffer_s)) {
+      audio_lost = true;
+      break;
+    }
+    midi::LiveMidiMessage m;
+    while (in.pop(m)) {
+      ++messages;
+      // The message's time on the stream clock: now, less how long it waited in the queue.
+      const double t = std::max(last_asked_s, now - std::max(0.0, wall - m.arrival_s));
+      last_asked_s = t;
+      events.count = 0;
+      const int type = m.status & 0xF0;
+      if (type == 0x90 && m.data2 > 0) {
+        int pitch = m.data1 & 0x7F;
+        if (transpose && pitch < 128) {
+          const int p0 = pitch;
+          while (pitch < board.lowest_pitch()) pitch += 12;
+          while (pitch > board.highest_pitch()) pitch -= 12;
+          transposed += pitch != p0;
+        }
+        const fingering::NoteFingering f = fingerer.on_note(pitch, t, m.data2);
+        sounding_pitch[m.data1 & 0x7F] = pitch;
+        hands.on_note(pitch, m.data2, f, t, note, events);
+        ledger.add(note);
+      } else if (type == 0x80 || type == 0x90) {
+        const int pitch = sounding_pitch[m.data1 & 0x7F];
+        if (pitch >= 0) {
+          fingerer.on_note_off(pitch, t);
+          hands.on_note_off(pitch, t, events);
+          ledger.note_off(pitch, t);
+          sounding_pitch[m.data1 & 0x7F] = -1;
+        }
+      } else if (type == 0xB0 && m.data1 == 64) {
+        hands.on_sustain(m.data2 >= 64, t, events);
+      } else if (type == 0xB0 && (m.data1 == 123 || m.data1 == 120)) {
+        hands.all_notes_off(t, events);
+        for (int k = 0; k < 128; ++k)
+          if (sounding_pitch[static_cast<std::size_t>(k)] >= 0) {
+            fingerer.on_note_off(sounding_pitch[static_cast<std::size_t>(k)], t);
+            ledger.note_off(sounding_pitch[static_cast<std::size_t>(k)], t);
+            sounding_pitch[static_cast<std::size_t>(k)] = -1;
+          }
+      }
+      add_events(events);
+    }
+    // Hand over what is due before the end of the next buffer, never earlier than the stream's
+    // clock (that would be late) nor than the last event handed over (the stream needs order).
+    const double horizon = out->time_s() + buffer_s;
+    std::size_t n = 0;
+    while (n < pending.size() && pending[n].time_s <= horizon) {
+      SoundEvent e = pending[n++];
+      e.time_s = std::max({e.time_s, out->time_s(), last_pushed_s});
+      if (out->push(e)) {
+        last_pushed_s = e.time_s;
+        ++pushed;
+        if (recorder) recorder->add(e);
+        ledger.sounded(e);
+      } else {
+        ++dropped_events;
+      }
+    }
+    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
+    if (recorder) recorder->advance_to(static_cast<std::uint64_t>(std::llround(out->time_s() * rate)));
+    if (!o.quiet && ::isatty(STDERR_FILENO) && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
+      last_status = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "\r%8.1f s  %zu notes, %zu wrong  hand at fret %d%s   ", now, ledger.counts.notes,
+                   ledger.counts.wrong, std::max(hands.hand_position(), 0), hands.sustain() ? "  (pedal)" : "");
+    }
+    // Short naps: a note-on must reach the stream before the next buffer starts.
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  if (!o.quiet && ::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
+  const double end_s = out->time_s();
+  if (!audio_lost) {
+    // Let the strings stop, then close the stream.
+    for (int s = 1; s <= kStrings; ++s) {
+      const SoundEvent damp{std::max(end_s + buffer_s, last_pushed_s), s, 0, 0.0f, SoundKind::kDamp};
+      if (out->push(damp) && recorder) recorder->add(damp);
+    }
+    const double until = end_s + 4 * buffer_s + 0.05;
+    const double give_up = steady_s() + 1.0;
+    while (out->time_s() < until && steady_s() < give_up) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    try {
+      out->stop();
+    } catch (const std::exception& e) {
+      std::cerr << "guitarist: warning: " << e.what() << '\n';
+    }
+  }
+  set_soft_stop(false);
+  const double stop_s = out->time_s();
+  if (recorder) {
+    recorder->advance_to(static_cast<std::uint64_t>(std::llround(stop_s * rate)));
+    recorder->finish();
+  }
+  if (!o.report.empty()) ledger.write(o.report, stop_s);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "guitarist: live: %zu notes: %zu hit, %zu wrong, %zu late, %zu missed; MIDI %llu messages received, "
+                "%llu dropped (queue full); %llu sound events, %llu late, %llu dropped; %llu notes transposed\n",
+                ledger.counts.notes, ledger.counts.hits, ledger.counts.wrong, ledger.counts.late, ledger.counts.missed,
+                static_cast<unsigned long long>(in.received()), static_cast<unsigned long long>(in.dropped()),
+                static_cast<unsigned long long>(pushed), static_cast<unsigned long long>(out->late_events()),
+                static_cast<unsigned long long>(dropped_events), static_cast<unsigned long long>(transposed));
+  std::cerr << line;
+  if (recorder)
+    std::cerr << "guitarist: live: recorded " << static_cast<double>(recorder->frames()) / rate << " s to " << o.record << '\n';
+  if (audio_lost)
+    throw std::runtime_error("the audio stream stopped (" + out->api_name() +
+                             (o.audio_api == "jack" ? ": the JACK server is gone" : ": the device is gone") + ")" +
+                             (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
+  (void)messages;
+}
+
+#else
+
+void run_live(const LiveOptions&) {
+  throw InputError("this build has no live play (it needs GTR_WITH_AUDIO and GTR_WITH_LIVE_MIDI)");
+}
+
+#endif
+
+}  // namespace
+
+void register_live_command(CLI::App& app) {
+  auto o = std::make_shared<LiveOptions>();
+  CLI::App* cmd = app.add_subcommand("live", "Play from a MIDI keyboard in real time: the live fingering, the hands, the synth");
+  cmd->add_option("--midi-api", o->midi_api, "MIDI input through jack (default) or alsa")->check(CLI::IsMember({"jack", "alsa"}));
+  cmd->add_flag("--list-ports", o->list_ports, "List the MIDI ports a keyboard can be connected from, and exit");
+  cmd->add_option("--port", o->port, "Connect to this MIDI output port (index or a part of its name); default: a virtual input port");
+  cmd->add_option("--audio-api", o->audio_api, "jack (default), pulse, alsa or dummy");
+  cmd->add_option("--buffer", o->buffer, "Frames per audio buffer (default 128; JACK uses its own period)")->check(CLI::Range(16u, 8192u));
+  cmd->add_option("--device", o->device, "Output device: RtAudio id or a part of its name");
+  cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000; must match the JACK server's)")->check(CLI::Range(8000.0, 192000.0));
+  cmd->add_flag("--no-window", o->no_window, "Sound only, no window");
+  cmd->add_option("--record", o->record, "Write what was played to this WAV file (kept whole however the performance ends)");
+  cmd->add_option("--report", o->report, "Write asked against sounded, note by note, as JSON (the perform report)");
+  cmd->add_option("--max-delay", o->max_delay_ms, "Latest a note sounds after its key, in ms (default 50): a hand shift "
+                                                 "that arrives later sounds what the finger is over then")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--midi-queue", o->midi_queue, "Capacity of the MIDI queue, in messages (default 4096)")->check(CLI::Range(16, 1 << 20));
+  add_guitar_options(*cmd, o->guitar);
+  cmd->add_option("--skill", o->skill, "novice, intermediate (default) or expert")
+      ->check(CLI::IsMember({"novice", "intermediate", "expert"}));
+  cmd->add_option("--hand-size", o->hand_size_mm, "Hand length in mm, wrist crease to middle fingertip")->check(CLI::Range(120.0, 260.0));
+  cmd->add_option("--strings", o->strings, "String set: nylon (default) or steel")->check(CLI::IsMember({"nylon", "steel"}));
+  cmd->add_option("--attack", o->attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
+  cmd->add_flag("--quiet", o->quiet, "No status line");
+  cmd->callback([o] { run_live(*o); });
+}
+
+}  // namespace gtr::app

@@ -1,0 +1,148 @@
+#include "gtr/perform/live_hands.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gtr::perform {
+
+namespace {
+
+double min_jerk(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+
+// A damp may not come before the pluck it ends: the string sounds at least this long.
+constexpr double kMinRing_s = 0.001;
+
+}  // namespace
+
+double shift_duration_s(double distance_mm, const ik::MotionOptions& o) {
+  const double d = std::abs(distance_mm);
+  return std::max({o.min_shift_s, 1.875 * d / o.hand_speed_mm_s, std::sqrt(5.774 * d / o.hand_accel_mm_s2)});
+}
+
+LiveHands::LiveHands(const Fretboard& board, const LiveHandsOptions& options) : board_(&board), options_(options) {}
+
+double LiveHands::hand_y_mm(double t_s) const {
+  if (target_position_ < 0) return -1.0;
+  if (t_s >= t1_s_ || t1_s_ <= t0_s_) return y1_mm_;
+  if (t_s <= t0_s_) return y0_mm_;
+  return y0_mm_ + (y1_mm_ - y0_mm_) * min_jerk((t_s - t0_s_) / (t1_s_ - t0_s_));
+}
+
+int LiveHands::fret_space_at(double y_mm) const {
+  const int capo = board_->spec().capo;
+  for (int f = 1; f <= board_->max_fret(); ++f)
+    if (board_->fret_y_mm(f + capo) >= y_mm) return f;
+  return board_->max_fret();
+}
+
+void LiveHands::damp(int string, double t_s, LiveEvents& out) {
+  StringState& st = strings_[static_cast<std::size_t>(string - 1)];
+  if (st.pitch < 0) return;
+  out.add({std::max(t_s, st.plucked_s + kMinRing_s), string, 0, 0.0f, SoundKind::kDamp});
+  st = StringState{};
+}
+
+void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note,
+                        LiveEvents& out) {
+  note = LiveNote{};
+  note.asked_s = t_s;
+  note.pitch = pitch;
+  note.velocity = velocity;
+  note.fingering = f;
+  if (f.fret < 0 || f.string < 1 || f.string > kStrings) {  // no string of this guitar plays it
+    note.status = NoteStatus::kMissed;
+    note.cause = MissCause::kOutOfReach;
+    note.arrival_s = note.sounded_s = t_s;
+    note.sounded_fret = -1;
+    note.sounded_pitch = -1;
+    return;
+  }
+  const int capo = board_->spec().capo;
+  double sounded_s = t_s;
+  int fret = f.fret;
+  if (f.fret > 0) {
+    const int hp = std::max(1, f.hand_position);
+    const double hand_target_y = board_->fret_y_mm(hp + capo);
+    if (target_position_ < 0) {  // unplaced: the hand is already where the first note needs it
+      y0_mm_ = y1_mm_ = hand_target_y;
+      t0_s_ = t1_s_ = t_s;
+      target_position_ = hp;
+    } else if (hp != target_position_) {
+      // A new shift, from wherever the hand is now on its path. The fingers lift: strings fretted
+      // at the old position stop.
+      const double y_now = hand_y_mm(t_s);
+      for (int s = 1; s <= kStrings; ++s)
+        if (strings_[static_cast<std::size_t>(s - 1)].fret > 0) damp(s, t_s, out);
+      y0_mm_ = y_now;
+      y1_mm_ = hand_target_y;
+      t0_s_ = t_s;
+      t1_s_ = t_s + shift_duration_s(hand_target_y - y_now, options_.motion);
+      target_position_ = hp;
+    }
+    note.needs_shift = t1_s_ > t_s;
+    note.arrival_s = std::max(t_s, t1_s_);
+    const double deadline = t_s + options_.max_delay_s;
+    if (note.arrival_s <= deadline + 1e-12) {
+      sounded_s = note.arrival_s;
+    } else {
+      // Too late: pluck at the deadline whatever the finger is over. The finger keeps its place in
+      // the hand, so it is offset from its target by as much as the hand is from its own.
+      sounded_s = deadline;
+      const double target_y = board_->press_point(f.string, f.fret).y;
+      const double finger_y = target_y + (hand_y_mm(deadline) - hand_target_y);
+      fret = fret_space_at(finger_y);
+      note.fingertip_error_mm = std::abs(finger_y - target_y);
+    }
+  } else {
+    note.arrival_s = t_s;
+  }
+  note.sounded_s = sounded_s;
+  note.sounded_fret = fret;
+  note.sounded_pitch = board_->pitch(f.string, fret);
+  if (note.sounded_pitch != pitch) {
+    note.status = NoteStatus::kWrong;
+    note.cause = MissCause::kTooFast;
+  } else if (sounded_s - t_s > options_.onset_tolerance_s + 1e-12) {
+    note.status = NoteStatus::kLate;
+    note.cause = MissCause::kTooFast;
+  } else {
+    note.status = NoteStatus::kHit;
+    if (fret == f.fret) note.fingertip_error_mm = 0.0;
+  }
+  const float v = static_cast<float>(std::clamp(velocity, 1, 127)) / 127.0f;
+  out.add({sounded_s, f.string, note.sounded_pitch, v, SoundKind::kPluck});
+  strings_[static_cast<std::size_t>(f.string - 1)] = StringState{pitch, fret, sounded_s, false};
+}
+
+void LiveHands::on_note_off(int pitch, double t_s, LiveEvents& out) {
+  // The string sounding this key (the most recently plucked, if two share the pitch).
+  int best = 0;
+  for (int s = 1; s <= kStrings; ++s) {
+    const StringState& st = strings_[static_cast<std::size_t>(s - 1)];
+    if (st.pitch == pitch && !st.held_by_pedal &&
+        (best == 0 || st.plucked_s > strings_[static_cast<std::size_t>(best - 1)].plucked_s))
+      best = s;
+  }
+  if (best == 0) return;
+  if (sustain_)
+    strings_[static_cast<std::size_t>(best - 1)].held_by_pedal = true;
+  else
+    damp(best, t_s, out);
+}
+
+void LiveHands::on_sustain(bool down, double t_s, LiveEvents& out) {
+  if (down == sustain_) return;
+  sustain_ = down;
+  if (down) return;
+  for (int s = 1; s <= kStrings; ++s)
+    if (strings_[static_cast<std::size_t>(s - 1)].held_by_pedal) damp(s, t_s, out);
+}
+
+void LiveHands::all_notes_off(double t_s, LiveEvents& out) {
+  for (int s = 1; s <= kStrings; ++s) damp(s, t_s, out);
+}
+
+}  // namespace gtr::perform

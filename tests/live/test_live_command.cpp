@@ -1,0 +1,198 @@
+// `guitarist live` end to end over a private dummy JACK server, with real parts: the built command
+// as a child process, a melody played into its MIDI port by another JACK client, its audio recorded
+// by a JACK client of the test and analysed for pitch; stopped by SIGINT; the --record and --report
+// files checked. Also: a hand shift past --max-delay is heard as the wrong note, and killing the
+// JACK server ends the command with a clear message and the recording so far.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gtr/synth/wav_file.h"
+#include "jack_server.h"
+#include "live_rig.h"
+
+using namespace gtr;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    dir = fs::temp_directory_path() / ("gtr_live_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string operator/(const std::string& name) const { return (dir / name).string(); }
+};
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+struct Played {
+  int pitch;
+  std::size_t frame;  // recorder frame count when the note-on was sent
+};
+
+// Plays `melody` (each note `step` long, released a little before the next), returning when each
+// note-on went out on the recorder's clock.
+std::vector<Played> play(RtMidiOut& keyboard, const test::JackRecorder& rec, const std::vector<int>& melody,
+                         std::chrono::milliseconds step = 250ms) {
+  std::vector<Played> sent;
+  for (int p : melody) {
+    std::vector<unsigned char> on{0x90, static_cast<unsigned char>(p), 96};
+    sent.push_back({p, rec.frames()});
+    keyboard.sendMessage(&on);
+    std::this_thread::sleep_for(step - 40ms);
+    std::vector<unsigned char> off{0x80, static_cast<unsigned char>(p), 0};
+    keyboard.sendMessage(&off);
+    std::this_thread::sleep_for(40ms);
+  }
+  return sent;
+}
+
+// The pitch heard 25..110 ms after a note-on (the note sounds within a buffer or two).
+double heard_midi(const test::JackRecorder& rec, std::size_t frame, double* level = nullptr) {
+  const std::size_t from = frame + static_cast<std::size_t>(0.025 * rec.rate());
+  const std::size_t n = static_cast<std::size_t>(0.085 * rec.rate());
+  if (level) *level = test::rms(rec.samples(), from, n);
+  const double hz = test::yin_hz(rec.samples(), from, n, rec.rate());
+  return hz > 0 ? test::hz_to_midi(hz) : 0.0;
+}
+
+struct LiveRun {
+  test::JackServer jack{64};
+  Scratch scratch;
+  std::unique_ptr<test::Child> live;
+  std::unique_ptr<test::JackRecorder> rec;
+  std::unique_ptr<RtMidiOut> keyboard;
+
+  // Starts `guitarist live` with `extra` options; connects the recorder and the keyboard.
+  ::testing::AssertionResult start(std::vector<std::string> extra) {
+    if (!jack.ok()) return ::testing::AssertionFailure() << "jackd -d dummy did not start (Debian: jackd2)";
+    std::vector<std::string> args{test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    live = std::make_unique<test::Child>(args, scratch / "stderr.txt");
+    if (!live->started()) return ::testing::AssertionFailure() << "cannot start " << args[0];
+    rec = std::make_unique<test::JackRecorder>();
+    if (!rec->ok()) return ::testing::AssertionFailure() << "recorder client";
+    if (!rec->connect_from("guitarist:outport 0"))
+      return ::testing::AssertionFailure() << "no guitarist:outport 0; stderr: " << live->stderr_text();
+    keyboard = std::make_unique<RtMidiOut>(RtMidi::UNIX_JACK, "gtr_test_keyboard");
+    if (!test::open_port_named(*keyboard, "guitarist", "midi_in"))
+      return ::testing::AssertionFailure() << "no guitarist MIDI input port; stderr: " << live->stderr_text();
+    std::this_thread::sleep_for(200ms);  // let JACK settle the connections
+    return ::testing::AssertionSuccess();
+  }
+  // SIGINT, then the exit status (-1 when it did not exit in time).
+  int stop() {
+    keyboard.reset();
+    live->signal(SIGINT);
+    int status = 0;
+    if (!live->wait(10000ms, status)) return -1;
+    return status;
+  }
+};
+
+}  // namespace
+
+TEST(LiveCommand, EveryNoteOfAMelodySoundsWithItsPitchAndTheFilesAreWhole) {
+  LiveRun run;
+  ASSERT_TRUE(run.start({"--record", run.scratch / "take.wav", "--report", run.scratch / "take.json"}));
+  const std::vector<int> melody{60, 62, 64, 65, 67, 65, 64, 62, 60, 59, 57, 55};
+  const auto sent = play(*run.keyboard, *run.rec, melody);
+  std::this_thread::sleep_for(300ms);
+  const std::size_t recorded = run.rec->frames();
+  const int status = run.stop();
+  const std::string err = run.live->stderr_text();
+  ASSERT_NE(status, -1) << "guitarist live did not stop on SIGINT; stderr:\n" << err;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status << "; stderr:\n" << err;
+
+  // Every note sounded, at its pitch, in the audio the JACK client recorded.
+  for (const Played& p : sent) {
+    double level = 0.0;
+    const double midi = heard_midi(*run.rec, p.frame, &level);
+    EXPECT_GT(level, 1e-3) << "note " << p.pitch << " is silent";
+    EXPECT_NEAR(midi, p.pitch, 0.35) << "note " << p.pitch << " sounded as " << midi;
+  }
+  // Silence before the first note (nothing sounds that was not played).
+  EXPECT_LT(test::rms(run.rec->samples(), 0, sent.front().frame), 1e-4);
+
+  // The report: one entry per note, all hits, asked = sounded.
+  const nlohmann::json report = read_json(run.scratch / "take.json");
+  ASSERT_EQ(report["notes"].size(), melody.size()) << err;
+  for (std::size_t i = 0; i < melody.size(); ++i) {
+    const auto& n = report["notes"][i];
+    EXPECT_EQ(n["pitch"], melody[i]);
+    EXPECT_EQ(n["status"], "hit") << i;
+    EXPECT_EQ(n["sounded_pitch"], melody[i]);
+    EXPECT_LE(n["sounded_onset_s"].get<double>() - n["onset_s"].get<double>(), 1e-6);
+  }
+  EXPECT_EQ(report["summary"]["hit"], melody.size());
+  EXPECT_DOUBLE_EQ(report["summary"]["f1"].get<double>(), 1.0);
+
+  // The recording: a whole WAV as long as the performance, with the melody in it.
+  const synth::AudioData take = synth::read_audio(run.scratch / "take.wav");
+  EXPECT_EQ(take.channels, 1);
+  EXPECT_DOUBLE_EQ(take.sample_rate, 48000.0);
+  EXPECT_GE(take.samples.size(), recorded - static_cast<std::size_t>(0.5 * 48000));
+  double peak = 0.0;
+  for (float v : take.samples) peak = std::max(peak, double(std::abs(v)));
+  EXPECT_GT(peak, 0.01);
+  for (const auto& e : fs::directory_iterator(run.scratch.dir))  // no temporaries left
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  EXPECT_NE(err.find("12 notes: 12 hit"), std::string::npos) << err;
+  EXPECT_NE(err.find("0 dropped (queue full)"), std::string::npos) << err;
+}
+
+TEST(LiveCommand, AHandShiftPastMaxDelayIsHeardAsTheWrongNote) {
+  LiveRun run;
+  ASSERT_TRUE(run.start({"--report", run.scratch / "shift.json"}));
+  // F4 in first position, then E5: fret 12 or higher on any string, far beyond a 50 ms shift.
+  const auto sent = play(*run.keyboard, *run.rec, {65, 76}, 400ms);
+  std::this_thread::sleep_for(300ms);
+  const int status = run.stop();
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << run.live->stderr_text();
+  const nlohmann::json report = read_json(run.scratch / "shift.json");
+  ASSERT_EQ(report["notes"].size(), 2u);
+  EXPECT_EQ(report["notes"][0]["status"], "hit");
+  const auto& shifted = report["notes"][1];
+  EXPECT_EQ(shifted["status"], "wrong");
+  EXPECT_EQ(shifted["cause"], "too fast");
+  const int wrong = shifted["sounded_pitch"].get<int>();
+  EXPECT_NE(wrong, 76);
+  EXPECT_NEAR(shifted["sounded_onset_s"].get<double>() - shifted["onset_s"].get<double>(), 0.050, 1e-6);
+  // And that wrong pitch is what the JACK client heard, no later than max-delay plus a buffer.
+  EXPECT_NEAR(heard_midi(*run.rec, sent[1].frame + static_cast<std::size_t>(0.050 * 48000)), wrong, 0.35);
+  // Until the deadline the string is quiet (the first note was released and damped), then loud.
+  const double gap = test::rms(run.rec->samples(), sent[1].frame + 720, 1200);  // +15..+40 ms
+  const double after = test::rms(run.rec->samples(), sent[1].frame + 3600, 2400);  // +75..+125 ms
+  EXPECT_LT(gap, 0.1 * after) << "gap " << gap << ", after " << after;
+}
+
+TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecording) {
+  LiveRun run;
+  ASSERT_TRUE(run.start({"--record", run.scratch / "cut.wav"}));
+  play(*run.keyboard, *run.rec, {64, 67, 71});
+  run.keyboard.reset();
+  run.rec.reset();
+  run.jack.stop();
+  int status = 0;
+  ASSERT_TRUE(run.live->wait(10000ms, status)) << "guitarist live kept running without its JACK server";
+  const std::string err = run.live->stderr_text();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status << "\n" << err;
+  EXPECT_NE(err.find("the JACK server is gone"), std::string::npos) << err;
+  EXPECT_NE(err.find("recording so far is kept"), std::string::npos) << err;
+  const synth::AudioData cut = synth::read_audio(run.scratch / "cut.wav");
+  EXPECT_GE(cut.samples.size(), static_cast<std::size_t>(0.7 * 48000));  // three notes of 250 ms
+  double peak = 0.0;
+  for (float v : cut.samples) peak = std::max(peak, double(std::abs(v)));
+  EXPECT_GT(peak, 0.01);
+}
