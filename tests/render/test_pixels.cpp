@@ -6,6 +6,7 @@
 #include "gtr/render/camera.h"
 #include "gtr/render/offscreen.h"
 #include "gtr/render/png.h"
+#include "gtr/render/window.h"
 #include "render_fixture.h"
 
 namespace gtr::render {
@@ -149,6 +150,61 @@ TEST(Pixels, GuitaristFromTheFrontLooksLikeOne) {
       EXPECT_TRUE(skin_like(img.pixel(static_cast<int>(hp.x), static_cast<int>(hp.y))));
     }
   }
+}
+
+// A coming target glows warm and a missed note flashes red, each at its own press point.
+TEST(Pixels, TargetsGlowAndMissesFlashWhereTheNoteBelongs) {
+  GTR_REQUIRE_DISPLAY();
+  Piece p;
+  ik::Skeleton sk;
+  ik::Scene scene(sk, p.board);
+  const Vec2mm tp = p.board.press_point(4, 3), mp = p.board.press_point(2, 8);
+  const glm::vec3 tw(scene.to_world(ik::FretboardPoint(tp.x, tp.y, 0.3)).mm), mw(scene.to_world(ik::FretboardPoint(mp.x, mp.y, 0.4)).mm);
+  const glm::vec3 normal(scene.world_from_fretboard().linear[2]);
+  const glm::vec3 centre = 0.5f * (tw + mw);
+  const Camera cam = Camera::looking(centre + 450.0f * normal, centre, 0.6f);
+  OffscreenRenderer gl(scene, 640, 360);
+  FrameInput plain, marked;
+  marked.targets.push_back({4, 3, 0.05f, 2});
+  marked.marks.push_back({2, 8, 0.0f, false});
+  const RgbImage a = gl.render(plain, cam), b = gl.render(marked, cam);
+  write_png((out_dir() / "marks.png").string(), b);
+  // Sample between two strings (the string itself is drawn over the glow), toward the nut from
+  // the press point (toward the body is the fret wire).
+  const glm::vec3 ax(scene.world_from_fretboard().linear[0]), ay(scene.world_from_fretboard().linear[1]);
+  auto at = [&](const RgbImage& img, const glm::vec3& w) {
+    const glm::vec3 q = cam.project_px(w + 3.5f * ax - 3.0f * ay, img.width, img.height);
+    return img.pixel(static_cast<int>(q.x), static_cast<int>(q.y));
+  };
+  const auto* t0 = at(a, tw);
+  const auto* t1 = at(b, tw);
+  EXPECT_GT(t1[0] - t0[0], 60) << "target glow red " << int(t0[0]) << " -> " << int(t1[0]);
+  EXPECT_GT(t1[1] - t0[1], 25) << "target glow green (orange, not red)";
+  const auto* m0 = at(a, mw);
+  const auto* m1 = at(b, mw);
+  EXPECT_GT(m1[0] - m0[0], 60) << "miss flash red " << int(m0[0]) << " -> " << int(m1[0]);
+  EXPECT_LT(std::abs(m1[2] - m0[2]), 40) << "the miss flash is red, not white";
+}
+
+// The window for `play`: opens under Xvfb, draws, switches presets, stays open.
+TEST(Pixels, WindowOpensDrawsAndSwitchesCameras) {
+  GTR_REQUIRE_DISPLAY();
+  Piece p;
+  p.add(2, 5, 1, 0.5, 1.0);
+  ik::Motion motion(p.score, p.plan, p.board);
+  FrameInput f;
+  add_guitarist(motion.scene(), motion.pose(0.5).state, motion.options().fingertip_radius_mm, f);
+  Window w(motion.scene());
+  w.open(480, 270, "guitarist test");
+  EXPECT_TRUE(w.draw(f));
+  w.set_preset(CameraPreset::kCloseUp);
+  EXPECT_TRUE(w.draw(f));
+  EXPECT_EQ(w.preset(), CameraPreset::kCloseUp);
+  // The close-up looks at the fretting hand.
+  const glm::vec3 px = w.camera().project_px(f.fretting_hand_world_mm, 480, 270);
+  EXPECT_TRUE(px.x > 0 && px.x < 480 && px.y > 0 && px.y < 270 && px.z > 0);
+  EXPECT_FALSE(w.should_close());
+  EXPECT_FALSE(w.paused());
 }
 
 }  // namespace
