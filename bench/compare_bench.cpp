@@ -38,7 +38,8 @@ void BM_CompareToScore_3min(benchmark::State& state) {
   for (auto _ : state) {
     auto c = gtr::compare::compare_to_score(a, piece());
     f1 = c.scores.f1;
-    benchmark::DoNotOptimize(f1);
+    // (Not DoNotOptimize on the double itself: with GCC its register constraint garbles it.)
+    benchmark::DoNotOptimize(c.scores.matched);
   }
   state.SetLabel("f1 " + std::to_string(f1));
   state.counters["audio_s"] = a.duration_s();
@@ -52,7 +53,7 @@ void BM_CompareToAudio_3min(benchmark::State& state) {
   for (auto _ : state) {
     auto c = gtr::compare::compare_to_audio(a, a);
     f1 = c.scores.f1;
-    benchmark::DoNotOptimize(f1);
+    benchmark::DoNotOptimize(c.scores.matched);
   }
   state.SetLabel("f1 " + std::to_string(f1));
 }
