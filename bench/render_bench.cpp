@@ -5,6 +5,8 @@
 // Run: xvfb-run -a -s "-screen 0 1920x1080x24" build/bench/render_bench
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -18,6 +20,15 @@
 #include "gtr/synth/wav_file.h"
 
 namespace {
+
+// CPU seconds of this process (all threads: llvmpipe rasterises on worker threads) and, with
+// children, of the finished ffmpeg. Machines shared with other jobs inflate wall times; CPU time
+// per frame is the figure that carries over.
+double cpu_s(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 struct Piece {
   gtr::Fretboard board;
@@ -60,11 +71,13 @@ void BM_Frame720p(benchmark::State& state) {
   frames.frame(10.0, in);
   const gtr::render::Camera cam = gtr::render::camera_preset(gtr::render::CameraPreset::kAudience, frames.scene(), in.fretting_hand_world_mm);
   gtr::render::RgbImage img;
+  const double c0 = cpu_s(RUSAGE_SELF);
   for (auto _ : state) {
     gl.render(in, cam, img);
     benchmark::DoNotOptimize(img.rgb.data());
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] = 1e3 * (cpu_s(RUSAGE_SELF) - c0) / static_cast<double>(state.iterations());
   state.SetLabel(gl.gl_renderer());
 }
 BENCHMARK(BM_Frame720p)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -80,6 +93,7 @@ void BM_VideoRealTime(benchmark::State& state) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string wav = (dir / "render_bench.wav").string(), mp4 = (dir / "render_bench.mp4").string();
   double music_s = 0.0, wall_s = 0.0, frames_n = 0.0;
+  const double c0 = cpu_s(RUSAGE_SELF) + cpu_s(RUSAGE_CHILDREN);
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     gtr::synth::SynthConfig sc;
@@ -99,6 +113,8 @@ void BM_VideoRealTime(benchmark::State& state) {
   state.counters["music_s"] = music_s / static_cast<double>(state.iterations());
   state.counters["realtime_factor"] = music_s / wall_s;
   state.counters["video_fps"] = frames_n / wall_s;
+  // CPU seconds (ours + ffmpeg's) per second of music; / 2 cores gives the idle-machine factor.
+  state.counters["cpu_s_per_music_s"] = (cpu_s(RUSAGE_SELF) + cpu_s(RUSAGE_CHILDREN) - c0) / music_s;
   std::filesystem::remove(wav);
   std::filesystem::remove(mp4);
 }

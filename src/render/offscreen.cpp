@@ -1,6 +1,8 @@
 #include "gtr/render/offscreen.h"
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +22,10 @@ void on_error(int, const char* text) { g_last_error = text ? text : ""; }
 void glfw_acquire() {
   if (g_users == 0) {
     glfwSetErrorCallback(on_error);
-    if (!glfwInit()) throw std::runtime_error("cannot start GLFW (no display? run under xvfb-run): " + g_last_error);
+    // A display that is still starting (xvfb-run under load) gets a few chances.
+    bool ok = false;
+    for (int attempt = 0; attempt < 4 && !(ok = glfwInit()); ++attempt) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    if (!ok) throw std::runtime_error("cannot start GLFW (no display? run under xvfb-run): " + g_last_error);
   }
   ++g_users;
 }
