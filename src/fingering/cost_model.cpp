@@ -48,9 +48,15 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   for (int fi = 0; fi < kFingers; ++fi) {
     const FingerParams& p = hand_.finger[static_cast<std::size_t>(fi)];
     for (int c = 1; c <= positions_; ++c) {
-      // Rest point of finger fi+1: behind fret c + fi, above the middle of the strings (x = 0).
-      const double rest_y = y_any[static_cast<std::size_t>(c + fi)];
       for (int s = 1; s <= kStrings; ++s) {
+        // Rest point of finger fi+1: behind fret c + fi, above the middle of the strings (x = 0);
+        // on the treble strings the fingers curl and their spread along the neck narrows (see
+        // HandModel::finger_curl_frets): the index stays, the little finger moves most.
+        const double shift = -hand_.finger_curl_frets * std::max(0.0, (3.5 - s) / 2.5) * fi / (kFingers - 1.0);
+        const double at = std::clamp(c + fi + shift, 0.0, static_cast<double>(far));
+        const auto lo_f = static_cast<std::size_t>(std::floor(at));
+        const std::size_t hi_f = std::min(lo_f + 1, static_cast<std::size_t>(far));
+        const double rest_y = y_any[lo_f] + (at - std::floor(at)) * (y_any[hi_f] - y_any[lo_f]);
         for (int f = 1; f <= max_fret_; ++f) {
           const Vec2mm target{board_.string_x_mm(s, stopped_y_[static_cast<std::size_t>(f)]),
                               stopped_y_[static_cast<std::size_t>(f)]};
@@ -98,75 +104,86 @@ void CostModel::position_range(const Voicing& v, int& lo, int& hi) const {
 }
 
 Fingered CostModel::resolve(int c, const Voicing& v) const {
-  // Strings from high (1) to low (6).
-  std::array<int, kMaxChord> order{};
-  const int n = std::clamp(v.n, 0, kMaxChord);
-  for (int k = 0; k < n; ++k) {  // insertion sort: at most six notes
-    int j = k;
-    while (j > 0 && v.string[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])] > v.string[static_cast<std::size_t>(k)]) {
-      order[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j - 1)];
-      --j;
-    }
-    order[static_cast<std::size_t>(j)] = k;
-  }
-
   const double L = hand_.large_cost;
   const double open_cost = c >= 5 ? hand_.open_in_position_cost : 0.0;
-  auto greedy = [&](Fingered& out, unsigned used) {
-    for (int j = 0; j < v.n; ++j) {
-      const int k = order[static_cast<std::size_t>(j)];
-      const auto ks = static_cast<std::size_t>(k);
-      const int s = v.string[ks], f = v.fret[ks];
-      if (f == 0) {
-        out.finger[ks] = 0;
-        out.cost += open_cost;
-        continue;
-      }
-      if (out.barre && out.finger[ks] == 1) continue;  // already under the barre
-      int best = -1;
-      double best_cost = std::numeric_limits<double>::infinity();
-      for (int i = 1; i <= kFingers; ++i) {
-        if (used & (1u << i)) continue;  // g_i = L: already used in this chord
-        const double g = finger_cost(i, c, s, f);
-        if (g < best_cost) best_cost = g, best = i;
-      }
-      if (best < 0) {  // more stopped notes than fingers: the least bad is a doubled little finger
-        out.finger[ks] = static_cast<std::int8_t>(kFingers);
-        out.cost += L;
-        continue;
-      }
-      used |= 1u << best;
-      out.finger[ks] = static_cast<std::int8_t>(best);
-      out.cost += best_cost + hand_.press_cost;
+  const int n = std::clamp(v.n, 0, kMaxChord);
+  // The stopped notes; open strings need no finger.
+  std::array<int, kMaxChord> stopped{};
+  int ns = 0;
+  double opens = 0.0;
+  for (int k = 0; k < n; ++k) {
+    if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open_cost;
+    else stopped[static_cast<std::size_t>(ns++)] = k;
+  }
+
+  // The cheapest way to give the stopped notes not in `skip` distinct fingers from `free`
+  // (bit i = finger i), by trying them all: at most four notes on four fingers, 24 ways.
+  // (A greedy pass from the high string down would hand the treble note the finger a bass note at
+  // the same fret needs, as in the A minor or E major shapes.)
+  auto assign = [&](unsigned free, unsigned skip, std::array<std::int8_t, kMaxChord>& finger) -> double {
+    std::array<int, kMaxChord> todo{};
+    int m = 0;
+    for (int j = 0; j < ns; ++j)
+      if (!(skip & (1u << stopped[static_cast<std::size_t>(j)]))) todo[static_cast<std::size_t>(m++)] = stopped[static_cast<std::size_t>(j)];
+    if (m == 0) return 0.0;
+    std::array<double, kMaxChord * (kFingers + 1)> g{};  // g[j * 5 + i]
+    for (int j = 0; j < m; ++j) {
+      const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(j)]);
+      for (int i = 1; i <= kFingers; ++i)
+        g[static_cast<std::size_t>(j * (kFingers + 1) + i)] = finger_cost(i, c, v.string[k], v.fret[k]);
     }
+    double best = std::numeric_limits<double>::infinity();
+    std::array<int, kMaxChord> cur{}, arg{};
+    auto dfs = [&](auto&& self, int j, unsigned avail, double acc) -> void {
+      if (acc >= best) return;
+      if (j == m) {
+        best = acc;
+        arg = cur;
+        return;
+      }
+      if (avail == 0) {  // more stopped notes than fingers: the least bad is a doubled little finger
+        cur[static_cast<std::size_t>(j)] = kFingers;
+        self(self, j + 1, avail, acc + L);
+        return;
+      }
+      for (int i = 1; i <= kFingers; ++i) {
+        if (!(avail & (1u << i))) continue;
+        cur[static_cast<std::size_t>(j)] = i;
+        self(self, j + 1, avail & ~(1u << i), acc + g[static_cast<std::size_t>(j * (kFingers + 1) + i)]);
+      }
+    };
+    dfs(dfs, 0, free, 0.0);
+    for (int j = 0; j < m; ++j)
+      finger[static_cast<std::size_t>(todo[static_cast<std::size_t>(j)])] = static_cast<std::int8_t>(arg[static_cast<std::size_t>(j)]);
+    return best + hand_.press_cost * m;
   };
 
   Fingered plain;
-  plain.cost = position_cost(c);
-  greedy(plain, 0);
+  plain.cost = position_cost(c) + opens + assign(0x1Eu, 0u, plain.finger);
 
   // Barre: the index flat across the strings stopped at the lowest fret, when two or more are.
   int at_min = 0, top = kStrings + 1, bottom = 0;
-  for (int k = 0; k < v.n; ++k)
+  unsigned under = 0;
+  for (int k = 0; k < n; ++k)
     if (v.fret[static_cast<std::size_t>(k)] == v.fmin && v.fmin > 0) {
       ++at_min;
+      under |= 1u << k;
       top = std::min(top, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
       bottom = std::max(bottom, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
     }
   if (at_min >= 2) {
     bool blocked = false;  // an open string under the barre cannot sound
-    for (int k = 0; k < v.n; ++k) {
+    for (int k = 0; k < n; ++k) {
       const int s = v.string[static_cast<std::size_t>(k)];
       if (v.fret[static_cast<std::size_t>(k)] == 0 && s >= top && s <= bottom) blocked = true;
     }
     if (!blocked) {
       Fingered b;
       b.barre = true;
-      b.cost = position_cost(c) + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
-               finger_cost(1, c, bottom, v.fmin) + hand_.press_cost;
-      for (int k = 0; k < v.n; ++k)
-        if (v.fret[static_cast<std::size_t>(k)] == v.fmin) b.finger[static_cast<std::size_t>(k)] = 1;
-      greedy(b, 1u << 1);
+      for (int k = 0; k < n; ++k)
+        if (under & (1u << k)) b.finger[static_cast<std::size_t>(k)] = 1;
+      b.cost = position_cost(c) + opens + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
+               finger_cost(1, c, bottom, v.fmin) + hand_.press_cost + assign(0x1Cu, under, b.finger);
       if (b.cost < plain.cost) return b;
     }
   }

@@ -77,6 +77,7 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"shift_cost_per_cm", &h.shift_cost_per_cm},
                           {"shift_cost_fixed", &h.shift_cost_fixed},
                           {"finger_move_cost", &h.finger_move_cost},
+                          {"finger_curl_frets", &h.finger_curl_frets},
                           {"cut_sustain_cost", &h.cut_sustain_cost},
                           {"window_decay", &h.window_decay},
                           {"window_escape_cost", &h.window_escape_cost},

@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Measured by `guitarist eval ../shared/data/classtab` (see the fingering report); pinned below.
-constexpr double kHeldWindowString = 87.58, kHeldWindowFinger = 58.75, kHeldGlobalString = 87.26,
-                 kHeldLiveString = 72.82, kTuneWindowString = 89.52;
+constexpr double kHeldWindowString = 87.70, kHeldWindowFinger = 64.91, kHeldGlobalString = 87.12,
+                 kHeldLiveString = 68.33, kTuneWindowString = 89.01;
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);

@@ -90,6 +90,18 @@ TEST(Handrix, AChordUsesDistinctFingersAndDistinctStrings) {
   }
 }
 
+TEST(Handrix, FingersAreAssignedToTheWholeChordNotStringByString) {
+  Fretboard board;
+  // A minor, open position: B1 index, G2 ring, D2 middle. Going from the high string down, each
+  // taking its cheapest finger, G2 would take the middle finger and push D2 onto the ring.
+  Score s = chord({45, 52, 57, 60, 64});
+  for (const Plan& p : {plan_window(s, board), plan_global(s, board)}) {
+    EXPECT_EQ(note_with_pitch(s, p, 60).finger, 1) << p.method;
+    EXPECT_EQ(note_with_pitch(s, p, 57).finger, 3) << p.method;
+    EXPECT_EQ(note_with_pitch(s, p, 52).finger, 2) << p.method;
+  }
+}
+
 TEST(Handrix, ABarreChordIsPlayedWithABarre) {
   Fretboard board;
   Score s = chord({41, 48, 53, 57, 60, 65});  // F major, the first-position full barre
@@ -174,13 +186,32 @@ TEST(Handrix, AMelodyUpTheFirstStringShiftsPosition) {
 
 TEST(Handrix, FingersFollowOneFingerPerFretInAPosition) {
   Fretboard board;
-  // A, B, C, D on string 3 from fret 2: in second position fingers 1, 3, 4 then string 2.
+  // A, B, C, D on string 3 from fret 2 in second position: fingers 1, 3, 4 (or the first-position
+  // A, open B, C, D); on the middle and bass strings a finger per fret.
   Score s = make_score({{0.0, 57}, {0.2, 59}, {0.4, 60}, {0.6, 62}});
   Plan p = plan_window(s, board);
   for (const auto& n : p.notes)
-    if (n.fret > 0) {
+    if (n.fret > 0 && n.string >= 3) {
       EXPECT_EQ(n.finger, n.fret - n.hand_position + 1) << n.string << "/" << n.fret;
     }
+}
+
+TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
+  Fretboard board;
+  // First position: G and D at the 3rd fret of strings 1 and 2 take the little finger, G and C at
+  // the 3rd fret of strings 6 and 5 the ring finger (as the tabs finger them).
+  Score s = make_score({{0.0, 67}, {0.3, 43}, {0.6, 62}, {0.9, 48}}, 0.3);
+  for (const Plan& p : {plan_window(s, board), plan_global(s, board)}) {
+    for (const auto& n : p.notes) {
+      EXPECT_EQ(n.fret, 3) << p.method;
+      EXPECT_EQ(n.hand_position, 1) << p.method;
+      EXPECT_EQ(n.finger, n.string <= 2 ? 4 : 3) << p.method << " string " << n.string;
+    }
+  }
+  // Without the curl the one-finger-per-fret rule gives the ring finger everywhere.
+  HandrixOptions flat;
+  flat.hand.finger_curl_frets = 0.0;
+  for (const auto& n : plan_window(s, board, flat).notes) EXPECT_EQ(n.finger, 3) << n.string;
 }
 
 TEST(Handrix, GlobalIsNeverWorseThanTheWindowOnTheSameCosts) {

@@ -63,6 +63,12 @@ struct HandModel {
   double open_in_position_cost = 1.0;  // an open string while the hand is at fret >= 5 (timbre, legato)
   double shift_cost_per_cm = 0.10;   // f_wrist: moving the hand along the neck, per cm
   double shift_cost_fixed = 0.4;     // f_wrist: any shift at all (the hand lifts and lands)
+  // The treble strings lie nearest the palm, so the fingers curl more to stop them and their
+  // spread along the neck narrows: a first-position G or D on strings 1-2 falls to the little
+  // finger, the same fret on the bass strings to the ring finger (as in the tabs). How far the
+  // little finger's rest point moves toward the nut on string 1, in frets (the ring finger 2/3 of
+  // it, the middle 1/3; nothing on the middle and bass strings).
+  double finger_curl_frets = 1.0;
   double finger_move_cost = 0.1;     // a finger that was down elsewhere moves to a new spot
   double cut_sustain_cost = 3.0;     // a still-sounding note cut short by a new note on its string
   // Window mode: weight of the look-ahead event t is window_decay^(t-T); a look-ahead event
