@@ -6,13 +6,13 @@
 #include <memory>
 
 #include "commands.h"
+#include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
 #include "gtr/synth/guitar_synth.h"
 #include "gtr/synth/wav_file.h"
 #include "options.h"
 #include "pipeline.h"
 #ifdef GTR_WITH_RENDER
-#include "gtr/core/atomic_file.h"
 #include "gtr/render/performance_frames.h"
 #include "gtr/render/video.h"
 #endif
@@ -82,11 +82,12 @@ void write_video(const RenderOptions& o, const Pipeline& p, const std::vector<fl
 #endif
 
 void run_render(const RenderOptions& o) {
+  if (o.output.empty() && o.frames_dir.empty()) throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
+  if (!o.output.empty()) check_output_path(o.output);  // refuse before the work, not after it
   const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
   const auto samples = synth::render_offline(p->performance.events, config);
-  if (o.output.empty() && o.frames_dir.empty()) throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
   if (is_video(o.output) || !o.frames_dir.empty()) {
 #ifdef GTR_WITH_RENDER
     write_video(o, *p, samples);

@@ -50,6 +50,7 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
 }
 
 void run_tab(const TabOptions& o) {
+  if (!o.output.empty()) check_output_path(o.output);
   const Fretboard board = make_fretboard(o.guitar);
   Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
   const fingering::Plan plan = make_plan(score, board, o.fingering);

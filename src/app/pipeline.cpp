@@ -19,6 +19,7 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
 
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
                                        const PerformanceOptions& perf) {
+  if (!perf.report.empty()) check_output_path(perf.report);
   auto p = std::make_unique<Pipeline>(Pipeline{make_fretboard(guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
   p->score = load_score(in, p->board, parse_out_of_range(guitar.out_of_range));

@@ -52,11 +52,18 @@ void remove_temporaries_from_signal_handler() {
     if (slot.used.load() && slot.path[0]) ::unlink(slot.path);
 }
 
-void write_file_atomically(const std::string& path, std::string_view contents) {
+void check_output_path(const std::string& path) {
+  if (path.empty()) throw InputError("an output file name is empty");
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent))
     throw InputError(path + ": cannot write: folder '" + parent.string() + "' does not exist");
   if (std::filesystem::is_directory(path)) throw InputError(path + ": cannot write: it is a directory");
+  if (::access(parent.empty() ? "." : parent.c_str(), W_OK) != 0)
+    throw InputError(path + ": cannot write: folder '" + (parent.empty() ? std::string(".") : parent.string()) + "' is not writable");
+}
+
+void write_file_atomically(const std::string& path, std::string_view contents) {
+  check_output_path(path);
   const std::string tmp = temporary_name_for(path);
   register_temporary(tmp);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

@@ -11,6 +11,10 @@ namespace gtr {
 // disk fills up; the temporary file is removed in every case.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
+// Throws the same InputError write_file_atomically would for a missing folder or a directory in
+// the way, so a command can refuse an unwritable output before it does the work.
+void check_output_path(const std::string& path);
+
 // A temporary name beside `path` (same folder, so rename is atomic), unique to this process.
 std::string temporary_name_for(const std::string& path);
 
