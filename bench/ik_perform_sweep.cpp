@@ -6,6 +6,7 @@
 // `--builtin` runs only the built-in piece. Exit code 0 always (a figure, not a gate: the tests gate).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -53,6 +54,12 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
       std::printf("    %8.3f s  pitch %3d  s%d f%-2d finger %d hp %-2d pluck %c: %s, sounded %d, tip off %.1f mm\n", score.notes[i].onset_s,
                   score.notes[i].pitch, f.string, f.fret, f.finger, f.hand_position, static_cast<char>(f.pluck), key.c_str(),
                   o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
+      // What the IK planned for it: press, hand and palm arrival relative to the onset, settled miss.
+      for (const auto& t : motion.fret_targets())
+        if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
+          std::printf("              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f mm%s\n",
+                      t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s, t.released_s - t.onset_s,
+                      t.settled_miss_mm, t.arm_clamped ? ", arm clamped" : "");
     }
   }
   const std::size_t n = perf.notes.size();

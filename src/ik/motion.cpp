@@ -45,6 +45,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   // --- Hand shifts -------------------------------------------------------------------------
   double cur_fret = -1.0, cur_blend = 0.5, prev_onset = -1e9;
   std::vector<double> event_arrival(events.size(), -1e9);
+  double fret_arrival = -1e9;  // when the hand last arrived at (or will arrive at) its fret
   for (std::size_t e = 0; e < events.size(); ++e) {
     const double onset = score.notes[events[e][0]].onset_s;
     int hp = 0, s_hi = 7, s_lo = 0;
@@ -66,24 +67,31 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       cur_blend = blend;
       hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
-      const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
+      const double T0 = shift_duration(std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret)), o);
+      double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
+      // The previous event's notes are plucked before the hand leaves.
+      const double earliest = std::max(prev_onset + 0.02, hand_.back().t0 + 1e-6);
+      double start = std::max(arrive - T0, earliest);
+      // Still on the way to the previous target then (a late shift): change course from where the
+      // hand is rather than queueing behind it, so one late shift does not make every later one late.
+      double f0 = cur_fret, b0 = cur_blend;
+      if (start < hand_.back().t1) hand_at(start, f0, b0);
+      const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(f0));
       // The wrist's flexion follows the blend: keep it under ~70 % of the wrist's top speed too.
       const HandPlacement& hpl = scene_.hands();
-      const double flex_rad = std::abs(blend - cur_blend) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
+      const double flex_rad = std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
       const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
       const double T = std::max(shift_duration(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
-      double arrive = onset - o.press_lead_s - o.press_s;
-      double start = arrive - T;
-      const double earliest = std::max(prev_onset + 0.02, hand_.back().t1);
-      if (start < earliest) {
-        start = earliest;
-        arrive = start + T;  // late: the fingers will press late
-      }
-      hand_.push_back({start, arrive, cur_fret, static_cast<double>(hp), cur_blend, blend});
+      start = std::max(arrive - T, earliest);
+      if (start < hand_.back().t1) hand_at(start, f0, b0);
+      arrive = start + T;  // late when start was held back: the fingers will press late
+      hand_.push_back({start, arrive, f0, static_cast<double>(hp), b0, blend});
+      // A change of the wrist's blend alone does not hold the fingers back: they follow it.
+      if (std::abs(f0 - hp) > 1e-6) fret_arrival = arrive;
       cur_fret = hp;
       cur_blend = blend;
     }
-    event_arrival[e] = hand_.back().t1;
+    event_arrival[e] = fret_arrival;
     prev_onset = onset;
   }
   if (hand_.empty()) hand_.push_back({-1e9, -1e9, 1.0, 1.0, 0.5, 0.5});
@@ -112,7 +120,8 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       if (finger < 1 || finger > 4) finger = std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
       const bool barre = f.barre && f.fret == barre_fret && finger == 1;
       const Note& note = score.notes[idx];
-      fret_targets_.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, cur_hand_fret, cur_hand_blend});
+      fret_targets_.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, cur_hand_fret, cur_hand_blend,
+                               0.0, 0.0, event_arrival[e], -1e9, 0.0, false});
       // A barre is one press of the index, its tip on the barre's lowest-pitched string.
       if (barre) {
         auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
@@ -128,7 +137,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       const int string = barre ? barre_string : f.string;
       const Vec2mm pp = board.press_point(string, f.fret);
       Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
-      p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + o.press_s);
+      p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + std::max(0.0, o.press_s - o.press_during_shift_s));
       p.press_start = p.pressed_at - o.press_s;
       presses_[static_cast<std::size_t>(finger)].push_back(p);
       in_event.emplace_back(finger, presses_[static_cast<std::size_t>(finger)].size() - 1);
@@ -198,6 +207,12 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       if (k + 1 < list.size()) p.release_end = std::min(p.release_end, std::max(min_end, list[k + 1].press_start - 0.02));
       p.release_start = std::clamp(p.release_end - o.lift_s, hold_until, p.release_end);
     }
+
+  for (std::size_t i = 0; i < fret_targets_.size(); ++i) {
+    const Press& p = presses_[static_cast<std::size_t>(fret_target_press_[i].first)][fret_target_press_[i].second];
+    fret_targets_[i].pressed_at_s = p.pressed_at;
+    fret_targets_[i].released_s = p.release_end;
+  }
 
   // --- Plucking strokes ---------------------------------------------------------------------
   const double py = scene_.pluck_y_mm();
@@ -295,6 +310,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
   struct Want {
     double onset, arrive_by;
     glm::dvec3 offset;  // fretboard frame
+    glm::dvec2 turn;    // palm turn (deg) about the board normal and the neck axis
   };
   std::array<std::vector<Want>, 2> wants;
   Pose pose;
@@ -343,7 +359,39 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
           job.wrist_world = r.wrist_target_world;
           job.Run();
         }
-        wants[0].push_back({t, t - o.press_lead_s, to_board * (r.wrist_target_world.mm - h.wrist.mm)});
+        // Still short: let the palm turn too (about the board's normal and along the neck: the
+        // forearm's pronation/supination and the wrist's deviation), within the limits solve_arm
+        // clamps to; keep the turn that brings the farthest new finger closest.
+        auto worst_new = [&](const ArmSolve& a) {
+          double w = 0.0;
+          for (int f = 1; f < kFingers; ++f)
+            if (is_new[static_cast<std::size_t>(f)]) w = std::max(w, a.fingers[static_cast<std::size_t>(f)].distance_mm);
+          return w;
+        };
+        glm::dvec2 turn(0.0);
+        if (worst_new(r) > job.reach_tolerance_mm && o.palm_turn_max_deg > 0.0) {
+          const WorldPoint wrist0 = job.wrist_world;
+          double best = worst_new(r) - 0.5;  // worth turning for only when it gains half a millimetre
+          ArmSolve trial;
+          const double a = o.palm_turn_max_deg;
+          for (const glm::dvec2 cand : {glm::dvec2(a, 0), glm::dvec2(-a, 0), glm::dvec2(0, a), glm::dvec2(0, -a),
+                                        glm::dvec2(0.5 * a, 0), glm::dvec2(-0.5 * a, 0), glm::dvec2(0, 0.5 * a), glm::dvec2(0, -0.5 * a)}) {
+            job.hand_rotation_world = palm_turn_world(cand) * h.rotation;
+            job.wrist_world = wrist0;
+            job.result = &trial;
+            job.Run();
+            if (worst_new(trial) < best) best = worst_new(trial), turn = cand, r = trial;
+          }
+          job.result = &r;
+        }
+        wants[0].push_back({t, t - o.press_lead_s, to_board * (r.wrist_target_world.mm - h.wrist.mm), turn});
+        // What the settled hand could reach, for the fret targets of this onset (miss causes).
+        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6,
+                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
+        for (; ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft) {
+          ft->settled_miss_mm = r.fingers[static_cast<std::size_t>(ft->finger)].distance_mm;
+          ft->arm_clamped = r.wrist_error_mm > 1.0;
+        }
       }
     }
     // Plucking hand: every finger stroking at this onset must cross its string.
@@ -379,7 +427,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         ArmSolve r;
         job.result = &r;
         job.Run();
-        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - plucking_hand_.wrist.mm)});
+        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - plucking_hand_.wrist.mm), glm::dvec2(0.0)});
       }
     }
   }
@@ -387,22 +435,39 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
   for (int s = 0; s < 2; ++s) {
     auto& keys = palm_[static_cast<std::size_t>(s)];
     glm::dvec3 prev(0.0);
+    glm::dvec2 prev_turn(0.0);
     double prev_onset = -1e9, last_end = -1e9;
     for (const Want& w : wants[static_cast<std::size_t>(s)]) {
-      const double d = glm::length(w.offset - prev);
-      if (d > 1e-6) {
-        const double T = std::max({o.min_palm_move_s, 1.875 * d / o.palm_speed_mm_s, std::sqrt(5.774 * d / o.palm_accel_mm_s2)});
-        double arrive = w.arrive_by, start = arrive - T;
-        const double earliest = std::max(prev_onset + 0.005, last_end);
-        if (start < earliest) {
-          start = earliest;
-          arrive = start + T;  // late: the fingers reach late
-        }
-        keys.push_back({start, arrive, prev, w.offset});
+      if (glm::length(w.offset - prev) > 1e-6 || glm::length(w.turn - prev_turn) > 1e-6) {
+        // The turn is bounded by the wrist's speed as the blend is (70 % of its top speed).
+        const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
+        auto duration = [&](double d, const glm::dvec2& dturn) {
+          return std::max({o.min_palm_move_s, 1.875 * d / o.palm_speed_mm_s, std::sqrt(5.774 * d / o.palm_accel_mm_s2),
+                           1.875 * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed)});
+        };
+        const double earliest = std::max(prev_onset + 0.005, keys.empty() ? -1e9 : keys.back().t0 + 1e-6);
+        double start = std::max(w.arrive_by - duration(glm::length(w.offset - prev), w.turn - prev_turn), earliest);
+        // Still moving toward the previous offset (late): change course from where the palm is.
+        glm::dvec3 from = prev;
+        glm::dvec2 from_turn = prev_turn;
+        auto where = [&](double at) {
+          if (at < last_end) from = palm_offset(static_cast<Side>(s), at).v, from_turn = palm_turn_deg(static_cast<Side>(s), at);
+        };
+        where(start);
+        start = std::max(w.arrive_by - duration(glm::length(w.offset - from), w.turn - from_turn), earliest);
+        where(start);
+        const double arrive = start + duration(glm::length(w.offset - from), w.turn - from_turn);  // late when held back
+        keys.push_back({start, arrive, from, w.offset, from_turn, w.turn});
         prev = w.offset;
+        prev_turn = w.turn;
         last_end = arrive;
       }
       prev_onset = w.onset;
+      if (s == 0) {  // the fretting palm is where this event wants it from `last_end` on
+        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), w.onset - 1e-6,
+                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
+        for (; ft != fret_targets_.end() && ft->onset_s <= w.onset + 1e-6; ++ft) ft->palm_arrival_s = last_end;
+      }
     }
   }
 }
@@ -414,6 +479,20 @@ FretboardVector Motion::palm_offset(Side side, double t) const {
   const PalmKey& k = *(it - 1);
   const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
   return FretboardVector(lerp(k.off0, k.off1, s));
+}
+
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const {
+  const auto& keys = palm_[static_cast<std::size_t>(side)];
+  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
+  if (it == keys.begin()) return glm::dvec2(0.0);
+  const PalmKey& k = *(it - 1);
+  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
+  return k.turn0 + (k.turn1 - k.turn0) * s;
+}
+
+glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
+  const glm::dmat3& m = scene_.world_from_fretboard().linear;
+  return axis_angle(m[2], turn_deg.x * std::numbers::pi / 180.0) * axis_angle(m[1], turn_deg.y * std::numbers::pi / 180.0);
 }
 
 FretboardPoint Motion::press_point(std::size_t target) const {
@@ -554,7 +633,7 @@ void Motion::pose(double t, MotionFrame& out) const {
     job.skeleton = &skeleton_;
     job.side = side;
     const HandFrame& h = side == Side::kLeft ? left : plucking_hand_;
-    job.hand_rotation_world = h.rotation;
+    job.hand_rotation_world = side == Side::kLeft ? palm_turn_world(palm_turn_deg(side, t)) * h.rotation : h.rotation;
     job.wrist_world = WorldPoint(h.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v);
     job.solver = options_.finger_solver;
     job.palm_iterations = 0;  // the palm correction is planned (plan_palm), not searched per query

@@ -40,13 +40,6 @@ struct Sounded {
   std::size_t note = SIZE_MAX;  // the planned note this stroke was for
 };
 
-// Fastest minimum-jerk shift of `distance_mm` the hand model allows (peak speed 1.875 d/T,
-// peak acceleration 5.77 d/T^2).
-double min_shift_time_s(double distance_mm, const ik::MotionOptions& o) {
-  if (distance_mm <= 0.0) return 0.0;
-  return std::max({o.min_shift_s, 1.875 * distance_mm / o.hand_speed_mm_s, std::sqrt(5.77 * distance_mm / o.hand_accel_mm_s2)});
-}
-
 }  // namespace
 
 Summary score_events(const Score& score, const std::vector<SoundEvent>& events, double tol) {
@@ -89,6 +82,20 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   // Planned notes per string, by onset, to tell which note a stroke was meant for.
   std::array<std::vector<std::size_t>, kStrings + 1> by_string;
   for (std::size_t i = 0; i < n_notes; ++i) by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
+
+  // The IK's planned fret target of each note (matched by string, fret and onset).
+  const auto& targets = motion.fret_targets();
+  auto target_of = [&](std::size_t i) -> const ik::Motion::FretTarget* {
+    const ik::Motion::FretTarget* best = nullptr;
+    const double onset = score.notes[i].onset_s;
+    auto it = std::lower_bound(targets.begin(), targets.end(), onset - 0.1,
+                               [](const ik::Motion::FretTarget& a, double v) { return a.onset_s < v; });
+    for (; it != targets.end() && it->onset_s <= onset + 0.1; ++it)
+      if (it->string == plan.notes[i].string && it->fret == plan.notes[i].fret &&
+          (!best || std::abs(it->onset_s - onset) < std::abs(best->onset_s - onset)))
+        best = &*it;
+    return best;
+  };
 
   // 1. What the plucking hand crosses, and what the fretting hand does there at that instant.
   std::vector<Sounded> sounded;
@@ -166,34 +173,23 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
       o.cause = MissCause::kNotPlucked;
     } else if (sc.finger != 0 && sc.finger != f.finger && f.fret > 0) {
       o.cause = MissCause::kCollision;
-    } else {
-      // Did the hand have time to get here from the previous event's position?
-      double gap = 1e9, shift_mm = 0.0;
-      for (std::size_t j = i; j-- > 0;) {
-        if (score.notes[j].onset_s < n.onset_s - 1e-4) {
-          gap = n.onset_s - score.notes[j].onset_s;
-          shift_mm = std::abs(board.fret_y_mm(plan.notes[j].hand_position) - board.fret_y_mm(f.hand_position));
-          break;
-        }
-      }
-      // How far apart along the neck this note and the others fretted with it are.
-      double span_mm = 0.0;
-      for (std::size_t j = 0; j < n_notes; ++j) {
-        if (j == i || plan.notes[j].fret <= 0 || std::abs(score.notes[j].onset_s - n.onset_s) > 1e-3) continue;
-        span_mm = std::max(span_mm, std::abs(board.press_point(plan.notes[j].string, plan.notes[j].fret).y -
-                                             board.press_point(f.string, f.fret).y));
-      }
-      const ik::MotionOptions& mo = motion.options();
-      if (f.fret > 0 && span_mm > options.max_span_mm)
-        o.cause = MissCause::kOutOfReach;
-      else if (f.fret > 0 && shift_mm > 0.0 && gap < min_shift_time_s(shift_mm, mo) + mo.press_s + mo.press_lead_s)
+    } else if (f.fret <= 0) {
+      // An open string sounded something else: a fretting finger was on it.
+      o.cause = sc.state != ik::PressState::kNone ? MissCause::kCollision : MissCause::kNotPlucked;
+    } else if (const ik::Motion::FretTarget* t = target_of(i)) {
+      // What the IK knew when it planned this note.
+      constexpr double kReachTolMm = 0.5;
+      const double lead = motion.options().press_lead_s;
+      if (t->settled_miss_mm > kReachTolMm)
+        o.cause = t->arm_clamped ? MissCause::kJointLimit : MissCause::kOutOfReach;
+      else if (t->pressed_at_s > t->onset_s - lead + 1e-6 || t->hand_arrival_s > t->onset_s || t->palm_arrival_s > t->onset_s - lead + 1e-6)
         o.cause = MissCause::kTooFast;
-      else if (f.fret > 0 && left.wrist_error_mm > 1.0)
-        o.cause = MissCause::kJointLimit;
-      else if (f.fret > 0)
-        o.cause = MissCause::kOutOfReach;
+      else if (sc.finger != 0 && sc.finger != t->finger)
+        o.cause = MissCause::kCollision;
       else
-        o.cause = MissCause::kNotPlucked;
+        o.cause = MissCause::kOutOfReach;  // reachable once settled, yet not on the string at the pluck
+    } else {
+      o.cause = MissCause::kOutOfReach;
     }
   }
 

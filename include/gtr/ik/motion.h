@@ -47,6 +47,8 @@ struct MotionOptions {
   double press_s = 0.030;          // hover -> pressed
   double press_lead_s = 0.010;     // pressed this long before the onset
   double lift_s = 0.025;           // pressed -> hover after the note
+  double press_during_shift_s = 0.030;  // a press may begin this long before its hand shift ends (the
+                                       // fingertip reaches over the shift's last few mm)
   double hover_mm = 8.0;           // fingertip pad above its string while hovering
   double fingertip_radius_mm = 6.0;  // pad radius: the chain's tip is the pad centre
   double fret_height_mm = 1.2;     // a pressed string touches the fret wire at this height
@@ -64,6 +66,7 @@ struct MotionOptions {
   double palm_accel_mm_s2 = 20000.0;
   double min_palm_move_s = 0.040;
   int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
+  double palm_turn_max_deg = 24.0;    // the planned palm may also turn this much when fingers cannot reach
   FingerSolver finger_solver = FingerSolver::kClosedForm;
 };
 
@@ -134,6 +137,14 @@ class Motion {
     double onset_s, end_s;
     bool barre;
     double hand_fret, blend;  // the hand position planned for its event
+    // What the schedule and the per-event static solve know (for miss causes):
+    double pressed_at_s = 0.0;     // when the finger is planned to be down (> onset_s - press lead: late)
+    double released_s = 0.0;       // when it is planned off the string again
+    double hand_arrival_s = 0.0;   // when the hand's shift for this event ends (on its min-jerk path)
+    double palm_arrival_s = 0.0;   // when the planned palm (wrist) correction for this event arrives
+    double settled_miss_mm = 0.0;  // fingertip to press point in the static solve, hand settled and
+                                   // the palm free to move: > ~0.5 mm = beyond reach (or the limits)
+    bool arm_clamped = false;      // that solve's wrist target was cut short by the arm's joint limits
   };
   const std::vector<FretTarget>& fret_targets() const { return fret_targets_; }
   // Fretboard point of a planned press (after collision adjustment), pad centre.
@@ -159,6 +170,7 @@ class Motion {
   struct PalmKey {
     double t0, t1;           // minimum-jerk from off0 at t0 to off1 at t1
     glm::dvec3 off0, off1;   // wrist offset, fretboard frame (mm)
+    glm::dvec2 turn0, turn1; // palm turn (deg) about the board normal and the neck axis (fretting hand)
   };
   struct Stroke {
     double onset;  // the note event's onset
@@ -171,6 +183,8 @@ class Motion {
   };
 
   void hand_at(double t, double& fret, double& blend) const;
+  glm::dvec2 palm_turn_deg(Side side, double t) const;
+  glm::dmat3 palm_turn_world(const glm::dvec2& turn_deg) const;  // world-frame rotation of a turn
   void plan_palm(const std::vector<double>& onsets);
   FingerTarget fretting_target(int finger, double t, double hand_fret) const;
   FingerTarget plucking_target(int finger, double t) const;
