@@ -739,18 +739,36 @@ Crossings Motion::crossings(double t0, double t1) const {
         if (tc < t0 || tc >= t1 || out.count >= Crossings::kMax) continue;
         const int string = it->strings[static_cast<std::size_t>(j)];
         const double dt = std::min(0.25 * (it->end - it->start), 0.5 * options_.strum_spread_s + 1e-3);
-        pose(tc - dt, a);
-        pose(tc + dt, b);
-        const glm::dvec3 pa = scene_.to_fretboard(WorldPoint(a.state.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
-        const glm::dvec3 pb = scene_.to_fretboard(WorldPoint(b.state.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
-        const double da = pa.x - board_->string_x_mm(string, pa.y), db = pb.x - board_->string_x_mm(string, pb.y);
+        auto tip_at = [&](double t, MotionFrame& fr) {
+          pose(t, fr);
+          return scene_.to_fretboard(WorldPoint(fr.state.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+        };
+        auto side_of = [&](const glm::dvec3& q) { return q.x - board_->string_x_mm(string, q.y); };
+        double ta = tc - dt, tb = tc + dt;
+        glm::dvec3 pa = tip_at(ta, a), pb = tip_at(tb, b);
+        double da = side_of(pa), db = side_of(pb);
+        // A fingertip lagging its stroke (reach, palm) crosses later or earlier than planned: widen
+        // the window over the stroke, then narrow the bracket down again to where it really crosses.
+        for (double w = 2 * dt; (da * db > 0 || da == db) && w <= 0.5 * (it->end - it->start) + 0.01; w *= 2) {
+          ta = tc - w, tb = tc + w;
+          pa = tip_at(ta, a), pb = tip_at(tb, b);
+          da = side_of(pa), db = side_of(pb);
+          if (da * db > 0 || da == db) continue;
+          while (tb - ta > 2 * dt) {
+            const double tm = 0.5 * (ta + tb);
+            const glm::dvec3 pm = tip_at(tm, a);
+            const double dm = side_of(pm);
+            if (da * dm <= 0 && da != dm) tb = tm, pb = pm, db = dm;
+            else ta = tm, pa = pm, da = dm;
+          }
+        }
         if (da * db > 0 || da == db) continue;
         const double u = da / (da - db);
         const glm::dvec3 p = lerp(pa, pb, u);
         const double depth = scene_.string_height_mm(p.y) + pad - p.z;
         if (depth < 0) continue;  // passed above the string
         static constexpr char kNames[4] = {'p', 'i', 'm', 'a'};
-        out.items[static_cast<std::size_t>(out.count++)] = {string, kNames[f], tc - dt + 2 * dt * u, depth};
+        out.items[static_cast<std::size_t>(out.count++)] = {string, kNames[f], ta + (tb - ta) * u, depth};
       }
     }
   }
