@@ -45,3 +45,17 @@ if(GTR_WITH_RENDER)
   target_link_libraries(render_bench PRIVATE gtr::render gtr::fingering gtr::perform gtr::synth benchmark::benchmark)
   gtr_warnings(render_bench)
 endif()
+
+# live_latency: MIDI in to sound out of `guitarist live` against FluidSynth on a dummy JACK server
+# (64- and 128-frame periods, sample-accurate from one JACK client), and a 5,000 events/s flood.
+if(GTR_WITH_LIVE_MIDI AND GTR_WITH_AUDIO)
+  pkg_check_modules(JACK IMPORTED_TARGET jack)
+  if(JACK_FOUND)
+    add_executable(live_latency live_latency.cpp)
+    target_include_directories(live_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/live)
+    target_link_libraries(live_latency PRIVATE PkgConfig::JACK PkgConfig::RTMIDI)
+    target_compile_definitions(live_latency PRIVATE GTR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    add_dependencies(live_latency guitarist)
+    gtr_warnings(live_latency)
+  endif()
+endif()

@@ -11,6 +11,8 @@
 //   - RtAudio's callback only renders (stream_engine.h): no allocation, locks, prints or throws.
 // Ctrl-C (SIGINT/SIGTERM) is a soft stop: the loop ends, the strings are damped, the recording and
 // the report are written whole (temporary name, then rename).
+#include <pthread.h>
+#include <sched.h>
 #include <sndfile.h>
 #include <unistd.h>
 
@@ -253,13 +255,21 @@ void run_live(const LiveOptions& o) {
   ledger.keep = !o.report.empty();
 
   ::signal(SIGPIPE, SIG_IGN);  // a dead JACK server must not kill us through its socket
+  // The performer is soft real time: a note-on must be handed to the stream before the next audio
+  // buffer starts. Ask for a low real-time priority (below JACK's, which defaults to 70 and up);
+  // where the system refuses, run at normal priority and say so.
+  sched_param sp{};
+  sp.sched_priority = 10;
+  const bool rt_performer = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) == 0;
   set_soft_stop(true);
   out->start();
   const double rate = config.sample_rate;
   const double buffer_s = static_cast<double>(out->buffer_frames()) / rate;
   std::cerr << "guitarist: live: MIDI in through " << o.midi_api << (o.port.empty() ? " (virtual port midi_in)" : " (port " + o.port + ")")
             << ", audio out through " << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << rate
-            << " Hz), max delay " << o.max_delay_ms << " ms; Ctrl-C stops" << std::endl;
+            << " Hz), max delay " << o.max_delay_ms << " ms, performer thread "
+            << (rt_performer ? "real-time (SCHED_FIFO 10)" : "at normal priority (no real-time permission)") << "; Ctrl-C stops"
+            << std::endl;
   if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
 
   // Events decided but not yet handed to the stream, sorted by time (a delayed pluck may come
