@@ -1,4 +1,4 @@
-// Fingering speed on a 10,000-note piece: window mode (W = 8), global mode, and the live decision
+// Fingering speed on a 10,000-note piece: lowest-fret baseline, window mode (W = 8), global mode, and the live decision
 // per note (its 99th percentile measured here and reported as the counter p99_us).
 #include <benchmark/benchmark.h>
 
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gtr/fingering/handrix.h"
+#include "gtr/fingering/lowest_fret.h"
 
 namespace {
 
@@ -46,6 +47,15 @@ const Score& piece() {
   static const Score s = make_piece();
   return s;
 }
+
+// The lowest-fret baseline on the same piece: the machine is shared, so the window's time is also
+// reported as a ratio to this one measured in the same run.
+void BM_Lowest(benchmark::State& state) {
+  const Fretboard board;
+  for (auto _ : state) benchmark::DoNotOptimize(plan_lowest_fret(piece(), board));
+  state.counters["notes"] = static_cast<double>(piece().notes.size());
+}
+BENCHMARK(BM_Lowest)->Unit(benchmark::kMillisecond);
 
 void BM_Window(benchmark::State& state) {
   const Fretboard board;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <unordered_map>
 
 namespace gtr::fingering::detail {
 
@@ -15,8 +16,6 @@ constexpr double kStretchUnitMm = 30.0;
 // Reaching across the strings is mostly done by curling the finger, far cheaper than stretching
 // along the neck: the across-string component of d is weighted down by this factor.
 constexpr double kAcrossWeight = 0.3;
-// A new note cuts a sounding one only when that one still had this long to ring.
-constexpr double kCutToleranceS = 0.03;
 
 }  // namespace
 
@@ -68,12 +67,6 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
       }
     }
   }
-}
-
-double CostModel::shift_cost(int from, int to) const {
-  if (from <= 0 || from == to) return 0.0;
-  const double cm = std::abs(rest_y_[static_cast<std::size_t>(to)] - rest_y_[static_cast<std::size_t>(from)]) / 10.0;
-  return hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
 }
 
 int CostModel::candidates(int pitch, std::array<StringFret, kStrings>& out) const {
@@ -263,62 +256,85 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
   t.c_start.assign(E * static_cast<std::size_t>(C + 2), 0);
   std::vector<Voicing> vs;
   std::array<int, kMaxChord> pitches{};
+  // Pieces repeat their chords and notes: the options of a pitch sequence (everything but which
+  // strings still ring at the next event) are built once and copied. Key: the pitches, 7 bits each.
+  struct Proto {
+    std::vector<Option> options;
+    std::vector<std::uint32_t> c_start;  // [c], c = 0..C+1
+  };
+  std::vector<Proto> protos;
+  std::unordered_map<std::uint64_t, std::uint32_t> proto_of;
   for (std::size_t e = 0; e < E; ++e) {
     const auto& ev = t.events[e];
     t.onset_s[e] = score.notes[ev.front()].onset_s;
     const int n = static_cast<int>(std::min<std::size_t>(ev.size(), kMaxChord));
-    for (int k = 0; k < n; ++k) pitches[static_cast<std::size_t>(k)] = score.notes[ev[static_cast<std::size_t>(k)]].pitch;
-    vs.clear();
-    model.voicings(pitches.data(), n, vs);
-    // Which notes still sound when the next event starts (for the cut-sustain context cost).
-    const double next_onset = e + 1 < E ? score.notes[t.events[e + 1].front()].onset_s : 1e300;
-    auto& opts = t.options[e];
-    {
-      std::size_t n_opts = 0;
+    std::uint64_t key = static_cast<std::uint64_t>(n);
+    for (int k = 0; k < n; ++k) {
+      pitches[static_cast<std::size_t>(k)] = score.notes[ev[static_cast<std::size_t>(k)]].pitch;
+      key = (key << 7) | static_cast<std::uint64_t>(pitches[static_cast<std::size_t>(k)] & 0x7f);
+    }
+    auto [it, fresh] = proto_of.try_emplace(key, static_cast<std::uint32_t>(protos.size()));
+    if (fresh) {
+      Proto& pr = protos.emplace_back();
+      vs.clear();
+      model.voicings(pitches.data(), n, vs);
+      auto& opts = pr.options;
+      {
+        std::size_t n_opts = 0;
+        for (const Voicing& v : vs) {
+          int lo = 1, hi = C;
+          model.position_range(v, lo, hi);
+          n_opts += static_cast<std::size_t>(hi - lo + 1);
+        }
+        opts.reserve(n_opts);
+      }
       for (const Voicing& v : vs) {
         int lo = 1, hi = C;
         model.position_range(v, lo, hi);
-        n_opts += static_cast<std::size_t>(hi - lo + 1);
-      }
-      opts.reserve(n_opts);
-    }
-    for (const Voicing& v : vs) {
-      int lo = 1, hi = C;
-      model.position_range(v, lo, hi);
-      std::uint8_t rings = 0;
-      for (int k = 0; k < v.n; ++k) {
-        const Note& note = score.notes[ev[static_cast<std::size_t>(k)]];
-        if (note.onset_s + note.duration_s > next_onset + kCutToleranceS)
-          rings = static_cast<std::uint8_t>(rings | (1u << (v.string[static_cast<std::size_t>(k)] - 1)));
-      }
-      for (int c = lo; c <= hi; ++c) {
-        Option o;
-        o.v = v;
-        o.c = c;
-        o.fing = model.resolve(c, v);
-        o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
-        o.rings_mask = rings;
-        for (int k = 0; k < v.n; ++k) {
-          const int fi = o.fing.finger[static_cast<std::size_t>(k)];
-          if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+        for (int c = lo; c <= hi; ++c) {
+          Option o;
+          o.v = v;
+          o.c = c;
+          o.fing = model.resolve(c, v);
+          o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
+          for (int k = 0; k < v.n; ++k) {
+            const int fi = o.fing.finger[static_cast<std::size_t>(k)];
+            if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+          }
+          opts.push_back(o);
         }
-        opts.push_back(o);
       }
-    }
-    // Options far costlier than the event's best can never pay for themselves through the
-    // context costs (a shift across the whole neck and cut notes on every string cost less).
-    double cheapest = std::numeric_limits<double>::infinity();
-    for (const Option& o : opts) cheapest = std::min(cheapest, o.cost);
-    const double keep_below = cheapest + model.hand().prune_margin;
-    opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }), opts.end());
-    std::stable_sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) { return a.c < b.c; });
-    {
+      // Options far costlier than the event's best can never pay for themselves through the
+      // context costs (a shift across the whole neck and cut notes on every string cost less).
+      double cheapest = std::numeric_limits<double>::infinity();
+      for (const Option& o : opts) cheapest = std::min(cheapest, o.cost);
+      const double keep_below = cheapest + model.hand().prune_margin;
+      opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }), opts.end());
+      std::stable_sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) { return a.c < b.c; });
+      pr.c_start.resize(static_cast<std::size_t>(C + 2));
       std::size_t j = 0;
       for (int c = 0; c <= C + 1; ++c) {
         while (j < opts.size() && opts[j].c < c) ++j;
-        t.c_start[e * static_cast<std::size_t>(C + 2) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(j);
+        pr.c_start[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(j);
       }
     }
+    const Proto& pr = protos[it->second];
+    // Which notes still sound when the next event starts (for the cut-sustain context cost).
+    const double next_onset = e + 1 < E ? score.notes[t.events[e + 1].front()].onset_s : 1e300;
+    unsigned ringing = 0;  // bit k: the event's k-th note
+    for (int k = 0; k < n; ++k) {
+      const Note& note = score.notes[ev[static_cast<std::size_t>(k)]];
+      if (note.onset_s + note.duration_s > next_onset + kCutToleranceS) ringing |= 1u << k;
+    }
+    auto& opts = t.options[e];
+    opts = pr.options;
+    for (Option& o : opts) {
+      std::uint8_t rings = 0;
+      for (int k = 0; k < o.v.n; ++k)
+        if (ringing & (1u << k)) rings = static_cast<std::uint8_t>(rings | (1u << (o.v.string[static_cast<std::size_t>(k)] - 1)));
+      o.rings_mask = rings;
+    }
+    std::copy(pr.c_start.begin(), pr.c_start.end(), t.c_start.begin() + static_cast<std::ptrdiff_t>(e * static_cast<std::size_t>(C + 2)));
   }
   // The held-position chains, one per c.
   t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
@@ -328,12 +344,13 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
   for (std::size_t e = 0; e < E; ++e) {
     for (int c = 1; c <= C; ++c) {
       HandState& h = held[static_cast<std::size_t>(c)];
+      const unsigned ringing = ringing_mask(h, t.onset_s[e]);
       const Option* best = nullptr;
       double best_cost = std::numeric_limits<double>::infinity();
       const std::size_t row = e * static_cast<std::size_t>(C + 2) + static_cast<std::size_t>(c);
       for (std::uint32_t j = t.c_start[row]; j < t.c_start[row + 1]; ++j) {
         const Option& o = t.options[e][j];
-        const double v = o.cost + context_cost(model, h, o, t.onset_s[e]);
+        const double v = o.cost + context_cost(model, h, ringing, o);
         if (v < best_cost) best_cost = v, best = &o;
       }
       if (!best) continue;
@@ -342,38 +359,6 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     }
   }
   return t;
-}
-
-double context_cost(const CostModel& model, const HandState& h, const Option& o, double onset_s) {
-  const HandModel& hand = model.hand();
-  double cost = model.shift_cost(h.c, o.c);
-  for (int k = 0; k < o.v.n; ++k) {
-    const auto ks = static_cast<std::size_t>(k);
-    const int s = o.v.string[ks];
-    if (h.ringing_until_s[static_cast<std::size_t>(s)] > onset_s + kCutToleranceS) cost += hand.cut_sustain_cost;
-  }
-  for (int i = 0; i < kFingers; ++i) {
-    const auto is = static_cast<std::size_t>(i);
-    if (o.spot[is] >= 0 && h.spot[is] >= 0 && h.spot[is] != o.spot[is]) cost += hand.finger_move_cost;
-  }
-  return cost;
-}
-
-void advance(HandState& h, const Option& o, const Score& score, const std::vector<std::size_t>& notes) {
-  h.c = o.c;
-  for (int k = 0; k < o.v.n; ++k) {
-    const auto ks = static_cast<std::size_t>(k);
-    const int s = o.v.string[ks];
-    const Note& n = score.notes[notes[ks]];
-    h.ringing_until_s[static_cast<std::size_t>(s)] = n.onset_s + n.duration_s;
-    // A finger left on this string at another fret has had to lift.
-    for (int i = 0; i < kFingers; ++i) {
-      const auto is = static_cast<std::size_t>(i);
-      if (h.spot[is] >= 0 && (h.spot[is] >> 5) == s && h.spot[is] != o.spot[is]) h.spot[is] = -1;
-    }
-  }
-  for (int i = 0; i < kFingers; ++i)
-    if (o.spot[static_cast<std::size_t>(i)] >= 0) h.spot[static_cast<std::size_t>(i)] = o.spot[static_cast<std::size_t>(i)];
 }
 
 void commit(Plan& plan, const EventTable& table, std::size_t e, const Option& o, double extra_cost) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -61,7 +62,11 @@ class CostModel {
   double hand_y_mm(int c) const { return rest_y_[static_cast<std::size_t>(c)]; }
   double position_cost(int c) const { return position_cost_[static_cast<std::size_t>(c)]; }
   // f_wrist: moving the hand from `from` to `to` (0 = not yet placed: free).
-  double shift_cost(int from, int to) const;
+  double shift_cost(int from, int to) const {
+    if (from <= 0 || from == to) return 0.0;
+    const double cm = std::abs(rest_y_[static_cast<std::size_t>(to)] - rest_y_[static_cast<std::size_t>(from)]) / 10.0;
+    return hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
+  }
 
   // resolveFingers(c, t) of the design, for one voicing; plus a barre alternative.
   Fingered resolve(int c, const Voicing& v) const;
@@ -121,11 +126,58 @@ struct EventTable {
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s);
 
-// Context cost of playing option `o` at time `onset_s` from hand state `h`: f_wrist (shift), fingers
-// that must move, and notes still sounding that a new note on their string would cut.
-double context_cost(const CostModel& model, const HandState& h, const Option& o, double onset_s);
+// A new note cuts a sounding one only when that one still had this long to ring.
+inline constexpr double kCutToleranceS = 0.03;
+
+// Bits set in a 6-bit string mask (no popcount instruction is assumed of the target).
+inline int strings_in(unsigned mask6) {
+  static constexpr std::int8_t kCount[64] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5,
+                                             1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
+  return kCount[mask6 & 63u];
+}
+
+// Strings (bit s-1) whose note in hand state `h` would still ring at `onset_s`.
+inline unsigned ringing_mask(const HandState& h, double onset_s) {
+  unsigned m = 0;
+  for (int s = 1; s <= kStrings; ++s)
+    if (h.ringing_until_s[static_cast<std::size_t>(s)] > onset_s + kCutToleranceS) m |= 1u << (s - 1);
+  return m;
+}
+
+// Context cost of playing option `o` from hand state `h` (whose ringing strings at the option's
+// onset are `ringing`, from ringing_mask): f_wrist (shift), fingers that must move, and notes
+// still sounding that a new note on their string would cut. Inline: the hot loop of every mode.
+inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o) {
+  const HandModel& hand = model.hand();
+  double cost = model.shift_cost(h.c, o.c);
+  if (ringing & o.v.string_mask) cost += hand.cut_sustain_cost * strings_in(ringing & o.v.string_mask);
+  for (int i = 0; i < kFingers; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    if (o.spot[is] >= 0 && h.spot[is] >= 0 && h.spot[is] != o.spot[is]) cost += hand.finger_move_cost;
+  }
+  return cost;
+}
+inline double context_cost(const CostModel& model, const HandState& h, const Option& o, double onset_s) {
+  return context_cost(model, h, ringing_mask(h, onset_s), o);
+}
+
 // The hand after playing `o` (notes of the event `notes`, for their durations).
-void advance(HandState& h, const Option& o, const Score& score, const std::vector<std::size_t>& notes);
+inline void advance(HandState& h, const Option& o, const Score& score, const std::vector<std::size_t>& notes) {
+  h.c = o.c;
+  for (int k = 0; k < o.v.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int s = o.v.string[ks];
+    const Note& n = score.notes[notes[ks]];
+    h.ringing_until_s[static_cast<std::size_t>(s)] = n.onset_s + n.duration_s;
+    // A finger left on this string at another fret has had to lift.
+    for (int i = 0; i < kFingers; ++i) {
+      const auto is = static_cast<std::size_t>(i);
+      if (h.spot[is] >= 0 && (h.spot[is] >> 5) == s && h.spot[is] != o.spot[is]) h.spot[is] = -1;
+    }
+  }
+  for (int i = 0; i < kFingers; ++i)
+    if (o.spot[static_cast<std::size_t>(i)] >= 0) h.spot[static_cast<std::size_t>(i)] = o.spot[static_cast<std::size_t>(i)];
+}
 
 // Writes the option chosen for event e into the plan (string, fret, finger, position, barre, cost).
 void commit(Plan& plan, const EventTable& table, std::size_t e, const Option& o, double extra_cost);

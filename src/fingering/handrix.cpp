@@ -134,6 +134,17 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   }
   std::vector<double> weight(W, 1.0);
   for (std::size_t k = 1; k < W; ++k) weight[k] = weight[k - 1] * options.hand.window_decay;
+  // Without decay the look-ahead sum is a difference of prefix sums over events, per position:
+  // prefix[t * (C + 1) + c] = sum over t' < t of min(held(t', c), escape[t']).
+  const bool flat = options.hand.window_decay == 1.0;
+  std::vector<double> prefix;
+  if (flat) {
+    const auto row = static_cast<std::size_t>(C + 1);
+    prefix.assign((E + 1) * row, 0.0);
+    for (std::size_t t = 0; t < E; ++t)
+      for (std::size_t c = 1; c < row; ++c)
+        prefix[(t + 1) * row + c] = prefix[t * row + c] + std::min(table.held(t, static_cast<int>(c)), escape[t]);
+  }
   HandState hand;
   std::vector<double> chi(static_cast<std::size_t>(C + 1));
   std::vector<int> pick(static_cast<std::size_t>(C + 1));
@@ -142,9 +153,10 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
     std::fill(chi.begin(), chi.end(), std::numeric_limits<double>::infinity());
     std::fill(pick.begin(), pick.end(), -1);
     const auto& opts = table.options[T];
+    const unsigned ringing = detail::ringing_mask(hand, table.onset_s[T]);
     for (std::size_t j = 0; j < opts.size(); ++j) {
       const Option& o = opts[j];
-      const double cost = o.cost + detail::context_cost(model, hand, o, table.onset_s[T]);
+      const double cost = o.cost + detail::context_cost(model, hand, ringing, o);
       const auto c = static_cast<std::size_t>(o.c);
       if (cost < chi[c]) chi[c] = cost, pick[c] = static_cast<int>(j);
     }
@@ -155,8 +167,12 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
       const auto cs = static_cast<std::size_t>(c);
       if (pick[cs] < 0) continue;
       double sum = chi[cs];
-      for (std::size_t t = T + 1; t < std::min(E, T + W); ++t)
-        sum += weight[t - T] * std::min(table.held(t, c), escape[t]);
+      const std::size_t end = std::min(E, T + W);
+      if (flat) {
+        if (T + 1 < end) sum += prefix[end * static_cast<std::size_t>(C + 1) + cs] - prefix[(T + 1) * static_cast<std::size_t>(C + 1) + cs];
+      } else {
+        for (std::size_t t = T + 1; t < end; ++t) sum += weight[t - T] * std::min(table.held(t, c), escape[t]);
+      }
       if (sum < best) best = sum, best_c = c;
     }
     const Option& o = opts[static_cast<std::size_t>(pick[static_cast<std::size_t>(best_c)])];
@@ -182,7 +198,7 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   // window mode, with the hand state that a leaves behind.
   auto transition = [&](const Option& a, const Option& b) {
     double cost = model.shift_cost(a.c, b.c);
-    cost += hm.cut_sustain_cost * __builtin_popcount(static_cast<unsigned>(a.rings_mask & b.v.string_mask));
+    cost += hm.cut_sustain_cost * detail::strings_in(static_cast<unsigned>(a.rings_mask & b.v.string_mask));
     for (std::size_t i = 0; i < detail::kFingers; ++i)
       if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i]) cost += hm.finger_move_cost;
     return cost;
