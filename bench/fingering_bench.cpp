@@ -73,10 +73,14 @@ void BM_Global(benchmark::State& state) {
 }
 BENCHMARK(BM_Global)->Unit(benchmark::kMillisecond);
 
+// Arg 0: each note placed around the chord's earlier ones; 1: the chord re-solved per note
+// (HandrixOptions::live_revise_chord, what plan_live does).
 void BM_LiveNote(benchmark::State& state) {
   const Fretboard board;
   const Score& s = piece();
-  LiveFingerer live(board);
+  HandrixOptions o;
+  o.live_revise_chord = state.range(0) != 0;
+  LiveFingerer live(board, o);
   std::vector<double> ns;
   ns.reserve(s.notes.size());
   std::size_t i = 0;
@@ -95,7 +99,7 @@ void BM_LiveNote(benchmark::State& state) {
     state.counters["max_us"] = ns.back() / 1000.0;
   }
 }
-BENCHMARK(BM_LiveNote);
+BENCHMARK(BM_LiveNote)->Arg(0)->Arg(1);
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <tuple>
+#include <vector>
 
 #include "cost_model.h"
 #include "right_hand.h"
@@ -14,7 +15,11 @@ using detail::CostModel;
 using detail::HandState;
 
 struct LiveFingerer::Impl {
-  Impl(const Fretboard& board, const HandrixOptions& o) : model(board, o.hand), options(o) {}
+  Impl(const Fretboard& board, const HandrixOptions& o) : model(board, o.hand), options(o) {
+    voicings.reserve(kMaxVoicings);
+  }
+  // Six notes on six distinct strings: at most 6! ways, plus the doubled fallback.
+  static constexpr std::size_t kMaxVoicings = 721;
 
   CostModel model;
   HandrixOptions options;
@@ -31,10 +36,17 @@ struct LiveFingerer::Impl {
   double event_ymin = 0.0, event_ymax = 0.0;  // their press points along the neck (mm)
   std::array<int, kStrings> event_string_list{};
   std::array<std::int8_t, 128> string_of_pitch{};  // sounding string per pitch, 0 = silent
+  // Chord revision (HandrixOptions::live_revise_chord): the hand before the event, its pitches
+  // in arrival order, and the event as last re-solved.
+  HandState before_event;
+  std::array<int, kStrings> event_pitch{};
+  std::array<NoteFingering, kStrings> event_fing{};
+  std::vector<detail::Voicing> voicings;  // capacity reserved once: never reallocates
   std::array<char, 160> warning{};                 // last_warning(), fixed storage
 
   void reset() {
     hand = HandState{};
+    before_event = HandState{};
     right.reset();
     event_onset_s = -1e300;
     event_c = 0;
@@ -58,6 +70,7 @@ struct LiveFingerer::Impl {
     }
     const HandModel& hm = options.hand;
     const bool in_chord = t - event_onset_s <= options.chord_tolerance_s && event_notes < kStrings;
+    if (options.live_revise_chord) return on_note_revising(pitch, t, in_chord);
     double best = std::numeric_limits<double>::infinity();
     int best_s = cands[0].string, best_f = cands[0].fret, best_c = std::max(1, hand.c), best_finger = 0;
     bool best_barre = false;
@@ -158,12 +171,117 @@ struct LiveFingerer::Impl {
     return out;
   }
 
+  // The chord so far re-solved as one event, as the window mode plays an event (W = 1): every
+  // voicing of its pitches at every hand position, from the hand as it was before the event. The
+  // earlier notes of the chord may move; chord_note(k) gives them. Decides from the past only.
+  NoteFingering on_note_revising(int pitch, double t, bool in_chord) {
+    if (!in_chord) {
+      before_event = hand;
+      event_onset_s = t;
+      event_notes = 0;
+    }
+    event_pitch[static_cast<std::size_t>(event_notes++)] = pitch;
+    const int n = event_notes;
+    voicings.clear();
+    model.voicings(event_pitch.data(), n, voicings);
+    const unsigned ringing = detail::ringing_mask(before_event, event_onset_s);
+    const double L = options.hand.large_cost;
+    double best = std::numeric_limits<double>::infinity();
+    detail::Option pick;
+    detail::Option o;
+    for (const detail::Voicing& v : voicings) {
+      int lo = 1, hi = model.positions();
+      model.position_range(v, lo, hi);
+      o.v = v;
+      const unsigned cuts = ringing & v.string_mask;
+      const double cut = cuts ? options.hand.cut_sustain_cost * detail::strings_in(cuts) : 0.0;
+      for (int c = lo; c <= hi; ++c) {
+        // A lower bound of what this voicing costs here (each stopped note its cheapest finger,
+        // the notes a barre could take at least one press), so most are never resolved.
+        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + (v.holdable ? 0.0 : L);
+        double at_min = 0.0;
+        int n_at_min = 0;
+        for (int k = 0; k < v.n; ++k) {
+          const int s = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
+          if (f == 0) {
+            if (c >= 5) bound += options.hand.open_in_position_cost;
+            continue;
+          }
+          double g = model.finger_cost(1, c, s, f);
+          for (int i = 2; i <= detail::kFingers; ++i) g = std::min(g, model.finger_cost(i, c, s, f));
+          g += options.hand.press_cost;
+          if (f == v.fmin) at_min += g, ++n_at_min;
+          else bound += g;
+        }
+        bound += n_at_min >= 2 ? std::min(at_min, options.hand.press_cost) : at_min;
+        if (bound >= best) continue;
+        o.c = c;
+        o.fing = model.resolve(c, v);
+        o.spot = {-1, -1, -1, -1};
+        for (int k = 0; k < v.n; ++k) {
+          const int fi = o.fing.finger[static_cast<std::size_t>(k)];
+          if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = detail::spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+        }
+        o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
+        const double total = o.cost + detail::context_cost(model, before_event, ringing, o);
+        if (total < best) best = total, pick = o;
+      }
+    }
+    // The hand after the chord so far; its notes ring until their note-offs.
+    hand = before_event;
+    hand.c = pick.c;
+    std::array<int, kStrings> strings{};
+    for (int k = 0; k < n; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      const int s = pick.v.string[ks];
+      strings[ks] = s;
+      hand.ringing_until_s[static_cast<std::size_t>(s)] = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < detail::kFingers; ++i) {
+        auto& sp = hand.spot[static_cast<std::size_t>(i)];
+        if (sp >= 0 && (sp >> 5) == s && sp != pick.spot[static_cast<std::size_t>(i)]) sp = -1;
+      }
+      string_of_pitch[static_cast<std::size_t>(event_pitch[ks])] = static_cast<std::int8_t>(s);
+    }
+    for (int i = 0; i < detail::kFingers; ++i)
+      if (pick.spot[static_cast<std::size_t>(i)] >= 0) hand.spot[static_cast<std::size_t>(i)] = pick.spot[static_cast<std::size_t>(i)];
+    std::array<PluckFinger, kStrings> pl{};
+    if (n == 1) {
+      pl[0] = right.single(strings[0]);
+    } else {
+      detail::RightHand probe;
+      probe.chord(strings.data(), n, pl.data());
+    }
+    for (int k = 0; k < n; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      NoteFingering& f = event_fing[ks];
+      f.string = pick.v.string[ks];
+      f.fret = pick.v.fret[ks];
+      f.finger = pick.fing.finger[ks];
+      f.hand_position = pick.c;
+      f.barre = pick.fing.barre && f.finger == 1;
+      f.pluck = pl[ks];
+      f.cost = best / n;
+    }
+    if (best >= L) {
+      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
+      std::snprintf(warning.data(), warning.size(),
+                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", names[pitch % 12],
+                    pitch / 12 - 1, event_onset_s);
+    }
+    return event_fing[static_cast<std::size_t>(n - 1)];
+  }
+
   void on_note_off(int pitch, double t) {
     if (pitch < 0 || pitch >= 128) return;
     const int s = string_of_pitch[static_cast<std::size_t>(pitch)];
     if (s == 0) return;
     string_of_pitch[static_cast<std::size_t>(pitch)] = 0;
     hand.ringing_until_s[static_cast<std::size_t>(s)] = t;
+    // A note of an earlier event ending while a chord is being gathered: the chord's re-solve
+    // starts from the hand before it.
+    bool in_event = false;
+    for (int k = 0; k < event_notes; ++k) in_event = in_event || event_pitch[static_cast<std::size_t>(k)] == pitch;
+    if (!in_event) before_event.ringing_until_s[static_cast<std::size_t>(s)] = t;
   }
 };
 
@@ -175,10 +293,16 @@ NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: no
 void LiveFingerer::on_note_off(int pitch, double time_s) { impl_->on_note_off(pitch, time_s); }
 void LiveFingerer::reset() { impl_->reset(); }
 int LiveFingerer::hand_position() const { return impl_->hand.c; }
+int LiveFingerer::chord_size() const { return impl_->options.live_revise_chord ? impl_->event_notes : 0; }
+NoteFingering LiveFingerer::chord_note(int k) const {
+  return impl_->event_fing[static_cast<std::size_t>(std::clamp(k, 0, kStrings - 1))];
+}
 const char* LiveFingerer::last_warning() const { return impl_->warning.data(); }
 
 Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options) {
-  LiveFingerer live(board, options);
+  HandrixOptions revising = options;  // a whole plan can take the chord revisions
+  revising.live_revise_chord = true;
+  LiveFingerer live(board, revising);
   Plan plan;
   plan.method = "live";
   plan.notes.resize(score.notes.size());
@@ -199,12 +323,21 @@ Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions&
     if (a.t != b.t) return a.t < b.t;
     return a.off < b.off;
   });
+  std::vector<std::size_t> chord;  // score index of the current chord's k-th note
+  chord.reserve(kStrings);
   for (const Ev& e : evs) {
     const Note& n = score.notes[e.note];
     if (e.off == 0) live.on_note_off(n.pitch, e.t);
     else {
       plan.notes[e.note] = live.on_note(n.pitch, n.onset_s, n.velocity);
       if (live.last_warning()[0] != '\0') plan.warnings.emplace_back(live.last_warning());
+      // The chord's earlier notes as revised by its newest one.
+      const int m = live.chord_size();
+      for (int k = 0; k + 1 < m; ++k) plan.notes[chord[static_cast<std::size_t>(k)]] = live.chord_note(k);
+      if (m >= 1) {
+        if (static_cast<std::size_t>(m) > chord.size()) chord.resize(static_cast<std::size_t>(m));
+        chord[static_cast<std::size_t>(m - 1)] = e.note;
+      }
     }
   }
   return plan;

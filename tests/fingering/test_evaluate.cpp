@@ -15,7 +15,7 @@ namespace {
 
 // Measured by `guitarist eval ../shared/data/classtab` (see the fingering report); pinned below.
 constexpr double kHeldWindowString = 87.70, kHeldWindowFinger = 64.91, kHeldGlobalString = 87.12,
-                 kHeldLiveString = 68.33, kTuneWindowString = 89.01;
+                 kHeldLiveString = 80.22, kTuneWindowString = 89.01;
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);

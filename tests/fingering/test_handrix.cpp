@@ -330,6 +330,36 @@ TEST(Live, ChordNotesArrivingOneByOneTakeFreeStringsAndFingers) {
   EXPECT_EQ(out.fret, -1);
 }
 
+TEST(Live, RevisingTheChordAsItsNotesArriveEndsOnTheWholeChordsShape) {
+  Fretboard board;
+  HandrixOptions o;
+  o.live_revise_chord = true;
+  LiveFingerer live(board, o);
+  const int pitches[] = {64, 60, 55, 52, 48};  // C major, top down, within 5 ms
+  for (int k = 0; k < 5; ++k) {
+    const NoteFingering n = live.on_note(pitches[k], 1.0 + 0.001 * k);
+    ASSERT_EQ(live.chord_size(), k + 1);
+    EXPECT_EQ(live.chord_note(k).string, n.string);
+    std::set<int> strings;
+    for (int j = 0; j <= k; ++j) {
+      const NoteFingering f = live.chord_note(j);
+      EXPECT_EQ(board.pitch(f.string, f.fret), pitches[j]);
+      EXPECT_TRUE(strings.insert(f.string).second) << "chord of " << k + 1 << " notes, note " << j;
+    }
+  }
+  // The open C shape: C3 ring on string 5, E3 middle on 4, C4 index on 2, G3 and E4 open.
+  EXPECT_EQ(live.chord_note(4).string, 5);
+  EXPECT_EQ(live.chord_note(4).finger, 3);
+  EXPECT_EQ(live.chord_note(3).finger, 2);
+  EXPECT_EQ(live.chord_note(1).finger, 1);
+  EXPECT_EQ(live.chord_note(2).fret, 0);
+  EXPECT_EQ(live.chord_note(0).fret, 0);
+  // Without revision nothing is revised.
+  LiveFingerer plain(board);
+  plain.on_note(64, 0.0);
+  EXPECT_EQ(plain.chord_size(), 0);
+}
+
 TEST(Live, ANoteStillSoundingIsNotCutWhenAnotherStringCanPlay) {
   Fretboard board;
   LiveFingerer live(board);

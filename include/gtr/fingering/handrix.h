@@ -88,6 +88,11 @@ struct HandrixOptions {
   HandModel hand;
   int lookahead = 6;              // W: note events read ahead (window mode)
   double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
+  // Live mode: each chord note re-solves the chord so far as one event (all its voicings and hand
+  // positions), which may move the chord's earlier notes (LiveFingerer::chord_note). Off, each
+  // note is placed around the ones already announced and never moves them. plan_live turns it on;
+  // a caller that cannot revise what it already sent leaves it off.
+  bool live_revise_chord = false;
 
   // Presets: novice prefers the open position, reads little ahead, stretches little; expert reads
   // far ahead, shifts cheaply and is at home high on the neck. `hand_size_mm` overrides the preset's.
@@ -129,6 +134,10 @@ class LiveFingerer {
   void reset();
 
   int hand_position() const;
+  // With HandrixOptions::live_revise_chord: the notes of the current chord in arrival order as
+  // the last on_note left them (k < chord_size()); chord_size() is 0 when revision is off.
+  int chord_size() const;
+  NoteFingering chord_note(int k) const;
   // Why the last on_note could not be played well (a chord no hand can hold as its notes came),
   // naming the note and time; "" when it could.
   const char* last_warning() const;
