@@ -251,18 +251,13 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
   const int C = model.positions();
   const double L = model.hand().large_cost;
   t.onset_s.resize(E);
-  t.options.resize(E);
+  t.proto.resize(E);
+  t.ringing_notes.resize(E);
   t.positions = C;
-  t.c_start.assign(E * static_cast<std::size_t>(C + 2), 0);
   std::vector<Voicing> vs;
   std::array<int, kMaxChord> pitches{};
   // Pieces repeat their chords and notes: the options of a pitch sequence (everything but which
-  // strings still ring at the next event) are built once and copied. Key: the pitches, 7 bits each.
-  struct Proto {
-    std::vector<Option> options;
-    std::vector<std::uint32_t> c_start;  // [c], c = 0..C+1
-  };
-  std::vector<Proto> protos;
+  // strings still ring at the next event) are built once and shared. Key: the pitches, 7 bits each.
   std::unordered_map<std::uint64_t, std::uint32_t> proto_of;
   for (std::size_t e = 0; e < E; ++e) {
     const auto& ev = t.events[e];
@@ -273,12 +268,11 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       pitches[static_cast<std::size_t>(k)] = score.notes[ev[static_cast<std::size_t>(k)]].pitch;
       key = (key << 7) | static_cast<std::uint64_t>(pitches[static_cast<std::size_t>(k)] & 0x7f);
     }
-    auto [it, fresh] = proto_of.try_emplace(key, static_cast<std::uint32_t>(protos.size()));
+    auto [it, fresh] = proto_of.try_emplace(key, static_cast<std::uint32_t>(t.protos.size()));
     if (fresh) {
-      Proto& pr = protos.emplace_back();
+      auto& opts = t.protos.emplace_back();
       vs.clear();
       model.voicings(pitches.data(), n, vs);
-      auto& opts = pr.options;
       {
         std::size_t n_opts = 0;
         for (const Voicing& v : vs) {
@@ -311,14 +305,13 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       const double keep_below = cheapest + model.hand().prune_margin;
       opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }), opts.end());
       std::stable_sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) { return a.c < b.c; });
-      pr.c_start.resize(static_cast<std::size_t>(C + 2));
       std::size_t j = 0;
       for (int c = 0; c <= C + 1; ++c) {
         while (j < opts.size() && opts[j].c < c) ++j;
-        pr.c_start[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(j);
+        t.proto_c_start.push_back(static_cast<std::uint32_t>(j));
       }
     }
-    const Proto& pr = protos[it->second];
+    t.proto[e] = it->second;
     // Which notes still sound when the next event starts (for the cut-sustain context cost).
     const double next_onset = e + 1 < E ? score.notes[t.events[e + 1].front()].onset_s : 1e300;
     unsigned ringing = 0;  // bit k: the event's k-th note
@@ -326,15 +319,7 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       const Note& note = score.notes[ev[static_cast<std::size_t>(k)]];
       if (note.onset_s + note.duration_s > next_onset + kCutToleranceS) ringing |= 1u << k;
     }
-    auto& opts = t.options[e];
-    opts = pr.options;
-    for (Option& o : opts) {
-      std::uint8_t rings = 0;
-      for (int k = 0; k < o.v.n; ++k)
-        if (ringing & (1u << k)) rings = static_cast<std::uint8_t>(rings | (1u << (o.v.string[static_cast<std::size_t>(k)] - 1)));
-      o.rings_mask = rings;
-    }
-    std::copy(pr.c_start.begin(), pr.c_start.end(), t.c_start.begin() + static_cast<std::ptrdiff_t>(e * static_cast<std::size_t>(C + 2)));
+    t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   // The held-position chains, one per c.
   t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
@@ -347,9 +332,10 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       const unsigned ringing = ringing_mask(h, t.onset_s[e]);
       const Option* best = nullptr;
       double best_cost = std::numeric_limits<double>::infinity();
-      const std::size_t row = e * static_cast<std::size_t>(C + 2) + static_cast<std::size_t>(c);
-      for (std::uint32_t j = t.c_start[row]; j < t.c_start[row + 1]; ++j) {
-        const Option& o = t.options[e][j];
+      const std::vector<Option>& opts = t.options(e);
+      const std::uint32_t end = t.c_begin(e, c + 1);
+      for (std::uint32_t j = t.c_begin(e, c); j < end; ++j) {
+        const Option& o = opts[j];
         const double v = o.cost + context_cost(model, h, ringing, o);
         if (v < best_cost) best_cost = v, best = &o;
       }

@@ -105,15 +105,30 @@ struct Option {
   int c = 1;
   double cost = 0.0;  // static: resolveFingers + position; + L if not holdable
   FingerSpots spot{-1, -1, -1, -1};  // fingers down after this event
-  std::uint8_t rings_mask = 0;       // strings whose note here still sounds at the next event
 };
 
 // The events of a score with every option of each. Built once per plan.
 struct EventTable {
   std::vector<std::vector<std::size_t>> events;  // note indices per event (score order)
   std::vector<double> onset_s;                    // per event
-  std::vector<std::vector<Option>> options;       // per event, sorted by hand position c
-  std::vector<std::uint32_t> c_start;             // [event * (C + 2) + c]: first option with position >= c
+  // Events with the same pitches (in order) share their options: protos[proto[e]], sorted by
+  // hand position c; proto_c_start[proto * (C + 2) + c] is the first with position >= c.
+  std::vector<std::vector<Option>> protos;
+  std::vector<std::uint32_t> proto;
+  std::vector<std::uint32_t> proto_c_start;
+  std::vector<std::uint8_t> ringing_notes;  // per event, bit k: its k-th note still sounds at the next event
+  const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
+  std::uint32_t c_begin(std::size_t e, int c) const {
+    return proto_c_start[static_cast<std::size_t>(proto[e]) * static_cast<std::size_t>(positions + 2) + static_cast<std::size_t>(c)];
+  }
+  // Strings (bit s-1) whose note, played as `o` at event e, still sounds at the next event.
+  unsigned rings_mask(std::size_t e, const Option& o) const {
+    unsigned rings = 0;
+    const unsigned notes = ringing_notes[e];
+    for (int k = 0; k < o.v.n; ++k)
+      if (notes & (1u << k)) rings |= 1u << (o.v.string[static_cast<std::size_t>(k)] - 1);
+    return rings;
+  }
   // [event][c] what the event costs if the hand has stayed at c since the start: each event
   // played by its best option at c given the strings still ringing and fingers still down from
   // the events before it, also at c. The window mode's look-ahead cost (a shape held at c).

@@ -152,7 +152,7 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
     // Event T itself, with its context (shift from the hand now, fingers moving, cut sustains).
     std::fill(chi.begin(), chi.end(), std::numeric_limits<double>::infinity());
     std::fill(pick.begin(), pick.end(), -1);
-    const auto& opts = table.options[T];
+    const auto& opts = table.options(T);
     const unsigned ringing = detail::ringing_mask(hand, table.onset_s[T]);
     for (std::size_t j = 0; j < opts.size(); ++j) {
       const Option& o = opts[j];
@@ -196,28 +196,32 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   const HandModel& hm = options.hand;
   // Transition cost between option a (event e-1) and b (event e): the same context costs as the
   // window mode, with the hand state that a leaves behind.
-  auto transition = [&](const Option& a, const Option& b) {
+  // a_rings: the strings a leaves sounding (EventTable::rings_mask).
+  auto transition = [&](const Option& a, unsigned a_rings, const Option& b) {
     double cost = model.shift_cost(a.c, b.c);
-    cost += hm.cut_sustain_cost * detail::strings_in(static_cast<unsigned>(a.rings_mask & b.v.string_mask));
+    cost += hm.cut_sustain_cost * detail::strings_in(a_rings & b.v.string_mask);
     for (std::size_t i = 0; i < detail::kFingers; ++i)
       if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i]) cost += hm.finger_move_cost;
     return cost;
   };
   std::vector<std::vector<double>> acc(E);
   std::vector<std::vector<int>> from(E);
-  acc[0].resize(table.options[0].size());
-  from[0].assign(table.options[0].size(), -1);
-  for (std::size_t j = 0; j < table.options[0].size(); ++j) acc[0][j] = table.options[0][j].cost;
+  acc[0].resize(table.options(0).size());
+  from[0].assign(table.options(0).size(), -1);
+  for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost;
+  std::vector<unsigned> prev_rings;
   for (std::size_t e = 1; e < E; ++e) {
-    const auto& prev = table.options[e - 1];
-    const auto& cur = table.options[e];
+    const auto& prev = table.options(e - 1);
+    const auto& cur = table.options(e);
+    prev_rings.resize(prev.size());
+    for (std::size_t i = 0; i < prev.size(); ++i) prev_rings[i] = table.rings_mask(e - 1, prev[i]);
     acc[e].assign(cur.size(), std::numeric_limits<double>::infinity());
     from[e].assign(cur.size(), -1);
     for (std::size_t j = 0; j < cur.size(); ++j) {
       double best = std::numeric_limits<double>::infinity();
       int arg = -1;
       for (std::size_t i = 0; i < prev.size(); ++i) {
-        const double v = acc[e - 1][i] + transition(prev[i], cur[j]);
+        const double v = acc[e - 1][i] + transition(prev[i], prev_rings[i], cur[j]);
         if (v < best) best = v, arg = static_cast<int>(i);
       }
       acc[e][j] = best + cur[j].cost;
@@ -226,9 +230,10 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   }
   int j = static_cast<int>(std::min_element(acc[E - 1].begin(), acc[E - 1].end()) - acc[E - 1].begin());
   for (std::size_t e = E; e-- > 0;) {
-    const Option& o = table.options[e][static_cast<std::size_t>(j)];
+    const Option& o = table.options(e)[static_cast<std::size_t>(j)];
     const int i = from[e][static_cast<std::size_t>(j)];
-    const double trans = i >= 0 ? transition(table.options[e - 1][static_cast<std::size_t>(i)], o) : 0.0;
+    const Option* a = i >= 0 ? &table.options(e - 1)[static_cast<std::size_t>(i)] : nullptr;
+    const double trans = a ? transition(*a, table.rings_mask(e - 1, *a), o) : 0.0;
     detail::commit(plan, table, e, o, trans);
     detail::warn_if_impossible(plan, score, table, e, o, options.hand);
     j = i;
