@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # libraries
   libcli11-dev nlohmann-json3-dev libsndfile1-dev librtaudio-dev librtmidi-dev
-  libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri
+  libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libstk-dev
   # headless devices and tools the tests use: JACK's dummy driver, Xvfb with Mesa, ffmpeg, FluidSynth

@@ -3,6 +3,7 @@
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,10 @@
 
 #ifdef GTR_WITH_AUDIO
 #include "gtr/synth/realtime_output.h"
+#endif
+#ifdef GTR_WITH_RENDER
+#include "gtr/render/performance_frames.h"
+#include "gtr/render/window.h"
 #endif
 
 namespace gtr::app {
@@ -63,7 +68,32 @@ void run_play(const PlayOptions& o) {
   }
   set_soft_stop(true);
   TerminalKeys keys;
+#ifdef GTR_WITH_RENDER
+  // The window, when there is a display: drawn on this (main) thread from the same poses.
+  std::unique_ptr<render::PerformanceFrames> frames;
+  std::unique_ptr<render::Window> window;
+  if (!o.no_window && std::getenv("DISPLAY")) {
+    std::vector<int> outcomes;
+    for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+    const fingering::HandrixOptions h = make_handrix_options(o.fingering);
+    render::HudInfo hud{p->score.title.empty() ? "built-in piece" : p->score.title, o.fingering.skill,
+                        o.fingering.method == "window" ? h.lookahead : 0, o.fingering.method};
+    frames = std::make_unique<render::PerformanceFrames>(p->score, p->plan, p->board, p->motion.get(), p->performance.events,
+                                                         hud, outcomes);
+    window = std::make_unique<render::Window>(frames->scene());
+    try {
+      window->open(1280, 720, "guitarist: " + hud.piece);
+    } catch (const std::exception& e) {
+      std::cerr << "guitarist: no window (" << e.what() << "); playing without one\n";
+      window.reset();
+    }
+  } else if (!o.no_window) {
+    std::cerr << "guitarist: no display; playing without a window (--no-window)\n";
+  }
+  render::FrameInput frame_in;
+#else
   if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
+#endif
   const double end_s = std::max(p->score.length_s, p->performance.events.empty() ? 0.0 : p->performance.events.back().time_s) + 1.5;
   perform::Transport transport(p->performance.events, end_s);
   const double lead_s = out->latency_s() + 0.010;  // schedule this far ahead of the audio clock
@@ -82,7 +112,19 @@ void run_play(const PlayOptions& o) {
       case Key::kQuit: set_soft_stop(false), ::raise(SIGINT); break;
       case Key::kNone: break;
     }
-    transport.take_due(now + lead_s + 0.030, due);
+#ifdef GTR_WITH_RENDER
+    if (window) {
+      if (window->paused() != transport.paused()) transport.toggle_pause(now + lead_s, due);
+      if (window->should_close()) break;
+      frames->frame(transport.piece_time(now), frame_in);
+      window->draw(frame_in);
+    }
+    // A software-rendered frame can take longer than the audio lead: schedule further ahead then.
+    const double horizon_s = window ? 0.500 : 0.030;
+#else
+    const double horizon_s = 0.030;
+#endif
+    transport.take_due(now + lead_s + horizon_s, due);
     for (const SoundEvent& e : due) dropped += !out->push(e);
     due.clear();
     if (!o.quiet && ::isatty(STDERR_FILENO) && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
