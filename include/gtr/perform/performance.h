@@ -27,9 +27,6 @@ struct PerformOptions {
   double late_limit_s = 0.500;       // right pitch later than the tolerance but within this: late
   double scan_window_s = 0.050;      // crossings are gathered in windows this long
   double unmatched_ring_s = 0.400;   // a sound that belongs to no note is damped after this
-  // Fretted notes of one chord further apart than this along the neck are out of any hand's reach
-  // (index to little finger, fully spread, of a large hand).
-  double max_span_mm = 140.0;
 };
 
 enum class NoteStatus { kHit, kWrong, kMissed, kLate };
