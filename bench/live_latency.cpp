@@ -13,7 +13,7 @@
 // time idle, the command's resident memory before and after, and its own count of MIDI messages
 // received and dropped against the count sent.
 //
-//   live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth]
+//   live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth] [--realtime]
 #include <jack/jack.h>
 #include <jack/midiport.h>
 
@@ -198,6 +198,44 @@ bool wait_ports(jack_client_t* c, const char* pattern, std::string& midi_in, std
   return false;
 }
 
+// test::JackServer, or with --realtime a server whose process threads run SCHED_FIFO (jackd -R),
+// as a real audio setup has them: then the machine's other load cannot delay JACK's cycles.
+class BenchJack {
+ public:
+  BenchJack(int period, bool realtime) {
+    if (!realtime) {
+      plain_ = std::make_unique<gtr::test::JackServer>(period);
+      ok_ = plain_->ok();
+      return;
+    }
+    name_ = "gtrbench" + std::to_string(::getpid()) + "_" + std::to_string(period);
+    ::setenv("JACK_DEFAULT_SERVER", name_.c_str(), 1);
+    ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
+    const std::string p = std::to_string(period);
+    const char* argv[] = {"jackd", "-R", "-P", "70", "-n", name_.c_str(), "-d", "dummy", "-r", "48000", "-p", p.c_str(), nullptr};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    ok_ = posix_spawnp(&pid_, "jackd", &fa, nullptr, const_cast<char**>(argv), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+    if (ok_) ok_ = std::system(("jack_wait -s " + name_ + " -w -t 10 >/dev/null 2>&1").c_str()) == 0;
+  }
+  ~BenchJack() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  std::unique_ptr<gtr::test::JackServer> plain_;
+  std::string name_;
+  pid_t pid_ = -1;
+  bool ok_ = false;
+};
+
 struct Stats {
   std::size_t measured = 0, lost = 0;
   double median_ms = 0, p99_ms = 0, min_ms = 0, max_ms = 0;
@@ -256,13 +294,14 @@ int main(int argc, char** argv) {
   int notes = 150;
   std::vector<unsigned> periods{64, 128};
   double flood_s = 10.0, flood_rate = 5000.0;
-  bool fluid = true;
+  bool fluid = true, realtime = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--notes" && i + 1 < argc) notes = std::atoi(argv[++i]);
     else if (a == "--flood-seconds" && i + 1 < argc) flood_s = std::atof(argv[++i]);
     else if (a == "--flood-rate" && i + 1 < argc) flood_rate = std::atof(argv[++i]);
     else if (a == "--no-fluidsynth") fluid = false;
+    else if (a == "--realtime") realtime = true;
     else if (a == "--periods" && i + 1 < argc) {
       periods.clear();
       std::string list = argv[++i];
@@ -273,17 +312,17 @@ int main(int argc, char** argv) {
         ++p;
       }
     } else {
-      std::fprintf(stderr, "usage: live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth]\n");
+      std::fprintf(stderr, "usage: live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth] [--realtime]\n");
       return 2;
     }
   }
   const char* sf2 = "/usr/share/sounds/sf2/FluidR3_GM.sf2";
   const std::string log_dir = std::filesystem::temp_directory_path().string();
-  std::printf("MIDI note-on to first sample above %.0f dBFS, dummy JACK driver at 48 kHz, %d notes each, offsets uniform over the period\n",
-              20.0 * std::log10(kLoud), notes);
+  std::printf("MIDI note-on to first sample above %.0f dBFS, dummy JACK driver at 48 kHz (%s), %d notes each, offsets uniform over the period\n",
+              20.0 * std::log10(kLoud), realtime ? "jackd -R, SCHED_FIFO 70" : "jackd --no-realtime", notes);
   std::printf("%-11s %6s  %5s  %4s   %7s  %7s  %7s  %7s\n", "system", "period", "notes", "lost", "median", "p99", "min", "max");
   for (unsigned period : periods) {
-    gtr::test::JackServer jack(static_cast<int>(period));
+    BenchJack jack(static_cast<int>(period), realtime);
     if (!jack.ok()) {
       std::fprintf(stderr, "live_latency: jackd -d dummy did not start\n");
       return 1;
@@ -330,7 +369,7 @@ int main(int argc, char** argv) {
   }
 
   if (flood_s > 0) {
-    gtr::test::JackServer jack(64);
+    BenchJack jack(64, realtime);
     Probe probe;
     if (!jack.ok() || !probe.ok()) return 1;
     // The server's own xrun rate here (no guitarist yet): the dummy driver without real-time

@@ -241,7 +241,8 @@ void run_live(const LiveOptions& o) {
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw InputError(std::string("no audio output (") + e.what() + ")");
+    throw InputError(std::string("no audio output (") + e.what() + ")" +
+                     (o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : ""));
   }
   midi::LiveMidiInput in(midi_api, "guitarist", o.midi_queue);
   if (o.port.empty())

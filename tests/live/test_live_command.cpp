@@ -143,9 +143,13 @@ TEST(LiveCommand, EveryNoteOfAMelodySoundsWithItsPitchAndTheFilesAreWhole) {
   EXPECT_EQ(take.channels, 1);
   EXPECT_DOUBLE_EQ(take.sample_rate, 48000.0);
   EXPECT_GE(take.samples.size(), recorded - static_cast<std::size_t>(0.5 * 48000));
-  double peak = 0.0;
-  for (float v : take.samples) peak = std::max(peak, double(std::abs(v)));
-  EXPECT_GT(peak, 0.01);
+  // Each note is in the file at its sounded time on the stream clock, at its pitch.
+  for (std::size_t i = 0; i < melody.size(); ++i) {
+    const double at = report["notes"][i]["sounded_onset_s"].get<double>() + 0.025;
+    const std::size_t from = static_cast<std::size_t>(at * 48000);
+    const double hz = test::yin_hz(take.samples, from, static_cast<std::size_t>(0.085 * 48000), 48000);
+    EXPECT_NEAR(hz > 0 ? test::hz_to_midi(hz) : 0.0, melody[i], 0.35) << "recorded note " << i;
+  }
   for (const auto& e : fs::directory_iterator(run.scratch.dir))  // no temporaries left
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   EXPECT_NE(err.find("12 notes: 12 hit"), std::string::npos) << err;
