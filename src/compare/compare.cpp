@@ -1,7 +1,6 @@
 #include "gtr/compare/compare.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -142,53 +141,6 @@ double estimate_lag(const std::vector<double>& detected, const std::vector<doubl
   return best + residual[residual.size() / 2];
 }
 
-// A slowly varying delay of the audio against the score (audio = reference + lag(reference)):
-// local estimates over 12 s windows every 2 s, so a tempo map read differently by the renderer
-// (or a drifting clock) is followed, while single notes off by more than the tolerance still show.
-struct LagCurve {
-  std::vector<double> at_s, lag_s;  // knots in reference time
-  double global = 0.0;
-  double operator()(double ref_s) const {
-    if (at_s.empty()) return global;
-    if (ref_s <= at_s.front()) return lag_s.front();
-    if (ref_s >= at_s.back()) return lag_s.back();
-    const auto it = std::upper_bound(at_s.begin(), at_s.end(), ref_s);
-    const auto k = static_cast<std::size_t>(it - at_s.begin());
-    const double f = (ref_s - at_s[k - 1]) / (at_s[k] - at_s[k - 1]);
-    return lag_s[k - 1] + f * (lag_s[k] - lag_s[k - 1]);
-  }
-  // Reference time of an audio time (the lag changes slowly, so one fixed-point step is enough).
-  double to_reference(double audio_s) const {
-    const double guess = audio_s - (*this)(audio_s);
-    return audio_s - (*this)(guess);
-  }
-};
-
-LagCurve estimate_lag_curve(const std::vector<double>& detected, const std::vector<double>& expected, double max_lag) {
-  LagCurve curve;
-  curve.global = estimate_lag(detected, expected, max_lag);
-  if (expected.empty()) return curve;
-  constexpr double kHalfWindow = 6.0, kStep = 2.0;
-  for (double centre = expected.front(); centre <= expected.back() + kStep; centre += kStep) {
-    std::vector<double> e, d;
-    for (double t : expected)
-      if (std::abs(t - centre) <= kHalfWindow) e.push_back(t);
-    for (double t : detected)
-      if (std::abs(t - centre) <= kHalfWindow + max_lag) d.push_back(t);
-    curve.at_s.push_back(centre);
-    curve.lag_s.push_back(e.size() >= 8 ? estimate_lag(d, e, max_lag) : curve.global);
-  }
-  // A median of three knots keeps one confused window from bending the curve.
-  std::vector<double> smooth = curve.lag_s;
-  for (std::size_t k = 1; k + 1 < smooth.size(); ++k) {
-    std::array<double, 3> v{curve.lag_s[k - 1], curve.lag_s[k], curve.lag_s[k + 1]};
-    std::sort(v.begin(), v.end());
-    smooth[k] = v[1];
-  }
-  curve.lag_s = smooth;
-  return curve;
-}
-
 // Turns unmatched pairs into errors: a missing and an extra note starting within the onset
 // tolerance of each other become one wrong note (the nearest pitch is paired first).
 void collect_errors(Comparison& c, double tolerance_s) {
@@ -322,16 +274,14 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
   expected_onsets.erase(std::unique(expected_onsets.begin(), expected_onsets.end()), expected_onsets.end());
 
   const std::vector<double> detected = analyser.onsets();
-  LagCurve lag;
-  if (o.estimate_lag) lag = estimate_lag_curve(detected, expected_onsets, o.max_lag_s);
-  c.lag_s = lag.global;
+  c.lag_s = o.estimate_lag ? estimate_lag(detected, expected_onsets, o.max_lag_s) : 0.0;
 
   // Candidate onsets: every detected one, plus each expected onset with none detected near it
   // (a soft note under loud ones may not move the broadband onset function).
   std::vector<Event> events;
   for (double t : detected) events.push_back({t, true, {}, 0.0f, {}, {}, {}});
   for (double t : expected_onsets) {
-    const double at = t + lag(t);
+    const double at = t + c.lag_s;
     const auto it = std::lower_bound(detected.begin(), detected.end(), at - 0.03);
     if (it == detected.end() || *it > at + 0.03) events.push_back({std::max(0.0, at), false, {}, 0.0f, {}, {}, {}});
   }
@@ -354,7 +304,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
 
   for (Event& e : events) {
     std::vector<int> expected;
-    for (std::size_t i : notes_near(lag.to_reference(e.time_s), tol)) expected.push_back(reference.notes[i].pitch);
+    for (std::size_t i : notes_near(e.time_s - c.lag_s, tol)) expected.push_back(reference.notes[i].pitch);
     e.rise = analyser.rise_at(e.time_s, &e.level, &e.level_before);
     e.act = analyser.decompose(e.rise, penalties(e.rise, expected));
     finish_event(e);
@@ -371,7 +321,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
   for (std::size_t i : by_onset) {
     const Note& n = reference.notes[i];
     if (!in_pitch_range(n.pitch)) continue;
-    const double at = n.onset_s + lag(n.onset_s);
+    const double at = n.onset_s + c.lag_s;
     long best = -1;
     float best_a = -1.0f;
     auto it = std::lower_bound(event_times.begin(), event_times.end(), at - tol);
@@ -431,7 +381,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
     const auto k = static_cast<std::size_t>(best);
     used[k].push_back(n.pitch);
     confirmed[i] = 1;
-    c.found.push_back({lag.to_reference(events[k].time_s), 0.0, n.pitch, best_a / typical});
+    c.found.push_back({events[k].time_s - c.lag_s, 0.0, n.pitch, best_a / typical});
   }
 
   // Extra notes: strong pitches at detected onsets that no expected note explains.
@@ -439,7 +389,7 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
   for (std::size_t k = 0; k < events.size(); ++k) {
     const Event& e = events[k];
     if (!e.detected) continue;
-    const double ref_time = lag.to_reference(e.time_s);
+    const double ref_time = e.time_s - c.lag_s;
     // What the score explains here: the notes found at this onset and those expected near it.
     std::vector<int> known = used[k];
     for (std::size_t i : notes_near(ref_time, 2.0 * tol))
@@ -455,11 +405,11 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
 
   c.audio_spectrogram = analyser.spectrogram();
   // Offsets are measured in audio time, then brought back to reference time.
-  for (FoundNote& n : c.found) n.onset_s += lag(n.onset_s);
+  for (FoundNote& n : c.found) n.onset_s += c.lag_s;
   set_offsets(c.found, c.audio_spectrogram, audio.duration_s());
   for (FoundNote& n : c.found) {
-    n.onset_s = lag.to_reference(n.onset_s);
-    n.offset_s = std::max(n.onset_s, lag.to_reference(n.offset_s));
+    n.onset_s -= c.lag_s;
+    n.offset_s -= c.lag_s;
   }
   c.reference_spectrogram = score_spectrogram(reference, c.audio_spectrogram.hop_s, reference.length_s + 0.5);
   score_and_collect(c, o);

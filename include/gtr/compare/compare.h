@@ -69,7 +69,7 @@ struct Comparison {
   std::vector<NoteStatus> found_status;      // kMatched, kWrong or kExtra
   Spectrogram audio_spectrogram;         // of the audio, audio time
   Spectrogram reference_spectrogram;     // of the reference audio, or a picture of the score's harmonics
-  double lag_s = 0.0;                    // against a score: audio time = reference time + lag_s (overall; followed locally)
+  double lag_s = 0.0;                    // against a score: audio time = reference time + lag_s
   std::vector<std::pair<double, double>> alignment;  // against audio: (audio s, reference s) along the path
   double audio_duration_s = 0.0, reference_duration_s = 0.0;
 };
