@@ -5,7 +5,8 @@ set(GTR_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 set(GTR_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 function(gtr_add_test_suite name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  # LOCK: tests that share a resource (e.g. "jack": each starts a JACK server) never run at once.
+  cmake_parse_arguments(ARG "" "LOCK" "SOURCES;DEPS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(test_${name} PRIVATE ${GTR_TEST_SUPPORT_DIR})
@@ -15,7 +16,11 @@ function(gtr_add_test_suite name)
     GTR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtr_warnings(test_${name})
   # Prefixed with the stage, so `ctest -R <stage>` runs one stage.
-  gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  if(ARG_LOCK)
+    gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${ARG_LOCK})
+  else()
+    gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -4,7 +4,8 @@
 pkg_check_modules(JACK IMPORTED_TARGET jack)
 if(JACK_FOUND)
   gtr_add_test_suite(live SOURCES test_live_hands.cpp test_live_command.cpp
-                     DEPS gtr::perform gtr::fingering gtr::synth PkgConfig::RTMIDI PkgConfig::JACK nlohmann_json::nlohmann_json)
+                     DEPS gtr::perform gtr::fingering gtr::synth PkgConfig::RTMIDI PkgConfig::JACK nlohmann_json::nlohmann_json
+                     LOCK jack)
   add_dependencies(test_live guitarist)
 else()
   message(STATUS "libjack (libjack-jackd2-dev) not found: the live tests are skipped")

@@ -113,11 +113,26 @@ TEST(Performance, ThePassageNoHandCanPlayIsHeardWrongAndTheRestIsHit) {
 TEST(Performance, TheBuiltInPieceIsPlayedAlmostEntirely) {
   Fretboard board;
   const Score score = builtin_romance();
-  const fingering::Plan plan = fingering::plan_window(score, board);
-  ik::Motion motion(score, plan, board);
-  const perform::Performance perf = perform::perform(score, plan, motion, board);
-  EXPECT_GE(perf.summary.recall, 0.99) << perf.summary.hits << " of " << perf.summary.notes << " hit";
-  EXPECT_GE(perf.summary.precision, 0.99);
+  // The exact optimum of the fingering costs: every note is within the hands' reach and speed.
+  {
+    const fingering::Plan plan = fingering::plan_global(score, board);
+    ik::Motion motion(score, plan, board);
+    const perform::Performance perf = perform::perform(score, plan, motion, board);
+    EXPECT_GE(perf.summary.recall, 0.99) << perf.summary.hits << " of " << perf.summary.notes << " hit (global)";
+    EXPECT_GE(perf.summary.precision, 0.99);
+  }
+  // The window optimiser has no model of time: at 19.286 s (D#5 over B2) it asks for a shift the
+  // hand cannot make at the written tempo, and those two notes are heard wrong. Nothing else may miss.
+  {
+    const fingering::Plan plan = fingering::plan_window(score, board);
+    ik::Motion motion(score, plan, board);
+    const perform::Performance perf = perform::perform(score, plan, motion, board);
+    EXPECT_GE(perf.summary.hits, perf.summary.notes - 2) << perf.summary.hits << " of " << perf.summary.notes << " hit (window)";
+    for (std::size_t i = 0; i < perf.notes.size(); ++i) {
+      if (perf.notes[i].status == perform::NoteStatus::kHit) continue;
+      EXPECT_EQ(perf.notes[i].cause, perform::MissCause::kTooFast) << "note " << i << " at " << score.notes[i].onset_s;
+    }
+  }
 }
 
 TEST(Performance, ReportHasOneEntryPerNoteWithTheContractFields) {

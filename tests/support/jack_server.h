@@ -21,21 +21,11 @@ namespace gtr::test {
 class JackServer {
  public:
   explicit JackServer(int period_frames = 64, int rate = 48000) {
-    name_ = "gtrtest" + std::to_string(::getpid()) + "_" + std::to_string(counter()++);
-    ::setenv("JACK_DEFAULT_SERVER", name_.c_str(), 1);
-    ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
-    std::string p = std::to_string(period_frames), r = std::to_string(rate);
-    const char* argv[] = {"jackd", "--no-realtime", "-n", name_.c_str(), "-d", "dummy", "-r", r.c_str(), "-p", p.c_str(), nullptr};
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    ok_ = posix_spawnp(&pid_, "jackd", &fa, nullptr, const_cast<char**>(argv), environ) == 0;
-    posix_spawn_file_actions_destroy(&fa);
-    if (!ok_) return;
-    // jack_wait -w blocks until the server answers (or times out).
-    const std::string wait = "jack_wait -s " + name_ + " -w -t 10 >/dev/null 2>&1";
-    ok_ = std::system(wait.c_str()) == 0;
+    // A loaded machine can make the first start miss its deadline: try once more, fresh.
+    for (int attempt = 0; attempt < 2 && !ok_; ++attempt) {
+      if (attempt > 0) stop();
+      start(period_frames, rate, attempt);
+    }
   }
   ~JackServer() { stop(); }
   JackServer(const JackServer&) = delete;
@@ -59,9 +49,25 @@ class JackServer {
   }
 
  private:
-  static int& counter() {
-    static int c = 0;
-    return c;
+  void start(int period_frames, int rate, int attempt) {
+    // A fixed name: JACK keeps at most 8 servers in its registry and reclaims a dead one only under
+    // the same name, so unique names would run out after a few killed servers. The "jack" ctest
+    // resource lock keeps two tests from sharing it.
+    name_ = attempt == 0 ? "gtrtest" : "gtrtest_retry";
+    ::setenv("JACK_DEFAULT_SERVER", name_.c_str(), 1);
+    ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
+    std::string p = std::to_string(period_frames), r = std::to_string(rate);
+    const char* argv[] = {"jackd", "--no-realtime", "-n", name_.c_str(), "-d", "dummy", "-r", r.c_str(), "-p", p.c_str(), nullptr};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    ok_ = posix_spawnp(&pid_, "jackd", &fa, nullptr, const_cast<char**>(argv), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+    if (!ok_) return;
+    // jack_wait -w blocks until the server answers (or times out).
+    const std::string wait = "jack_wait -s " + name_ + " -w -t 10 >/dev/null 2>&1";
+    ok_ = std::system(wait.c_str()) == 0;
   }
   std::string name_;
   pid_t pid_ = -1;
