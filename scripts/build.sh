@@ -5,4 +5,5 @@ cd "$(dirname "$0")/.."
 build_dir=${GTR_BUILD_DIR:-build}
 jobs=${GTR_JOBS:-$(nproc)}
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+# GTR_TARGET=guitarist builds only the program (the demo); the default builds everything.
+cmake --build "$build_dir" -j "$jobs" --target "${GTR_TARGET:-all}"

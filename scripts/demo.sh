@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
-./scripts/build.sh
+GTR_TARGET=guitarist ./scripts/build.sh
 mkdir -p out
 g=./build/src/app/guitarist
 "$g" tab
