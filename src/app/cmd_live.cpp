@@ -278,7 +278,7 @@ void run_live(const LiveOptions& o) {
   std::vector<SoundEvent> pending;
   pending.reserve(1024);
   double last_pushed_s = 0.0, last_asked_s = 0.0;
-  std::uint64_t pushed = 0, dropped_events = 0, transposed = 0, messages = 0;
+  std::uint64_t pushed = 0, dropped_events = 0, transposed = 0;
   std::array<int, 128> sounding_pitch{};  // fingerer pitch per key (after transposing), -1 none
   sounding_pitch.fill(-1);
   perform::LiveNote note;
@@ -309,7 +309,6 @@ void run_live(const LiveOptions& o) {
     }
     midi::LiveMidiMessage m;
     while (in.pop(m)) {
-      ++messages;
       // The message's time on the stream clock: now, less how long it waited in the queue.
       const double t = std::max(last_asked_s, now - std::max(0.0, wall - m.arrival_s));
       last_asked_s = t;
@@ -413,7 +412,6 @@ void run_live(const LiveOptions& o) {
     throw std::runtime_error("the audio stream stopped (" + out->api_name() +
                              (o.audio_api == "jack" ? ": the JACK server is gone" : ": the device is gone") + ")" +
                              (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
-  (void)messages;
 }
 
 #else

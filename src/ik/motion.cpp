@@ -23,10 +23,6 @@ double min_jerk_inverse(double s) {
   }
   return 0.5 * (lo + hi);
 }
-// Peak speed of a minimum-jerk move of length D over T is 1.875 D/T, peak acceleration 5.774 D/T^2.
-double shift_duration(double d_mm, const MotionOptions& o) {
-  return std::max({o.min_shift_s, 1.875 * d_mm / o.hand_speed_mm_s, std::sqrt(5.774 * d_mm / o.hand_accel_mm_s2)});
-}
 
 glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a + (b - a) * s; }
 
@@ -67,7 +63,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       cur_blend = blend;
       hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
-      const double T0 = shift_duration(std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret)), o);
+      const double T0 = hand_shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret), o);
       double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
       // The previous event's notes are plucked before the hand leaves.
       const double earliest = std::max(prev_onset + 0.02, hand_.back().t0 + 1e-6);
@@ -81,7 +77,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       const HandPlacement& hpl = scene_.hands();
       const double flex_rad = std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
       const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
-      const double T = std::max(shift_duration(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
+      const double T = std::max(hand_shift_duration_s(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
       start = std::max(arrive - T, earliest);
       if (start < hand_.back().t1) hand_at(start, f0, b0);
       arrive = start + T;  // late when start was held back: the fingers will press late
@@ -774,6 +770,11 @@ Crossings Motion::crossings(double t0, double t1) const {
   }
   std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
   return out;
+}
+
+double hand_shift_duration_s(double distance_mm, const MotionOptions& o) {
+  const double d = std::abs(distance_mm);
+  return std::max({o.min_shift_s, 1.875 * d / o.hand_speed_mm_s, std::sqrt(5.774 * d / o.hand_accel_mm_s2)});
 }
 
 }  // namespace gtr::ik

@@ -17,10 +17,8 @@ constexpr double kMinRing_s = 0.001;
 
 }  // namespace
 
-double shift_duration_s(double distance_mm, const ik::MotionOptions& o) {
-  const double d = std::abs(distance_mm);
-  return std::max({o.min_shift_s, 1.875 * d / o.hand_speed_mm_s, std::sqrt(5.774 * d / o.hand_accel_mm_s2)});
-}
+// The same limits as the offline hands, so live and offline agree on what is too fast.
+double shift_duration_s(double distance_mm, const ik::MotionOptions& o) { return ik::hand_shift_duration_s(distance_mm, o); }
 
 LiveHands::LiveHands(const Fretboard& board, const LiveHandsOptions& options) : board_(&board), options_(options) {}
 

@@ -70,6 +70,10 @@ struct MotionOptions {
   FingerSolver finger_solver = FingerSolver::kClosedForm;
 };
 
+// Fastest minimum-jerk hand shift of `distance_mm` (either sign) within the options' limits: peak
+// speed of such a move over T is 1.875 D/T, peak acceleration 5.774 D/T^2. The live hands use it too.
+double hand_shift_duration_s(double distance_mm, const MotionOptions& options);
+
 enum class PressState { kNone, kTouching, kPressing };
 
 // What the fretting hand does to one string at time t.
