@@ -3,7 +3,9 @@
 // Runs the built-in piece and every .mid file of ../shared/data/classtab-midi (or the files/folder
 // given) at their written tempo and prints hit % per file, the misses by cause, and a total.
 //   ik_perform_sweep [--fingering window|global|lowest|live] [--misses] [--why] [--tempo F] [--param NAME=VALUE ...]
-//                    [FILE.mid|FOLDER ...]
+//                    [--rehearse N] [FILE.mid|FOLDER ...]
+// `--rehearse N` (default 0 here, the optimiser's plan alone): up to N rounds of perform::rehearse,
+// as `guitarist render` does by default.
 // `--param` sets a fingering model parameter (gtr::fingering::set_parameter), for A/B runs.
 // `--why` adds, per file, how many of the misses fall in chords the fingering itself found no
 // playable way for (its plan warnings: span too wide, more stopped notes than fingers, more notes
@@ -26,6 +28,7 @@
 #include "gtr/ik/motion.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/perform/performance.h"
+#include "gtr/perform/rehearse.h"
 
 namespace {
 
@@ -35,6 +38,7 @@ struct Totals {
   std::map<std::string, std::size_t> fingering_flagged;  // misses in chords the plan warned about, by reason
 };
 bool g_why = false;
+int g_rehearse = 0;
 
 gtr::fingering::HandrixOptions g_options = gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
 
@@ -43,9 +47,9 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   if (tempo != 1.0) gtr::scale_tempo(score, tempo);
   gtr::fit_to_range(score, board, gtr::OutOfRange::kTranspose, name);
   const auto t0 = std::chrono::steady_clock::now();
-  const gtr::fingering::Plan plan = gtr::fingering::plan_by_name(method, score, board, g_options);
-  const gtr::ik::Motion motion(score, plan, board);
-  const gtr::perform::Performance perf = gtr::perform::perform(score, plan, motion, board);
+  const gtr::perform::Rehearsal rehearsal = gtr::perform::rehearse(score, board, method, g_options, g_rehearse);
+  const gtr::fingering::Plan& plan = rehearsal.plan;
+  const gtr::perform::Performance& perf = rehearsal.performance;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::map<std::string, std::size_t> causes;
   // The plan's warnings: "NAMES at T s: WHY", one per chord with no playable way.
@@ -79,7 +83,7 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
                   o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
       if (why) std::printf("              fingering: %s\n", why->c_str());
       // What the IK planned for it: press, hand and palm arrival relative to the onset, settled miss.
-      for (const auto& t : motion.fret_targets())
+      for (const auto& t : rehearsal.motion->fret_targets())
         if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
           std::printf("              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f mm%s\n",
                       t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s, t.released_s - t.onset_s,
@@ -88,6 +92,9 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   }
   const std::size_t n = perf.notes.size();
   std::printf("%-58s %6zu notes %6.2f %% hit  (%.1f s)", name.c_str(), n, n ? 100.0 * static_cast<double>(hits) / static_cast<double>(n) : 100.0, secs);
+  if (g_rehearse > 0)
+    std::printf("  [rehearsal: first plan %zu hit, kept round %d of %d]", rehearsal.first_hits, rehearsal.kept_round,
+                rehearsal.rounds_played);
   for (const auto& [k, v] : causes) std::printf("  [%s %zu]", k.c_str(), v);
   std::printf("\n");
   if (g_why && !by_fingering.empty()) {
@@ -118,6 +125,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--misses")) misses = true;
     else if (!std::strcmp(argv[i], "--builtin")) builtin_only = true;
     else if (!std::strcmp(argv[i], "--why")) g_why = true;
+    else if (!std::strcmp(argv[i], "--rehearse") && i + 1 < argc) g_rehearse = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -138,7 +146,7 @@ int main(int argc, char** argv) {
   }
   std::sort(files.begin(), files.end());
   Totals all;
-  std::printf("fingering %s, tempo x%.2f\n", method.c_str(), tempo);
+  std::printf("fingering %s, tempo x%.2f, rehearsal rounds %d\n", method.c_str(), tempo, g_rehearse);
   run("built-in Romance", gtr::builtin_romance(), method, tempo, misses, all);
   Totals files_only;
   for (const auto& f : files) {

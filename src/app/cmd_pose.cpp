@@ -10,6 +10,7 @@
 #include "gtr/ik/bvh.h"
 #include "gtr/ik/motion.h"
 #include "options.h"
+#include "pipeline.h"
 
 namespace gtr::app {
 
@@ -22,6 +23,7 @@ struct PoseOptions {
   std::string bvh;
   double fps = 60.0;
   double hand_length_mm = 190.0;
+  int rehearse = kDefaultRehearsalRounds;
 };
 
 void run_pose(const PoseOptions& o) {
@@ -29,11 +31,11 @@ void run_pose(const PoseOptions& o) {
   set_interrupted_output(o.bvh);
   const Fretboard board = make_fretboard(o.guitar);
   const Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
-  const fingering::Plan plan = make_plan(score, board, o.fingering);
-  print_warnings(o.input.file.empty() ? "built-in piece" : o.input.file, plan.warnings);
   ik::Anthropometry body;
   body.hand_length_mm = o.hand_length_mm;
-  const ik::Motion motion(score, plan, board, body);
+  const perform::Rehearsal played =
+      plan_and_play(score, board, o.fingering, o.rehearse, body, o.input.file.empty() ? "built-in piece" : o.input.file);
+  const ik::Motion& motion = *played.motion;
   ik::write_bvh(o.bvh, motion, o.fps);
   // What the hands actually did: fretted targets within 1 mm of their press point at the onset.
   int hit = 0;
@@ -55,6 +57,7 @@ void register_pose_command(CLI::App& app) {
   add_input_options(*cmd, o->input);
   add_guitar_options(*cmd, o->guitar);
   add_fingering_options(*cmd, o->fingering);
+  add_rehearse_option(*cmd, o->rehearse);
   cmd->add_option("--bvh", o->bvh, "Output animation (.bvh), one frame per 1/fps")->required();
   cmd->add_option("--fps", o->fps, "Frames per second (default 60)")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--hand-length", o->hand_length_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")

@@ -8,7 +8,15 @@
 
 namespace gtr::app {
 
+void add_rehearse_option(CLI::App& cmd, int& rounds) {
+  cmd.add_option("--rehearse", rounds,
+                 "Rehearsal rounds: where the posed hands miss, finger those notes another way and play again, "
+                 "keeping the best take (default 4; 0 = the optimiser's plan as it is; window and global fingerings)")
+      ->check(CLI::Range(0, 16));
+}
+
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
+  add_rehearse_option(cmd, o.rehearse);
   cmd.add_option("--performance", o.mode,
                  "hands (default): a note sounds only if the posed fingertips reach it; ideal: every planned note sounds")
       ->check(CLI::IsMember({"hands", "ideal"}));
@@ -23,9 +31,9 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
   auto p = std::make_unique<Pipeline>(Pipeline{make_fretboard(guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
   p->score = load_score(in, p->board, parse_out_of_range(guitar.out_of_range));
-  p->plan = make_plan(p->score, p->board, fingering);
-  print_warnings(source, p->plan.warnings);
   if (perf.mode == "ideal") {
+    p->plan = make_plan(p->score, p->board, fingering);
+    print_warnings(source, p->plan.warnings);
     p->performance.events = perform::ideal_performance(p->score, p->plan, p->board);
     perform::NoteOutcome as_planned;
     as_planned.status = perform::NoteStatus::kHit;
@@ -34,13 +42,36 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
   } else {
     ik::Anthropometry body;
     if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
-    p->motion = std::make_unique<ik::Motion>(p->score, p->plan, p->board, body);
-    p->performance = perform::perform(p->score, p->plan, *p->motion, p->board);
+    perform::Rehearsal r = plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source);
+    p->plan = std::move(r.plan);
+    p->motion = std::move(r.motion);
+    p->performance = std::move(r.performance);
     perform::print_summary(std::cerr, p->score, p->plan, p->performance);
   }
   if (!perf.report.empty())
     write_file_atomically(perf.report, perform::report_json(p->score, p->plan, p->performance));
   return p;
+}
+
+perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                 const ik::Anthropometry& body, const std::string& source) {
+  perform::Rehearsal r;
+  fingering::Plan plan = make_plan(score, board, fingering);
+  const bool rehearsable = plan.method == "window" || plan.method == "global";
+  if (rounds > 0 && rehearsable) {
+    r = perform::rehearse(score, board, plan.method, make_handrix_options(fingering), rounds, body);
+    if (r.rounds_played > 1)
+      std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << score.notes.size()
+                << " notes; " << r.rounds_played - 1 << " more take" << (r.rounds_played > 2 ? "s" : "") << ", kept "
+                << (r.kept_round == 0 ? std::string("the first") : "take " + std::to_string(r.kept_round + 1)) << " ("
+                << r.performance.summary.hits << " hit)\n";
+  } else {
+    r.plan = std::move(plan);
+    r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
+    r.performance = perform::perform(score, r.plan, *r.motion, board);
+  }
+  print_warnings(source, r.plan.warnings);
+  return r;
 }
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf) {

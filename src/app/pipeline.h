@@ -10,19 +10,33 @@
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/motion.h"
 #include "gtr/perform/performance.h"
+#include "gtr/perform/rehearse.h"
 #include "gtr/synth/guitar_synth.h"
 #include "options.h"
 
 namespace gtr::app {
+
+// Rehearsal rounds by default: four re-plannings cut the ClassTab MIDI misses (ik_perform_sweep
+// --rehearse N, without avrv356p) from 1276 to 778 for ~7x the fingering+motion time (8 -> 58 s
+// over the 60 files); two give 905 misses, eight 756.
+inline constexpr int kDefaultRehearsalRounds = 4;
 
 struct PerformanceOptions {
   std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned
   std::string report;          // --report FILE.json
   std::string strings = "nylon";
   std::string attack = "finger";
+  int rehearse = kDefaultRehearsalRounds;  // --rehearse N (perform::rehearse)
 };
 
+void add_rehearse_option(CLI::App& cmd, int& rounds);
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
+
+// The plan, the hands' motion and what they sounded: the file's own fingering when it states one
+// (played as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window
+// and global modes (perform::rehearse). Prints the plan's warnings and the rehearsal's line.
+perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                 const ik::Anthropometry& body, const std::string& source);
 
 struct Pipeline {
   Fretboard board;

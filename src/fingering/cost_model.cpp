@@ -262,7 +262,44 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
   }
 }
 
-EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s) {
+namespace {
+
+// Rehearsal feedback: every event holding an avoided note gets a private copy of its shared options
+// (same order, so the per-position starts are the shared ones), the options that play the note the
+// avoided way priced `cost` more.
+void price_avoided(EventTable& t, const Score& score, double cost, const std::vector<AvoidedFingering>& avoid) {
+  std::vector<std::uint32_t> event_of(score.notes.size(), UINT32_MAX);
+  for (std::size_t e = 0; e < t.events.size(); ++e)
+    for (std::size_t idx : t.events[e]) event_of[idx] = static_cast<std::uint32_t>(e);
+  std::vector<std::vector<const AvoidedFingering*>> per_event(t.events.size());
+  for (const AvoidedFingering& a : avoid)
+    if (a.note < event_of.size() && event_of[a.note] != UINT32_MAX) per_event[event_of[a.note]].push_back(&a);
+  const std::size_t row = static_cast<std::size_t>(t.positions + 2);
+  for (std::size_t e = 0; e < t.events.size(); ++e) {
+    if (per_event[e].empty()) continue;
+    const std::uint32_t shared = t.proto[e];
+    std::vector<Option> opts = t.protos[shared];
+    const auto& ev = t.events[e];
+    for (Option& o : opts)
+      for (const AvoidedFingering* a : per_event[e])
+        for (int k = 0; k < o.v.n; ++k) {
+          const auto ks = static_cast<std::size_t>(k);
+          if (ev[ks] == a->note && o.v.string[ks] == a->string && o.v.fret[ks] == a->fret && o.fing.finger[ks] == a->finger)
+            o.cost += cost;
+        }
+    t.proto[e] = static_cast<std::uint32_t>(t.protos.size());
+    t.protos.push_back(std::move(opts));
+    for (std::size_t c = 0; c < row; ++c) {
+      const std::uint32_t start = t.proto_c_start[shared * row + c];
+      t.proto_c_start.push_back(start);
+    }
+  }
+}
+
+}  // namespace
+
+EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
+                             const std::vector<AvoidedFingering>& avoid) {
   EventTable t;
   t.events = group_events(score, chord_tolerance_s);
   const std::size_t E = t.events.size();
@@ -339,6 +376,7 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     }
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
+  if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
   // The held-position chains, one per c.
   t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
   // Event-major, so that each event's options are read once while they are in cache.

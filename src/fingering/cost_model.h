@@ -183,7 +183,10 @@ struct EventTable {
   }
 };
 
-EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s);
+// `avoid`: rehearsal feedback; an event with an avoided note gets its own copy of the options, the
+// avoided ones priced HandModel::avoid_cost more.
+EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
+                             const std::vector<AvoidedFingering>& avoid = {});
 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;

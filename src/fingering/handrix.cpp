@@ -92,6 +92,7 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"cut_sustain_cost", &h.cut_sustain_cost},
                           {"window_decay", &h.window_decay},
                           {"window_escape_cost", &h.window_escape_cost},
+                          {"avoid_cost", &h.avoid_cost},
                           {"chord_tolerance_s", &o.chord_tolerance_s}};
   for (const Field& f : fields)
     if (name == f.name) {
@@ -125,7 +126,7 @@ void check(const HandrixOptions& o) {
 Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);
-  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
   Plan plan;
   plan.method = "window";
   plan.notes.resize(score.notes.size());
@@ -205,7 +206,7 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);
-  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
   Plan plan;
   plan.method = "global";
   plan.notes.resize(score.notes.size());

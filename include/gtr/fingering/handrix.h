@@ -30,6 +30,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "gtr/fingering/plan.h"
 
@@ -106,6 +107,10 @@ struct HandModel {
   // hand may still shift before it), so a phrase that moves does not drag the hand too early.
   double window_decay = 1.0;
   double window_escape_cost = 1.0;
+  // Rehearsal (HandrixOptions::avoid): what a way of playing a note costs more once the hands were
+  // seen to fail with it. About two shifts: enough to prefer another way that works, not so much
+  // that a far worse fingering wins.
+  double avoid_cost = 2.0;
   double large_cost = 1e6;           // L: an impossible assignment
   // Options of an event costing more than its best by this much are dropped before the search
   // (bigger than any context cost can be: a shift across the neck plus six cut notes).
@@ -114,8 +119,18 @@ struct HandModel {
   double span_mm() const { return hand_size_mm * span_fraction; }
 };
 
+// A way of playing score note `note` (its index) that the posed hands were seen to fail with:
+// string, fret and left finger (0 = open). See perform::rehearse.
+struct AvoidedFingering {
+  std::size_t note = 0;
+  int string = 1, fret = 0, finger = 0;
+};
+
 struct HandrixOptions {
   HandModel hand;
+  // Rehearsal feedback: window and global modes price every option that plays one of these notes
+  // the avoided way HandModel::avoid_cost more (the live mode decides before any rehearsal).
+  std::vector<AvoidedFingering> avoid;
   int lookahead = 6;              // W: note events read ahead (window mode)
   double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
   // Live mode: each chord note re-solves the chord so far as one event (all its voicings and hand

@@ -1,0 +1,119 @@
+#include "gtr/perform/rehearse.h"
+
+#include <algorithm>
+#include <optional>
+
+#include "gtr/core/error.h"
+#include "gtr/fingering/evaluate.h"
+
+namespace gtr::perform {
+
+std::vector<fingering::AvoidedFingering> failed_fingerings(const fingering::Plan& plan, const Performance& performance) {
+  std::vector<fingering::AvoidedFingering> out;
+  for (std::size_t i = 0; i < performance.notes.size() && i < plan.notes.size(); ++i) {
+    const NoteOutcome& o = performance.notes[i];
+    if (o.status == NoteStatus::kHit || o.status == NoteStatus::kLate) continue;
+    // A stroke the plucking hand never made is not the fingering's doing.
+    if (o.cause == MissCause::kNone || o.cause == MissCause::kNotPlucked) continue;
+    const fingering::NoteFingering& f = plan.notes[i];
+    out.push_back({i, f.string, f.fret, f.finger});
+  }
+  return out;
+}
+
+namespace {
+
+bool same_way(const fingering::NoteFingering& a, const fingering::NoteFingering& b) {
+  return a.string == b.string && a.fret == b.fret && a.finger == b.finger && a.hand_position == b.hand_position &&
+         a.barre == b.barre;
+}
+bool missed(const Performance& p, std::size_t i) {
+  return p.notes[i].status != NoteStatus::kHit && p.notes[i].status != NoteStatus::kLate;
+}
+
+// The two plans cut into passages at the events they play alike; each passage taken from the plan
+// whose hands missed fewer of its notes. The right hand is assigned again over the whole. Empty
+// when `b` wins no passage (or every one: then it is `b`).
+std::optional<fingering::Plan> merge_passages(const Score& score, const fingering::Plan& a, const Performance& pa,
+                                              const fingering::Plan& b, const Performance& pb, double chord_tolerance_s) {
+  const auto events = fingering::group_events(score, chord_tolerance_s);
+  fingering::Plan merged = a;
+  std::size_t taken = 0, differing = 0;
+  std::size_t e = 0;
+  while (e < events.size()) {
+    auto alike = [&](std::size_t ev) {
+      return std::all_of(events[ev].begin(), events[ev].end(), [&](std::size_t i) { return same_way(a.notes[i], b.notes[i]); });
+    };
+    if (alike(e)) {
+      ++e;
+      continue;
+    }
+    std::size_t end = e;
+    int miss_a = 0, miss_b = 0;
+    while (end < events.size() && !alike(end)) {
+      for (std::size_t i : events[end]) miss_a += missed(pa, i), miss_b += missed(pb, i);
+      ++end;
+    }
+    ++differing;
+    if (miss_b < miss_a) {
+      ++taken;
+      for (std::size_t ev = e; ev < end; ++ev)
+        for (std::size_t i : events[ev]) merged.notes[i] = b.notes[i];
+    }
+    e = end;
+  }
+  if (taken == 0 || taken == differing) return std::nullopt;
+  fingering::assign_right_hand(score, merged, chord_tolerance_s);
+  return merged;
+}
+
+}  // namespace
+
+Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method, fingering::HandrixOptions options,
+                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options) {
+  if (rounds < 0 || rounds > 16) throw InputError("--rehearse: " + std::to_string(rounds) + " rounds (0..16)");
+  if (rounds > 0 && method != "window" && method != "global")
+    throw InputError("--rehearse: the " + std::string(method) + " fingering takes no rehearsal (window or global do)");
+  Rehearsal best;
+  best.plan = fingering::plan_by_name(method, score, board, options);
+  best.motion = std::make_unique<ik::Motion>(score, best.plan, board, body);
+  best.performance = perform(score, best.plan, *best.motion, board, perform_options);
+  best.first_hits = best.performance.summary.hits;
+  std::vector<fingering::AvoidedFingering> failed = failed_fingerings(best.plan, best.performance);
+  auto known = [&](const fingering::AvoidedFingering& a) {
+    return std::any_of(options.avoid.begin(), options.avoid.end(), [&](const fingering::AvoidedFingering& b) {
+      return a.note == b.note && a.string == b.string && a.fret == b.fret && a.finger == b.finger;
+    });
+  };
+  for (int round = 1; round <= rounds; ++round) {
+    std::size_t added = 0;
+    for (const fingering::AvoidedFingering& a : failed)
+      if (!known(a)) options.avoid.push_back(a), ++added;
+    if (added == 0) break;  // nothing new to try: another round would play the same plan
+    auto play = [&](fingering::Plan plan) {
+      Rehearsal r;
+      r.plan = std::move(plan);
+      r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
+      r.performance = perform(score, r.plan, *r.motion, board, perform_options);
+      r.kept_round = round;
+      return r;
+    };
+    Rehearsal next = play(fingering::plan_by_name(method, score, board, options));
+    best.rounds_played = round + 1;
+    failed = failed_fingerings(next.plan, next.performance);
+    // A new plan mends some passages and spoils others: the best of both, played again (what
+    // sounds is always what the hands did with the plan they played).
+    std::optional<Rehearsal> mixed;
+    if (auto m = merge_passages(score, best.plan, best.performance, next.plan, next.performance, options.chord_tolerance_s))
+      mixed = play(std::move(*m));
+    for (Rehearsal* r : {&next, mixed ? &*mixed : nullptr}) {
+      if (!r || r->performance.summary.hits <= best.performance.summary.hits) continue;
+      r->rounds_played = best.rounds_played;
+      r->first_hits = best.first_hits;
+      best = std::move(*r);
+    }
+  }
+  return best;
+}
+
+}  // namespace gtr::perform
