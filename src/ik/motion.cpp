@@ -133,6 +133,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       const int string = barre ? barre_string : f.string;
       const Vec2mm pp = board.press_point(string, f.fret);
       Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
+      p.created = presses_[static_cast<std::size_t>(finger)].size();
       p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + std::max(0.0, o.press_s - o.press_during_shift_s));
       p.press_start = p.pressed_at - o.press_s;
       presses_[static_cast<std::size_t>(finger)].push_back(p);
@@ -157,18 +158,17 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         lo.x_mm = board.string_x_mm(lo.string, lo.y_mm);
       }
   }
-  for (auto& list : presses_) {
-    std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
-  }
-  // fret_target_press_ indices were taken before sorting: rebuild them by matching.
-  for (std::size_t i = 0; i < fret_targets_.size(); ++i) {
-    const FretTarget& t = fret_targets_[i];
-    const auto& list = presses_[static_cast<std::size_t>(t.finger)];
-    for (std::size_t k = 0; k < list.size(); ++k)
-      if (list[k].onset == t.onset_s && list[k].fret == t.fret && (list[k].string == t.string || (list[k].barre && t.barre))) {
-        fret_target_press_[i] = {t.finger, k};
-        break;
-      }
+  // fret_target_press_ indices were taken at creation: map them to the sorted order (linear: each
+  // press remembers its creation index).
+  {
+    std::array<std::vector<std::size_t>, kFingers> sorted_at;
+    for (std::size_t f = 0; f < kFingers; ++f) {
+      auto& list = presses_[f];
+      std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
+      sorted_at[f].resize(list.size());
+      for (std::size_t k = 0; k < list.size(); ++k) sorted_at[f][list[k].created] = k;
+    }
+    for (auto& [finger, k] : fret_target_press_) k = sorted_at[static_cast<std::size_t>(finger)][k];
   }
   // Onsets per string: a finger still on a string when it is plucked again would change the note.
   // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
@@ -195,9 +195,11 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       }
       // The hand leaving for another fret, or the same finger needed next, cuts the note short (a
       // change of the wrist's blend alone does not: the fingers follow it).
-      for (const HandKey& h : hand_)
-        if (h.t0 > p.onset && h.t0 < p.release_end && std::abs(h.fret1 - h.fret0) > 1e-9) {
-          p.release_end = std::max(min_end, h.t0);
+      // (hand_ is sorted by t0.)
+      for (auto h = std::upper_bound(hand_.begin(), hand_.end(), p.onset, [](double v, const HandKey& hk) { return v < hk.t0; });
+           h != hand_.end() && h->t0 < p.release_end; ++h)
+        if (std::abs(h->fret1 - h->fret0) > 1e-9) {
+          p.release_end = std::max(min_end, h->t0);
           break;
         }
       if (k + 1 < list.size()) {
@@ -325,19 +327,25 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     }
 }
 
+ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations) const {
+  ArmIkJob job;
+  job.skeleton = &skeleton_;
+  job.side = side;
+  job.hand_rotation_world = hand_rotation_world;
+  job.wrist_world = wrist_world;
+  job.solver = options_.finger_solver;
+  job.palm_iterations = palm_iterations;
+  job.elbow_hint_world = scene_.elbow_hint(side);
+  return job;
+}
+
 ArmIkJob Motion::fretting_job(double t) const {
   double fret, blend;
   hand_at(t, fret, blend);
   const HandFrame h = scene_.fretting_hand(fret, blend);
-  ArmIkJob job;
-  job.skeleton = &skeleton_;
-  job.side = Side::kLeft;
-  job.hand_rotation_world = palm_turn_world(palm_turn_deg(Side::kLeft, t)) * h.rotation;
-  job.wrist_world = WorldPoint(h.wrist.mm + scene_.world_from_fretboard()(palm_offset(Side::kLeft, t)).v);
-  job.solver = options_.finger_solver;
-  job.palm_iterations = 0;  // the palm correction is planned (plan_palm), not searched per query
-  job.elbow_hint_world = scene_.elbow_hint(Side::kLeft);
-  return job;
+  // The palm correction is planned (plan_palm), not searched per query.
+  return arm_job(Side::kLeft, palm_turn_world(palm_turn_deg(Side::kLeft, t)) * h.rotation,
+                 WorldPoint(h.wrist.mm + scene_.world_from_fretboard()(palm_offset(Side::kLeft, t)).v));
 }
 
 void Motion::plan_palm(const std::vector<double>& onsets) {
@@ -350,20 +358,23 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
   };
   std::array<std::vector<Want>, 2> wants;
   Pose pose;
+  // Each plucking finger's strokes by onset (strokes_ is sorted by start, which a strum's spread can
+  // reorder): one binary search per onset instead of a scan over every stroke.
+  std::array<std::vector<std::size_t>, 4> strokes_by_onset;
+  for (std::size_t f = 0; f < 4; ++f) {
+    strokes_by_onset[f].resize(strokes_[f].size());
+    for (std::size_t k = 0; k < strokes_[f].size(); ++k) strokes_by_onset[f][k] = k;
+    std::stable_sort(strokes_by_onset[f].begin(), strokes_by_onset[f].end(),
+                     [&](std::size_t a, std::size_t b) { return strokes_[f][a].onset < strokes_[f][b].onset; });
+  }
   for (const double t : onsets) {
     // Fretting hand: the fingers pressing a note of this onset must reach; held notes if they can.
     {
       double fret, blend;
       hand_at(t, fret, blend);
       const HandFrame h = scene_.fretting_hand(fret, blend);
-      ArmIkJob job;
-      job.skeleton = &skeleton_;
-      job.side = Side::kLeft;
-      job.solver = o.finger_solver;
-      job.hand_rotation_world = h.rotation;
-      job.wrist_world = h.wrist;
-      job.elbow_hint_world = scene_.elbow_hint(Side::kLeft);
-      job.palm_iterations = o.palm_plan_iterations;
+      // The hand where the schedule puts it, the palm free to move (no planned correction yet).
+      ArmIkJob job = arm_job(Side::kLeft, h.rotation, h.wrist, o.palm_plan_iterations);
       job.pose = &pose;
       std::array<bool, kFingers> is_new{};
       bool any_new = false;
@@ -459,30 +470,27 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
     }
     // Plucking hand: every finger stroking at this onset must cross its string.
     {
-      ArmIkJob job;
-      job.skeleton = &skeleton_;
-      job.side = Side::kRight;
-      job.solver = o.finger_solver;
-      job.hand_rotation_world = plucking_hand_.rotation;
-      job.wrist_world = plucking_hand_.wrist;
-      job.elbow_hint_world = scene_.elbow_hint(Side::kRight);
-      job.palm_iterations = o.palm_plan_iterations;
+      ArmIkJob job = arm_job(Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, o.palm_plan_iterations);
       job.pose = &pose;
       double first_start = t;
       bool any = false;
       for (int f = 0; f < 4; ++f) {
         FingerTarget ft = plucking_target(f, t);
         ft.weight = 0.0;
-        for (const Stroke& st : strokes_[static_cast<std::size_t>(f)])
-          if (std::abs(st.onset - t) < 1e-6) {
-            // Halfway between the stroke's start (its outermost point) and its first crossing.
-            ft.goal = FingerGoal::kPress;
-            const double x_cross = board_->string_x_mm(st.strings[0], st.y);
-            ft.tip_world = scene_.to_world(FretboardPoint(0.5 * (st.x0 + x_cross), st.y, st.z));
-            ft.weight = 1.0;
-            any = true;
-            first_start = std::min(first_start, st.start);
-          }
+        // This finger's strokes of this onset (by_onset: its strokes' indices sorted by onset).
+        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
+        for (auto k = std::lower_bound(idx.begin(), idx.end(), t - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
+             k != idx.end() && list[*k].onset < t + 1e-6; ++k) {
+          const Stroke& st = list[*k];
+          // Halfway between the stroke's start (its outermost point) and its first crossing.
+          ft.goal = FingerGoal::kPress;
+          const double x_cross = board_->string_x_mm(st.strings[0], st.y);
+          ft.tip_world = scene_.to_world(FretboardPoint(0.5 * (st.x0 + x_cross), st.y, st.z));
+          ft.weight = 1.0;
+          any = true;
+          first_start = std::min(first_start, st.start);
+        }
         if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
         job.fingers[static_cast<std::size_t>(f)] = ft;
       }
@@ -767,13 +775,8 @@ void Motion::pose(double t, MotionFrame& out) const {
         ft.plane_abduction_rad = phi;
       }
     } else {
-      job.skeleton = &skeleton_;
-      job.side = side;
-      job.hand_rotation_world = plucking_hand_.rotation;
-      job.wrist_world = WorldPoint(plucking_hand_.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v);
-      job.solver = options_.finger_solver;
-      job.palm_iterations = 0;  // the palm correction is planned (plan_palm), not searched per query
-      job.elbow_hint_world = scene_.elbow_hint(side);
+      // The palm correction is planned (plan_palm), not searched per query.
+      job = arm_job(side, plucking_hand_.rotation, WorldPoint(plucking_hand_.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
     }
     job.fingers = targets;
     job.pose = &out.pose;

@@ -184,6 +184,7 @@ class Motion {
     // The plane (MCP abduction, rad) through the press point when the finger is first down, with the
     // hand and palm where pose(pressed_at) puts them: kept while it holds the note (see PlanePlan).
     double plane_on = 0.0;
+    std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
   };
   // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
   // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
@@ -223,6 +224,9 @@ class Motion {
   // Where the fretting hand is along the board at t (fretboard x, y of its knuckle line's middle,
   // moved by the planned palm; z 0): what hovering fingers move with.
   glm::dvec3 hand_ref(double t) const;
+  // An arm job for `side` from the given wrist frame, no finger targets yet (`palm_iterations` 0:
+  // the wrist stays where asked).
+  ArmIkJob arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations = 0) const;
   // The fretting hand's arm job at t (the hand and its planned palm), no finger targets yet.
   ArmIkJob fretting_job(double t) const;
   FingerTarget plucking_target(int finger, double t) const;
