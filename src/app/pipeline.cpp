@@ -11,7 +11,7 @@ namespace gtr::app {
 void add_rehearse_option(CLI::App& cmd, int& rounds) {
   cmd.add_option("--rehearse", rounds,
                  "Rehearsal rounds: where the posed hands miss, finger those notes another way and play again, "
-                 "keeping the best take (default 4; 0 = the optimiser's plan as it is; window and global fingerings)")
+                 "keeping the best take (default 6; 0 = the optimiser's plan as it is; window and global fingerings)")
       ->check(CLI::Range(0, 16));
 }
 

@@ -16,10 +16,10 @@
 
 namespace gtr::app {
 
-// Rehearsal rounds by default: four re-plannings cut the ClassTab MIDI misses (ik_perform_sweep
-// --rehearse N, without avrv356p) from 1276 to 778 for ~7x the fingering+motion time (8 -> 58 s
-// over the 60 files); two give 905 misses, eight 756.
-inline constexpr int kDefaultRehearsalRounds = 4;
+// Rehearsal rounds by default: six re-plannings cut the ClassTab MIDI misses (ik_perform_sweep
+// --rehearse N, without avrv356p) from 1276 to 636 for ~8x the fingering+motion CPU time (8.9 ->
+// 72 s over the 60 files); four give 681 misses, eight 626.
+inline constexpr int kDefaultRehearsalRounds = 6;
 
 struct PerformanceOptions {
   std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned

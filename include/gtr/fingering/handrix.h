@@ -108,9 +108,10 @@ struct HandModel {
   double window_decay = 1.0;
   double window_escape_cost = 1.0;
   // Rehearsal (HandrixOptions::avoid): what a way of playing a note costs more once the hands were
-  // seen to fail with it. About two shifts: enough to prefer another way that works, not so much
-  // that a far worse fingering wins.
-  double avoid_cost = 2.0;
+  // seen to fail with it: more than most alternatives' extra cost, so another way is tried, yet a
+  // price, not a ban. ClassTab MIDI misses without avrv356p after 4 rounds (ik_perform_sweep
+  // --rehearse 4 --param avoid_cost=X): 885 at 1, 778 at 2, 705 at 4, 681 at 8, 688 at 16 and 50.
+  double avoid_cost = 8.0;
   double large_cost = 1e6;           // L: an impossible assignment
   // Options of an event costing more than its best by this much are dropped before the search
   // (bigger than any context cost can be: a shift across the neck plus six cut notes).
