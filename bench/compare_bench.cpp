@@ -1,5 +1,8 @@
 // How long `compare` takes on a 3-minute piece (the target: under 5 s). The piece is a chord and
 // melody study of ~2.6 notes a second, repeated to 180 s, rendered once by our synth.
+// CPU time is the whole process's (compare_to_audio analyses the reference on a second thread).
+// For medians: --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; the score
+// compare is the peer to quote the audio compare against (same machine load, same run).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -45,7 +48,7 @@ void BM_CompareToScore_3min(benchmark::State& state) {
   state.counters["audio_s"] = a.duration_s();
   state.counters["notes"] = static_cast<double>(piece().notes.size());
 }
-BENCHMARK(BM_CompareToScore_3min)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CompareToScore_3min)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_CompareToAudio_3min(benchmark::State& state) {
   const auto& a = audio();
@@ -57,7 +60,7 @@ void BM_CompareToAudio_3min(benchmark::State& state) {
   }
   state.SetLabel("f1 " + std::to_string(f1));
 }
-BENCHMARK(BM_CompareToAudio_3min)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_CompareToAudio_3min)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 

@@ -204,6 +204,9 @@ struct Analyser::Impl {
   // Templates as (band, weight) lists and their squared norms.
   std::vector<std::vector<std::pair<int, float>>> templates;
   std::vector<float> norm2;
+  // The onsets, computed once on first use.
+  mutable std::once_flag onsets_once;
+  mutable std::vector<double> onsets;
 
   Impl(const MonoAudio& audio, const AnalysisOptions& o)
       : pitch_n(power_of_two_near(o.pitch_window_s * audio.sample_rate)),
@@ -233,6 +236,11 @@ Analyser::Analyser(const MonoAudio& audio, AnalysisOptions options)
 Analyser::~Analyser() = default;
 
 std::vector<double> Analyser::onsets() const {
+  std::call_once(impl_->onsets_once, [this] { impl_->onsets = detect_onsets(); });
+  return impl_->onsets;
+}
+
+std::vector<double> Analyser::detect_onsets() const {
   const std::size_t n = impl_->onset_n, hop = impl_->onset_hop;
   const double rate = audio_.sample_rate;
   detail::FrameAnalyser frame(n);
@@ -249,7 +257,10 @@ std::vector<double> Analyser::onsets() const {
   for (std::size_t t = 0; t < frames; ++t) {
     frame.magnitudes(audio_.samples, static_cast<long long>(t * hop) - static_cast<long long>(n / 2), mag);
     logmag.resize(mag.size());
-    for (std::size_t k = 0; k < mag.size(); ++k) logmag[k] = std::log1p(1000.0f * mag[k]);
+    for (int k = k_lo - 1; k <= k_hi + 1; ++k) {
+      const auto u = static_cast<std::size_t>(k);
+      logmag[u] = std::log1p(1000.0f * mag[u]);
+    }
     std::vector<float>& prev = history[(t + 1) % (lag + 1)];  // the frame `lag` hops ago
     if (t >= lag) {
       double sum = 0.0;

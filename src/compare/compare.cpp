@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
+#include <utility>
 
 namespace gtr::compare {
 
@@ -626,13 +628,28 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& score, const Co
 // evidence rules, whatever the audio's instrument.
 Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& o) {
   const Analyser a(audio, o.analysis), r(reference, o.analysis);
-  Spectrogram audio_spec = a.spectrogram();
-  Spectrogram reference_spec = r.spectrogram();
-  const std::vector<FoundNote> ref_notes = transcribe_with(r, reference_spec, o);
+  // The two recordings are analysed at once: the reference (spectrogram, transcription) on a
+  // second thread, the audio (spectrogram, onsets) on this one. Each analyser is used by one
+  // thread only; an exception on the second thread comes out of get().
+  auto reference_side = std::async(std::launch::async, [&r, &o] {
+    Spectrogram spec = r.spectrogram();
+    std::vector<FoundNote> notes = transcribe_with(r, spec, o);
+    return std::make_pair(std::move(spec), std::move(notes));
+  });
+  Spectrogram audio_spec;
+  std::vector<double> audio_onsets;
+  try {
+    audio_spec = a.spectrogram();
+    audio_onsets = a.onsets();
+  } catch (...) {
+    reference_side.wait();
+    throw;
+  }
+  auto [reference_spec, ref_notes] = reference_side.get();
   const auto coarse = align_by_chroma(audio_spec, reference_spec);
   std::vector<double> ref_onsets;
   for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);
-  const auto alignment = refine_alignment(coarse, a.onsets(), ref_onsets);
+  const auto alignment = refine_alignment(coarse, audio_onsets, ref_onsets);
   std::vector<std::pair<double, double>> inverse;  // (reference s, audio s)
   for (const auto& [at, rt] : alignment) inverse.push_back({rt, at});
 

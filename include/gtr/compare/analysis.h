@@ -73,6 +73,7 @@ class Analyser {
   const MonoAudio& audio() const { return audio_; }
 
   // Onset times in seconds (spectral flux with a frequency max filter, peak picked), ascending.
+  // Computed on the first call, then kept.
   std::vector<double> onsets() const;
   // The positive change of each semitone band's magnitude from the frame ending just before
   // `time_s` to the one starting there (size kBands).
@@ -89,6 +90,7 @@ class Analyser {
   double bin_hz() const;
 
  private:
+  std::vector<double> detect_onsets() const;
   struct Impl;
   MonoAudio audio_;
   AnalysisOptions options_;
