@@ -5,6 +5,8 @@
 //           the fair input for judging the analysis (target 0.95);
 //   r-vs-ev compare(render(x), what its events play): the same audio against the notes the plan
 //           really sounds (a six-string plan drops what exceeds six strings at once);
+//   ceil    no audio: what its events play scored against x as a note list (unisons merged as
+//           compare merges them), the F1 a perfect analysis of render(x) would get against x;
 //   fluid   compare(fluidsynth(x), x): FluidSynth's documented rendering against the MIDI (0.90);
 //   r-vs-f  compare(render(x), fluidsynth(x)): audio against audio, two instruments (aim 0.85).
 // With --hands, three more: our synth playing what the simulated hands really did (as `guitarist
@@ -58,6 +60,19 @@ void write_report(const std::string& dir, const std::string& name, const gtr::co
   std::ofstream(std::filesystem::path(dir) / (name + ".html")) << gtr::compare::html_report(c, a, r);
 }
 
+// The F1 of the notes `played` against `score`, both as compare scores them (unisons merged).
+double ceiling_f1(const gtr::Score& score, const gtr::Score& played) {
+  const double window = gtr::compare::CompareOptions{}.unison_window_s;
+  auto notes = [&](const gtr::Score& s) {
+    std::vector<gtr::compare::TimedPitch> v;
+    for (const gtr::Note& n : gtr::compare::merge_unisons(s, window).notes)
+      v.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+    return v;
+  };
+  const auto ref = notes(score), est = notes(played);
+  return gtr::compare::make_scores(gtr::compare::match_notes(ref, est, {}).size(), ref.size(), est.size()).f1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,11 +96,11 @@ int main(int argc, char** argv) {
   std::sort(files.begin(), files.end());
   const bool fluid = std::system("command -v fluidsynth >/dev/null 2>&1") == 0 &&
                      std::filesystem::exists("/usr/share/sounds/sf2/FluidR3_GM.sf2");
-  Column events{"r-vs-ev", 0.95, {}};
+  Column events{"r-vs-ev", 0.95, {}}, ceiling{"ceil", 0.0, {}};
   Column render{"render", 0.95, {}}, fluidc{"fluid", 0.90, {}}, cross{"r-vs-f", 0.85, {}};
   Column handsc{"hands", 0.0, {}}, perfc{"perf", 0.0, {}}, analysis{"h-vs-s", 0.95, {}};
   double audio_s = 0, compare_s = 0;
-  std::printf("%-52s %7s %7s %7s %6s %7s", "file", "render", "fluid", "r-vs-f", "notes", "r-vs-ev");
+  std::printf("%-52s %7s %7s %7s %6s %7s %7s", "file", "render", "fluid", "r-vs-f", "notes", "r-vs-ev", "ceil");
   if (hands) std::printf(" %7s %7s %7s", "hands", "perf", "h-vs-s");
   std::printf("\n");
   for (const auto& file : files) {
@@ -100,6 +115,8 @@ int main(int argc, char** argv) {
     render.f1.push_back(r.scores.f1);
     const double f1_events = gtr::compare::compare_to_score(audio, played).scores.f1;
     events.f1.push_back(f1_events);
+    const double f1_ceiling = ceiling_f1(score, played);
+    ceiling.f1.push_back(f1_ceiling);
     if (r.scores.f1 < render.target) write_report(reports, stem + ".render", r, "our render (ideal)", file.filename().string());
     double f1_fluid = -1, f1_cross = -1;
     gtr::compare::MonoAudio fa;
@@ -113,8 +130,8 @@ int main(int argc, char** argv) {
       cross.f1.push_back(f1_cross);
       if (f1_cross < cross.target) write_report(reports, stem + ".cross", x, "our render (ideal)", "fluidsynth");
     }
-    std::printf("%-52.52s %7.3f %7.3f %7.3f %6zu %7.3f", file.filename().c_str(), r.scores.f1, f1_fluid, f1_cross, score.notes.size(),
-                f1_events);
+    std::printf("%-52.52s %7.3f %7.3f %7.3f %6zu %7.3f %7.3f", file.filename().c_str(), r.scores.f1, f1_fluid, f1_cross,
+                score.notes.size(), f1_events, f1_ceiling);
     if (hands) {
       gtr::Score sounded;
       double perf_f1 = 0.0;
@@ -132,6 +149,7 @@ int main(int argc, char** argv) {
   }
   render.summary();
   events.summary();
+  ceiling.summary();
   fluidc.summary();
   cross.summary();
   if (hands) handsc.summary(), perfc.summary(), analysis.summary();

@@ -380,6 +380,8 @@ PitchActivations Analyser::decompose(const std::vector<float>& rise, const std::
 
 double Analyser::bin_hz() const { return audio_.sample_rate / static_cast<double>(impl_->pitch_n); }
 
+double Analyser::pitch_window_s() const { return static_cast<double>(impl_->pitch_n) / audio_.sample_rate; }
+
 Spectrogram Analyser::spectrogram() const {
   Spectrogram s;
   s.hop_s = static_cast<double>(impl_->display_hop) / audio_.sample_rate;

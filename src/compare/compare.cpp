@@ -10,6 +10,11 @@ namespace gtr::compare {
 
 namespace {
 
+// How far back a sounding pitch's band is looked at for its level before an onset.
+constexpr double kRecent_s = 0.3;
+// ... and how long after its onset its attack is over.
+constexpr double kAttack_s = 0.1;
+
 struct Event {
   double time_s = 0.0;  // audio time
   bool detected = false;
@@ -29,6 +34,8 @@ float typical_salience(const std::vector<Event>& events) {
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return std::max(1e-9f, v[v.size() / 2]);
 }
+
+int harmonic_offset(int h) { return static_cast<int>(std::lround(12.0 * std::log2(static_cast<double>(h)))); }
 
 std::size_t pitch_index(int pitch) { return static_cast<std::size_t>(pitch - kLowestPitch); }
 bool in_pitch_range(int pitch) { return pitch >= kLowestPitch && pitch <= kHighestPitch; }
@@ -511,27 +518,60 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
     std::vector<int> known = used[k];
     for (std::size_t i : notes_near(ref_time, 2.0 * tol))
       if (confirmed[i]) known.push_back(reference.notes[i].pitch);
-    // The found notes still sounding: a sustained instrument's vibrato, tremolo or re-bowing
-    // makes onsets at pitches that already ring. Their partials are not cleared beforehand (a
-    // wrong note a semitone from a ringing one, or on one of its partials, must stay
-    // audible); a ringing pitch the search takes as the strongest is used up there and not
-    // reported, when its band already sounded before the onset at half its level after it
-    // (a fresh pluck of that pitch, from a note confirmed on leakage alone or long decayed,
-    // stays an extra). A note missing where it was due is not confirmed, so played late it is
-    // an extra.
-    std::vector<int> ringing;
+    // The notes the score has sounding here: a sustained instrument's vibrato, tremolo or
+    // re-bowing makes onsets at pitches that already ring. Their partials are not cleared
+    // beforehand (a wrong note a semitone from a ringing one, or on one of its partials, must
+    // stay audible); a sounding pitch, or a band of its harmonics 2 to 4, that the search takes
+    // as the strongest is used up there and not reported when its band already sounded at half
+    // its level after the onset (see sounding_before). A fresh pluck of that pitch, from a note
+    // confirmed on leakage alone or long decayed, stays an extra; a voice's vibrato swings a
+    // band's level by 2-4x within a cycle of ~0.2 s, so the frame just before the onset alone
+    // is not enough. A note missing where it was due (a slow attack) still sounds; played late,
+    // it finds its band silent before the onset: an extra.
+    struct Sounding {
+      int pitch;
+      double onset_audio_s;
+    };
+    std::vector<Sounding> ringing;
     const auto upto = std::upper_bound(sorted_onsets.begin(), sorted_onsets.end(), ref_time);
     for (auto it = upto; it != sorted_onsets.begin();) {
       --it;
       if (*it < ref_time - longest_s) break;
       const std::size_t i = by_onset[static_cast<std::size_t>(it - sorted_onsets.begin())];
-      if (confirmed[i] && reference.notes[i].onset_s + reference.notes[i].duration_s > ref_time)
-        ringing.push_back(reference.notes[i].pitch);
+      const Note& n = reference.notes[i];
+      if (n.onset_s + n.duration_s > ref_time && (confirmed[i] || n.onset_s < ref_time - tol))
+        ringing.push_back({n.pitch, n.onset_s + lag.at_ref(n.onset_s)});
     }
+    // The band's loudest spectrogram frame among those centred in [from_s, to_s] (audio time).
+    auto loudest = [&](int band, double from_s, double to_s) {
+      const double hop = audio_spectrogram.hop_s;
+      float db = -200.0f;
+      if (audio_spectrogram.frames == 0 || hop <= 0.0) return 0.0f;
+      const auto f1 = static_cast<long>(std::floor(to_s / hop));
+      for (long f = std::max(0L, static_cast<long>(std::ceil(from_s / hop)));
+           f <= f1 && f < static_cast<long>(audio_spectrogram.frames); ++f)
+        db = std::max(db, audio_spectrogram.at(static_cast<std::size_t>(f), band));
+      return std::pow(10.0f, db / 20.0f);
+    };
+    // Whether a pitch the search took is a sounding note, or a band of its harmonics 2 to 4,
+    // that had this level already: in the frame just before the onset, or in the last
+    // kRecent_s of the note's sustain (from kAttack_s after its own onset, so that a note's
+    // attack does not vouch for a re-pluck of its pitch just after it).
     auto sounding_before = [&](int pitch) {
-      if (std::find(ringing.begin(), ringing.end(), pitch) == ringing.end() || pitch > kHighestBand) return false;
+      if (pitch > kHighestBand) return false;
       const auto b = static_cast<std::size_t>(pitch - kLowestBand);
-      return e.level_before[b] >= 0.5f * e.level[b];
+      const float after = e.level[b];
+      // Spectrogram frames are as long as the pitch frames and centred on their time; the last
+      // one looked at ends where the "before" frame does.
+      const double last_centre = e.time_s - 0.012 - 0.5 * analyser.pitch_window_s();
+      for (const Sounding& r : ringing)
+        for (int h = 1; h <= 4; ++h) {
+          if (r.pitch + harmonic_offset(h) != pitch) continue;
+          if (e.level_before[b] >= 0.5f * after) return true;
+          const double from = std::max(last_centre - kRecent_s, r.onset_audio_s + kAttack_s);
+          if (from <= last_centre && loudest(static_cast<int>(b), from, last_centre) >= 0.5f * after) return true;
+        }
+      return false;
     };
     constexpr int kMaxExtras = 8;
     for (const PitchSalience& ps : find_pitches(e.rise, known, o.extra_threshold * typical_sal, analyser.bin_hz(),
@@ -579,8 +619,6 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
 
 }  // namespace
 
-namespace {
-
 // Unison doublings merged (see CompareOptions::unison_window_s).
 Score merge_unisons(const Score& score, double window_s) {
   if (window_s <= 0.0) return score;
@@ -607,8 +645,6 @@ Score merge_unisons(const Score& score, double window_s) {
   sort_notes(out);
   return out;
 }
-
-}  // namespace
 
 Comparison compare_to_score(const MonoAudio& audio, const Score& score, const CompareOptions& o) {
   const Score reference = merge_unisons(score, o.unison_window_s);

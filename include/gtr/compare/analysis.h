@@ -88,6 +88,8 @@ class Analyser {
   Spectrogram spectrogram() const;
   // Frequency resolution (Hz per FFT bin) of the pitch frames behind rise_at.
   double bin_hz() const;
+  // Length in seconds of those frames (and of the spectrogram's).
+  double pitch_window_s() const;
 
  private:
   std::vector<double> detect_onsets() const;

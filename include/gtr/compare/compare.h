@@ -83,6 +83,9 @@ struct Comparison {
 };
 
 Comparison compare_to_score(const MonoAudio& audio, const Score& reference, const CompareOptions& options = {});
+// The score as compare_to_score scores it: notes of one pitch starting within `window_s` of the
+// group's first merged into one (the longest duration, the loudest velocity); 0 keeps every note.
+Score merge_unisons(const Score& score, double window_s);
 Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& options = {});
 
 // The notes of a recording (onset detection + template decomposition), audio time.
