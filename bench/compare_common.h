@@ -21,7 +21,10 @@
 namespace gtr::bench {
 
 // What a list of sound events plays, as a score: each pluck, ringing until the next event on its
-// string (at most 4 s).
+// string (at most 4 s). A pluck another event on its string replaces within kUnheard_s sounds not
+// at all (a plan that puts two notes of a chord on one string plays only the last: the synth
+// restarts the string) and is left out.
+inline constexpr double kUnheard_s = 0.005;
 inline Score sounded_notes(const std::vector<SoundEvent>& events) {
   Score sounded;
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -33,6 +36,7 @@ inline Score sounded_notes(const std::vector<SoundEvent>& events) {
         end = std::min(end, events[j].time_s);
         break;
       }
+    if (end - e.time_s < kUnheard_s) continue;
     sounded.notes.push_back({e.time_s, std::max(0.02, end - e.time_s), e.pitch, static_cast<int>(e.velocity * 127.0f), 0, 0});
   }
   sort_notes(sounded);

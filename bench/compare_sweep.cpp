@@ -113,8 +113,10 @@ int main(int argc, char** argv) {
     compare_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     audio_s += audio.duration_s();
     render.f1.push_back(r.scores.f1);
-    const double f1_events = gtr::compare::compare_to_score(audio, played).scores.f1;
+    const auto rev = gtr::compare::compare_to_score(audio, played);
+    const double f1_events = rev.scores.f1;
     events.f1.push_back(f1_events);
+    if (r.scores.f1 < render.target) write_report(reports, stem + ".events", rev, "our render (ideal)", "what its events play");
     const double f1_ceiling = ceiling_f1(score, played);
     ceiling.f1.push_back(f1_ceiling);
     if (r.scores.f1 < render.target) write_report(reports, stem + ".render", r, "our render (ideal)", file.filename().string());
