@@ -498,6 +498,12 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
           }
         }
       }
+      // In an ensemble that doubles its parts at the octave, every low partial band of a note
+      // can be another note's partial but one that does not happen to rise (a string patch's
+      // weak third harmonic): a fundamental band rising by at least a typical note's strength,
+      // with the decomposition giving the note half of one, is its own evidence.
+      const float fundamental_rise = events[k].rise[static_cast<std::size_t>(n.pitch - kLowestBand)];
+      if (own >= 0.0f && own < floor && fundamental_rise >= typical && best_a >= 0.5f * typical) own = fundamental_rise;
       if (own >= 0.0f ? own < floor : any < 2.0f * floor) best_a = 0.0f;
       else if (own < 0.0f) best_a = std::max(best_a, o.expected_threshold * typical);
     }
