@@ -11,6 +11,7 @@
 #include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_writer.h"
 #include "options.h"
+#include "pipeline.h"
 
 namespace gtr::app {
 
@@ -23,6 +24,7 @@ struct TabOptions {
   std::string format = "ascii";
   std::string output;  // empty = stdout
   bool right_hand = false;  // ascii: p/i/m/a letters above the staff
+  int rehearse = 0;  // the optimiser's plan as it is, unless asked (render and play rehearse by default)
 };
 
 // Everything the plan knows, one object per note (for tools and the viewer).
@@ -54,8 +56,16 @@ void run_tab(const TabOptions& o) {
   if (!o.output.empty()) check_output_path(o.output), set_interrupted_output(o.output);
   const Fretboard board = make_fretboard(o.guitar);
   Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
-  const fingering::Plan plan = make_plan(score, board, o.fingering);
-  print_warnings(o.input.file.empty() ? "built-in piece" : o.input.file, plan.warnings);
+  const std::string source = o.input.file.empty() ? "built-in piece" : o.input.file;
+  fingering::Plan plan;
+  if (o.rehearse > 0) {  // the fingering the hands played best, as render would play it
+    ik::Anthropometry body;
+    if (o.fingering.hand_size_mm) body.hand_length_mm = *o.fingering.hand_size_mm;
+    plan = std::move(plan_and_play(score, board, o.fingering, o.rehearse, body, source).plan);
+  } else {
+    plan = make_plan(score, board, o.fingering);
+    print_warnings(source, plan.warnings);
+  }
   apply_plan(score, plan);
   std::ostringstream text;
   if (o.format == "csv") {
@@ -86,6 +96,7 @@ void register_tab_command(CLI::App& app) {
   add_input_options(*cmd, o->input);
   add_guitar_options(*cmd, o->guitar);
   add_fingering_options(*cmd, o->fingering);
+  add_rehearse_option(*cmd, o->rehearse);
   cmd->add_option("--format", o->format,
                   "ascii, csv (onset_s,pitch,string,fret,finger), json (everything the plan holds) or musicxml "
                   "(a tablature staff, rhythm quantised to 16ths)")

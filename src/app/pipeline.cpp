@@ -11,8 +11,9 @@ namespace gtr::app {
 void add_rehearse_option(CLI::App& cmd, int& rounds) {
   cmd.add_option("--rehearse", rounds,
                  "Rehearsal rounds: where the posed hands miss, finger those notes another way and play again, "
-                 "keeping the best take (default 6; 0 = the optimiser's plan as it is; window and global fingerings)")
-      ->check(CLI::Range(0, 16));
+                 "keeping the best take (0 = the optimiser's plan as it is; window and global fingerings)")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
 }
 
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {

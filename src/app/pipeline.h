@@ -16,10 +16,11 @@
 
 namespace gtr::app {
 
-// Rehearsal rounds by default: six re-plannings cut the ClassTab MIDI misses (ik_perform_sweep
-// --rehearse N, without avrv356p) from 1276 to 636 for ~8x the fingering+motion CPU time (8.9 ->
-// 72 s over the 60 files); four give 681 misses, eight 626.
-inline constexpr int kDefaultRehearsalRounds = 6;
+// Rehearsal rounds by default. ClassTab MIDI misses without avrv356p by rounds (ik_perform_sweep
+// --rehearse N; CPU s of plan+motion+perform over the 60 files): 0: 1276 (9 s), 1: 868 (21 s),
+// 2: 772 (28 s), 3: 722 (37 s), 4: 681, 6: 636 (72 s), 8: 626 (89 s). Three keep render and
+// play's start within ~4x of no rehearsal (a 2,400-note piece: 1.6 s without, ~6 s with).
+inline constexpr int kDefaultRehearsalRounds = 3;
 
 struct PerformanceOptions {
   std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned

@@ -120,3 +120,18 @@ TEST(Cli, TabAndRenderWorkOnEveryClassTabMidiFile) {
   fs::remove(wav);
   EXPECT_GT(files, 0);
 }
+
+// `tab --rehearse N` prints the fingering the hands played best, which differs from the optimiser's
+// where its hands missed (ff_28_06.mid: stretches the posed hand cannot make), and says so.
+TEST(Cli, TabRehearsedPrintsTheFingeringTheHandsPlayedBest) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const std::string file = "'" + (dir / "ff_28_06.mid").string() + "'";
+  Result plain = run("tab --format csv " + file);
+  Result rehearsed = run("tab --format csv --rehearse 3 " + file);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  ASSERT_EQ(rehearsed.status, 0) << rehearsed.err;
+  EXPECT_EQ(plain.err.find("rehearsal:"), std::string::npos) << plain.err;
+  EXPECT_NE(rehearsed.err.find("rehearsal: the first fingering hit"), std::string::npos) << rehearsed.err;
+  EXPECT_EQ(std::count(plain.out.begin(), plain.out.end(), '\n'), std::count(rehearsed.out.begin(), rehearsed.out.end(), '\n'));
+  EXPECT_NE(plain.out, rehearsed.out);
+}
