@@ -46,6 +46,15 @@ struct ChildOptions {
   std::vector<std::string> env;     // extra NAME=value
 };
 
+// Whether process `pid` has a handler installed for `sig` (SigCgt in /proc/PID/status).
+inline bool catches_signal(pid_t pid, int sig) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1u;
+  return false;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
   std::stringstream ss;
@@ -111,7 +120,9 @@ inline ChildResult run_guitarist(const std::vector<std::string>& args, const Chi
       r.timed_out = true;
       break;
     }
-    if (o.signal && !signalled && o.when && o.when()) {
+    // Only once the child catches the signal: on a loaded machine it may take longer than the
+    // condition's delay to get as far as installing its handlers, and would die of the default action.
+    if (o.signal && !signalled && o.when && o.when() && catches_signal(pid, o.signal)) {
       ::kill(pid, o.signal);
       signalled = true;
     }
