@@ -158,6 +158,12 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         lo.x_mm = board.string_x_mm(lo.string, lo.y_mm);
       }
   }
+  // Onsets per string: a finger still on a string when it is plucked again would change the note.
+  // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
+  std::array<std::vector<std::pair<double, int>>, kStrings + 1> string_onsets;  // (onset, fret)
+  for (std::size_t i = 0; i < n_notes; ++i)
+    string_onsets[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
+  for (auto& v : string_onsets) std::sort(v.begin(), v.end());
   // fret_target_press_ indices were taken at creation: map them to the sorted order (linear: each
   // press remembers its creation index).
   {
@@ -165,17 +171,53 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     for (std::size_t f = 0; f < kFingers; ++f) {
       auto& list = presses_[f];
       std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
-      sorted_at[f].resize(list.size());
-      for (std::size_t k = 0; k < list.size(); ++k) sorted_at[f][list[k].created] = k;
+      std::vector<std::size_t> created_of(list.size());
+      for (std::size_t k = 0; k < list.size(); ++k) created_of[k] = list[k].created;
+      // A note repeated by the same finger at the same fret of the same string (a repeated chord)
+      // with no time to lift and come down again in between is one press held through both: the
+      // pluck sounds the string again, as a player's finger stays down; lifting and pressing again
+      // could only make the second note late. (With time to spare the finger lifts after the note,
+      // which damps it, and comes down again, as before.)
+      std::vector<std::size_t> kept_at(list.size());
+      std::size_t n = 0;
+      double chain_onset = 0.0;  // the last note list[n - 1] holds on through
+      const double repress_s = 0.017 + o.lift_s + finger_travel_s(0.0, o) + o.press_s + o.press_lead_s;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        if (n > 0 && o.hold_repeated_notes) {
+          Press& held = list[n - 1];
+          const Press& p = list[k];
+          // The string's very next note (a finger on a lower fret under a trill on its string lifts).
+          const auto& on = string_onsets[static_cast<std::size_t>(p.string)];
+          const auto nx = std::upper_bound(on.begin(), on.end(), std::pair{chain_onset + 1e-6, -1});
+          const bool next_on_string = nx != on.end() && std::abs(nx->first - p.onset) < 1e-6;
+          const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string;
+          // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
+          const bool no_time = p.onset >= chain_onset && p.onset - chain_onset < repress_s;
+          bool hand_stays = true;
+          for (auto h = std::upper_bound(hand_.begin(), hand_.end(), chain_onset, [](double v, const HandKey& hk) { return v < hk.t0; });
+               h != hand_.end() && h->t0 <= p.onset; ++h)
+            hand_stays &= std::abs(h->fret1 - h->fret0) <= 1e-9;
+          if (same && no_time && hand_stays) {
+            held.end = std::max(held.end, p.end);
+            chain_onset = p.onset;
+            kept_at[k] = n - 1;
+            continue;
+          }
+        }
+        kept_at[k] = n;
+        chain_onset = list[k].onset;
+        if (n != k) list[n] = list[k];
+        ++n;
+      }
+      list.resize(n);
+      // creation index -> sorted index -> kept index
+      std::vector<std::size_t> created_to_sorted(kept_at.size());
+      for (std::size_t k = 0; k < kept_at.size(); ++k) created_to_sorted[created_of[k]] = k;
+      sorted_at[f].resize(kept_at.size());
+      for (std::size_t c = 0; c < kept_at.size(); ++c) sorted_at[f][c] = kept_at[created_to_sorted[c]];
     }
     for (auto& [finger, k] : fret_target_press_) k = sorted_at[static_cast<std::size_t>(finger)][k];
   }
-  // Onsets per string: a finger still on a string when it is plucked again would change the note.
-  // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
-  std::array<std::vector<std::pair<double, int>>, kStrings + 1> string_onsets;  // (onset, fret)
-  for (std::size_t i = 0; i < n_notes; ++i)
-    string_onsets[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
-  for (auto& v : string_onsets) std::sort(v.begin(), v.end());
   for (auto& list : presses_)
     for (std::size_t k = 0; k < list.size(); ++k) {
       Press& p = list[k];
@@ -378,6 +420,11 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
       job.pose = &pose;
       std::array<bool, kFingers> is_new{};
       bool any_new = false;
+      // The fingers with a note at this onset (a press held on through repeated notes has several).
+      std::array<bool, kFingers> sounds_now{};
+      for (auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6, [](const FretTarget& a, double v) { return a.onset_s < v; });
+           ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft)
+        sounds_now[static_cast<std::size_t>(ft->finger)] = true;
       for (int f = 1; f < kFingers; ++f) {
         FingerTarget ft = fretting_target(f, t, fret);
         const auto& list = presses_[static_cast<std::size_t>(f)];
@@ -386,7 +433,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         ft.weight = 0.0;
         if (ft.goal == FingerGoal::kPress && cur && t < cur->release_start) {
           // A barre holds several strings: when not every finger can be had, it keeps the palm.
-          if (std::abs(cur->onset - t) < 1e-6) ft.weight = cur->barre ? o.barre_weight : 1.0, is_new[static_cast<std::size_t>(f)] = any_new = true;
+          if (sounds_now[static_cast<std::size_t>(f)]) ft.weight = cur->barre ? o.barre_weight : 1.0, is_new[static_cast<std::size_t>(f)] = any_new = true;
           else if (cur->onset < t) ft.weight = o.held_weight;
         }
         if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;

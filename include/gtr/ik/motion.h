@@ -76,6 +76,10 @@ struct MotionOptions {
   // faster than a finger can), and blended into the exact plane of a press over this long.
   double plane_behind_mm = 60.0;
   double plane_blend_s = 0.100;
+  // A note repeated by the same finger at the same fret of the same string, as the string's very
+  // next note, with the onsets closer than a lift and a press again take, is played with the finger
+  // held down (one press through both: the pluck sounds the string again).
+  bool hold_repeated_notes = true;
 };
 
 // Fastest minimum-jerk hand shift of `distance_mm` (either sign) within the options' limits: peak
