@@ -164,6 +164,10 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   for (std::size_t i = 0; i < n_notes; ++i)
     string_onsets[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
   for (auto& v : string_onsets) std::sort(v.begin(), v.end());
+  std::vector<double> all_onsets;
+  all_onsets.reserve(n_notes);
+  for (std::size_t i = 0; i < n_notes; ++i) all_onsets.push_back(score.notes[i].onset_s);
+  std::sort(all_onsets.begin(), all_onsets.end());
   // fret_target_press_ indices were taken at creation: map them to the sorted order (linear: each
   // press remembers its creation index).
   {
@@ -189,10 +193,18 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
           // The string's very next note (a finger on a lower fret under a trill on its string lifts).
           const auto& on = string_onsets[static_cast<std::size_t>(p.string)];
           const auto nx = std::upper_bound(on.begin(), on.end(), std::pair{chain_onset + 1e-6, -1});
-          const bool next_on_string = nx != on.end() && std::abs(nx->first - p.onset) < 1e-6;
-          const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string;
+          // (Alone on its string at that onset: two notes planned on one string at once are not a repeat.)
+          const bool next_on_string = nx != on.end() && std::abs(nx->first - p.onset) < 1e-6 &&
+                                      (nx + 1 == on.end() || std::abs((nx + 1)->first - p.onset) >= 1e-6) &&
+                                      (nx == on.begin() || std::abs((nx - 1)->first - chain_onset) >= 1e-6 || nx - 1 == on.begin() ||
+                                       std::abs((nx - 2)->first - chain_onset) >= 1e-6);
+          // And no other note at all in between (a repeated note or chord): with others between, the
+          // palm moves for them and would drag the held finger.
+          const auto na = std::upper_bound(all_onsets.begin(), all_onsets.end(), chain_onset + 1e-6);
+          const bool next_at_all = na != all_onsets.end() && std::abs(*na - p.onset) < 1e-6;
+          const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string && next_at_all;
           // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
-          const bool no_time = p.onset >= chain_onset && p.onset - chain_onset < repress_s;
+          const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
           bool hand_stays = true;
           for (auto h = std::upper_bound(hand_.begin(), hand_.end(), chain_onset, [](double v, const HandKey& hk) { return v < hk.t0; });
                h != hand_.end() && h->t0 <= p.onset; ++h)
