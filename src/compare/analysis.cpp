@@ -271,7 +271,7 @@ std::vector<double> Analyser::detect_onsets() const {
       }
       flux[t] = sum;
     }
-    history[t % (lag + 1)] = logmag;
+    history[t % (lag + 1)].swap(logmag);  // logmag gets an old frame back; its bins are all rewritten before use
   }
   // Scale: the 99th percentile of the non-zero flux values.
   std::vector<double> sorted;
