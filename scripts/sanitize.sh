@@ -13,10 +13,19 @@ jobs=${GTR_JOBS:-$(nproc)}
 supp_dir=$PWD/scripts
 run=()
 [[ -n "${DISPLAY:-}" ]] || run=(xvfb-run -a -s "-screen 0 1920x1080x24")
+# ccache, when there is one, is shared with the plain build's cache (different flags: different entries).
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+# -O1 -g1: the sanitizers' own advice (fast enough, whole stacks, line numbers) and about half the
+# compile time of -O2 -g; NDEBUG as in the plain build, so the tests check the same code.
+opt=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
 
 if [[ $job == asan || $job == all ]]; then
   start=$(date +%s)
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGTR_SANITIZE=ON -DGTR_WERROR=ON \
+  cmake -S . -B build-asan -G Ninja "${opt[@]}" "${launcher[@]}" -DGTR_SANITIZE=ON -DGTR_WERROR=ON \
     -DGTR_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   built=$(date +%s)
@@ -33,7 +42,7 @@ if [[ $job == tsan || $job == all ]]; then
   start=$(date +%s)
   # Only what the threaded paths need: no renderer (the tests run --no-window), no benchmarks, and
   # only the four targets below are built.
-  cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGTR_SANITIZE_THREAD=ON -DGTR_WERROR=ON \
+  cmake -S . -B build-tsan -G Ninja "${opt[@]}" "${launcher[@]}" -DGTR_SANITIZE_THREAD=ON -DGTR_WERROR=ON \
     -DGTR_BUILD_BENCHMARKS=OFF -DGTR_WITH_RENDER=OFF >/dev/null
   cmake --build build-tsan -j "$jobs" --target guitarist test_live test_perform test_app_play
   built=$(date +%s)

@@ -427,16 +427,29 @@ std::size_t GuitarSynth::render(float* out, std::size_t frames, std::span<const 
   return consumed;
 }
 
-std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s,
-                                  std::size_t block_frames) {
+namespace {
+
+std::vector<SoundEvent> sorted_by_time(const std::vector<SoundEvent>& events) {
   std::vector<SoundEvent> sorted = events;
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
-  GuitarSynth synth(config);
+  return sorted;
+}
+
+}  // namespace
+
+std::size_t offline_frames(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s) {
   double end_s = 0.0;
-  for (const SoundEvent& e : sorted) end_s = std::max(end_s, e.time_s);
+  for (const SoundEvent& e : events) end_s = std::max(end_s, e.time_s);
   const double rate = std::clamp(config.sample_rate, 8000.0, 192000.0);
-  const auto total = static_cast<std::size_t>(std::ceil((end_s + std::max(0.0, tail_s)) * rate));
+  return static_cast<std::size_t>(std::ceil((end_s + std::max(0.0, tail_s)) * rate));
+}
+
+std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s,
+                                  std::size_t block_frames) {
+  const std::vector<SoundEvent> sorted = sorted_by_time(events);
+  GuitarSynth synth(config);
+  const std::size_t total = offline_frames(sorted, config, tail_s);
   std::vector<float> out(total, 0.0f);
   block_frames = std::max<std::size_t>(1, block_frames);
   std::span<const SoundEvent> pending(sorted);
@@ -445,6 +458,30 @@ std::vector<float> render_offline(const std::vector<SoundEvent>& events, const S
     pending = pending.subspan(synth.render(out.data() + pos, n, pending));
   }
   return out;
+}
+
+// The same sequence of synth.render calls as render_offline (blocks of block_frames from frame 0;
+// a block never straddles two chunks, so a chunk is a whole number of blocks but the last), into
+// one reused chunk buffer.
+std::size_t render_offline_stream(const std::vector<SoundEvent>& events, const SynthConfig& config,
+                                  const std::function<void(std::span<const float>)>& sink, double tail_s,
+                                  std::size_t block_frames) {
+  const std::vector<SoundEvent> sorted = sorted_by_time(events);
+  GuitarSynth synth(config);
+  const std::size_t total = offline_frames(sorted, config, tail_s);
+  block_frames = std::max<std::size_t>(1, block_frames);
+  const std::size_t chunk = std::max<std::size_t>(1, kOfflineChunkFrames / block_frames) * block_frames;
+  std::vector<float> buf(std::min(chunk, total), 0.0f);
+  std::span<const SoundEvent> pending(sorted);
+  for (std::size_t start = 0; start < total; start += chunk) {
+    const std::size_t len = std::min(chunk, total - start);
+    for (std::size_t pos = 0; pos < len; pos += block_frames) {
+      const std::size_t n = std::min(block_frames, len - pos);
+      pending = pending.subspan(synth.render(buf.data() + pos, n, pending));
+    }
+    sink(std::span<const float>(buf.data(), len));
+  }
+  return total;
 }
 
 }  // namespace gtr::synth

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <span>
 
 #include "commands.h"
 #include "signals.h"
@@ -42,10 +43,21 @@ bool is_video(const std::string& path) {
   return e == ".mp4" || e == ".mkv" || e == ".mov";
 }
 
+// The samples go to the WAV a chunk at a time as they are rendered (synth::render_offline_stream,
+// synth::WavWriter: temporary, then renamed), so the memory a render needs does not grow with the
+// piece's length beyond the performance itself. Returns the number of frames written.
+std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate) {
+  synth::WavWriter wav(path, rate);
+  const std::size_t frames =
+      synth::render_offline_stream(p.performance.events, config, [&](std::span<const float> chunk) { wav.write(chunk); });
+  wav.commit();
+  return frames;
+}
+
 #ifdef GTR_WITH_RENDER
-// The picture of the same performance the samples were rendered from; the audio reaches ffmpeg
-// through a temporary WAV beside the output.
-void write_video(const RenderOptions& o, const Pipeline& p, const std::vector<float>& samples) {
+// The picture of the same performance the samples are rendered from; for a video file the audio
+// reaches ffmpeg through a temporary WAV beside the output, streamed like a WAV output.
+void write_video(const RenderOptions& o, const Pipeline& p, const synth::SynthConfig& config) {
   render::VideoOptions v;
   if (std::sscanf(o.resolution.c_str(), "%dx%d", &v.width, &v.height) != 2)
     throw InputError("--resolution: expected WxH such as 1280x720, got '" + o.resolution + "'");
@@ -54,14 +66,14 @@ void write_video(const RenderOptions& o, const Pipeline& p, const std::vector<fl
   v.camera = *cam;
   v.fps = o.fps;
   v.frames_dir = o.frames_dir;
-  v.duration_s = static_cast<double>(samples.size()) / o.rate;
+  v.duration_s = static_cast<double>(synth::offline_frames(p.performance.events, config)) / o.rate;
   std::string wav;
   if (is_video(o.output)) {
     v.output_path = o.output;
     wav = temporary_name_for(o.output) + ".wav";
     register_temporary(wav);
     try {
-      synth::write_wav(wav, samples, o.rate);
+      stream_wav(wav, p, config, o.rate);
     } catch (const std::exception& e) {  // a full disk: the user knows the video's name, not ours
       std::remove(wav.c_str()), unregister_temporary(wav);
       throw InputError(o.output + ": not written: its audio track could not be written (" + e.what() + ")");
@@ -94,18 +106,17 @@ void run_render(const RenderOptions& o) {
   const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
-  const auto samples = synth::render_offline(p->performance.events, config);
   if (is_video(o.output) || !o.frames_dir.empty()) {
 #ifdef GTR_WITH_RENDER
-    write_video(o, *p, samples);
+    write_video(o, *p, config);
     if (is_video(o.output) || o.output.empty()) return;
 #else
     throw InputError("render: video and --frames need a build with GTR_WITH_RENDER=ON");
 #endif
   }
-  synth::write_wav(o.output, samples, o.rate);
+  const std::size_t frames = stream_wav(o.output, *p, config, o.rate);
   std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, "
-            << static_cast<double>(samples.size()) / o.rate << " s at " << o.rate << " Hz)\n";
+            << static_cast<double>(frames) / o.rate << " s at " << o.rate << " Hz)\n";
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ struct ChildResult {
   int term_signal = 0;
   std::string out, err;
   bool timed_out = false;
+  long peak_rss_kb = 0;  // the child's ru_maxrss (wait4)
   int lines_of_err() const {
     int n = 0;
     for (char c : err) n += c == '\n';
@@ -111,8 +112,12 @@ inline ChildResult run_guitarist(const std::vector<std::string>& args, const Chi
   bool signalled = false;
   int status = 0;
   for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
+    rusage ru{};
+    const pid_t w = ::wait4(pid, &status, WNOHANG, &ru);
+    if (w == pid) {
+      r.peak_rss_kb = ru.ru_maxrss;
+      break;
+    }
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (t > o.timeout_s) {
       ::kill(-pid, SIGKILL);

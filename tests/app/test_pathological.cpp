@@ -124,3 +124,25 @@ TEST(Pathological, OnePitchSixTimesAtOnceIsPlayedOnce) {
   EXPECT_TRUE(contains(o.tab.err, "5 notes doubled the same pitch at the same time (first E4 at 0.000 s)")) << o.tab.err;
   EXPECT_TRUE(contains(o.render.err, "1 notes: 1 hit")) << o.render.err;
 }
+
+// `render` streams its samples to the WAV: a piece 40 times longer (the same two notes, further
+// apart) needs no more memory. Rendered in memory, the 40-minute one at 8 kHz would hold 77 MB of
+// float samples (19.2 M frames) on top of the 1-minute one's.
+TEST(Pathological, RenderMemoryDoesNotGrowWithTheLength) {
+  const fs::path dir = fresh_dir("patho_long");
+  auto peak_mb = [&](int minutes) {
+    const fs::path mid = dir / ("m" + std::to_string(minutes) + ".mid");
+    const auto end = static_cast<std::uint32_t>(minutes * 120 * 480);  // 120 bpm
+    write_bytes(mid, smf_bytes({note_on(0, 45), note_off(480, 45), note_on(end, 64), note_off(end + 480, 64)}));
+    const fs::path wav = dir / "x.wav";
+    const ChildResult r = run_guitarist({"render", mid.string(), "-o", wav.string(), "--rate", "8000", "--performance", "ideal"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::error_code ec;
+    EXPECT_NEAR(static_cast<double>(fs::file_size(wav, ec) - 44) / (2 * 8000.0), minutes * 60.0 + 2.0, 2.0);
+    fs::remove(wav, ec);
+    return static_cast<double>(r.peak_rss_kb) / 1024.0;
+  };
+  const double short_mb = peak_mb(1), long_mb = peak_mb(40);
+  EXPECT_LT(long_mb - short_mb, 20.0) << "peak " << short_mb << " MB for 1 min, " << long_mb << " MB for 40 min";
+  fs::remove_all(dir);
+}

@@ -1,12 +1,13 @@
 // A private JACK server on the dummy driver for one test (no sound card needed). Each instance
 // gets its own server name, exported as JACK_DEFAULT_SERVER so clients in this process and its
-// children find it; the destructor stops it, also when the test fails.
+// children find it; the destructor stops it, also when the test fails, and a test process that
+// dies without its destructor takes the server with it (parent-death signal, see spawn_server).
 #pragma once
 
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,8 +17,6 @@
 #include <cstdlib>
 #include <string>
 #include <thread>
-
-extern char** environ;
 
 namespace gtr::test {
 
@@ -48,7 +47,7 @@ class JackServer {
   const std::string& name() const { return name_; }
   void stop() {
     if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
+    ::kill(-pid_, SIGTERM);
     for (int i = 0; i < 50; ++i) {
       if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
         pid_ = -1;
@@ -56,7 +55,7 @@ class JackServer {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    ::kill(pid_, SIGKILL);
+    ::kill(-pid_, SIGKILL);
     ::waitpid(pid_, nullptr, 0);
     pid_ = -1;
   }
@@ -76,12 +75,7 @@ class JackServer {
     // --sync: the server waits for every client each cycle, so a client that is late on a loaded
     // machine delays the cycle instead of having its MIDI and audio for that cycle dropped.
     const char* argv[] = {"jackd", "--no-realtime", "--sync", "-n", name_.c_str(), "-d", "dummy", "-r", r.c_str(), "-p", p.c_str(), nullptr};
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    ok_ = posix_spawnp(&pid_, "jackd", &fa, nullptr, const_cast<char**>(argv), environ) == 0;
-    posix_spawn_file_actions_destroy(&fa);
+    ok_ = spawn_server(argv);
     if (!ok_) return;
     // jack_wait -w blocks until the server answers (or times out).
     const std::string wait = "jack_wait -s " + name_ + " -w -t 10 >/dev/null 2>&1";
@@ -90,6 +84,29 @@ class JackServer {
       pid_ = -1;
       ok_ = false;
     }
+  }
+  // fork + exec rather than posix_spawn, for what the child must set up before exec: its own process
+  // group (a ^C or ctest's kill of the test's group does not reach it directly; stop() signals the
+  // whole group) and a parent-death signal, so that a test that dies without running the destructor
+  // (a sanitizer's halt_on_error, a crash, SIGKILL on a timeout) does not leave a jackd running.
+  // PR_SET_PDEATHSIG fires when the *thread* that forked exits: construct JackServer on the test's
+  // own thread (every test does). Only async-signal-safe calls between fork and exec.
+  bool spawn_server(const char* const* argv) {
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) return false;
+    if (pid == 0) {
+      ::setpgid(0, 0);
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (null >= 0) ::dup2(null, 1), ::dup2(null, 2);
+      ::execvp(argv[0], const_cast<char* const*>(argv));
+      ::_exit(127);
+    }
+    ::setpgid(pid, pid);  // also from here, so stop() finds the group whoever runs first
+    pid_ = pid;
+    return true;
   }
   // "gtrtest_" and a hash of the checkout this test binary was built in (the path of
   // /proc/self/exe up to its "/build"), so that each worktree has its own server name.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <span>
+#include <stdexcept>
 #include <string>
 
 #include "gtr/synth/guitar_synth.h"
@@ -314,6 +316,53 @@ TEST(GuitarSynth, DeterministicWhateverTheBlockSize) {
   EXPECT_EQ(a, synth::render_offline(events, config, 1.5, 5000));
   config.seed = 42;
   EXPECT_NE(a, synth::render_offline(events, config, 1.5, 256));
+}
+
+// render_offline_stream hands over the very samples render_offline returns, whatever the block size
+// (smaller than, dividing, not dividing, larger than a chunk) and however the piece ends in a chunk.
+TEST(GuitarSynth, StreamedRenderIsTheInMemoryRenderBitForBit) {
+  synth::SynthConfig config;
+  std::vector<SoundEvent> events{pluck(0.0, 1, 64), pluck(0.1, 6, 40), {0.5, 1, 64, 0.0f, SoundKind::kDamp},
+                                 {0.61, 3, 57, 0.7f, SoundKind::kMute}, pluck(0.7, 6, 45, 1.0f), pluck(1.2, 2, 59)};
+  for (double tail : {1.5, 0.0}) {
+    for (std::size_t block : {std::size_t{256}, std::size_t{1}, std::size_t{97}, std::size_t{5000}, std::size_t{40000}}) {
+      SCOPED_TRACE("tail " + std::to_string(tail) + " block " + std::to_string(block));
+      const auto whole = synth::render_offline(events, config, tail, block);
+      std::vector<float> streamed;
+      std::size_t chunks = 0, largest = 0;
+      const std::size_t frames = synth::render_offline_stream(
+          events, config,
+          [&](std::span<const float> c) {
+            ++chunks;
+            largest = std::max(largest, c.size());
+            streamed.insert(streamed.end(), c.begin(), c.end());
+          },
+          tail, block);
+      EXPECT_EQ(frames, whole.size());
+      EXPECT_EQ(frames, synth::offline_frames(events, config, tail));
+      EXPECT_EQ(streamed, whole);
+      // Bounded chunks: a whole number of blocks near kOfflineChunkFrames, never the whole piece.
+      EXPECT_LE(largest, std::max(block, synth::kOfflineChunkFrames));
+      EXPECT_GT(chunks, 1u);
+    }
+  }
+}
+
+TEST(GuitarSynth, AStreamedRenderStopsAtTheSinksException) {
+  std::vector<SoundEvent> events{pluck(0.0, 1, 64), pluck(2.0, 6, 40)};
+  int calls = 0;
+  EXPECT_THROW(synth::render_offline_stream(events, synth::SynthConfig{},
+                                            [&](std::span<const float>) {
+                                              if (++calls == 3) throw std::runtime_error("disk full");
+                                            }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 3);
+}
+
+TEST(GuitarSynth, NothingToRenderStreamsNothing) {
+  int calls = 0;
+  EXPECT_EQ(synth::render_offline_stream({}, synth::SynthConfig{}, [&](std::span<const float>) { ++calls; }, 0.0), 0u);
+  EXPECT_EQ(calls, 0);
 }
 
 TEST(GuitarSynth, OptionNames) {

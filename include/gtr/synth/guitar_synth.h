@@ -37,6 +37,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -159,5 +160,19 @@ class GuitarSynth {
 // through GuitarSynth::render in blocks of `block_frames`.
 std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config,
                                   double tail_s = 2.0, std::size_t block_frames = 256);
+
+// The same samples as render_offline (bit for bit, for the same tail and block size), handed to
+// `sink` a chunk at a time (in order; kOfflineChunkFrames rounded to whole blocks, the last one shorter)
+// instead of returned whole,
+// so the memory used does not grow with the length of the piece: `guitarist render` streams them
+// to the WAV file. There is no look-ahead to give up: the output stage (body, gain, soft limiter)
+// works sample by sample, nothing normalises over the whole piece. Returns the number of frames
+// handed over (offline_frames). An exception thrown by `sink` ends the render and propagates.
+inline constexpr std::size_t kOfflineChunkFrames = 1 << 14;
+std::size_t render_offline_stream(const std::vector<SoundEvent>& events, const SynthConfig& config,
+                                  const std::function<void(std::span<const float>)>& sink, double tail_s = 2.0,
+                                  std::size_t block_frames = 256);
+// How many frames render_offline gives for these events and tail (the length of the piece).
+std::size_t offline_frames(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s = 2.0);
 
 }  // namespace gtr::synth
