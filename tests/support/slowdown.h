@@ -7,12 +7,15 @@
 
 #include <cstdlib>
 
-#if defined(__has_feature)
-#if __has_feature(thread_sanitizer) && !defined(__SANITIZE_THREAD__)
-#define __SANITIZE_THREAD__ 1
-#endif
-#if __has_feature(address_sanitizer) && !defined(__SANITIZE_ADDRESS__)
-#define __SANITIZE_ADDRESS__ 1
+#if defined(__SANITIZE_THREAD__)  // GCC
+#define GTR_TEST_TSAN 1
+#elif defined(__SANITIZE_ADDRESS__)
+#define GTR_TEST_ASAN 1
+#elif defined(__has_feature)  // clang
+#if __has_feature(thread_sanitizer)
+#define GTR_TEST_TSAN 1
+#elif __has_feature(address_sanitizer)
+#define GTR_TEST_ASAN 1
 #endif
 #endif
 
@@ -23,9 +26,9 @@ inline double timing_slowdown() {
     const double v = std::atof(e);
     if (v >= 1.0) return v;
   }
-#if defined(__SANITIZE_THREAD__)
+#if defined(GTR_TEST_TSAN)
   return 5.0;  // TSan: 5-15x CPU, but these tests mostly wait on JACK's clock
-#elif defined(__SANITIZE_ADDRESS__)
+#elif defined(GTR_TEST_ASAN)
   return 3.0;  // ASan + UBSan at -O1: ~2-3x
 #else
   return 1.0;
