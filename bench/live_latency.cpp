@@ -10,7 +10,7 @@
 //
 // Flood: 5,000 MIDI events a second (note-on/note-off pairs over the guitar's range, spread over
 // each cycle) for 10 s: xruns seen by the JACK server's clients during the flood against the same
-// time idle, the command's resident memory before and after, and its own count of MIDI messages
+// time idle and against FluidSynth idle and flooded the same way, the command's resident memory before and after, and its own count of MIDI messages
 // received and dropped against the count sent.
 //
 //   live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth] [--realtime]
@@ -321,6 +321,13 @@ int main(int argc, char** argv) {
   std::printf("MIDI note-on to first sample above %.0f dBFS, dummy JACK driver at 48 kHz (%s), %d notes each, offsets uniform over the period\n",
               20.0 * std::log10(kLoud), realtime ? "jackd -R, SCHED_FIFO 70" : "jackd --no-realtime", notes);
   std::printf("%-11s %6s  %5s  %4s   %7s  %7s  %7s  %7s\n", "system", "period", "notes", "lost", "median", "p99", "min", "max");
+  // FluidSynth as a JACK client with its own MIDI input, the peer (its shell on a port of its own).
+  auto start_fluidsynth = [&](int tag) {
+    const std::string shell_port = std::to_string(20000 + (::getpid() + tag) % 20000);
+    return gtr::test::Child({"/usr/bin/fluidsynth", "-a", "jack", "-m", "jack", "-i", "-s", "-R", "0", "-C", "0", "-r", "48000",
+                             "-o", "shell.port=" + shell_port, sf2},
+                            log_dir + "/live_latency_fluidsynth.txt");
+  };
   for (unsigned period : periods) {
     BenchJack jack(static_cast<int>(period), realtime);
     if (!jack.ok()) {
@@ -350,10 +357,7 @@ int main(int argc, char** argv) {
       if (std::regex_search(err, m, std::regex(R"(live: (\d+ notes: [^;]*);)"))) std::printf("            (guitarist: %s)\n", m[1].str().c_str());
     }
     if (fluid) {
-      const std::string shell_port = std::to_string(20000 + (::getpid() + static_cast<int>(period)) % 20000);
-      gtr::test::Child fs({"/usr/bin/fluidsynth", "-a", "jack", "-m", "jack", "-i", "-s", "-R", "0", "-C", "0", "-r", "48000",
-                           "-o", "shell.port=" + shell_port, sf2},
-                          log_dir + "/live_latency_fluidsynth.txt");
+      gtr::test::Child fs = start_fluidsynth(static_cast<int>(period));
       std::string midi_in, audio_out;
       if (!wait_ports(probe.client(), "fluidsynth", midi_in, audio_out) || !probe.connect(midi_in, audio_out)) {
         std::fprintf(stderr, "live_latency: fluidsynth did not come up: %s\n", fs.stderr_text().c_str());
@@ -377,6 +381,26 @@ int main(int argc, char** argv) {
     const long xb = probe.xruns();
     std::this_thread::sleep_for(std::chrono::duration<double>(flood_s));
     const long base_xruns = probe.xruns() - xb;
+    // The peer: FluidSynth idle, then flooded the same way (does any client cost the server xruns?).
+    long fluid_idle_xruns = -1, fluid_flood_xruns = -1;
+    if (fluid) {
+      gtr::test::Child fs = start_fluidsynth(1);
+      std::string f_in, f_out;
+      if (wait_ports(probe.client(), "fluidsynth", f_in, f_out) && probe.connect(f_in, f_out)) {
+        std::this_thread::sleep_for(1s);
+        const long f0 = probe.xruns();
+        std::this_thread::sleep_for(std::chrono::duration<double>(flood_s));
+        fluid_idle_xruns = probe.xruns() - f0;
+        const long f1 = probe.xruns();
+        probe.flood(flood_rate, flood_s);
+        fluid_flood_xruns = probe.xruns() - f1;
+        probe.disconnect_all();
+      }
+      fs.signal(SIGTERM);
+      int fs_status = 0;
+      fs.wait(5000ms, fs_status);
+      std::this_thread::sleep_for(500ms);
+    }
     const std::string log = log_dir + "/live_latency_flood.txt";
     gtr::test::Child live({gtr::test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window",
                            "--buffer", "64"},
@@ -408,6 +432,9 @@ int main(int argc, char** argv) {
                 late, dropped_events);
     std::printf("  xruns: %ld during the flood; %ld in the same time with guitarist live idle, %ld with no guitarist at all\n",
                 flood_xruns, idle_xruns, base_xruns);
+    if (fluid)
+      std::printf("  peer, fluidsynth: %ld xruns during the same flood, %ld in the same time idle\n", fluid_flood_xruns,
+                  fluid_idle_xruns);
     std::printf("  guitarist RSS: %ld kB before, %ld kB after (%+ld kB)\n", rss0, rss1, rss1 - rss0);
     std::printf("  exit status %d\n", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   }
