@@ -170,14 +170,7 @@ struct Ledger {
     counts.missed += n.status == perform::NoteStatus::kMissed;
     counts.late += n.status == perform::NoteStatus::kLate;
     if (!keep) return;
-    Note note;
-    note.onset_s = n.asked_s;
-    note.pitch = n.pitch;
-    note.velocity = n.velocity;
-    note.string = n.fingering.string;
-    note.fret = n.fingering.fret;
-    note.finger = n.fingering.finger;
-    score.notes.push_back(note);
+    score.notes.push_back(perform::score_note(n, n.asked_s));
     plan.notes.push_back(n.fingering);
     perform::NoteOutcome o;
     o.status = n.status;

@@ -27,15 +27,7 @@ void LiveView::add(const LiveViewItem& item) {
   if (item.is_note) {
     const perform::LiveNote& n = item.note;
     if (n.status == perform::NoteStatus::kMissed || n.fingering.fret < 0) return;
-    Note note;
-    note.onset_s = n.sounded_s;
-    note.duration_s = kHeld_s;
-    note.pitch = n.pitch;
-    note.velocity = n.velocity;
-    note.string = n.fingering.string;
-    note.fret = n.fingering.fret;
-    note.finger = n.fingering.finger;
-    score_.notes.push_back(note);
+    score_.notes.push_back(perform::score_note(n, n.sounded_s, kHeld_s));
     plan_.notes.push_back(n.fingering);
     outcomes_.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
     open_.push_back(true);

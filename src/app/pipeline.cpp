@@ -56,21 +56,16 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
 
 perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
                                  const ik::Anthropometry& body, const std::string& source) {
-  perform::Rehearsal r;
   fingering::Plan plan = make_plan(score, board, fingering);
+  // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = plan.method == "window" || plan.method == "global";
-  if (rounds > 0 && rehearsable) {
-    r = perform::rehearse(score, board, plan.method, make_handrix_options(fingering), rounds, body);
-    if (r.rounds_played > 1)
-      std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << score.notes.size()
-                << " notes; " << r.rounds_played - 1 << " more take" << (r.rounds_played > 2 ? "s" : "") << ", kept "
-                << (r.kept_round == 0 ? std::string("the first") : "take " + std::to_string(r.kept_round + 1)) << " ("
-                << r.performance.summary.hits << " hit)\n";
-  } else {
-    r.plan = std::move(plan);
-    r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
-    r.performance = perform::perform(score, r.plan, *r.motion, board);
-  }
+  perform::Rehearsal r =
+      perform::rehearse(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0, body);
+  if (r.rounds_played > 1)
+    std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << score.notes.size()
+              << " notes; " << r.rounds_played - 1 << " more take" << (r.rounds_played > 2 ? "s" : "") << ", kept "
+              << (r.kept_round == 0 ? std::string("the first") : "take " + std::to_string(r.kept_round + 1)) << " ("
+              << r.performance.summary.hits << " hit)\n";
   print_warnings(source, r.plan.warnings);
   return r;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
+#include <tuple>
 
 #include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
@@ -69,35 +71,33 @@ std::optional<fingering::Plan> merge_passages(const Score& score, const fingerin
 
 }  // namespace
 
-Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method, fingering::HandrixOptions options,
+Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
                    int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options) {
+  const std::string method = first.method;
   if (rounds < 0 || rounds > 16) throw InputError("--rehearse: " + std::to_string(rounds) + " rounds (0..16)");
   if (rounds > 0 && method != "window" && method != "global")
-    throw InputError("--rehearse: the " + std::string(method) + " fingering takes no rehearsal (window or global do)");
-  Rehearsal best;
-  best.plan = fingering::plan_by_name(method, score, board, options);
-  best.motion = std::make_unique<ik::Motion>(score, best.plan, board, body);
-  best.performance = perform(score, best.plan, *best.motion, board, perform_options);
+    throw InputError("--rehearse: the " + method + " fingering takes no rehearsal (window or global do)");
+  int round = 0;
+  auto play = [&](fingering::Plan plan) {
+    Rehearsal r;
+    r.plan = std::move(plan);
+    r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
+    r.performance = perform(score, r.plan, *r.motion, board, perform_options);
+    r.kept_round = round;
+    return r;
+  };
+  Rehearsal best = play(std::move(first));
   best.first_hits = best.performance.summary.hits;
   std::vector<fingering::AvoidedFingering> failed = failed_fingerings(best.plan, best.performance);
-  auto known = [&](const fingering::AvoidedFingering& a) {
-    return std::any_of(options.avoid.begin(), options.avoid.end(), [&](const fingering::AvoidedFingering& b) {
-      return a.note == b.note && a.string == b.string && a.fret == b.fret && a.finger == b.finger;
-    });
-  };
-  for (int round = 1; round <= rounds; ++round) {
+  // What was already avoided, by (note, string, fret, finger): a sorted set, not a scan per miss.
+  auto key = [](const fingering::AvoidedFingering& a) { return std::tuple(a.note, a.string, a.fret, a.finger); };
+  std::set<decltype(key(failed.front()))> known;
+  for (const fingering::AvoidedFingering& a : options.avoid) known.insert(key(a));
+  for (round = 1; round <= rounds; ++round) {
     std::size_t added = 0;
     for (const fingering::AvoidedFingering& a : failed)
-      if (!known(a)) options.avoid.push_back(a), ++added;
+      if (known.insert(key(a)).second) options.avoid.push_back(a), ++added;
     if (added == 0) break;  // nothing new to try: another round would play the same plan
-    auto play = [&](fingering::Plan plan) {
-      Rehearsal r;
-      r.plan = std::move(plan);
-      r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
-      r.performance = perform(score, r.plan, *r.motion, board, perform_options);
-      r.kept_round = round;
-      return r;
-    };
     Rehearsal next = play(fingering::plan_by_name(method, score, board, options));
     best.rounds_played = round + 1;
     failed = failed_fingerings(next.plan, next.performance);
@@ -114,6 +114,12 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view 
     }
   }
   return best;
+}
+
+Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method, fingering::HandrixOptions options,
+                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options) {
+  fingering::Plan first = fingering::plan_by_name(method, score, board, options);
+  return rehearse(score, board, std::move(first), std::move(options), rounds, body, perform_options);
 }
 
 }  // namespace gtr::perform

@@ -82,6 +82,20 @@ struct LiveNote {
   double fingertip_error_mm = 0.0;       // along the neck, from the fret it sounded to the fret asked
 };
 
+// The note as a Score note with its planned string, fret and finger, starting at `onset_s` (the
+// report counts from when it was asked, the window from when it sounded).
+inline Note score_note(const LiveNote& n, double onset_s, double duration_s = 0.0) {
+  Note note;
+  note.onset_s = onset_s;
+  note.duration_s = duration_s;
+  note.pitch = n.pitch;
+  note.velocity = n.velocity;
+  note.string = n.fingering.string;
+  note.fret = n.fingering.fret;
+  note.finger = n.fingering.finger;
+  return note;
+}
+
 class LiveHands {
  public:
   explicit LiveHands(const Fretboard& board, const LiveHandsOptions& options = {});

@@ -40,5 +40,9 @@ std::vector<fingering::AvoidedFingering> failed_fingerings(const fingering::Plan
 Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method,
                    fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body = {},
                    const PerformOptions& perform_options = {});
+// The same from a plan already made (its `method` is the one re-planned with); rounds = 0 plays it
+// as it is, whatever its method.
+Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
+                   int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {});
 
 }  // namespace gtr::perform
