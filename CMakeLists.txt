@@ -44,6 +44,8 @@ find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 if(GTR_WITH_AUDIO)
   pkg_check_modules(RTAUDIO REQUIRED IMPORTED_TARGET rtaudio)
+  # libjack, when there is one, for the JACK server's shutdown notice (synth/realtime_output.cpp).
+  pkg_check_modules(JACK IMPORTED_TARGET jack)
 endif()
 if(GTR_WITH_LIVE_MIDI)
   pkg_check_modules(RTMIDI REQUIRED IMPORTED_TARGET rtmidi)

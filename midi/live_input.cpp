@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "gtr/core/error.h"
+#include "gtr/core/uncancellable.h"
 
 namespace gtr::midi {
 
@@ -49,9 +50,13 @@ LiveMidiInput::LiveMidiInput(MidiApi api, const std::string& client_name, std::s
 }
 
 LiveMidiInput::~LiveMidiInput() {
+  // RtMidi's cancelCallback() and closePort() only set flags its input thread may be past already
+  // (JACK's process thread can still be inside on_message, pushing into queue_). Destroying the
+  // RtMidiIn closes its client, which stops and joins that thread: only then may queue_ go. Found by
+  // ThreadSanitizer (the queue's delete[] racing a push at `live` shutdown).
   if (impl_ && impl_->in) {
     impl_->in->cancelCallback();
-    impl_->in->closePort();
+    impl_->in.reset();
   }
 }
 
@@ -98,17 +103,21 @@ std::string LiveMidiInput::last_error() const {
 }
 
 void LiveMidiInput::on_message(double, std::vector<unsigned char>* message, void* user) {
-  // RtMidi's thread: copy into a plain struct at once; no allocation, no locks.
+  // RtMidi's thread (over JACK, JACK's process thread, which JACK cancels asynchronously when the
+  // client closes: never in the middle of a push). Copy into a plain struct at once; no allocation,
+  // no locks.
   auto* self = static_cast<LiveMidiInput*>(user);
   if (!message || message->empty()) return;
-  LiveMidiMessage m;
-  m.arrival_s = monotonic_s();
-  m.size = static_cast<std::uint8_t>(message->size() > 3 ? 3 : message->size());
-  m.status = (*message)[0];
-  if (m.size > 1) m.data1 = (*message)[1];
-  if (m.size > 2) m.data2 = (*message)[2];
-  self->received_.fetch_add(1, std::memory_order_relaxed);
-  if (!self->queue_.push(m)) self->dropped_.fetch_add(1, std::memory_order_relaxed);
+  run_uncancellable([&]() noexcept {
+    LiveMidiMessage m;
+    m.arrival_s = monotonic_s();
+    m.size = static_cast<std::uint8_t>(message->size() > 3 ? 3 : message->size());
+    m.status = (*message)[0];
+    if (m.size > 1) m.data1 = (*message)[1];
+    if (m.size > 2) m.data2 = (*message)[2];
+    self->received_.fetch_add(1, std::memory_order_relaxed);
+    if (!self->queue_.push(m)) self->dropped_.fetch_add(1, std::memory_order_relaxed);
+  });
 }
 
 }  // namespace gtr::midi

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <span>
 
+#include "gtr/core/uncancellable.h"
+
 namespace gtr::synth {
 
 StreamEngine::StreamEngine(SynthConfig config, StreamOptions options)
@@ -52,10 +54,11 @@ void StreamEngine::render_interleaved(float* out, std::size_t frames) noexcept {
 }
 
 int rtaudio_render_callback(void* output, void* /*input*/, unsigned int frames, double /*stream_time_s*/,
-                            unsigned int /*status*/, void* user_data) noexcept {
+                            unsigned int /*status*/, void* user_data) {
   // An underflow (status) is the device's business; the synth keeps its own clock.
   auto* engine = static_cast<StreamEngine*>(user_data);
-  engine->render_interleaved(static_cast<float*>(output), frames);
+  // JACK cancels this thread asynchronously when the stream stops: never inside the render.
+  run_uncancellable([&]() noexcept { engine->render_interleaved(static_cast<float*>(output), frames); });
   return 0;
 }
 

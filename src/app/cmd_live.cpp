@@ -261,18 +261,14 @@ void perform_loop(Session& s, const std::atomic<bool>& quit, LiveViewQueue* view
     }
   };
 
-  double last_clock_s = out.time_s(), last_progress_steady = steady_s();
+  StreamWatch watch(out);
   // The clock pair of the previous pass (wall, stream), for the messages' stream times.
   double prev_wall = steady_s(), prev_now = out.time_s();
   auto last_status = std::chrono::steady_clock::now();
   while (!stop_requested() && !quit.load(std::memory_order_relaxed)) {
     const double wall = steady_s();
     const double now = out.time_s();
-    // The audio clock stands still only when the stream is gone (JACK server killed, device lost).
-    if (now != last_clock_s) {
-      last_clock_s = now;
-      last_progress_steady = wall;
-    } else if (wall - last_progress_steady > std::max(1.0, 50 * s.buffer_s)) {
+    if (watch.lost()) {
       s.audio_lost = true;
       break;
     }
@@ -587,8 +583,7 @@ void run_live(const LiveOptions& o) {
   if (recorder)
     std::cerr << "guitarist: live: recorded " << static_cast<double>(recorder->frames()) / rate << " s to " << o.record << '\n';
   if (session.audio_lost)
-    throw std::runtime_error("the audio stream stopped (" + out->api_name() +
-                             (o.audio_api == "jack" ? ": the JACK server is gone" : ": the device is gone") + ")" +
+    throw std::runtime_error(StreamWatch::message(*out) +
                              (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
 }
 

@@ -2,6 +2,7 @@
 
 #ifdef GTR_WITH_AUDIO
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -31,6 +32,29 @@ void finish_stream(synth::RealtimeOutput& out, double damp_at_s, double tail_s,
   } catch (const std::exception& e) {
     std::cerr << "guitarist: warning: " << e.what() << '\n';
   }
+}
+
+StreamWatch::StreamWatch(const synth::RealtimeOutput& out)
+    : out_(out),
+      still_s_(std::max(1.0, 25.0 * out.latency_s())),  // 50 buffers: latency_s() is two
+      last_clock_s_(out.time_s()),
+      last_progress_(std::chrono::steady_clock::now()) {}
+
+bool StreamWatch::lost() {
+  if (out_.server_gone()) return true;
+  const double now = out_.time_s();
+  const auto wall = std::chrono::steady_clock::now();
+  if (now != last_clock_s_) {
+    last_clock_s_ = now;
+    last_progress_ = wall;
+    return false;
+  }
+  return std::chrono::duration<double>(wall - last_progress_).count() > still_s_;
+}
+
+std::string StreamWatch::message(const synth::RealtimeOutput& out) {
+  return "the audio stream stopped (" + out.api_name() +
+         (out.server_gone() ? ": the JACK server is gone)" : ": its clock stood still, the device is gone)");
 }
 
 }  // namespace gtr::app

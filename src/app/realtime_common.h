@@ -4,6 +4,7 @@
 
 #ifdef GTR_WITH_AUDIO
 
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -23,6 +24,24 @@ void set_output_device(const std::string& device, synth::AudioOutputOptions& opt
 // to stop is reported as a warning on stderr, not thrown: the performance itself is over.
 void finish_stream(synth::RealtimeOutput& out, double damp_at_s, double tail_s,
                    const std::function<void(const SoundEvent&)>& on_pushed = {}, double max_wait_s = 1.0);
+
+// Whether the stream is gone, asked once per pass of a real-time loop: JACK said its server shut
+// the client down (at once), or the stream clock stood still for 50 buffers and at least 1 s of
+// wall time (a device that vanished, any API; the clock moves whenever the stream runs, paused or
+// not). A lost stream is not finished: it can play no tail (finish_stream would wait on a dead clock).
+class StreamWatch {
+ public:
+  explicit StreamWatch(const synth::RealtimeOutput& out);
+  bool lost();
+  // Why `out` was lost: "the audio stream stopped (jack: the JACK server is gone)" and the like.
+  static std::string message(const synth::RealtimeOutput& out);
+
+ private:
+  const synth::RealtimeOutput& out_;
+  double still_s_;
+  double last_clock_s_;
+  std::chrono::steady_clock::time_point last_progress_;
+};
 
 }  // namespace gtr::app
 

@@ -7,6 +7,9 @@ if(JACK_FOUND)
                      DEPS gtr::perform gtr::fingering gtr::synth PkgConfig::RTMIDI PkgConfig::JACK nlohmann_json::nlohmann_json
                      LOCK jack)
   add_dependencies(test_live guitarist)
+  if(GTR_WITH_RENDER)  # the window test needs a guitarist built with the renderer
+    target_compile_definitions(test_live PRIVATE GTR_WITH_RENDER)
+  endif()
 else()
   message(STATUS "libjack (libjack-jackd2-dev) not found: the live tests are skipped")
 endif()

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -114,6 +115,18 @@ class JackRecorder {
     return false;
   }
   std::size_t frames() const { return count_.load(std::memory_order_acquire); }
+  // Waits until the recording holds `frame` frames (JACK's clock, not ours: a slow or sanitized
+  // client or server runs behind the wall clock). Samples below frames() are written once and
+  // published by the acquire load, so reading them races nothing. False after `limit`.
+  bool wait_for(std::size_t frame, std::chrono::milliseconds limit = std::chrono::milliseconds(20000)) const {
+    const std::size_t want = std::min(frame, buffer_.size());
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (frames() < want) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
   // frames() when connect_from() succeeded: what came before is silence from before the source
   // was connected (this client starts counting when it activates, not when it is connected).
   std::size_t connected_at() const { return connected_at_; }

@@ -13,6 +13,7 @@
 #include "gtr/synth/wav_file.h"
 #include "jack_server.h"
 #include "live_rig.h"
+#include "never_destroyed.h"
 
 using namespace gtr;
 using namespace std::chrono_literals;
@@ -42,19 +43,26 @@ struct Played {
   std::size_t frame;  // recorder frame count when the note-on was sent
 };
 
-// Plays `melody` (each note `step` long, released a little before the next), returning when each
-// note-on went out on the recorder's clock.
+// Plays `melody` (each note `step` long, released 40 ms before the next), returning when each
+// note-on went out on the recorder's clock. Paced by JACK's clock, not the wall clock: a --sync
+// server waits for its slowest client, so on a loaded machine or under a sanitizer its frames can
+// fall far behind (seen under TSan: two notes sent 250 ms apart came 40 ms apart in the audio).
 std::vector<Played> play(RtMidiOut& keyboard, const test::JackRecorder& rec, const std::vector<int>& melody,
                          std::chrono::milliseconds step = 250ms) {
   std::vector<Played> sent;
+  const auto frames_in = [&](std::chrono::milliseconds t) {
+    return static_cast<std::size_t>(static_cast<double>(t.count()) * 1e-3 * rec.rate());
+  };
   for (int p : melody) {
     std::vector<unsigned char> on{0x90, static_cast<unsigned char>(p), 96};
     sent.push_back({p, rec.frames()});
     keyboard.sendMessage(&on);
     std::this_thread::sleep_for(step - 40ms);
+    rec.wait_for(sent.back().frame + frames_in(step - 40ms));
     std::vector<unsigned char> off{0x80, static_cast<unsigned char>(p), 0};
     keyboard.sendMessage(&off);
     std::this_thread::sleep_for(40ms);
+    rec.wait_for(sent.back().frame + frames_in(step));
   }
   return sent;
 }
@@ -72,6 +80,8 @@ std::size_t note_onset(const std::vector<float>& x, std::size_t frame, std::size
 // With `find_onset` false, 25..110 ms after `frame` itself.
 double heard_midi(const test::JackRecorder& rec, std::size_t frame, double* level = nullptr, bool find_onset = true) {
   const std::vector<float>& x = rec.samples();
+  // Everything read below (the onset search, the window, YIN's lags) lies within 0.4 s of `frame`.
+  EXPECT_TRUE(rec.wait_for(frame + static_cast<std::size_t>(0.4 * rec.rate()))) << "the JACK clock stood still";
   const std::size_t from = (find_onset ? note_onset(x, frame, rec.frames()) : frame) + static_cast<std::size_t>(0.025 * rec.rate());
   const std::size_t n = static_cast<std::size_t>(0.085 * rec.rate());
   if (level) *level = test::rms(x, from, n);
@@ -116,7 +126,7 @@ struct LiveRun {
     // JACK client, so the client's process thread can read freed memory (a SIGSEGV in
     // jack_ringbuffer_peek, seen here). The process ends with the test; the server's end ends it.
     keyboard->closePort();
-    (void)keyboard.release();
+    (void)test::never_destroyed(keyboard.release());
     live->signal(SIGINT);
     int status = 0;
     if (!live->wait(10000ms, status)) return -1;
@@ -186,6 +196,9 @@ TEST(LiveCommand, EveryNoteOfAMelodySoundsWithItsPitchAndTheFilesAreWhole) {
 // The sound itself is checked by the tests without a window: a software-GL picture on a loaded
 // machine starves a --no-realtime dummy JACK server, whose clock then says little about latency.
 TEST(LiveCommand, WithADisplayTheWindowOpensAndCtrlCEndsItCleanly) {
+#ifndef GTR_WITH_RENDER
+  GTEST_SKIP() << "guitarist is built without the renderer (GTR_WITH_RENDER=OFF): no window to open";
+#endif
   if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY (run under xvfb-run -a)";
   LiveRun run;
   ASSERT_TRUE(run.start({"--report", run.scratch / "window.json"}, /*window=*/true));
@@ -226,6 +239,7 @@ TEST(LiveCommand, AHandShiftPastMaxDelayIsHeardAsTheWrongNote) {
   EXPECT_NEAR(heard_midi(*run.rec, sent[1].frame + static_cast<std::size_t>(0.050 * 48000), &level, false), wrong, 0.35)
       << "level " << level;
   // Until the deadline the string is quiet (the first note was released and damped), then loud.
+  ASSERT_TRUE(run.rec->wait_for(sent[1].frame + 6000)) << "the JACK clock stood still";
   const double gap = test::rms(run.rec->samples(), sent[1].frame + 720, 1200);  // +15..+40 ms
   const double after = test::rms(run.rec->samples(), sent[1].frame + 3600, 2400);  // +75..+125 ms
   EXPECT_LT(gap, 0.1 * after) << "gap " << gap << ", after " << after;
@@ -263,6 +277,9 @@ TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecordin
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status << "\n" << err;
   EXPECT_NE(err.find("the JACK server is gone"), std::string::npos) << err;
   EXPECT_NE(err.find("recording so far is kept"), std::string::npos) << err;
+  // guitarist's own notice, not RtAudio's: its handler cancels the thread printing its notice (seen:
+  // std::cerr left failed, every message above lost; or the program terminated).
+  EXPECT_EQ(err.find("RtApiJack: the Jack server is shutting down"), std::string::npos) << err;
 
   // The file holds everything the stream played until the server died. Line it up with what the
   // JACK client heard on the first note's first loud sample (the file is the stream's own samples:

@@ -9,6 +9,7 @@
 #include "gtr/core/error.h"
 #include "gtr/midi/live_input.h"
 #include "jack_server.h"
+#include "never_destroyed.h"
 
 using namespace gtr;
 using namespace std::chrono_literals;
@@ -63,7 +64,7 @@ TEST(LiveInput, MessagesFromAnotherJackClientArriveInOrder) {
   // Never destroyed: RtMidi 5.0's ~MidiOutJack frees its ring buffer before it closes its JACK
   // client, so the client's process thread can read freed memory (a SIGSEGV in
   // jack_ringbuffer_peek, seen here about once in 15 runs). The test's process ends right after.
-  RtMidiOut& out = *new RtMidiOut(RtMidi::UNIX_JACK, "sender");
+  RtMidiOut& out = *test::never_destroyed(new RtMidiOut(RtMidi::UNIX_JACK, "sender"));
   const int port = find_port(out, "guitarist");
   ASSERT_GE(port, 0) << "the virtual port is not visible to other JACK clients";
   connect_and_wait(out, static_cast<unsigned>(port), in);
@@ -101,7 +102,7 @@ TEST(LiveInput, AFullQueueCountsDropsAndNeverBlocks) {
   // Never destroyed: RtMidi 5.0's ~MidiOutJack frees its ring buffer before it closes its JACK
   // client, so the client's process thread can read freed memory (a SIGSEGV in
   // jack_ringbuffer_peek, seen here about once in 15 runs). The test's process ends right after.
-  RtMidiOut& out = *new RtMidiOut(RtMidi::UNIX_JACK, "sender");
+  RtMidiOut& out = *test::never_destroyed(new RtMidiOut(RtMidi::UNIX_JACK, "sender"));
   const int port = find_port(out, "guitarist");
   ASSERT_GE(port, 0);
   connect_and_wait(out, static_cast<unsigned>(port), in);

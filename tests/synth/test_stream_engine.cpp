@@ -321,3 +321,49 @@ TEST(StreamEngine, LateEventsAreAppliedAtTheNextBlockAndCounted) {
   for (float v : buf) peak = std::max(peak, std::fabs(v));
   EXPECT_GT(peak, 0.01f);
 }
+
+// JACK2 runs a client's process thread with asynchronous cancellation and pthread_cancel()s it
+// when the client is deactivated or closed, wherever it is (RtAudio's stop; RtAudio's own close when
+// the JACK server dies). A cancel landing inside the noexcept render ended the program with
+// std::terminate. Here a thread set up like JACK's renders block after block and is cancelled at a
+// different moment each time: every time it must end cancelled, the program still running.
+namespace {
+struct AudioThread {
+  synth::StreamEngine* engine;
+  float* out;
+  std::atomic<long> blocks{0};
+};
+void* jack_like_process_thread(void* p) {
+  auto* a = static_cast<AudioThread*>(p);
+  ::pthread_setcanceltype(PTHREAD_CANCEL_ASYNCHRONOUS, nullptr);  // as JACK2's JackPosixThread
+  for (;;) {
+    synth::rtaudio_render_callback(a->out, nullptr, 256, 0.0, 0, a->engine);
+    a->blocks.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+// The number of trials whose thread did not end cancelled (if the program survives at all).
+int cancel_the_audio_thread_mid_stream(int trials) {
+  synth::SynthConfig config;
+  std::vector<float> out(2 * 256);
+  int failures = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    synth::StreamEngine engine(config, synth::StreamOptions{4096, 512, 2, 8192});
+    for (int s = 1; s <= 6; ++s) engine.push({0.0, s, 40 + 5 * s, 0.8f, SoundKind::kPluck});  // strings ringing
+    AudioThread audio{&engine, out.data()};
+    pthread_t thread;
+    if (::pthread_create(&thread, nullptr, jack_like_process_thread, &audio) != 0) return trials;
+    while (audio.blocks.load() < 1 + trial % 7) std::this_thread::yield();
+    std::this_thread::sleep_for(std::chrono::microseconds(37 * trial));
+    ::pthread_cancel(thread);
+    void* result = nullptr;
+    ::pthread_join(thread, &result);
+    failures += result == PTHREAD_CANCELED ? 0 : 1;
+  }
+  return failures;
+}
+}  // namespace
+
+TEST(StreamEngineDeathTest, AJackStyleCancelOfTheAudioThreadNeverLandsInsideTheRender) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(cancel_the_audio_thread_mid_stream(60)), ::testing::ExitedWithCode(0), "");
+}

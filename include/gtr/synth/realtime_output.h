@@ -8,7 +8,7 @@
 //   - push(): exactly one producer thread (the performer), events in time order on time_s()'s clock;
 //   - the RtAudio callback (rtaudio_render_callback in stream_engine.h) runs on RtAudio's audio
 //     thread and only renders: it never allocates, locks, prints or throws;
-//   - time_s(), late_events(): any thread.
+//   - time_s(), late_events(), server_gone(): any thread.
 #pragma once
 
 #include <memory>
@@ -57,6 +57,9 @@ class RealtimeOutput {
   // Seconds of audio rendered so far: schedule events at time_s() + latency_s() or later.
   double time_s() const noexcept;
   double latency_s() const noexcept;
+  // Over JACK: the server shut this client down (killed, or it dropped us). The stream is dead; its
+  // clock stands still. Other APIs never say so: watch the clock (app/realtime_common.h).
+  bool server_gone() const noexcept;
   std::uint64_t late_events() const noexcept;
   unsigned buffer_frames() const noexcept;  // granted by the device
   std::string api_name() const;

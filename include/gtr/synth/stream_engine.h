@@ -65,7 +65,10 @@ class StreamEngine {
 // The audio callback with RtAudio's signature (RtAudioCallback; status is RtAudioStreamStatus):
 // `user_data` is a StreamEngine*, `output` float32 interleaved with engine->channels() channels.
 // Returns 0 (keep running). Declared here, without RtAudio, so tests drive it with no device.
+// Never throws, but not noexcept: the render runs with thread cancellation deferred (JACK cancels
+// its process thread asynchronously, see gtr/core/uncancellable.h) and a cancel requested meanwhile
+// unwinds out through this function once it is done.
 int rtaudio_render_callback(void* output, void* input, unsigned int frames, double stream_time_s,
-                            unsigned int status, void* user_data) noexcept;
+                            unsigned int status, void* user_data);
 
 }  // namespace gtr::synth
