@@ -119,9 +119,22 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
   int ns = 0;
   double opens = 0.0;
   for (int k = 0; k < n; ++k) {
+    if (v.unison_copies & (1u << k)) continue;  // sounds with the note it copies
     if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open_cost;
     else stopped[static_cast<std::size_t>(ns++)] = k;
   }
+  // A unison copy takes the finger of the first note on its string (that note's press sounds both).
+  auto copy_fingers = [&](Fingered& fg) {
+    if (!v.unison_copies) return;
+    for (int k = 0; k < n; ++k) {
+      if (!(v.unison_copies & (1u << k))) continue;
+      for (int j = 0; j < k; ++j)
+        if (v.string[static_cast<std::size_t>(j)] == v.string[static_cast<std::size_t>(k)]) {
+          fg.finger[static_cast<std::size_t>(k)] = fg.finger[static_cast<std::size_t>(j)];
+          break;
+        }
+    }
+  };
 
   // The cheapest way to give the stopped notes not in `skip` distinct fingers from `free`
   // (bit i = finger i), by trying them all: at most four notes on four fingers, 24 ways.
@@ -172,7 +185,7 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
   int at_min = 0, top = kStrings + 1, bottom = 0;
   unsigned under = 0;
   for (int k = 0; k < n; ++k)
-    if (v.fret[static_cast<std::size_t>(k)] == v.fmin && v.fmin > 0) {
+    if (v.fret[static_cast<std::size_t>(k)] == v.fmin && v.fmin > 0 && !(v.unison_copies & (1u << k))) {
       ++at_min;
       under |= 1u << k;
       top = std::min(top, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
@@ -191,9 +204,13 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
         if (under & (1u << k)) b.finger[static_cast<std::size_t>(k)] = 1;
       b.cost = position_cost(c) + opens + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
                finger_cost(1, c, bottom, v.fmin) + hand_.press_cost + assign(0x1Cu, under, b.finger);
-      if (b.cost < plain.cost) return b;
+      if (b.cost < plain.cost) {
+        copy_fingers(b);
+        return b;
+      }
     }
   }
+  copy_fingers(plain);
   return plain;
 }
 
@@ -213,7 +230,7 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
     int s_hi = kStrings + 1, s_lo = 0;
     for (int k = 0; k < v.n; ++k) {
       const int f = v.fret[static_cast<std::size_t>(k)];
-      if (f == 0) continue;
+      if (f == 0 || (v.unison_copies & (1u << k))) continue;
       v.fmin = v.fretted == 0 ? f : std::min(v.fmin, f);
       v.fmax = std::max(v.fmax, f);
       ++v.fretted;
@@ -224,7 +241,22 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
     v.holdable = holdable(v) && !v.doubled;
     out.push_back(v);
   };
-  // Depth-first over the notes, each on a string no other note of the chord has taken.
+  // Unisons (the same pitch twice at once, as two voices of an arrangement meet): besides a string
+  // each, where the hand can hold that, each copy played on the string and fret of the first note
+  // of its pitch (lead[k]): one press, one string, the two written notes sounding once.
+  std::uint8_t copies = 0;
+  std::array<int, kMaxChord> lead{};
+  for (int k = 0; k < m; ++k) {
+    lead[static_cast<std::size_t>(k)] = k;
+    for (int j = 0; j < k; ++j)
+      if (pitches[j] == pitches[k]) {
+        copies = static_cast<std::uint8_t>(copies | (1u << k));
+        lead[static_cast<std::size_t>(k)] = j;
+        break;
+      }
+  }
+  // Depth-first over the notes, each on a string no other note of the chord has taken (but the
+  // unison copies of cur.unison_copies, which take their first note's).
   auto dfs = [&](auto&& self, int k, std::uint8_t mask) -> void {
     if (k == m) {
       cur.string_mask = mask;
@@ -232,6 +264,12 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
       return;
     }
     const auto ks = static_cast<std::size_t>(k);
+    if (cur.unison_copies & (1u << k)) {
+      cur.string[ks] = cur.string[static_cast<std::size_t>(lead[ks])];
+      cur.fret[ks] = cur.fret[static_cast<std::size_t>(lead[ks])];
+      self(self, k + 1, mask);
+      return;
+    }
     for (int j = 0; j < count[ks]; ++j) {
       const StringFret sf = cands[ks][static_cast<std::size_t>(j)];
       const auto bit = static_cast<std::uint8_t>(1u << (sf.string - 1));
@@ -242,6 +280,10 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
     }
   };
   dfs(dfs, 0, 0);
+  if (copies) {
+    cur.unison_copies = copies;
+    dfs(dfs, 0, 0);
+  }
   if (out.size() == first) {
     // No way with one note per string: each note on its lowest fret, doubled where it must be.
     Voicing v;
@@ -304,7 +346,6 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
   t.events = group_events(score, chord_tolerance_s);
   const std::size_t E = t.events.size();
   const int C = model.positions();
-  const double L = model.hand().large_cost;
   t.onset_s.resize(E);
   t.proto.resize(E);
   t.ringing_notes.resize(E);
@@ -345,7 +386,7 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
           o.v = v;
           o.c = c;
           o.fing = model.resolve(c, v);
-          o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
+          o.cost = o.fing.cost + model.voicing_extra(v);
           for (int k = 0; k < v.n; ++k) {
             const int fi = o.fing.finger[static_cast<std::size_t>(k)];
             if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
@@ -422,17 +463,9 @@ void warn_if_impossible(Plan& plan, const Score& score, const EventTable& table,
                         const HandModel& hand) {
   const bool too_many = table.events[e].size() > static_cast<std::size_t>(kMaxChord);
   if (o.cost < hand.large_cost && !too_many) return;
-  std::string names;
-  for (std::size_t idx : table.events[e]) {
-    if (!names.empty()) names += '+';
-    names += note_name(score.notes[idx].pitch);
-  }
-  const char* why = o.v.doubled || too_many ? "more notes than free strings; doubled a string"
-                    : !o.v.holdable          ? "no hand can hold this chord (span too wide); least bad fingering"
-                                             : "more stopped notes than fingers; least bad fingering";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, " at %.3f s: ", table.onset_s[e]);
-  plan.warnings.push_back(names + buf + why);
+  const Unplayable why = o.v.doubled || too_many ? Unplayable::kStrings : !o.v.holdable ? Unplayable::kSpan : Unplayable::kFingers;
+  for (std::size_t idx : table.events[e]) plan.notes[idx].unplayable = why;
+  plan.warnings.push_back(unplayable_warning(score, table.events[e], why));
 }
 
 }  // namespace gtr::fingering::detail

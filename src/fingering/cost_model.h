@@ -17,6 +17,13 @@ namespace gtr::fingering::detail {
 inline constexpr int kMaxChord = kStrings;  // at most one note per string
 inline constexpr int kFingers = 4;
 
+// Bits set in a 6-bit string mask (no popcount instruction is assumed of the target).
+inline int strings_in(unsigned mask6) {
+  static constexpr std::int8_t kCount[64] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5,
+                                             1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
+  return kCount[mask6 & 63u];
+}
+
 // One way to put the notes of an event on strings (index k = k-th note of the event).
 struct Voicing {
   int n = 0;
@@ -27,6 +34,10 @@ struct Voicing {
   int fretted = 0;                              // notes that need a left finger
   bool holdable = true;                         // stopped notes fit in the hand's span
   bool doubled = false;                         // two notes forced onto one string
+  // Bit k: note k is a unison copy of an earlier note of the same pitch, played on that note's
+  // string and fret (one string, one finger: the two written notes sound once). Not counted in
+  // `fretted` nor given a finger of its own.
+  std::uint8_t unison_copies = 0;
   // The wrist's flexion the motion gives this chord: 0 when only string 1 is stopped, 1 when only
   // string 6 (the middle of the highest and lowest stopped strings); 0.5 with none stopped.
   float blend = 0.5f;
@@ -120,6 +131,11 @@ class CostModel {
   // Candidate (string, fret) of one pitch without allocating; returns how many (<= 6).
   int candidates(int pitch, std::array<StringFret, kStrings>& out) const;
   bool holdable(const Voicing& v) const;
+  // What a voicing costs beyond its fingers wherever the hand is: L when no hand holds it, and
+  // HandModel::unison_cost for each unison copy it plays once.
+  double voicing_extra(const Voicing& v) const {
+    return (v.holdable ? 0.0 : hand_.large_cost) + hand_.unison_cost * strings_in(v.unison_copies);
+  }
 
  private:
   std::size_t index(int fi, int c, int s, int f) const {
@@ -191,12 +207,6 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;
 
-// Bits set in a 6-bit string mask (no popcount instruction is assumed of the target).
-inline int strings_in(unsigned mask6) {
-  static constexpr std::int8_t kCount[64] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5,
-                                             1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
-  return kCount[mask6 & 63u];
-}
 
 // Strings (bit s-1) whose note in hand state `h` would still ring at `onset_s`.
 inline unsigned ringing_mask(const HandState& h, double onset_s) {
@@ -236,7 +246,9 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
     const auto ks = static_cast<std::size_t>(k);
     const int s = o.v.string[ks];
     const Note& n = score.notes[notes[ks]];
-    h.ringing_until_s[static_cast<std::size_t>(s)] = n.onset_s + n.duration_s;
+    double& until = h.ringing_until_s[static_cast<std::size_t>(s)];
+    // A unison copy sounds with its first note: the string rings as long as the longer of them.
+    until = (o.v.unison_copies & (1u << k)) ? std::max(until, n.onset_s + n.duration_s) : n.onset_s + n.duration_s;
     // A finger left on this string at another fret has had to lift.
     for (int i = 0; i < kFingers; ++i) {
       const auto is = static_cast<std::size_t>(i);

@@ -84,6 +84,8 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"shift_lost_s", &h.shift_lost_s},
                           {"too_fast_cost", &h.too_fast_cost},
                           {"too_fast_cost_per_s", &h.too_fast_cost_per_s},
+                          {"rehearsal_too_fast_cost", &h.rehearsal_too_fast_cost},
+                          {"rehearsal_too_fast_cost_per_s", &h.rehearsal_too_fast_cost_per_s},
                           {"finger_reuse_s", &h.finger_reuse_s},
                           {"finger_speed_mm_s", &h.finger_speed_mm_s},
                           {"finger_travel_min_s", &h.finger_travel_min_s},
@@ -93,6 +95,7 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"window_decay", &h.window_decay},
                           {"window_escape_cost", &h.window_escape_cost},
                           {"avoid_cost", &h.avoid_cost},
+                          {"unison_cost", &h.unison_cost},
                           {"chord_tolerance_s", &o.chord_tolerance_s}};
   for (const Field& f : fields)
     if (name == f.name) {

@@ -198,11 +198,12 @@ struct LiveFingerer::Impl {
       for (int c = lo; c <= hi; ++c) {
         // A lower bound of what this voicing costs here (each stopped note its cheapest finger,
         // the notes a barre could take at least one press), so most are never resolved.
-        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + (v.holdable ? 0.0 : L);
+        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + model.voicing_extra(v);
         double at_min = 0.0;
         int n_at_min = 0;
         for (int k = 0; k < v.n; ++k) {
           const int s = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
+          if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
           if (f == 0) {
             if (c >= 5) bound += options.hand.open_in_position_cost;
             continue;
@@ -222,7 +223,7 @@ struct LiveFingerer::Impl {
           const int fi = o.fing.finger[static_cast<std::size_t>(k)];
           if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = detail::spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
         }
-        o.cost = o.fing.cost + (v.holdable ? 0.0 : L);
+        o.cost = o.fing.cost + model.voicing_extra(v);
         const double total = o.cost + detail::context_cost(model, before_event, ringing, o, event_onset_s);
         if (total < best) best = total, pick = o;
       }

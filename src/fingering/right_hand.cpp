@@ -1,6 +1,7 @@
 // The plucking hand (classical convention): the thumb p takes the bass strings 4-6; i, m, a the
 // treble strings 3, 2, 1 (their home strings in an arpeggio), alternating so that no finger
-// plucks twice in a row where another can; a chord gets one finger per string, p on its bass.
+// plucks two quick notes in a row where another can (RightHand::kAlternateWithinS); a chord gets
+// one finger per string, p on its bass.
 #include <algorithm>
 
 #include "right_hand.h"
@@ -19,10 +20,12 @@ PluckFinger home_finger(int string) {
 
 }  // namespace
 
-PluckFinger RightHand::single(int string) {
+PluckFinger RightHand::single(int string, std::optional<double> onset_s) {
   if (string >= 4) return PluckFinger::kThumb;
   PluckFinger f = home_finger(string);
-  if (f == last_) {
+  const bool soon = !onset_s || *onset_s - last_s_ < kAlternateWithinS;
+  if (onset_s) last_s_ = *onset_s;
+  if (f == last_ && soon) {
     // Alternate: i <-> m, and a gives way to m (the a-m pair on the first string).
     f = last_ == PluckFinger::kIndex ? PluckFinger::kMiddle : last_ == PluckFinger::kMiddle ? PluckFinger::kIndex
                                                                                           : PluckFinger::kMiddle;
@@ -31,11 +34,12 @@ PluckFinger RightHand::single(int string) {
   return f;
 }
 
-void RightHand::chord(const int* strings, int n, PluckFinger* out) {
+void RightHand::chord(const int* strings, int n, PluckFinger* out, std::optional<double> onset_s) {
   if (n == 1) {
-    out[0] = single(strings[0]);
+    out[0] = single(strings[0], onset_s);
     return;
   }
+  if (onset_s) last_s_ = *onset_s;
   // Order the notes from the lowest string (6) up.
   std::array<int, 16> order{};
   const int m = std::min(n, 16);
@@ -70,7 +74,7 @@ void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s)
   for (const auto& ev : group_events(score, chord_tolerance_s)) {
     const int n = static_cast<int>(std::min<std::size_t>(ev.size(), strings.size()));
     for (int k = 0; k < n; ++k) strings[static_cast<std::size_t>(k)] = plan.notes[ev[static_cast<std::size_t>(k)]].string;
-    rh.chord(strings.data(), n, fingers.data());
+    rh.chord(strings.data(), n, fingers.data(), score.notes[ev.front()].onset_s);
     for (std::size_t k = 0; k < ev.size(); ++k)
       plan.notes[ev[k]].pluck = k < strings.size() ? fingers[k] : PluckFinger::kThumb;
   }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include "gtr/fingering/plan.h"
 
@@ -9,14 +10,21 @@ namespace gtr::fingering::detail {
 
 class RightHand {
  public:
-  // A single note on `string` (1..6).
-  PluckFinger single(int string);
+  // A treble note goes to its string's home finger, or to the other of i and m when the home finger
+  // plucked the treble note just before within this long (alternation: a run of quick notes on one
+  // string is not plucked by one finger). Slower, the home finger takes it again: a finger off its
+  // home string has to reach for it. ClassTab MIDI misses without avrv356p (ik_perform_sweep
+  // --rehearse 3): 525 alternating always, 502 never, 504 within 0.15 or 0.25 s, 510 within 0.4 s.
+  static constexpr double kAlternateWithinS = 0.25;
+  // A single note on `string` (1..6) at `onset_s` (unknown: alternate whatever the time).
+  PluckFinger single(int string, std::optional<double> onset_s = std::nullopt);
   // A chord: strings[k] of its notes (any order); writes one finger per note into out[k].
-  void chord(const int* strings, int n, PluckFinger* out);
+  void chord(const int* strings, int n, PluckFinger* out, std::optional<double> onset_s = std::nullopt);
   void reset() { last_ = PluckFinger::kThumb; }
 
  private:
   PluckFinger last_ = PluckFinger::kThumb;  // the treble finger that plucked last (p = none yet)
+  double last_s_ = -1e300;                   // ... and when
 };
 
 }  // namespace gtr::fingering::detail

@@ -6,6 +6,7 @@
 
 #include "cost_model.h"
 #include "gtr/core/error.h"
+#include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/handrix.h"
 
 using namespace gtr;
@@ -420,4 +421,79 @@ TEST(RightHand, ArpeggioFingersFollowTheirHomeStrings) {
     return r;
   }();
   EXPECT_EQ(got, "pimami");
+}
+
+// Two voices of an arrangement meeting on one pitch. C3 lies only on string 5 fret 3 and string 6
+// fret 8: a string each spans five frets, beyond the hand. The unison is played once, on one
+// string and fret by one finger, without a warning; before, the plan stretched over both strings
+// (an impossible chord, priced L) and the hands missed both notes and the phrase around them.
+TEST(Handrix, AUnisonNoHandCanSpreadOverTwoStringsIsPlayedOnceOnOneString) {
+  Fretboard board;
+  const Score s = make_score({{0.0, 48}, {0.0, 48}, {0.0, 64}, {0.5, 52}, {1.0, 55}});
+  for (const char* method : {"window", "global", "live"}) {
+    const Plan p = plan_by_name(method, s, board, HandrixOptions{});
+    EXPECT_TRUE(p.warnings.empty()) << method << ": " << (p.warnings.empty() ? "" : p.warnings.front());
+    std::vector<const NoteFingering*> c3;
+    for (std::size_t i = 0; i < s.notes.size(); ++i)
+      if (s.notes[i].pitch == 48) c3.push_back(&p.notes[i]);
+    ASSERT_EQ(c3.size(), 2u);
+    EXPECT_EQ(c3[0]->string, c3[1]->string) << method;
+    EXPECT_EQ(c3[0]->fret, c3[1]->fret) << method;
+    EXPECT_EQ(c3[0]->finger, c3[1]->finger) << method;
+    EXPECT_LT(c3[0]->cost + c3[1]->cost, HandModel{}.large_cost) << method;
+  }
+}
+
+// A unison the hand holds on two strings (G3: string 3 open and string 4 fret 5) keeps a string
+// each: both written notes sound.
+TEST(Handrix, AUnisonTheHandHoldsOnTwoStringsKeepsAStringEach) {
+  Fretboard board;
+  const Score s = make_score({{0.0, 55}, {0.0, 55}, {0.5, 59}, {1.0, 62}});
+  for (const char* method : {"window", "global", "live"}) {
+    const Plan p = plan_by_name(method, s, board, HandrixOptions{});
+    ASSERT_EQ(s.notes[0].pitch, 55);
+    ASSERT_EQ(s.notes[1].pitch, 55);
+    EXPECT_NE(p.notes[0].string, p.notes[1].string) << method;
+  }
+}
+
+// Resolving a unison voicing gives its copy the finger of the note it copies and counts one
+// stopped note; the copy costs HandModel::unison_cost.
+TEST(CostModel, AUnisonCopyTakesItsNotesFingerAndCostsUnisonCost) {
+  Fretboard board;
+  HandModel hand;
+  detail::CostModel m(board, hand);
+  const int pitches[3] = {48, 48, 60};  // C3 twice, C4
+  std::vector<detail::Voicing> vs;
+  m.voicings(pitches, 3, vs);
+  const detail::Voicing* shared = nullptr;
+  for (const detail::Voicing& v : vs)
+    if (v.unison_copies == 0b010 && v.string[0] == 5 && v.string[2] == 2) shared = &v;
+  ASSERT_NE(shared, nullptr) << "a voicing playing C3 once on string 5";
+  EXPECT_EQ(shared->string[1], 5);
+  EXPECT_EQ(shared->fret[1], 3);
+  EXPECT_EQ(shared->fretted, 2);  // C3 and C4 (string 2 fret 1), the copy not counted
+  EXPECT_TRUE(shared->holdable);
+  const detail::Fingered f = m.resolve(1, *shared);
+  EXPECT_GT(f.finger[0], 0);
+  EXPECT_EQ(f.finger[1], f.finger[0]);
+  EXPECT_NE(f.finger[2], f.finger[0]);
+  EXPECT_DOUBLE_EQ(m.voicing_extra(*shared), hand.unison_cost);
+}
+
+// The plucking hand alternates i and m on quick notes of one string, and gives a note that comes
+// after a pause to its string's home finger (m on string 2): a finger off its home string has to
+// reach for it, and the posed hand missed such strokes (ht8past.mid: 21 notes not plucked, 6 now).
+TEST(RightHand, AlternatesOnQuickNotesAndGoesHomeAfterAPause) {
+  Score s;
+  for (double t : {0.0, 0.1, 0.2, 1.0, 2.0}) s.notes.push_back({t, 0.1, 59});  // B3: string 2 open
+  Plan p;
+  p.notes.resize(s.notes.size());
+  for (NoteFingering& f : p.notes) f.string = 2, f.fret = 0;
+  assign_right_hand(s, p);
+  EXPECT_EQ(p.notes[0].pluck, PluckFinger::kMiddle);
+  EXPECT_EQ(p.notes[1].pluck, PluckFinger::kIndex);
+  EXPECT_EQ(p.notes[2].pluck, PluckFinger::kMiddle);
+  EXPECT_EQ(p.notes[3].pluck, PluckFinger::kMiddle) << "after 0.8 s the home finger";
+  EXPECT_EQ(p.notes[4].pluck, PluckFinger::kMiddle);
 }

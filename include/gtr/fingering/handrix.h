@@ -89,6 +89,15 @@ struct HandModel {
   double shift_lost_s = 0.030;
   double too_fast_cost = 1.0;
   double too_fast_cost_per_s = 20.0;
+  // ... and once the hands were seen to fail for lack of time (rehearsal, perform::rehearse: a
+  // miss the motion calls too fast), the re-plans price it as the hands need it: the players of
+  // the tabs shift quicker than the motion does, these hands do not. ClassTab MIDI misses without
+  // avrv356p (ik_perform_sweep --rehearse 3): 580 at the plan's 1 + 20/s, 524 at 10 + 100/s, 533
+  // at 4 + 200/s, 557 at 20 + 300/s. Since open strings no longer hold the fretting hand (ik::Motion):
+  // 470 at 1 + 20/s, 460 at 5 + 50/s, 445 at 10 + 100/s, 458 at 4 + 200/s, 473 at 10 + 200/s, 479
+  // at 20 + 300/s. The first plan (and `guitarist eval`) is unchanged.
+  double rehearsal_too_fast_cost = 10.0;
+  double rehearsal_too_fast_cost_per_s = 100.0;
   // The same finger pressing a new spot: it holds its last note at least finger_reuse_s past that
   // onset (pressed 10 ms before, held 5 ms after, lifted in 12 ms at the quickest, pressed again
   // in 30 ms), then travels between the spots no faster than a fingertip moves (minimum jerk at
@@ -101,6 +110,13 @@ struct HandModel {
   // positions tried for a voicing run from the one whose little finger reaches its highest fret to
   // this many frets above its lowest.
   double index_reach_back_frets = 1.0;
+  // A unison (the same pitch twice in one chord) played once, on one string: one written note does
+  // not sound on its own. Dearer than a two-string unison the hand holds easily, far cheaper than
+  // one it cannot (L), so an arrangement's doubled voices no longer force impossible stretches.
+  // ClassTab MIDI misses without avrv356p (ik_perform_sweep --rehearse 3 --param unison_cost=X):
+  // 672 with no such way, 599 at 3, 579 at 8 (both losing two-string unisons the hand held), 580
+  // at 20 with no file worse.
+  double unison_cost = 20.0;
   double cut_sustain_cost = 3.0;     // a still-sounding note cut short by a new note on its string
   // Window mode: weight of the look-ahead event t is window_decay^(t-T); a look-ahead event
   // that position c plays badly counts at most its best cost elsewhere + window_escape_cost (the
@@ -111,7 +127,9 @@ struct HandModel {
   // seen to fail with it: more than most alternatives' extra cost, so another way is tried, yet a
   // price, not a ban. ClassTab MIDI misses without avrv356p after 4 rounds (ik_perform_sweep
   // --rehearse 4 --param avoid_cost=X): 885 at 1, 778 at 2, 705 at 4, 681 at 8, 688 at 16 and 50.
-  double avoid_cost = 8.0;
+  // Since unisons played once and the rehearsal's time price (--rehearse 3): 533 at 5, 504 at 8,
+  // 493 at 12, 490 at 16, 498 at 24.
+  double avoid_cost = 16.0;
   double large_cost = 1e6;           // L: an impossible assignment
   // Options of an event costing more than its best by this much are dropped before the search
   // (bigger than any context cost can be: a shift across the neck plus six cut notes).
