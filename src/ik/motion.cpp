@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <unordered_map>
 
 namespace gtr::ik {
 
@@ -42,9 +44,9 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   double cur_fret = -1.0, cur_blend = 0.5, prev_onset = -1e9;
   std::vector<double> event_arrival(events.size(), -1e9);
   double fret_arrival = -1e9;  // when the hand last arrived at (or will arrive at) its fret
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const double onset = score.notes[events[e][0]].onset_s;
-    int hp = 0, s_hi = 7, s_lo = 0;
+  // An event's hand position (0: open strings only) and the highest and lowest strings it stops.
+  auto event_hand = [&](std::size_t e, int& hp, int& s_hi, int& s_lo) {
+    hp = 0, s_hi = 7, s_lo = 0;
     for (std::size_t idx : events[e]) {
       if (idx >= n_notes) continue;
       const auto& f = plan.notes[idx];
@@ -53,9 +55,32 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       s_hi = std::min(s_hi, f.string);
       s_lo = std::max(s_lo, f.string);
     }
-    if (hp == 0) {  // open strings only: the hand stays
+  };
+  // Events in one position within palm_group_s of the first (a grace note, a rolled chord): the hand
+  // is placed for all of them at the first, as the palm is (plan_palm): nothing moves in between.
+  int group_hp = 0;
+  double group_end = -1e9;
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const double onset = score.notes[events[e][0]].onset_s;
+    int hp, s_hi, s_lo;
+    event_hand(e, hp, s_hi, s_lo);
+    // Open strings only: the hand is not needed for them (its fingers are off the strings), so it
+    // stays put and may leave for the next fretted note as soon as the last fretted one is plucked,
+    // not after the open strings (it waited: canonico 32.7 s, fret 1 -> 8 with 0.9 s free came 125 ms late).
+    if (hp == 0) continue;
+    if (hp == group_hp && onset <= group_end + 1e-9) {
+      event_arrival[e] = fret_arrival;
       prev_onset = onset;
       continue;
+    }
+    group_hp = 0;
+    for (std::size_t e2 = e + 1; e2 < events.size() && score.notes[events[e2][0]].onset_s <= onset + o.palm_group_s + 1e-9; ++e2) {
+      int hp2, hi2, lo2;
+      event_hand(e2, hp2, hi2, lo2);
+      if (hp2 == 0) continue;
+      if (hp2 != hp) break;
+      s_hi = std::min(s_hi, hi2), s_lo = std::max(s_lo, lo2);
+      group_hp = hp, group_end = onset + o.palm_group_s;
     }
     const double blend = std::clamp((s_hi + s_lo - 2) / 10.0, 0.0, 1.0);
     if (cur_fret < 0) {
@@ -369,16 +394,78 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
 
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
+    for (Press& p : presses_[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
+  plan_held_planes();
+  plan_joint_moves();
+}
+
+FretboardPoint Motion::pad_point(const Press& p) const {
+  return FretboardPoint(p.x_mm, p.y_mm, options_.fret_height_mm + options_.fingertip_radius_mm);
+}
+
+double Motion::plane_through_press(int finger, const Press& p, double t) const {
+  const ArmIkJob job = fretting_job(t);
+  Pose pose;
+  solve_arm(skeleton_, Side::kLeft, job.hand_rotation_world, job.wrist_world, job.elbow_hint_world, pose);
+  glm::dmat3 g;
+  glm::dvec3 w;
+  wrist_frame(skeleton_, Side::kLeft, pose, g, w);
+  return finger_plane_rad(skeleton_, Side::kLeft, finger, g, w, scene_.to_world(pad_point(p)).mm);
+}
+
+double Motion::held_plane_at(const Press& p, double t) const {
+  const auto& k = p.plane_track;
+  if (k.empty()) return p.plane_on;
+  if (t <= k.front().first) return k.front().second;
+  if (t >= k.back().first) return k.back().second;
+  auto it = std::upper_bound(k.begin(), k.end(), t, [](double v, const std::pair<double, double>& s) { return v < s.first; });
+  const auto& [t1, q1] = *it;
+  const auto& [t0, q0] = *(it - 1);
+  return q0 + (q1 - q0) * (t - t0) / std::max(1e-9, t1 - t0);
+}
+
+void Motion::plan_held_planes() {
+  // A held finger keeps the plane it came down in (Press::plane_on) while the palm stays. When the
+  // hand or the palm moves on during the hold (for another finger's note), that plane no longer
+  // passes through the press point: the fingertip was dragged off its string (dyens, Tango en skai
+  // at 25.17 s: 17.7 mm, the palm placed for the little finger's new note). So the plane follows the
+  // one through the press point, no faster than 70 % of the abduction's top speed (the plane through
+  // a point near the knuckle's axis turns at v / rho: followed exactly, it would turn too fast).
+  constexpr double kStep = 0.005;
+  // Whether any key of a list (sorted by t0) moves within (a, b): the keys starting before b, walked
+  // back while the latest end among them (a running maximum: ends need not be sorted) is past a.
+  // A binary search and a few steps per press, not a scan of every key (linear in the piece).
+  auto overlaps = [](const auto& keys, const std::vector<double>& max_end, double a, double b) {
+    auto k = static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), b, [](const auto& key, double v) { return key.t0 < v; }) - keys.begin());
+    for (; k > 0 && max_end[k - 1] > a; --k)
+      if (keys[k - 1].t1 > a) return true;
+    return false;
+  };
+  auto running_max_end = [](const auto& keys) {
+    std::vector<double> m(keys.size());
+    double top = -1e300;
+    for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
+    return m;
+  };
+  const auto& palm_keys = palm_[static_cast<std::size_t>(Side::kLeft)];
+  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_);
+  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_, hand_end, a, b); };
+  for (int f = 1; f < kFingers; ++f) {
+    const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
     for (Press& p : presses_[static_cast<std::size_t>(f)]) {
-      const ArmIkJob job = fretting_job(p.pressed_at);
-      Pose pose;
-      solve_arm(skeleton_, Side::kLeft, job.hand_rotation_world, job.wrist_world, job.elbow_hint_world, pose);
-      glm::dmat3 g;
-      glm::dvec3 w;
-      wrist_frame(skeleton_, Side::kLeft, pose, g, w);
-      p.plane_on = finger_plane_rad(skeleton_, Side::kLeft, f, g, w,
-                                    scene_.to_world(FretboardPoint(p.x_mm, p.y_mm, o.fret_height_mm + o.fingertip_radius_mm)).mm);
+      if (p.release_start <= p.pressed_at || !moves_during(p.pressed_at, p.release_start)) continue;
+      double q = p.plane_on;
+      p.plane_track.emplace_back(p.pressed_at, q);
+      for (double t = p.pressed_at + kStep;; t += kStep) {
+        const double at = std::min(t, p.release_start);
+        const double exact = plane_through_press(f, p, at);
+        const double step = max_step * (at - p.plane_track.back().first) / kStep;
+        q += std::clamp(exact - q, -step, step);
+        p.plane_track.emplace_back(at, q);
+        if (at >= p.release_start) break;
+      }
     }
+  }
 }
 
 ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations) const {
@@ -421,16 +508,49 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
     std::stable_sort(strokes_by_onset[f].begin(), strokes_by_onset[f].end(),
                      [&](std::size_t a, std::size_t b) { return strokes_[f][a].onset < strokes_[f][b].onset; });
   }
+  // The last onset whose palm was placed for the notes just after it too (see palm_group_s).
+  struct Group {
+    bool valid = false;
+    double t = 0.0, fret = 0.0, blend = 0.0;
+    std::array<bool, kFingers> placed{};  // fingers whose notes the placement covers
+    std::array<double, kFingers> miss_mm{};
+    bool clamped = false;
+    Want want{};
+  } group;
+  struct PluckGroup {
+    bool valid = false;
+    double t = 0.0;
+    std::array<bool, 4> placed{};  // plucking fingers whose next stroke the placement covers
+  } pluck_group;
   for (const double t : onsets) {
     // Fretting hand: the fingers pressing a note of this onset must reach; held notes if they can.
-    {
+    do {  // (a do-while so that an onset the palm is already placed for can leave early)
       double fret, blend;
       hand_at(t, fret, blend);
       const HandFrame h = scene_.fretting_hand(fret, blend);
+      // An onset whose notes the palm was already placed for, so soon after that onset that no palm
+      // move fits between them: the palm stays where that placement put it.
+      if (group.valid && t - group.t <= o.palm_group_s + 1e-9 && std::abs(fret - group.fret) < 1e-9 &&
+          std::abs(blend - group.blend) < 1e-9) {
+        bool covered = true, any = false;
+        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6,
+                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
+        for (auto k = ft; k != fret_targets_.end() && k->onset_s <= t + 1e-6; ++k)
+          covered &= group.placed[static_cast<std::size_t>(k->finger)], any = true;
+        if (covered && any) {
+          wants[0].push_back({t, t - o.press_lead_s, group.want.offset, group.want.turn});
+          for (; ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft) {
+            ft->settled_miss_mm = group.miss_mm[static_cast<std::size_t>(ft->finger)];
+            ft->arm_clamped = group.clamped;
+          }
+          break;
+        }
+      }
+      group.valid = false;
       // The hand where the schedule puts it, the palm free to move (no planned correction yet).
       ArmIkJob job = arm_job(Side::kLeft, h.rotation, h.wrist, o.palm_plan_iterations);
       job.pose = &pose;
-      std::array<bool, kFingers> is_new{};
+      std::array<bool, kFingers> is_new{}, soon_included{};
       bool any_new = false;
       // The fingers with a note at this onset (a press held on through repeated notes has several).
       std::array<bool, kFingers> sounds_now{};
@@ -449,6 +569,20 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
           else if (cur->onset < t) ft.weight = o.held_weight;
         }
         if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
+        // A note this finger presses very soon after this onset (a grace note, a rolled chord, an
+        // arpeggio at speed): no palm move fits between the two, so the palm is placed for both now.
+        const Press* next = it == list.end() ? nullptr : &*it;
+        const Press* soon = nullptr;
+        if (cur && cur->onset > t + 1e-6 && cur->onset <= t + o.palm_group_s) soon = cur;
+        else if (next && (!cur || t >= cur->release_start) && next->onset <= t + o.palm_group_s) soon = next;
+        if (!is_new[static_cast<std::size_t>(f)] && soon) {
+          ft.goal = FingerGoal::kPress;
+          ft.tip_world = scene_.to_world(pad_point(*soon));
+          ft.flat = soon->barre;
+          ft.line_dir_world = soon->barre ? scene_.world_from_fretboard().linear * glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0);
+          ft.weight = soon->barre ? o.barre_weight : 1.0;
+          is_new[static_cast<std::size_t>(f)] = soon_included[static_cast<std::size_t>(f)] = true;
+        }
         ft.fixed_plane = false;  // a settled hand: every finger in the plane through its target
         job.fingers[static_cast<std::size_t>(f)] = ft;
       }
@@ -518,6 +652,14 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
           job.result = &r;
         }
         wants[0].push_back({t, t - o.press_lead_s, to_board * (r.wrist_target_world.mm - h.wrist.mm), turn});
+        if (std::find(soon_included.begin(), soon_included.end(), true) != soon_included.end()) {
+          group.valid = true;
+          group.t = t, group.fret = fret, group.blend = blend;
+          group.placed = is_new;
+          for (int f = 1; f < kFingers; ++f) group.miss_mm[static_cast<std::size_t>(f)] = r.fingers[static_cast<std::size_t>(f)].distance_mm;
+          group.clamped = r.wrist_error_mm > 1.0;
+          group.want = wants[0].back();
+        }
         // What the settled hand could reach, for the fret targets of this onset (miss causes).
         auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6,
                                    [](const FretTarget& a, double v) { return a.onset_s < v; });
@@ -526,33 +668,58 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
           ft->arm_clamped = r.wrist_error_mm > 1.0;
         }
       }
-    }
+    } while (false);
     // Plucking hand: every finger stroking at this onset must cross its string.
     {
+      // This finger's strokes of onsets in [from, to] (by_onset: its strokes' indices sorted by onset).
+      auto strokes_in = [&](int f, double from, double to) {
+        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
+        auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
+        auto k1 = k0;
+        while (k1 != idx.end() && list[*k1].onset < to + 1e-6) ++k1;
+        return std::pair(k0, k1);
+      };
+      std::array<bool, 4> strokes_now{};
+      bool covered = pluck_group.valid && t - pluck_group.t <= o.palm_group_s + 1e-9;
+      for (int f = 0; f < 4; ++f) {
+        const auto [k0, k1] = strokes_in(f, t, t);
+        strokes_now[static_cast<std::size_t>(f)] = k0 != k1;
+        if (k0 != k1) covered &= pluck_group.placed[static_cast<std::size_t>(f)];
+      }
+      // Strokes the palm was already placed for with an earlier onset, too soon after it for a move.
+      if (covered) continue;
+      pluck_group.valid = false;
       ArmIkJob job = arm_job(Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, o.palm_plan_iterations);
       job.pose = &pose;
       double first_start = t;
-      bool any = false;
+      bool any = false, any_soon = false;
+      std::array<bool, 4> placed{};
       for (int f = 0; f < 4; ++f) {
         FingerTarget ft = plucking_target(f, t);
         ft.weight = 0.0;
-        // This finger's strokes of this onset (by_onset: its strokes' indices sorted by onset).
         const auto& list = strokes_[static_cast<std::size_t>(f)];
-        const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
-        for (auto k = std::lower_bound(idx.begin(), idx.end(), t - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
-             k != idx.end() && list[*k].onset < t + 1e-6; ++k) {
+        // Its strokes of this onset; a finger with none here is placed for its first stroke within
+        // palm_group_s (a bass and a treble note a few ms apart: no palm move fits between them).
+        auto [k0, k1] = strokes_in(f, t, t);
+        if (k0 == k1) {
+          std::tie(k0, k1) = strokes_in(f, t, t + o.palm_group_s);
+          if (k0 != k1) k1 = k0 + 1, any_soon = true;
+        }
+        for (auto k = k0; k != k1; ++k) {
           const Stroke& st = list[*k];
           // Halfway between the stroke's start (its outermost point) and its first crossing.
           ft.goal = FingerGoal::kPress;
           const double x_cross = board_->string_x_mm(st.strings[0], st.y);
           ft.tip_world = scene_.to_world(FretboardPoint(0.5 * (st.x0 + x_cross), st.y, st.z));
           ft.weight = 1.0;
-          any = true;
+          any = placed[static_cast<std::size_t>(f)] = true;
           first_start = std::min(first_start, st.start);
         }
         if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
         job.fingers[static_cast<std::size_t>(f)] = ft;
       }
+      if (any_soon) pluck_group = {true, t, placed};
       if (any) {
         ArmSolve r;
         job.result = &r;
@@ -640,8 +807,7 @@ glm::dvec3 Motion::hand_ref(double t) const {
 
 FretboardPoint Motion::press_point(std::size_t target) const {
   const auto [finger, k] = fret_target_press_[target];
-  const Press& p = presses_[static_cast<std::size_t>(finger)][k];
-  return FretboardPoint(p.x_mm, p.y_mm, options_.fret_height_mm + options_.fingertip_radius_mm);
+  return pad_point(presses_[static_cast<std::size_t>(finger)][k]);
 }
 
 HandFrame Motion::fretting_hand_at(double t) const {
@@ -743,10 +909,10 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     const Press* to = cur && t < cur->pressed_at ? cur : next;
     *plane = {};
     plane->held = cur && t >= cur->pressed_at && t < cur->release_start;
-    if (plane->held) plane->held_plane = cur->plane_on;
+    if (plane->held) plane->held_plane = held_plane_at(*cur, t);
     const double W = o.plane_blend_s;
     if (prev && !plane->held) {
-      plane->lift_plane = prev->plane_on;
+      plane->lift_plane = held_plane_at(*prev, prev->release_start);
       plane->lift_weight = 1.0 - min_jerk((t - prev->release_start) / W);
     }
     if (to && !plane->held) {
@@ -798,12 +964,15 @@ FingerTarget Motion::plucking_target(int finger, double t) const {
   return out;
 }
 
-void Motion::pose(double t, MotionFrame& out) const {
+void Motion::pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false); }
+
+void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const {
   out.time_s = t;
   out.pose = Pose{};
   double fret, blend;
   hand_at(t, fret, blend);
-  for (int s = 0; s < 2; ++s) {
+  std::array<bool, kFingers> in_air{};
+  for (int s = 0; s < (left_only ? 1 : 2); ++s) {
     const Side side = static_cast<Side>(s);
     auto& targets = out.targets[static_cast<std::size_t>(s)];
     std::array<PlanePlan, kFingers> planes{};
@@ -863,9 +1032,185 @@ void Motion::pose(double t, MotionFrame& out) const {
           res.fingers[static_cast<std::size_t>(f)].distance_mm =
               targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed ? 0.0 : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm - targets[static_cast<std::size_t>(f)].tip_world.mm);
       }
+      // Where the fingertip-target solve would turn a finger too fast, it moves in joint space.
+      if (joint_moves)
+        for (int f = 1; f < kFingers; ++f) {
+          std::array<double, 4> q{};
+          if (!joint_move_angles(f, t, q)) continue;
+          in_air[static_cast<std::size_t>(f)] = true;
+          out.pose.q[static_cast<std::size_t>(finger_joint(side, f, 0))] = {q[0], q[1], 0.0};
+          out.pose.q[static_cast<std::size_t>(finger_joint(side, f, 1))] = {q[2], 0.0, 0.0};
+          out.pose.q[static_cast<std::size_t>(finger_joint(side, f, 2))] = {q[3], 0.0, 0.0};
+        }
     }
   }
   skeleton_.forward(out.pose, out.state);
+  for (int f = 1; f < kFingers; ++f) {
+    if (!in_air[static_cast<std::size_t>(f)]) continue;
+    FingerSolve& fs = out.solve[0].fingers[static_cast<std::size_t>(f)];
+    fs.tip_world = WorldPoint(out.state.tip_world_mm[0][static_cast<std::size_t>(f)]);
+    fs.distance_mm = glm::length(fs.tip_world.mm - out.targets[0][static_cast<std::size_t>(f)].tip_world.mm);
+    fs.reached = fs.distance_mm <= 0.5;
+  }
+}
+
+bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) const {
+  const auto& list = joint_moves_[static_cast<std::size_t>(finger)];
+  auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const JointMove& m) { return v < m.t0; });
+  if (it == list.begin()) return false;
+  const JointMove& m = *(it - 1);
+  if (t >= m.t1) return false;
+  const double u = min_jerk((t - m.t0) / std::max(1e-9, m.t1 - m.t0));
+  for (std::size_t k = 0; k < 4; ++k) q[k] = m.q0[k] + (m.q1[k] - m.q0[k]) * u;
+  return true;
+}
+
+void Motion::plan_joint_moves() {
+  // Where the fingertip-target solve turns a fretting finger's joint faster than kShare of its limit
+  // off the string (a fingertip stretched toward a point at the edge of its reach, near the straight
+  // finger where the PIP turns fastest for the least fingertip motion; a transit timed by fingertip
+  // distance whose joints turn far; a lift from a held note the palm dragged out of reach), that
+  // stretch is grown, within the time from the note's lift to the next press being down, until a
+  // minimum-jerk move in joint space between the solve's poses at its ends peaks at kPeak of every
+  // joint's limit (or the whole time is used), and the finger makes that move instead. The ends are
+  // the solve's own poses, so a press still lands exactly where and when the schedule has it; and
+  // nothing is made later: only the path between is changed.
+  constexpr double kStep = 0.005;  // the solve sampled this often (finer than any frame rate shows)
+  constexpr double kShare = 0.9;   // faster than this share of a joint's limit: replaced
+  constexpr double kPeak = 0.8;    // the joint move's peak, share of each joint's limit, where time allows
+  constexpr double kAfter = 0.05;  // sampled: a lift and this long after it,
+  constexpr double kBefore = 0.12; // and a press and this long before it (a transit's fast part)
+  // The solve's angles of every fretting finger at a time on the kStep grid (memoised: the fingers of
+  // a chord lift and press together), or at any other time.
+  MotionFrame f;
+  std::unordered_map<long long, std::array<std::array<double, 4>, kFingers>> memo;
+  auto angles = [&](int finger, double t) {
+    const double g = std::round(t / kStep);
+    const bool on_grid = std::abs(t - g * kStep) < 1e-12;
+    auto solve = [&](std::array<std::array<double, 4>, kFingers>& all) {
+      pose_impl(t, f, false, true);
+      for (int h = 1; h < kFingers; ++h) {
+        const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
+        all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
+                                            f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 2))][0]};
+      }
+    };
+    if (!on_grid) {
+      std::array<std::array<double, 4>, kFingers> all{};
+      solve(all);
+      return all[static_cast<std::size_t>(finger)];
+    }
+    auto [it, fresh] = memo.try_emplace(static_cast<long long>(g));
+    if (fresh) solve(it->second);
+    return it->second[static_cast<std::size_t>(finger)];
+  };
+  std::array<double, 4> limit{};
+  // Pad clearance over the strings (mm) of `finger` at t as the solve poses it, and with its angles
+  // set to q instead (the rest of the hand as the solve has it there).
+  auto pad_clearance = [&](int finger) {
+    const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(f.state.tip_world_mm[0][static_cast<std::size_t>(finger)])).mm;
+    return tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
+  };
+  auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
+    pose_impl(t, f, false, true);
+    solved = pad_clearance(finger);
+    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
+    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};
+    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 2))] = {q[3], 0.0, 0.0};
+    skeleton_.forward(f.pose, f.state);
+    with_q = pad_clearance(finger);
+  };
+  constexpr double kDip = 1.0;
+  constexpr int kVias = 2;
+  // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
+  auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
+    double r = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, 1.875 * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
+    return r;
+  };
+  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, std::vector<JointMove>&, int)> split;
+  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, std::vector<JointMove>& moves,
+              int depth) {
+    double worst = kDip, at = 0.0;
+    if (depth < kVias)
+      for (double g = std::floor(a / kStep) + 1; g * kStep < b - 1e-9; g += 1) {
+        const double t = g * kStep, u = min_jerk((t - a) / (b - a));
+        std::array<double, 4> q{};
+        for (std::size_t k = 0; k < 4; ++k) q[k] = qa[k] + (qb[k] - qa[k]) * u;
+        double solved = 0.0, on_line = 0.0;
+        clearances(finger, t, q, solved, on_line);
+        const double dip = std::min(options_.hover_mm, solved) - on_line;
+        if (dip > worst) worst = dip, at = t;
+      }
+    if (worst > kDip) {
+      const std::array<double, 4> qm = angles(finger, at);
+      if (peak(qa, qm, at - a) <= 1.0 && peak(qm, qb, b - at) <= 1.0) {
+        split(finger, a, at, qa, qm, moves, depth + 1);
+        split(finger, at, b, qm, qb, moves, depth + 1);
+        return;
+      }
+    }
+    moves.push_back({a, b, qa, qb});
+  };
+  auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
+                           std::vector<JointMove>& moves) { split(finger, a, b, qa, qb, moves, 0); };
+  for (int finger = 1; finger < kFingers; ++finger) {
+    for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
+    const auto& list = presses_[static_cast<std::size_t>(finger)];
+    auto& moves = joint_moves_[static_cast<std::size_t>(finger)];
+    // The stretches between one press being lifted (lo) and the next being down (hi); the first press
+    // from kBefore before its press starts, the last one until kAfter after its lift ends.
+    for (std::size_t k = 0; k <= list.size(); ++k) {
+      if (list.empty()) break;
+      const double lo = k == 0 ? list[0].press_start - kBefore : list[k - 1].release_start;
+      // (A late press is still on its way down at its onset: the fingertip-target solve's press, which
+      // is nearest the string there, is kept from the onset on.)
+      const double hi = k == list.size() ? list[k - 1].release_end + kAfter : std::min(list[k].pressed_at, list[k].onset - 0.002);
+      if (hi - lo < 1e-4) continue;
+      // Sampled on the grid: the lift and after it, the transit's end and the press.
+      const double lift_end = k == 0 ? lo : list[k - 1].release_end + kAfter;
+      const double press_from = k == list.size() ? hi : list[k].press_start - kBefore;
+      std::vector<std::pair<double, double>> spans;
+      if (press_from <= lift_end) spans.emplace_back(lo, hi);
+      else spans = {{lo, lift_end}, {press_from, hi}};
+      for (const auto& [s0, s1] : spans) {
+        // Grid times inside (s0, s1), and the ends themselves.
+        std::vector<double> ts{s0};
+        for (double g = std::floor(s0 / kStep) + 1; g * kStep < s1 - 1e-9; g += 1) ts.push_back(g * kStep);
+        ts.push_back(s1);
+        std::vector<std::array<double, 4>> qs(ts.size());
+        for (std::size_t i = 0; i < ts.size(); ++i) qs[i] = angles(finger, ts[i]);
+        const int n = static_cast<int>(ts.size()) - 1;
+        for (int i = 1; i <= n; ++i) {
+          if (!moves.empty() && ts[static_cast<std::size_t>(i)] <= moves.back().t1) continue;
+          double r = 0.0;
+          for (std::size_t q = 0; q < 4; ++q)
+            r = std::max(r, std::abs(qs[static_cast<std::size_t>(i)][q] - qs[static_cast<std::size_t>(i) - 1][q]) / (ts[static_cast<std::size_t>(i)] - ts[static_cast<std::size_t>(i) - 1]) / limit[q]);
+          if (r <= kShare) continue;
+          // Grow [a, b] around the fast sample until the joint move is slow enough.
+          const double floor_t = moves.empty() ? lo : std::max(lo, moves.back().t1);
+          double a = std::max(floor_t, ts[static_cast<std::size_t>(i) - 1]), b = ts[static_cast<std::size_t>(i)];
+          std::array<double, 4> qa = angles(finger, a), qb = angles(finger, b);
+          // Grown a grid step at a time either way: first over the time off the string (a joint-space
+          // path during a lift or a press leaves the string aslant and may brush its neighbours),
+          // then into the lift and the press if it must.
+          const double air_lo = std::max(floor_t, std::min(a, lift_end - kAfter)), air_hi = std::min(hi, std::max(b, k == list.size() ? hi : list[k].press_start));
+          for (const auto& [from, to] : {std::pair{air_lo, air_hi}, std::pair{floor_t, hi}})
+            for (int grow = 0; grow < 200 && peak(qa, qb, b - a) > kPeak; ++grow) {
+              const bool can_a = a > from + 1e-9, can_b = b < to - 1e-9;
+              if (!can_a && !can_b) break;
+              if (can_a) a = std::max(from, (std::ceil(a / kStep - 1e-9) - 1) * kStep), qa = angles(finger, a);
+              if (can_b) b = std::min(to, (std::floor(b / kStep + 1e-9) + 1) * kStep), qb = angles(finger, b);
+            }
+          // A straight line in joint space can carry the fingertip lower over the strings than the
+          // fingertip-target solve would (which keeps it at its hover height): where it dips more than
+          // kDip below that (or below the hover height), the move passes through the solve's pose
+          // there instead (two moves, within the limits), at most kVias times.
+          add_with_vias(finger, a, b, qa, qb, moves);
+        }
+      }
+    }
+  }
 }
 
 Contact Motion::contact(double t) const { return contact(pose(t)); }

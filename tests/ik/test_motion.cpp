@@ -157,8 +157,100 @@ TEST(Motion, ScaleInFifthPositionHitsEveryTargetOnTime) {
   EXPECT_EQ(f.hit_at_onset, f.targets);
   const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
   EXPECT_EQ(fr.violations[1], 0);
-  EXPECT_LE(fr.violations[0], 3);  // known open defect, see NoJointFasterThanAHandBetweenFrames
-  EXPECT_LE(fr.worst_speed_ratio[0], 1.4);
+  EXPECT_EQ(fr.violations[0], 0);  // 2 DoF-frames over (134 %) before the joint moves (2026-12-18)
+  EXPECT_LE(fr.worst_speed_ratio[0], 1.0);
+}
+
+// Open strings do not hold the fretting hand: C4 (string 2, fret 1), three open E4s, then C5 on
+// string 1 at fret 8, 0.1 s after the last open string. The hand may leave fret 1 once the C4 is
+// plucked and arrive at fret 8 on time; it used to wait for the last open string and came late.
+// The open strings still sound open (no finger on string 1 while they are plucked).
+// A note and its given fingering appended to a hand-written passage.
+void add_fingered(Score& score, fingering::Plan& plan, const Fretboard& board, double t, double duration_s, int string,
+                  int fret, int finger, int hp, fingering::PluckFinger pluck) {
+  Note n;
+  n.onset_s = t;
+  n.duration_s = duration_s;
+  n.pitch = board.pitch(string, fret);
+  score.notes.push_back(n);
+  fingering::NoteFingering f;
+  f.string = string;
+  f.fret = fret;
+  f.finger = finger;
+  f.hand_position = hp;
+  f.pluck = pluck;
+  plan.notes.push_back(f);
+}
+
+TEST(Motion, TheHandShiftsDuringOpenStringsNotAfterThem) {
+  const Fretboard board;
+  Score score;
+  fingering::Plan plan;
+  auto add = [&](double t, int string, int fret, int finger, int hp) {
+    add_fingered(score, plan, board, t, 0.2, string, fret, finger, hp,
+                 score.notes.size() % 2 ? fingering::PluckFinger::kMiddle : fingering::PluckFinger::kIndex);
+  };
+  add(0.0, 2, 1, 1, 1);
+  for (double t : {0.25, 0.5, 0.75}) add(t, 1, 0, 0, 0);
+  add(0.85, 1, 8, 1, 8);
+  score.length_s = 1.2;
+  const Motion m(score, plan, board);
+  const auto& targets = m.fret_targets();
+  ASSERT_EQ(targets.size(), 2u);
+  const auto& high = targets[1];
+  ASSERT_EQ(high.fret, 8);
+  EXPECT_LT(high.hand_arrival_s, high.onset_s) << "the hand arrived late at fret 8";
+  EXPECT_LE(high.pressed_at_s, high.onset_s + 1e-9) << "the C5 was pressed late";
+  const Figures f = check_onsets(m, true);
+  EXPECT_EQ(f.hit_at_onset, f.targets);
+  for (double t : {0.25, 0.5, 0.75}) EXPECT_EQ(m.contact(t).strings[0].state, PressState::kNone) << "string 1 touched at " << t;
+}
+
+// A note pressed 33 ms after a chord (horetzky op. 18 no. 12: D4 + C3 with fingers 3 and 2 at fret 3,
+// then C4 on string 3 fret 5 by the little finger, over and over). The little finger needs the palm
+// placed differently, and no palm move fits in 33 ms: the palm is placed for both at the chord
+// (MotionOptions::palm_group_s), so the C4 is down on time and within 1 mm. Without the grouping
+// the palm's correction arrived ~100 ms late and the C4 sounded as G3 (12 notes of that piece).
+TEST(Motion, ANoteJustAfterAChordIsPlacedForWithTheChord) {
+  const Fretboard board;
+  Score score;
+  fingering::Plan plan;
+  auto add = [&](double t, int string, int fret, int finger) {
+    add_fingered(score, plan, board, t, 0.25, string, fret, finger, fret == 0 ? 0 : 2,
+                 string >= 4 ? fingering::PluckFinger::kThumb : fingering::PluckFinger::kIndex);
+  };
+  for (int k = 0; k < 4; ++k) {
+    const double t = 0.5 + 1.07 * k;
+    add(t, 2, 3, 3);
+    add(t, 5, 3, 2);
+    add(t + 0.0335, 3, 5, 4);
+    add(t + 0.27, 2, 0, 0);
+    add(t + 0.27, 3, 0, 0);
+  }
+  score.length_s = 5.0;
+  auto late_c4 = [&](const MotionOptions& o) {
+    const Motion m(score, plan, board, {}, o);
+    int late = 0, far = 0;
+    for (const auto& t : m.fret_targets()) {
+      if (t.finger != 4) continue;
+      late += t.palm_arrival_s > t.onset_s - o.press_lead_s + 1e-6;
+      const std::size_t i = static_cast<std::size_t>(&t - m.fret_targets().data());
+      const MotionFrame f = m.pose(t.onset_s);
+      far += glm::length(f.state.tip_world_mm[0][4] - m.scene().to_world(m.press_point(i)).mm) > 1.0;
+    }
+    return std::pair(late, far);
+  };
+  const MotionOptions grouped;
+  const auto [late, far] = late_c4(grouped);
+  EXPECT_EQ(late, 0) << "the palm arrived late for the little finger's note";
+  EXPECT_EQ(far, 0) << "the little finger was not on its target at the onset";
+  MotionOptions apart = grouped;
+  apart.palm_group_s = 0.0;  // the old behaviour: a palm move per onset
+  EXPECT_GT(late_c4(apart).first, 0) << "the passage no longer tests the grouping";
+  const Motion m(score, plan, board);
+  const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
+  EXPECT_EQ(fr.violations[0], 0);
+  EXPECT_EQ(fr.violations[1], 0);
 }
 
 TEST(Motion, RomanceWithLowestFretPlan) {
@@ -210,12 +302,12 @@ TEST(Motion, NoJointFasterThanAHandBetweenFrames) {
     std::printf("%s: ", c.name);
     const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
     EXPECT_EQ(fr.violations[1], 0) << c.name;
-    // Known open defect, being closed: the fretting hand still has a few joints over their limit (8
-    // DoF-frames of ~2,000 on the built-in piece on 2026-12-18, worst 137 %; 219 and 167 % before the
-    // planned finger planes), all PIP/MCP flexion of a finger stretched toward a hover point at the
-    // edge of its reach during a fast transit; bounded here, not yet zero.
-    EXPECT_LE(fr.violations[0], 10) << c.name;
-    EXPECT_LE(fr.worst_speed_ratio[0], 1.4) << c.name;
+    // Zero: the fretting fingers too. Before the joint moves (Motion::plan_joint_moves) the built-in
+    // piece had 7 DoF-frames over, worst 137 % (2026-12-18), all finger flexion off the string:
+    // fingertips stretched toward hover points at the edge of their reach, transits timed by
+    // fingertip distance, lifts of a held finger the palm had dragged out of reach.
+    EXPECT_EQ(fr.violations[0], 0) << c.name;
+    EXPECT_LE(fr.worst_speed_ratio[0], 1.0) << c.name;
   }
 }
 
@@ -264,6 +356,82 @@ TEST(Motion, SameTimeGivesTheSamePose) {
   for (int j = 0; j < kJoints; ++j)
     for (int q = 0; q < 3; ++q) EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)], c.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)]);
   (void)b;
+}
+
+// Two bass notes 4 ms apart (aguado, Nuevo método, lección 39 at 10.0 s: A2 on string 6 by the
+// thumb, then C3 on string 5 by the index). No palm move fits in 4 ms, so the plucking palm is
+// placed for both strokes at the first onset (palm_group_s) and both strings are crossed on time.
+// With a palm move per onset, the index never crossed string 5 (4 notes of that piece not plucked).
+TEST(Motion, PlucksAFewMillisecondsApartArePlacedForTogether) {
+  const Fretboard board;
+  Score score;
+  fingering::Plan plan;
+  for (int k = 0; k < 3; ++k) {
+    const double t = 0.5 + 0.7 * k;
+    add_fingered(score, plan, board, t, 0.5, 6, 5, 4, 2, fingering::PluckFinger::kThumb);
+    add_fingered(score, plan, board, t + 0.004, 0.5, 5, 3, 2, 2, fingering::PluckFinger::kIndex);
+    add_fingered(score, plan, board, t + 0.35, 0.3, 3, 0, 0, 0, fingering::PluckFinger::kMiddle);
+  }
+  score.length_s = 2.6;
+  auto crossed = [&](const MotionOptions& o) {
+    const Motion m(score, plan, board, {}, o);
+    int n = 0;
+    for (std::size_t i = 0; i < score.notes.size(); ++i) {
+      const double t = score.notes[i].onset_s;
+      const Crossings c = m.crossings(t - 0.01, t + 0.01);
+      for (int k = 0; k < c.count; ++k)
+        if (c.items[static_cast<std::size_t>(k)].string == plan.notes[i].string) {
+          ++n;
+          break;
+        }
+    }
+    return n;
+  };
+  const MotionOptions grouped;
+  EXPECT_EQ(crossed(grouped), static_cast<int>(score.notes.size()));
+  MotionOptions apart = grouped;
+  apart.palm_group_s = 0.0;
+  EXPECT_LT(crossed(apart), static_cast<int>(score.notes.size())) << "the passage no longer tests the grouping";
+  const Motion m(score, plan, board);
+  const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
+  EXPECT_EQ(fr.violations[0], 0);
+  EXPECT_EQ(fr.violations[1], 0);
+}
+
+// A chord built up note by note high on the neck (dyens, Tango en skai at 25.0 s: D3, then B3 and
+// G#3 added, then F5, each 86 ms apart, the earlier notes repeated, so held down through the later
+// onsets). Each new finger moves the palm; the held fingers must stay on their strings. They used to
+// keep the plane they came down in, and the moving palm dragged their fingertips 13-18 mm off.
+TEST(Motion, HeldFingersStayOnTheirStringsWhileThePalmMovesForANewOne) {
+  const Fretboard board;
+  Score score;
+  fingering::Plan plan;
+  struct N {
+    int string, fret, finger;
+  };
+  const std::vector<std::vector<N>> onsets = {{{5, 17, 2}},
+                                              {{3, 16, 1}, {4, 18, 3}, {5, 17, 2}},
+                                              {{2, 18, 4}, {3, 16, 1}, {4, 18, 3}, {5, 17, 2}},
+                                              {{2, 18, 4}, {3, 16, 1}, {4, 18, 3}, {5, 17, 2}}};
+  for (std::size_t k = 0; k < onsets.size(); ++k)
+    for (const N& n : onsets[k])
+      add_fingered(score, plan, board, 1.0 + 0.0862 * static_cast<double>(k), 0.09, n.string, n.fret, n.finger, 16,
+                   n.string >= 4 ? fingering::PluckFinger::kThumb : n.string == 3 ? fingering::PluckFinger::kIndex
+                                                                                   : fingering::PluckFinger::kMiddle);
+  score.length_s = 2.0;
+  const Motion m(score, plan, board);
+  const auto& targets = m.fret_targets();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const MotionFrame f = m.pose(targets[i].onset_s);
+    const double d = glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] - m.scene().to_world(m.press_point(i)).mm);
+    worst = std::max(worst, d);
+    EXPECT_LE(d, 1.0) << "finger " << targets[i].finger << " on string " << targets[i].string << " at " << targets[i].onset_s << " s";
+  }
+  std::printf("built-up chord: %zu targets, worst fingertip %.2f mm from its press point at an onset\n", targets.size(), worst);
+  const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
+  EXPECT_EQ(fr.violations[0], 0);
+  EXPECT_EQ(fr.violations[1], 0);
 }
 
 }  // namespace

@@ -18,6 +18,16 @@
 //    `held_weight` and give way (lift) when both cannot be had. The offset then follows a
 //    minimum-jerk path between events (bounded by `palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
 //    `press_lead_s` before the onset, so pose(t) never jumps and joints stay within human speed.
+//  - Notes pressed within `palm_group_s` of an onset in the same position (a grace note, a rolled
+//    chord, a fast arpeggio): the hand and the palm are placed for all of them at the first, since
+//    no move fits between (before, the palm's correction for the second came up to ~100 ms late).
+//    The plucking palm likewise, for strokes of different fingers that close (a bass and the next
+//    string 4 ms later: the index never reached its string).
+//  - Joint speed off the string: where solving a fretting finger for its fingertip target would turn
+//    a joint faster than the finger can (a fingertip stretched toward a point at the edge of its
+//    reach, a transit whose joints turn far, a lift from a held note dragged out of reach), the
+//    finger moves on a minimum-jerk path in joint space between the solve's own poses instead,
+//    planned once (plan_joint_moves): the presses stay where and when the schedule puts them.
 //  - Collisions: fingertips (radius `fingertip_radius_mm`) on neighbouring strings may not overlap;
 //    the finger on the lower-pitched string (higher string number) gives way toward the nut,
 //    staying inside its fret. A barre (plan's `barre`) lays the index flat across its strings.
@@ -68,6 +78,9 @@ struct MotionOptions {
   double palm_accel_mm_s2 = 20000.0;
   double min_palm_move_s = 0.040;
   double palm_move_max_s = 0.250;     // a palm correction takes the time there is since the last onset, up to this
+  // Notes pressed this soon after an onset (a grace note, a rolled chord, a fast arpeggio) are
+  // placed for with that onset's: no palm move of at least min_palm_move_s fits between them.
+  double palm_group_s = 0.060;
   int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
   double palm_turn_max_deg = 24.0;    // the planned palm may also turn this much when fingers cannot reach
   FingerSolver finger_solver = FingerSolver::kClosedForm;
@@ -188,6 +201,10 @@ class Motion {
     // The plane (MCP abduction, rad) through the press point when the finger is first down, with the
     // hand and palm where pose(pressed_at) puts them: kept while it holds the note (see PlanePlan).
     double plane_on = 0.0;
+    // While it is held and the hand or the palm moves on (for later notes): the plane through the
+    // press point as the palm frame moves, followed no faster than the abduction may turn, sampled
+    // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
+    std::vector<std::pair<double, double>> plane_track{};
     std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
   };
   // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
@@ -221,6 +238,23 @@ class Motion {
   };
 
   void hand_at(double t, double& fret, double& blend) const;
+  FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
+  // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
+  double plane_through_press(int finger, const Press& p, double t) const;
+  double held_plane_at(const Press& p, double t) const;  // plane_on, or plane_track at t
+  void plan_held_planes();
+  // A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
+  // fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
+  // moves there on a minimum-jerk path in joint space between the solve's poses at its ends.
+  struct JointMove {
+    double t0, t1;
+    std::array<double, 4> q0, q1;  // MCP abduction, MCP flexion, PIP, DIP (rad)
+  };
+  // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
+  // (what the joint moves' end poses are taken from and checked against).
+  void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const;
+  bool joint_move_angles(int finger, double t, std::array<double, 4>& q) const;
+  void plan_joint_moves();
   glm::dvec2 palm_turn_deg(Side side, double t) const;
   glm::dmat3 palm_turn_world(const glm::dvec2& turn_deg) const;  // world-frame rotation of a turn
   void plan_palm(const std::vector<double>& onsets);
@@ -243,6 +277,7 @@ class Motion {
   std::vector<HandKey> hand_;
   std::array<std::vector<PalmKey>, 2> palm_;  // [Side], by time
   std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
+  std::array<std::vector<JointMove>, kFingers> joint_moves_;  // per left finger, by time, disjoint
   std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
   std::vector<FretTarget> fret_targets_;
   std::vector<std::pair<int, std::size_t>> fret_target_press_;  // (finger, index in presses_)
