@@ -7,9 +7,11 @@
 // `--rehearse N` (default 0 here, the optimiser's plan alone): up to N rounds of perform::rehearse,
 // as `guitarist render` does by default.
 // `--param` sets a fingering model parameter (gtr::fingering::set_parameter), for A/B runs.
-// `--why` adds, per file, how many of the misses fall in chords the fingering itself found no
-// playable way for (its plan warnings: span too wide, more stopped notes than fingers, more notes
-// than strings) and lists those chords; the rest are the motion's misses (the causes above).
+// `--why` adds, per file, how many of the misses are notes the model cannot play as written
+// (perform::cannot_play: a unison on one string, a string shared in the chord, or a chord the
+// fingering itself found no playable way for: span too wide, more stopped notes than fingers, more
+// notes than strings) and lists the plan's warnings; the rest are the motion's misses (the causes
+// above). The total line always splits the notes so.
 // `--builtin` runs only the built-in piece. Exit code 0 always (a figure, not a gate: the tests gate).
 #include <algorithm>
 #include <chrono>
@@ -35,7 +37,8 @@ namespace {
 struct Totals {
   std::size_t notes = 0, hits = 0;
   std::map<std::string, std::size_t> causes;
-  std::map<std::string, std::size_t> fingering_flagged;  // misses in chords the plan warned about, by reason
+  std::map<std::string, std::size_t> fingering_flagged;  // misses the model cannot play as written, by reason
+  std::size_t cannot_play = 0;
 };
 bool g_why = false;
 int g_rehearse = 0;
@@ -52,18 +55,6 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   const gtr::perform::Performance& perf = rehearsal.performance;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::map<std::string, std::size_t> causes;
-  // The plan's warnings: "NAMES at T s: WHY", one per chord with no playable way.
-  std::vector<std::pair<double, std::string>> warned;
-  for (const std::string& w : plan.warnings) {
-    const auto at = w.find(" at "), colon = w.find(" s: ");
-    if (at != std::string::npos && colon != std::string::npos && colon > at)
-      warned.emplace_back(std::atof(w.c_str() + at + 4), w.substr(colon + 4));
-  }
-  auto flagged = [&](double onset) -> const std::string* {
-    for (const auto& [t, why] : warned)
-      if (onset >= t - 1e-3 && onset <= t + g_options.chord_tolerance_s) return &why;
-    return nullptr;
-  };
   std::map<std::string, std::size_t> by_fingering;
   std::size_t hits = 0;
   for (std::size_t i = 0; i < perf.notes.size(); ++i) {
@@ -74,14 +65,14 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
     }
     const std::string key = std::string(gtr::perform::to_string(o.status)) + ": " + gtr::perform::to_string(o.cause);
     ++causes[key];
-    const std::string* why = flagged(score.notes[i].onset_s);
-    if (why) ++by_fingering[*why];
+    const char* why = i < plan.notes.size() ? gtr::perform::cannot_play(plan.notes[i], o) : nullptr;
+    if (why) ++by_fingering[why];
     if (misses && i < plan.notes.size()) {
       const auto& f = plan.notes[i];
       std::printf("    %8.3f s  pitch %3d  s%d f%-2d finger %d hp %-2d pluck %c: %s, sounded %d, tip off %.1f mm\n", score.notes[i].onset_s,
                   score.notes[i].pitch, f.string, f.fret, f.finger, f.hand_position, static_cast<char>(f.pluck), key.c_str(),
                   o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
-      if (why) std::printf("              fingering: %s\n", why->c_str());
+      if (why) std::printf("              cannot play as written: %s\n", why);
       // What the IK planned for it: press, hand and palm arrival relative to the onset, settled miss.
       for (const auto& t : rehearsal.motion->fret_targets())
         if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
@@ -100,12 +91,12 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   if (g_why && !by_fingering.empty()) {
     std::size_t total = 0;
     for (const auto& [k, v] : by_fingering) total += v;
-    std::printf("    of the misses, %zu in chords the fingering found unplayable:", total);
+    std::printf("    of the misses, %zu notes the model cannot play as written:", total);
     for (const auto& [k, v] : by_fingering) std::printf("  [%s: %zu]", k.c_str(), v);
     std::printf("\n");
     for (const std::string& w : plan.warnings) std::printf("      %s\n", w.c_str());
   }
-  for (const auto& [k, v] : by_fingering) all.fingering_flagged[k] += v;
+  for (const auto& [k, v] : by_fingering) all.fingering_flagged[k] += v, all.cannot_play += v;
   std::fflush(stdout);
   all.notes += n;
   all.hits += hits;
@@ -161,8 +152,14 @@ int main(int argc, char** argv) {
                 files_only.notes ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(files_only.notes) : 100.0);
     for (const auto& [k, v] : files_only.causes) std::printf("  [%s %zu]", k.c_str(), v);
     std::printf("\n");
+    // The misses split: notes the model cannot play as written, and the hands' own.
+    const std::size_t playable = files_only.notes - files_only.cannot_play;
+    std::printf("  of %zu notes, %zu the model cannot play as written; of the other %zu, %.2f %% hit (%zu misses)\n",
+                files_only.notes, files_only.cannot_play, playable,
+                playable ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(playable) : 100.0,
+                playable - files_only.hits);
     if (g_why) {
-      std::printf("  of the misses, in chords the fingering found unplayable:");
+      std::printf("  of the misses, notes the model cannot play as written:");
       for (const auto& [k, v] : files_only.fingering_flagged) std::printf("  [%s: %zu]", k.c_str(), v);
       std::printf("\n");
     }

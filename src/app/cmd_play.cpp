@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 #include <unistd.h>
 
@@ -35,7 +36,11 @@ struct PlayOptions {
   InputOptions input;
   GuitarOptions guitar;
   FingeringOptions fingering;
-  PerformanceOptions performance;
+  PerformanceOptions performance = [] {
+    PerformanceOptions p;
+    p.rehearse = kPlayRehearsalRounds;  // play waits for the rehearsal before the first sound
+    return p;
+  }();
   std::string audio_api;  // empty: the first API that works
   unsigned buffer = 256;
   std::string device;
@@ -97,8 +102,11 @@ void run_play(const PlayOptions& o) {
   std::vector<SoundEvent> due;
   std::size_t dropped = 0;
   auto last_status = std::chrono::steady_clock::now();
+  StreamWatch watch(*out);
+  bool lost = false;
   while (!stop_requested() && !transport.finished(out->time_s())) {
     const double now = out->time_s();
+    if ((lost = watch.lost())) break;
     switch (keys.poll()) {
       case Key::kSpace: transport.toggle_pause(now + lead_s, due); break;
       case Key::kLeft: transport.seek(now + lead_s, transport.piece_time(now) - 5.0, due); break;
@@ -130,9 +138,14 @@ void run_play(const PlayOptions& o) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  finish_stream(*out, out->time_s() + lead_s, 0.05);
+  if (!lost) finish_stream(*out, out->time_s() + lead_s, 0.05);
   set_soft_stop(false);
   if (!o.quiet && ::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
+  if (lost) {
+    char at[64];
+    std::snprintf(at, sizeof at, " at %.2f s of the piece", transport.piece_time(out->time_s()));
+    throw std::runtime_error(StreamWatch::message(*out) + at);
+  }
   std::cerr << "guitarist: played " << p->score.notes.size() << " notes through " << out->api_name() << " ("
             << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
             << (stop_requested() ? "; stopped" : "") << '\n';

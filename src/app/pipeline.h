@@ -17,10 +17,13 @@
 namespace gtr::app {
 
 // Rehearsal rounds by default. ClassTab MIDI misses without avrv356p by rounds (ik_perform_sweep
-// --rehearse N; CPU s of plan+motion+perform over the 60 files): 0: 1276 (9 s), 1: 868 (21 s),
-// 2: 772 (28 s), 3: 722 (37 s), 4: 681, 6: 636 (72 s), 8: 626 (89 s). Three keep render and
-// play's start within ~4x of no rehearsal (a 2,400-note piece: 1.6 s without, ~6 s with).
-inline constexpr int kDefaultRehearsalRounds = 3;
+// --rehearse N, 2026-12-19, before held planes followed the palm; CPU s over the 60 files): 3: 397 (80 s),
+// 4: 373 (94 s), 5: 361 (106 s); since (7c81437): 3: 326, 5: 303 (99 s), 6: 297 (108 s; 99.00 % of
+// all 29,706 notes, the fewest rounds that reach it). Rounds stop early once a take finds nothing new to avoid, so
+// pieces the hands play cleanly cost no more. `play` waits for its rehearsal before the first
+// sound, so it rehearses fewer (hvlchoro, 2,358 notes: 10 s of CPU at 3 rounds, 14 s at 5).
+inline constexpr int kDefaultRehearsalRounds = 6;
+inline constexpr int kPlayRehearsalRounds = 3;
 
 struct PerformanceOptions {
   std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned

@@ -25,8 +25,17 @@ const char* to_string(MissCause c) {
     case MissCause::kJointLimit: return "joint limit";
     case MissCause::kCollision: return "collision";
     case MissCause::kNotPlucked: return "not plucked";
+    case MissCause::kUnison: return "unison on one string";
+    case MissCause::kSharedString: return "string shared in the chord";
   }
   return "?";
+}
+
+const char* cannot_play(const fingering::NoteFingering& planned, const NoteOutcome& outcome) {
+  if (outcome.status == NoteStatus::kHit) return nullptr;
+  if (outcome.cause == MissCause::kUnison || outcome.cause == MissCause::kSharedString) return to_string(outcome.cause);
+  if (planned.unplayable != fingering::Unplayable::kNone) return fingering::to_string(planned.unplayable);
+  return nullptr;
 }
 
 namespace {
@@ -196,6 +205,17 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
     } else {
       o.cause = MissCause::kOutOfReach;
     }
+    // No sound of its own while another note of its chord is on its string: that note took the
+    // string's one stroke (the hands' cause stands for a note that sounded wrong).
+    if (s) continue;
+    const auto& on_string = by_string[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings))];
+    for (auto it = std::lower_bound(on_string.begin(), on_string.end(), n.onset_s - options.chord_tolerance_s,
+                                    [&](std::size_t j, double t) { return score.notes[j].onset_s < t; });
+         it != on_string.end() && score.notes[*it].onset_s <= n.onset_s + options.chord_tolerance_s; ++it)
+      if (*it != i) {
+        o.cause = score.notes[*it].pitch == n.pitch ? MissCause::kUnison : MissCause::kSharedString;
+        break;
+      }
   }
 
   // 4. Summary over notes.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <set>
+#include <string>
 #include <tuple>
 
 #include "gtr/core/error.h"
@@ -10,15 +11,33 @@
 
 namespace gtr::perform {
 
-std::vector<fingering::AvoidedFingering> failed_fingerings(const fingering::Plan& plan, const Performance& performance) {
+std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, const fingering::Plan& plan,
+                                                           const Performance& performance, double chord_tolerance_s) {
   std::vector<fingering::AvoidedFingering> out;
-  for (std::size_t i = 0; i < performance.notes.size() && i < plan.notes.size(); ++i) {
+  const std::size_t n = std::min({performance.notes.size(), plan.notes.size(), score.notes.size()});
+  for (std::size_t i = 0; i < n; ++i) {
     const NoteOutcome& o = performance.notes[i];
     if (o.status == NoteStatus::kHit || o.status == NoteStatus::kLate) continue;
-    // A stroke the plucking hand never made is not the fingering's doing.
-    if (o.cause == MissCause::kNone || o.cause == MissCause::kNotPlucked) continue;
+    // A stroke the plucking hand never made is not the fingering's doing, nor a note that shares
+    // its string with another of its chord (a unison played once, a chord of more notes than strings).
+    if (o.cause == MissCause::kNone || o.cause == MissCause::kNotPlucked || o.cause == MissCause::kUnison ||
+        o.cause == MissCause::kSharedString)
+      continue;
     const fingering::NoteFingering& f = plan.notes[i];
     out.push_back({i, f.string, f.fret, f.finger});
+    // An open string a barre of its own chord lay across (the index lies over every string from 1 to
+    // the barre's last): the barre failed too, and playing the open string elsewhere is not the only
+    // way out (dowland's Lachrimae at 6.67 s: fingers instead of a barre on strings 4-5).
+    if (f.fret > 0 || o.cause != MissCause::kCollision) continue;
+    // Its chord's notes are its neighbours in the score (in onset order).
+    const double t = score.notes[i].onset_s;
+    std::size_t lo = i, hi = i + 1;
+    while (lo > 0 && score.notes[lo - 1].onset_s >= t - chord_tolerance_s) --lo;
+    while (hi < n && score.notes[hi].onset_s <= t + chord_tolerance_s) ++hi;
+    for (std::size_t j = lo; j < hi; ++j) {
+      const fingering::NoteFingering& b = plan.notes[j];
+      if (j != i && b.barre && b.fret > 0 && b.string > f.string) out.push_back({j, b.string, b.fret, b.finger});
+    }
   }
   return out;
 }
@@ -86,26 +105,49 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
     r.kept_round = round;
     return r;
   };
+  // The first plan's warnings that are not about its chords (the caller's: "the file's fingering is
+  // not used", ...) stand for every take; a take's chord warnings are rebuilt from its notes (a take
+  // mixed from two plans has the chords of both).
+  std::vector<std::string> general = first.warnings;
+  for (const std::string& w : fingering::unplayable_warnings(score, first, options.chord_tolerance_s))
+    if (auto it = std::find(general.begin(), general.end(), w); it != general.end()) general.erase(it);
+  auto warn = [&](fingering::Plan& plan) {
+    std::vector<std::string> w = general;
+    for (std::string& c : fingering::unplayable_warnings(score, plan, options.chord_tolerance_s)) w.push_back(std::move(c));
+    plan.warnings = std::move(w);
+  };
   Rehearsal best = play(std::move(first));
   best.first_hits = best.performance.summary.hits;
-  std::vector<fingering::AvoidedFingering> failed = failed_fingerings(best.plan, best.performance);
+  std::vector<fingering::AvoidedFingering> failed = failed_fingerings(score, best.plan, best.performance, options.chord_tolerance_s);
   // What was already avoided, by (note, string, fret, finger): a sorted set, not a scan per miss.
   auto key = [](const fingering::AvoidedFingering& a) { return std::tuple(a.note, a.string, a.fret, a.finger); };
   std::set<decltype(key(failed.front()))> known;
   for (const fingering::AvoidedFingering& a : options.avoid) known.insert(key(a));
+  // Hands too slow for a shift the plan thought it could make: the re-plans price lack of time as
+  // these hands need it (HandModel::rehearsal_too_fast_cost).
+  if (std::any_of(best.performance.notes.begin(), best.performance.notes.end(),
+                  [](const NoteOutcome& o) { return o.cause == MissCause::kTooFast; })) {
+    fingering::HandModel& h = options.hand;
+    h.too_fast_cost = std::max(h.too_fast_cost, h.rehearsal_too_fast_cost);
+    h.too_fast_cost_per_s = std::max(h.too_fast_cost_per_s, h.rehearsal_too_fast_cost_per_s);
+  }
   for (round = 1; round <= rounds; ++round) {
     std::size_t added = 0;
     for (const fingering::AvoidedFingering& a : failed)
       if (known.insert(key(a)).second) options.avoid.push_back(a), ++added;
     if (added == 0) break;  // nothing new to try: another round would play the same plan
-    Rehearsal next = play(fingering::plan_by_name(method, score, board, options));
+    fingering::Plan replanned = fingering::plan_by_name(method, score, board, options);
+    warn(replanned);
+    Rehearsal next = play(std::move(replanned));
     best.rounds_played = round + 1;
-    failed = failed_fingerings(next.plan, next.performance);
+    failed = failed_fingerings(score, next.plan, next.performance, options.chord_tolerance_s);
     // A new plan mends some passages and spoils others: the best of both, played again (what
     // sounds is always what the hands did with the plan they played).
     std::optional<Rehearsal> mixed;
-    if (auto m = merge_passages(score, best.plan, best.performance, next.plan, next.performance, options.chord_tolerance_s))
+    if (auto m = merge_passages(score, best.plan, best.performance, next.plan, next.performance, options.chord_tolerance_s)) {
+      warn(*m);
       mixed = play(std::move(*m));
+    }
     for (Rehearsal* r : {&next, mixed ? &*mixed : nullptr}) {
       if (!r || r->performance.summary.hits <= best.performance.summary.hits) continue;
       r->rounds_played = best.rounds_played;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 
 namespace gtr::perform {
 
@@ -16,6 +18,7 @@ double round_to(double v, double step) { return std::round(v / step) * step; }
 std::string report_json(const Score& score, const fingering::Plan& plan, const Performance& p) {
   using nlohmann::json;
   json notes = json::array(), misses = json::array();
+  std::size_t unplayable = 0;
   for (std::size_t i = 0; i < score.notes.size() && i < plan.notes.size() && i < p.notes.size(); ++i) {
     const Note& n = score.notes[i];
     const fingering::NoteFingering& f = plan.notes[i];
@@ -32,8 +35,12 @@ std::string report_json(const Score& score, const fingering::Plan& plan, const P
     e["sounded_onset_s"] = o.sounded_onset_s ? json(round_to(*o.sounded_onset_s, 1e-6)) : json(nullptr);
     e["fingertip_error_mm"] = round_to(o.fingertip_error_mm, 1e-3);
     e["cause"] = o.status == NoteStatus::kHit ? json(nullptr) : json(to_string(o.cause));
-    if (o.status != NoteStatus::kHit) misses.push_back(json{{"index", i}, {"onset_s", e["onset_s"]}, {"pitch", n.pitch},
-                                                            {"note", note_name(n.pitch)}, {"status", e["status"]}, {"cause", e["cause"]}});
+    const char* why_not = cannot_play(f, o);
+    e["cannot_play"] = why_not ? json(why_not) : json(nullptr);
+    if (why_not) ++unplayable;
+    if (o.status != NoteStatus::kHit)
+      misses.push_back(json{{"index", i}, {"onset_s", e["onset_s"]}, {"pitch", n.pitch}, {"note", note_name(n.pitch)},
+                            {"status", e["status"]}, {"cause", e["cause"]}, {"cannot_play", e["cannot_play"]}});
     notes.push_back(std::move(e));
   }
   const Summary& s = p.summary;
@@ -42,7 +49,8 @@ std::string report_json(const Score& score, const fingering::Plan& plan, const P
   root["fingering"] = plan.method;
   root["notes"] = std::move(notes);
   root["summary"] = {{"notes", s.notes}, {"sounded", s.sounded}, {"hit", s.hits}, {"wrong", s.wrong},
-                     {"missed", s.missed}, {"late", s.late}, {"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1}};
+                     {"missed", s.missed}, {"late", s.late}, {"cannot_play", unplayable}, {"precision", s.precision},
+                     {"recall", s.recall}, {"f1", s.f1}};
   root["misses"] = std::move(misses);
   return root.dump(1) + "\n";
 }
@@ -54,6 +62,17 @@ void print_summary(std::ostream& out, const Score& score, const fingering::Plan&
   std::snprintf(line, sizeof line, "%zu notes: %zu hit, %zu wrong, %zu missed, %zu late; precision %.3f recall %.3f F1 %.3f\n",
                 s.notes, s.hits, s.wrong, s.missed, s.late, s.precision, s.recall, s.f1);
   out << "guitarist: " << line;
+  // The misses the model cannot play as written, by reason (the rest are the hands' own).
+  std::map<std::string, std::size_t> cannot;
+  std::size_t n_cannot = 0;
+  for (std::size_t i = 0; i < p.notes.size() && i < plan.notes.size(); ++i)
+    if (const char* why = cannot_play(plan.notes[i], p.notes[i])) ++cannot[why], ++n_cannot;
+  if (n_cannot) {
+    out << "  " << n_cannot << " of the misses are notes the model cannot play as written:";
+    const char* sep = " ";
+    for (const auto& [why, count] : cannot) out << sep << count << " " << why, sep = "; ";
+    out << "\n";
+  }
   std::size_t listed = 0, total = 0;
   for (std::size_t i = 0; i < p.notes.size() && i < plan.notes.size(); ++i) {
     const NoteOutcome& o = p.notes[i];
@@ -64,10 +83,12 @@ void print_summary(std::ostream& out, const Score& score, const fingering::Plan&
     const Note& n = score.notes[i];
     const fingering::NoteFingering& f = plan.notes[i];
     std::string sounded = !o.sounded_pitch ? "nothing" : o.sounded_muted ? "a muted thud" : note_name(*o.sounded_pitch);
-    std::snprintf(line, sizeof line, "  %8.3f s  %-4s string %d fret %2d finger %d: %s (%s), sounded %s, fingertip off by %.1f mm\n",
+    std::snprintf(line, sizeof line, "  %8.3f s  %-4s string %d fret %2d finger %d: %s (%s), sounded %s, fingertip off by %.1f mm",
                   n.onset_s, note_name(n.pitch).c_str(), f.string, f.fret, f.finger, to_string(o.status), to_string(o.cause),
                   sounded.c_str(), o.fingertip_error_mm);
     out << line;
+    if (const char* why = cannot_play(f, o)) out << "; cannot play as written: " << why;
+    out << "\n";
   }
   if (total > listed) out << "  ... and " << total - listed << " more\n";
 }

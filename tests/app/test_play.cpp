@@ -63,3 +63,36 @@ TEST(PlayJack, SigintStopsItCleanly) {
   EXPECT_NE(r.err.find("; stopped"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("guitarist: played 400 notes"), std::string::npos) << r.err;
 }
+
+// The JACK server dies under a playing piece: `play` says so in one line and exits non-zero at
+// once (it used to wait for ever on the dead stream's clock). The message is guitarist's own:
+// RtAudio's shutdown handler, which cancels the thread printing its own notice and can leave
+// std::cerr failed or end the program, must not run.
+TEST(PlayJack, KillingTheJackServerEndsItWithAClearMessage) {
+  JackServer jack{256};
+  ASSERT_TRUE(jack.ok()) << "jackd -d dummy did not start (Debian: jackd2)";
+  const fs::path dir = fresh_dir("play_jack_gone");
+  const std::string mid = short_piece(dir, 400).string();  // 100 s
+  ChildOptions o;
+  o.timeout_s = 120;
+  const auto start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point killed_at;
+  bool killed = false;
+  o.when = [&] {
+    // Once the child has got past the pipeline (a few seconds under the sanitizers) and plays.
+    if (!killed && std::chrono::steady_clock::now() - start > std::chrono::seconds(8)) {
+      jack.stop();
+      killed = true;
+      killed_at = std::chrono::steady_clock::now();
+    }
+    return killed;
+  };
+  const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--no-window", "--quiet"}, o);
+  const double after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  ASSERT_TRUE(killed);
+  EXPECT_FALSE(r.timed_out) << "play kept running without its JACK server\n" << r.err;
+  EXPECT_EQ(r.exit_code, 1) << "signal " << r.term_signal << "\n" << r.err;
+  EXPECT_NE(r.err.find("the audio stream stopped (jack: the JACK server is gone) at "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("RtApiJack: the Jack server is shutting down"), std::string::npos) << r.err;
+  EXPECT_LT(after_s, 10.0) << r.err;
+}

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/fingering/handrix.h"
@@ -90,6 +91,23 @@ TEST(Performance, ThePassageNoHandCanPlayIsHeardWrongAndTheRestIsHit) {
   }
   const std::string json = perform::report_json(score, plan, perf);
   EXPECT_NE(json.find("\"status\": \"wrong\""), std::string::npos) ;
+
+  // The trap's chord is marked on its notes in the plan, so the report names them among the notes
+  // the model cannot play as written (span too wide); no ordinary note is.
+  std::size_t marked = 0;
+  for (std::size_t i = 0; i < score.notes.size(); ++i) {
+    const bool trap = score.notes[i].pitch == 41 || score.notes[i].pitch == 80;
+    EXPECT_EQ(plan.notes[i].unplayable != fingering::Unplayable::kNone, trap) << i;
+    const char* why = perform::cannot_play(plan.notes[i], perf.notes[i]);
+    if (!trap) {
+      EXPECT_EQ(why, nullptr) << i;
+    } else if (why) {
+      ++marked;
+      EXPECT_STREQ(why, fingering::to_string(fingering::Unplayable::kSpan));
+    }
+  }
+  EXPECT_EQ(marked, trap_misses);
+  EXPECT_NE(json.find("\"cannot_play\": \"no hand can hold this chord (span too wide)"), std::string::npos);
 }
 
 TEST(Performance, TheBuiltInPieceIsPlayedAlmostEntirely) {
@@ -130,4 +148,54 @@ TEST(Performance, ReportHasOneEntryPerNoteWithTheContractFields) {
                           "\"precision\"", "\"recall\"", "\"f1\"", "\"misses\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   EXPECT_EQ(perf.summary.hits, 2u);
+}
+
+// Two voices meeting on C3 (string 5 fret 3, or string 6 fret 8: no hand spans both) inside an
+// ordinary phrase: one string sounds the unison once, the other copy is missed with the reason the
+// model cannot play it (kUnison: nothing of the hands' doing), and every other note is hit. Before
+// unisons were played once, the plan stretched over both strings and the hands missed more.
+TEST(Performance, AUnisonIsSoundedOnceAndItsCopyReportedAsAUnisonTheRestHit) {
+  Fretboard board;
+  Score score;
+  const int phrase[] = {48, 52, 55, 60, 55, 52};
+  double t = 0.0;
+  for (int rep = 0; rep < 2; ++rep)
+    for (int p : phrase) score.notes.push_back({t, 0.45, p, 80}), t += 0.5;
+  const double unison_at = t;
+  score.notes.push_back({t, 0.9, 48, 80});  // the unison, under a C4
+  score.notes.push_back({t, 0.9, 48, 70});
+  score.notes.push_back({t, 0.9, 60, 80});
+  t += 1.0;
+  for (int p : phrase) score.notes.push_back({t, 0.45, p, 80}), t += 0.5;
+  sort_notes(score);
+  const fingering::Plan plan = fingering::plan_window(score, board);
+  EXPECT_TRUE(plan.warnings.empty()) << plan.warnings.front();
+  ik::Motion motion(score, plan, board);
+  const perform::Performance perf = perform::perform(score, plan, motion, board);
+  std::size_t unison_hits = 0, unison_copies = 0;
+  for (std::size_t i = 0; i < score.notes.size(); ++i) {
+    const bool in_unison = score.notes[i].pitch == 48 && std::abs(score.notes[i].onset_s - unison_at) < 1e-6;
+    if (in_unison) {
+      unison_hits += perf.notes[i].status == perform::NoteStatus::kHit;
+      if (perf.notes[i].status != perform::NoteStatus::kHit) {
+        ++unison_copies;
+        EXPECT_EQ(perf.notes[i].cause, perform::MissCause::kUnison);
+        EXPECT_FALSE(perf.notes[i].sounded_pitch.has_value());
+      }
+      continue;
+    }
+    EXPECT_EQ(perf.notes[i].status, perform::NoteStatus::kHit)
+        << note_name(score.notes[i].pitch) << " at " << score.notes[i].onset_s << " s: " << perform::to_string(perf.notes[i].status)
+        << " (" << perform::to_string(perf.notes[i].cause) << ")";
+  }
+  EXPECT_EQ(unison_hits, 1u);
+  EXPECT_EQ(unison_copies, 1u);
+  // The report says which note the model cannot play as written, and why.
+  const std::string json = perform::report_json(score, plan, perf);
+  EXPECT_NE(json.find("\"cannot_play\": \"unison on one string\""), std::string::npos) << json.substr(0, 400);
+  EXPECT_NE(json.find("\"cannot_play\": 1,"), std::string::npos);
+  std::ostringstream text;
+  perform::print_summary(text, score, plan, perf);
+  EXPECT_NE(text.str().find("1 of the misses are notes the model cannot play as written: 1 unison on one string"), std::string::npos)
+      << text.str();
 }

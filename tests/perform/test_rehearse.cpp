@@ -2,10 +2,14 @@
 // take that hits the most is kept, and what it sounds is what its hands did.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/handrix.h"
-#include "gtr/midi/smf_reader.h"
+#include "midi_piece.h"
 #include "gtr/perform/rehearse.h"
 #include "shared_data.h"
 #include "trap_passage.h"
@@ -56,8 +60,7 @@ TEST(Rehearse, AnAvoidedFingeringIsPricedSoTheOptimiserPlaysTheNoteAnotherWay) {
 TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
-  Score score = midi::read_smf_file((dir / "ff_28_06.mid").string());
-  fit_to_range(score, board, OutOfRange::kTranspose, "ff_28_06.mid");
+  const Score score = test::midi_piece(dir / "ff_28_06.mid", board);
   const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
   EXPECT_EQ(plain.rounds_played, 1);
   const std::size_t before = misses(plain.performance);
@@ -74,6 +77,42 @@ TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   EXPECT_EQ(again.summary.hits, r.performance.summary.hits);
   ASSERT_EQ(again.events.size(), r.performance.events.size());
   for (std::size_t i = 0; i < again.events.size(); ++i) EXPECT_EQ(again.events[i].pitch, r.performance.events[i].pitch);
+}
+
+// A later take keeps what the first plan was warned of beyond its chords (the caller's warnings,
+// e.g. "the file's fingering is not used", went with the first plan), and warns of its own chords
+// (one per chord marked unplayable, naming its onset), not of another take's.
+static void expect_kept_warnings(const std::filesystem::path& file, std::size_t min_chord_warnings) {
+  const Fretboard board;
+  const Score score = test::midi_piece(file, board);
+  const fingering::HandrixOptions o;
+  fingering::Plan first = fingering::plan_window(score, board, o);
+  EXPECT_GE(first.warnings.size(), min_chord_warnings) << file.filename();
+  first.warnings.insert(first.warnings.begin(), "the caller's own warning");
+  const perform::Rehearsal r = perform::rehearse(score, board, std::move(first), o, 3);
+  ASSERT_GE(r.kept_round, 1) << file.filename();
+  ASSERT_FALSE(r.plan.warnings.empty()) << file.filename();
+  EXPECT_EQ(r.plan.warnings.front(), "the caller's own warning") << file.filename();
+  std::size_t flagged_events = 0;
+  for (const auto& ev : fingering::group_events(score, o.chord_tolerance_s)) {
+    const fingering::Unplayable why = r.plan.notes[ev.front()].unplayable;
+    if (why == fingering::Unplayable::kNone) continue;
+    ++flagged_events;
+    char at[32];
+    std::snprintf(at, sizeof at, " at %.3f s: ", score.notes[ev.front()].onset_s);
+    EXPECT_TRUE(std::any_of(r.plan.warnings.begin(), r.plan.warnings.end(), [&](const std::string& w) {
+      return w.find(at) != std::string::npos && w.find(fingering::to_string(why)) != std::string::npos;
+    })) << file.filename() << ": no warning for the chord" << at;
+  }
+  EXPECT_EQ(r.plan.warnings.size(), 1 + flagged_events) << file.filename();
+}
+
+// ClassTab MIDI: ff_28_06 keeps a re-planned take; durufle_requiem_pie_jesu has five chords no hand
+// holds.
+TEST(Rehearse, TheKeptTakeWarnsOfItsOwnChordsAndKeepsTheCallersWarnings) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  expect_kept_warnings(dir / "ff_28_06.mid", 0);
+  expect_kept_warnings(dir / "durufle_requiem_pie_jesu.mid", 5);
 }
 
 TEST(Rehearse, NoTakeIsKeptThatHitsLessThanTheFirst) {
@@ -93,4 +132,90 @@ TEST(Rehearse, RefusesWhatItCannotRehearse) {
   EXPECT_THROW(perform::rehearse(score, board, "lowest", {}, 2), InputError);
   EXPECT_THROW(perform::rehearse(score, board, "window", {}, -1), InputError);
   EXPECT_NO_THROW(perform::rehearse(score, board, "lowest", {}, 0));
+}
+
+// greco_ojos_negros.mid (ClassTab MIDI): the plan's price for a shift short of time (calibrated on
+// human tabs, whose players shift quicker than these hands) leaves shifts the motion cannot make.
+// Once the hands were seen too slow, the re-plans price lack of time as they need it: 10 notes too
+// fast and 478 hits after 3 rounds at the plan's own price, 4 and 487 at the rehearsal's (2026-12-19).
+// (ht8past.mid showed it until the palm was placed once for a chord and the note just after it,
+// ik::MotionOptions::palm_group_s: that fixed its too-fast notes at either price.)
+TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const Fretboard board;
+  const std::string name = "greco_ojos_negros.mid";
+  const Score score = test::midi_piece(dir / name, board);
+  auto too_fast = [](const perform::Rehearsal& r) {
+    const perform::Performance& p = r.performance;
+    std::size_t n = 0;
+    for (const perform::NoteOutcome& o : p.notes) n += o.cause == perform::MissCause::kTooFast;
+    return n;
+  };
+  fingering::HandrixOptions as_planned;
+  as_planned.hand.rehearsal_too_fast_cost = as_planned.hand.too_fast_cost;
+  as_planned.hand.rehearsal_too_fast_cost_per_s = as_planned.hand.too_fast_cost_per_s;
+  const perform::Rehearsal before = perform::rehearse(score, board, "window", as_planned, 3);
+  const perform::Rehearsal now = perform::rehearse(score, board, "window", {}, 3);
+  EXPECT_EQ(now.first_hits, before.first_hits) << "the first plan is the optimiser's, priced as before";
+  EXPECT_GE(too_fast(before), 8u);
+  EXPECT_LE(too_fast(now), too_fast(before) / 2) << too_fast(now) << " too fast of " << too_fast(before);
+  EXPECT_GE(now.performance.summary.hits, before.performance.summary.hits + 6)
+      << "hits: " << now.performance.summary.hits << " now, " << before.performance.summary.hits << " at the plan's price";
+}
+
+// Dowland's Lachrimae at 6.67 s: E minor with the index as a barre on strings 4-5 at fret 2 under
+// open strings 1-3. The index lies across every string from 1 to 5 (ik::Motion), so the open strings
+// sounded at fret 2 (collisions). The barre failed with them: the re-plan is told to avoid it too,
+// not only the open strings (which alone leaves playing E4, B3 and G3 higher up the neck).
+TEST(Rehearse, AnOpenStringABarreLayAcrossAvoidsTheBarreToo) {
+  Score score;
+  fingering::Plan plan;
+  perform::Performance perf;
+  const int strings[] = {1, 2, 3, 4, 5, 6}, frets[] = {0, 0, 0, 2, 2, 0};
+  for (int k = 0; k < 6; ++k) {
+    score.notes.push_back({1.0, 0.5, Fretboard().pitch(strings[k], frets[k]), 80});
+    fingering::NoteFingering f;
+    f.string = strings[k];
+    f.fret = frets[k];
+    f.finger = frets[k] ? 1 : 0;
+    f.barre = frets[k] > 0;
+    plan.notes.push_back(f);
+    perform::NoteOutcome o;
+    o.status = k < 3 ? perform::NoteStatus::kWrong : perform::NoteStatus::kHit;
+    o.cause = k < 3 ? perform::MissCause::kCollision : perform::MissCause::kNone;
+    perf.notes.push_back(o);
+  }
+  score.notes.push_back({2.0, 0.5, 64, 80});  // a later open E4 with its own miss: no barre in its chord
+  plan.notes.push_back({});
+  plan.notes.back().string = 1;
+  plan.notes.back().fret = 0;
+  plan.notes.back().finger = 0;
+  perform::NoteOutcome later;
+  later.status = perform::NoteStatus::kWrong;
+  later.cause = perform::MissCause::kCollision;
+  perf.notes.push_back(later);
+  const auto failed = perform::failed_fingerings(score, plan, perf, 0.025);
+  auto avoided = [&](std::size_t note) {
+    return std::count_if(failed.begin(), failed.end(), [&](const fingering::AvoidedFingering& a) { return a.note == note; });
+  };
+  for (std::size_t k : {0u, 1u, 2u, 6u}) EXPECT_EQ(avoided(k), 1) << "the missed note " << k;
+  // The barre's two notes, once for each open string it lay across.
+  EXPECT_EQ(avoided(3), 3);
+  EXPECT_EQ(avoided(4), 3);
+  EXPECT_EQ(avoided(5), 0) << "the open low E is below the barre's strings";
+  EXPECT_EQ(failed.size(), 10u);
+}
+
+// And on the piece itself (shared data): the chord's open strings sound open after rehearsal.
+TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const Fretboard board;
+  const std::string name = "dowland_john_lachrimae_pavan.mid";
+  const Score score = test::midi_piece(dir / name, board);
+  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 3);
+  std::size_t collisions = 0;
+  for (const perform::NoteOutcome& o : r.performance.notes) collisions += o.cause == perform::MissCause::kCollision;
+  std::printf("dowland: %zu of %zu hit, %zu collisions\n", r.performance.summary.hits, score.notes.size(), collisions);
+  EXPECT_LE(collisions, 2u) << "7 when the barre was not avoided";
+  EXPECT_GE(r.performance.summary.hits, score.notes.size() - 6);
 }

@@ -27,13 +27,17 @@ struct PerformOptions {
   double late_limit_s = 0.500;       // right pitch later than the tolerance but within this: late
   double scan_window_s = 0.050;      // crossings are gathered in windows this long
   double unmatched_ring_s = 0.400;   // a sound that belongs to no note is damped after this
+  double chord_tolerance_s = 0.025;  // onsets this close are one chord (as the fingering groups them)
 };
 
 enum class NoteStatus { kHit, kWrong, kMissed, kLate };
 const char* to_string(NoteStatus s);
 
-// Why a note was not hit, as far as the hands tell.
-enum class MissCause { kNone, kOutOfReach, kTooFast, kJointLimit, kCollision, kNotPlucked };
+// Why a note was not hit, as far as the hands tell. The last two are notes the model cannot play
+// as written: the plan put them on a string another note of the same chord also sounds (kUnison:
+// the same pitch, as two voices of an arrangement meet, sounds once; kSharedString: a different
+// pitch, in a chord of more notes than free strings).
+enum class MissCause { kNone, kOutOfReach, kTooFast, kJointLimit, kCollision, kNotPlucked, kUnison, kSharedString };
 const char* to_string(MissCause c);
 
 struct NoteOutcome {
@@ -58,6 +62,11 @@ struct Performance {
 
 Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
                     const Fretboard& board, const PerformOptions& options = {});
+
+// Why a note that was not hit is one the model cannot play as written, or nullptr when the hands
+// could have: a unison on one string, a string shared in the chord (MissCause), or a chord the
+// optimiser found no playable way for (fingering::Unplayable).
+const char* cannot_play(const fingering::NoteFingering& planned, const NoteOutcome& outcome);
 
 // Precision/recall/F1 of sounded plucks against the score (pitch equal, onset within tolerance,
 // one-to-one). Exposed for tests and for the ideal performance.

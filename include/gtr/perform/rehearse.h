@@ -4,7 +4,9 @@
 // Round 0 is the optimiser's plan played by the hands (ik::Motion) and judged (perform). Every
 // note the fretting hand missed (out of reach, too fast, a joint limit, a collision) tells the
 // optimiser that this way of playing it failed (fingering::HandrixOptions::avoid); it plans again
-// with every avoided way priced higher, and the hands play the new plan. The plan whose
+// with every avoided way priced higher (and, when the hands were too slow for a shift anywhere,
+// lack of time priced as these hands need it: HandModel::rehearsal_too_fast_cost), and the hands
+// play the new plan. The plan whose
 // performance hits the most notes is kept (the earlier one on a tie). Nothing is corrected after
 // the fact: every round is played by the hands, and what the kept round's hands did is what sounds.
 //
@@ -24,7 +26,8 @@
 namespace gtr::perform {
 
 struct Rehearsal {
-  fingering::Plan plan;                // the kept round's plan
+  fingering::Plan plan;                // the kept round's plan (warnings: the first plan's that are not
+                                       // about its chords, then the kept notes' chord warnings)
   std::unique_ptr<ik::Motion> motion;  // ... its motion
   Performance performance;             // ... and what it sounded
   int rounds_played = 1;               // performances made (1 = the first plan only)
@@ -32,8 +35,11 @@ struct Rehearsal {
   std::size_t first_hits = 0;          // notes the first plan hit
 };
 
-// Notes of `performance` that a re-fingering could save: the fretting hand missed them.
-std::vector<fingering::AvoidedFingering> failed_fingerings(const fingering::Plan& plan, const Performance& performance);
+// Notes of `performance` that a re-fingering could save: the fretting hand missed them (and, for
+// an open string a barre of its chord lay across, that barre's notes: onsets within
+// `chord_tolerance_s` are one chord).
+std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, const fingering::Plan& plan,
+                                                           const Performance& performance, double chord_tolerance_s);
 
 // Plans with `method` ("window" or "global": the modes that take rehearsal feedback), then up to
 // `rounds` re-plannings. rounds = 0 is the plain pipeline (plan, motion, perform).
