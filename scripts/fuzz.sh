@@ -19,11 +19,12 @@ CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo 
 cmake --build build-fuzz --target fuzz_smf fuzz_ascii_tab fuzz_musicxml -j "$(nproc)"
 shared=${GTR_SHARED_DATA:-../shared/data}
 mkdir -p build-fuzz/artifacts
-status=0
-for target in $targets; do
-  corpus=$corpus_root/$target
+# The targets run at once (one process each; on 2 cores three 60 s runs take 60 s, not 180 s):
+# each still gets its full time. GTR_FUZZ_SERIAL=1 runs them one after another (long local runs).
+fuzz_one() {
+  local target=$1 corpus=$corpus_root/$1 start
   mkdir -p "$corpus"
-  seeds=(fuzz/regressions/$target)
+  local seeds=(fuzz/regressions/$target)
   [[ -d fuzz/seeds/$target ]] && seeds+=(fuzz/seeds/$target)
   case $target in
     smf) for d in midi-edge classtab-midi; do [[ -d $shared/$d ]] && seeds+=("$shared/$d"); done ;;
@@ -31,13 +32,21 @@ for target in $targets; do
   esac
   echo "fuzz: $target for ${seconds}s (runs ${runs})"
   start=$(date +%s)
-  if ! ./build-fuzz/fuzz/fuzz_$target "$corpus" "${seeds[@]}" -max_total_time="$seconds" -runs="$runs" -timeout="$timeout" \
-       -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$target- \
-       2>build-fuzz/$target.log; then
-    status=1
-    echo "fuzz: $target FAILED, see build-fuzz/$target.log and build-fuzz/artifacts/"
-  fi
+  local ok=0
+  ./build-fuzz/fuzz/fuzz_$target "$corpus" "${seeds[@]}" -max_total_time="$seconds" -runs="$runs" -timeout="$timeout" \
+     -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$target- \
+     2>build-fuzz/$target.log || ok=1
+  [[ $ok == 0 ]] || echo "fuzz: $target FAILED, see build-fuzz/$target.log and build-fuzz/artifacts/"
   echo "fuzz: $target wall $(( $(date +%s) - start )) s"
   grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb" build-fuzz/$target.log | sed "s/^/fuzz: $target /"
-done
+  return $ok
+}
+status=0
+if [[ -n ${GTR_FUZZ_SERIAL:-} ]]; then
+  for target in $targets; do fuzz_one "$target" || status=1; done
+else
+  pids=()
+  for target in $targets; do fuzz_one "$target" & pids+=($!); done
+  for pid in "${pids[@]}"; do wait "$pid" || status=1; done
+fi
 exit $status

@@ -1,5 +1,8 @@
 #include "gtr/render/offscreen.h"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -34,6 +37,34 @@ void glfw_release() {
   if (g_users > 0 && --g_users == 0) glfwTerminate();
 }
 
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define GTR_ASAN 1
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+#define GTR_ASAN 1
+#endif
+#endif
+
+#if defined(GTR_ASAN)
+// Under AddressSanitizer only: keep the OpenGL driver (Mesa's */dri/*_dri.so) mapped until the
+// process ends. glfwTerminate() closes the display and the driver is unloaded; LeakSanitizer then
+// finds blocks only the driver's own globals pointed to and reports them as leaks from an "unknown
+// module", which no suppression can name. Pinned (RTLD_NODELETE), the driver's globals stay
+// visible and nothing is reported: these blocks were never ours nor lost.
+static void pin_gl_driver() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void*) {
+        const std::string path = info->dlpi_name ? info->dlpi_name : "";
+        if (path.find("/dri/") != std::string::npos && path.ends_with("_dri.so"))
+          dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+        return 0;
+      },
+      nullptr);
+}
+#else
+static void pin_gl_driver() {}
+#endif
+
 GLFWwindow* create_gl_window(int width, int height, const char* title, bool visible, int samples) {
   glfwDefaultWindowHints();
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -46,6 +77,7 @@ GLFWwindow* create_gl_window(int width, int height, const char* title, bool visi
   if (w == nullptr) throw std::runtime_error("cannot create an OpenGL 3.3 core context: " + g_last_error);
   glfwMakeContextCurrent(w);
   load_gl_functions();
+  pin_gl_driver();
   return w;
 }
 }  // namespace detail

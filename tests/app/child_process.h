@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "scratch.h"
 #include "shared_data.h"
 
 namespace gtr::test {
@@ -42,7 +43,7 @@ struct ChildOptions {
   long file_size_limit_bytes = -1;  // RLIMIT_FSIZE; SIGXFSZ is ignored so writes fail with EFBIG
   bool as_nobody = false;           // setuid(65534) when running as root
   int signal = 0;                   // sent once `when` returns true (polled every 10 ms)
-  std::function<bool()> when;
+  std::function<bool()> when;       // with no signal: polled until true (the test acts in it)
   double timeout_s = 300.0;         // then SIGKILL and timed_out
   std::vector<std::string> env;     // extra NAME=value
 };
@@ -67,7 +68,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("gtr_fail_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
+  removed_after_a_clean_run(d);
   ::chmod(d.c_str(), 0777);
   return d;
 }
@@ -127,8 +128,8 @@ inline ChildResult run_guitarist(const std::vector<std::string>& args, const Chi
     }
     // Only once the child catches the signal: on a loaded machine it may take longer than the
     // condition's delay to get as far as installing its handlers, and would die of the default action.
-    if (o.signal && !signalled && o.when && o.when() && catches_signal(pid, o.signal)) {
-      ::kill(pid, o.signal);
+    if (!signalled && o.when && (!o.signal || catches_signal(pid, o.signal)) && o.when()) {
+      if (o.signal) ::kill(pid, o.signal);
       signalled = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -1,12 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "scratch.h"
 #include "shared_data.h"
+#include "slowdown.h"
 
 namespace fs = std::filesystem;
 
@@ -19,8 +24,7 @@ struct Result {
 
 // Runs the guitarist binary with `args` (shell words), capturing stdout and stderr.
 Result run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("gtr_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_cli_" + std::to_string(::getpid())));
   const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
   const std::string cmd = gtr::test::guitarist_binary().string() + " " + args + " >" + out + " 2>" + err;
   const int raw = std::system(cmd.c_str());
@@ -104,21 +108,54 @@ TEST(Cli, UnwritableOutputIsAnErrorAndLeavesNothing) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
-TEST(Cli, TabAndRenderWorkOnEveryClassTabMidiFile) {
+// Every file of ../shared/data/classtab-midi through `tab` and `render`, one test per file, so that
+// ctest runs them side by side and names the file that fails (under the sanitizers this is the
+// suite's longest work: one test for all 60 files took most of the ASan job's time, on one core).
+std::vector<std::string> classtab_midi_files() {
+  std::vector<std::string> names;
+  const fs::path dir = gtr::test::shared_folder("classtab-midi");
+  if (!dir.empty())
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".mid") names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class EveryClassTabMidiFile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryClassTabMidiFile, GoesThroughTabAndRender) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const fs::path file = dir / GetParam();
+  ASSERT_TRUE(fs::exists(file)) << file << " (listed when the suite was built)";
   const fs::path wav = fs::temp_directory_path() / ("gtr_ct_" + std::to_string(::getpid()) + ".wav");
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".mid") continue;
-    ++files;
-    Result t = run("tab --format csv '" + e.path().string() + "'");
-    EXPECT_EQ(t.status, 0) << e.path() << ": " << t.err;
-    EXPECT_GT(std::count(t.out.begin(), t.out.end(), '\n'), 1) << e.path();
-    Result r = run("render '" + e.path().string() + "' -o " + wav.string());
-    EXPECT_EQ(r.status, 0) << e.path() << ": " << r.err;
-  }
+  Result t = run("tab --format csv '" + file.string() + "'");
+  EXPECT_EQ(t.status, 0) << file << ": " << t.err;
+  EXPECT_GT(std::count(t.out.begin(), t.out.end(), '\n'), 1) << file;
+  // Under the sanitizers one rehearsal round (re-plan, merge, play again: all of its code) rather
+  // than the default six, which are most of the render's time and run the same code again.
+#if defined(GTR_TEST_ASAN) || defined(GTR_TEST_TSAN)
+  const std::string rounds = " --rehearse 1";
+#else
+  const std::string rounds;
+#endif
+  Result r = run("render '" + file.string() + "' -o " + wav.string() + rounds);
+  EXPECT_EQ(r.status, 0) << file << ": " << r.err;
+  EXPECT_TRUE(fs::exists(wav)) << file;
   fs::remove(wav);
-  EXPECT_GT(files, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, EveryClassTabMidiFile, ::testing::ValuesIn(classtab_midi_files()),
+                         [](const ::testing::TestParamInfo<std::string>& file) {
+                           std::string name = file.param.substr(0, file.param.rfind('.'));
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryClassTabMidiFile);  // the shared data is absent
+
+TEST(Cli, TheClassTabMidiFilesAreThere) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  EXPECT_GE(classtab_midi_files().size(), 1u);
 }
 
 // `tab --rehearse N` prints the fingering the hands played best, which differs from the optimiser's

@@ -73,4 +73,4 @@ TEST(Corpus, EveryMidiEdgeFileThroughTabAndRender) {
   EXPECT_EQ(run_corpus(dir), static_cast<int>(files.size()) - 2);
 }
 
-// classtab-midi: Cli.TabAndRenderWorkOnEveryClassTabMidiFile (test_cli.cpp) plays every file through both.
+// classtab-midi: Cli/EveryClassTabMidiFile.GoesThroughTabAndRender/* (test_cli.cpp) plays every file through both.

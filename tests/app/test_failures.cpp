@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "child_process.h"
+#include "slowdown.h"
 
 namespace fs = std::filesystem;
 using gtr::test::ChildOptions;
 using gtr::test::ChildResult;
 using gtr::test::fresh_dir;
 using gtr::test::run_guitarist;
+using gtr::test::timing_slowdown;
 
 namespace {
 
@@ -300,7 +302,9 @@ TEST(Fail, SigtermDuringTheWorkLeavesNothing) {
   ChildOptions o;
   o.signal = SIGTERM;
   const auto start = std::chrono::steady_clock::now();
-  o.when = [&] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300); };
+  // 300 ms: past start-up (the output is named by then), long before a 20-minute render ends.
+  const auto after = std::chrono::milliseconds(static_cast<long>(300 * timing_slowdown()));
+  o.when = [&] { return std::chrono::steady_clock::now() - start > after; };
   const ChildResult r = run_guitarist({"render", mid, "-o", out}, o);
   expect_interrupted(r, SIGTERM, dir, out);
 }

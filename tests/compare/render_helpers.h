@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "gtr/compare/compare.h"
+#include "scratch.h"
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_writer.h"
@@ -38,9 +39,8 @@ inline bool have_fluidsynth() {
 }
 
 inline std::filesystem::path scratch_dir() {
-  auto dir = std::filesystem::temp_directory_path() / ("gtr_compare_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
+  return gtr::test::removed_after_a_clean_run(std::filesystem::temp_directory_path() /
+                                             ("gtr_compare_test_" + std::to_string(::getpid())));
 }
 
 // The documented reference rendering: fluidsynth -ni -F ref.wav -r 48000 -R 0 -C 0 FluidR3_GM.sf2 file.mid
