@@ -7,7 +7,9 @@
 
 #include "commands.h"
 #include "gtr/core/error.h"
+#include "gtr/core/atomic_file.h"
 #include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/fit.h"
 #include "options.h"
 
 namespace gtr::app {
@@ -21,6 +23,9 @@ struct EvalCmdOptions {
   std::string split = "both";  // tune | held-out | both
   bool per_piece = false;
   std::vector<std::string> params;  // name=value
+  bool fit = false;
+  fingering::FitOptions fit_options;
+  std::string write_defaults;  // the generated header, with --fit
 };
 
 void print_rows(std::ostream& out, const char* split, const std::vector<std::string>& methods,
@@ -37,6 +42,39 @@ void print_rows(std::ostream& out, const char* split, const std::vector<std::str
   out << buf;
 }
 
+// --fit: the weights fitted to the tabs, K-fold cross-validated by piece on every kind of note
+// lengths DIR holds, side by side with lowest-fret and the model as it started.
+void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
+  if (!o.write_defaults.empty()) check_output_path(o.write_defaults);
+  const auto pieces = fingering::load_fit_pieces(o.dir);
+  const fingering::FitReport r = fingering::cross_validate(pieces, start, o.fit_options);
+  std::ostringstream out;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "fit: %zu pieces (all kinds of lengths), %d folds by piece, %d epochs; string%% on the held-out fold\n",
+                pieces.size(), o.fit_options.folds, o.fit_options.epochs);
+  out << buf;
+  out << "lengths   notes  lowest  window  global  window-fit  global-fit  (fit - lowest)  finger% window-fit global-fit\n";
+  for (const auto& row : r.rows) {
+    std::snprintf(buf, sizeof buf, "%-7s %7ld %7.2f %7.2f %7.2f %11.2f %11.2f %+8.2f %+6.2f %13.2f %10.2f\n", row.lengths.c_str(),
+                  row.lowest.matched, row.lowest.string_pct(), row.window_start.string_pct(), row.global_start.string_pct(),
+                  row.window_fit.string_pct(), row.global_fit.string_pct(), row.window_fit.string_pct() - row.lowest.string_pct(),
+                  row.global_fit.string_pct() - row.lowest.string_pct(), row.window_fit.finger_pct(), row.global_fit.finger_pct());
+    out << buf;
+  }
+  fingering::HandrixOptions fitted = r.fitted;
+  out << "fitted on every piece:";
+  for (const auto& [name, value] : fingering::model_parameters(fitted.hand)) {
+    std::snprintf(buf, sizeof buf, " %s=%.4g", name.c_str(), value);
+    out << buf;
+  }
+  out << '\n';
+  std::cout << out.str() << std::flush;
+  if (!o.write_defaults.empty()) {
+    write_file_atomically(o.write_defaults, fingering::fitted_model_header(fitted.hand, "guitarist eval " + o.dir + " --fit"));
+    std::cerr << "eval: wrote " << o.write_defaults << "\n";
+  }
+}
+
 void run_eval(const EvalCmdOptions& o) {
   fingering::EvalOptions eo;
   eo.methods = o.methods;
@@ -46,6 +84,7 @@ void run_eval(const EvalCmdOptions& o) {
     if (eq == std::string::npos) throw InputError("--param: expected name=value, got '" + p + "'");
     fingering::set_parameter(eo.handrix, p.substr(0, eq), std::stod(p.substr(eq + 1)));
   }
+  if (o.fit) return run_fit(o, eo.handrix);
   eo.include_tune = o.split != "held-out";
   eo.include_held_out = o.split != "tune";
   const fingering::EvalResult r = fingering::evaluate_folder(o.dir, eo);
@@ -89,6 +128,12 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--split", o->split, "tune, held-out or both (default)")->check(CLI::IsMember({"tune", "held-out", "both"}));
   cmd->add_option("--param", o->params, "Override a model parameter, name=value (repeatable; see handrix.h)");
   cmd->add_flag("--per-piece", o->per_piece, "Also one line per piece");
+  cmd->add_flag("--fit", o->fit, "Fit the model's weights to the tabs (cross-validated by piece over DIR, DIR/gap, DIR/legato)");
+  cmd->add_option("--folds", o->fit_options.folds, "With --fit: folds of the cross-validation (default 5)")->check(CLI::Range(2, 50));
+  cmd->add_option("--epochs", o->fit_options.epochs, "With --fit: passes over the training pieces (default 6)")->check(CLI::Range(1, 100));
+  cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")->check(CLI::PositiveNumber);
+  cmd->add_option("--margin", o->fit_options.margin, "With --fit: loss augmentation per note off the tab's string (default 1)");
+  cmd->add_option("--write-defaults", o->write_defaults, "With --fit: write the fitted weights as a header (include/gtr/fingering/fitted_model.h)");
   cmd->callback([o] { run_eval(*o); });
 }
 

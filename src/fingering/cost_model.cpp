@@ -39,7 +39,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   position_cost_.assign(static_cast<std::size_t>(positions_ + 1), 0.0);
   for (int c = 1; c <= positions_; ++c) {
     rest_y_[static_cast<std::size_t>(c)] = y_any[static_cast<std::size_t>(c)];
-    position_cost_[static_cast<std::size_t>(c)] = hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0);
+    position_cost_[static_cast<std::size_t>(c)] = hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0) +
+                                                  hand_.position_band_cost[static_cast<std::size_t>(position_band(c))];
   }
   // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
   // wires); the same formula as ik::hand_shift_duration_s, which this stage cannot call.
@@ -58,6 +59,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   finger_cost_.assign(static_cast<std::size_t>(kFingers) * static_cast<std::size_t>(positions_ + 1) * (kStrings + 1) *
                           static_cast<std::size_t>(max_fret_ + 1),
                       hand_.large_cost);
+  stretch_.assign(finger_cost_.size(), 0.0);
+  forward_.assign(finger_cost_.size(), 0);
   for (int fi = 0; fi < kFingers; ++fi) {
     const FingerParams& p = hand_.finger[static_cast<std::size_t>(fi)];
     for (int c = 1; c <= positions_; ++c) {
@@ -76,7 +79,10 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
           const double dx = kAcrossWeight * target.x, dy = target.y - rest_y;
           const double d = std::sqrt(dx * dx + dy * dy) / kStretchUnitMm;
           const double w = dy >= 0.0 ? p.alpha : p.beta;
-          finger_cost_[index(fi, c, s, f)] = p.lambda * w * std::pow(d, p.m);
+          const std::size_t at_i = index(fi, c, s, f);
+          stretch_[at_i] = p.lambda * std::pow(d, p.m);
+          forward_[at_i] = dy >= 0.0;
+          finger_cost_[at_i] = w * stretch_[at_i];
         }
       }
     }
@@ -112,7 +118,7 @@ void CostModel::position_range(const Voicing& v, int& lo, int& hi) const {
 
 Fingered CostModel::resolve(int c, const Voicing& v) const {
   const double L = hand_.large_cost;
-  const double open_cost = c >= 5 ? hand_.open_in_position_cost : 0.0;
+  const double open = open_cost(c);
   const int n = std::clamp(v.n, 0, kMaxChord);
   // The stopped notes; open strings need no finger.
   std::array<int, kMaxChord> stopped{};
@@ -120,7 +126,7 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
   double opens = 0.0;
   for (int k = 0; k < n; ++k) {
     if (v.unison_copies & (1u << k)) continue;  // sounds with the note it copies
-    if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open_cost;
+    if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open;
     else stopped[static_cast<std::size_t>(ns++)] = k;
   }
   // A unison copy takes the finger of the first note on its string (that note's press sounds both).
@@ -150,7 +156,8 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
     for (int j = 0; j < m; ++j) {
       const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(j)]);
       for (int i = 1; i <= kFingers; ++i)
-        g[static_cast<std::size_t>(j * (kFingers + 1) + i)] = finger_cost(i, c, v.string[k], v.fret[k]);
+        g[static_cast<std::size_t>(j * (kFingers + 1) + i)] =
+            finger_cost(i, c, v.string[k], v.fret[k]) + hand_.finger[static_cast<std::size_t>(i - 1)].use;
     }
     double best = std::numeric_limits<double>::infinity();
     std::array<int, kMaxChord> cur{}, arg{};
@@ -203,7 +210,7 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
       for (int k = 0; k < n; ++k)
         if (under & (1u << k)) b.finger[static_cast<std::size_t>(k)] = 1;
       b.cost = position_cost(c) + opens + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
-               finger_cost(1, c, bottom, v.fmin) + hand_.press_cost + assign(0x1Cu, under, b.finger);
+               finger_cost(1, c, bottom, v.fmin) + hand_.finger[0].use + hand_.press_cost + assign(0x1Cu, under, b.finger);
       if (b.cost < plain.cost) {
         copy_fingers(b);
         return b;
@@ -238,6 +245,8 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
       s_lo = std::max(s_lo, static_cast<int>(v.string[static_cast<std::size_t>(k)]));
     }
     v.blend = v.fretted ? static_cast<float>(std::clamp((s_hi + s_lo - 2) / 10.0, 0.0, 1.0)) : 0.5f;
+    v.top_string = kStrings;
+    for (int k = 0; k < v.n; ++k) v.top_string = std::min(v.top_string, v.string[static_cast<std::size_t>(k)]);
     v.holdable = holdable(v) && !v.doubled;
     out.push_back(v);
   };
@@ -341,7 +350,7 @@ void price_avoided(EventTable& t, const Score& score, double cost, const std::ve
 }  // namespace
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid) {
+                             const std::vector<AvoidedFingering>& avoid, bool window_chains) {
   EventTable t;
   t.events = group_events(score, chord_tolerance_s);
   const std::size_t E = t.events.size();
@@ -418,6 +427,7 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
+  if (!window_chains) return t;
   // The held-position chains, one per c.
   t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
   // Event-major, so that each event's options are read once while they are in cache.

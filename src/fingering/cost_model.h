@@ -41,6 +41,7 @@ struct Voicing {
   // The wrist's flexion the motion gives this chord: 0 when only string 1 is stopped, 1 when only
   // string 6 (the middle of the highest and lowest stopped strings); 0.5 with none stopped.
   float blend = 0.5f;
+  std::int8_t top_string = 0;  // the highest string it sounds (1..6)
 };
 
 // resolveFingers' answer for one voicing at one hand position.
@@ -67,6 +68,7 @@ struct HandState {
   std::array<double, kFingers> last_press_s{-1e300, -1e300, -1e300, -1e300};
   FingerSpots spot{-1, -1, -1, -1};
   std::array<double, kStrings + 1> ringing_until_s{};  // per string (1..6): when its note stops
+  int top_string = 0;  // the last event's highest string, 0 = none yet
 };
 
 class CostModel {
@@ -81,6 +83,9 @@ class CostModel {
   double finger_cost(int finger, int c, int string, int fret) const {
     return finger_cost_[index(finger - 1, c, string, fret)];
   }
+  // The same cost's parts: finger_cost = (forward ? alpha : beta) * stretch (lambda * |d|^m).
+  double stretch(int finger, int c, int string, int fret) const { return stretch_[index(finger - 1, c, string, fret)]; }
+  bool forward(int finger, int c, int string, int fret) const { return forward_[index(finger - 1, c, string, fret)] != 0; }
   double stopped_y_mm(int fret) const { return stopped_y_[static_cast<std::size_t>(fret)]; }
   double hand_y_mm(int c) const { return rest_y_[static_cast<std::size_t>(c)]; }
   double position_cost(int c) const { return position_cost_[static_cast<std::size_t>(c)]; }
@@ -98,10 +103,16 @@ class CostModel {
   // What a shift from `from` (wrist blend `from_blend`) to option position `to` (blend `to_blend`)
   // costs for lack of time, when `available_s` lie between the previous onset and this one.
   double too_fast(int from, float from_blend, int to, float to_blend, double available_s) const {
+    return too_fast_price(shift_lacking_s(from, from_blend, to, to_blend, available_s));
+  }
+  // ... the time it lacks (<= 0: none).
+  double shift_lacking_s(int from, float from_blend, int to, float to_blend, double available_s) const {
     if (from <= 0 || from == to) return 0.0;
     const double need = std::max(shift_time_s(from, to), hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
-    const double lacking = need - (available_s - hand_.shift_lost_s);
-    return lacking > 0.0 ? hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking : 0.0;
+    return need - (available_s - hand_.shift_lost_s);
+  }
+  double too_fast_price(double lacking_s) const {
+    return lacking_s > 0.0 ? hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking_s : 0.0;
   }
 
   // What finger i pressing spot `to` at `onset_s` costs for lack of time since its last press.
@@ -111,13 +122,26 @@ class CostModel {
   }
   // ... a finger pressing `to` `gap` seconds after it pressed `from` (-1: none).
   double finger_too_fast(std::int16_t from, std::int16_t to, double gap) const {
+    return too_fast_price(finger_lacking_s(from, to, gap));
+  }
+  // ... the time it lacks (<= 0: none).
+  double finger_lacking_s(std::int16_t from, std::int16_t to, double gap) const {
     if (from < 0 || from == to) return 0.0;
     if (gap >= hand_.finger_reuse_s + finger_travel_max_s_) return 0.0;
     const double dx = press_x_[static_cast<std::size_t>(from)] - press_x_[static_cast<std::size_t>(to)];
     const double dy = stopped_y_[static_cast<std::size_t>(from & 31)] - stopped_y_[static_cast<std::size_t>(to & 31)];
     const double travel = std::clamp(1.875 * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s, finger_travel_max_s_);
-    const double lacking = hand_.finger_reuse_s + travel - gap;
-    return lacking > 0.0 ? hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking : 0.0;
+    return hand_.finger_reuse_s + travel - gap;
+  }
+
+  // The learned phrase terms between events: a shift from `from_c` into option `o` sooner than
+  // quick_shift_gap_s after the last event, and the highest string moving from `from_top`.
+  template <class OptionT>
+  double phrase_cost(int from_c, int from_top, const OptionT& o, double gap_s) const {
+    double cost = 0.0;
+    if (from_c > 0 && from_c != o.c && gap_s < hand_.quick_shift_gap_s) cost += hand_.quick_shift_cost;
+    if (from_top > 0) cost += hand_.top_string_change_cost * std::abs(from_top - o.v.top_string);
+    return cost;
   }
 
   // resolveFingers(c, t) of the design, for one voicing; plus a barre alternative.
@@ -133,9 +157,16 @@ class CostModel {
   bool holdable(const Voicing& v) const;
   // What a voicing costs beyond its fingers wherever the hand is: L when no hand holds it, and
   // HandModel::unison_cost for each unison copy it plays once.
+  // Also the learned string_cost of each note and span_cost_per_fret of its stretch.
   double voicing_extra(const Voicing& v) const {
-    return (v.holdable ? 0.0 : hand_.large_cost) + hand_.unison_cost * strings_in(v.unison_copies);
+    double cost = (v.holdable ? 0.0 : hand_.large_cost) + hand_.unison_cost * strings_in(v.unison_copies);
+    for (int k = 0; k < v.n; ++k)
+      if (!(v.unison_copies & (1u << k))) cost += hand_.string_cost[static_cast<std::size_t>(v.string[static_cast<std::size_t>(k)] - 1)];
+    if (v.fretted >= 2) cost += hand_.span_cost_per_fret * (v.fmax - v.fmin);
+    return cost;
   }
+  // What an open string costs with the hand at c.
+  double open_cost(int c) const { return hand_.open_cost + (c >= 5 ? hand_.open_in_position_cost : 0.0); }
 
  private:
   std::size_t index(int fi, int c, int s, int f) const {
@@ -150,6 +181,8 @@ class CostModel {
   HandModel hand_;
   int positions_ = 0, max_fret_ = 0;
   std::vector<double> finger_cost_;    // [finger][c][string][fret]
+  std::vector<double> stretch_;        // ... lambda * |d|^m
+  std::vector<std::uint8_t> forward_;  // ... d_y >= 0
   std::vector<double> stopped_y_;      // [fret] y of the press point (mm from the nut)
   std::vector<double> rest_y_;         // [c] y of the index finger's rest point
   std::vector<double> position_cost_;  // [c]
@@ -201,8 +234,9 @@ struct EventTable {
 
 // `avoid`: rehearsal feedback; an event with an avoided note gets its own copy of the options, the
 // avoided ones priced HandModel::avoid_cost more.
+// `window_chains`: also EventTable::held_at (the window mode's look-ahead; the others skip it).
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid = {});
+                             const std::vector<AvoidedFingering>& avoid = {}, bool window_chains = true);
 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;
@@ -222,7 +256,7 @@ inline unsigned ringing_mask(const HandState& h, double onset_s) {
 // their string would cut. Inline: the hot loop of every mode.
 inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o, double onset_s) {
   const HandModel& hand = model.hand();
-  double cost = model.shift_cost(h.c, o.c);
+  double cost = model.shift_cost(h.c, o.c) + model.phrase_cost(h.c, h.top_string, o, onset_s - h.last_onset_s);
   if (o.v.fretted > 0) cost += model.too_fast(h.fretted_c, h.fretted_blend, o.c, o.v.blend, onset_s - h.last_onset_s);
   if (ringing & o.v.string_mask) cost += hand.cut_sustain_cost * strings_in(ringing & o.v.string_mask);
   for (int i = 0; i < kFingers; ++i) {
@@ -240,6 +274,7 @@ inline double context_cost(const CostModel& model, const HandState& h, const Opt
 // The hand after playing `o` (notes of the event `notes`, for their durations).
 inline void advance(HandState& h, const Option& o, const Score& score, const std::vector<std::size_t>& notes) {
   h.c = o.c;
+  h.top_string = o.v.top_string;
   if (o.v.fretted > 0) h.fretted_c = o.c, h.fretted_blend = o.v.blend;
   if (!notes.empty()) h.last_onset_s = score.notes[notes.front()].onset_s;
   for (int k = 0; k < o.v.n; ++k) {
@@ -262,6 +297,22 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
     h.last_spot[is] = o.spot[is];
     h.last_press_s[is] = h.last_onset_s;
   }
+}
+
+// What playing option `b` right after option `a` costs (a_rings: the strings `a` leaves sounding,
+// EventTable::rings_mask; gap_s: b's onset - a's): the context costs of the window mode with the
+// hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
+// change of position, also into an event of open strings (the motion would make it later, before
+// the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
+inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b, double gap_s) {
+  const HandModel& hm = model.hand();
+  double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
+  cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
+  cost += hm.cut_sustain_cost * strings_in(a_rings & b.v.string_mask);
+  for (std::size_t i = 0; i < kFingers; ++i)
+    if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i])
+      cost += hm.finger_move_cost + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+  return cost;
 }
 
 // Writes the option chosen for event e into the plan (string, fret, finger, position, barre, cost).

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "cost_model.h"
+#include "linear_model.h"
+#include "viterbi.h"
 #include "gtr/core/error.h"
 
 namespace gtr::fingering {
@@ -63,27 +65,22 @@ HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_si
 
 void set_parameter(HandrixOptions& o, std::string_view name, double value) {
   HandModel& h = o.hand;
+  for (const detail::Weight& w : detail::model_weights(h))
+    if (name == w.name) {
+      *w.value = value;
+      return;
+    }
   struct Field {
     const char* name;
     double* field;
   };
   const Field fields[] = {{"hand_size_mm", &h.hand_size_mm},
                           {"span_fraction", &h.span_fraction},
-                          {"press_cost", &h.press_cost},
-                          {"barre_cost", &h.barre_cost},
-                          {"barre_per_string", &h.barre_per_string},
-                          {"height_cost_per_cm", &h.height_cost_per_cm},
-                          {"open_in_position_cost", &h.open_in_position_cost},
-                          {"shift_cost_per_cm", &h.shift_cost_per_cm},
-                          {"shift_cost_fixed", &h.shift_cost_fixed},
-                          {"finger_move_cost", &h.finger_move_cost},
                           {"shift_speed_mm_s", &h.shift_speed_mm_s},
                           {"shift_accel_mm_s2", &h.shift_accel_mm_s2},
                           {"min_shift_s", &h.min_shift_s},
                           {"wrist_turn_s", &h.wrist_turn_s},
                           {"shift_lost_s", &h.shift_lost_s},
-                          {"too_fast_cost", &h.too_fast_cost},
-                          {"too_fast_cost_per_s", &h.too_fast_cost_per_s},
                           {"rehearsal_too_fast_cost", &h.rehearsal_too_fast_cost},
                           {"rehearsal_too_fast_cost_per_s", &h.rehearsal_too_fast_cost_per_s},
                           {"finger_reuse_s", &h.finger_reuse_s},
@@ -91,11 +88,10 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"finger_travel_min_s", &h.finger_travel_min_s},
                           {"index_reach_back_frets", &h.index_reach_back_frets},
                           {"finger_curl_frets", &h.finger_curl_frets},
-                          {"cut_sustain_cost", &h.cut_sustain_cost},
                           {"window_decay", &h.window_decay},
                           {"window_escape_cost", &h.window_escape_cost},
                           {"avoid_cost", &h.avoid_cost},
-                          {"unison_cost", &h.unison_cost},
+                          {"quick_shift_gap_s", &h.quick_shift_gap_s},
                           {"chord_tolerance_s", &o.chord_tolerance_s}};
   for (const Field& f : fields)
     if (name == f.name) {
@@ -110,8 +106,6 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
   if (name.size() > 8 && name.substr(0, 6) == "finger" && name[6] >= '1' && name[6] <= '4' && name[7] == '.') {
     FingerParams& p = h.finger[static_cast<std::size_t>(name[6] - '1')];
     const std::string_view what = name.substr(8);
-    if (what == "alpha") return void(p.alpha = value);
-    if (what == "beta") return void(p.beta = value);
     if (what == "lambda") return void(p.lambda = value);
     if (what == "m") return void(p.m = value);
   }
@@ -209,64 +203,20 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);
-  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid, false);
   Plan plan;
   plan.method = "global";
   plan.notes.resize(score.notes.size());
   const std::size_t E = table.events.size();
   if (E == 0) return plan;
-  const HandModel& hm = options.hand;
-  // Transition cost between option a (event e-1) and b (event e): the same context costs as the
-  // window mode, with the hand state that a leaves behind.
-  // a_rings: the strings a leaves sounding (EventTable::rings_mask); gap_s: b's onset - a's. The
-  // state is one option, so a shift's time is checked at every change of position, also into an
-  // event of open strings (the motion would make it later, before the next stopped note): stricter
-  // than the motion needs, never looser.
-  auto transition = [&](const Option& a, unsigned a_rings, const Option& b, double gap_s) {
-    double cost = model.shift_cost(a.c, b.c);
-    cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
-    cost += hm.cut_sustain_cost * detail::strings_in(a_rings & b.v.string_mask);
-    for (std::size_t i = 0; i < detail::kFingers; ++i)
-      if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i])
-        cost += hm.finger_move_cost + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
-    return cost;
-  };
-  std::vector<std::vector<double>> acc(E);
-  std::vector<std::vector<int>> from(E);
-  acc[0].resize(table.options(0).size());
-  from[0].assign(table.options(0).size(), -1);
-  for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost;
-  std::vector<unsigned> prev_rings;
-  for (std::size_t e = 1; e < E; ++e) {
-    const auto& prev = table.options(e - 1);
-    const auto& cur = table.options(e);
-    prev_rings.resize(prev.size());
-    for (std::size_t i = 0; i < prev.size(); ++i) prev_rings[i] = table.rings_mask(e - 1, prev[i]);
-    acc[e].assign(cur.size(), std::numeric_limits<double>::infinity());
-    from[e].assign(cur.size(), -1);
-    const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
-    for (std::size_t j = 0; j < cur.size(); ++j) {
-      double best = std::numeric_limits<double>::infinity();
-      int arg = -1;
-      for (std::size_t i = 0; i < prev.size(); ++i) {
-        const double v = acc[e - 1][i] + transition(prev[i], prev_rings[i], cur[j], gap_s);
-        if (v < best) best = v, arg = static_cast<int>(i);
-      }
-      acc[e][j] = best + cur[j].cost;
-      from[e][j] = arg;
-    }
-  }
-  int j = static_cast<int>(std::min_element(acc[E - 1].begin(), acc[E - 1].end()) - acc[E - 1].begin());
-  for (std::size_t e = E; e-- > 0;) {
-    const Option& o = table.options(e)[static_cast<std::size_t>(j)];
-    const int i = from[e][static_cast<std::size_t>(j)];
-    const Option* a = i >= 0 ? &table.options(e - 1)[static_cast<std::size_t>(i)] : nullptr;
-    const double trans = a ? transition(*a, table.rings_mask(e - 1, *a), o, table.onset_s[e] - table.onset_s[e - 1]) : 0.0;
+  const std::vector<int> path = detail::cheapest_path(table, model, [](std::size_t, std::size_t) { return 0.0; });
+  for (std::size_t e = 0; e < E; ++e) {
+    const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
+    const Option* a = e > 0 ? &table.options(e - 1)[static_cast<std::size_t>(path[e - 1])] : nullptr;
+    const double trans = a ? detail::transition_cost(model, *a, table.rings_mask(e - 1, *a), o, table.onset_s[e] - table.onset_s[e - 1]) : 0.0;
     detail::commit(plan, table, e, o, trans);
     detail::warn_if_impossible(plan, score, table, e, o, options.hand);
-    j = i;
   }
-  std::reverse(plan.warnings.begin(), plan.warnings.end());
   assign_right_hand(score, plan, options.chord_tolerance_s);
   return plan;
 }

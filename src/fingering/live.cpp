@@ -77,7 +77,8 @@ struct LiveFingerer::Impl {
     for (int k = 0; k < n; ++k) {
       const int s = cands[static_cast<std::size_t>(k)].string, f = cands[static_cast<std::size_t>(k)].fret;
       const bool taken = in_chord && (event_strings & (1u << s));
-      const double base = (taken ? hm.large_cost : 0.0) + cut_cost(s, t);
+      const double base = (taken ? hm.large_cost : 0.0) + cut_cost(s, t) + hm.string_cost[static_cast<std::size_t>(s - 1)] +
+                          (in_chord || hand.top_string == 0 ? 0.0 : hm.top_string_change_cost * std::abs(hand.top_string - s));
       int lo = 1, hi = model.positions();
       if (in_chord) {
         lo = hi = event_c;
@@ -86,24 +87,25 @@ struct LiveFingerer::Impl {
         hi = std::min(model.positions(), f + 1);
       }
       for (int c = lo; c <= hi; ++c) {
-        const double shift = in_chord ? 0.0 : model.shift_cost(hand.c, c);
+        double shift = in_chord ? 0.0 : model.shift_cost(hand.c, c);
+        if (!in_chord && hand.c > 0 && hand.c != c && t - event_onset_s < hm.quick_shift_gap_s) shift += hm.quick_shift_cost;
         double cost = base + shift + (in_chord ? 0.0 : model.position_cost(c));
         int finger = 0;
         bool barre = false;
         if (f == 0) {
-          cost += c >= 5 ? hm.open_in_position_cost : 0.0;
+          cost += model.open_cost(c);
         } else {
           double fc = std::numeric_limits<double>::infinity();
           for (int i = 1; i <= detail::kFingers; ++i) {
             if (in_chord && (event_fingers & (1u << i))) continue;
-            double g = model.finger_cost(i, c, s, f) + hm.press_cost;
+            double g = model.finger_cost(i, c, s, f) + hm.press_cost + hm.finger[static_cast<std::size_t>(i - 1)].use;
             const auto spot = hand.spot[static_cast<std::size_t>(i - 1)];
             if (spot >= 0 && spot != detail::spot_code(s, f)) g += hm.finger_move_cost;
             if (g < fc) fc = g, finger = i;
           }
           // The index already down at this fret in this chord can lie flat: a barre.
           if (in_chord && event_barre_fret == f && (event_fingers & 2u)) {
-            const double g = hm.barre_cost + hm.barre_per_string + model.finger_cost(1, c, s, f);
+            const double g = hm.barre_cost + hm.barre_per_string + model.finger_cost(1, c, s, f) + hm.finger[0].use;
             if (g < fc) fc = g, finger = 1, barre = true;
           }
           if (finger == 0) fc = hm.large_cost, finger = detail::kFingers;  // no finger left
@@ -138,6 +140,7 @@ struct LiveFingerer::Impl {
     event_string_list[static_cast<std::size_t>(event_notes++)] = best_s;
     // The hand after this note.
     hand.c = best_c;
+    hand.top_string = in_chord ? std::min(hand.top_string, best_s) : best_s;
     hand.ringing_until_s[static_cast<std::size_t>(best_s)] = std::numeric_limits<double>::infinity();
     for (int i = 0; i < detail::kFingers; ++i) {
       auto& sp = hand.spot[static_cast<std::size_t>(i)];
@@ -205,16 +208,17 @@ struct LiveFingerer::Impl {
           const int s = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
           if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
           if (f == 0) {
-            if (c >= 5) bound += options.hand.open_in_position_cost;
+            bound += model.open_cost(c);
             continue;
           }
-          double g = model.finger_cost(1, c, s, f);
-          for (int i = 2; i <= detail::kFingers; ++i) g = std::min(g, model.finger_cost(i, c, s, f));
+          double g = model.finger_cost(1, c, s, f) + options.hand.finger[0].use;
+          for (int i = 2; i <= detail::kFingers; ++i)
+            g = std::min(g, model.finger_cost(i, c, s, f) + options.hand.finger[static_cast<std::size_t>(i - 1)].use);
           g += options.hand.press_cost;
           if (f == v.fmin) at_min += g, ++n_at_min;
           else bound += g;
         }
-        bound += n_at_min >= 2 ? std::min(at_min, options.hand.press_cost) : at_min;
+        bound += n_at_min >= 2 ? std::min(at_min, options.hand.press_cost + std::min(0.0, options.hand.finger[0].use)) : at_min;
         if (bound >= best) continue;
         o.c = c;
         o.fing = model.resolve(c, v);
@@ -231,6 +235,7 @@ struct LiveFingerer::Impl {
     // The hand after the chord so far; its notes ring until their note-offs.
     hand = before_event;
     hand.c = pick.c;
+    hand.top_string = pick.v.top_string;
     std::array<int, kStrings> strings{};
     for (int k = 0; k < n; ++k) {
       const auto ks = static_cast<std::size_t>(k);

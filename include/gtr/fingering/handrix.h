@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gtr/fingering/fitted_model.h"
 #include "gtr/fingering/plan.h"
 
 namespace gtr::fingering {
@@ -42,7 +43,12 @@ struct FingerParams {
   double beta = 1.0;    // weight when it reaches toward the nut (d_y < 0)
   double lambda = 1.0;  // preference between fingers: lower = preferred
   double m = 2.0;       // how fast the cost grows with the stretch
+  double use = 0.0;     // pressing a note with this finger at all (learned: the players' habits)
 };
+
+// Bands of hand positions for HandModel::position_band_cost: 1, 2-3, 4-5, 6-7, 8-9, 10-12, 13 up.
+inline constexpr int kPositionBands = 7;
+inline int position_band(int c) { return c <= 1 ? 0 : c >= 13 ? 6 : c >= 10 ? 5 : c / 2; }
 
 enum class Skill { kNovice, kIntermediate, kExpert };
 Skill parse_skill(std::string_view text);  // "novice" | "intermediate" | "expert"; InputError otherwise
@@ -51,26 +57,27 @@ const char* to_string(Skill skill);
 struct HandModel {
   // Index (0) .. little (3). Defaults meet alpha1 < beta1, alpha2 < beta2, alpha3 > beta3,
   // alpha4 > beta4: index and middle reach forward more easily, ring and little backward.
-  std::array<FingerParams, 4> finger{{{0.8, 1.2, 1.00, 2.0},
-                                      {0.9, 1.1, 1.05, 2.0},
-                                      {1.1, 0.9, 1.10, 2.0},
-                                      {1.3, 1.0, 1.25, 2.0}}};
+  // The weights fitted to human tabs (gtr/fingering/fit.h) are the defaults: fitted_model.h.
+  std::array<FingerParams, 4> finger{{{fitted::finger1_alpha, fitted::finger1_beta, 1.00, 2.0, fitted::finger1_use},
+                                      {fitted::finger2_alpha, fitted::finger2_beta, 1.05, 2.0, fitted::finger2_use},
+                                      {fitted::finger3_alpha, fitted::finger3_beta, 1.10, 2.0, fitted::finger3_use},
+                                      {fitted::finger4_alpha, fitted::finger4_beta, 1.25, 2.0, fitted::finger4_use}}};
   double hand_size_mm = 190.0;       // hand length, wrist crease to middle fingertip (adult mean ~190)
   double span_fraction = 0.62;       // widest index-to-little stretch along the neck / hand length
-  double press_cost = 0.1;           // stopping a string at all (an open string costs nothing)
-  double barre_cost = 0.5;           // laying the index flat across strings
-  double barre_per_string = 0.15;    // ... and for each string it covers
-  double height_cost_per_cm = 0.035;  // the hand sitting up the neck, per cm of the index from the nut
-  double open_in_position_cost = 1.0;  // an open string while the hand is at fret >= 5 (timbre, legato)
-  double shift_cost_per_cm = 0.10;   // f_wrist: moving the hand along the neck, per cm
-  double shift_cost_fixed = 0.4;     // f_wrist: any shift at all (the hand lifts and lands)
+  double press_cost = fitted::press_cost;           // stopping a string at all (an open string costs nothing)
+  double barre_cost = fitted::barre_cost;           // laying the index flat across strings
+  double barre_per_string = fitted::barre_per_string;    // ... and for each string it covers
+  double height_cost_per_cm = fitted::height_cost_per_cm;  // the hand sitting up the neck, per cm of the index from the nut
+  double open_in_position_cost = fitted::open_in_position_cost;  // an open string while the hand is at fret >= 5 (timbre, legato)
+  double shift_cost_per_cm = fitted::shift_cost_per_cm;   // f_wrist: moving the hand along the neck, per cm
+  double shift_cost_fixed = fitted::shift_cost_fixed;     // f_wrist: any shift at all (the hand lifts and lands)
   // The treble strings lie nearest the palm, so the fingers curl more to stop them and their
   // spread along the neck narrows: a first-position G or D on strings 1-2 falls to the little
   // finger, the same fret on the bass strings to the ring finger (as in the tabs). How far the
   // little finger's rest point moves toward the nut on string 1, in frets (the ring finger 2/3 of
   // it, the middle 1/3; nothing on the middle and bass strings).
   double finger_curl_frets = 1.0;
-  double finger_move_cost = 0.1;     // a finger that was down elsewhere moves to a new spot
+  double finger_move_cost = fitted::finger_move_cost;     // a finger that was down elsewhere moves to a new spot
   // Time: a shift along the neck takes the fastest minimum-jerk move the hands can make (the
   // motion's limits, ik::MotionOptions: peak speed 1.875 D/T, peak acceleration 5.774 D/T^2, never
   // under min_shift_s; a change of the wrist's flexion between the bass-only and the treble-only
@@ -87,8 +94,8 @@ struct HandModel {
   double min_shift_s = 0.060;
   double wrist_turn_s = 0.0957;
   double shift_lost_s = 0.030;
-  double too_fast_cost = 1.0;
-  double too_fast_cost_per_s = 20.0;
+  double too_fast_cost = fitted::too_fast_cost;
+  double too_fast_cost_per_s = fitted::too_fast_cost_per_s;
   // ... and once the hands were seen to fail for lack of time (rehearsal, perform::rehearse: a
   // miss the motion calls too fast), the re-plans price it as the hands need it: the players of
   // the tabs shift quicker than the motion does, these hands do not. ClassTab MIDI misses without
@@ -116,8 +123,20 @@ struct HandModel {
   // ClassTab MIDI misses without avrv356p (ik_perform_sweep --rehearse 3 --param unison_cost=X):
   // 672 with no such way, 599 at 3, 579 at 8 (both losing two-string unisons the hand held), 580
   // at 20 with no file worse.
-  double unison_cost = 20.0;
-  double cut_sustain_cost = 3.0;     // a still-sounding note cut short by a new note on its string
+  double unison_cost = fitted::unison_cost;
+  double cut_sustain_cost = fitted::cut_sustain_cost;     // a still-sounding note cut short by a new note on its string
+  // Terms learned from the human tabs (gtr/fingering/fit.h) beside the hand's own; 0 leaves one out.
+  double open_cost = fitted::open_cost;                          // any open string (open_in_position_cost adds to it)
+  std::array<double, kStrings> string_cost{fitted::string1_cost, fitted::string2_cost, fitted::string3_cost,
+                                          fitted::string4_cost, fitted::string5_cost, fitted::string6_cost};      // a note on string s (index s - 1): the bass low, the melody high
+  std::array<double, kPositionBands> position_band_cost{fitted::position1_cost,     fitted::position2_3_cost,
+                                                       fitted::position4_5_cost,   fitted::position6_7_cost,
+                                                       fitted::position8_9_cost,   fitted::position10_12_cost,
+                                                       fitted::position13_up_cost};  // the hand in position_band(c), beside height_cost_per_cm
+  double span_cost_per_fret = fitted::span_cost_per_fret;                 // a chord's stopped notes spread over frets (fmax - fmin)
+  double quick_shift_cost = fitted::quick_shift_cost;                   // a shift into an event under quick_shift_gap_s after the last
+  double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
+  double top_string_change_cost = fitted::top_string_change_cost;             // per string the event's highest string moves (a melody kept on one string)
   // Window mode: weight of the look-ahead event t is window_decay^(t-T); a look-ahead event
   // that position c plays badly counts at most its best cost elsewhere + window_escape_cost (the
   // hand may still shift before it), so a phrase that moves does not drag the hand too early.

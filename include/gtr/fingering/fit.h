@@ -1,0 +1,59 @@
+// Fitting the fingering model's weights to human tabs: a structured perceptron (loss-augmented,
+// AdaGrad steps, averaged) over the global mode's search, with K-fold cross-validation by piece,
+// so the accuracy quoted is on pieces the fit did not see. Trains on every kind of note length a
+// data folder holds (DIR, DIR/gap, DIR/legato: the same pieces), so no weight leans on one kind.
+// Plain functions; main thread or any.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gtr/core/score.h"
+#include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/handrix.h"
+
+namespace gtr::fingering {
+
+struct FitOptions {
+  int folds = 5;            // K: piece p is in fold FNV-1a(name) % K
+  int epochs = 6;           // passes over the training pieces
+  double step = 0.05;       // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
+  double margin = 1.0;      // loss augmentation: in training, each note off the tab's string is this much cheaper
+  double finger_price = 2.0;  // the tab's path: a finger other than the tab's costs this (where it gives one)
+};
+
+// One piece in one kind of note lengths, with its truth per score note.
+struct FitPiece {
+  std::string name;
+  std::string lengths;  // "real", "gap" or "legato" (the folder's own pieces: index.csv's durations)
+  Score score;
+  std::vector<TruthNote> truth;
+};
+
+// DIR's pieces (lengths from DIR/index.csv's durations column, "gap" where absent), then DIR/gap's
+// and DIR/legato's where those folders exist. InputError if DIR holds none.
+std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir);
+
+// The weights (detail::model_weights) fitted on `train`, starting from `start`.
+HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& options);
+
+// Cross-validated figures per kind of note lengths.
+struct FitRow {
+  std::string lengths;
+  Tally lowest, window_start, global_start, window_fit, global_fit;  // start = the options before the fit
+};
+struct FitReport {
+  std::vector<FitRow> rows;  // real, gap, legato (those present)
+  HandrixOptions fitted;     // fitted on every piece: what the defaults become
+};
+FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& options);
+
+// The fitted weights by name (as --param takes them), in the model's order.
+std::vector<std::pair<std::string, double>> model_parameters(const HandModel& hand);
+
+// The generated header include/gtr/fingering/fitted_model.h: the fitted weights as the defaults.
+std::string fitted_model_header(const HandModel& fitted, const std::string& provenance);
+
+}  // namespace gtr::fingering

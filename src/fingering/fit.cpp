@@ -1,0 +1,268 @@
+#include "gtr/fingering/fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "cost_model.h"
+#include "gtr/core/error.h"
+#include "gtr/fingering/lowest_fret.h"
+#include "gtr/midi/smf_reader.h"
+#include "linear_model.h"
+#include "viterbi.h"
+
+namespace gtr::fingering {
+
+namespace {
+
+using detail::CostModel;
+using detail::EventTable;
+using detail::Option;
+
+std::uint32_t fnv1a(std::string_view s) {
+  std::uint32_t h = 2166136261u;
+  for (char ch : s) h = (h ^ static_cast<unsigned char>(ch)) * 16777619u;
+  return h;
+}
+
+// index.csv's durations column: name -> "real" | "gap".
+std::map<std::string, std::string> lengths_of(const std::filesystem::path& index) {
+  std::map<std::string, std::string> out;
+  std::ifstream f(index);
+  std::string line;
+  int col = -1;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    if (col < 0) {
+      col = static_cast<int>(std::find(cols.begin(), cols.end(), "durations") - cols.begin());
+      continue;
+    }
+    if (!cols.empty() && col < static_cast<int>(cols.size())) out[cols[0]] = cols[static_cast<std::size_t>(col)];
+  }
+  return out;
+}
+
+// The tab's string, fret and finger per score note (string 0: the tab has no such note).
+struct NoteTruth {
+  std::int8_t string = 0, fret = 0, finger = -1;
+};
+std::vector<NoteTruth> truth_per_note(const FitPiece& p) {
+  std::map<std::pair<std::int64_t, int>, const TruthNote*> by_key;
+  for (const TruthNote& t : p.truth) by_key.emplace(std::make_pair(std::llround(t.onset_s * 1000.0), t.pitch), &t);
+  std::vector<NoteTruth> out(p.score.notes.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    auto it = by_key.find({std::llround(p.score.notes[i].onset_s * 1000.0), p.score.notes[i].pitch});
+    if (it == by_key.end()) continue;
+    out[i] = {static_cast<std::int8_t>(it->second->string), static_cast<std::int8_t>(it->second->fret),
+              static_cast<std::int8_t>(it->second->finger)};
+  }
+  return out;
+}
+
+// How option o of event `ev` stands against the tab: notes off its string (or fret), fingers off.
+struct Agreement {
+  int wrong_place = 0, wrong_finger = 0;
+};
+Agreement agreement(const Option& o, const std::vector<std::size_t>& ev, const std::vector<NoteTruth>& truth) {
+  Agreement a;
+  for (int k = 0; k < o.v.n; ++k) {
+    const NoteTruth& t = truth[ev[static_cast<std::size_t>(k)]];
+    if (t.string == 0) continue;
+    if (o.v.string[static_cast<std::size_t>(k)] != t.string || o.v.fret[static_cast<std::size_t>(k)] != t.fret) ++a.wrong_place;
+    else if (t.finger >= 0 && o.fing.finger[static_cast<std::size_t>(k)] != t.finger) ++a.wrong_finger;
+  }
+  return a;
+}
+
+void add_path_features(const CostModel& model, const EventTable& table, const std::vector<int>& path, std::vector<double>& phi) {
+  for (std::size_t e = 0; e < path.size(); ++e) {
+    const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
+    detail::add_option_features(model, o, phi.data());
+    if (e == 0) continue;
+    const Option& a = table.options(e - 1)[static_cast<std::size_t>(path[e - 1])];
+    detail::add_transition_features(model, a, table.rings_mask(e - 1, a), o, table.onset_s[e] - table.onset_s[e - 1], phi.data());
+  }
+}
+
+// One piece's training example: the features of the tab's cheapest path and of the search's
+// loss-augmented answer under the current weights.
+struct Example {
+  std::vector<double> truth, predicted;
+  std::size_t events = 0;
+};
+Example example(const FitPiece& p, const std::vector<NoteTruth>& truth, const HandrixOptions& o, const Fretboard& board,
+                const FitOptions& fo) {
+  const CostModel model(board, o.hand);
+  const EventTable table = detail::build_event_table(p.score, model, o.chord_tolerance_s, {}, false);
+  const std::size_t E = table.events.size();
+  // Events where some option plays the tab's notes where the tab does (else the tab's path is free there).
+  std::vector<char> constrained(E, 0);
+  std::vector<std::vector<Agreement>> agree(E);
+  for (std::size_t e = 0; e < E; ++e) {
+    const auto& opts = table.options(e);
+    agree[e].resize(opts.size());
+    for (std::size_t j = 0; j < opts.size(); ++j) {
+      agree[e][j] = agreement(opts[j], table.events[e], truth);
+      if (agree[e][j].wrong_place == 0) constrained[e] = 1;
+    }
+  }
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const auto tab_path = detail::cheapest_path(table, model, [&](std::size_t e, std::size_t j) {
+    const Agreement& a = agree[e][j];
+    if (constrained[e] && a.wrong_place > 0) return inf;
+    return fo.finger_price * a.wrong_finger;
+  });
+  const auto search = detail::cheapest_path(table, model, [&](std::size_t e, std::size_t j) { return -fo.margin * agree[e][j].wrong_place; });
+  Example ex;
+  ex.events = E;
+  ex.truth.assign(detail::model_weight_count(), 0.0);
+  ex.predicted.assign(detail::model_weight_count(), 0.0);
+  add_path_features(model, table, tab_path, ex.truth);
+  add_path_features(model, table, search, ex.predicted);
+  return ex;
+}
+
+Tally score_with(const FitPiece& p, std::string_view method, const HandrixOptions& o, const Fretboard& board) {
+  return score_plan(p.score, plan_by_name(method, p.score, board, o), p.truth);
+}
+
+}  // namespace
+
+std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::vector<FitPiece> out;
+  const Fretboard board;
+  auto load = [&](const fs::path& folder, const std::string& fixed_lengths) {
+    if (!fs::is_directory(folder)) return;
+    const auto lengths = lengths_of(folder / "index.csv");
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (entry.path().extension() == ".mid" && fs::exists(folder / (entry.path().stem().string() + ".truth.csv")))
+        names.push_back(entry.path().stem().string());
+    std::sort(names.begin(), names.end());
+    for (const std::string& name : names) {
+      FitPiece p;
+      p.name = name;
+      auto it = lengths.find(name);
+      p.lengths = !fixed_lengths.empty() ? fixed_lengths : it != lengths.end() ? it->second : "gap";
+      p.score = midi::read_smf_file((folder / (name + ".mid")).string());
+      fit_to_range(p.score, board, OutOfRange::kTranspose, name);
+      p.truth = read_truth_csv(folder / (name + ".truth.csv"));
+      out.push_back(std::move(p));
+    }
+  };
+  load(dir, "");
+  if (out.empty()) throw InputError(dir.string() + ": no NAME.mid with a NAME.truth.csv beside it");
+  load(dir / "gap", "gap");
+  load(dir / "legato", "legato");
+  return out;
+}
+
+HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& fo) {
+  HandrixOptions o = start;
+  const Fretboard board;
+  std::vector<detail::Weight> w = detail::model_weights(o.hand);
+  const std::size_t K = w.size();
+  std::vector<std::vector<NoteTruth>> truths;
+  truths.reserve(train.size());
+  for (const FitPiece* p : train) truths.push_back(truth_per_note(*p));
+  // Each weight moves in units of its feature's size on the paths (cost per event).
+  std::vector<double> scale(K, 0.0);
+  {
+    std::vector<double> sum(K, 0.0);
+    std::size_t events = 0;
+    for (std::size_t i = 0; i < train.size(); ++i) {
+      const Example ex = example(*train[i], truths[i], o, board, fo);
+      for (std::size_t k = 0; k < K; ++k) sum[k] += 0.5 * (std::abs(ex.truth[k]) + std::abs(ex.predicted[k]));
+      events += ex.events;
+    }
+    for (std::size_t k = 0; k < K; ++k) scale[k] = sum[k] > 0.0 ? static_cast<double>(events) / sum[k] : 0.0;
+  }
+  std::vector<double> g2(K, 1e-12), avg(K, 0.0);
+  std::size_t updates = 0;
+  // A fixed order, shuffled per epoch by a fixed rule: the same data gives the same weights.
+  std::vector<std::size_t> order(train.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (int epoch = 0; epoch < fo.epochs; ++epoch) {
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return fnv1a(train[a]->name + train[a]->lengths + std::to_string(epoch)) < fnv1a(train[b]->name + train[b]->lengths + std::to_string(epoch));
+    });
+    for (std::size_t i : order) {
+      const Example ex = example(*train[i], truths[i], o, board, fo);
+      if (ex.events == 0) continue;
+      for (std::size_t k = 0; k < K; ++k) {
+        if (!w[k].fitted || scale[k] == 0.0) continue;
+        const double g = (ex.truth[k] - ex.predicted[k]) / static_cast<double>(ex.events);
+        if (g == 0.0) continue;
+        g2[k] += g * g;
+        double v = *w[k].value - fo.step * scale[k] * g / std::sqrt(g2[k]);
+        if (w[k].non_negative) v = std::max(0.0, v);
+        *w[k].value = v;
+      }
+      for (std::size_t k = 0; k < K; ++k) avg[k] += *w[k].value;
+      ++updates;
+    }
+  }
+  if (updates > 0)
+    for (std::size_t k = 0; k < K; ++k) *w[k].value = avg[k] / static_cast<double>(updates);
+  return o;
+}
+
+FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
+  if (fo.folds < 2) throw InputError("--folds: at least 2");
+  FitReport report;
+  const Fretboard board;
+  std::map<std::string, FitRow> rows;
+  for (int fold = 0; fold < fo.folds; ++fold) {
+    std::vector<const FitPiece*> train, test;
+    for (const FitPiece& p : pieces) (static_cast<int>(fnv1a(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
+    const HandrixOptions fitted = fit_weights(train, start, fo);
+    for (const FitPiece* p : test) {
+      FitRow& r = rows[p->lengths];
+      r.lengths = p->lengths;
+      r.lowest += score_plan(p->score, plan_lowest_fret(p->score, board), p->truth);
+      r.window_start += score_with(*p, "window", start, board);
+      r.global_start += score_with(*p, "global", start, board);
+      r.window_fit += score_with(*p, "window", fitted, board);
+      r.global_fit += score_with(*p, "global", fitted, board);
+    }
+  }
+  for (const char* kind : {"real", "gap", "legato"})
+    if (rows.count(kind)) report.rows.push_back(rows[kind]);
+  std::vector<const FitPiece*> all;
+  for (const FitPiece& p : pieces) all.push_back(&p);
+  report.fitted = fit_weights(all, start, fo);
+  return report;
+}
+
+std::vector<std::pair<std::string, double>> model_parameters(const HandModel& hand) {
+  HandModel h = hand;
+  std::vector<std::pair<std::string, double>> out;
+  for (const detail::Weight& w : detail::model_weights(h)) out.emplace_back(w.name, *w.value);
+  return out;
+}
+
+std::string fitted_model_header(const HandModel& fitted, const std::string& provenance) {
+  HandModel h = fitted;
+  std::ostringstream out;
+  out.precision(6);
+  out << "// Generated by `guitarist eval DIR --fit --write-defaults FILE` (" << provenance << "): the\n"
+      << "// fingering weights fitted to human tabs, which HandModel takes as its defaults. Do not edit by hand.\n"
+      << "#pragma once\n\nnamespace gtr::fingering::fitted {\n\n";
+  for (const detail::Weight& w : detail::model_weights(h)) {
+    std::string id = w.name;
+    std::replace(id.begin(), id.end(), '.', '_');
+    out << "inline constexpr double " << id << " = " << *w.value << ";\n";
+  }
+  out << "\n}  // namespace gtr::fingering::fitted\n";
+  return out.str();
+}
+
+}  // namespace gtr::fingering
