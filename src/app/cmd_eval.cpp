@@ -1,6 +1,8 @@
 // `guitarist eval DIR`: every fingering method against human tabs (NAME.mid + NAME.truth.csv),
 // side by side, on the TUNE and HELD-OUT parts of the documented split (gtr::fingering::split_of).
+#include <array>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -42,6 +44,54 @@ void print_rows(std::ostream& out, const char* split, const std::vector<std::str
   out << buf;
 }
 
+// The same methods by kind of note lengths: DIR's pieces with real lengths (index.csv), DIR/gap and
+// DIR/legato where they exist; beside them the cross-validated figures the defaults were fitted
+// with (fitted_model.h: held-out folds at fit time; the figures above are on pieces the fit saw).
+void print_by_lengths(std::ostream& out, const std::string& dir, const fingering::EvalOptions& eo, const fingering::EvalResult& main) {
+  namespace fs = std::filesystem;
+  struct Row {
+    std::string kind;
+    std::vector<fingering::Tally> t;
+    std::array<double, 3> cv;
+  };
+  std::vector<Row> rows;
+  const auto lengths = fingering::piece_lengths(dir);
+  std::vector<fingering::Tally> real(main.methods.size());
+  long real_pieces = 0;
+  for (const auto& p : main.pieces) {
+    auto it = lengths.find(p.name);
+    if (it == lengths.end() || it->second != "real") continue;
+    ++real_pieces;
+    for (std::size_t m = 0; m < real.size(); ++m) real[m] += p.per_method[m];
+  }
+  if (real_pieces > 0) rows.push_back({"real", real, fingering::fitted::cv_real});
+  for (const char* kind : {"gap", "legato"}) {
+    if (!fs::is_directory(fs::path(dir) / kind)) continue;
+    const fingering::EvalResult r = fingering::evaluate_folder(fs::path(dir) / kind, eo);
+    rows.push_back({kind, r.pooled_all(), kind == std::string("gap") ? fingering::fitted::cv_gap : fingering::fitted::cv_legato});
+  }
+  if (rows.empty()) return;
+  out << "\nstring% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: lowest window global)\n";
+  out << "lengths  pieces   notes";
+  for (const auto& m : main.methods) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %7s", m.c_str());
+    out << buf;
+  }
+  out << "    cv-lowest cv-window cv-global\n";
+  for (const Row& row : rows) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%-8s %6ld %7ld", row.kind.c_str(), row.t.empty() ? 0L : row.t[0].pieces, row.t.empty() ? 0L : row.t[0].matched);
+    out << buf;
+    for (const auto& t : row.t) {
+      std::snprintf(buf, sizeof buf, " %7.2f", t.string_pct());
+      out << buf;
+    }
+    std::snprintf(buf, sizeof buf, "    %9.2f %9.2f %9.2f\n", row.cv[0], row.cv[1], row.cv[2]);
+    out << buf;
+  }
+}
+
 // --fit: the weights fitted to the tabs, K-fold cross-validated by piece on every kind of note
 // lengths DIR holds, side by side with lowest-fret and the model as it started.
 void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
@@ -70,7 +120,7 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
   out << '\n';
   std::cout << out.str() << std::flush;
   if (!o.write_defaults.empty()) {
-    write_file_atomically(o.write_defaults, fingering::fitted_model_header(fitted.hand, "guitarist eval " + o.dir + " --fit"));
+    write_file_atomically(o.write_defaults, fingering::fitted_model_header(r, "guitarist eval " + o.dir + " --fit"));
     std::cerr << "eval: wrote " << o.write_defaults << "\n";
   }
 }
@@ -79,6 +129,7 @@ void run_eval(const EvalCmdOptions& o) {
   fingering::EvalOptions eo;
   eo.methods = o.methods;
   eo.handrix = make_handrix_options(o.fingering);
+  if (o.fit) fingering::set_hand_set_weights(eo.handrix.hand);  // the fit starts where it always does
   for (const std::string& p : o.params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) throw InputError("--param: expected name=value, got '" + p + "'");
@@ -111,6 +162,7 @@ void run_eval(const EvalCmdOptions& o) {
   if (eo.include_tune) print_rows(out, "tune", r.methods, r.pooled(fingering::Split::kTune), r.truth(fingering::Split::kTune));
   if (eo.include_held_out)
     print_rows(out, "held-out", r.methods, r.pooled(fingering::Split::kHeldOut), r.truth(fingering::Split::kHeldOut));
+  print_by_lengths(out, o.dir, eo, r);
   std::cout << out.str() << std::flush;
 }
 
@@ -132,6 +184,8 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--folds", o->fit_options.folds, "With --fit: folds of the cross-validation (default 5)")->check(CLI::Range(2, 50));
   cmd->add_option("--epochs", o->fit_options.epochs, "With --fit: passes over the training pieces (default 6)")->check(CLI::Range(1, 100));
   cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")->check(CLI::Range(1, 64));
+  cmd->add_option("--finger-margin", o->fit_options.finger_margin, "With --fit: loss augmentation per finger other than the tab's (default 1)");
   cmd->add_option("--margin", o->fit_options.margin, "With --fit: loss augmentation per note off the tab's string (default 1)");
   cmd->add_option("--write-defaults", o->write_defaults, "With --fit: write the fitted weights as a header (include/gtr/fingering/fitted_model.h)");
   cmd->callback([o] { run_eval(*o); });

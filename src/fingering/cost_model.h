@@ -86,6 +86,8 @@ class CostModel {
   // The same cost's parts: finger_cost = (forward ? alpha : beta) * stretch (lambda * |d|^m).
   double stretch(int finger, int c, int string, int fret) const { return stretch_[index(finger - 1, c, string, fret)]; }
   bool forward(int finger, int c, int string, int fret) const { return forward_[index(finger - 1, c, string, fret)] != 0; }
+  // ... plus finger_offset_cost at this offset (-2..2) of the fret from the finger's rest.
+  int offset(int finger, int c, int string, int fret) const { return offset_[index(finger - 1, c, string, fret)]; }
   double stopped_y_mm(int fret) const { return stopped_y_[static_cast<std::size_t>(fret)]; }
   double hand_y_mm(int c) const { return rest_y_[static_cast<std::size_t>(c)]; }
   double position_cost(int c) const { return position_cost_[static_cast<std::size_t>(c)]; }
@@ -183,6 +185,7 @@ class CostModel {
   std::vector<double> finger_cost_;    // [finger][c][string][fret]
   std::vector<double> stretch_;        // ... lambda * |d|^m
   std::vector<std::uint8_t> forward_;  // ... d_y >= 0
+  std::vector<std::int8_t> offset_;    // ... f - (c + i - 1), clamped to -2..2
   std::vector<double> stopped_y_;      // [fret] y of the press point (mm from the nut)
   std::vector<double> rest_y_;         // [c] y of the index finger's rest point
   std::vector<double> position_cost_;  // [c]

@@ -146,6 +146,26 @@ Tally score_truth(const std::vector<TruthNote>& truth) {
   return t;
 }
 
+std::map<std::string, std::string> piece_lengths(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  std::ifstream f(dir / "index.csv", std::ios::binary);
+  std::string line;
+  int col = -1;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cols;
+    std::size_t start = 0;
+    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) cols.push_back(line.substr(start, comma - start));
+    cols.push_back(line.substr(start));
+    if (col < 0) {
+      col = static_cast<int>(std::find(cols.begin(), cols.end(), "durations") - cols.begin());
+      continue;
+    }
+    if (col < static_cast<int>(cols.size())) out[cols[0]] = cols[static_cast<std::size_t>(col)];
+  }
+  return out;
+}
+
 Plan plan_by_name(std::string_view method, const Score& score, const Fretboard& board, const HandrixOptions& options) {
   if (method == "lowest") return plan_lowest_fret(score, board);
   if (method == "window") return plan_window(score, board, options);

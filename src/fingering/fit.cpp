@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -27,26 +28,6 @@ std::uint32_t fnv1a(std::string_view s) {
   std::uint32_t h = 2166136261u;
   for (char ch : s) h = (h ^ static_cast<unsigned char>(ch)) * 16777619u;
   return h;
-}
-
-// index.csv's durations column: name -> "real" | "gap".
-std::map<std::string, std::string> lengths_of(const std::filesystem::path& index) {
-  std::map<std::string, std::string> out;
-  std::ifstream f(index);
-  std::string line;
-  int col = -1;
-  while (std::getline(f, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-    if (col < 0) {
-      col = static_cast<int>(std::find(cols.begin(), cols.end(), "durations") - cols.begin());
-      continue;
-    }
-    if (!cols.empty() && col < static_cast<int>(cols.size())) out[cols[0]] = cols[static_cast<std::size_t>(col)];
-  }
-  return out;
 }
 
 // The tab's string, fret and finger per score note (string 0: the tab has no such note).
@@ -119,7 +100,9 @@ Example example(const FitPiece& p, const std::vector<NoteTruth>& truth, const Ha
     if (constrained[e] && a.wrong_place > 0) return inf;
     return fo.finger_price * a.wrong_finger;
   });
-  const auto search = detail::cheapest_path(table, model, [&](std::size_t e, std::size_t j) { return -fo.margin * agree[e][j].wrong_place; });
+  const auto search = detail::cheapest_path(table, model, [&](std::size_t e, std::size_t j) {
+    return -fo.margin * agree[e][j].wrong_place - fo.finger_margin * agree[e][j].wrong_finger;
+  });
   Example ex;
   ex.events = E;
   ex.truth.assign(detail::model_weight_count(), 0.0);
@@ -141,7 +124,7 @@ std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir) {
   const Fretboard board;
   auto load = [&](const fs::path& folder, const std::string& fixed_lengths) {
     if (!fs::is_directory(folder)) return;
-    const auto lengths = lengths_of(folder / "index.csv");
+    const auto lengths = piece_lengths(folder);
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(folder))
       if (entry.path().extension() == ".mid" && fs::exists(folder / (entry.path().stem().string() + ".truth.csv")))
@@ -160,6 +143,9 @@ std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir) {
   };
   load(dir, "");
   if (out.empty()) throw InputError(dir.string() + ": no NAME.mid with a NAME.truth.csv beside it");
+  // DIR's gap-length pieces are DIR/gap's own files: kept once.
+  if (fs::is_directory(dir / "gap"))
+    out.erase(std::remove_if(out.begin(), out.end(), [](const FitPiece& p) { return p.lengths == "gap"; }), out.end());
   load(dir / "gap", "gap");
   load(dir / "legato", "legato");
   return out;
@@ -183,7 +169,9 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
       for (std::size_t k = 0; k < K; ++k) sum[k] += 0.5 * (std::abs(ex.truth[k]) + std::abs(ex.predicted[k]));
       events += ex.events;
     }
-    for (std::size_t k = 0; k < K; ++k) scale[k] = sum[k] > 0.0 ? static_cast<double>(events) / sum[k] : 0.0;
+    // A rare feature (under one event in ten) moves as if it were that common: its few events
+    // must not swing its weight far.
+    for (std::size_t k = 0; k < K; ++k) scale[k] = sum[k] > 0.0 ? 1.0 / std::max(sum[k] / static_cast<double>(events), 0.1) : 0.0;
   }
   std::vector<double> g2(K, 1e-12), avg(K, 0.0);
   std::size_t updates = 0;
@@ -217,13 +205,13 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
 
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
   if (fo.folds < 2) throw InputError("--folds: at least 2");
-  FitReport report;
   const Fretboard board;
-  std::map<std::string, FitRow> rows;
-  for (int fold = 0; fold < fo.folds; ++fold) {
+  // One fold: fitted on the others, scored on its own pieces. Folds share nothing: run side by side.
+  auto run_fold = [&](int fold) {
     std::vector<const FitPiece*> train, test;
     for (const FitPiece& p : pieces) (static_cast<int>(fnv1a(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
     const HandrixOptions fitted = fit_weights(train, start, fo);
+    std::map<std::string, FitRow> rows;
     for (const FitPiece* p : test) {
       FitRow& r = rows[p->lengths];
       r.lengths = p->lengths;
@@ -233,7 +221,25 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
       r.window_fit += score_with(*p, "window", fitted, board);
       r.global_fit += score_with(*p, "global", fitted, board);
     }
+    return rows;
+  };
+  std::map<std::string, FitRow> rows;
+  const int jobs = std::max(1, fo.jobs);
+  for (int first = 0; first < fo.folds; first += jobs) {
+    std::vector<std::future<std::map<std::string, FitRow>>> running;
+    for (int fold = first; fold < std::min(fo.folds, first + jobs); ++fold) running.push_back(std::async(std::launch::async, run_fold, fold));
+    for (auto& f : running)
+      for (auto& [kind, r] : f.get()) {
+        FitRow& into = rows[kind];
+        into.lengths = kind;
+        into.lowest += r.lowest;
+        into.window_start += r.window_start;
+        into.global_start += r.global_start;
+        into.window_fit += r.window_fit;
+        into.global_fit += r.global_fit;
+      }
   }
+  FitReport report;
   for (const char* kind : {"real", "gap", "legato"})
     if (rows.count(kind)) report.rows.push_back(rows[kind]);
   std::vector<const FitPiece*> all;
@@ -242,6 +248,8 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
   return report;
 }
 
+void set_hand_set_weights(HandModel& hand) { detail::set_hand_set_weights(hand); }
+
 std::vector<std::pair<std::string, double>> model_parameters(const HandModel& hand) {
   HandModel h = hand;
   std::vector<std::pair<std::string, double>> out;
@@ -249,17 +257,36 @@ std::vector<std::pair<std::string, double>> model_parameters(const HandModel& ha
   return out;
 }
 
-std::string fitted_model_header(const HandModel& fitted, const std::string& provenance) {
-  HandModel h = fitted;
+std::string fitted_model_header(const FitReport& report, const std::string& provenance) {
+  HandModel h = report.fitted.hand;
   std::ostringstream out;
   out.precision(6);
   out << "// Generated by `guitarist eval DIR --fit --write-defaults FILE` (" << provenance << "): the\n"
       << "// fingering weights fitted to human tabs, which HandModel takes as its defaults. Do not edit by hand.\n"
-      << "#pragma once\n\nnamespace gtr::fingering::fitted {\n\n";
-  for (const detail::Weight& w : detail::model_weights(h)) {
-    std::string id = w.name;
-    std::replace(id.begin(), id.end(), '.', '_');
-    out << "inline constexpr double " << id << " = " << *w.value << ";\n";
+      << "#pragma once\n\n#include <array>\n\nnamespace gtr::fingering::fitted {\n\n";
+  const auto weights = detail::model_weights(h);
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    const detail::Weight& w = weights[k];
+    if (w.group.empty()) {
+      std::string id = w.name;
+      std::replace(id.begin(), id.end(), '.', '_');
+      out << "inline constexpr double " << id << " = " << *w.value << ";\n";
+      continue;
+    }
+    if (k > 0 && weights[k - 1].group == w.group) continue;  // written with the first of its group
+    std::vector<double> values;
+    for (std::size_t j = k; j < weights.size() && weights[j].group == w.group; ++j) values.push_back(*weights[j].value);
+    out << "inline constexpr std::array<double, " << values.size() << "> " << w.group << "{";
+    for (std::size_t j = 0; j < values.size(); ++j) out << (j ? ", " : "") << values[j];
+    out << "};\n";
+  }
+  out << "\n// String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,\n"
+      << "// window, global (what `guitarist eval` prints beside its own figures).\n";
+  for (const char* kind : {"real", "gap", "legato"}) {
+    std::array<double, 3> cv{};
+    for (const FitRow& r : report.rows)
+      if (r.lengths == kind) cv = {r.lowest.string_pct(), r.window_fit.string_pct(), r.global_fit.string_pct()};
+    out << "inline constexpr std::array<double, 3> cv_" << kind << "{" << cv[0] << ", " << cv[1] << ", " << cv[2] << "};\n";
   }
   out << "\n}  // namespace gtr::fingering::fitted\n";
   return out.str();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 namespace gtr::fingering::detail {
 
@@ -20,7 +21,9 @@ enum : int {
   kOpen,
   kString,                            // per string (6)
   kBand = kString + kStrings,         // per position band
-  kSpan = kBand + kPositionBands,
+  kStringBand = kBand + kPositionBands,  // per string and position band
+  kOffset = kStringBand + kStrings * kPositionBands,  // per finger and offset from its rest (5 each)
+  kSpan = kOffset + kFingers * 5,
   kUnison,
   kShiftFixed,
   kShiftPerCm,
@@ -36,6 +39,7 @@ enum : int {
 void add_finger(const CostModel& m, int finger, int c, int s, int f, double* phi) {
   phi[(m.forward(finger, c, s, f) ? kAlpha : kBeta) + finger - 1] += m.stretch(finger, c, s, f);
   phi[kUse + finger - 1] += 1.0;
+  phi[kOffset + (finger - 1) * 5 + m.offset(finger, c, s, f) + 2] += 1.0;
   phi[kPress] += 1.0;
 }
 
@@ -43,6 +47,10 @@ void add_lacking(double lacking_s, double* phi) {
   if (lacking_s <= 0.0) return;
   phi[kTooFast] += 1.0;
   phi[kTooFastPerS] += lacking_s;
+}
+
+Weight weight(std::string name, double* value, bool non_negative = true, bool fitted = true, std::string group = {}) {
+  return {std::move(name), value, non_negative, fitted, std::move(group)};
 }
 
 }  // namespace
@@ -54,32 +62,65 @@ std::vector<Weight> model_weights(HandModel& h) {
   for (int i = 0; i < kFingers; ++i) {
     const std::string f = "finger" + std::to_string(i + 1) + ".";
     FingerParams& p = h.finger[static_cast<std::size_t>(i)];
-    w[static_cast<std::size_t>(kAlpha + i)] = {f + "alpha", &p.alpha};
-    w[static_cast<std::size_t>(kBeta + i)] = {f + "beta", &p.beta};
-    w[static_cast<std::size_t>(kUse + i)] = {f + "use", &p.use, false};
+    w[static_cast<std::size_t>(kAlpha + i)] = weight(f + "alpha", &p.alpha);
+    w[static_cast<std::size_t>(kBeta + i)] = weight(f + "beta", &p.beta);
+    w[static_cast<std::size_t>(kUse + i)] = weight(f + "use", &p.use, false);
   }
-  w[kPress] = {"press_cost", &h.press_cost};
-  w[kBarre] = {"barre_cost", &h.barre_cost};
-  w[kBarrePerString] = {"barre_per_string", &h.barre_per_string};
-  w[kHeight] = {"height_cost_per_cm", &h.height_cost_per_cm};
-  w[kOpenInPosition] = {"open_in_position_cost", &h.open_in_position_cost};
-  w[kOpen] = {"open_cost", &h.open_cost, false};
-  for (int s = 0; s < kStrings; ++s)
-    w[static_cast<std::size_t>(kString + s)] = {"string" + std::to_string(s + 1) + "_cost", &h.string_cost[static_cast<std::size_t>(s)], false};
+  w[kPress] = weight("press_cost", &h.press_cost);
+  w[kBarre] = weight("barre_cost", &h.barre_cost);
+  w[kBarrePerString] = weight("barre_per_string", &h.barre_per_string);
+  w[kHeight] = weight("height_cost_per_cm", &h.height_cost_per_cm);
+  w[kOpenInPosition] = weight("open_in_position_cost", &h.open_in_position_cost);
+  w[kOpen] = weight("open_cost", &h.open_cost, false);
   static const char* bands[kPositionBands] = {"1", "2_3", "4_5", "6_7", "8_9", "10_12", "13_up"};
+  for (int s = 0; s < kStrings; ++s) {
+    const std::string name = "string" + std::to_string(s + 1);
+    w[static_cast<std::size_t>(kString + s)] = weight(name + "_cost", &h.string_cost[static_cast<std::size_t>(s)], false, true, "string_cost");
+    for (int b = 0; b < kPositionBands; ++b) {
+      const auto i = static_cast<std::size_t>(s * kPositionBands + b);
+      w[kStringBand + i] = weight(name + "_position" + bands[b] + "_cost", &h.string_band_cost[i], false, true, "string_band_cost");
+    }
+  }
   for (int b = 0; b < kPositionBands; ++b)
-    w[static_cast<std::size_t>(kBand + b)] = {std::string("position") + bands[b] + "_cost", &h.position_band_cost[static_cast<std::size_t>(b)], false};
-  w[kSpan] = {"span_cost_per_fret", &h.span_cost_per_fret};
-  w[kUnison] = {"unison_cost", &h.unison_cost};
-  w[kShiftFixed] = {"shift_cost_fixed", &h.shift_cost_fixed};
-  w[kShiftPerCm] = {"shift_cost_per_cm", &h.shift_cost_per_cm};
-  w[kQuickShift] = {"quick_shift_cost", &h.quick_shift_cost};
-  w[kTopStringChange] = {"top_string_change_cost", &h.top_string_change_cost};
-  w[kTooFast] = {"too_fast_cost", &h.too_fast_cost, true, false};
-  w[kTooFastPerS] = {"too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false};
-  w[kCutSustain] = {"cut_sustain_cost", &h.cut_sustain_cost};
-  w[kFingerMove] = {"finger_move_cost", &h.finger_move_cost};
+    w[static_cast<std::size_t>(kBand + b)] = weight(std::string("position") + bands[b] + "_cost", &h.position_band_cost[static_cast<std::size_t>(b)],
+                                              false, true, "position_band_cost");
+  static const char* offsets[5] = {"back2", "back1", "rest", "forward1", "forward2"};
+  for (int i = 0; i < kFingers; ++i)
+    for (int d = 0; d < 5; ++d) {
+      const auto at = static_cast<std::size_t>(i * 5 + d);
+      // Off its rest never cheaper than at rest: the hand's position is the motion's too, and a fit
+      // free here moves the hand where its fingers cannot reach (the tabs give no hand position).
+      w[kOffset + at] = weight("finger" + std::to_string(i + 1) + "." + offsets[d], &h.finger_offset_cost[at], true, d != 2, "finger_offset_cost");
+    }
+  w[kSpan] = weight("span_cost_per_fret", &h.span_cost_per_fret);
+  w[kUnison] = weight("unison_cost", &h.unison_cost);
+  w[kShiftFixed] = weight("shift_cost_fixed", &h.shift_cost_fixed, true, false);
+  w[kShiftPerCm] = weight("shift_cost_per_cm", &h.shift_cost_per_cm);
+  w[kQuickShift] = weight("quick_shift_cost", &h.quick_shift_cost);
+  w[kTopStringChange] = weight("top_string_change_cost", &h.top_string_change_cost);
+  w[kTooFast] = weight("too_fast_cost", &h.too_fast_cost, true, false);
+  w[kTooFastPerS] = weight("too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false);
+  w[kCutSustain] = weight("cut_sustain_cost", &h.cut_sustain_cost);
+  w[kFingerMove] = weight("finger_move_cost", &h.finger_move_cost);
   return w;
+}
+
+void set_hand_set_weights(HandModel& h) {
+  for (Weight& w : model_weights(h)) *w.value = 0.0;
+  const double alpha[kFingers] = {0.8, 0.9, 1.1, 1.3}, beta[kFingers] = {1.2, 1.1, 0.9, 1.0};
+  for (std::size_t i = 0; i < kFingers; ++i) h.finger[i].alpha = alpha[i], h.finger[i].beta = beta[i];
+  h.press_cost = 0.1;
+  h.barre_cost = 0.5;
+  h.barre_per_string = 0.15;
+  h.height_cost_per_cm = 0.035;
+  h.open_in_position_cost = 1.0;
+  h.unison_cost = 20.0;
+  h.shift_cost_fixed = 0.4;
+  h.shift_cost_per_cm = 0.1;
+  h.too_fast_cost = 1.0;
+  h.too_fast_cost_per_s = 20.0;
+  h.cut_sustain_cost = 3.0;
+  h.finger_move_cost = 0.1;
 }
 
 void add_option_features(const CostModel& m, const Option& o, double* phi) {
@@ -96,6 +137,7 @@ void add_option_features(const CostModel& m, const Option& o, double* phi) {
     if (v.unison_copies & (1u << k)) continue;
     const int s = v.string[ks], f = v.fret[ks], finger = o.fing.finger[ks];
     phi[kString + s - 1] += 1.0;
+    phi[kStringBand + (s - 1) * kPositionBands + position_band(c)] += 1.0;
     if (f == 0) {
       phi[kOpen] += 1.0;
       if (c >= 5) phi[kOpenInPosition] += 1.0;

@@ -18,11 +18,16 @@ struct Weight {
   double* value = nullptr;
   bool non_negative = true;
   bool fitted = true;
+  std::string group;  // for the generated header: the HandModel array it belongs to ("" = a field of its own)
 };
 
 // Every weight of `hand`, in feature order; the same order and size for every HandModel.
 std::vector<Weight> model_weights(HandModel& hand);
 std::size_t model_weight_count();
+
+// The weights as they were set by hand before any fit (the design's model; new terms 0): where a
+// fit starts, so that refitting the same data gives the same defaults.
+void set_hand_set_weights(HandModel& hand);
 
 // Adds the features of option `o` (voicing, position, resolved fingers) to phi[0 .. count).
 void add_option_features(const CostModel& model, const Option& o, double* phi);

@@ -13,10 +13,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Measured by `guitarist eval ../shared/data/classtab` on the rebuilt data (real and gap note
-// lengths, 275 pieces); pinned below.
-constexpr double kHeldLowestString = 79.30, kHeldWindowString = 80.41, kHeldWindowFinger = 55.94,
-                 kHeldGlobalString = 81.57, kHeldLiveString = 74.34, kTuneWindowString = 81.00;
+// `guitarist eval ../shared/data/classtab` by note lengths (string %): the folder's real-length
+// pieces, gap/ and legato/. The defaults were fitted on these pieces, so these are in-sample; the
+// cross-validated figures of that fit are fitted::cv_* (fitted_model.h), pinned below as well.
+struct Pinned {
+  const char* lengths;
+  double lowest, window, global, live;
+};
+constexpr Pinned kPinned[] = {{"real", 82.60, 85.56, 85.92, 85.99},
+                              {"gap", 79.36, 82.20, 82.47, 82.17},
+                              {"legato", 79.36, 82.24, 82.55, 82.20}};
+constexpr double kPinnedWindowFinger = 58.56;  // window, fingered notes, real + gap pieces of the folder
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);
@@ -78,26 +85,45 @@ TEST(Score, CountsMatchesByOnsetAndPitch) {
   EXPECT_EQ(t.finger_ok, 1);
 }
 
-// Pins the evaluation on ../shared/data/classtab: a change that loses accuracy fails. The figures
-// are those `guitarist eval ../shared/data/classtab` prints, less a small tolerance.
-TEST(ClassTab, EvaluationFiguresDoNotFallBelowTheMeasured) {
+// Pins the evaluation on ../shared/data/classtab by kind of note lengths: a change that loses
+// accuracy fails. Legato lengths (pedal, let-ring) must never push the fingering below lowest-fret.
+TEST(ClassTab, FiguresByNoteLengthsDoNotFallBelowTheMeasured) {
   GTR_REQUIRE_SHARED(dir, "classtab");
   EvalOptions o;
-  const EvalResult r = evaluate_folder(dir, o);
-  ASSERT_GE(r.pieces.size(), 270u);
-  const auto held = r.pooled(Split::kHeldOut), tune = r.pooled(Split::kTune);
-  enum { kLowest, kWindow, kGlobal, kLive };
   const double tol = 0.3;  // percentage points
-  for (const auto* part : {&held, &tune}) {
-    EXPECT_GT((*part)[kLowest].matched, 30000);
-    // The baseline is what it is; the default mode must beat it (by 1.1-1.6 points as measured).
-    EXPECT_GE((*part)[kWindow].string_pct(), (*part)[kLowest].string_pct() + 0.8);
+  const auto lengths = piece_lengths(dir);
+  const EvalResult main = evaluate_folder(dir, o);
+  ASSERT_GE(main.pieces.size(), 270u);
+  enum { kLowest, kWindow, kGlobal, kLive };
+  EXPECT_GE(main.pooled_all()[kWindow].finger_pct(), kPinnedWindowFinger - tol);
+  for (const Pinned& pin : kPinned) {
+    std::vector<Tally> t;
+    if (std::string(pin.lengths) == "real") {
+      t.assign(o.methods.size(), Tally{});
+      for (const PieceResult& p : main.pieces)
+        if (lengths.count(p.name) && lengths.at(p.name) == "real")
+          for (std::size_t m = 0; m < t.size(); ++m) t[m] += p.per_method[m];
+      ASSERT_GE(t[kLowest].pieces, 100) << "index.csv names the real-length pieces";
+    } else {
+      ASSERT_TRUE(fs::is_directory(dir / pin.lengths)) << pin.lengths;
+      t = evaluate_folder(dir / pin.lengths, o).pooled_all();
+    }
+    SCOPED_TRACE(pin.lengths);
+    EXPECT_GE(t[kLowest].string_pct(), pin.lowest - tol);
+    EXPECT_GE(t[kWindow].string_pct(), pin.window - tol);
+    EXPECT_GE(t[kGlobal].string_pct(), pin.global - tol);
+    EXPECT_GE(t[kLive].string_pct(), pin.live - tol);
+    EXPECT_GE(t[kWindow].string_pct(), t[kLowest].string_pct() + 2.0) << "the default mode beats lowest-fret";
+    EXPECT_GE(t[kLive].string_pct(), t[kLowest].string_pct()) << "even deciding each note on arrival";
   }
-  // Held-out figures (measured at the commit of this test; see the report).
-  EXPECT_GE(held[kLowest].string_pct(), kHeldLowestString - tol);
-  EXPECT_GE(held[kWindow].string_pct(), kHeldWindowString - tol);
-  EXPECT_GE(held[kWindow].finger_pct(), kHeldWindowFinger - tol);
-  EXPECT_GE(held[kGlobal].string_pct(), kHeldGlobalString - tol);
-  EXPECT_GE(held[kLive].string_pct(), kHeldLiveString - tol);
-  EXPECT_GE(tune[kWindow].string_pct(), kTuneWindowString - tol);
+}
+
+// The fit the defaults came from, on pieces each fold did not see: above lowest-fret on every kind
+// of note lengths (a refit that loses accuracy fails here, before its defaults land).
+TEST(ClassTab, TheDefaultsCrossValidatedFiguresBeatLowestFret) {
+  for (const auto* cv : {&fitted::cv_real, &fitted::cv_gap, &fitted::cv_legato}) {
+    EXPECT_GT((*cv)[0], 75.0) << "lowest-fret as measured";
+    EXPECT_GE((*cv)[1], (*cv)[0] + 2.5) << "window";
+    EXPECT_GE((*cv)[2], (*cv)[0] + 2.8) << "global";
+  }
 }

@@ -7,6 +7,7 @@
 #include "cost_model.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/fit.h"
 #include "gtr/fingering/handrix.h"
 
 using namespace gtr;
@@ -35,10 +36,23 @@ const NoteFingering& note_with_pitch(const Score& s, const Plan& p, int pitch) {
   throw std::runtime_error("no such pitch");
 }
 
+// The weights as set by hand before the fit (the defaults are fitted to human tabs): the rule
+// tests below check the model's mechanisms on them, the fitted figures are pinned in test_evaluate.
+HandModel hand_set() {
+  HandModel h;
+  set_hand_set_weights(h);
+  return h;
+}
+HandrixOptions hand_set_options() {
+  HandrixOptions o;
+  o.hand = hand_set();
+  return o;
+}
+
 }  // namespace
 
-TEST(HandModel, DefaultFingerWeightsFollowTheHandsStrengths) {
-  HandModel h;
+TEST(HandModel, HandSetFingerWeightsFollowTheHandsStrengths) {
+  const HandModel h = hand_set();
   EXPECT_LT(h.finger[0].alpha, h.finger[0].beta);
   EXPECT_LT(h.finger[1].alpha, h.finger[1].beta);
   EXPECT_GT(h.finger[2].alpha, h.finger[2].beta);
@@ -47,7 +61,7 @@ TEST(HandModel, DefaultFingerWeightsFollowTheHandsStrengths) {
 
 TEST(CostModel, FingerCostUsesMillimetresSoTheSameFretStretchIsCheaperHighUp) {
   Fretboard board;
-  detail::CostModel m(board, HandModel{});
+  detail::CostModel m(board, hand_set());
   // Finger 4 reaching one fret beyond its rest: at position 1 (fret 5) and position 12 (fret 16).
   const double low = m.finger_cost(4, 1, 3, 5), high = m.finger_cost(4, 12, 3, 16);
   EXPECT_GT(low, 0.0);
@@ -222,7 +236,7 @@ TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
   // First position: G and D at the 3rd fret of strings 1 and 2 take the little finger, G and C at
   // the 3rd fret of strings 6 and 5 the ring finger (as the tabs finger them).
   Score s = make_score({{0.0, 67}, {0.3, 43}, {0.6, 62}, {0.9, 48}}, 0.3);
-  for (const Plan& p : {plan_window(s, board), plan_global(s, board)}) {
+  for (const Plan& p : {plan_window(s, board, hand_set_options()), plan_global(s, board, hand_set_options())}) {
     for (const auto& n : p.notes) {
       EXPECT_EQ(n.fret, 3) << p.method;
       EXPECT_EQ(n.hand_position, 1) << p.method;
@@ -230,7 +244,7 @@ TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
     }
   }
   // Without the curl the one-finger-per-fret rule gives the ring finger everywhere.
-  HandrixOptions flat;
+  HandrixOptions flat = hand_set_options();
   flat.hand.finger_curl_frets = 0.0;
   for (const auto& n : plan_window(s, board, flat).notes) EXPECT_EQ(n.finger, 3) << n.string;
 }
@@ -461,7 +475,7 @@ TEST(Handrix, AUnisonTheHandHoldsOnTwoStringsKeepsAStringEach) {
 // stopped note; the copy costs HandModel::unison_cost.
 TEST(CostModel, AUnisonCopyTakesItsNotesFingerAndCostsUnisonCost) {
   Fretboard board;
-  HandModel hand;
+  const HandModel hand = hand_set();  // no per-string or span terms beside the unison's
   detail::CostModel m(board, hand);
   const int pitches[3] = {48, 48, 60};  // C3 twice, C4
   std::vector<detail::Voicing> vs;

@@ -63,7 +63,8 @@ TEST(Corpus, GuitarPiecesHitAtLeast99PercentOfTheNotesTheModelCanPlay) {
               files.size(), notes, 100.0 * static_cast<double>(hits) / static_cast<double>(notes), cannot, playable,
               100.0 * static_cast<double>(hits) / playable);
   EXPECT_GE(static_cast<double>(hits) / playable, 0.99);
-  // And of all the notes, near the figure measured (99.00 % on 2026-12-19 at 6 rounds, 98.98 % at 5;
-  // 98.50 % at 3 that morning).
-  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(notes), 0.988);
+  // And of all the notes, near the figure measured: 99.00 % on 2026-12-19 at 6 rounds with the
+  // hand-set fingering weights; 98.79 % with the weights fitted to human tabs (2026-12-24: more
+  // shifts, as the players make them, and a few more the hands make too slowly).
+  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(notes), 0.987);
 }

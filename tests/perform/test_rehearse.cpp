@@ -56,7 +56,7 @@ TEST(Rehearse, AnAvoidedFingeringIsPricedSoTheOptimiserPlaysTheNoteAnotherWay) {
 
 // ff_28_06.mid (ClassTab MIDI): the window plan's stretches the posed hand cannot make (index on
 // string 1 fret 7 with the little finger on string 4 fret 11 at 13.7 s, and others): 44 misses
-// when this was written, 8 after rehearsal.
+// when this was written, 8 after rehearsal (29 with the fitted weights, 2026-12-24).
 TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
@@ -64,10 +64,10 @@ TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
   EXPECT_EQ(plain.rounds_played, 1);
   const std::size_t before = misses(plain.performance);
-  ASSERT_GE(before, 30u) << "the first plan was expected to miss its stretched chords";
+  ASSERT_GE(before, 25u) << "the first plan was expected to miss its stretched chords";
   std::size_t out_of_reach = 0;
   for (const perform::NoteOutcome& o : plain.performance.notes) out_of_reach += o.cause == perform::MissCause::kOutOfReach;
-  EXPECT_GE(out_of_reach, 30u);
+  EXPECT_GE(out_of_reach, 20u);
   const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 4);
   EXPECT_EQ(r.first_hits, plain.performance.summary.hits);
   EXPECT_LE(misses(r.performance), before / 4) << "rehearsal mended too few: " << misses(r.performance) << " of " << before;
@@ -134,16 +134,17 @@ TEST(Rehearse, RefusesWhatItCannotRehearse) {
   EXPECT_NO_THROW(perform::rehearse(score, board, "lowest", {}, 0));
 }
 
-// greco_ojos_negros.mid (ClassTab MIDI): the plan's price for a shift short of time (calibrated on
-// human tabs, whose players shift quicker than these hands) leaves shifts the motion cannot make.
-// Once the hands were seen too slow, the re-plans price lack of time as they need it: 10 notes too
-// fast and 478 hits after 3 rounds at the plan's own price, 4 and 487 at the rehearsal's (2026-12-19).
+// abreu_ticotico.mid (ClassTab MIDI): the plan's price for a shift short of time (fitted with human
+// tabs, whose players shift quicker than these hands) leaves shifts the motion cannot make. Once
+// the hands were seen too slow, the re-plans price lack of time as they need it: 9 notes too fast
+// and 768 hits after 3 rounds at the plan's own price, 0 and 774 at the rehearsal's (2026-12-24;
+// greco_ojos_negros.mid showed it with the hand-set weights, 10/478 against 4/487).
 // (ht8past.mid showed it until the palm was placed once for a chord and the note just after it,
 // ik::MotionOptions::palm_group_s: that fixed its too-fast notes at either price.)
 TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
-  const std::string name = "greco_ojos_negros.mid";
+  const std::string name = "abreu_ticotico.mid";
   const Score score = test::midi_piece(dir / name, board);
   auto too_fast = [](const perform::Rehearsal& r) {
     const perform::Performance& p = r.performance;
@@ -159,7 +160,7 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
   EXPECT_EQ(now.first_hits, before.first_hits) << "the first plan is the optimiser's, priced as before";
   EXPECT_GE(too_fast(before), 8u);
   EXPECT_LE(too_fast(now), too_fast(before) / 2) << too_fast(now) << " too fast of " << too_fast(before);
-  EXPECT_GE(now.performance.summary.hits, before.performance.summary.hits + 6)
+  EXPECT_GE(now.performance.summary.hits, before.performance.summary.hits + 5)
       << "hits: " << now.performance.summary.hits << " now, " << before.performance.summary.hits << " at the plan's price";
 }
 

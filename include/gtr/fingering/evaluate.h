@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,6 +65,10 @@ struct Tally {
 Tally score_plan(const Score& score, const Plan& plan, const std::vector<TruthNote>& truth);
 // The truth's own difficulty (and note count), for reference.
 Tally score_truth(const std::vector<TruthNote>& truth);
+
+// The kind of note lengths of each piece of a data folder, from its index.csv's `durations`
+// column ("real", "gap"): name -> kind. Empty when there is no such file or column.
+std::map<std::string, std::string> piece_lengths(const std::filesystem::path& dir);
 
 // The planners by name: "lowest", "window", "global", "live". InputError for any other.
 Plan plan_by_name(std::string_view method, const Score& score, const Fretboard& board, const HandrixOptions& options);

@@ -22,6 +22,8 @@ struct FitOptions {
   double step = 0.05;       // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
   double margin = 1.0;      // loss augmentation: in training, each note off the tab's string is this much cheaper
   double finger_price = 2.0;  // the tab's path: a finger other than the tab's costs this (where it gives one)
+  int jobs = 2;             // folds fitted side by side
+  double finger_margin = 1.0;  // loss augmentation: ... and each note with a finger other than the tab's
 };
 
 // One piece in one kind of note lengths, with its truth per score note.
@@ -33,7 +35,8 @@ struct FitPiece {
 };
 
 // DIR's pieces (lengths from DIR/index.csv's durations column, "gap" where absent), then DIR/gap's
-// and DIR/legato's where those folders exist. InputError if DIR holds none.
+// and DIR/legato's where those folders exist (DIR's gap pieces are then left to DIR/gap, the same
+// files). InputError if DIR holds none.
 std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir);
 
 // The weights (detail::model_weights) fitted on `train`, starting from `start`.
@@ -50,10 +53,15 @@ struct FitReport {
 };
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& options);
 
+// Sets every fitted weight to its value before any fit (the design's model as set by hand, the
+// learned terms 0): where `guitarist eval --fit` starts, so refitting the same data gives the same
+// defaults. Other fields are left as they are.
+void set_hand_set_weights(HandModel& hand);
+
 // The fitted weights by name (as --param takes them), in the model's order.
 std::vector<std::pair<std::string, double>> model_parameters(const HandModel& hand);
 
 // The generated header include/gtr/fingering/fitted_model.h: the fitted weights as the defaults.
-std::string fitted_model_header(const HandModel& fitted, const std::string& provenance);
+std::string fitted_model_header(const FitReport& report, const std::string& provenance);
 
 }  // namespace gtr::fingering

@@ -127,12 +127,13 @@ struct HandModel {
   double cut_sustain_cost = fitted::cut_sustain_cost;     // a still-sounding note cut short by a new note on its string
   // Terms learned from the human tabs (gtr/fingering/fit.h) beside the hand's own; 0 leaves one out.
   double open_cost = fitted::open_cost;                          // any open string (open_in_position_cost adds to it)
-  std::array<double, kStrings> string_cost{fitted::string1_cost, fitted::string2_cost, fitted::string3_cost,
-                                          fitted::string4_cost, fitted::string5_cost, fitted::string6_cost};      // a note on string s (index s - 1): the bass low, the melody high
-  std::array<double, kPositionBands> position_band_cost{fitted::position1_cost,     fitted::position2_3_cost,
-                                                       fitted::position4_5_cost,   fitted::position6_7_cost,
-                                                       fitted::position8_9_cost,   fitted::position10_12_cost,
-                                                       fitted::position13_up_cost};  // the hand in position_band(c), beside height_cost_per_cm
+  std::array<double, kStrings> string_cost = fitted::string_cost;  // a note on string s (index s - 1): the bass low, the melody high
+  std::array<double, kPositionBands> position_band_cost = fitted::position_band_cost;  // the hand in position_band(c)
+  // Where each string is played: a note on string s with the hand in band b, [(s - 1) * kPositionBands + b].
+  std::array<double, kStrings * kPositionBands> string_band_cost = fitted::string_band_cost;
+  // Finger i pressing fret f with the hand at c: f - (c + i - 1) frets off its rest, clamped to -2..2,
+  // [(i - 1) * 5 + offset + 2] (index reaching back, little finger stretching: the players' habits).
+  std::array<double, 4 * 5> finger_offset_cost = fitted::finger_offset_cost;
   double span_cost_per_fret = fitted::span_cost_per_fret;                 // a chord's stopped notes spread over frets (fmax - fmin)
   double quick_shift_cost = fitted::quick_shift_cost;                   // a shift into an event under quick_shift_gap_s after the last
   double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
