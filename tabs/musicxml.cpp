@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gtr/core/error.h"
+#include "gtr/core/text.h"
 #include "xml_dom.h"
 #include "zip_reader.h"
 
@@ -15,7 +16,8 @@ namespace gtr::tabs {
 
 namespace {
 
-std::string escape(const std::string& s) {
+std::string escape(const std::string& raw) {
+  const std::string s = text::valid_utf8(raw);  // text the readers did not decode (callers' strings)
   std::string o;
   for (char c : s) {
     if (c == '<') o += "&lt;";
@@ -250,7 +252,60 @@ struct RawNote {
 
 }  // namespace
 
-Score read_musicxml(std::string_view text, const std::string& source) {
+namespace {
+
+// The encoding the XML declaration names, or "" (XML's default, UTF-8).
+std::string declared_encoding(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (text.substr(0, 5) != "<?xml") return {};
+  const std::string_view decl = text.substr(0, text.find("?>"));
+  const std::size_t at = decl.find("encoding");
+  if (at == std::string_view::npos) return {};
+  const std::size_t quote = decl.find_first_of("\"'", at);
+  if (quote == std::string_view::npos) return {};
+  const std::size_t end = decl.find(decl[quote], quote + 1);
+  if (end == std::string_view::npos) return {};
+  return std::string(decl.substr(quote + 1, end - quote - 1));
+}
+
+// The document as UTF-8, whatever it was written in: UTF-16 by its byte-order mark, the declared
+// encoding, else UTF-8; bytes that are not valid UTF-8 where UTF-8 is meant are read as legacy
+// text (as MIDI meta text is), with a warning, rather than refused.
+std::string document_as_utf8(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
+  const auto byte = [&](std::size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
+  const bool utf16 = (byte(0) == 0xFF && byte(1) == 0xFE) || (byte(0) == 0xFE && byte(1) == 0xFF) ||
+                     (byte(0) == 0 && byte(1) == '<') || (byte(0) == '<' && byte(1) == 0);
+  if (utf16) {
+    std::string_view body = text;
+    std::string name = "UTF-16";
+    if (byte(0) == 0 || byte(1) == 0) name = byte(0) == 0 ? "UTF-16BE" : "UTF-16LE";
+    auto s = text::convert_from(body, name);
+    if (!s) throw InputError::at_line(source, 1, "starts as UTF-16 but is not valid UTF-16");
+    return *s;
+  }
+  const std::string declared = declared_encoding(text);
+  std::string upper;
+  for (char c : declared) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (!declared.empty() && upper != "UTF-8" && upper != "UTF8") {
+    auto s = text::convert_from(text, declared);
+    // Line 1: the declaration's (MusicXML errors name a line, as xml::parse does).
+    if (!s) throw InputError::at_line(source, 1, "the XML declaration's encoding '" + text::single_line(declared) +
+                                                     "' is unknown, or the file is not valid in it");
+    return *s;
+  }
+  const std::size_t bad = text::valid_utf8_prefix(text);
+  if (bad == text.size()) return std::string(text);
+  const text::Decoded d = text::decode(text);
+  warnings.push_back("byte " + std::to_string(bad) + ": not valid UTF-8 (as the file declares or XML assumes); read as " +
+                     text::encoding_name(d.encoding));
+  return d.utf8;
+}
+
+}  // namespace
+
+Score read_musicxml(std::string_view raw, const std::string& source) {
+  std::vector<std::string> encoding_warnings;
+  const std::string text = document_as_utf8(raw, source, encoding_warnings);
   const xml::Node root = xml::parse(text, source);
   if (root.name == "score-timewise")
     throw InputError::at_line(source, root.line, "score-timewise MusicXML is not supported (convert it to score-partwise)");
@@ -409,6 +464,7 @@ Score read_musicxml(std::string_view text, const std::string& source) {
   for (auto& [p, b] : tempo) score.tempo.push_back({seconds(p), b});
   sort_notes(score);
   update_length(score);
+  score.warnings.insert(score.warnings.begin(), encoding_warnings.begin(), encoding_warnings.end());
   return score;
 }
 

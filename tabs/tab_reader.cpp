@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gtr/core/error.h"
+#include "gtr/core/text.h"
 
 namespace gtr::tabs {
 
@@ -733,7 +734,7 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
   for (const Line& l : lines) {
     std::string t = trim(l.text);
     if (!t.empty()) {
-      score.title = t.substr(0, 80);
+      score.title = text::truncate_utf8(text::single_line(t), 80);  // a tab's encoding is unstated too
       break;
     }
   }

@@ -109,6 +109,10 @@ class Parser {
         cp = cp * (hex ? 16 : 10) + static_cast<std::uint32_t>(d);
         if (cp > 0x10FFFF) fail("bad character reference");
       }
+      // XML 1.0's Char: no NUL or other C0 control, no surrogate, not U+FFFE/U+FFFF.
+      if ((cp < 0x20 && cp != 0x9 && cp != 0xA && cp != 0xD) || (cp >= 0xD800 && cp <= 0xDFFF) || cp == 0xFFFE ||
+          cp == 0xFFFF)
+        fail("character reference to a code point XML does not allow");
       append_utf8(out, cp);
     } else {
       fail("unknown entity '&" + std::string(e) + ";'");

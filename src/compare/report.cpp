@@ -94,7 +94,7 @@ std::string to_json(const Comparison& c) {
     errors.push_back(x);
   }
   j["errors"] = errors;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";  // never throws on text
 }
 
 std::string piano_roll_svg(const Comparison& c) {

@@ -52,7 +52,7 @@ std::string report_json(const Score& score, const fingering::Plan& plan, const P
                      {"missed", s.missed}, {"late", s.late}, {"cannot_play", unplayable}, {"precision", s.precision},
                      {"recall", s.recall}, {"f1", s.f1}};
   root["misses"] = std::move(misses);
-  return root.dump(1) + "\n";
+  return root.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";  // never throws on text
 }
 
 void print_summary(std::ostream& out, const Score& score, const fingering::Plan& plan, const Performance& p,

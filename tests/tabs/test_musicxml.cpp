@@ -291,3 +291,65 @@ TEST(MusicXml, TimeSignatureInAndOut) {
 <note><pitch><step>C</step><octave>4</octave></pitch><duration>1</duration></note></measure></part></score-partwise>)";
   EXPECT_FALSE(gtr::tabs::read_musicxml(compound, "c").time_signature.known());
 }
+
+// Text in whatever encoding the file is written in comes out as UTF-8 (issue 21).
+namespace {
+std::string latin1_score(const std::string& declaration) {
+  return declaration +
+         "<score-partwise version=\"3.1\"><work><work-title>Nuevo M\xe9todo</work-title></work>"
+         "<part-list><score-part id=\"P1\"><part-name>G</part-name></score-part></part-list>"
+         "<part id=\"P1\"><measure number=\"1\"><attributes><divisions>1</divisions></attributes>"
+         "<note><pitch><step>E</step><octave>4</octave></pitch><duration>1</duration></note></measure></part>"
+         "</score-partwise>";
+}
+}  // namespace
+
+TEST(MusicXml, DeclaredLatin1IsReadAsLatin1) {
+  const gtr::Score s = gtr::tabs::read_musicxml(latin1_score("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"), "l.xml");
+  EXPECT_EQ(s.title, "Nuevo M\xC3\xA9todo");
+  EXPECT_TRUE(s.warnings.empty());
+  ASSERT_EQ(s.notes.size(), 1u);
+}
+
+TEST(MusicXml, Latin1BytesInAUtf8FileAreDecodedWithAWarningNamingTheByte) {
+  const std::string xml = latin1_score("<?xml version=\"1.0\"?>\n");
+  const gtr::Score s = gtr::tabs::read_musicxml(xml, "l.xml");
+  EXPECT_EQ(s.title, "Nuevo M\xC3\xA9todo");
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_NE(s.warnings[0].find("byte " + std::to_string(xml.find('\xe9'))), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("Windows-1252"), std::string::npos) << s.warnings[0];
+}
+
+TEST(MusicXml, Utf16WithItsByteOrderMark) {
+  const std::string utf8 = latin1_score("<?xml version=\"1.0\" encoding=\"UTF-16\"?>\n");
+  std::string utf16 = "\xFF\xFE";  // little-endian; every character here is below U+0100
+  for (char c : utf8) utf16 += c, utf16 += '\0';
+  const gtr::Score s = gtr::tabs::read_musicxml(utf16, "u.xml");
+  EXPECT_EQ(s.title, "Nuevo M\xC3\xA9todo");
+  EXPECT_EQ(s.notes.size(), 1u);
+}
+
+TEST(MusicXml, UnknownEncodingAndForbiddenCharacterReferencesAreRefused) {
+  try {
+    gtr::tabs::read_musicxml(latin1_score("<?xml version=\"1.0\" encoding=\"x-klingon\"?>\n"), "k.xml");
+    ADD_FAILURE() << "x-klingon accepted";
+  } catch (const gtr::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.xml: line 1: the XML declaration's encoding 'x-klingon'"), std::string::npos)
+        << e.what();
+  }
+  std::string nul = latin1_score("<?xml version=\"1.0\"?>\n");
+  nul.replace(nul.find("Nuevo"), 5, "&#0;");
+  try {
+    gtr::tabs::read_musicxml(nul, "n.xml");
+    ADD_FAILURE() << "&#0; accepted";
+  } catch (const gtr::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("n.xml: line 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MusicXml, WriterNeverWritesBadUtf8) {
+  gtr::Score s = grid_score();
+  s.title = "bad \xE9 byte\x01";
+  const std::string xml = to_xml(s);
+  EXPECT_NE(xml.find("<work-title>bad \xEF\xBF\xBD byte</work-title>"), std::string::npos);
+}

@@ -277,3 +277,13 @@ TEST(TabReader, MutatedBytesNeverCrash) {
     }
   }
 }
+
+// A tab's title line in Latin-1 becomes UTF-8, and a long one is cut between characters.
+TEST(TabReader, TitleIsDecodedAndCutBetweenCharacters) {
+  const std::string tab = std::string("Lagrima - Francisco T\xe1rrega\n\n") + (kLabelled + std::string(kLabelled).find("e|"));
+  EXPECT_EQ(read_ascii_tab(tab, "t.txt").title, "Lagrima - Francisco T\xC3\xA1rrega");
+  std::string long_title(79, 'x');
+  long_title += "\xC3\xA9 and more";  // é straddles byte 80
+  EXPECT_EQ(read_ascii_tab(long_title + "\n\n" + (kLabelled + std::string(kLabelled).find("e|")), "t.txt").title,
+            std::string(79, 'x'));
+}
