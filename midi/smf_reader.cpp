@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "gtr/core/error.h"
+#include "gtr/core/text.h"
 
 namespace gtr::midi {
 namespace {
@@ -113,10 +114,18 @@ struct TempoEvent {
   std::int64_t us_per_quarter = kDefaultUsPerQuarter;
 };
 
+struct ProgramEvent {
+  std::int64_t tick = 0;
+  int channel = 0;
+  int program = 0;
+};
+
 struct Track {
   int index = 0;  // 0-based among the MTrk chunks
+  std::string name;  // first non-empty Track Name, decoded to UTF-8
   std::vector<RawNote> notes;
   std::vector<TempoEvent> tempo;
+  std::vector<ProgramEvent> programs;
   std::int64_t end_tick = 0;  // End of Track, or the last event when it is missing
 };
 
@@ -193,6 +202,7 @@ class TrackParser {
                                     " cut short; rest of track skipped");
           break;
         }
+        if (kind == 0xC0) track.programs.push_back({tick, channel, data[0]});
         if (kind == 0x90 && data[1] > 0) {
           RawNote n;
           n.on_tick = tick;
@@ -301,12 +311,12 @@ class TrackParser {
         return;
       }
       track.tempo.push_back({tick, us});
-    } else if (type == 0x03 && !title_) {  // Sequence/Track Name: the first one names the piece
-      std::string name(bytes.begin() + static_cast<std::ptrdiff_t>(data_at),
-                       bytes.begin() + static_cast<std::ptrdiff_t>(data_at + n));
-      while (!name.empty() && (name.back() == '\0' || name.back() == ' ' || name.back() == '\r' || name.back() == '\n'))
-        name.pop_back();
-      if (!name.empty()) title_ = name;
+    } else if (type == 0x03) {  // Sequence/Track Name: the first one names the piece
+      // Decoded here, once: the SMF leaves the encoding open; Latin-1 and Shift-JIS are common.
+      const std::string name = text::single_line(
+          {reinterpret_cast<const char*>(bytes.data()) + data_at, n});
+      if (!name.empty() && track.name.empty()) track.name = name;
+      if (!name.empty() && !title_) title_ = name;
     } else if (type == 0x54) {
       warn("smpte-offset", where + ": SMPTE Offset meta event not applied to onsets");
     }
@@ -438,9 +448,130 @@ Header read_header(std::span<const std::uint8_t> b, const std::string& source, W
   return h;
 }
 
-std::string stem_of(const std::string& source) { return std::filesystem::path(source).stem().string(); }
+std::string stem_of(const std::string& source) { return text::single_line(std::filesystem::path(source).stem().string()); }
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Every (track, channel) with notes, with its program (see the header) and note range.
+std::vector<Part> find_parts(const std::vector<Track>& tracks, int format) {
+  // Program changes per channel, by tick (file order among equal ticks: the last one wins). Channels
+  // are shared by the tracks of formats 0 and 1 (a conductor track often sets them); in format 2
+  // each sequence has its own.
+  std::map<std::pair<int, int>, std::vector<std::pair<std::int64_t, int>>> programs;  // (track or -1, channel)
+  for (const Track& tr : tracks)
+    for (const ProgramEvent& e : tr.programs) programs[{format == 2 ? tr.index : -1, e.channel}].push_back({e.tick, e.program});
+  for (auto& [key, list] : programs)
+    std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Part> parts;
+  for (const Track& tr : tracks) {
+    std::map<int, Part> by_channel;
+    std::map<int, std::int64_t> first_tick;
+    for (const RawNote& n : tr.notes) {
+      auto [it, fresh] = by_channel.try_emplace(n.channel);
+      Part& p = it->second;
+      if (fresh) {
+        p.track = tr.index;
+        p.channel = n.channel;
+        p.name = tr.name;
+        p.lowest = p.highest = n.pitch;
+        first_tick[n.channel] = n.on_tick;
+      }
+      ++p.notes;
+      p.lowest = std::min(p.lowest, n.pitch);
+      p.highest = std::max(p.highest, n.pitch);
+      first_tick[n.channel] = std::min(first_tick[n.channel], n.on_tick);
+    }
+    for (auto& [channel, p] : by_channel) {
+      if (auto it = programs.find({format == 2 ? tr.index : -1, channel}); it != programs.end()) {
+        const auto& list = it->second;
+        const auto after = std::upper_bound(list.begin(), list.end(), first_tick[channel],
+                                            [](std::int64_t t, const auto& e) { return t < e.first; });
+        if (after != list.begin()) p.program = std::prev(after)->second;
+      }
+      if (p.program < 0)
+        for (const ProgramEvent& e : tr.programs)
+          if (e.channel == channel) {
+            p.program = e.program;
+            break;
+          }
+      parts.push_back(p);
+    }
+  }
+  return parts;
+}
+
+std::string describe_parts(const std::vector<Part>& parts) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out += ", ";
+    out += std::to_string(i + 1) + " " + (parts[i].name.empty() ? gm_program_name(parts[i].program) : "'" + parts[i].name + "'");
+  }
+  return out;
+}
+
+// Parts named by `--part`: a 1-based number or a name (track or program, case-insensitive).
+std::vector<bool> chosen_parts(const std::vector<Part>& parts, const std::vector<std::string>& selectors,
+                               const std::string& source) {
+  std::vector<bool> chosen(parts.size(), false);
+  for (const std::string& sel : selectors) {
+    bool any = false;
+    const bool number = !sel.empty() && sel.size() < 6 && std::all_of(sel.begin(), sel.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (number) {
+      const std::size_t k = std::stoul(sel);
+      if (k >= 1 && k <= parts.size()) chosen[k - 1] = any = true;
+    } else {
+      const std::string want = lower(text::single_line(sel));
+      for (std::size_t i = 0; i < parts.size(); ++i)
+        if (!want.empty() && (lower(parts[i].name).find(want) != std::string::npos ||
+                              lower(gm_program_name(parts[i].program)).find(want) != std::string::npos))
+          chosen[i] = any = true;
+    }
+    if (!any)
+      throw InputError(source + ": no part " + (number ? "number " : "named ") + "'" + text::single_line(sel) +
+                       "' (the file has " + std::to_string(parts.size()) + ": " + describe_parts(parts) + "; see --list-parts)");
+  }
+  return chosen;
+}
 
 }  // namespace
+
+bool is_guitar_part(const Part& part) {
+  if (part.channel == kDrumChannel) return false;
+  if (is_guitar_program(part.program)) return true;
+  const std::string name = lower(part.name);
+  const bool says_guitar = name.find("guit") != std::string::npos || name.find("gitar") != std::string::npos ||
+                           name.find("chitarr") != std::string::npos || name.find("gtr") != std::string::npos;
+  return says_guitar && name.find("bass") == std::string::npos && name.find("bajo") == std::string::npos;
+}
+
+std::string gm_program_name(int program) {
+  static constexpr const char* kNames[128] = {
+      "Acoustic Grand Piano", "Bright Acoustic Piano", "Electric Grand Piano", "Honky-tonk Piano", "Electric Piano 1",
+      "Electric Piano 2", "Harpsichord", "Clavinet", "Celesta", "Glockenspiel", "Music Box", "Vibraphone", "Marimba",
+      "Xylophone", "Tubular Bells", "Dulcimer", "Drawbar Organ", "Percussive Organ", "Rock Organ", "Church Organ",
+      "Reed Organ", "Accordion", "Harmonica", "Tango Accordion", "Acoustic Guitar (nylon)", "Acoustic Guitar (steel)",
+      "Electric Guitar (jazz)", "Electric Guitar (clean)", "Electric Guitar (muted)", "Overdriven Guitar",
+      "Distortion Guitar", "Guitar Harmonics", "Acoustic Bass", "Electric Bass (finger)", "Electric Bass (pick)",
+      "Fretless Bass", "Slap Bass 1", "Slap Bass 2", "Synth Bass 1", "Synth Bass 2", "Violin", "Viola", "Cello",
+      "Contrabass", "Tremolo Strings", "Pizzicato Strings", "Orchestral Harp", "Timpani", "String Ensemble 1",
+      "String Ensemble 2", "Synth Strings 1", "Synth Strings 2", "Choir Aahs", "Voice Oohs", "Synth Voice",
+      "Orchestra Hit", "Trumpet", "Trombone", "Tuba", "Muted Trumpet", "French Horn", "Brass Section", "Synth Brass 1",
+      "Synth Brass 2", "Soprano Sax", "Alto Sax", "Tenor Sax", "Baritone Sax", "Oboe", "English Horn", "Bassoon",
+      "Clarinet", "Piccolo", "Flute", "Recorder", "Pan Flute", "Blown Bottle", "Shakuhachi", "Whistle", "Ocarina",
+      "Lead 1 (square)", "Lead 2 (sawtooth)", "Lead 3 (calliope)", "Lead 4 (chiff)", "Lead 5 (charang)",
+      "Lead 6 (voice)", "Lead 7 (fifths)", "Lead 8 (bass + lead)", "Pad 1 (new age)", "Pad 2 (warm)",
+      "Pad 3 (polysynth)", "Pad 4 (choir)", "Pad 5 (bowed)", "Pad 6 (metallic)", "Pad 7 (halo)", "Pad 8 (sweep)",
+      "FX 1 (rain)", "FX 2 (soundtrack)", "FX 3 (crystal)", "FX 4 (atmosphere)", "FX 5 (brightness)",
+      "FX 6 (goblins)", "FX 7 (echoes)", "FX 8 (sci-fi)", "Sitar", "Banjo", "Shamisen", "Koto", "Kalimba", "Bagpipe",
+      "Fiddle", "Shanai", "Tinkle Bell", "Agogo", "Steel Drums", "Woodblock", "Taiko Drum", "Melodic Tom",
+      "Synth Drum", "Reverse Cymbal", "Guitar Fret Noise", "Breath Noise", "Seashore", "Bird Tweet",
+      "Telephone Ring", "Helicopter", "Applause", "Gunshot"};
+  if (program < 0 || program > 127) return "(no program)";
+  return kNames[program];
+}
 
 Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, const ReadOptions& options) {
   if (options.channel && (*options.channel < 1 || *options.channel > 16))
@@ -555,15 +686,42 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
     map.append_to(score.tempo);
   }
 
-  // Select and emit.
+  // Parts, then which of them play.
+  score.parts = find_parts(tracks, header.format);
+  std::map<std::pair<int, int>, std::size_t> part_of;  // (track, channel) -> index in score.parts
+  for (std::size_t i = 0; i < score.parts.size(); ++i) part_of[{score.parts[i].track, score.parts[i].channel}] = i;
+  auto by_options = [&](const Part& p) {  // --track, --channel and the drum rule
+    return (!options.track || p.track == *options.track) && (!options.channel || p.channel == *options.channel - 1) &&
+           (p.channel != kDrumChannel || options.include_drums || options.channel);
+  };
+  const bool any_guitar = std::any_of(score.parts.begin(), score.parts.end(),
+                                      [](const Part& p) { return is_guitar_part(p); });
+  if (!options.parts.empty()) {
+    const std::vector<bool> chosen = chosen_parts(score.parts, options.parts, source);
+    for (std::size_t i = 0; i < score.parts.size(); ++i)
+      score.parts[i].played = chosen[i] && (!options.track || score.parts[i].track == *options.track) &&
+                              (!options.channel || score.parts[i].channel == *options.channel - 1);
+    score.part_selection = PartSelection::kChosen;
+  } else if (options.guitar_parts && !options.track && !options.channel && any_guitar) {
+    for (Part& p : score.parts) p.played = is_guitar_part(p);
+    const bool all = std::all_of(score.parts.begin(), score.parts.end(),
+                                 [&](const Part& p) { return p.played || !by_options(p); });
+    score.part_selection = all ? PartSelection::kAll : PartSelection::kGuitarParts;
+  } else {
+    for (Part& p : score.parts) p.played = by_options(p);
+    score.part_selection = options.track || options.channel ? PartSelection::kChosen : PartSelection::kAll;
+  }
+
+  // Emit.
   std::size_t drums_left_out = 0;
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     if (options.track && static_cast<int>(t) != *options.track) continue;
     for (std::size_t i = 0; i < tracks[t].notes.size(); ++i) {
       const RawNote& r = tracks[t].notes[i];
-      if (options.channel && r.channel != *options.channel - 1) continue;
-      if (r.channel == kDrumChannel && !options.include_drums && !options.channel) {
-        ++drums_left_out;
+      if (!score.parts[part_of.at({static_cast<int>(t), r.channel})].played) {
+        // Said only where the drum rule alone left them out.
+        drums_left_out += r.channel == kDrumChannel && !options.include_drums && !options.channel &&
+                          options.parts.empty() && score.part_selection != PartSelection::kGuitarParts;
         continue;
       }
       Note n;

@@ -15,8 +15,8 @@ packages=(
   clang libclang-rt-14-dev
   # headless devices and tools the tests use: JACK's dummy driver, Xvfb with Mesa, ffmpeg, FluidSynth
   jackd2 libjack-jackd2-dev xvfb xauth ffmpeg fluidsynth fluid-soundfont-gm
-  # MuseScore 3 opens our MusicXML in a test (headless, QT_QPA_PLATFORM=offscreen)
-  musescore3
+  # MuseScore 3 opens our MusicXML in a test (headless, QT_QPA_PLATFORM=offscreen); xmllint checks it is well-formed
+  musescore3 libxml2-utils
 )
 
 missing=()

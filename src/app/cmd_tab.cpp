@@ -1,4 +1,5 @@
 // `guitarist tab [FILE]`: the fingering as ASCII tablature or as the CSV contract.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -8,6 +9,9 @@
 #include "commands.h"
 #include "signals.h"
 #include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
+#include "gtr/core/text.h"
+#include "gtr/midi/smf_reader.h"
 #include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_writer.h"
 #include "options.h"
@@ -25,12 +29,53 @@ struct TabOptions {
   std::string output;  // empty = stdout
   bool right_hand = false;  // ascii: p/i/m/a letters above the staff
   int rehearse = 0;  // the optimiser's plan as it is, unless asked (render and play rehearse by default)
+  bool list_parts = false;
 };
+
+// --list-parts: one row per part of a MIDI file, and which of them the options would play.
+void list_parts(const InputOptions& in) {
+  if (in.file.empty()) throw InputError("--list-parts needs a MIDI file");
+  midi::ReadOptions ro;
+  ro.track = in.track;
+  ro.channel = in.channel;
+  ro.include_drums = in.drums;
+  ro.parts = in.parts;
+  ro.guitar_parts = true;
+  const Score score = midi::read_smf_file(in.file, ro);
+  std::ostringstream out;
+  out << "part  track  channel  program                          notes  range        plays  name\n";
+  char row[160];
+  for (std::size_t i = 0; i < score.parts.size(); ++i) {
+    const Part& p = score.parts[i];
+    const std::string program =
+        p.channel == 9 ? std::string("drums") : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + midi::gm_program_name(p.program);
+    const std::string range = note_name(p.lowest) + "-" + note_name(p.highest);
+    std::snprintf(row, sizeof row, "%-4zu  %-5d  %-7d  %-31s  %5d  %-11s  %-5s  ", i + 1, p.track, p.channel + 1,
+                  program.c_str(), p.notes, range.c_str(), p.played ? "yes" : "no");
+    out << row << p.name << '\n';
+  }
+  if (score.parts.empty()) out << "(no notes)\n";
+  std::cout << out.str() << std::flush;
+  if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
+}
 
 // Everything the plan knows, one object per note (for tools and the viewer).
 void write_json(std::ostream& out, const Score& score, const fingering::Plan& plan) {
   nlohmann::ordered_json j;
   j["title"] = score.title;
+  if (!score.parts.empty()) {
+    auto& parts = j["parts"] = nlohmann::ordered_json::array();
+    for (const Part& p : score.parts)
+      parts.push_back({{"track", p.track},
+                       {"channel", p.channel + 1},
+                       {"program", p.program},
+                       {"program_name", p.channel == 9 ? std::string("drums") : midi::gm_program_name(p.program)},
+                       {"name", p.name},
+                       {"notes", p.notes},
+                       {"lowest", p.lowest},
+                       {"highest", p.highest},
+                       {"played", p.played}});
+  }
   j["method"] = plan.method;
   j["warnings"] = plan.warnings;
   auto& notes = j["notes"] = nlohmann::ordered_json::array();
@@ -49,10 +94,11 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
                      {"pluck", std::string(1, static_cast<char>(f.pluck))},
                      {"cost", f.cost}});
   }
-  out << j.dump(1) << '\n';
+  out << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 void run_tab(const TabOptions& o) {
+  if (o.list_parts) return list_parts(o.input);
   if (!o.output.empty()) check_output_path(o.output), set_interrupted_output(o.output);
   const Fretboard board = make_fretboard(o.guitar);
   Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
@@ -77,7 +123,7 @@ void run_tab(const TabOptions& o) {
     mo.capo = board.spec().capo;
     tabs::write_musicxml(text, score, board.spec().tuning, mo);
   } else {
-    if (!score.title.empty()) text << score.title << "\n\n";
+    if (!score.title.empty()) text << text::valid_utf8(score.title) << "\n\n";
     std::string picks;
     for (const auto& f : plan.notes) picks += static_cast<char>(f.pluck);
     tabs::AsciiTabOptions ao;
@@ -103,6 +149,8 @@ void register_tab_command(CLI::App& app) {
       ->check(CLI::IsMember({"ascii", "csv", "json", "musicxml"}));
   cmd->add_flag("--right-hand", o->right_hand, "ascii: write the plucking fingers (p i m a) above the staff");
   cmd->add_option("-o,--output", o->output, "Write to this file instead of standard output");
+  cmd->add_flag("--list-parts", o->list_parts,
+                "MIDI: list the parts (track, channel, GM program, notes, range, whether they play) and stop");
   cmd->callback([o] { run_tab(*o); });
 }
 

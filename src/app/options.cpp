@@ -34,6 +34,12 @@ void add_input_options(CLI::App& cmd, InputOptions& o) {
                  "For a tab: file of note lengths in beats, one per note event (else a rhythm line or the spacing)");
   cmd.add_option("--track", o.track, "Only this MIDI track (0-based chunk index)")->check(CLI::NonNegativeNumber);
   cmd.add_option("--channel", o.channel, "Only this MIDI channel (1-16)")->check(CLI::Range(1, 16));
+  cmd.add_option("--part", o.parts,
+                 "Only this MIDI part: its number in `tab --list-parts` or a name (track or GM program, e.g. piano); "
+                 "repeatable. Default: the parts on guitar programs (GM 24-31) when there are any, else all")
+      ->expected(1)
+      ->allow_extra_args(false)  // one value per --part, so `--part 2 song.mid` leaves the file alone
+      ->take_all();
   cmd.add_flag("--drums", o.drums, "Keep channel 10 (drums), left out by default");
   cmd.add_option("--tempo", o.tempo, "Tempo factor (2 = twice as fast)")->check(CLI::Range(0.05, 20.0));
 }
@@ -76,6 +82,41 @@ Fretboard make_fretboard(const GuitarOptions& g) {
   return Fretboard(spec);
 }
 
+std::string describe_part(std::size_t index, const Part& part) {
+  std::string s = std::to_string(index + 1);
+  if (!part.name.empty()) s += " '" + part.name + "'";
+  s += " (" + (part.channel == 9 ? std::string("drums") : midi::gm_program_name(part.program)) + ", track " +
+       std::to_string(part.track) + ", channel " + std::to_string(part.channel + 1) + ")";
+  return s;
+}
+
+std::string part_selection_line(const Score& score) {
+  if (score.parts.empty()) return {};
+  std::string played, left;
+  std::size_t n_played = 0;
+  for (std::size_t i = 0; i < score.parts.size(); ++i) {
+    std::string& list = score.parts[i].played ? played : left;
+    n_played += score.parts[i].played;
+    list += (list.empty() ? "" : ", ") + describe_part(i, score.parts[i]);
+  }
+  const bool any_guitar = std::any_of(score.parts.begin(), score.parts.end(),
+                                      [](const Part& p) { return midi::is_guitar_part(p); });
+  switch (score.part_selection) {
+    case PartSelection::kGuitarParts:
+      return "playing the guitar part" + std::string(n_played > 1 ? "s " : " ") + played + "; left out " + left +
+             " (--list-parts lists them, --part N|NAME picks others)";
+    case PartSelection::kChosen:
+      return "playing " + (played.empty() ? std::string("none of the parts") : played) +
+             (left.empty() ? "" : "; left out " + left);
+    case PartSelection::kAll:
+      if (any_guitar) return {};  // every part is a guitar part: nothing to say
+      return "no guitar part (GM programs 24-31, or a track named guitar): playing " +
+             (score.parts.size() == 1 ? std::string("the file's one part") : "all " + std::to_string(n_played) + " parts") +
+             (left.empty() ? "" : " (left out " + left + ")");
+  }
+  return {};
+}
+
 Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy) {
   Score score;
   std::string source = in.file.empty() ? "built-in piece" : in.file;
@@ -94,7 +135,12 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
       ro.track = in.track;
       ro.channel = in.channel;
       ro.include_drums = in.drums;
+      ro.parts = in.parts;
+      ro.guitar_parts = true;  // people who play a band's file through a guitarist mean its guitar part
       score = midi::read_smf_file(in.file, ro);
+      if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
+    } else if (!in.parts.empty()) {
+      throw InputError(in.file + ": --part applies to MIDI files (their tracks and channels) only");
     } else if (ext == ".txt" || ext == ".tab") {
       tabs::TabReadOptions to;
       if (!in.durations.empty()) to.durations_beats = tabs::read_durations_file(in.durations);

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gtr/core/guitar.h"
 #include "gtr/core/score.h"
@@ -18,6 +19,7 @@ struct InputOptions {
   std::string file;  // empty = the built-in piece
   std::optional<int> track;
   std::optional<int> channel;
+  std::vector<std::string> parts;  // --part N|NAME (MIDI): empty = the guitar parts if any, else all
   bool drums = false;
   double tempo = 1.0;  // tempo factor: 2 = twice as fast
   std::string durations;  // --durations FILE: one length per note event of a tab, in beats
@@ -49,6 +51,10 @@ void add_fingering_options(CLI::App& cmd, FingeringOptions& o);
 // Warnings go to stderr, one line each. Throws InputError.
 Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy);
 Fretboard make_fretboard(const GuitarOptions& g);
+// "2 'Lead' (Electric Guitar (clean), track 1, channel 3)": a part as the messages name it (1-based index).
+std::string describe_part(std::size_t index, const Part& part);
+// The one line saying which parts of a MIDI file play (nothing for files without parts).
+std::string part_selection_line(const Score& score);
 fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f);
 // The fingering the file itself states (a tab, MusicXML with <technical>), when every note has a
 // string and fret that sound its pitch on this guitar; missing left fingers follow the hand

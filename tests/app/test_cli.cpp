@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "band_midi.h"
 #include "scratch.h"
 #include "shared_data.h"
 #include "slowdown.h"
@@ -171,4 +172,92 @@ TEST(Cli, TabRehearsedPrintsTheFingeringTheHandsPlayedBest) {
   EXPECT_NE(rehearsed.err.find("rehearsal: the first fingering hit"), std::string::npos) << rehearsed.err;
   EXPECT_EQ(std::count(plain.out.begin(), plain.out.end(), '\n'), std::count(rehearsed.out.begin(), rehearsed.out.end(), '\n'));
   EXPECT_NE(plain.out, rehearsed.out);
+}
+
+// A band's file (piano, bass, drums and one guitar part, tests/support/band_midi.h): the guitar part
+// plays by default and the summary says so; --list-parts lists every part; --part picks others,
+// in every command that reads input (issue 21).
+namespace {
+
+std::string write_band_midi() {
+  const fs::path dir = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_band_" + std::to_string(::getpid())));
+  fs::create_directories(dir);
+  const fs::path file = dir / "band.mid";
+  const auto bytes = gtr::test::band_midi();
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return file.string();
+}
+
+std::vector<int> csv_pitches(const std::string& csv) {
+  std::vector<int> pitches;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) pitches.push_back(std::stoi(line.substr(line.find(',') + 1)));
+  std::sort(pitches.begin(), pitches.end());
+  return pitches;
+}
+
+}  // namespace
+
+TEST(CliParts, TheGuitarPartOfABandsFilePlaysByDefault) {
+  const std::string band = write_band_midi();
+  const Result r = run("tab --format csv " + band);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(csv_pitches(r.out), (std::vector<int>{64, 67, 71})) << r.out;
+  EXPECT_NE(r.err.find("guitarist: parts: playing the guitar part 3 'Lead' (Electric Guitar (clean), track 3, channel 3); "
+                       "left out 1 'Piano'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("(drums) left out"), std::string::npos) << "no drum warning beside the part line: " << r.err;
+}
+
+TEST(CliParts, ListPartsShowsEveryPartAndWhichPlay) {
+  const Result r = run("tab --list-parts " + write_band_midi());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5) << r.out;  // header and four parts
+  EXPECT_NE(r.out.find("27 Electric Guitar (clean)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("A1-E2"), std::string::npos) << r.out;  // the bass's range
+  std::istringstream rows(r.out);
+  std::string row;
+  int playing = 0;
+  while (std::getline(rows, row)) playing += row.find("  yes  ") != std::string::npos;
+  EXPECT_EQ(playing, 1) << r.out;
+}
+
+TEST(CliParts, PartChoosesOthersInTabRenderAndPose) {
+  const std::string band = write_band_midi();
+  const Result piano = run("tab --format csv --part piano " + band);
+  ASSERT_EQ(piano.status, 0) << piano.err;
+  EXPECT_EQ(csv_pitches(piano.out), (std::vector<int>{60, 64, 67}));
+  const Result two = run("tab --format csv --part 1 --part Lead " + band);
+  ASSERT_EQ(two.status, 0) << two.err;
+  // Piano and guitar: both have E4 at 0 s, one string plays it once.
+  EXPECT_EQ(csv_pitches(two.out), (std::vector<int>{60, 64, 67, 67, 71})) << two.err;
+  const Result none = run("tab --part banjo " + band);
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.err.find("no part named 'banjo'"), std::string::npos) << none.err;
+  const fs::path dir = fs::path(band).parent_path();
+  const Result render = run("render --part 1 --rehearse 0 -o " + (dir / "p.wav").string() + " " + band);
+  EXPECT_EQ(render.status, 0) << render.err;
+  EXPECT_NE(render.err.find("parts: playing 1 'Piano'"), std::string::npos) << render.err;
+  const Result pose = run("pose --part 1 --bvh " + (dir / "p.bvh").string() + " " + band);
+  EXPECT_EQ(pose.status, 0) << pose.err;
+  EXPECT_NE(pose.err.find("parts: playing 1 'Piano'"), std::string::npos) << pose.err;
+}
+
+TEST(CliParts, AFileWithoutAGuitarPartPlaysWholeAndSaysSo) {
+  const std::string band = write_band_midi();
+  const Result r = run("tab --format csv --channel 1 " + band);  // a choice: no line about guitars
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("no guitar part"), std::string::npos) << r.err;
+  const Result builtin = run("tab --format csv");
+  EXPECT_EQ(builtin.err.find("parts:"), std::string::npos) << builtin.err;
+  GTR_REQUIRE_SHARED(edge, "midi-edge");
+  const Result chords = run("tab --format csv '" + (edge / "test-multichannel-chords-1.mid").string() + "'");
+  ASSERT_EQ(chords.status, 0) << chords.err;
+  EXPECT_EQ(std::count(chords.out.begin(), chords.out.end(), '\n'), 25) << "24 notes of three parts and the header";
+  EXPECT_NE(chords.err.find("parts: no guitar part (GM programs 24-31, or a track named guitar): playing all 3 parts"),
+            std::string::npos)
+      << chords.err;
 }

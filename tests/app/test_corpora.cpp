@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "child_process.h"
 
 namespace fs = std::filesystem;
@@ -74,3 +76,52 @@ TEST(Corpus, EveryMidiEdgeFileThroughTabAndRender) {
 }
 
 // classtab-midi: Cli/EveryClassTabMidiFile.GoesThroughTabAndRender/* (test_cli.cpp) plays every file through both.
+
+// Text in any encoding (issue 21): every file's JSON is read by a strict UTF-8 parser (nlohmann's,
+// which refuses ill-formed UTF-8) and its MusicXML is well-formed for xmllint. 9 of the 60
+// classtab-midi files hold Latin-1, Windows-1251 or Big5 meta text; 2 of them used to end the JSON
+// with "invalid UTF-8 byte". Returns how many files were checked.
+namespace {
+
+bool have_xmllint() { return std::system("command -v xmllint >/dev/null 2>&1") == 0; }
+
+int expect_valid_text_outputs(const fs::path& dir) {
+  const fs::path out = fresh_dir("text_" + dir.filename().string());
+  const std::string xml = (out / "x.musicxml").string();
+  int checked = 0;
+  for (const fs::path& f : midi_files(dir)) {
+    SCOPED_TRACE(f.filename().string());
+    const ChildResult json = run_guitarist({"tab", "--format", "json", f.string()});
+    expect_no_crash(json, f, "tab --format json");
+    if (json.exit_code != 0) continue;  // not MIDI at all: refused by name (expect_no_crash)
+    try {
+      const auto j = nlohmann::json::parse(json.out);
+      EXPECT_TRUE(j.contains("title")) << json.out.substr(0, 200);
+    } catch (const nlohmann::json::exception& e) {
+      ADD_FAILURE() << "JSON a strict parser refuses: " << e.what();
+    }
+    const ChildResult musicxml = run_guitarist({"tab", "--format", "musicxml", "-o", xml, f.string()});
+    EXPECT_EQ(musicxml.exit_code, 0) << musicxml.err;
+    if (musicxml.exit_code != 0) continue;
+    const int lint = std::system(("xmllint --noout '" + xml + "' 2>&1").c_str());
+    EXPECT_EQ(lint, 0) << "xmllint refuses the MusicXML of " << f;
+    fs::remove(xml);
+    ++checked;
+  }
+  fs::remove_all(out);
+  return checked;
+}
+
+}  // namespace
+
+TEST(Corpora, ClassTabMidiTextIsValidUtf8InJsonAndMusicXml) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  if (!have_xmllint()) GTEST_SKIP() << "xmllint not installed (Debian: libxml2-utils); skipping";
+  EXPECT_EQ(expect_valid_text_outputs(dir), static_cast<int>(midi_files(dir).size()));
+}
+
+TEST(Corpora, MidiEdgeTextIsValidUtf8InJsonAndMusicXml) {
+  GTR_REQUIRE_SHARED(dir, "midi-edge");
+  if (!have_xmllint()) GTEST_SKIP() << "xmllint not installed (Debian: libxml2-utils); skipping";
+  EXPECT_EQ(expect_valid_text_outputs(dir), static_cast<int>(midi_files(dir).size()) - 2);  // the two non-MIDI files
+}

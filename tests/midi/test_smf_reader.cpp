@@ -10,6 +10,7 @@
 
 #include "gtr/core/error.h"
 #include "gtr/midi/smf_reader.h"
+#include "band_midi.h"
 #include "smf_bytes.h"
 
 namespace gtr::midi {
@@ -428,6 +429,105 @@ TEST(SmfReader, TitleFromFirstTrackName) {
   EXPECT_EQ(read_smf(f, "dir/piece.mid").title, "Roman");  // trailing NUL trimmed
   const Bytes unnamed = concat({mthd(0, 1, 96), mtrk(with_eot({}))});
   EXPECT_EQ(read_smf(unnamed, "dir/piece.mid").title, "piece");
+}
+
+// Meta text is decoded once, here: the SMF leaves its encoding open (issue 21).
+TEST(SmfReader, Latin1TrackNameBecomesAUtf8Title) {
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x03, 0x0C, 'N', 'u', 'e', 'v', 'o', ' ', 'M', 0xE9,
+                                                        't', 'o', 'd', 'o'}))});
+  EXPECT_EQ(read(f).title, "Nuevo M\xC3\xA9todo");
+}
+
+TEST(SmfReader, ShiftJisTrackNameBecomesAUtf8Title) {
+  // "ギター" in Shift-JIS, with a trailing CR as some sequencers write it.
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x03, 0x07, 0x83, 0x4D, 0x83, 0x5E, 0x81, 0x5B, '\r'}))});
+  EXPECT_EQ(read(f).title, "\xE3\x82\xAE\xE3\x82\xBF\xE3\x83\xBC");
+}
+
+TEST(SmfReader, PartsListTrackChannelProgramNameCountAndRange) {
+  const Score s = read(test::band_midi());
+  ASSERT_EQ(s.parts.size(), 4u);
+  EXPECT_EQ(s.parts[0].name, "Piano");
+  EXPECT_EQ(s.parts[0].program, 0);
+  EXPECT_EQ(s.parts[1].program, 33);
+  EXPECT_EQ(s.parts[1].lowest, 33);
+  EXPECT_EQ(s.parts[1].highest, 40);
+  EXPECT_EQ(s.parts[2].track, 3);
+  EXPECT_EQ(s.parts[2].channel, 2);
+  EXPECT_EQ(s.parts[2].program, 27);
+  EXPECT_EQ(s.parts[2].notes, 3);
+  EXPECT_EQ(s.parts[3].channel, 9);
+  EXPECT_EQ(s.parts[3].program, -1);
+  EXPECT_FALSE(s.parts[3].played);  // drums
+  EXPECT_EQ(s.part_selection, PartSelection::kAll);
+  EXPECT_EQ(s.notes.size(), 8u);  // piano, bass and guitar: the library reads every part by default
+  EXPECT_EQ(gm_program_name(27), "Electric Guitar (clean)");
+  EXPECT_EQ(gm_program_name(-1), "(no program)");
+}
+
+TEST(SmfReader, GuitarPartsOnlyWhenAsked) {
+  ReadOptions o;
+  o.guitar_parts = true;
+  const Score s = read(test::band_midi(), o);
+  EXPECT_EQ(s.part_selection, PartSelection::kGuitarParts);
+  ASSERT_EQ(s.notes.size(), 3u);
+  for (const Note& n : s.notes) EXPECT_EQ(n.channel, 2);
+  EXPECT_TRUE(s.parts[2].played);
+  EXPECT_FALSE(s.parts[0].played);
+  EXPECT_FALSE(has_warning(s, "drums")) << "the guitar part was chosen; the drums are not news";
+  // An explicit track or channel overrides the default.
+  o.channel = 1;
+  EXPECT_EQ(read(test::band_midi(), o).notes.size(), 3u);  // the piano's chord
+}
+
+TEST(SmfReader, PartsChosenByNumberOrName) {
+  ReadOptions o;
+  o.guitar_parts = true;
+  o.parts = {"piano", "2"};  // by track name, and the bass by its number
+  const Score s = read(test::band_midi(), o);
+  EXPECT_EQ(s.part_selection, PartSelection::kChosen);
+  EXPECT_EQ(s.notes.size(), 5u);
+  o.parts = {"electric bass"};  // the GM program name
+  EXPECT_EQ(read(test::band_midi(), o).notes.size(), 2u);
+  o.parts = {"kit"};  // drums, when asked for by name
+  EXPECT_EQ(read(test::band_midi(), o).notes.size(), 2u);
+  o.parts = {"5"};
+  EXPECT_THROW(read(test::band_midi(), o), InputError);
+  o.parts = {"banjo"};
+  try {
+    read(test::band_midi(), o);
+    ADD_FAILURE() << "no error for a part the file lacks";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.mid: no part named 'banjo' (the file has 4: 1 'Piano'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SmfReader, ProgramFromAnotherTrackAndAfterTheFirstNote) {
+  // Format 1: the conductor track sets channel 1 to program 24; track 2 sets channel 2 only after its
+  // first note. Both count.
+  const Bytes f = concat({mthd(1, 3, 96), mtrk(with_eot({0x00, 0xC0, 24})),
+                          mtrk(with_eot({0x00, 0x90, 60, 90, 0x60, 0x80, 60, 0})),
+                          mtrk(with_eot({0x00, 0x91, 50, 90, 0x10, 0xC1, 30, 0x50, 0x81, 50, 0}))});
+  const Score s = read(f);
+  ASSERT_EQ(s.parts.size(), 2u);
+  EXPECT_EQ(s.parts[0].program, 24);
+  EXPECT_EQ(s.parts[1].program, 30);
+}
+
+TEST(SmfReader, AGuitarPartByItsTrackNameAlone) {
+  Part p;
+  p.program = 0;
+  p.name = "Acoustic Guitar";
+  EXPECT_TRUE(is_guitar_part(p));
+  p.name = "Bass Guitar";
+  EXPECT_FALSE(is_guitar_part(p));
+  p.name = "Piano";
+  EXPECT_FALSE(is_guitar_part(p));
+  p.program = 25;
+  EXPECT_TRUE(is_guitar_part(p));
+  p.channel = 9;
+  EXPECT_FALSE(is_guitar_part(p));
 }
 
 TEST(SmfReader, LengthIsLaterOfLastNoteEndAndLastEndOfTrack) {

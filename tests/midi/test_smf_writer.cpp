@@ -103,7 +103,9 @@ std::vector<std::uint8_t> rich_file() {
 
 TEST(SmfReaderRobustness, TruncatedAtEveryLengthNeverCrashes) {
   const auto full = rich_file();
-  ASSERT_EQ(read_smf(full, "rich.mid", {.track = {}, .channel = {}, .include_drums = true}).notes.size(), 6u);
+  ReadOptions with_drums;
+  with_drums.include_drums = true;
+  ASSERT_EQ(read_smf(full, "rich.mid", with_drums).notes.size(), 6u);
   for (std::size_t n = 0; n <= full.size(); ++n) {
     // A copy of exactly n bytes, so that any read past its end is a real overrun under ASan.
     const std::vector<std::uint8_t> cut(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(n));

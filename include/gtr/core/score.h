@@ -32,6 +32,25 @@ struct TimeSignature {
   bool known() const { return beats > 0 && beat_type > 0; }
 };
 
+// One voice of a multi-part file as the reader found it: a MIDI track and channel that hold notes.
+struct Part {
+  int track = 0;        // track chunk, 0-based
+  int channel = 0;      // 0..15 (drums are 9)
+  int program = -1;     // GM program 0..127 in force at its first note; -1 = the file sets none
+  std::string name;     // the track's name (meta 0x03), UTF-8; may be empty
+  int notes = 0;        // in the file, whether played or not
+  int lowest = 0;       // pitch range, MIDI numbers
+  int highest = 0;
+  bool played = false;  // its notes are in Score::notes
+};
+
+// Which parts a reader kept, and why.
+enum class PartSelection {
+  kAll,          // every part (a file with one part, or none on a guitar program)
+  kGuitarParts,  // only the parts on GM guitar programs 24..31 (the default when a file has some)
+  kChosen,       // the ones asked for (--part, --track, --channel)
+};
+
 struct Score {
   std::string title;                  // e.g. the file name or the piece's name
   std::vector<Note> notes;            // sorted by onset, then pitch from high to low
@@ -39,6 +58,8 @@ struct Score {
   TimeSignature time_signature;       // MusicXML's first <time>, a tab's "Time: 3/4", MIDI's first meta 0x58
   double length_s = 0.0;              // end of the last note or of the last track, whichever is later
   std::vector<std::string> warnings;  // things the reader tolerated, one line each
+  std::vector<Part> parts;            // MIDI: every part of the file, in track then channel order
+  PartSelection part_selection = PartSelection::kAll;
 };
 
 // Sorts notes by onset, then pitch from high to low (the order of the CSV contract).
