@@ -1,5 +1,7 @@
 #include "font.h"
 
+#include <algorithm>
+
 namespace gtr::render::detail {
 
 namespace {
@@ -102,6 +104,28 @@ constexpr std::uint8_t kGlyphs[kGlyphCount][kGlyphH] = {
     {0x00, 0x00, 0x08, 0x15, 0x02, 0x00, 0x00},  // ~
 };
 }  // namespace
+
+std::string to_glyphs(std::string_view s) {
+  // Base letters of U+00C0..U+00FF (Latin-1's letters); '?' for × and ÷.
+  static constexpr char kLatin1[] = "AAAAAAACEEEEIIIIDNOOOOO?OUUUUYTsaaaaaaaceeeeiiiidnooooo?ouuuuyty";
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1;
+    if (i + n > s.size() || (c >= 0x80 && c < 0xC0)) {  // cut or stray: not a character
+      out += '?';
+      i += std::min(n, s.size() - i);
+      continue;
+    }
+    std::uint32_t cp = n == 1 ? c : c & (0x7Fu >> n);
+    for (std::size_t k = 1; k < n; ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3Fu);
+    if (cp < 0x80) out += static_cast<char>(cp);
+    else if (cp >= 0xC0 && cp <= 0xFF) out += kLatin1[cp - 0xC0];
+    else out += '?';
+    i += n;
+  }
+  return out;
+}
 
 std::uint8_t glyph_row(char c, int r) {
   int i = static_cast<unsigned char>(c) - kFirstGlyph;

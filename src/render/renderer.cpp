@@ -473,8 +473,8 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
     for (const UiVertex& q : {a, b, c, a, c, d}) ui_verts.push_back(q);
   };
   const float atlas_w = static_cast<float>(detail::kGlyphCount * 6);
-  auto text = [&](float x, float y, float scale, const std::string& s, const glm::vec4& col) {
-    for (char ch : s) {
+  auto text = [&](float x, float y, float scale, const std::string& utf8, const glm::vec4& col) {
+    for (char ch : detail::to_glyphs(utf8)) {
       int i = static_cast<unsigned char>(ch) - detail::kFirstGlyph;
       if (i < 0 || i >= detail::kGlyphCount) i = '?' - detail::kFirstGlyph;
       const float u0 = static_cast<float>(i * 6) / atlas_w, u1 = static_cast<float>(i * 6 + 5) / atlas_w;
@@ -490,7 +490,7 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
   // HUD panel, top left.
   if (!f.hud.empty()) {
     std::size_t longest = 0;
-    for (const auto& line : f.hud) longest = std::max(longest, line.size());
+    for (const auto& line : f.hud) longest = std::max(longest, detail::to_glyphs(line).size());
     const float lh = 10.0f * ts;
     const float pw = static_cast<float>(longest) * 6.0f * ts + 24.0f * k, ph = static_cast<float>(f.hud.size()) * lh + 16.0f * k;
     rect(14 * k, 14 * k, 14 * k + pw, 14 * k + ph, {0, 0, 0, 0.5f}, {0, 0, 0, 0.5f});

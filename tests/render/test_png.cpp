@@ -62,3 +62,13 @@ TEST(Png, RejectsMismatchedSize) {
 
 }  // namespace
 }  // namespace gtr::render
+
+// The HUD's font draws one glyph per UTF-8 character (titles are UTF-8 since issue 21).
+#include "font.h"
+TEST(Font, Utf8TitlesDrawOneGlyphPerCharacter) {
+  using gtr::render::detail::to_glyphs;
+  EXPECT_EQ(to_glyphs("Nuevo M\xC3\xA9todo"), "Nuevo Metodo");
+  EXPECT_EQ(to_glyphs("Oraci\xC3\xB3n \xC3\x97 2"), "Oracion ? 2");
+  EXPECT_EQ(to_glyphs("\xE3\x82\xAE\xE3\x82\xBF\xE3\x83\xBC."), std::string(3, '?') + ".");  // ギター: three characters
+  EXPECT_EQ(to_glyphs("cut \xC3"), "cut ?");
+}
