@@ -17,6 +17,8 @@ packages=(
   jackd2 libjack-jackd2-dev xvfb xauth ffmpeg fluidsynth fluid-soundfont-gm
   # MuseScore 3 opens our MusicXML in a test (headless, QT_QPA_PLATFORM=offscreen); xmllint checks it is well-formed
   musescore3 libxml2-utils
+  # Blender imports our BVH in a test (headless; 79 packages, ~15 s to install on the dev machine)
+  blender
 )
 
 missing=()

@@ -1,5 +1,6 @@
 // `guitarist pose [FILE] --bvh out.bvh`: both arms and hands posed by FABRIK over the whole piece,
 // written as a BVH animation (Blender: File > Import > Motion Capture, scale 0.001 for metres).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -45,7 +46,7 @@ void run_pose(const PoseOptions& o) {
     const glm::dvec3 want = motion.scene().to_world(motion.press_point(i)).mm;
     if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] - want) <= 1.0) ++hit;
   }
-  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(motion.duration_s() * o.fps) + 1 << " frames at " << o.fps
+  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(motion.duration_s() * o.fps)) + 1 << " frames at " << o.fps
             << " fps; fretted targets reached at their onset: " << hit << " / " << targets.size() << ")\n";
 }
 

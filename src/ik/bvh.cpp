@@ -1,6 +1,8 @@
 #include "gtr/ik/bvh.h"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -31,7 +33,10 @@ std::vector<std::vector<int>> children_of(const Skeleton& s) {
 void write_joint(const Skeleton& s, const std::vector<std::vector<int>>& children, int j, int depth, std::string& out) {
   const std::string pad(static_cast<std::size_t>(2 * depth), ' ');
   const JointDef& d = s.joint(j);
-  glm::dvec3 offset = j == 0 ? s.chest_world_mm() : d.offset_mm;
+  // The root's OFFSET is 0 and its position channels hold where it is: importers that read root
+  // positions as absolute (Blender, MotionBuilder, as CMU's files do) and those that add them to
+  // the OFFSET (the format's text) then agree.
+  glm::dvec3 offset = j == 0 ? glm::dvec3(0.0) : d.offset_mm;
   out += pad + (j == 0 ? "ROOT " : "JOINT ") + d.name + "\n" + pad + "{\n" + pad + "  OFFSET ";
   for (int k = 0; k < 3; ++k) {
     append_number(out, offset[k]);
@@ -58,19 +63,66 @@ void order(const std::vector<std::vector<int>>& children, int j, std::vector<int
   for (int c : children[static_cast<std::size_t>(j)]) order(children, c, out);
 }
 
+// Channel (0 = Z, 1 = X, 2 = Y, in "Zrotation Xrotation Yrotation" order) and sign of a hinge
+// whose axis is a BVH axis; -1 otherwise.
+std::pair<int, double> hinge_channel(const JointDef& d) {
+  if (d.kind != JointKind::kHinge && d.kind != JointKind::kCoupledHinge) return {-1, 0.0};
+  const glm::dvec3 a = d.dof[0].axis;
+  const std::array<glm::dvec3, 3> axes{glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0)};
+  for (int k = 0; k < 3; ++k) {
+    const double c = glm::dot(a, axes[static_cast<std::size_t>(k)]);
+    if (std::abs(std::abs(c) - 1.0) < 1e-9) return {k, c > 0 ? 1.0 : -1.0};
+  }
+  return {-1, 0.0};
+}
+
+// `deg` plus the whole turns that bring it nearest `near`.
+double unwrap(double deg, double near) { return deg + 360.0 * std::round((near - deg) / 360.0); }
+
+// Of the two Euler triples of one rotation, unwrapped toward `prev`, the one nearest it.
+std::array<double, 3> nearest_triple(const glm::dvec3& e_rad, const double* prev) {
+  const std::array<double, 3> a{e_rad.x * kRadToDeg, e_rad.y * kRadToDeg, e_rad.z * kRadToDeg};
+  if (!prev) return a;
+  const std::array<double, 3> b{a[0] + 180.0, 180.0 - a[1], a[2] + 180.0};  // Rz Rx Ry of both is one matrix
+  std::array<double, 3> best{};
+  double best_d = 0.0;
+  for (const auto* t : {&a, &b}) {
+    std::array<double, 3> u{};
+    double d = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      u[k] = unwrap((*t)[k], prev[k]);
+      d += (u[k] - prev[k]) * (u[k] - prev[k]);
+    }
+    if (t == &a || d < best_d) best = u, best_d = d;
+  }
+  return best;
+}
+
 }  // namespace
 
-std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose) {
+std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose, const std::vector<double>* previous) {
   std::vector<int> seq;
   order(children_of(s), 0, seq);
   std::vector<double> v;
   v.reserve(3 + 3 * kJoints);
+  if (previous && previous->size() != 3 + 3 * static_cast<std::size_t>(kJoints)) previous = nullptr;
   for (int j : seq) {
     if (j == 0) {
-      v.insert(v.end(), {0.0, 0.0, 0.0});  // the chest does not move; its OFFSET places it
+      const glm::dvec3 chest = s.chest_world_mm();  // the chest does not move
+      v.insert(v.end(), {chest.x, chest.y, chest.z});
     }
-    const glm::dvec3 e = to_euler_zxy(s.local_rotation(j, pose.q[static_cast<std::size_t>(j)]));
-    v.insert(v.end(), {e.x * kRadToDeg, e.y * kRadToDeg, e.z * kRadToDeg});
+    const double* prev = previous ? previous->data() + v.size() : nullptr;
+    const auto& q = pose.q[static_cast<std::size_t>(j)];
+    const auto [channel, sign] = hinge_channel(s.joint(j));
+    if (channel >= 0) {
+      std::array<double, 3> h{0.0, 0.0, 0.0};
+      const double angle = sign * q[0] * kRadToDeg;
+      h[static_cast<std::size_t>(channel)] = prev ? unwrap(angle, prev[channel]) : angle;
+      v.insert(v.end(), h.begin(), h.end());
+      continue;
+    }
+    const auto e = nearest_triple(to_euler_zxy(s.local_rotation(j, q)), prev);
+    v.insert(v.end(), e.begin(), e.end());
   }
   return v;
 }
@@ -85,9 +137,11 @@ std::string bvh_text(const Motion& motion, double fps) {
   append_number(out, 1.0 / fps);
   out += "\n";
   MotionFrame f;
+  std::vector<double> ch;
   for (int k = 0; k < frames; ++k) {
     motion.pose(k / fps, f);
-    const auto ch = bvh_channels(s, f.pose);
+    const std::vector<double> before = std::move(ch);
+    ch = bvh_channels(s, f.pose, k > 0 ? &before : nullptr);
     for (std::size_t i = 0; i < ch.size(); ++i) {
       if (i) out += ' ';
       append_number(out, ch[i]);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "band_midi.h"
+#include "gtr/ik/bvh.h"
 #include "scratch.h"
 #include "shared_data.h"
 #include "slowdown.h"
@@ -260,4 +261,33 @@ TEST(CliParts, AFileWithoutAGuitarPartPlaysWholeAndSaysSo) {
   EXPECT_NE(chords.err.find("parts: no guitar part (GM programs 24-31, or a track named guitar): playing all 3 parts"),
             std::string::npos)
       << chords.err;
+}
+
+// BVH channels continuous on a real piece as `pose` writes it (rehearsed, as users get it): no
+// rotation channel steps more than 30 degrees between frames (before issue 21: 180-degree Euler
+// flips, 5808 steps over 30 degrees in hvlchoro). The built-in piece: tests/ik/test_bvh.cpp.
+TEST(Cli, PoseBvhChannelsAreContinuousOnARealPiece) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const fs::path out = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_bvh_" + std::to_string(::getpid())));
+  const fs::path bvh = out / "ticotico.bvh";
+  const Result r = run("pose '" + (dir / "abreu_ticotico.mid").string() + "' --bvh " + bvh.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream f(bvh);
+  std::stringstream text;
+  text << f.rdbuf();
+  const gtr::ik::BvhDocument doc = gtr::ik::parse_bvh(text.str(), bvh.string());
+  EXPECT_NE(r.err.find("(" + std::to_string(doc.frame_count) + " frames at 60 fps"), std::string::npos) << r.err;
+  double worst = 0.0;
+  std::string where;
+  std::size_t c = 0;
+  for (const auto& j : doc.joints)
+    for (const auto& ch : j.channels) {
+      if (ch.find("rotation") != std::string::npos)
+        for (std::size_t k = 1; k < doc.frames.size(); ++k)
+          if (std::abs(doc.frames[k][c] - doc.frames[k - 1][c]) > worst)
+            worst = std::abs(doc.frames[k][c] - doc.frames[k - 1][c]), where = j.name + " " + ch + " frame " + std::to_string(k);
+      ++c;
+    }
+  std::printf("abreu_ticotico: largest channel step %.2f deg (%s)\n", worst, where.c_str());
+  EXPECT_LE(worst, 30.0) << where;
 }

@@ -4,9 +4,16 @@
 //
 // Units are millimetres (in Blender's BVH import set Scale to 0.001 for metres); the world frame is
 // Y up, as BVH expects (frames.h: +x the player's left, +z forward). The root (Chest) has six
-// channels (position then Zrotation Xrotation Yrotation), every other joint three rotations in the
+// channels (position then Zrotation Xrotation Yrotation; OFFSET 0, so the position is absolute, as
+// Blender reads it, and additive, as the format's text says), every other joint three rotations in the
 // order "Zrotation Xrotation Yrotation": R_local = Rz Rx Ry, in degrees, exactly the skeleton's local
 // rotation (skeleton.h), so Blender shows the pose the solver computed.
+//
+// Channels are continuous over time: a rotation has two Euler triples, (z, x, y) and
+// (z + 180, 180 - x, y + 180), each also up to whole turns; every frame takes the one nearest the
+// frame before, so tools that interpolate, resample or blend keys never spin a joint through half
+// a turn where the pose barely moved. A hinge about one of the BVH axes (finger PIP and DIP, the
+// elbow) writes its angle on that channel alone; its other two stay 0.
 #pragma once
 
 #include <string>
@@ -24,8 +31,10 @@ namespace gtr::ik {
 std::string bvh_text(const Motion& motion, double fps = 60.0);
 // The same, written through gtr::write_file_atomically (throws InputError naming the path).
 void write_bvh(const std::string& path, const Motion& motion, double fps = 60.0);
-// One frame's channel values (the MOTION line) of a pose, in HIERARCHY order.
-std::vector<double> bvh_channels(const Skeleton& skeleton, const Pose& pose);
+// One frame's channel values (the MOTION line) of a pose, in HIERARCHY order, in degrees.
+// `previous`: the frame before (same layout), whose values the Euler triples are chosen nearest
+// to; without it, each triple has its middle (X) angle within +-90 and the others within +-180.
+std::vector<double> bvh_channels(const Skeleton& skeleton, const Pose& pose, const std::vector<double>* previous = nullptr);
 
 // A parsed BVH file (enough of the format to check what we write and to read others' files).
 struct BvhJoint {
