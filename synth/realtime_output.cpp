@@ -60,6 +60,21 @@ jack_client_t* rtaudio_jack_client(RtAudio& audio) {
 // again from its other thread: both are ours.
 void on_jack_shutdown(void* gone) { static_cast<std::atomic<bool>*>(gone)->store(true, std::memory_order_release); }
 void on_jack_info_shutdown(jack_status_t, const char*, void* gone) { on_jack_shutdown(gone); }
+
+// RtAudio 5.2 names its JACK ports "outport 0", "outport 1" (a space, no side); patchbays and
+// session managers expect "out_left" / "out_right". Renamed before startStream, which connects
+// them by their names as they are then. A port that refuses keeps RtAudio's name.
+void name_jack_ports(jack_client_t* client, unsigned channels) {
+  const std::string prefix = std::string(jack_get_client_name(client)) + ":outport ";
+  for (unsigned c = 0; c < channels; ++c) {
+    jack_port_t* port = jack_port_by_name(client, (prefix + std::to_string(c)).c_str());
+    if (!port || !jack_port_is_mine(client, port)) continue;
+    const std::string name = channels == 1 ? "out"
+                             : channels == 2 ? (c == 0 ? "out_left" : "out_right")
+                                             : "out_" + std::to_string(c + 1);
+    jack_port_rename(client, port, name.c_str());
+  }
+}
 #endif
 
 }  // namespace
@@ -141,6 +156,7 @@ RealtimeOutput::RealtimeOutput(const SynthConfig& config, const AudioOutputOptio
     if (jack_client_t* client = rtaudio_jack_client(audio)) {
       jack_on_shutdown(client, &on_jack_shutdown, &impl_->server_gone);
       jack_on_info_shutdown(client, &on_jack_info_shutdown, &impl_->server_gone);
+      name_jack_ports(client, out.nChannels);
     }
 #endif
   } catch (const RtAudioError& e) {

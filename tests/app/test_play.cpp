@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -95,4 +96,30 @@ TEST(PlayJack, KillingTheJackServerEndsItWithAClearMessage) {
   EXPECT_NE(r.err.find("the audio stream stopped (jack: the JACK server is gone) at "), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("RtApiJack: the Jack server is shutting down"), std::string::npos) << r.err;
   EXPECT_LT(after_s, 10.0) << r.err;
+}
+
+// The audio ports carry the names patchbays and session managers expect, "guitarist:out_left" and
+// "guitarist:out_right", not RtAudio's "outport 0" / "outport 1" (issue 21); listed by jack_lsp
+// (jackd2) while the piece plays.
+TEST(PlayJack, AudioPortsAreNamedOutLeftAndOutRight) {
+  JackServer jack{256};
+  ASSERT_TRUE(jack.ok()) << "jackd -d dummy did not start (Debian: jackd2)";
+  if (std::system("command -v jack_lsp >/dev/null 2>&1") != 0) GTEST_SKIP() << "jack_lsp not installed (Debian: jackd2)";
+  const fs::path dir = fresh_dir("play_ports");
+  const std::string mid = short_piece(dir, 400).string();  // 100 s: stopped once the ports are seen
+  const fs::path listing = dir / "ports.txt";
+  ChildOptions o;
+  o.timeout_s = 120;
+  o.signal = SIGINT;
+  std::string ports;
+  o.when = [&] {
+    if (std::system(("jack_lsp > '" + listing.string() + "' 2>/dev/null").c_str()) != 0) return false;
+    ports = slurp(listing);
+    return ports.find("guitarist:") != std::string::npos;
+  };
+  const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--no-window", "--quiet"}, o);
+  EXPECT_EQ(r.term_signal, 0) << r.err;
+  EXPECT_NE(ports.find("guitarist:out_left\n"), std::string::npos) << ports;
+  EXPECT_NE(ports.find("guitarist:out_right\n"), std::string::npos) << ports;
+  EXPECT_EQ(ports.find("outport"), std::string::npos) << ports;
 }

@@ -106,8 +106,8 @@ struct LiveRun {
     if (!live->started()) return ::testing::AssertionFailure() << "cannot start " << args[0];
     rec = std::make_unique<test::JackRecorder>();
     if (!rec->ok()) return ::testing::AssertionFailure() << "recorder client";
-    if (!rec->connect_from("guitarist:outport 0"))
-      return ::testing::AssertionFailure() << "no guitarist:outport 0; stderr: " << live->stderr_text();
+    if (!rec->connect_from("guitarist:out_left"))
+      return ::testing::AssertionFailure() << "no guitarist:out_left; stderr: " << live->stderr_text();
     keyboard = std::make_unique<RtMidiOut>(RtMidi::UNIX_JACK, "gtr_test_keyboard");
     if (!test::open_port_named(*keyboard, "guitarist", "midi_in"))
       return ::testing::AssertionFailure() << "no guitarist MIDI input port; stderr: " << live->stderr_text();
@@ -326,7 +326,7 @@ TEST(LiveCommand, NoNoteSoundsLaterThanMaxDelayPlusOnePeriod) {
     for (int i = 0; i < 2000 && live.stderr_text().find("Ctrl-C stops") == std::string::npos; ++i) std::this_thread::sleep_for(10ms);
     test::JackProbe probe;
     ASSERT_TRUE(probe.ok());
-    ASSERT_TRUE(probe.connect("guitarist-01:midi_in", "guitarist:outport 0")) << live.stderr_text();
+    ASSERT_TRUE(probe.connect("guitarist-01:midi_in", "guitarist:out_left")) << live.stderr_text();
     std::this_thread::sleep_for(200ms);
     const long bound = std::lround(max_delay_ms * 1e-3 * probe.rate()) + static_cast<long>(probe.period());
     for (std::size_t i = 0; i < melody.size(); ++i) {

@@ -28,7 +28,7 @@ struct AudioOutputOptions {
   std::string device_name;         // or: the first output device whose name contains this text
   unsigned channels = 2;           // the mono synth on each channel
   std::size_t queue_capacity = 8192;
-  std::string stream_name = "guitarist";  // JACK client name
+  std::string stream_name = "guitarist";  // JACK client name; its ports: out_left, out_right (1: out; more: out_N)
 };
 
 struct AudioDevice {
