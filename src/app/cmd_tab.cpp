@@ -1,5 +1,7 @@
 // `guitarist tab [FILE]`: the fingering as ASCII tablature or as the CSV contract.
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -35,6 +37,10 @@ struct TabOptions {
 // --list-parts: one row per part of a MIDI file, and which of them the options would play.
 void list_parts(const InputOptions& in) {
   if (in.file.empty()) throw InputError("--list-parts needs a MIDI file");
+  std::string ext = std::filesystem::path(in.file).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".mid" && ext != ".midi" && ext != ".kar" && ext != ".smf")
+    throw InputError(in.file + ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
   midi::ReadOptions ro;
   ro.track = in.track;
   ro.channel = in.channel;
