@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "band_midi.h"
 #include "gtr/ik/bvh.h"
 #include "scratch.h"
@@ -290,4 +292,18 @@ TEST(Cli, PoseBvhChannelsAreContinuousOnARealPiece) {
     }
   std::printf("abreu_ticotico: largest channel step %.2f deg (%s)\n", worst, where.c_str());
   EXPECT_LE(worst, 30.0) << where;
+}
+
+// A Latin-1 title (ClassTab's own MIDI: "Nuevo M\xe9todo") through render --report: the report is
+// JSON a strict UTF-8 parser reads, with the title decoded (it ended with "invalid UTF-8 byte").
+TEST(Cli, RenderReportOfALatin1TitleIsUtf8) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const fs::path out = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_l1_" + std::to_string(::getpid())));
+  const fs::path report = out / "r.json";
+  const Result r = run("render '" + (dir / "aguado_nuevo_metodo_para_guitarra_p2_s1_c1_l23.mid").string() + "' -o " +
+                       (out / "r.wav").string() + " --rate 8000 --rehearse 0 --report " + report.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream f(report);
+  const auto j = nlohmann::json::parse(f);  // throws on ill-formed UTF-8
+  EXPECT_EQ(j.at("title").get<std::string>(), "Nuevo M\xC3\xA9todo para Guitarra - Pt2, S1, Ch1, L23 in A");
 }
