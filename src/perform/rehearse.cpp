@@ -25,6 +25,18 @@ std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, c
       continue;
     const fingering::NoteFingering& f = plan.notes[i];
     out.push_back({i, f.string, f.fret, f.finger});
+    // A shift too fast for the hands: the note it left from may be what to play another way (the
+    // hand moving earlier, as the built-in piece's A3 at 19.05 s before its B7 chord in position VII).
+    if (o.cause == MissCause::kTooFast) {
+      const double t = score.notes[i].onset_s;
+      for (std::size_t j = i; j-- > 0;) {
+        if (score.notes[j].onset_s >= t - chord_tolerance_s) continue;
+        const fingering::NoteFingering& b = plan.notes[j];
+        if (b.fret == 0) continue;
+        if (b.hand_position != f.hand_position) out.push_back({j, b.string, b.fret, b.finger});
+        break;
+      }
+    }
     // An open string a barre of its own chord lay across (the index lies over every string from 1 to
     // the barre's last): the barre failed too, and playing the open string elsewhere is not the only
     // way out (dowland's Lachrimae at 6.67 s: fingers instead of a barre on strings 4-5).

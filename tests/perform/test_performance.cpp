@@ -125,7 +125,8 @@ TEST(Performance, TheBuiltInPieceIsPlayedAlmostEntirely) {
   // the weights fitted to human tabs (2026-12-24) it plays every note but two, both too fast for
   // these hands: C4 at 14.524 s, and B2 on string 6 at 19.286 s (the players' position VII for the
   // B7 chord, 0.24 s after an A3 in second position). The hand-set weights played them all;
-  // rehearsal (render's default) mends the first.
+  // rehearsal (render's default) plays all 160: a too-fast miss also has the re-plan try the note
+  // the hand shifted from another way (perform::failed_fingerings).
   {
     const fingering::Plan plan = fingering::plan_window(score, board);
     ik::Motion motion(score, plan, board);
