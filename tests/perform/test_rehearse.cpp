@@ -220,3 +220,16 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
   EXPECT_LE(collisions, 2u) << "7 when the barre was not avoided";
   EXPECT_GE(r.performance.summary.hits, score.notes.size() - 6);
 }
+
+// The built-in piece's B2 at 19.286 s (position VII for its B7 chord) comes 0.24 s after an A3 the
+// plan plays in second position: too fast for the hands, and the B2 has no other holdable way. The
+// re-plans also try the note the hand shifted from another way, so the A3 moves up and every note
+// sounds (the B2 alone avoided left it wrong through every take).
+TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
+  const Fretboard board;
+  const Score score = builtin_romance();
+  const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
+  ASSERT_LT(plain.performance.summary.hits, plain.performance.summary.notes) << "the plan was expected to miss a shift";
+  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 6);
+  EXPECT_EQ(r.performance.summary.hits, r.performance.summary.notes);
+}
