@@ -1,7 +1,5 @@
 // `guitarist tab [FILE]`: the fingering as ASCII tablature or as the CSV contract.
-#include <cctype>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -37,24 +35,15 @@ struct TabOptions {
 // --list-parts: one row per part of a MIDI file, and which of them the options would play.
 void list_parts(const InputOptions& in) {
   if (in.file.empty()) throw InputError("--list-parts needs a MIDI file");
-  std::string ext = std::filesystem::path(in.file).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".mid" && ext != ".midi" && ext != ".kar" && ext != ".smf")
+  if (!is_midi_file(in.file))
     throw InputError(in.file + ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
-  midi::ReadOptions ro;
-  ro.track = in.track;
-  ro.channel = in.channel;
-  ro.include_drums = in.drums;
-  ro.parts = in.parts;
-  ro.guitar_parts = true;
-  const Score score = midi::read_smf_file(in.file, ro);
+  const Score score = midi::read_smf_file(in.file, midi_read_options(in));
   std::ostringstream out;
   out << "part  track  channel  program                          notes  range        plays  name\n";
   char row[160];
   for (std::size_t i = 0; i < score.parts.size(); ++i) {
     const Part& p = score.parts[i];
-    const std::string program =
-        p.channel == 9 ? std::string("drums") : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + midi::gm_program_name(p.program);
+    const std::string program = p.channel == 9 ? program_name(p) : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + program_name(p);
     const std::string range = note_name(p.lowest) + "-" + note_name(p.highest);
     std::snprintf(row, sizeof row, "%-4zu  %-5d  %-7d  %-31s  %5d  %-11s  %-5s  ", i + 1, p.track, p.channel + 1,
                   program.c_str(), p.notes, range.c_str(), p.played ? "yes" : "no");
@@ -75,7 +64,7 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
       parts.push_back({{"track", p.track},
                        {"channel", p.channel + 1},
                        {"program", p.program},
-                       {"program_name", p.channel == 9 ? std::string("drums") : midi::gm_program_name(p.program)},
+                       {"program_name", program_name(p)},
                        {"name", p.name},
                        {"notes", p.notes},
                        {"lowest", p.lowest},

@@ -82,10 +82,27 @@ Fretboard make_fretboard(const GuitarOptions& g) {
   return Fretboard(spec);
 }
 
+bool is_midi_file(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".mid" || ext == ".midi" || ext == ".kar" || ext == ".smf";
+}
+
+midi::ReadOptions midi_read_options(const InputOptions& in) {
+  midi::ReadOptions ro;
+  ro.track = in.track;
+  ro.channel = in.channel;
+  ro.include_drums = in.drums;
+  ro.parts = in.parts;
+  ro.guitar_parts = true;  // people who play a band's file through a guitarist mean its guitar part
+  return ro;
+}
+
+std::string program_name(const Part& part) { return part.channel == 9 ? std::string("drums") : midi::gm_program_name(part.program); }
+
 std::string describe_part(std::size_t index, const Part& part) {
   std::string s = std::to_string(index + 1);
   if (!part.name.empty()) s += " '" + part.name + "'";
-  s += " (" + (part.channel == 9 ? std::string("drums") : midi::gm_program_name(part.program)) + ", track " +
+  s += " (" + program_name(part) + ", track " +
        std::to_string(part.track) + ", channel " + std::to_string(part.channel + 1) + ")";
   return s;
 }
@@ -130,14 +147,8 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
       if (!f->empty() && std::filesystem::is_directory(*f, ec)) throw InputError(*f + ": is a directory, not a file");
     }
     const std::string ext = lower_extension(in.file);
-    if (ext == ".mid" || ext == ".midi" || ext == ".kar" || ext == ".smf") {
-      midi::ReadOptions ro;
-      ro.track = in.track;
-      ro.channel = in.channel;
-      ro.include_drums = in.drums;
-      ro.parts = in.parts;
-      ro.guitar_parts = true;  // people who play a band's file through a guitarist mean its guitar part
-      score = midi::read_smf_file(in.file, ro);
+    if (is_midi_file(in.file)) {
+      score = midi::read_smf_file(in.file, midi_read_options(in));
       if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
     } else if (!in.parts.empty()) {
       throw InputError(in.file + ": --part applies to MIDI files (their tracks and channels) only");

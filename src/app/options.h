@@ -12,6 +12,7 @@
 #include "gtr/core/score.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
+#include "gtr/midi/smf_reader.h"
 
 namespace gtr::app {
 
@@ -51,6 +52,13 @@ void add_fingering_options(CLI::App& cmd, FingeringOptions& o);
 // Warnings go to stderr, one line each. Throws InputError.
 Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange policy);
 Fretboard make_fretboard(const GuitarOptions& g);
+// A MIDI file by its extension (.mid, .midi, .kar, .smf, any case).
+bool is_midi_file(const std::string& path);
+// The MIDI reader's options from the input options: --track, --channel, --drums, --part, and the
+// guitar parts by default.
+midi::ReadOptions midi_read_options(const InputOptions& in);
+// A part's GM program name, or "drums" on channel 10.
+std::string program_name(const Part& part);
 // "2 'Lead' (Electric Guitar (clean), track 1, channel 3)": a part as the messages name it (1-based index).
 std::string describe_part(std::size_t index, const Part& part);
 // The one line saying which parts of a MIDI file play (nothing for files without parts).
