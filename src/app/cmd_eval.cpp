@@ -1,15 +1,17 @@
 // `guitarist eval DIR`: every fingering method against human tabs (NAME.mid + NAME.truth.csv),
-// side by side, on the TUNE and HELD-OUT parts of the documented split (gtr::fingering::split_of).
+// side by side, on the TUNE and HELD-OUT parts of the documented split (gtr::fingering::split_of)
+// and by kind of note lengths (DIR, DIR/gap, DIR/legato); `--fit` fits the model's weights instead.
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "commands.h"
-#include "gtr/core/error.h"
 #include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/fit.h"
 #include "options.h"
@@ -65,10 +67,9 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     for (std::size_t m = 0; m < real.size(); ++m) real[m] += p.per_method[m];
   }
   if (real_pieces > 0) rows.push_back({"real", real, fingering::fitted::cv_real});
-  for (const char* kind : {"gap", "legato"}) {
+  for (const auto& [kind, cv] : {std::pair{"gap", fingering::fitted::cv_gap}, std::pair{"legato", fingering::fitted::cv_legato}}) {
     if (!fs::is_directory(fs::path(dir) / kind)) continue;
-    const fingering::EvalResult r = fingering::evaluate_folder(fs::path(dir) / kind, eo);
-    rows.push_back({kind, r.pooled_all(), kind == std::string("gap") ? fingering::fitted::cv_gap : fingering::fitted::cv_legato});
+    rows.push_back({kind, fingering::evaluate_folder(fs::path(dir) / kind, eo).pooled_all(), cv});
   }
   if (rows.empty()) return;
   out << "\nstring% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: lowest window global)\n";
@@ -111,9 +112,8 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
                   row.global_fit.string_pct() - row.lowest.string_pct(), row.window_fit.finger_pct(), row.global_fit.finger_pct());
     out << buf;
   }
-  fingering::HandrixOptions fitted = r.fitted;
   out << "fitted on every piece:";
-  for (const auto& [name, value] : fingering::model_parameters(fitted.hand)) {
+  for (const auto& [name, value] : fingering::model_parameters(r.fitted.hand)) {
     std::snprintf(buf, sizeof buf, " %s=%.4g", name.c_str(), value);
     out << buf;
   }

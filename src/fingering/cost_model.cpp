@@ -61,7 +61,6 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
                       hand_.large_cost);
   stretch_.assign(finger_cost_.size(), 0.0);
   forward_.assign(finger_cost_.size(), 0);
-  offset_.assign(finger_cost_.size(), 0);
   for (int fi = 0; fi < kFingers; ++fi) {
     const FingerParams& p = hand_.finger[static_cast<std::size_t>(fi)];
     for (int c = 1; c <= positions_; ++c) {
@@ -83,9 +82,7 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
           const std::size_t at_i = index(fi, c, s, f);
           stretch_[at_i] = p.lambda * std::pow(d, p.m);
           forward_[at_i] = dy >= 0.0;
-          const int off = std::clamp(f - (c + fi), -2, 2);
-          offset_[at_i] = static_cast<std::int8_t>(off);
-          finger_cost_[at_i] = w * stretch_[at_i] + hand_.finger_offset_cost[static_cast<std::size_t>(fi * 5 + off + 2)];
+          finger_cost_[at_i] = w * stretch_[at_i] + hand_.finger_offset_cost[static_cast<std::size_t>(fi * 5 + offset(fi + 1, c, f) + 2)];
         }
       }
     }
@@ -127,10 +124,9 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
   std::array<int, kMaxChord> stopped{};
   int ns = 0;
   double opens = 0.0;  // ... and where each string is played (string_band_cost)
-  const std::size_t band = static_cast<std::size_t>(position_band(c));
   for (int k = 0; k < n; ++k) {
     if (v.unison_copies & (1u << k)) continue;  // sounds with the note it copies
-    opens += hand_.string_band_cost[static_cast<std::size_t>(v.string[static_cast<std::size_t>(k)] - 1) * kPositionBands + band];
+    opens += string_band_cost(v.string[static_cast<std::size_t>(k)], c);
     if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open;
     else stopped[static_cast<std::size_t>(ns++)] = k;
   }

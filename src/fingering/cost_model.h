@@ -86,8 +86,13 @@ class CostModel {
   // The same cost's parts: finger_cost = (forward ? alpha : beta) * stretch (lambda * |d|^m).
   double stretch(int finger, int c, int string, int fret) const { return stretch_[index(finger - 1, c, string, fret)]; }
   bool forward(int finger, int c, int string, int fret) const { return forward_[index(finger - 1, c, string, fret)] != 0; }
-  // ... plus finger_offset_cost at this offset (-2..2) of the fret from the finger's rest.
-  int offset(int finger, int c, int string, int fret) const { return offset_[index(finger - 1, c, string, fret)]; }
+  // ... plus finger_offset_cost at this offset of the fret from the finger's rest (c + finger - 1), -2..2.
+  static int offset(int finger, int c, int fret) { return std::clamp(fret - (c + finger - 1), -2, 2); }
+  // Where a note on `string` is played with the hand at c: HandModel::string_band_cost's index, and its price.
+  static std::size_t string_band(int string, int c) {
+    return static_cast<std::size_t>((string - 1) * kPositionBands + position_band(c));
+  }
+  double string_band_cost(int string, int c) const { return hand_.string_band_cost[string_band(string, c)]; }
   double stopped_y_mm(int fret) const { return stopped_y_[static_cast<std::size_t>(fret)]; }
   double hand_y_mm(int c) const { return rest_y_[static_cast<std::size_t>(c)]; }
   double position_cost(int c) const { return position_cost_[static_cast<std::size_t>(c)]; }
@@ -185,7 +190,6 @@ class CostModel {
   std::vector<double> finger_cost_;    // [finger][c][string][fret]
   std::vector<double> stretch_;        // ... lambda * |d|^m
   std::vector<std::uint8_t> forward_;  // ... d_y >= 0
-  std::vector<std::int8_t> offset_;    // ... f - (c + i - 1), clamped to -2..2
   std::vector<double> stopped_y_;      // [fret] y of the press point (mm from the nut)
   std::vector<double> rest_y_;         // [c] y of the index finger's rest point
   std::vector<double> position_cost_;  // [c]

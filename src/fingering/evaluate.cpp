@@ -27,10 +27,18 @@ bool parse_double(const std::string& s, double& out) {
   return end == s.c_str() + s.size() && std::isfinite(out);
 }
 
-// Onsets in the data are whole MIDI ticks of 1/960 s; match to the millisecond.
-std::int64_t onset_key(double onset_s) { return std::llround(onset_s * 1000.0); }
+// One CSV line's comma-separated fields (the data's files quote nothing).
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> cols;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) cols.push_back(line.substr(start, comma - start));
+  cols.push_back(line.substr(start));
+  return cols;
+}
 
 }  // namespace
+
+std::int64_t onset_key(double onset_s) { return std::llround(onset_s * 1000.0); }
 
 std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
@@ -49,14 +57,7 @@ std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path) {
       continue;
     }
     if (line.empty()) continue;
-    std::vector<std::string> cols;
-    std::size_t start = 0;
-    for (;;) {
-      std::size_t comma = line.find(',', start);
-      cols.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
+    const std::vector<std::string> cols = split_commas(line);
     if (cols.size() != 5) throw fail("expected 5 columns");
     TruthNote t;
     if (!parse_double(cols[0], t.onset_s) || t.onset_s < 0) throw fail("bad onset_s");
@@ -71,14 +72,16 @@ std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path) {
   return out;
 }
 
-Split split_of(std::string_view name) {
+std::uint32_t name_hash(std::string_view name) {
   std::uint32_t h = 2166136261u;
   for (char ch : name) {
     h ^= static_cast<unsigned char>(ch);
     h *= 16777619u;
   }
-  return (h & 1u) ? Split::kHeldOut : Split::kTune;
+  return h;
 }
+
+Split split_of(std::string_view name) { return (name_hash(name) & 1u) ? Split::kHeldOut : Split::kTune; }
 
 const char* to_string(Split split) { return split == Split::kTune ? "tune" : "held-out"; }
 
@@ -153,10 +156,7 @@ std::map<std::string, std::string> piece_lengths(const std::filesystem::path& di
   int col = -1;
   while (std::getline(f, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cols;
-    std::size_t start = 0;
-    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) cols.push_back(line.substr(start, comma - start));
-    cols.push_back(line.substr(start));
+    const std::vector<std::string> cols = split_commas(line);
     if (col < 0) {
       col = static_cast<int>(std::find(cols.begin(), cols.end(), "durations") - cols.begin());
       continue;
@@ -196,7 +196,7 @@ Tally EvalResult::truth(Split split) const {
   return t;
 }
 
-EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& options) {
+std::vector<std::string> truth_pieces(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a folder");
   std::vector<std::string> names;
@@ -208,6 +208,12 @@ EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& 
   }
   if (names.empty()) throw InputError(dir.string() + ": no NAME.mid with a NAME.truth.csv beside it");
   std::sort(names.begin(), names.end());
+  return names;
+}
+
+EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& options) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> names = truth_pieces(dir);
   for (const std::string& m : options.methods) (void)plan_by_name(m, Score{}, Fretboard{}, options.handrix);
 
   EvalResult result;

@@ -24,22 +24,16 @@ using detail::CostModel;
 using detail::EventTable;
 using detail::Option;
 
-std::uint32_t fnv1a(std::string_view s) {
-  std::uint32_t h = 2166136261u;
-  for (char ch : s) h = (h ^ static_cast<unsigned char>(ch)) * 16777619u;
-  return h;
-}
-
 // The tab's string, fret and finger per score note (string 0: the tab has no such note).
 struct NoteTruth {
   std::int8_t string = 0, fret = 0, finger = -1;
 };
 std::vector<NoteTruth> truth_per_note(const FitPiece& p) {
   std::map<std::pair<std::int64_t, int>, const TruthNote*> by_key;
-  for (const TruthNote& t : p.truth) by_key.emplace(std::make_pair(std::llround(t.onset_s * 1000.0), t.pitch), &t);
+  for (const TruthNote& t : p.truth) by_key.emplace(std::make_pair(onset_key(t.onset_s), t.pitch), &t);
   std::vector<NoteTruth> out(p.score.notes.size());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    auto it = by_key.find({std::llround(p.score.notes[i].onset_s * 1000.0), p.score.notes[i].pitch});
+    auto it = by_key.find({onset_key(p.score.notes[i].onset_s), p.score.notes[i].pitch});
     if (it == by_key.end()) continue;
     out[i] = {static_cast<std::int8_t>(it->second->string), static_cast<std::int8_t>(it->second->fret),
               static_cast<std::int8_t>(it->second->finger)};
@@ -112,6 +106,13 @@ Example example(const FitPiece& p, const std::vector<NoteTruth>& truth, const Ha
   return ex;
 }
 
+// Adds r to the row of its kind of lengths.
+void pool(std::map<std::string, FitRow>& rows, const FitRow& r) {
+  FitRow& into = rows[r.lengths];
+  into.lengths = r.lengths;
+  into += r;
+}
+
 Tally score_with(const FitPiece& p, std::string_view method, const HandrixOptions& o, const Fretboard& board) {
   return score_plan(p.score, plan_by_name(method, p.score, board, o), p.truth);
 }
@@ -123,14 +124,8 @@ std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir) {
   std::vector<FitPiece> out;
   const Fretboard board;
   auto load = [&](const fs::path& folder, const std::string& fixed_lengths) {
-    if (!fs::is_directory(folder)) return;
     const auto lengths = piece_lengths(folder);
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().extension() == ".mid" && fs::exists(folder / (entry.path().stem().string() + ".truth.csv")))
-        names.push_back(entry.path().stem().string());
-    std::sort(names.begin(), names.end());
-    for (const std::string& name : names) {
+    for (const std::string& name : truth_pieces(folder)) {
       FitPiece p;
       p.name = name;
       auto it = lengths.find(name);
@@ -142,13 +137,22 @@ std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir) {
     }
   };
   load(dir, "");
-  if (out.empty()) throw InputError(dir.string() + ": no NAME.mid with a NAME.truth.csv beside it");
-  // DIR's gap-length pieces are DIR/gap's own files: kept once.
-  if (fs::is_directory(dir / "gap"))
+  if (fs::is_directory(dir / "gap")) {
+    // DIR's gap-length pieces are DIR/gap's own files: kept once.
     out.erase(std::remove_if(out.begin(), out.end(), [](const FitPiece& p) { return p.lengths == "gap"; }), out.end());
-  load(dir / "gap", "gap");
-  load(dir / "legato", "legato");
+    load(dir / "gap", "gap");
+  }
+  if (fs::is_directory(dir / "legato")) load(dir / "legato", "legato");
   return out;
+}
+
+FitRow& FitRow::operator+=(const FitRow& o) {
+  lowest += o.lowest;
+  window_start += o.window_start;
+  global_start += o.global_start;
+  window_fit += o.window_fit;
+  global_fit += o.global_fit;
+  return *this;
 }
 
 HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& fo) {
@@ -180,7 +184,7 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return fnv1a(train[a]->name + train[a]->lengths + std::to_string(epoch)) < fnv1a(train[b]->name + train[b]->lengths + std::to_string(epoch));
+      return name_hash(train[a]->name + train[a]->lengths + std::to_string(epoch)) < name_hash(train[b]->name + train[b]->lengths + std::to_string(epoch));
     });
     for (std::size_t i : order) {
       const Example ex = example(*train[i], truths[i], o, board, fo);
@@ -209,17 +213,17 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
   // One fold: fitted on the others, scored on its own pieces. Folds share nothing: run side by side.
   auto run_fold = [&](int fold) {
     std::vector<const FitPiece*> train, test;
-    for (const FitPiece& p : pieces) (static_cast<int>(fnv1a(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
+    for (const FitPiece& p : pieces) (static_cast<int>(name_hash(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
     const HandrixOptions fitted = fit_weights(train, start, fo);
     std::map<std::string, FitRow> rows;
     for (const FitPiece* p : test) {
-      FitRow& r = rows[p->lengths];
-      r.lengths = p->lengths;
-      r.lowest += score_plan(p->score, plan_lowest_fret(p->score, board), p->truth);
-      r.window_start += score_with(*p, "window", start, board);
-      r.global_start += score_with(*p, "global", start, board);
-      r.window_fit += score_with(*p, "window", fitted, board);
-      r.global_fit += score_with(*p, "global", fitted, board);
+      FitRow r{p->lengths,
+               score_plan(p->score, plan_lowest_fret(p->score, board), p->truth),
+               score_with(*p, "window", start, board),
+               score_with(*p, "global", start, board),
+               score_with(*p, "window", fitted, board),
+               score_with(*p, "global", fitted, board)};
+      pool(rows, r);
     }
     return rows;
   };
@@ -229,19 +233,11 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     std::vector<std::future<std::map<std::string, FitRow>>> running;
     for (int fold = first; fold < std::min(fo.folds, first + jobs); ++fold) running.push_back(std::async(std::launch::async, run_fold, fold));
     for (auto& f : running)
-      for (auto& [kind, r] : f.get()) {
-        FitRow& into = rows[kind];
-        into.lengths = kind;
-        into.lowest += r.lowest;
-        into.window_start += r.window_start;
-        into.global_start += r.global_start;
-        into.window_fit += r.window_fit;
-        into.global_fit += r.global_fit;
-      }
+      for (const auto& [kind, r] : f.get()) pool(rows, r);
   }
   FitReport report;
   for (const char* kind : {"real", "gap", "legato"})
-    if (rows.count(kind)) report.rows.push_back(rows[kind]);
+    if (auto it = rows.find(kind); it != rows.end()) report.rows.push_back(it->second);
   std::vector<const FitPiece*> all;
   for (const FitPiece& p : pieces) all.push_back(&p);
   report.fitted = fit_weights(all, start, fo);

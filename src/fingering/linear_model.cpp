@@ -39,7 +39,7 @@ enum : int {
 void add_finger(const CostModel& m, int finger, int c, int s, int f, double* phi) {
   phi[(m.forward(finger, c, s, f) ? kAlpha : kBeta) + finger - 1] += m.stretch(finger, c, s, f);
   phi[kUse + finger - 1] += 1.0;
-  phi[kOffset + (finger - 1) * 5 + m.offset(finger, c, s, f) + 2] += 1.0;
+  phi[kOffset + (finger - 1) * 5 + CostModel::offset(finger, c, f) + 2] += 1.0;
   phi[kPress] += 1.0;
 }
 
@@ -137,7 +137,7 @@ void add_option_features(const CostModel& m, const Option& o, double* phi) {
     if (v.unison_copies & (1u << k)) continue;
     const int s = v.string[ks], f = v.fret[ks], finger = o.fing.finger[ks];
     phi[kString + s - 1] += 1.0;
-    phi[kStringBand + (s - 1) * kPositionBands + position_band(c)] += 1.0;
+    phi[kStringBand + CostModel::string_band(s, c)] += 1.0;
     if (f == 0) {
       phi[kOpen] += 1.0;
       if (c >= 5) phi[kOpenInPosition] += 1.0;

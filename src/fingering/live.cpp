@@ -89,8 +89,7 @@ struct LiveFingerer::Impl {
       for (int c = lo; c <= hi; ++c) {
         double shift = in_chord ? 0.0 : model.shift_cost(hand.c, c);
         if (!in_chord && hand.c > 0 && hand.c != c && t - event_onset_s < hm.quick_shift_gap_s) shift += hm.quick_shift_cost;
-        double cost = base + shift + (in_chord ? 0.0 : model.position_cost(c)) +
-                      hm.string_band_cost[static_cast<std::size_t>(s - 1) * kPositionBands + static_cast<std::size_t>(position_band(c))];
+        double cost = base + shift + (in_chord ? 0.0 : model.position_cost(c)) + model.string_band_cost(s, c);
         int finger = 0;
         bool barre = false;
         if (f == 0) {
@@ -208,8 +207,7 @@ struct LiveFingerer::Impl {
         for (int k = 0; k < v.n; ++k) {
           const int s = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
           if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
-          bound += options.hand.string_band_cost[static_cast<std::size_t>(s - 1) * kPositionBands +
-                                                 static_cast<std::size_t>(position_band(c))];
+          bound += model.string_band_cost(s, c);
           if (f == 0) {
             bound += model.open_cost(c);
             continue;

@@ -2,6 +2,7 @@
 // with NAME.truth.csv, header onset_s,pitch,string,fret,finger). Plain functions; main thread or any.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -22,11 +23,17 @@ struct TruthNote {
   int finger = -1;   // 0..4, -1 where the tab gives none
 };
 
+// A truth note matches a score note of its pitch at this key: onsets in the data are whole MIDI
+// ticks of 1/960 s, matched to the millisecond.
+std::int64_t onset_key(double onset_s);
+
 // Reads a truth CSV. Throws InputError naming the file and line on anything malformed.
 std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path);
 
-// The documented, deterministic split of a data folder: FNV-1a (32 bit) of NAME (the file name
-// without extension, as bytes); an even hash puts the piece in the TUNE part, odd in HELD-OUT.
+// The documented, deterministic split of a data folder: name_hash (FNV-1a, 32 bit) of NAME (the
+// file name without extension, as bytes); an even hash puts the piece in the TUNE part, odd in
+// HELD-OUT. The fit's folds (fit.h) are name_hash % K.
+std::uint32_t name_hash(std::string_view name);
 enum class Split { kTune, kHeldOut };
 Split split_of(std::string_view name);
 const char* to_string(Split split);
@@ -96,8 +103,11 @@ struct EvalResult {
   Tally truth(Split split) const;
 };
 
-// Every NAME.mid with a NAME.truth.csv beside it, in name order. Throws InputError if `dir` is not
-// a folder or holds no such pair.
+// The NAMEs of every NAME.mid with a NAME.truth.csv beside it, in name order. Throws InputError if
+// `dir` is not a folder or holds no such pair.
+std::vector<std::string> truth_pieces(const std::filesystem::path& dir);
+
+// Every piece of truth_pieces(dir), scored.
 EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& options);
 
 }  // namespace gtr::fingering

@@ -55,9 +55,10 @@ Skill parse_skill(std::string_view text);  // "novice" | "intermediate" | "exper
 const char* to_string(Skill skill);
 
 struct HandModel {
-  // Index (0) .. little (3). Defaults meet alpha1 < beta1, alpha2 < beta2, alpha3 > beta3,
-  // alpha4 > beta4: index and middle reach forward more easily, ring and little backward.
-  // The weights fitted to human tabs (gtr/fingering/fit.h) are the defaults: fitted_model.h.
+  // Index (0) .. little (3). The weights fitted to human tabs (gtr/fingering/fit.h) are the
+  // defaults: fitted_model.h. The hand-set ones (set_hand_set_weights) meet alpha1 < beta1,
+  // alpha2 < beta2, alpha3 > beta3, alpha4 > beta4 (index and middle reach forward more easily, ring
+  // and little backward); the tabs' players reach forward with the index more than that.
   std::array<FingerParams, 4> finger{{{fitted::finger1_alpha, fitted::finger1_beta, 1.00, 2.0, fitted::finger1_use},
                                       {fitted::finger2_alpha, fitted::finger2_beta, 1.05, 2.0, fitted::finger2_use},
                                       {fitted::finger3_alpha, fitted::finger3_beta, 1.10, 2.0, fitted::finger3_use},
