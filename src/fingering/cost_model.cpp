@@ -48,7 +48,25 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   for (int s = 1; s <= kStrings; ++s)
     for (int f = 0; f <= std::min(max_fret_, 31); ++f)
       press_x_[static_cast<std::size_t>(spot_code(s, f))] = board_.string_x_mm(s, stopped_y_[static_cast<std::size_t>(f)]);
+  // The searches ask for the same few hundred spots' travel times millions of times.
+  finger_travel_s_.assign(kSpotCodes * kSpotCodes, 0.0);
+  for (int s = 1; s <= kStrings; ++s)
+    for (int f = 0; f <= std::min(max_fret_, 31); ++f)
+      for (int s2 = 1; s2 <= kStrings; ++s2)
+        for (int f2 = 0; f2 <= std::min(max_fret_, 31); ++f2) {
+          const auto from = static_cast<std::size_t>(spot_code(s, f)), to = static_cast<std::size_t>(spot_code(s2, f2));
+          const double dx = press_x_[from] - press_x_[to];
+          const double dy = stopped_y_[static_cast<std::size_t>(f)] - stopped_y_[static_cast<std::size_t>(f2)];
+          finger_travel_s_[from * kSpotCodes + to] =
+              std::clamp(1.875 * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s, finger_travel_max_s_);
+        }
   const auto row = static_cast<std::size_t>(positions_ + 1);
+  shift_cost_.assign(row * row, 0.0);
+  for (int a = 1; a <= positions_; ++a)
+    for (int b = 1; b <= positions_; ++b) {
+      const double cm = std::abs(rest_y_[static_cast<std::size_t>(b)] - rest_y_[static_cast<std::size_t>(a)]) / 10.0;
+      shift_cost_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] = hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
+    }
   shift_time_s_.assign(row * row, 0.0);
   for (int a = 1; a <= positions_; ++a)
     for (int b = 1; b <= positions_; ++b) {
@@ -351,7 +369,7 @@ void price_avoided(EventTable& t, const Score& score, double cost, const std::ve
 }  // namespace
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid, bool window_chains) {
+                             const std::vector<AvoidedFingering>& avoid) {
   EventTable t;
   t.events = group_events(score, chord_tolerance_s);
   const std::size_t E = t.events.size();
@@ -428,30 +446,6 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
-  if (!window_chains) return t;
-  // The held-position chains, one per c.
-  t.held_at.assign(E * static_cast<std::size_t>(C + 1), std::numeric_limits<double>::infinity());
-  // Event-major, so that each event's options are read once while they are in cache.
-  std::vector<HandState> held(static_cast<std::size_t>(C + 1));
-  for (int c = 1; c <= C; ++c) held[static_cast<std::size_t>(c)].c = c;
-  for (std::size_t e = 0; e < E; ++e) {
-    for (int c = 1; c <= C; ++c) {
-      HandState& h = held[static_cast<std::size_t>(c)];
-      const unsigned ringing = ringing_mask(h, t.onset_s[e]);
-      const Option* best = nullptr;
-      double best_cost = std::numeric_limits<double>::infinity();
-      const std::vector<Option>& opts = t.options(e);
-      const std::uint32_t end = t.c_begin(e, c + 1);
-      for (std::uint32_t j = t.c_begin(e, c); j < end; ++j) {
-        const Option& o = opts[j];
-        const double v = o.cost + context_cost(model, h, ringing, o, t.onset_s[e]);
-        if (v < best_cost) best_cost = v, best = &o;
-      }
-      if (!best) continue;
-      t.held_at[e * static_cast<std::size_t>(C + 1) + static_cast<std::size_t>(c)] = best_cost;
-      advance(h, *best, score, t.events[e]);
-    }
-  }
   return t;
 }
 

@@ -99,8 +99,24 @@ class CostModel {
   // f_wrist: moving the hand from `from` to `to` (0 = not yet placed: free).
   double shift_cost(int from, int to) const {
     if (from <= 0 || from == to) return 0.0;
-    const double cm = std::abs(rest_y_[static_cast<std::size_t>(to)] - rest_y_[static_cast<std::size_t>(from)]) / 10.0;
-    return hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
+    return shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) + static_cast<std::size_t>(to)];
+  }
+
+  // Every transition_cost is >= 0 (true of the fitted and the hand-set weights; a --param may
+  // break it): a search may then stop reading predecessors once their cost alone is too high.
+  bool transitions_non_negative() const {
+    const HandModel& h = hand_;
+    return h.shift_cost_fixed >= 0 && h.shift_cost_per_cm >= 0 && h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 &&
+           h.too_fast_cost >= 0 && h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
+           h.finger_slide_cost >= 0 && h.finger_cross_cost >= 0;
+  }
+  // A finger that was down at spot `from` (-1: none) pressing `to` instead.
+  double finger_move_cost(std::int16_t from, std::int16_t to) const {
+    if (from < 0 || from == to) return 0.0;
+    double cost = hand_.finger_move_cost;
+    if ((from >> 5) == (to >> 5)) cost += hand_.finger_slide_cost;
+    if ((from & 31) == (to & 31)) cost += hand_.finger_cross_cost;
+    return cost;
   }
 
   // The fastest shift of the hand from position `from` to `to` (s), as the motion makes it.
@@ -135,10 +151,7 @@ class CostModel {
   double finger_lacking_s(std::int16_t from, std::int16_t to, double gap) const {
     if (from < 0 || from == to) return 0.0;
     if (gap >= hand_.finger_reuse_s + finger_travel_max_s_) return 0.0;
-    const double dx = press_x_[static_cast<std::size_t>(from)] - press_x_[static_cast<std::size_t>(to)];
-    const double dy = stopped_y_[static_cast<std::size_t>(from & 31)] - stopped_y_[static_cast<std::size_t>(to & 31)];
-    const double travel = std::clamp(1.875 * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s, finger_travel_max_s_);
-    return hand_.finger_reuse_s + travel - gap;
+    return hand_.finger_reuse_s + finger_travel_s_[static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to)] - gap;
   }
 
   // The learned phrase terms between events: a shift from `from_c` into option `o` sooner than
@@ -195,6 +208,9 @@ class CostModel {
   std::vector<double> position_cost_;  // [c]
   std::vector<double> shift_time_s_;   // [from * (C + 1) + to]
   std::vector<double> press_x_;        // [spot_code] x of the press point (mm)
+  static constexpr std::size_t kSpotCodes = (kStrings << 5) + 32;
+  std::vector<double> finger_travel_s_;
+  std::vector<double> shift_cost_;  // [from * (positions + 1) + to]  // [from * kSpotCodes + to] a fingertip's travel between spots (s)
   static constexpr double finger_travel_max_s_ = 0.30;
 };
 
@@ -229,21 +245,13 @@ struct EventTable {
       if (notes & (1u << k)) rings |= 1u << (o.v.string[static_cast<std::size_t>(k)] - 1);
     return rings;
   }
-  // [event][c] what the event costs if the hand has stayed at c since the start: each event
-  // played by its best option at c given the strings still ringing and fingers still down from
-  // the events before it, also at c. The window mode's look-ahead cost (a shape held at c).
-  std::vector<double> held_at;  // [event * (C + 1) + c], infinity where c cannot play the event
-  int positions = 0;            // C
-  double held(std::size_t e, int c) const {
-    return held_at[e * static_cast<std::size_t>(positions + 1) + static_cast<std::size_t>(c)];
-  }
+  int positions = 0;  // C
 };
 
 // `avoid`: rehearsal feedback; an event with an avoided note gets its own copy of the options, the
 // avoided ones priced HandModel::avoid_cost more.
-// `window_chains`: also EventTable::held_at (the window mode's look-ahead; the others skip it).
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid = {}, bool window_chains = true);
+                             const std::vector<AvoidedFingering>& avoid = {});
 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;
@@ -269,7 +277,7 @@ inline double context_cost(const CostModel& model, const HandState& h, unsigned 
   for (int i = 0; i < kFingers; ++i) {
     const auto is = static_cast<std::size_t>(i);
     if (o.spot[is] < 0) continue;
-    if (h.spot[is] >= 0 && h.spot[is] != o.spot[is]) cost += hand.finger_move_cost;
+    cost += model.finger_move_cost(h.spot[is], o.spot[is]);
     cost += model.finger_too_fast(h, i, o.spot[is], onset_s);
   }
   return cost;
@@ -318,7 +326,7 @@ inline double transition_cost(const CostModel& model, const Option& a, unsigned 
   cost += hm.cut_sustain_cost * strings_in(a_rings & b.v.string_mask);
   for (std::size_t i = 0; i < kFingers; ++i)
     if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i])
-      cost += hm.finger_move_cost + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+      cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
   return cost;
 }
 

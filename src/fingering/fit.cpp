@@ -75,7 +75,7 @@ struct Example {
 Example example(const FitPiece& p, const std::vector<NoteTruth>& truth, const HandrixOptions& o, const Fretboard& board,
                 const FitOptions& fo) {
   const CostModel model(board, o.hand);
-  const EventTable table = detail::build_event_table(p.score, model, o.chord_tolerance_s, {}, false);
+  const EventTable table = detail::build_event_table(p.score, model, o.chord_tolerance_s, {});
   const std::size_t E = table.events.size();
   // Events where some option plays the tab's notes where the tab does (else the tab's path is free there).
   std::vector<char> constrained(E, 0);

@@ -88,8 +88,6 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
                           {"finger_travel_min_s", &h.finger_travel_min_s},
                           {"index_reach_back_frets", &h.index_reach_back_frets},
                           {"finger_curl_frets", &h.finger_curl_frets},
-                          {"window_decay", &h.window_decay},
-                          {"window_escape_cost", &h.window_escape_cost},
                           {"avoid_cost", &h.avoid_cost},
                           {"quick_shift_gap_s", &h.quick_shift_gap_s},
                           {"chord_tolerance_s", &o.chord_tolerance_s}};
@@ -100,6 +98,10 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
     }
   if (name == "lookahead") {
     o.lookahead = static_cast<int>(value);
+    return;
+  }
+  if (name == "window_beam") {
+    o.window_beam = static_cast<int>(value);
     return;
   }
   // finger1.alpha .. finger4.m
@@ -116,101 +118,20 @@ namespace {
 
 void check(const HandrixOptions& o) {
   if (o.lookahead < 1 || o.lookahead > 256) throw InputError("--lookahead: must be between 1 and 256");
+  if (o.window_beam < 1) throw InputError("window_beam: must be at least 1");
 }
 
 }  // namespace
 
-Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options) {
-  check(options);
-  const CostModel model(board, options.hand);
-  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
-  Plan plan;
-  plan.method = "window";
-  plan.notes.resize(score.notes.size());
-  const std::size_t E = table.events.size();
-  const int C = model.positions();
-  const auto W = static_cast<std::size_t>(options.lookahead);
-  // A position that cannot play a look-ahead event counts this much for it (rather than L, so the
-  // sums stay comparable when every position fails one event).
-  const double unplayable = 1e3;
-  // Per look-ahead event t and position c: what t costs when c plays it badly and the hand goes
-  // to t's best position c*(t) instead: t's best cost, the escape cost, and the shift c -> c*(t) if
-  // it cannot be made in the time since the event before t (the cut session's time model, priced
-  // as in context_cost; the wrist's turn is left out, the blend being unknown ahead).
-  const auto row = static_cast<std::size_t>(C + 1);
-  std::vector<double> escape(E * row, unplayable);
-  for (std::size_t t = 0; t < E; ++t) {
-    double m = std::numeric_limits<double>::infinity();
-    int at = 0;
-    for (int c = 1; c <= C; ++c)
-      if (table.held(t, c) < m) m = table.held(t, c), at = c;
-    const double gap = t > 0 ? table.onset_s[t] - table.onset_s[t - 1] : 1e9;
-    for (int c = 1; c <= C; ++c)
-      escape[t * row + static_cast<std::size_t>(c)] =
-          std::min(unplayable, m + options.hand.window_escape_cost + model.too_fast(c, 0.5f, at, 0.5f, gap));
-  }
-  std::vector<double> weight(W, 1.0);
-  for (std::size_t k = 1; k < W; ++k) weight[k] = weight[k - 1] * options.hand.window_decay;
-  // Without decay the look-ahead sum is a difference of prefix sums over events, per position:
-  // prefix[t * (C + 1) + c] = sum over t' < t of min(held(t', c), escape(t', c)).
-  const bool flat = options.hand.window_decay == 1.0;
-  std::vector<double> prefix;
-  if (flat) {
-    prefix.assign((E + 1) * row, 0.0);
-    for (std::size_t t = 0; t < E; ++t)
-      for (std::size_t c = 1; c < row; ++c)
-        prefix[(t + 1) * row + c] = prefix[t * row + c] + std::min(table.held(t, static_cast<int>(c)), escape[t * row + c]);
-  }
-  HandState hand;
-  std::vector<double> chi(static_cast<std::size_t>(C + 1));
-  std::vector<int> pick(static_cast<std::size_t>(C + 1));
-  for (std::size_t T = 0; T < E; ++T) {
-    // Event T itself, with its context (shift from the hand now, fingers moving, cut sustains).
-    std::fill(chi.begin(), chi.end(), std::numeric_limits<double>::infinity());
-    std::fill(pick.begin(), pick.end(), -1);
-    const auto& opts = table.options(T);
-    const unsigned ringing = detail::ringing_mask(hand, table.onset_s[T]);
-    for (std::size_t j = 0; j < opts.size(); ++j) {
-      const Option& o = opts[j];
-      const double cost = o.cost + detail::context_cost(model, hand, ringing, o, table.onset_s[T]);
-      const auto c = static_cast<std::size_t>(o.c);
-      if (cost < chi[c]) chi[c] = cost, pick[c] = static_cast<int>(j);
-    }
-    // chi(c) = f_wrist(c) + sum over the window of resolveFingers(c, t).
-    int best_c = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int c = 1; c <= C; ++c) {
-      const auto cs = static_cast<std::size_t>(c);
-      if (pick[cs] < 0) continue;
-      double sum = chi[cs];
-      const std::size_t end = std::min(E, T + W);
-      if (flat) {
-        if (T + 1 < end) sum += prefix[end * static_cast<std::size_t>(C + 1) + cs] - prefix[(T + 1) * static_cast<std::size_t>(C + 1) + cs];
-      } else {
-        for (std::size_t t = T + 1; t < end; ++t) sum += weight[t - T] * std::min(table.held(t, c), escape[t * row + cs]);
-      }
-      if (sum < best) best = sum, best_c = c;
-    }
-    const Option& o = opts[static_cast<std::size_t>(pick[static_cast<std::size_t>(best_c)])];
-    detail::commit(plan, table, T, o, chi[static_cast<std::size_t>(best_c)] - o.cost);
-    detail::warn_if_impossible(plan, score, table, T, o, options.hand);
-    detail::advance(hand, o, score, table.events[T]);
-  }
-  assign_right_hand(score, plan, options.chord_tolerance_s);
-  return plan;
-}
+namespace {
 
-Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
-  check(options);
-  const CostModel model(board, options.hand);
-  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid, false);
+// The plan that plays option path[e] at every event e of the table.
+Plan plan_of_path(const char* method, const Score& score, const EventTable& table, const CostModel& model, const std::vector<int>& path,
+                  const HandrixOptions& options) {
   Plan plan;
-  plan.method = "global";
+  plan.method = method;
   plan.notes.resize(score.notes.size());
-  const std::size_t E = table.events.size();
-  if (E == 0) return plan;
-  const std::vector<int> path = detail::cheapest_path(table, model, [](std::size_t, std::size_t) { return 0.0; });
-  for (std::size_t e = 0; e < E; ++e) {
+  for (std::size_t e = 0; e < path.size(); ++e) {
     const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
     const Option* a = e > 0 ? &table.options(e - 1)[static_cast<std::size_t>(path[e - 1])] : nullptr;
     const double trans = a ? detail::transition_cost(model, *a, table.rings_mask(e - 1, *a), o, table.onset_s[e] - table.onset_s[e - 1]) : 0.0;
@@ -219,6 +140,25 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   }
   assign_right_hand(score, plan, options.chord_tolerance_s);
   return plan;
+}
+
+}  // namespace
+
+Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options) {
+  check(options);
+  const CostModel model(board, options.hand);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
+  const std::vector<int> path = detail::fixed_lag_path(table, model, static_cast<std::size_t>(options.lookahead),
+                                                       static_cast<std::size_t>(options.window_beam));
+  return plan_of_path("window", score, table, model, path, options);
+}
+
+Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
+  check(options);
+  const CostModel model(board, options.hand);
+  const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
+  const std::vector<int> path = detail::cheapest_path(table, model, [](std::size_t, std::size_t) { return 0.0; });
+  return plan_of_path("global", score, table, model, path, options);
 }
 
 }  // namespace gtr::fingering

@@ -33,6 +33,8 @@ enum : int {
   kTooFastPerS,
   kCutSustain,
   kFingerMove,
+  kFingerSlide,
+  kFingerCross,
   kCount
 };
 
@@ -102,6 +104,8 @@ std::vector<Weight> model_weights(HandModel& h) {
   w[kTooFastPerS] = weight("too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false);
   w[kCutSustain] = weight("cut_sustain_cost", &h.cut_sustain_cost);
   w[kFingerMove] = weight("finger_move_cost", &h.finger_move_cost);
+  w[kFingerSlide] = weight("finger_slide_cost", &h.finger_slide_cost);
+  w[kFingerCross] = weight("finger_cross_cost", &h.finger_cross_cost);
   return w;
 }
 
@@ -169,6 +173,8 @@ void add_transition_features(const CostModel& m, const Option& a, unsigned a_rin
   for (std::size_t i = 0; i < kFingers; ++i)
     if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i]) {
       phi[kFingerMove] += 1.0;
+      if ((a.spot[i] >> 5) == (b.spot[i] >> 5)) phi[kFingerSlide] += 1.0;
+      if ((a.spot[i] & 31) == (b.spot[i] & 31)) phi[kFingerCross] += 1.0;
       add_lacking(m.finger_lacking_s(a.spot[i], b.spot[i], gap_s), phi);
     }
 }

@@ -100,7 +100,7 @@ struct LiveFingerer::Impl {
             if (in_chord && (event_fingers & (1u << i))) continue;
             double g = model.finger_cost(i, c, s, f) + hm.press_cost + hm.finger[static_cast<std::size_t>(i - 1)].use;
             const auto spot = hand.spot[static_cast<std::size_t>(i - 1)];
-            if (spot >= 0 && spot != detail::spot_code(s, f)) g += hm.finger_move_cost;
+            g += model.finger_move_cost(spot, detail::spot_code(s, f));
             if (g < fc) fc = g, finger = i;
           }
           // The index already down at this fret in this chord can lie flat: a barre.

@@ -1,14 +1,71 @@
-// Private: the global mode's dynamic programme over an event table, with a per-option price
-// adjustment (the fit's loss-augmented and truth-constrained searches use the same search).
+// Private: the searches over an event table: the global mode's dynamic programme (with a per-option
+// price adjustment, for the fit's loss-augmented and truth-constrained searches) and the window
+// mode's fixed-lag version of it.
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "cost_model.h"
 
 namespace gtr::fingering::detail {
+
+// One step of the forward pass: acc_cur[j] = the cheapest cost of reaching option j of event e
+// (from[j]: its predecessor) from the costs acc_prev of event e - 1's options, plus the option's
+// own cost and extra(j) (an adjustment; infinity = forbidden). With non-negative transitions a
+// step costs at least the hand's shift, so the predecessors are read cheapest first, the reading
+// stops once one alone costs more than the best so far, and one whose shift alone takes it past
+// the best is passed over: the same result (ties to the lowest index) as reading them all.
+class ForwardStep {
+ public:
+  // `beam`: read at most this many predecessors, the cheapest (an approximation unless unbounded).
+  explicit ForwardStep(std::size_t beam = std::numeric_limits<std::size_t>::max()) : beam_(beam) {}
+  template <class Extra>
+  void operator()(const EventTable& table, const CostModel& model, std::size_t e, const std::vector<double>& acc_prev,
+                  Extra&& extra, std::vector<double>& acc_cur, std::vector<int>& from) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const auto& prev = table.options(e - 1);
+    const auto& cur = table.options(e);
+    rings_.resize(prev.size());
+    order_.clear();
+    for (std::size_t i = 0; i < prev.size(); ++i) {
+      rings_[i] = table.rings_mask(e - 1, prev[i]);
+      if (acc_prev[i] < inf) order_.push_back(static_cast<std::uint32_t>(i));
+    }
+    const bool prune = model.transitions_non_negative();
+    auto cheaper = [&](std::uint32_t x, std::uint32_t y) { return acc_prev[x] < acc_prev[y] || (acc_prev[x] == acc_prev[y] && x < y); };
+    if (beam_ < order_.size()) {
+      std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(beam_), order_.end(), cheaper);
+      order_.resize(beam_);
+    } else if (prune) {
+      std::sort(order_.begin(), order_.end(), cheaper);
+    }
+    acc_cur.assign(cur.size(), inf);
+    from.assign(cur.size(), -1);
+    const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
+    for (std::size_t j = 0; j < cur.size(); ++j) {
+      const double x = extra(j);
+      if (x == inf) continue;
+      double best = inf;
+      int arg = -1;
+      for (const std::uint32_t i : order_) {
+        if (prune && acc_prev[i] > best) break;
+        if (prune && acc_prev[i] + model.shift_cost(prev[i].c, cur[j].c) > best) continue;
+        const double v = acc_prev[i] + transition_cost(model, prev[i], rings_[i], cur[j], gap_s);
+        if (v < best || (v == best && static_cast<int>(i) < arg)) best = v, arg = static_cast<int>(i);
+      }
+      acc_cur[j] = best + cur[j].cost + x;
+      from[j] = arg;
+    }
+  }
+
+ private:
+  std::size_t beam_;
+  std::vector<unsigned> rings_;
+  std::vector<std::uint32_t> order_;
+};
 
 // The option index per event of the cheapest path: sum of Option::cost + adjust(e, j) and of
 // transition_cost between consecutive events. `adjust(e, j)` prices option j of event e extra
@@ -18,40 +75,85 @@ std::vector<int> cheapest_path(const EventTable& table, const CostModel& model, 
   const std::size_t E = table.events.size();
   std::vector<int> path(E, -1);
   if (E == 0) return path;
-  constexpr double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> acc(E);
   std::vector<std::vector<int>> from(E);
   acc[0].resize(table.options(0).size());
   from[0].assign(table.options(0).size(), -1);
   for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost + adjust(std::size_t{0}, j);
-  std::vector<unsigned> prev_rings;
-  for (std::size_t e = 1; e < E; ++e) {
-    const auto& prev = table.options(e - 1);
-    const auto& cur = table.options(e);
-    prev_rings.resize(prev.size());
-    for (std::size_t i = 0; i < prev.size(); ++i) prev_rings[i] = table.rings_mask(e - 1, prev[i]);
-    acc[e].assign(cur.size(), inf);
-    from[e].assign(cur.size(), -1);
-    const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
-    for (std::size_t j = 0; j < cur.size(); ++j) {
-      const double extra = adjust(e, j);
-      if (extra == inf) continue;
-      double best = inf;
-      int arg = -1;
-      for (std::size_t i = 0; i < prev.size(); ++i) {
-        if (acc[e - 1][i] == inf) continue;
-        const double v = acc[e - 1][i] + transition_cost(model, prev[i], prev_rings[i], cur[j], gap_s);
-        if (v < best) best = v, arg = static_cast<int>(i);
-      }
-      acc[e][j] = best + cur[j].cost + extra;
-      from[e][j] = arg;
-    }
-  }
+  ForwardStep step;
+  for (std::size_t e = 1; e < E; ++e)
+    step(table, model, e, acc[e - 1], [&](std::size_t j) { return adjust(e, j); }, acc[e], from[e]);
   int j = static_cast<int>(std::min_element(acc[E - 1].begin(), acc[E - 1].end()) - acc[E - 1].begin());
   for (std::size_t e = E; e-- > 0;) {
     path[e] = j;
     j = from[e][static_cast<std::size_t>(j)];
   }
+  return path;
+}
+
+// The option index per event chosen with `lag` events of look-ahead (lag >= 1), as a player reading
+// ahead would: the forward costs of cheapest_path run to event T + lag, and T takes the option on the
+// cheapest path to there that continues the choice already made at T - 1 (so the plan is a path
+// whose every step was priced). Forward rows are kept for the last lag + 2 events only: memory
+// stays flat in the piece's length. `beam`: ForwardStep's.
+inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel& model, std::size_t lag, std::size_t beam) {
+  const std::size_t E = table.events.size();
+  std::vector<int> path(E, -1);
+  if (E == 0) return path;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const std::size_t R = lag + 2;
+  std::vector<std::vector<double>> acc(R);
+  std::vector<std::vector<int>> from(R);
+  auto trace = [&](std::size_t k, std::size_t T, std::size_t end) {
+    int a = static_cast<int>(k);
+    for (std::size_t e = end; e > T && a >= 0; --e) a = from[e % R][static_cast<std::size_t>(a)];
+    return a;
+  };
+  // Commits event T with the forward costs known up to `end`: the option at T of the cheapest path
+  // to `end`, when that path passes through path[T - 1] (the common case). Else the option at T
+  // that is cheapest after path[T - 1]: the step from it, plus the cheapest kept path from the
+  // option on to `end`.
+  std::vector<double> ahead;
+  auto commit = [&](std::size_t T, std::size_t end) {
+    const auto& last = acc[end % R];
+    const auto best = static_cast<std::size_t>(std::min_element(last.begin(), last.end()) - last.begin());
+    const int a = trace(best, T, end);
+    if (T == 0 || (a >= 0 && from[T % R][static_cast<std::size_t>(a)] == path[T - 1])) {
+      path[T] = a >= 0 ? a : static_cast<int>(best);
+      return;
+    }
+    const auto& at = acc[T % R];
+    const auto& opts = table.options(T);
+    ahead.assign(opts.size(), inf);
+    for (std::size_t k = 0; k < last.size(); ++k) {
+      const int t = last[k] == inf ? -1 : trace(k, T, end);
+      if (t >= 0) ahead[static_cast<std::size_t>(t)] = std::min(ahead[static_cast<std::size_t>(t)], last[k] - at[static_cast<std::size_t>(t)]);
+    }
+    const Option& p = table.options(T - 1)[static_cast<std::size_t>(path[T - 1])];
+    const unsigned rings = table.rings_mask(T - 1, p);
+    const double gap_s = table.onset_s[T] - table.onset_s[T - 1];
+    double cheapest = inf;
+    int pick = 0;
+    for (std::size_t j = 0; j < opts.size(); ++j) {
+      if (ahead[j] == inf) continue;
+      const double v = transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + ahead[j];
+      if (v < cheapest) cheapest = v, pick = static_cast<int>(j);
+    }
+    path[T] = pick;
+  };
+  ForwardStep step(beam);
+  for (std::size_t e = 0; e < E; ++e) {
+    const auto& cur = table.options(e);
+    if (e == 0) {
+      acc[0].resize(cur.size());
+      from[0].assign(cur.size(), -1);
+      for (std::size_t j = 0; j < cur.size(); ++j) acc[0][j] = cur[j].cost;
+    } else {
+      step(table, model, e, acc[(e - 1) % R], [](std::size_t) { return 0.0; }, acc[e % R], from[e % R]);
+    }
+    if (e >= lag) commit(e - lag, e);
+  }
+  for (std::size_t T = E > lag ? E - lag : 0; T < E; ++T) commit(T, E - 1);
   return path;
 }
 

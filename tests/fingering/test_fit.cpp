@@ -48,7 +48,7 @@ TEST(LinearModel, EveryOptionAndTransitionCostIsTheDotProductOfWeightsAndFeature
     HandModel hand = random_model(seed);
     const detail::CostModel model(board, hand);
     const Score score = busy_piece(seed);
-    const detail::EventTable table = detail::build_event_table(score, model, 0.025, {}, false);
+    const detail::EventTable table = detail::build_event_table(score, model, 0.025, {});
     const auto weights = detail::model_weights(hand);
     const std::size_t K = detail::model_weight_count();
     ASSERT_EQ(weights.size(), K);

@@ -272,14 +272,15 @@ TEST(Handrix, GlobalIsNeverWorseThanTheWindowOnTheSameCosts) {
 
 TEST(Handrix, ALongerWindowCanOnlyHelpAPhraseStayInPosition) {
   Fretboard board;
-  // A phrase in 7th position on strings 1-2 whose first note also exists open (E4, B3).
+  // A phrase up string 1 from 7th position to 15th and back, whose first note also exists on
+  // string 2: two positions up (7th, 12th) and one on the way down, at most.
   Score s = make_score({{0.0, 71}, {0.2, 73}, {0.4, 74}, {0.6, 76}, {0.8, 78}, {1.0, 79}, {1.2, 76}, {1.4, 74}});
   HandrixOptions o;
   o.lookahead = 8;
   Plan p = plan_window(s, board, o);
-  std::set<int> positions;
-  for (const auto& n : p.notes) positions.insert(n.hand_position);
-  EXPECT_LE(positions.size(), 2u);
+  int shifts = 0;
+  for (std::size_t i = 1; i < p.notes.size(); ++i) shifts += p.notes[i].hand_position != p.notes[i - 1].hand_position;
+  EXPECT_LE(shifts, 2);
 }
 
 TEST(Handrix, PresetsDifferAsTheirPlayersDo) {

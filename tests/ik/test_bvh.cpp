@@ -17,7 +17,6 @@
 #include "gtr/core/error.h"
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/evaluate.h"
-#include "gtr/fingering/fit.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/ik/bvh.h"
 #include "scratch.h"
@@ -110,13 +109,9 @@ Step biggest_rotation_step(const BvhDocument& doc) {
   return worst;
 }
 
-// The plan of the hand-set fingering weights, whose shifts all fit the hands' time (see
-// test_motion.cpp: the fitted weights' plan has a too-fast shift at 14.5 s that turns a joint faster
-// than its limit, a step the BVH shows as it is).
+// The optimiser's own plan (window mode, intermediate player).
 Motion motion_of(const Score& score, const Fretboard& board) {
-  fingering::HandrixOptions o = fingering::HandrixOptions::preset(fingering::Skill::kIntermediate);
-  fingering::set_hand_set_weights(o.hand);
-  return Motion(score, fingering::plan_by_name("window", score, board, o), board);
+  return Motion(score, fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate)), board);
 }
 
 // The built-in piece: no channel steps more than 30 degrees from one frame to the next (540

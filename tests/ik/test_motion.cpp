@@ -10,7 +10,6 @@
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/fingering/evaluate.h"
-#include "gtr/fingering/fit.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/ik/motion.h"
@@ -269,15 +268,6 @@ TEST(Motion, RomanceWithLowestFretPlan) {
 fingering::Plan window_plan(const Score& score, const Fretboard& board) {
   return fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
 }
-// ... with the fingering weights as set by hand (before the fit to human tabs): every shift of the
-// built-in piece fits the hands' time. The fitted weights' plan has two the hands make too slowly
-// (14.52 s, 19.29 s: rehearsal plays them another way), and at 14.48 s the little finger's PIP then
-// turns at 150 % of its limit: the motion does not yet hold joint speeds through a shift it cannot make.
-fingering::Plan hand_set_window_plan(const Score& score, const Fretboard& board) {
-  fingering::HandrixOptions o = fingering::HandrixOptions::preset(fingering::Skill::kIntermediate);
-  fingering::set_hand_set_weights(o.hand);
-  return fingering::plan_by_name("window", score, board, o);
-}
 
 // A strummed passage: four-string chords every half beat at 120 bpm, alternating two shapes, p i m a.
 Score strummed_passage() {
@@ -308,7 +298,7 @@ TEST(Motion, NoJointFasterThanAHandBetweenFrames) {
   cases.push_back({"romance", builtin_romance()});
   cases.push_back({"strummed", strummed_passage()});
   for (auto& c : cases) {
-    const Motion m(c.score, hand_set_window_plan(c.score, board), board);
+    const Motion m(c.score, window_plan(c.score, board), board);
     std::printf("%s: ", c.name);
     const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
     EXPECT_EQ(fr.violations[1], 0) << c.name;

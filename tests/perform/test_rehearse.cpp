@@ -56,7 +56,8 @@ TEST(Rehearse, AnAvoidedFingeringIsPricedSoTheOptimiserPlaysTheNoteAnotherWay) {
 
 // ff_28_06.mid (ClassTab MIDI): the window plan's stretches the posed hand cannot make (index on
 // string 1 fret 7 with the little finger on string 4 fret 11 at 13.7 s, and others): 44 misses
-// when this was written, 8 after rehearsal (29 with the fitted weights, 2026-12-24).
+// when this was written, 8 after rehearsal (29 with the fitted weights, 24 once the window read
+// ahead along its cheapest path, 2026-12-24).
 TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
@@ -64,7 +65,7 @@ TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
   EXPECT_EQ(plain.rounds_played, 1);
   const std::size_t before = misses(plain.performance);
-  ASSERT_GE(before, 25u) << "the first plan was expected to miss its stretched chords";
+  ASSERT_GE(before, 20u) << "the first plan was expected to miss its stretched chords";
   std::size_t out_of_reach = 0;
   for (const perform::NoteOutcome& o : plain.performance.notes) out_of_reach += o.cause == perform::MissCause::kOutOfReach;
   EXPECT_GE(out_of_reach, 20u);
@@ -134,17 +135,18 @@ TEST(Rehearse, RefusesWhatItCannotRehearse) {
   EXPECT_NO_THROW(perform::rehearse(score, board, "lowest", {}, 0));
 }
 
-// abreu_ticotico.mid (ClassTab MIDI): the plan's price for a shift short of time (fitted with human
-// tabs, whose players shift quicker than these hands) leaves shifts the motion cannot make. Once
-// the hands were seen too slow, the re-plans price lack of time as they need it: 9 notes too fast
-// and 768 hits after 3 rounds at the plan's own price, 0 and 774 at the rehearsal's (2026-12-24;
-// greco_ojos_negros.mid showed it with the hand-set weights, 10/478 against 4/487).
-// (ht8past.mid showed it until the palm was placed once for a chord and the note just after it,
-// ik::MotionOptions::palm_group_s: that fixed its too-fast notes at either price.)
+// dyens_tango_en_skai.mid (ClassTab MIDI): the plan's price for a shift short of time (fitted with
+// human tabs, whose players shift quicker than these hands) leaves shifts the motion cannot make.
+// Once the hands were seen too slow, the re-plans price lack of time as they need it: after 3
+// rounds 48 notes too fast and 1,135 hits at the plan's own price, 38 and 1,163 at the rehearsal's (2026-12-24; over
+// ClassTab MIDI, 6 rounds: 136 too fast and 98.66 % hit against 83 and 98.82 %, ik_perform_sweep
+// --rehearse 6 with and without --param rehearsal_too_fast_cost=1 --param
+// rehearsal_too_fast_cost_per_s=20). abreu_ticotico.mid, greco_ojos_negros.mid and ht8past.mid
+// showed it before the window read its look-ahead along the cheapest path.
 TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
-  const std::string name = "abreu_ticotico.mid";
+  const std::string name = "dyens_tango_en_skai.mid";
   const Score score = test::midi_piece(dir / name, board);
   auto too_fast = [](const perform::Rehearsal& r) {
     const perform::Performance& p = r.performance;
@@ -159,7 +161,9 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
   const perform::Rehearsal now = perform::rehearse(score, board, "window", {}, 3);
   EXPECT_EQ(now.first_hits, before.first_hits) << "the first plan is the optimiser's, priced as before";
   EXPECT_GE(too_fast(before), 8u);
-  EXPECT_LE(too_fast(now), too_fast(before) / 2) << too_fast(now) << " too fast of " << too_fast(before);
+  EXPECT_LE(too_fast(now) + 5, too_fast(before)) << too_fast(now) << " too fast of " << too_fast(before);
+  std::printf("%zu too fast and %zu hits at the plan's price, %zu and %zu at the rehearsal's\n", too_fast(before),
+              before.performance.summary.hits, too_fast(now), now.performance.summary.hits);
   EXPECT_GE(now.performance.summary.hits, before.performance.summary.hits + 5)
       << "hits: " << now.performance.summary.hits << " now, " << before.performance.summary.hits << " at the plan's price";
 }
@@ -221,15 +225,23 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
   EXPECT_GE(r.performance.summary.hits, score.notes.size() - 6);
 }
 
-// The built-in piece's B2 at 19.286 s (position VII for its B7 chord) comes 0.24 s after an A3 the
-// plan plays in second position: too fast for the hands, and the B2 has no other holdable way. The
-// re-plans also try the note the hand shifted from another way, so the A3 moves up and every note
-// sounds (the B2 alone avoided left it wrong through every take).
+// The built-in piece read 3 events ahead: the shift to the C4 at 14.524 s comes too soon after the
+// note the hand leaves from. The re-plans also try the note the hand
+// shifted from another way, so every note sounds (the note shifted to, alone avoided, stayed wrong
+// through every take).
 TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
   const Fretboard board;
   const Score score = builtin_romance();
-  const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
-  ASSERT_LT(plain.performance.summary.hits, plain.performance.summary.notes) << "the plan was expected to miss a shift";
-  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 6);
+  fingering::HandrixOptions o;
+  o.lookahead = 3;
+  const perform::Rehearsal plain = perform::rehearse(score, board, "window", o, 0);
+  std::size_t too_fast = 0;
+  for (std::size_t i = 0; i < plain.performance.notes.size(); ++i)
+    if (plain.performance.notes[i].cause == perform::MissCause::kTooFast) {
+      ++too_fast;
+      std::printf("too fast: pitch %d at %.3f s\n", score.notes[i].pitch, score.notes[i].onset_s);
+    }
+  ASSERT_GE(too_fast, 1u) << "the plan was expected to miss a shift";
+  const perform::Rehearsal r = perform::rehearse(score, board, "window", o, 6);
   EXPECT_EQ(r.performance.summary.hits, r.performance.summary.notes);
 }

@@ -6,43 +6,45 @@
 
 namespace gtr::fingering::fitted {
 
-inline constexpr double finger1_alpha = 2.11876;
-inline constexpr double finger2_alpha = 1.87717;
-inline constexpr double finger3_alpha = 2.31183;
-inline constexpr double finger4_alpha = 0.76526;
-inline constexpr double finger1_beta = 0.976704;
-inline constexpr double finger2_beta = 0.646246;
-inline constexpr double finger3_beta = 0.22354;
-inline constexpr double finger4_beta = 0.223212;
-inline constexpr double finger1_use = -0.0127196;
-inline constexpr double finger2_use = 0.0107217;
-inline constexpr double finger3_use = 0.0318003;
-inline constexpr double finger4_use = 0.44164;
-inline constexpr double press_cost = 0.163925;
-inline constexpr double barre_cost = 0.0814155;
-inline constexpr double barre_per_string = 0.118153;
-inline constexpr double height_cost_per_cm = 0.0315891;
-inline constexpr double open_in_position_cost = 0.78632;
-inline constexpr double open_cost = -0.0262349;
-inline constexpr std::array<double, 6> string_cost{-0.425335, -0.355801, -0.212977, 0.246946, 0.851828, 1.202};
-inline constexpr std::array<double, 7> position_band_cost{-0.0240673, -0.0863033, -0.181626, -0.520728, -0.912847, -0.649998, -0.399841};
-inline constexpr std::array<double, 42> string_band_cost{-0.73076, -0.679178, -0.650514, -0.225799, 0.527445, 0.915162, 0.793941, -0.734265, -0.676906, -0.357239, -0.042707, 0.568445, 0.813489, 1.1493, -0.455856, -0.127796, -0.0582012, -0.0164891, 0.125749, 1.02272, 1.20498, -0.0119519, -0.156213, -0.0682868, 0.078544, 0.212177, 0.386679, 2.24849, -0.158222, -0.146825, 0.279964, 0.251366, 0.320979, 0.314542, 1.48196, 0.44617, 0.273378, 0.597885, 0.425131, 0.770197, 0.879776, 1.61022};
-inline constexpr std::array<double, 20> finger_offset_cost{0, 0.449041, 0, 0.457025, 0, 0, 0.14152, 0, 0.0431677, 0.0660988, 2.09132, 0.417296, 0, 0.513771, 0.571712, 0.0669474, 0.0175896, 0, 0.22874, 0.246244};
-inline constexpr double span_cost_per_fret = 0.231551;
+inline constexpr double finger1_alpha = 1.86948;
+inline constexpr double finger2_alpha = 1.10737;
+inline constexpr double finger3_alpha = 2.59072;
+inline constexpr double finger4_alpha = 0.788838;
+inline constexpr double finger1_beta = 1.16041;
+inline constexpr double finger2_beta = 0.680812;
+inline constexpr double finger3_beta = 0.387761;
+inline constexpr double finger4_beta = 0.225419;
+inline constexpr double finger1_use = -0.0465129;
+inline constexpr double finger2_use = 0.0437015;
+inline constexpr double finger3_use = -0.0133142;
+inline constexpr double finger4_use = 0.423778;
+inline constexpr double press_cost = 0.166199;
+inline constexpr double barre_cost = 0.0707885;
+inline constexpr double barre_per_string = 0.117403;
+inline constexpr double height_cost_per_cm = 0.0310795;
+inline constexpr double open_in_position_cost = 0.799064;
+inline constexpr double open_cost = -0.0194458;
+inline constexpr std::array<double, 6> string_cost{-0.445073, -0.311179, -0.220482, 0.249528, 0.882708, 1.16383};
+inline constexpr std::array<double, 7> position_band_cost{-0.00178605, -0.0710294, -0.159059, -0.500841, -0.911059, -0.677403, -0.296519};
+inline constexpr std::array<double, 42> string_band_cost{-0.726384, -0.686262, -0.664796, -0.269455, 0.493429, 1.00439, 0.925137, -0.807182, -0.735797, -0.449076, -0.132829, 0.467615, 0.66988, 1.10851, -0.456299, -0.126169, -0.0534064, -0.0441581, 0.14097, 0.912167, 1.1152, -0.0252478, -0.142582, -0.0693958, 0.118124, 0.229822, 0.450601, 2.01802, -0.181753, -0.161592, 0.289197, 0.202811, 0.294018, 0.322962, 1.41641, 0.478272, 0.322148, 0.681451, 0.472777, 0.834698, 0.974093, 1.65923};
+inline constexpr std::array<double, 20> finger_offset_cost{0, 0.327553, 0, 0.289458, 0.0285731, 0, 0.0807894, 0, 0.152979, 0.441832, 1.58495, 0.349117, 0, 1.13072, 1.16065, 0.055224, 0.0185105, 0, 0.232003, 0.257043};
+inline constexpr double span_cost_per_fret = 0.22424;
 inline constexpr double unison_cost = 20;
 inline constexpr double shift_cost_fixed = 0.4;
-inline constexpr double shift_cost_per_cm = 0.114906;
-inline constexpr double quick_shift_cost = 0.0520624;
-inline constexpr double top_string_change_cost = 0.0137814;
+inline constexpr double shift_cost_per_cm = 0.116264;
+inline constexpr double quick_shift_cost = 0.049871;
+inline constexpr double top_string_change_cost = 0.0128319;
 inline constexpr double too_fast_cost = 1;
 inline constexpr double too_fast_cost_per_s = 20;
-inline constexpr double cut_sustain_cost = 0.0929217;
-inline constexpr double finger_move_cost = 0.0356801;
+inline constexpr double cut_sustain_cost = 0.0972009;
+inline constexpr double finger_move_cost = 0.018049;
+inline constexpr double finger_slide_cost = 0.00872581;
+inline constexpr double finger_cross_cost = 0.121645;
 
 // String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,
 // window, global (what `guitarist eval` prints beside its own figures).
-inline constexpr std::array<double, 3> cv_real{82.5989, 85.3833, 85.738};
-inline constexpr std::array<double, 3> cv_gap{79.3607, 82.0697, 82.3433};
-inline constexpr std::array<double, 3> cv_legato{79.3607, 82.1328, 82.4089};
+inline constexpr std::array<double, 3> cv_real{82.5989, 85.8434, 85.7602};
+inline constexpr std::array<double, 3> cv_gap{79.3607, 82.3566, 82.3484};
+inline constexpr std::array<double, 3> cv_legato{79.3607, 82.448, 82.453};
 
 }  // namespace gtr::fingering::fitted

@@ -14,13 +14,15 @@
 // chosen while another way exists; a chord with no playable way gets the least bad one and a
 // warning naming its notes and time.
 //
-// Window mode (Handrix): at every event T the hand position minimises
-//     chi(c) = f_wrist(c) + sum_{t=T}^{T+W-1} resolveFingers(c, t),
-// where f_wrist is the cost of moving the wrist from where it is now to c; only event T is
-// committed, then the window slides. Holding c fixed across the window is what keeps a phrase in
-// one position. Global mode: the exact minimum of the same costs over the whole piece by dynamic
-// programming over (hand position x fingering) states. Live mode: each note is decided when it
-// arrives, from the past only.
+// Window mode (Handrix's sliding window): event T is decided reading W events ahead and committed,
+// then the window slides. Handrix minimised chi(c) = f_wrist(c) + sum_{t=T}^{T+W-1}
+// resolveFingers(c, t), the hand held at one c across the window; here T takes the option on the
+// cheapest path, under the same costs as the global mode (shifts, fingers moving, cut sustains
+// between events), through T .. T+W-1 that continues the choice made at T-1. On ClassTab that
+// agrees with the players about as well as the global mode (the held-c sum did half a point worse)
+// and it still needs only W events ahead. Global mode: the exact minimum of the same costs over the
+// whole piece by dynamic programming over (hand position x fingering) states. Live mode: each note
+// is decided when it arrives, from the past only.
 //
 // Plain functions over plain data; any thread. LiveFingerer is one object per stream, not shared.
 #pragma once
@@ -79,6 +81,8 @@ struct HandModel {
   // it, the middle 1/3; nothing on the middle and bass strings).
   double finger_curl_frets = 1.0;
   double finger_move_cost = fitted::finger_move_cost;     // a finger that was down elsewhere moves to a new spot
+  double finger_slide_cost = fitted::finger_slide_cost;   // ... along its string (a guide finger)
+  double finger_cross_cost = fitted::finger_cross_cost;   // ... to another string at the same fret
   // Time: a shift along the neck takes the fastest minimum-jerk move the hands can make (the
   // motion's limits, ik::MotionOptions: peak speed 1.875 D/T, peak acceleration 5.774 D/T^2, never
   // under min_shift_s; a change of the wrist's flexion between the bass-only and the treble-only
@@ -139,11 +143,6 @@ struct HandModel {
   double quick_shift_cost = fitted::quick_shift_cost;                   // a shift into an event under quick_shift_gap_s after the last
   double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
   double top_string_change_cost = fitted::top_string_change_cost;             // per string the event's highest string moves (a melody kept on one string)
-  // Window mode: weight of the look-ahead event t is window_decay^(t-T); a look-ahead event
-  // that position c plays badly counts at most its best cost elsewhere + window_escape_cost (the
-  // hand may still shift before it), so a phrase that moves does not drag the hand too early.
-  double window_decay = 1.0;
-  double window_escape_cost = 1.0;
   // Rehearsal (HandrixOptions::avoid): what a way of playing a note costs more once the hands were
   // seen to fail with it: more than most alternatives' extra cost, so another way is tried, yet a
   // price, not a ban. ClassTab MIDI misses without avrv356p after 4 rounds (ik_perform_sweep
@@ -172,6 +171,10 @@ struct HandrixOptions {
   // the avoided way HandModel::avoid_cost more (the live mode decides before any rehearsal).
   std::vector<AvoidedFingering> avoid;
   int lookahead = 6;              // W: note events read ahead (window mode)
+  // Window mode: each event's options extend only the previous event's this many cheapest ways
+  // to get there (a beam; the global mode reads them all). 4 keeps the ClassTab figures of reading
+  // them all at half the time.
+  int window_beam = 4;
   double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
   // Live mode: each chord note re-solves the chord so far as one event (all its voicings and hand
   // positions), which may move the chord's earlier notes (LiveFingerer::chord_note). Off, each
@@ -188,7 +191,7 @@ struct HandrixOptions {
 // ...), for experiments (`guitarist eval --param name=value`). InputError for an unknown name.
 void set_parameter(HandrixOptions& options, std::string_view name, double value);
 
-// Windowed Handrix (method "window").
+// Handrix's sliding window, W = lookahead events (method "window").
 Plan plan_window(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
 // The exact optimum of the same costs over the whole piece (method "global").
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
