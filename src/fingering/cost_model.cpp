@@ -43,7 +43,7 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
                                                   hand_.position_band_cost[static_cast<std::size_t>(position_band(c))];
   }
   // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
-  // wires); the same formula as ik::hand_shift_duration_s, which this stage cannot call.
+  // wires), under the hand's limits (HandLimits, the motion's).
   press_x_.assign(static_cast<std::size_t>(spot_code(kStrings, 31)) + 1, 0.0);
   for (int s = 1; s <= kStrings; ++s)
     for (int f = 0; f <= std::min(max_fret_, 31); ++f)
@@ -54,7 +54,7 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
     for (int b = 1; b <= positions_; ++b) {
       const double d = std::abs(board_.fret_y_mm(b + capo) - board_.fret_y_mm(a + capo));
       shift_time_s_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] =
-          std::max({hand_.min_shift_s, 1.875 * d / hand_.shift_speed_mm_s, std::sqrt(5.774 * d / hand_.shift_accel_mm_s2)});
+          hand_.limits.shift_duration_s(d);
     }
   finger_cost_.assign(static_cast<std::size_t>(kFingers) * static_cast<std::size_t>(positions_ + 1) * (kStrings + 1) *
                           static_cast<std::size_t>(max_fret_ + 1),

@@ -76,9 +76,9 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
   };
   const Field fields[] = {{"hand_size_mm", &h.hand_size_mm},
                           {"span_fraction", &h.span_fraction},
-                          {"shift_speed_mm_s", &h.shift_speed_mm_s},
-                          {"shift_accel_mm_s2", &h.shift_accel_mm_s2},
-                          {"min_shift_s", &h.min_shift_s},
+                          {"shift_speed_mm_s", &h.limits.hand_speed_mm_s},
+                          {"shift_accel_mm_s2", &h.limits.hand_accel_mm_s2},
+                          {"min_shift_s", &h.limits.min_shift_s},
                           {"wrist_turn_s", &h.wrist_turn_s},
                           {"shift_lost_s", &h.shift_lost_s},
                           {"rehearsal_too_fast_cost", &h.rehearsal_too_fast_cost},

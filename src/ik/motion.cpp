@@ -10,22 +10,6 @@ namespace gtr::ik {
 
 namespace {
 
-// Minimum-jerk profile (Flash & Hogan 1985): s(0)=0, s(1)=1, zero velocity and acceleration at
-// both ends; s(1/2) = 1/2 exactly, which puts a stroke's string crossing at its midpoint.
-double min_jerk(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
-// Inverse of min_jerk by bisection (it is monotone).
-double min_jerk_inverse(double s) {
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 50; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (min_jerk(mid) < s ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a + (b - a) * s; }
 
 }  // namespace
@@ -88,7 +72,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       cur_blend = blend;
       hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
-      const double T0 = hand_shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret), o);
+      const double T0 = o.limits.shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
       double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
       // The previous event's notes are plucked before the hand leaves.
       const double earliest = std::max(prev_onset + 0.02, hand_.back().t0 + 1e-6);
@@ -102,7 +86,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       const HandPlacement& hpl = scene_.hands();
       const double flex_rad = std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
       const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
-      const double T = std::max(hand_shift_duration_s(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
+      const double T = std::max(o.limits.shift_duration_s(d), kMinJerkPeakSpeed * flex_rad / (0.7 * wrist_speed));
       start = std::max(arrive - T, earliest);
       if (start < hand_.back().t1) hand_at(start, f0, b0);
       arrive = start + T;  // late when start was held back: the fingers will press late
@@ -210,7 +194,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       std::vector<std::size_t> kept_at(list.size());
       std::size_t n = 0;
       double chain_onset = 0.0;  // the last note list[n - 1] holds on through
-      const double repress_s = 0.017 + o.lift_s + finger_travel_s(0.0, o) + o.press_s + o.press_lead_s;
+      const double repress_s = 0.017 + o.lift_s + o.limits.finger_travel_s(0.0) + o.press_s + o.press_lead_s;
       for (std::size_t k = 0; k < list.size(); ++k) {
         if (n > 0 && o.hold_repeated_notes) {
           Press& held = list[n - 1];
@@ -286,7 +270,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         // fingertip moves (finger_travel_s). The note is cut short for it first; when even that is not
         // enough, the next press starts late (its note is then late: the motion shows it).
         Press& next = list[k + 1];
-        const double travel = finger_travel_s(std::hypot(next.x_mm - p.x_mm, next.y_mm - p.y_mm), o);
+        const double travel = o.limits.finger_travel_s(std::hypot(next.x_mm - p.x_mm, next.y_mm - p.y_mm));
         p.release_end = std::min(p.release_end, std::max(min_end, next.press_start - travel));
         if (next.press_start < p.release_end + travel) {
           const double late = p.release_end + travel - next.press_start;
@@ -739,8 +723,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         // The turn is bounded by the wrist's speed as the blend is (70 % of its top speed).
         const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
         auto duration = [&](double d, const glm::dvec2& dturn) {
-          return std::max({o.min_palm_move_s, 1.875 * d / o.palm_speed_mm_s, std::sqrt(5.774 * d / o.palm_accel_mm_s2),
-                           1.875 * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed)});
+          return std::max(o.limits.palm_move_s(d), kMinJerkPeakSpeed * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed));
         };
         const double earliest = std::max(prev_onset + 0.005, keys.empty() ? -1e9 : keys.back().t0 + 1e-6);
         // Unhurried when there is time: over the whole gap since the last onset, up to palm_move_max_s
@@ -875,7 +858,7 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     glm::dvec3 from = home();
     // The drift home takes as long as a fingertip transit of that distance (after a hand shift home
     // can be far from the last press).
-    const double drift_s = cur ? std::max(0.15, finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)), o)) : 0.15;
+    const double drift_s = cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
     // Points on the board off the press being held are taken along with the hand as it moves on
     // (a finger travels with its hand during a shift: aiming at the board instead, the fingertip
     // would sweep past its knuckle at the hand's speed).
@@ -890,7 +873,7 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
       if (cur) d = std::max(d, glm::length(to - hover(cur->x_mm, cur->y_mm)));
       // Not before the last lift has ended (the schedule leaves at least this long when it can):
       // starting earlier would make the target jump at the end of the lift.
-      const double start = std::max(next->press_start - finger_travel_s(d, o), cur ? cur->release_end : -1e9);
+      const double start = std::max(next->press_start - o.limits.finger_travel_s(d), cur ? cur->release_end : -1e9);
       const double T = std::max(1e-3, next->press_start - start);
       if (t >= start) {
         // Where the drift was when the anticipation began, so the path stays continuous.
@@ -1125,7 +1108,7 @@ void Motion::plan_joint_moves() {
   // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
   auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
     double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, 1.875 * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
+    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
     return r;
   };
   std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, std::vector<JointMove>&, int)> split;
@@ -1323,15 +1306,6 @@ Crossings Motion::crossings(double t0, double t1) const {
   }
   std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
   return out;
-}
-
-double finger_travel_s(double distance_mm, const MotionOptions& o) {
-  return std::clamp(1.875 * std::abs(distance_mm) / o.finger_speed_mm_s, 0.05, 0.30);
-}
-
-double hand_shift_duration_s(double distance_mm, const MotionOptions& o) {
-  const double d = std::abs(distance_mm);
-  return std::max({o.min_shift_s, 1.875 * d / o.hand_speed_mm_s, std::sqrt(5.774 * d / o.hand_accel_mm_s2)});
 }
 
 }  // namespace gtr::ik

@@ -7,18 +7,10 @@ namespace gtr::perform {
 
 namespace {
 
-double min_jerk(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
-
 // A damp may not come before the pluck it ends: the string sounds at least this long.
 constexpr double kMinRing_s = 0.001;
 
 }  // namespace
-
-// The same limits as the offline hands, so live and offline agree on what is too fast.
-double shift_duration_s(double distance_mm, const ik::MotionOptions& o) { return ik::hand_shift_duration_s(distance_mm, o); }
 
 LiveHands::LiveHands(const Fretboard& board, const LiveHandsOptions& options) : board_(&board), options_(options) {}
 
@@ -31,7 +23,7 @@ double LiveHands::hand_y_mm(double t_s) const {
 
 double LiveHands::finger_offset_mm(double t_s) const {
   const double off = hand_y_mm(t_s) - y1_mm_;
-  const double reach = std::max(0.0, options_.finger_reach_mm);
+  const double reach = std::max(0.0, options_.limits.finger_reach_mm);
   if (std::abs(off) <= reach) return 0.0;
   return off > 0.0 ? off - reach : off + reach;
 }
@@ -98,7 +90,7 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
       y0_mm_ = y_now;
       y1_mm_ = hand_target_y;
       t0_s_ = t_s;
-      t1_s_ = t_s + shift_duration_s(hand_target_y - y_now, options_.motion);
+      t1_s_ = t_s + options_.limits.shift_duration_s(hand_target_y - y_now);
       target_position_ = hp;
     }
     note.needs_shift = t1_s_ > t_s;

@@ -79,7 +79,7 @@ TEST(CostModel, AShiftOrAFingerShortOfTimeCostsAndOneWithTimeDoesNot) {
   const double need = m.shift_time_s(1, 8);
   EXPECT_GT(need, 0.2);
   EXPECT_LT(need, 0.3);
-  EXPECT_GE(m.shift_time_s(1, 2), HandModel{}.min_shift_s);
+  EXPECT_GE(m.shift_time_s(1, 2), HandModel{}.limits.min_shift_s);
   EXPECT_EQ(m.too_fast(1, 0.5f, 8, 0.5f, 1.0), 0.0);
   EXPECT_GT(m.too_fast(1, 0.5f, 8, 0.5f, 0.2), 0.0);
   EXPECT_GT(m.too_fast(1, 0.5f, 8, 0.5f, 0.1), m.too_fast(1, 0.5f, 8, 0.5f, 0.2)) << "more lacking, more cost";

@@ -33,19 +33,6 @@ const SoundEvent* find_kind(const LiveEvents& ev, SoundKind kind, int string = 0
 
 }  // namespace
 
-TEST(LiveHands, ShiftDurationFollowsTheMotionLimits) {
-  ik::MotionOptions o;
-  // Short moves are bounded below by min_shift_s and by the acceleration limit.
-  EXPECT_DOUBLE_EQ(perform::shift_duration_s(0.0, o), o.min_shift_s);
-  const double d = 36.0;  // about one fret near the nut
-  EXPECT_NEAR(perform::shift_duration_s(d, o), std::sqrt(5.774 * d / o.hand_accel_mm_s2), 1e-12);
-  // Long moves by the speed limit: 1.875 D / v for D large enough.
-  o.hand_accel_mm_s2 = 1e9;
-  o.min_shift_s = 0.0;
-  EXPECT_NEAR(perform::shift_duration_s(300.0, o), 1.875 * 300.0 / o.hand_speed_mm_s, 1e-12);
-  EXPECT_DOUBLE_EQ(perform::shift_duration_s(-300.0, o), perform::shift_duration_s(300.0, o));
-}
-
 TEST(LiveHands, OpenStringAndFretUnderAFingerSoundAtOnce) {
   Fretboard board;
   LiveHands hands(board);
@@ -84,14 +71,14 @@ TEST(LiveHands, AShiftThatArrivesInTimeSoundsRightWhenTheFingerReachesItsFret) {
   ev.count = 0;
   // Position 1 -> 3: the hand moves from fret wire 1 to fret wire 3 (about 70 mm).
   hands.on_note(69, 90, fretted(1, 5, 3, 3), 1.0, n, ev);
-  const double T = perform::shift_duration_s(board.fret_y_mm(3) - board.fret_y_mm(1), o.motion);
+  const double T = o.limits.shift_duration_s(board.fret_y_mm(3) - board.fret_y_mm(1));
   ASSERT_LE(T, o.max_delay_s);
   EXPECT_TRUE(n.needs_shift);
   // The finger presses part-way: when the hand is still finger_reach_mm short of its target.
   EXPECT_GT(n.arrival_s, 1.0);
   EXPECT_LT(n.arrival_s, 1.0 + T - 0.005);
-  EXPECT_NEAR(board.fret_y_mm(3) - hands.hand_y_mm(n.arrival_s), o.finger_reach_mm, 1e-6);
-  EXPECT_GT(board.fret_y_mm(3) - hands.hand_y_mm(n.arrival_s - 0.001), o.finger_reach_mm);
+  EXPECT_NEAR(board.fret_y_mm(3) - hands.hand_y_mm(n.arrival_s), o.limits.finger_reach_mm, 1e-6);
+  EXPECT_GT(board.fret_y_mm(3) - hands.hand_y_mm(n.arrival_s - 0.001), o.limits.finger_reach_mm);
   EXPECT_NEAR(n.sounded_s, n.arrival_s, 1e-12);
   EXPECT_EQ(n.sounded_pitch, 69);
   EXPECT_EQ(n.status, n.sounded_s - 1.0 > 0.050 ? NoteStatus::kLate : NoteStatus::kHit);
@@ -106,7 +93,7 @@ TEST(LiveHands, AShiftThatArrivesInTimeSoundsRightWhenTheFingerReachesItsFret) {
 
   // Without the reach the finger waits for the whole shift.
   perform::LiveHandsOptions rigid = o;
-  rigid.finger_reach_mm = 0.0;
+  rigid.limits.finger_reach_mm = 0.0;
   LiveHands stiff(board, rigid);
   stiff.on_note(65, 90, fretted(1, 1, 1, 1), 0.0, n, ev);
   stiff.on_note(69, 90, fretted(1, 5, 3, 3), 1.0, n, ev);
@@ -138,8 +125,8 @@ TEST(LiveHands, AOneFretShiftSoundsRightWithinTheDefaultMaxDelay) {
 TEST(LiveHands, WithFasterLimitsATwoFretShiftArrivesAndAJumpDoesNot) {
   Fretboard board;
   perform::LiveHandsOptions o;
-  o.motion.hand_speed_mm_s = 2000.0;
-  o.motion.hand_accel_mm_s2 = 80000.0;
+  o.limits.hand_speed_mm_s = 2000.0;
+  o.limits.hand_accel_mm_s2 = 80000.0;
   for (int p = 1; p <= 10; ++p) {
     LiveHands hands(board, o);
     LiveNote n;
@@ -164,9 +151,9 @@ TEST(LiveHands, WithFasterLimitsATwoFretShiftArrivesAndAJumpDoesNot) {
 TEST(LiveHands, AFastHandShiftsWithinTheDefaultMaxDelayAndHits) {
   Fretboard board;
   perform::LiveHandsOptions o;  // max delay 50 ms
-  o.motion.min_shift_s = 0.020;
-  o.motion.hand_speed_mm_s = 6000.0;
-  o.motion.hand_accel_mm_s2 = 400000.0;
+  o.limits.min_shift_s = 0.020;
+  o.limits.hand_speed_mm_s = 6000.0;
+  o.limits.hand_accel_mm_s2 = 400000.0;
   LiveHands hands(board, o);
   LiveNote n;
   LiveEvents ev;
@@ -203,7 +190,7 @@ TEST(LiveHands, PastTheMaxDelayTheFingerSoundsWhereItIsAWrongNote) {
   EXPECT_EQ(pluck->pitch, n.sounded_pitch);  // the synth gets what the hand did, not the key
   EXPECT_DOUBLE_EQ(pluck->time_s, 2.050);
   // The wrong fret matches the hand's path at the deadline, the finger stretched toward its fret.
-  const double y = hands.hand_y_mm(2.050) + hands.options().finger_reach_mm + board.press_point(1, 12).y - board.fret_y_mm(12);
+  const double y = hands.hand_y_mm(2.050) + hands.options().limits.finger_reach_mm + board.press_point(1, 12).y - board.fret_y_mm(12);
   EXPECT_GE(board.fret_y_mm(n.sounded_fret), y);
   EXPECT_LT(board.fret_y_mm(n.sounded_fret - 1), y);
 

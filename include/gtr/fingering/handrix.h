@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gtr/core/hand_limits.h"
 #include "gtr/fingering/fitted_model.h"
 #include "gtr/fingering/plan.h"
 
@@ -79,8 +80,8 @@ struct HandModel {
   // it, the middle 1/3; nothing on the middle and bass strings).
   double finger_curl_frets = 1.0;
   double finger_move_cost = fitted::finger_move_cost;     // a finger that was down elsewhere moves to a new spot
-  // Time: a shift along the neck takes the fastest minimum-jerk move the hands can make (the
-  // motion's limits, ik::MotionOptions: peak speed 1.875 D/T, peak acceleration 5.774 D/T^2, never
+  // Time: a shift along the neck takes the fastest minimum-jerk move the hands can make (`limits`,
+  // the HandLimits the motion holds too: peak speed 1.875 D/T, peak acceleration 5.774 D/T^2, never
   // under min_shift_s; a change of the wrist's flexion between the bass-only and the treble-only
   // hand, 25 deg at 70 % of 700 deg/s, takes wrist_turn_s at the most). The hand leaves
   // shift_lost_s' worth after the previous event's onset and must be down before the next
@@ -90,9 +91,7 @@ struct HandModel {
   // ClassTab MIDI notes (ik_perform_sweep) but agreed with the human tabs 1.6 points less (held-out
   // strings 86.05 %), as the players' own shifts are often quicker than the motion's; at 1 + 20/s
   // it plays 88.0 % (87.2 % with no time cost) and agrees as well as before (87.85 %).
-  double shift_speed_mm_s = 1500.0;
-  double shift_accel_mm_s2 = 40000.0;
-  double min_shift_s = 0.060;
+  HandLimits limits;  // (the shift's: hand_speed_mm_s, hand_accel_mm_s2, min_shift_s)
   double wrist_turn_s = 0.0957;
   double shift_lost_s = 0.030;
   double too_fast_cost = fitted::too_fast_cost;
@@ -111,6 +110,8 @@ struct HandModel {
   // in 30 ms), then travels between the spots no faster than a fingertip moves (minimum jerk at
   // finger_speed_mm_s, never under finger_travel_min_s). Short of that time it is too fast, priced
   // like a shift. (A repeated note on the same spot is not counted: a player keeps the finger down.)
+  // These are the optimiser's own allowance, not limits.finger_speed_mm_s (1000 mm/s, the posed
+  // hands'): set at 1500 before the limits had one home, and left so (a refactor changes no plan).
   double finger_reuse_s = 0.057;
   double finger_speed_mm_s = 1500.0;
   double finger_travel_min_s = 0.05;

@@ -4,7 +4,7 @@
 // `pose(t)` for any t solves both arms with FABRIK (arm_ik.h) for the targets at t, with constant
 // memory per query (nothing is allocated; the same t always gives the same pose). The schedule:
 //  - Hand shifts follow a minimum-jerk path, timed to arrive `press_s + press_lead_s` before the
-//    next event but never faster than `hand_speed_mm_s` / `hand_accel_mm_s2` allow; if there is not
+//    next event but never faster than the limits (`limits`, HandLimits) allow; if there is not
 //    enough time the hand leaves right after the previous onset and arrives late, and the fingers
 //    press late — the pose shows where they really are.
 //  - A fretting finger hovers over its next target (anticipation), presses in `press_s` (minimum
@@ -16,7 +16,7 @@
 //    static arm solve (arm_ik.h, the palm as FABRIK's sub-base) finds the wrist offset from which
 //    every finger pressing a new note reaches it; fingers still holding an earlier note count with
 //    `held_weight` and give way (lift) when both cannot be had. The offset then follows a
-//    minimum-jerk path between events (bounded by `palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
+//    minimum-jerk path between events (bounded by `limits.palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
 //    `press_lead_s` before the onset, so pose(t) never jumps and joints stay within human speed.
 //  - Notes pressed within `palm_group_s` of an onset in the same position (a grace note, a rolled
 //    chord, a fast arpeggio): the hand and the palm are placed for all of them at the first, since
@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/arm_ik.h"
@@ -63,20 +64,15 @@ struct MotionOptions {
   double fingertip_radius_mm = 6.0;  // pad radius: the chain's tip is the pad centre
   double fret_height_mm = 1.2;     // a pressed string touches the fret wire at this height
   double press_tolerance_mm = 0.6; // pad within this of the wire height counts as pressing
-  double hand_speed_mm_s = 1500.0;
-  double hand_accel_mm_s2 = 40000.0;
-  double min_shift_s = 0.060;
-  double finger_speed_mm_s = 1000.0;  // peak fingertip speed between hover points (the finger joints'
-                                      // limits: ~1000 mm/s at a 60-80 mm lever is ~800-1000 deg/s)
+  // How fast the hand shifts, a fingertip travels between hover points and the palm moves (the
+  // same limits the fingering's optimiser and the live hands hold).
+  HandLimits limits;
   double stroke_s = 0.040;            // one pluck stroke; it crosses the string at its midpoint
   double stroke_half_width_mm = 6.0;  // stroke starts/ends this far either side of the string
   double approach_s = 0.120;          // plucking finger: rest -> stroke start, stroke end -> rest
   double strum_spread_s = 0.008;      // one finger sweeping several strings: about this apart
   double held_weight = 0.25;          // a finger holding an earlier note, in the palm's centroid (new = 1)
   double barre_weight = 50.0;         // a new barre in the palm's centroid: it holds several strings, so the others give way
-  double palm_speed_mm_s = 600.0;     // peak speed of the planned palm (wrist) correction
-  double palm_accel_mm_s2 = 20000.0;
-  double min_palm_move_s = 0.040;
   double palm_move_max_s = 0.250;     // a palm correction takes the time there is since the last onset, up to this
   // Notes pressed this soon after an onset (a grace note, a rolled chord, a fast arpeggio) are
   // placed for with that onset's: no palm move of at least min_palm_move_s fits between them.
@@ -94,13 +90,6 @@ struct MotionOptions {
   // held down (one press through both: the pluck sounds the string again).
   bool hold_repeated_notes = true;
 };
-
-// Fastest minimum-jerk hand shift of `distance_mm` (either sign) within the options' limits: peak
-// speed of such a move over T is 1.875 D/T, peak acceleration 5.774 D/T^2. The live hands use it too.
-double hand_shift_duration_s(double distance_mm, const MotionOptions& options);
-// A fretting fingertip's minimum-jerk transit of `distance_mm` between two hover points at
-// `finger_speed_mm_s` peak (50 ms at least, 300 ms at most).
-double finger_travel_s(double distance_mm, const MotionOptions& options);
 
 enum class PressState { kNone, kTouching, kPressing };
 

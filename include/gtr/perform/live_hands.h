@@ -5,11 +5,11 @@
 //  - an open string, or a fret the hand already covers (the fingerer kept the hand position, so a
 //    finger hovers over that fret: one finger per fret), sounds at once;
 //  - a fret at another hand position needs a shift along the neck. The shift takes as long as the
-//    offline motion allows it (ik::hand_shift_duration_s, same MotionOptions): a minimum-jerk move
-//    of D mm lasts
+//    offline motion allows it (HandLimits::shift_duration_s, the limits ik::Motion holds): a
+//    minimum-jerk move of D mm lasts
 //        T = max(min_shift_s, 1.875 D / hand_speed_mm_s, sqrt(5.774 D / hand_accel_mm_s2))
 //    (peak speed and peak acceleration of a minimum-jerk move). The finger does not wait for the
-//    hand to land: it stretches toward its fret, up to `finger_reach_mm` beyond its place in the
+//    hand to land: it stretches toward its fret, up to `limits.finger_reach_mm` beyond its place in the
 //    hand, and presses as soon as the hand is within that of its target. So a one-fret shift
 //    sounds part-way through the hand's move (at the 12th fret, where a fret is narrower than the
 //    reach, at once), a long jump only near its end;
@@ -37,7 +37,7 @@
 #include "gtr/core/guitar.h"
 #include "gtr/core/sound_event.h"
 #include "gtr/fingering/plan.h"
-#include "gtr/ik/motion.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/perform/performance.h"
 
 namespace gtr::perform {
@@ -45,15 +45,10 @@ namespace gtr::perform {
 struct LiveHandsOptions {
   double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
   double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
-  double finger_reach_mm = 20.0;      // along the neck, how far a fingertip stretches beyond its place in
-                                      // the hand (one finger per fret) while the hand still moves: about
-                                      // half the first fret's width, more than a fret above the 12th
-  ik::MotionOptions motion;           // the hand's human limits (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s)
+  // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
+  // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
+  HandLimits limits;
 };
-
-// Duration of a hand shift of `distance_mm` along the neck under the limits of `o` (the formula
-// above, the one ik::Motion uses).
-double shift_duration_s(double distance_mm, const ik::MotionOptions& o);
 
 // Up to this many SoundEvents come out of one call (damps of lifted strings plus one pluck).
 inline constexpr int kMaxLiveEvents = kStrings + 2;
