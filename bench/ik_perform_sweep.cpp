@@ -30,6 +30,7 @@
 #include "gtr/ik/motion.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/perform/performance.h"
+#include "gtr/fingering/planner.h"
 #include "gtr/perform/rehearse.h"
 
 namespace {
@@ -50,7 +51,11 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   if (tempo != 1.0) gtr::scale_tempo(score, tempo);
   gtr::fit_to_range(score, board, gtr::OutOfRange::kTranspose, name);
   const auto t0 = std::chrono::steady_clock::now();
-  const gtr::perform::Rehearsal rehearsal = gtr::perform::rehearse(score, board, method, g_options, g_rehearse);
+  // (A name of no planner, or of one that takes no rehearsal: rehearse refuses it.)
+  gtr::fingering::Method m = gtr::fingering::Method::kNone;
+  for (const gtr::fingering::Method k : gtr::fingering::kPlanners)
+    if (method == gtr::fingering::to_string(k)) m = k;
+  const gtr::perform::Rehearsal rehearsal = gtr::perform::rehearse(score, board, m, g_options, g_rehearse);
   const gtr::fingering::Plan& plan = rehearsal.plan;
   const gtr::perform::Performance& perf = rehearsal.performance;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

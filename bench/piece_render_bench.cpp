@@ -205,7 +205,7 @@ OurRun run_ours_in_process(const std::string& midi_path, const std::string& wav_
   fit_to_range(score, board, OutOfRange::kTranspose, midi_path);
   lap(kFit);
   const fingering::Plan plan =
-      fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::parse_skill("intermediate")));
+      fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::parse_skill("intermediate")));
   lap(kPlan);
   const ik::Motion motion(score, plan, board, ik::Anthropometry{});
   lap(kMotion);

@@ -32,11 +32,11 @@ struct EvalCmdOptions {
   std::string write_defaults;  // the generated header, with --fit
 };
 
-void print_rows(std::ostream& out, const char* split, const std::vector<std::string>& methods,
+void print_rows(std::ostream& out, const char* split, const std::vector<fingering::Method>& methods,
                 const std::vector<fingering::Tally>& t, const fingering::Tally& truth) {
   char buf[200];
   for (std::size_t m = 0; m < methods.size(); ++m) {
-    std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8.2f %10.2f %8.2f %6ld %10.3f\n", split, methods[m].c_str(),
+    std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8.2f %10.2f %8.2f %6ld %10.3f\n", split, fingering::to_string(methods[m]),
                   t[m].pieces, t[m].matched, t[m].string_pct(), t[m].string_fret_pct(), t[m].finger_pct(), t[m].fingered,
                   t[m].difficulty.mean());
     out << buf;
@@ -76,7 +76,7 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
   out << "lengths  pieces   notes";
   for (const auto& m : main.methods) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, " %7s", m.c_str());
+    std::snprintf(buf, sizeof buf, " %7s", fingering::to_string(m));
     out << buf;
   }
   out << "    cv-lowest cv-window cv-global\n";
@@ -127,13 +127,18 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
 
 void run_eval(const EvalCmdOptions& o) {
   fingering::EvalOptions eo;
-  eo.methods = o.methods;
+  eo.methods.clear();
+  for (const std::string& m : o.methods) eo.methods.push_back(parse_method(m));
   eo.handrix = make_handrix_options(o.fingering);
   if (o.fit) fingering::set_hand_set_weights(eo.handrix.hand);  // the fit starts where it always does
   for (const std::string& p : o.params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) throw InputError("--param: expected name=value, got '" + p + "'");
-    fingering::set_parameter(eo.handrix, p.substr(0, eq), std::stod(p.substr(eq + 1)));
+    try {
+      fingering::set_parameter(eo.handrix, p.substr(0, eq), std::stod(p.substr(eq + 1)));
+    } catch (const InputError& e) {
+      throw InputError(std::string("--param: ") + e.what());
+    }
   }
   if (o.fit) return run_fit(o, eo.handrix);
   eo.include_tune = o.split != "held-out";
@@ -149,7 +154,7 @@ void run_eval(const EvalCmdOptions& o) {
                     p.per_method.empty() ? 0L : p.per_method[0].matched);
       out << buf;
       for (std::size_t m = 0; m < r.methods.size(); ++m) {
-        std::snprintf(buf, sizeof buf, "  %s %6.2f", r.methods[m].c_str(), p.per_method[m].string_pct());
+        std::snprintf(buf, sizeof buf, "  %s %6.2f", fingering::to_string(r.methods[m]), p.per_method[m].string_pct());
         out << buf;
       }
       out << '\n';

@@ -197,7 +197,7 @@ struct Ledger {
       if (open_note[p] > 0) note_off(static_cast<int>(p), end_s);
     update_length(score);
     score.title = "live";
-    plan.method = "live";
+    plan.method = fingering::Method::kLive;
     std::vector<SoundEvent> ev = performance.events;
     std::stable_sort(ev.begin(), ev.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
     performance.summary = perform::score_events(score, ev, 0.05);
@@ -240,7 +240,7 @@ struct Session {
 void perform_loop(Session& s, const std::atomic<bool>& quit, LiveViewQueue* view) {
   const LiveOptions& o = s.o;
   synth::RealtimeOutput& out = s.out;
-  const bool transpose = o.guitar.out_of_range == "transpose";
+  const bool transpose = o.guitar.out_of_range == OutOfRange::kTranspose;
   // Events decided but not yet handed to the stream, sorted by time (a delayed pluck may come
   // after the immediate events of later notes).
   std::vector<SoundEvent> pending;

@@ -78,9 +78,9 @@ void run_play(const PlayOptions& o) {
     for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
     const fingering::HandrixOptions h = make_handrix_options(o.fingering);
     render::HudInfo hud{p->score.title.empty() ? "built-in piece" : p->score.title, o.fingering.skill,
-                        o.fingering.method == "window" ? h.lookahead : 0, o.fingering.method};
+                        o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
     frames = std::make_unique<render::PerformanceFrames>(p->score, p->plan, p->board, p->motion.get(), p->performance.events,
-                                                         hud, outcomes);
+                                                         hud, outcomes, p->motion_options);
     window = std::make_unique<render::Window>(frames->scene());
     try {
       window->open(1280, 720, "guitarist: " + hud.piece);

@@ -31,7 +31,7 @@ void run_pose(const PoseOptions& o) {
   check_output_path(o.bvh);  // refuse before the work, not after it
   set_interrupted_output(o.bvh);
   const Fretboard board = make_fretboard(o.guitar);
-  const Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
+  const Score score = load_score(o.input, board, o.guitar.out_of_range);
   ik::Anthropometry body;
   body.hand_length_mm = o.hand_length_mm;
   const perform::Rehearsal played =

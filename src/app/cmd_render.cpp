@@ -84,9 +84,10 @@ void write_video(const RenderOptions& o, const Pipeline& p, const synth::SynthCo
   for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
   const fingering::HandrixOptions h = make_handrix_options(o.fingering);
   render::HudInfo hud{p.score.title.empty() ? (o.input.file.empty() ? "built-in piece" : o.input.file) : p.score.title,
-                      o.fingering.skill, o.fingering.method == "window" ? h.lookahead : 0, o.fingering.method};
+                      o.fingering.skill, o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
   try {
-    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.motion.get(), p.performance.events, hud, outcomes);
+    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.motion.get(), p.performance.events, hud, outcomes,
+                                           p.motion_options);
     const render::VideoStats st = render::render_performance_video(frames, v);
     std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames << " frames "
               << v.width << "x" << v.height << " at " << v.fps << " fps, " << v.duration_s << " s, rendered in " << st.wall_s

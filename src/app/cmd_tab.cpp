@@ -71,7 +71,7 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
                        {"highest", p.highest},
                        {"played", p.played}});
   }
-  j["method"] = plan.method;
+  j["method"] = fingering::to_string(plan.method);
   j["warnings"] = plan.warnings;
   auto& notes = j["notes"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < score.notes.size() && i < plan.notes.size(); ++i) {
@@ -96,7 +96,7 @@ void run_tab(const TabOptions& o) {
   if (o.list_parts) return list_parts(o.input);
   if (!o.output.empty()) check_output_path(o.output), set_interrupted_output(o.output);
   const Fretboard board = make_fretboard(o.guitar);
-  Score score = load_score(o.input, board, parse_out_of_range(o.guitar.out_of_range));
+  Score score = load_score(o.input, board, o.guitar.out_of_range);
   const std::string source = o.input.file.empty() ? "built-in piece" : o.input.file;
   fingering::Plan plan;
   if (o.rehearse > 0) {  // the fingering the hands played best, as render would play it

@@ -82,7 +82,7 @@ void LiveView::rebuild(double t_s) {
   outcomes_ = std::move(outcomes);
   open_ = std::move(open);
   score_.title = "live";
-  plan_.method = "live";
+  plan_.method = fingering::Method::kLive;
   update_length(score_);
   std::vector<SoundEvent> sounds = sounds_;
   std::stable_sort(sounds.begin(), sounds.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });

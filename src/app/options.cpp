@@ -8,6 +8,7 @@
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/planner.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/tabs/musicxml.h"
@@ -24,6 +25,19 @@ std::string lower_extension(const std::string& path) {
 }
 
 }  // namespace
+
+fingering::Method parse_method(std::string_view text) {
+  for (const fingering::Method m : fingering::kPlanners)
+    if (text == fingering::to_string(m)) return m;
+  throw InputError("--fingering: '" + std::string(text) + "' is not one of window, global, live, lowest");
+}
+
+OutOfRange parse_out_of_range(std::string_view text) {
+  if (text == "transpose") return OutOfRange::kTranspose;
+  if (text == "skip") return OutOfRange::kSkip;
+  if (text == "error") return OutOfRange::kError;
+  throw InputError("--out-of-range: '" + std::string(text) + "' is not one of skip, transpose, error");
+}
 
 void add_input_options(CLI::App& cmd, InputOptions& o) {
   cmd.add_option("file", o.file,
@@ -50,15 +64,14 @@ void add_guitar_options(CLI::App& cmd, GuitarOptions& o) {
   cmd.add_option("--capo", o.capo, "Capo fret (0 = none)")->check(CLI::Range(0, 35));
   cmd.add_option("--guitar", o.preset, "classical (650 mm, nylon) or electric (647.7 mm)")
       ->check(CLI::IsMember({"classical", "electric"}));
-  cmd.add_option("--out-of-range", o.out_of_range, "Notes no string can play: transpose (by octaves), skip, error")
-      ->check(CLI::IsMember({"transpose", "skip", "error"}));
+  add_choice(cmd, "--out-of-range", o.out_of_range, {"transpose", "skip", "error"}, parse_out_of_range,
+             "Notes no string can play: transpose (by octaves), skip, error");
 }
 
 void add_fingering_options(CLI::App& cmd, FingeringOptions& o) {
-  cmd.add_option("--fingering", o.method,
-                 "Fingering method: window (Handrix, lookahead W; default), global (exact optimum), "
-                 "live (each note on arrival), lowest (the lowest-fret baseline)")
-      ->check(CLI::IsMember({"window", "global", "live", "lowest"}));
+  add_choice(cmd, "--fingering", o.method, {"window", "global", "live", "lowest"}, parse_method,
+             "Fingering method: window (Handrix, lookahead W; default), global (exact optimum), "
+             "live (each note on arrival), lowest (the lowest-fret baseline)");
   cmd.add_option("--skill", o.skill, "Player: novice, intermediate (default) or expert")
       ->check(CLI::IsMember({"novice", "intermediate", "expert"}));
   cmd.add_option("--hand-size", o.hand_size_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")
@@ -79,6 +92,8 @@ Fretboard make_fretboard(const GuitarOptions& g) {
   spec.tuning = Tuning::parse(g.tuning);
   spec.frets = g.frets;
   spec.capo = g.capo;
+  // (The CLI checks each on its own; the pair here, so that the message names the flag.)
+  if (spec.capo >= spec.frets) throw InputError("--capo: " + std::to_string(spec.capo) + " must be below the highest fret");
   return Fretboard(spec);
 }
 
@@ -180,12 +195,12 @@ fingering::Plan make_plan(const Score& score, const Fretboard& board, const Fing
     std::string why;
     if (auto given = plan_from_score(score, board, &why)) return *given;
     if (!why.empty()) {
-      fingering::Plan p = fingering::plan_by_name(f.method, score, board, make_handrix_options(f));
+      fingering::Plan p = fingering::plan_with(f.method, score, board, make_handrix_options(f));
       p.warnings.insert(p.warnings.begin(), "the file's fingering is not used: " + why);
       return p;
     }
   }
-  return fingering::plan_by_name(f.method, score, board, make_handrix_options(f));
+  return fingering::plan_with(f.method, score, board, make_handrix_options(f));
 }
 
 std::optional<fingering::Plan> plan_from_score(const Score& score, const Fretboard& board, std::string* why) {
@@ -198,7 +213,7 @@ std::optional<fingering::Plan> plan_from_score(const Score& score, const Fretboa
   for (const Note& n : score.notes) given += n.string >= 1 && n.fret >= 0;
   if (given == 0) return std::nullopt;  // nothing stated: not a failure
   fingering::Plan plan;
-  plan.method = "given";
+  plan.method = fingering::Method::kGiven;
   plan.notes.resize(score.notes.size());
   bool index_next = true;
   for (const auto& event : fingering::group_events(score)) {

@@ -6,6 +6,8 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gtr/core/guitar.h"
@@ -15,6 +17,20 @@
 #include "gtr/midi/smf_reader.h"
 
 namespace gtr::app {
+
+// The option strings of the commands, typed here once (the stages below take the enums): each
+// throws InputError naming the flag for a name it does not know.
+fingering::Method parse_method(std::string_view text);            // --fingering, --methods
+OutOfRange parse_out_of_range(std::string_view text);             // --out-of-range
+
+// An option taking one of `names` (in the order the help lists them), stored typed in `field`: the
+// CLI checks the name (and names the flag when it is none of them), then parses it.
+template <class E, class Parse>
+CLI::Option* add_choice(CLI::App& cmd, const std::string& flag, E& field, std::vector<std::string> names, Parse parse,
+                        const std::string& help) {
+  return cmd.add_option_function<std::string>(flag, [&field, parse](const std::string& s) { field = parse(s); }, help)
+      ->check(CLI::IsMember(std::move(names)));
+}
 
 struct InputOptions {
   std::string file;  // empty = the built-in piece
@@ -31,11 +47,11 @@ struct GuitarOptions {
   int frets = 20;
   int capo = 0;
   std::string preset = "classical";
-  std::string out_of_range = "transpose";
+  OutOfRange out_of_range = OutOfRange::kTranspose;
 };
 
 struct FingeringOptions {
-  std::string method = "window";      // window | global | live | lowest
+  fingering::Method method = fingering::Method::kWindow;  // window | global | live | lowest
   std::string skill = "intermediate";  // novice | intermediate | expert
   std::optional<double> hand_size_mm;  // overrides the skill preset's hand length
   std::optional<int> lookahead;        // W, overrides the skill preset's

@@ -3,10 +3,17 @@
 #include <iostream>
 
 #include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
 #include "gtr/perform/ideal_performance.h"
 #include "gtr/perform/report.h"
 
 namespace gtr::app {
+
+PerformanceMode parse_performance_mode(std::string_view text) {
+  if (text == "hands") return PerformanceMode::kHands;
+  if (text == "ideal") return PerformanceMode::kIdeal;
+  throw InputError("--performance: '" + std::string(text) + "' is not one of hands, ideal");
+}
 
 void add_rehearse_option(CLI::App& cmd, int& rounds) {
   cmd.add_option("--rehearse", rounds,
@@ -18,9 +25,8 @@ void add_rehearse_option(CLI::App& cmd, int& rounds) {
 
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
   add_rehearse_option(cmd, o.rehearse);
-  cmd.add_option("--performance", o.mode,
-                 "hands (default): a note sounds only if the posed fingertips reach it; ideal: every planned note sounds")
-      ->check(CLI::IsMember({"hands", "ideal"}));
+  add_choice(cmd, "--performance", o.mode, {"hands", "ideal"}, parse_performance_mode,
+             "hands (default): a note sounds only if the posed fingertips reach it; ideal: every planned note sounds");
   cmd.add_option("--report", o.report, "Write the note-by-note report (planned vs sounded) as JSON");
   cmd.add_option("--strings", o.strings, "String set: nylon (default) or steel")->check(CLI::IsMember({"nylon", "steel"}));
   cmd.add_option("--attack", o.attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
@@ -29,10 +35,10 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
                                        const PerformanceOptions& perf) {
   if (!perf.report.empty()) check_output_path(perf.report);
-  auto p = std::make_unique<Pipeline>(Pipeline{make_fretboard(guitar), {}, {}, nullptr, {}});
+  auto p = std::make_unique<Pipeline>(Pipeline{{}, make_fretboard(guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
-  p->score = load_score(in, p->board, parse_out_of_range(guitar.out_of_range));
-  if (perf.mode == "ideal") {
+  p->score = load_score(in, p->board, guitar.out_of_range);
+  if (perf.mode == PerformanceMode::kIdeal) {
     p->plan = make_plan(p->score, p->board, fingering);
     print_warnings(source, p->plan.warnings);
     p->performance.events = perform::ideal_performance(p->score, p->plan, p->board);
@@ -43,7 +49,7 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
   } else {
     ik::Anthropometry body;
     if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
-    perform::Rehearsal r = plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source);
+    perform::Rehearsal r = plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options);
     p->plan = std::move(r.plan);
     p->motion = std::move(r.motion);
     p->performance = std::move(r.performance);
@@ -55,12 +61,13 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
 }
 
 perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                 const ik::Anthropometry& body, const std::string& source) {
+                                 const ik::Anthropometry& body, const std::string& source,
+                                 const ik::MotionOptions& motion) {
   fingering::Plan plan = make_plan(score, board, fingering);
   // A file's own fingering ("given") and the baselines are played as they are.
-  const bool rehearsable = plan.method == "window" || plan.method == "global";
-  perform::Rehearsal r =
-      perform::rehearse(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0, body);
+  const bool rehearsable = perform::rehearsable(plan.method);
+  perform::Rehearsal r = perform::rehearse(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
+                                           body, {}, motion);
   if (r.rounds_played > 1)
     std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << score.notes.size()
               << " notes; " << r.rounds_played - 1 << " more take" << (r.rounds_played > 2 ? "s" : "") << ", kept "

@@ -25,8 +25,12 @@ namespace gtr::app {
 inline constexpr int kDefaultRehearsalRounds = 6;
 inline constexpr int kPlayRehearsalRounds = 3;
 
+// hands: only what the fingertips reach sounds; ideal: every note as planned.
+enum class PerformanceMode { kHands, kIdeal };
+PerformanceMode parse_performance_mode(std::string_view text);  // --performance
+
 struct PerformanceOptions {
-  std::string mode = "hands";  // hands: only what the fingertips reach sounds; ideal: every note as planned
+  PerformanceMode mode = PerformanceMode::kHands;
   std::string report;          // --report FILE.json
   std::string strings = "nylon";
   std::string attack = "finger";
@@ -40,9 +44,11 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 // (played as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window
 // and global modes (perform::rehearse). Prints the plan's warnings and the rehearsal's line.
 perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                 const ik::Anthropometry& body, const std::string& source);
+                                 const ik::Anthropometry& body, const std::string& source,
+                                 const ik::MotionOptions& motion = {});
 
 struct Pipeline {
+  ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
   Fretboard board;
   Score score;
   fingering::Plan plan;

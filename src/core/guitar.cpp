@@ -122,8 +122,8 @@ std::string Tuning::to_string() const {
 }
 
 Fretboard::Fretboard(GuitarSpec spec) : spec_(spec) {
-  if (spec_.frets < 1 || spec_.frets > 36) throw InputError("--frets: " + std::to_string(spec_.frets) + " is not between 1 and 36");
-  if (spec_.capo < 0 || spec_.capo >= spec_.frets) throw InputError("--capo: " + std::to_string(spec_.capo) + " must be below the highest fret");
+  if (spec_.frets < 1 || spec_.frets > 36) throw InputError("GuitarSpec::frets: " + std::to_string(spec_.frets) + " is not between 1 and 36");
+  if (spec_.capo < 0 || spec_.capo >= spec_.frets) throw InputError("GuitarSpec::capo: " + std::to_string(spec_.capo) + " must be below the highest fret");
   if (!(spec_.scale_length_mm > 100.0 && spec_.scale_length_mm < 2000.0)) throw InputError("scale length out of range");
 }
 
@@ -172,12 +172,6 @@ int Fretboard::highest_pitch() const {
   return hi;
 }
 
-OutOfRange parse_out_of_range(std::string_view text) {
-  if (text == "transpose") return OutOfRange::kTranspose;
-  if (text == "skip") return OutOfRange::kSkip;
-  if (text == "error") return OutOfRange::kError;
-  throw InputError("--out-of-range: '" + std::string(text) + "' is not one of skip, transpose, error");
-}
 
 void fit_to_range(Score& score, const Fretboard& board, OutOfRange policy, const std::string& source) {
   const int lo = board.lowest_pitch(), hi = board.highest_pitch();

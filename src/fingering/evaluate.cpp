@@ -166,14 +166,6 @@ std::map<std::string, std::string> piece_lengths(const std::filesystem::path& di
   return out;
 }
 
-Plan plan_by_name(std::string_view method, const Score& score, const Fretboard& board, const HandrixOptions& options) {
-  if (method == "lowest") return plan_lowest_fret(score, board);
-  if (method == "window") return plan_window(score, board, options);
-  if (method == "global") return plan_global(score, board, options);
-  if (method == "live") return plan_live(score, board, options);
-  throw InputError("--fingering: '" + std::string(method) + "' is not one of window, global, live, lowest");
-}
-
 std::vector<Tally> EvalResult::pooled(Split split) const {
   std::vector<Tally> out(methods.size());
   for (const PieceResult& p : pieces)
@@ -214,7 +206,7 @@ std::vector<std::string> truth_pieces(const std::filesystem::path& dir) {
 EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& options) {
   namespace fs = std::filesystem;
   const std::vector<std::string> names = truth_pieces(dir);
-  for (const std::string& m : options.methods) (void)plan_by_name(m, Score{}, Fretboard{}, options.handrix);
+  for (const Method m : options.methods) (void)plan_with(m, Score{}, Fretboard{}, options.handrix);
 
   EvalResult result;
   result.methods = options.methods;
@@ -229,8 +221,8 @@ EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& 
       Score score = midi::read_smf_file((dir / (name + ".mid")).string());
       fit_to_range(score, board, OutOfRange::kTranspose, name);
       const auto truth = read_truth_csv(dir / (name + ".truth.csv"));
-      for (const std::string& m : options.methods)
-        pr.per_method.push_back(score_plan(score, plan_by_name(m, score, board, options.handrix), truth));
+      for (const Method m : options.methods)
+        pr.per_method.push_back(score_plan(score, plan_with(m, score, board, options.handrix), truth));
       pr.truth = score_truth(truth);
     } catch (const InputError& e) {
       result.warnings.push_back(name + ": skipped: " + e.what());

@@ -113,8 +113,8 @@ void pool(std::map<std::string, FitRow>& rows, const FitRow& r) {
   into += r;
 }
 
-Tally score_with(const FitPiece& p, std::string_view method, const HandrixOptions& o, const Fretboard& board) {
-  return score_plan(p.score, plan_by_name(method, p.score, board, o), p.truth);
+Tally score_with(const FitPiece& p, Method method, const HandrixOptions& o, const Fretboard& board) {
+  return score_plan(p.score, plan_with(method, p.score, board, o), p.truth);
 }
 
 }  // namespace
@@ -219,10 +219,10 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     for (const FitPiece* p : test) {
       FitRow r{p->lengths,
                score_plan(p->score, plan_lowest_fret(p->score, board), p->truth),
-               score_with(*p, "window", start, board),
-               score_with(*p, "global", start, board),
-               score_with(*p, "window", fitted, board),
-               score_with(*p, "global", fitted, board)};
+               score_with(*p, Method::kWindow, start, board),
+               score_with(*p, Method::kGlobal, start, board),
+               score_with(*p, Method::kWindow, fitted, board),
+               score_with(*p, Method::kGlobal, fitted, board)};
       pool(rows, r);
     }
     return rows;

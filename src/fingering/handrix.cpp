@@ -20,7 +20,7 @@ Skill parse_skill(std::string_view text) {
   if (text == "novice") return Skill::kNovice;
   if (text == "intermediate") return Skill::kIntermediate;
   if (text == "expert") return Skill::kExpert;
-  throw InputError("--skill: '" + std::string(text) + "' is not one of novice, intermediate, expert");
+  throw InputError("skill: '" + std::string(text) + "' is not one of novice, intermediate, expert");
 }
 
 const char* to_string(Skill skill) {
@@ -57,7 +57,7 @@ HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_si
   }
   if (hand_size_mm) {
     if (!(*hand_size_mm >= 120.0 && *hand_size_mm <= 260.0))
-      throw InputError("--hand-size: " + std::to_string(*hand_size_mm) + " mm is not a human hand (120..260)");
+      throw InputError("hand_size_mm: " + std::to_string(*hand_size_mm) + " mm is not a human hand (120..260)");
     h.hand_size_mm = *hand_size_mm;
   }
   return o;
@@ -109,13 +109,13 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
     if (what == "lambda") return void(p.lambda = value);
     if (what == "m") return void(p.m = value);
   }
-  throw InputError("--param: unknown parameter '" + std::string(name) + "'");
+  throw InputError("unknown parameter '" + std::string(name) + "'");
 }
 
 namespace {
 
 void check(const HandrixOptions& o) {
-  if (o.lookahead < 1 || o.lookahead > 256) throw InputError("--lookahead: must be between 1 and 256");
+  if (o.lookahead < 1 || o.lookahead > 256) throw InputError("HandrixOptions::lookahead: must be between 1 and 256");
 }
 
 }  // namespace
@@ -125,7 +125,7 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   const CostModel model(board, options.hand);
   const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
   Plan plan;
-  plan.method = "window";
+  plan.method = Method::kWindow;
   plan.notes.resize(score.notes.size());
   const std::size_t E = table.events.size();
   const int C = model.positions();
@@ -205,7 +205,7 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   const CostModel model(board, options.hand);
   const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid, false);
   Plan plan;
-  plan.method = "global";
+  plan.method = Method::kGlobal;
   plan.notes.resize(score.notes.size());
   const std::size_t E = table.events.size();
   if (E == 0) return plan;

@@ -311,7 +311,7 @@ Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions&
   revising.live_revise_chord = true;
   LiveFingerer live(board, revising);
   Plan plan;
-  plan.method = "live";
+  plan.method = Method::kLive;
   plan.notes.resize(score.notes.size());
   // Note-ons and note-offs in time order, offs first at equal times (a string re-plucked at the
   // moment its note ends cuts nothing).

@@ -8,7 +8,7 @@ namespace gtr::fingering {
 
 Plan plan_lowest_fret(const Score& score, const Fretboard& board) {
   Plan plan;
-  plan.method = "lowest";
+  plan.method = Method::kLowest;
   plan.notes.resize(score.notes.size());
   for (const auto& event : group_events(score)) {
     // Highest pitch first: the score order within an event already is.

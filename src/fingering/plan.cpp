@@ -16,6 +16,18 @@ const char* to_string(Unplayable u) {
   return "?";
 }
 
+const char* to_string(Method m) {
+  switch (m) {
+    case Method::kNone: return "";
+    case Method::kLowest: return "lowest";
+    case Method::kWindow: return "window";
+    case Method::kGlobal: return "global";
+    case Method::kLive: return "live";
+    case Method::kGiven: return "given";
+  }
+  return "?";
+}
+
 std::vector<std::vector<std::size_t>> group_events(const Score& score, double tolerance_s) {
   std::vector<std::vector<std::size_t>> events;
   for (std::size_t i = 0; i < score.notes.size(); ++i) {

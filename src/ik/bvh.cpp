@@ -128,7 +128,7 @@ std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose, const std:
 }
 
 std::string bvh_text(const Motion& motion, double fps) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError("--fps: must be a positive number");
+  if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError("write_bvh: fps must be a positive number");
   const Skeleton& s = motion.skeleton();
   std::string out = "HIERARCHY\n";
   write_joint(s, children_of(s), 0, 0, out);

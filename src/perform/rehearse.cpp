@@ -7,7 +7,7 @@
 #include <tuple>
 
 #include "gtr/core/error.h"
-#include "gtr/fingering/evaluate.h"
+#include "gtr/fingering/planner.h"
 
 namespace gtr::perform {
 
@@ -102,17 +102,20 @@ std::optional<fingering::Plan> merge_passages(const Score& score, const fingerin
 
 }  // namespace
 
+bool rehearsable(fingering::Method method) { return method == fingering::Method::kWindow || method == fingering::Method::kGlobal; }
+
 Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options) {
-  const std::string method = first.method;
-  if (rounds < 0 || rounds > 16) throw InputError("--rehearse: " + std::to_string(rounds) + " rounds (0..16)");
-  if (rounds > 0 && method != "window" && method != "global")
-    throw InputError("--rehearse: the " + method + " fingering takes no rehearsal (window or global do)");
+                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
+                   const ik::MotionOptions& motion_options) {
+  const fingering::Method method = first.method;
+  if (rounds < 0 || rounds > 16) throw InputError("rehearse: rounds " + std::to_string(rounds) + " (0..16)");
+  if (rounds > 0 && !rehearsable(method))
+    throw InputError(std::string("rehearse: the ") + fingering::to_string(method) + " fingering takes no rehearsal (window or global do)");
   int round = 0;
   auto play = [&](fingering::Plan plan) {
     Rehearsal r;
     r.plan = std::move(plan);
-    r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body);
+    r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body, motion_options);
     r.performance = perform(score, r.plan, *r.motion, board, perform_options);
     r.kept_round = round;
     return r;
@@ -148,7 +151,7 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
     for (const fingering::AvoidedFingering& a : failed)
       if (known.insert(key(a)).second) options.avoid.push_back(a), ++added;
     if (added == 0) break;  // nothing new to try: another round would play the same plan
-    fingering::Plan replanned = fingering::plan_by_name(method, score, board, options);
+    fingering::Plan replanned = fingering::plan_with(method, score, board, options);
     warn(replanned);
     Rehearsal next = play(std::move(replanned));
     best.rounds_played = round + 1;
@@ -170,10 +173,11 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   return best;
 }
 
-Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method, fingering::HandrixOptions options,
-                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options) {
-  fingering::Plan first = fingering::plan_by_name(method, score, board, options);
-  return rehearse(score, board, std::move(first), std::move(options), rounds, body, perform_options);
+Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Method method, fingering::HandrixOptions options,
+                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
+                   const ik::MotionOptions& motion_options) {
+  fingering::Plan first = fingering::plan_with(method, score, board, options);
+  return rehearse(score, board, std::move(first), std::move(options), rounds, body, perform_options, motion_options);
 }
 
 }  // namespace gtr::perform

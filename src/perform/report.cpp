@@ -46,7 +46,7 @@ std::string report_json(const Score& score, const fingering::Plan& plan, const P
   const Summary& s = p.summary;
   json root;
   root["title"] = score.title;
-  root["fingering"] = plan.method;
+  root["fingering"] = fingering::to_string(plan.method);
   root["notes"] = std::move(notes);
   root["summary"] = {{"notes", s.notes}, {"sounded", s.sounded}, {"hit", s.hits}, {"wrong", s.wrong},
                      {"missed", s.missed}, {"late", s.late}, {"cannot_play", unplayable}, {"precision", s.precision},

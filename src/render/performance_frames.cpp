@@ -3,8 +3,9 @@
 namespace gtr::render {
 
 PerformanceFrames::PerformanceFrames(const Score& score, const fingering::Plan& plan, const Fretboard& board, const ik::Motion* motion,
-                                     std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes)
-    : owned_(motion ? nullptr : std::make_unique<ik::Motion>(score, plan, board)),
+                                     std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes,
+                                     const ik::MotionOptions& motion_options)
+    : owned_(motion ? nullptr : std::make_unique<ik::Motion>(score, plan, board, ik::Anthropometry{}, motion_options)),
       motion_(motion ? motion : owned_.get()),
       view_(score, plan, board, std::move(sounded), std::move(hud)) {
   if (!outcomes.empty()) view_.set_outcomes(std::move(outcomes));

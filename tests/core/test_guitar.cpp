@@ -114,5 +114,4 @@ TEST(Range, TransposeSkipAndError) {
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("x.mid"), std::string::npos);
   }
-  EXPECT_THROW(parse_out_of_range("maybe"), InputError);
 }

@@ -115,13 +115,13 @@ TEST(Handrix, AChordUsesDistinctFingersAndDistinctStrings) {
       strings.insert(n.string);
       if (n.fret > 0) ++stopped, fingers.insert(n.finger);
     }
-    EXPECT_EQ(strings.size(), s.notes.size()) << p.method;
-    EXPECT_EQ(static_cast<int>(fingers.size()), stopped) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 48).fret, 3) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 48).finger, 3) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 52).finger, 2) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 60).finger, 1) << p.method;
-    EXPECT_TRUE(p.warnings.empty()) << p.method;
+    EXPECT_EQ(strings.size(), s.notes.size()) << to_string(p.method);
+    EXPECT_EQ(static_cast<int>(fingers.size()), stopped) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 48).fret, 3) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 48).finger, 3) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 52).finger, 2) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 60).finger, 1) << to_string(p.method);
+    EXPECT_TRUE(p.warnings.empty()) << to_string(p.method);
   }
 }
 
@@ -131,9 +131,9 @@ TEST(Handrix, FingersAreAssignedToTheWholeChordNotStringByString) {
   // taking its cheapest finger, G2 would take the middle finger and push D2 onto the ring.
   Score s = chord({45, 52, 57, 60, 64});
   for (const Plan& p : {plan_window(s, board), plan_global(s, board)}) {
-    EXPECT_EQ(note_with_pitch(s, p, 60).finger, 1) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 57).finger, 3) << p.method;
-    EXPECT_EQ(note_with_pitch(s, p, 52).finger, 2) << p.method;
+    EXPECT_EQ(note_with_pitch(s, p, 60).finger, 1) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 57).finger, 3) << to_string(p.method);
+    EXPECT_EQ(note_with_pitch(s, p, 52).finger, 2) << to_string(p.method);
   }
 }
 
@@ -181,7 +181,7 @@ TEST(Handrix, SpanNeverExceedsTheHandUnlessWarned) {
         std::snprintf(when, sizeof when, "%.3f s", s.notes[ev.front()].onset_s);
         const bool warned = std::any_of(p.warnings.begin(), p.warnings.end(),
                                         [&](const std::string& w) { return w.find(when) != std::string::npos; });
-        EXPECT_TRUE(warned) << p.method << " " << to_string(skill) << ": span " << hi - lo << " mm > " << span
+        EXPECT_TRUE(warned) << to_string(p.method) << " " << to_string(skill) << ": span " << hi - lo << " mm > " << span
                             << " at " << when;
       }
     }
@@ -193,7 +193,7 @@ TEST(Handrix, AChordNoHandCanHoldGetsAWarningNamingItsNotesAndTime) {
   Score s;
   s.notes = {{1.5, 1.0, 76}, {1.5, 1.0, 75}, {1.5, 1.0, 41}};  // E5 + D#5 + F2: fret 1 to fret 11+
   for (const Plan& p : {plan_window(s, board), plan_global(s, board)}) {
-    ASSERT_EQ(p.warnings.size(), 1u) << p.method;
+    ASSERT_EQ(p.warnings.size(), 1u) << to_string(p.method);
     EXPECT_NE(p.warnings[0].find("E5"), std::string::npos) << p.warnings[0];
     EXPECT_NE(p.warnings[0].find("F2"), std::string::npos) << p.warnings[0];
     EXPECT_NE(p.warnings[0].find("1.500 s"), std::string::npos) << p.warnings[0];
@@ -210,12 +210,12 @@ TEST(Handrix, AMelodyUpTheFirstStringShiftsPosition) {
   for (const Plan& p : {plan_window(s, board), plan_global(s, board), plan_live(s, board)}) {
     std::set<int> positions;
     for (const auto& n : p.notes) positions.insert(n.hand_position);
-    EXPECT_GE(positions.size(), 2u) << p.method;
-    EXPECT_GE(p.notes.back().hand_position, 10) << p.method;
-    EXPECT_LE(p.notes.front().hand_position, p.notes.back().hand_position) << p.method;
+    EXPECT_GE(positions.size(), 2u) << to_string(p.method);
+    EXPECT_GE(p.notes.back().hand_position, 10) << to_string(p.method);
+    EXPECT_LE(p.notes.front().hand_position, p.notes.back().hand_position) << to_string(p.method);
     // Positions never go down on a rising line.
     for (std::size_t i = 1; i < p.notes.size(); ++i)
-      EXPECT_GE(p.notes[i].hand_position, p.notes[i - 1].hand_position) << p.method << " note " << i;
+      EXPECT_GE(p.notes[i].hand_position, p.notes[i - 1].hand_position) << to_string(p.method) << " note " << i;
   }
 }
 
@@ -238,9 +238,9 @@ TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
   Score s = make_score({{0.0, 67}, {0.3, 43}, {0.6, 62}, {0.9, 48}}, 0.3);
   for (const Plan& p : {plan_window(s, board, hand_set_options()), plan_global(s, board, hand_set_options())}) {
     for (const auto& n : p.notes) {
-      EXPECT_EQ(n.fret, 3) << p.method;
-      EXPECT_EQ(n.hand_position, 1) << p.method;
-      EXPECT_EQ(n.finger, n.string <= 2 ? 4 : 3) << p.method << " string " << n.string;
+      EXPECT_EQ(n.fret, 3) << to_string(p.method);
+      EXPECT_EQ(n.hand_position, 1) << to_string(p.method);
+      EXPECT_EQ(n.finger, n.string <= 2 ? 4 : 3) << to_string(p.method) << " string " << n.string;
     }
   }
   // Without the curl the one-finger-per-fret rule gives the ring finger everywhere.
@@ -444,17 +444,17 @@ TEST(RightHand, ArpeggioFingersFollowTheirHomeStrings) {
 TEST(Handrix, AUnisonNoHandCanSpreadOverTwoStringsIsPlayedOnceOnOneString) {
   Fretboard board;
   const Score s = make_score({{0.0, 48}, {0.0, 48}, {0.0, 64}, {0.5, 52}, {1.0, 55}});
-  for (const char* method : {"window", "global", "live"}) {
-    const Plan p = plan_by_name(method, s, board, HandrixOptions{});
-    EXPECT_TRUE(p.warnings.empty()) << method << ": " << (p.warnings.empty() ? "" : p.warnings.front());
+  for (const Method method : {Method::kWindow, Method::kGlobal, Method::kLive}) {
+    const Plan p = plan_with(method, s, board, HandrixOptions{});
+    EXPECT_TRUE(p.warnings.empty()) << to_string(method) << ": " << (p.warnings.empty() ? "" : p.warnings.front());
     std::vector<const NoteFingering*> c3;
     for (std::size_t i = 0; i < s.notes.size(); ++i)
       if (s.notes[i].pitch == 48) c3.push_back(&p.notes[i]);
     ASSERT_EQ(c3.size(), 2u);
-    EXPECT_EQ(c3[0]->string, c3[1]->string) << method;
-    EXPECT_EQ(c3[0]->fret, c3[1]->fret) << method;
-    EXPECT_EQ(c3[0]->finger, c3[1]->finger) << method;
-    EXPECT_LT(c3[0]->cost + c3[1]->cost, HandModel{}.large_cost) << method;
+    EXPECT_EQ(c3[0]->string, c3[1]->string) << to_string(method);
+    EXPECT_EQ(c3[0]->fret, c3[1]->fret) << to_string(method);
+    EXPECT_EQ(c3[0]->finger, c3[1]->finger) << to_string(method);
+    EXPECT_LT(c3[0]->cost + c3[1]->cost, HandModel{}.large_cost) << to_string(method);
   }
 }
 
@@ -463,11 +463,11 @@ TEST(Handrix, AUnisonNoHandCanSpreadOverTwoStringsIsPlayedOnceOnOneString) {
 TEST(Handrix, AUnisonTheHandHoldsOnTwoStringsKeepsAStringEach) {
   Fretboard board;
   const Score s = make_score({{0.0, 55}, {0.0, 55}, {0.5, 59}, {1.0, 62}});
-  for (const char* method : {"window", "global", "live"}) {
-    const Plan p = plan_by_name(method, s, board, HandrixOptions{});
+  for (const Method method : {Method::kWindow, Method::kGlobal, Method::kLive}) {
+    const Plan p = plan_with(method, s, board, HandrixOptions{});
     ASSERT_EQ(s.notes[0].pitch, 55);
     ASSERT_EQ(s.notes[1].pitch, 55);
-    EXPECT_NE(p.notes[0].string, p.notes[1].string) << method;
+    EXPECT_NE(p.notes[0].string, p.notes[1].string) << to_string(method);
   }
 }
 

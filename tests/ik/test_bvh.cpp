@@ -116,7 +116,7 @@ Step biggest_rotation_step(const BvhDocument& doc) {
 Motion motion_of(const Score& score, const Fretboard& board) {
   fingering::HandrixOptions o = fingering::HandrixOptions::preset(fingering::Skill::kIntermediate);
   fingering::set_hand_set_weights(o.hand);
-  return Motion(score, fingering::plan_by_name("window", score, board, o), board);
+  return Motion(score, fingering::plan_with(fingering::Method::kWindow, score, board, o), board);
 }
 
 // The built-in piece: no channel steps more than 30 degrees from one frame to the next (540

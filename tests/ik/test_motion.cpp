@@ -267,7 +267,7 @@ TEST(Motion, RomanceWithLowestFretPlan) {
 }
 
 fingering::Plan window_plan(const Score& score, const Fretboard& board) {
-  return fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
+  return fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
 }
 // ... with the fingering weights as set by hand (before the fit to human tabs): every shift of the
 // built-in piece fits the hands' time. The fitted weights' plan has two the hands make too slowly
@@ -276,7 +276,7 @@ fingering::Plan window_plan(const Score& score, const Fretboard& board) {
 fingering::Plan hand_set_window_plan(const Score& score, const Fretboard& board) {
   fingering::HandrixOptions o = fingering::HandrixOptions::preset(fingering::Skill::kIntermediate);
   fingering::set_hand_set_weights(o.hand);
-  return fingering::plan_by_name("window", score, board, o);
+  return fingering::plan_with(fingering::Method::kWindow, score, board, o);
 }
 
 // A strummed passage: four-string chords every half beat at 120 bpm, alternating two shapes, p i m a.

@@ -47,15 +47,15 @@ PluckFigures check_plucks(const Score& score, const fingering::Plan& plan, const
   return fig;
 }
 
-fingering::Plan plan(const std::string& method, const Score& score, const Fretboard& board) {
-  return fingering::plan_by_name(method, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
+fingering::Plan plan(fingering::Method method, const Score& score, const Fretboard& board) {
+  return fingering::plan_with(method, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
 }
 
 TEST(Pluck, ChordOfThumbAndFingerCrossesBothStrings) {
   // The built-in piece opens with B4 (string 1, 'a') over open E2 (string 6, 'p').
   const Score score = builtin_romance();
   const Fretboard board;
-  const fingering::Plan p = plan("window", score, board);
+  const fingering::Plan p = plan(fingering::Method::kWindow, score, board);
   const Motion m(score, p, board);
   const Crossings c = m.crossings(-0.01, 0.01);
   bool s1 = false, s6 = false;
@@ -72,13 +72,13 @@ TEST(Pluck, ChordOfThumbAndFingerCrossesBothStrings) {
 TEST(Pluck, EveryStrokeOfTheBuiltInPieceCrossesItsString) {
   const Score score = builtin_romance();
   const Fretboard board;
-  for (const char* method : {"window", "global", "lowest"}) {
-    const PluckFigures f = check_plucks(score, plan(method, score, board), board, std::string("romance/") + method);
+  for (const fingering::Method method : {fingering::Method::kWindow, fingering::Method::kGlobal, fingering::Method::kLowest}) {
+    const PluckFigures f = check_plucks(score, plan(method, score, board), board, std::string("romance/") + fingering::to_string(method));
     EXPECT_EQ(f.crossed, f.notes);
     // The few notes left are the plan's own: shifts too fast for the hand at this tempo (see the
     // ik_perform_sweep program for the list and causes).
-    if (std::string(method) != "lowest") {
-      EXPECT_GE(f.right_pitch * 100, f.notes * 98) << method;
+    if (method != fingering::Method::kLowest) {
+      EXPECT_GE(f.right_pitch * 100, f.notes * 98) << fingering::to_string(method);
     }
   }
 }
@@ -90,7 +90,7 @@ TEST(Pluck, RealPiecesAtTheirWrittenTempo) {
   for (const char* file : {"carulli_op241_morceaux_progressifs_no13_in_a.mid", "carcassi_op60_no07_study_in_am.mid"}) {
     Score score = midi::read_smf_file((dir / file).string());
     fit_to_range(score, board, OutOfRange::kTranspose, file);
-    const PluckFigures f = check_plucks(score, plan("window", score, board), board, file);
+    const PluckFigures f = check_plucks(score, plan(fingering::Method::kWindow, score, board), board, file);
     EXPECT_EQ(f.crossed, f.notes) << file;
     EXPECT_GE(f.right_pitch * 100, f.notes * 99) << file;
   }

@@ -45,7 +45,7 @@ TEST(Corpus, GuitarPiecesHitAtLeast99PercentOfTheNotesTheModelCanPlay) {
   std::size_t notes = 0, hits = 0, cannot = 0;
   for (const fs::path& file : files) {
     const Score score = test::midi_piece(file, board);
-    const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, kRenderRehearsalRounds);
+    const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, kRenderRehearsalRounds);
     std::size_t file_cannot = 0;
     for (std::size_t i = 0; i < r.performance.notes.size(); ++i)
       if (const char* why = perform::cannot_play(r.plan.notes[i], r.performance.notes[i])) {

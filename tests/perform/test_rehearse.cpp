@@ -41,8 +41,8 @@ TEST(Rehearse, AnAvoidedFingeringIsPricedSoTheOptimiserPlaysTheNoteAnotherWay) {
   o.avoid.push_back({3, bad.string, bad.fret, bad.finger});
   for (const fingering::Plan& p : {fingering::plan_window(score, board, o), fingering::plan_global(score, board, o)}) {
     const fingering::NoteFingering& now = p.notes[3];
-    EXPECT_FALSE(now.string == bad.string && now.fret == bad.fret && now.finger == bad.finger) << p.method;
-    EXPECT_EQ(board.pitch(now.string, now.fret), 61) << p.method;
+    EXPECT_FALSE(now.string == bad.string && now.fret == bad.fret && now.finger == bad.finger) << to_string(p.method);
+    EXPECT_EQ(board.pitch(now.string, now.fret), 61) << to_string(p.method);
   }
   // Priced, not forbidden: with no other way to play it, the avoided way is still chosen.
   Score alone;
@@ -61,14 +61,14 @@ TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   const Fretboard board;
   const Score score = test::midi_piece(dir / "ff_28_06.mid", board);
-  const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
+  const perform::Rehearsal plain = perform::rehearse(score, board, fingering::Method::kWindow, {}, 0);
   EXPECT_EQ(plain.rounds_played, 1);
   const std::size_t before = misses(plain.performance);
   ASSERT_GE(before, 25u) << "the first plan was expected to miss its stretched chords";
   std::size_t out_of_reach = 0;
   for (const perform::NoteOutcome& o : plain.performance.notes) out_of_reach += o.cause == perform::MissCause::kOutOfReach;
   EXPECT_GE(out_of_reach, 20u);
-  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 4);
+  const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, 4);
   EXPECT_EQ(r.first_hits, plain.performance.summary.hits);
   EXPECT_LE(misses(r.performance), before / 4) << "rehearsal mended too few: " << misses(r.performance) << " of " << before;
   EXPECT_GE(r.kept_round, 1);
@@ -118,8 +118,8 @@ TEST(Rehearse, TheKeptTakeWarnsOfItsOwnChordsAndKeepsTheCallersWarnings) {
 TEST(Rehearse, NoTakeIsKeptThatHitsLessThanTheFirst) {
   const Fretboard board;
   for (const Score& score : {test::trap_passage(), builtin_romance()}) {
-    const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
-    const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 3);
+    const perform::Rehearsal plain = perform::rehearse(score, board, fingering::Method::kWindow, {}, 0);
+    const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, 3);
     EXPECT_GE(r.performance.summary.hits, plain.performance.summary.hits);
     EXPECT_EQ(r.first_hits, plain.performance.summary.hits);
     // The trap (F2 with G#5) has no other way to be played: it stays wrong whatever is rehearsed.
@@ -129,9 +129,9 @@ TEST(Rehearse, NoTakeIsKeptThatHitsLessThanTheFirst) {
 TEST(Rehearse, RefusesWhatItCannotRehearse) {
   const Fretboard board;
   const Score score = reverse_diagonal();
-  EXPECT_THROW(perform::rehearse(score, board, "lowest", {}, 2), InputError);
-  EXPECT_THROW(perform::rehearse(score, board, "window", {}, -1), InputError);
-  EXPECT_NO_THROW(perform::rehearse(score, board, "lowest", {}, 0));
+  EXPECT_THROW(perform::rehearse(score, board, fingering::Method::kLowest, {}, 2), InputError);
+  EXPECT_THROW(perform::rehearse(score, board, fingering::Method::kWindow, {}, -1), InputError);
+  EXPECT_NO_THROW(perform::rehearse(score, board, fingering::Method::kLowest, {}, 0));
 }
 
 // abreu_ticotico.mid (ClassTab MIDI): the plan's price for a shift short of time (fitted with human
@@ -155,8 +155,8 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
   fingering::HandrixOptions as_planned;
   as_planned.hand.rehearsal_too_fast_cost = as_planned.hand.too_fast_cost;
   as_planned.hand.rehearsal_too_fast_cost_per_s = as_planned.hand.too_fast_cost_per_s;
-  const perform::Rehearsal before = perform::rehearse(score, board, "window", as_planned, 3);
-  const perform::Rehearsal now = perform::rehearse(score, board, "window", {}, 3);
+  const perform::Rehearsal before = perform::rehearse(score, board, fingering::Method::kWindow, as_planned, 3);
+  const perform::Rehearsal now = perform::rehearse(score, board, fingering::Method::kWindow, {}, 3);
   EXPECT_EQ(now.first_hits, before.first_hits) << "the first plan is the optimiser's, priced as before";
   EXPECT_GE(too_fast(before), 8u);
   EXPECT_LE(too_fast(now), too_fast(before) / 2) << too_fast(now) << " too fast of " << too_fast(before);
@@ -213,7 +213,7 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
   const Fretboard board;
   const std::string name = "dowland_john_lachrimae_pavan.mid";
   const Score score = test::midi_piece(dir / name, board);
-  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 3);
+  const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, 3);
   std::size_t collisions = 0;
   for (const perform::NoteOutcome& o : r.performance.notes) collisions += o.cause == perform::MissCause::kCollision;
   std::printf("dowland: %zu of %zu hit, %zu collisions\n", r.performance.summary.hits, score.notes.size(), collisions);
@@ -228,8 +228,8 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
 TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
   const Fretboard board;
   const Score score = builtin_romance();
-  const perform::Rehearsal plain = perform::rehearse(score, board, "window", {}, 0);
+  const perform::Rehearsal plain = perform::rehearse(score, board, fingering::Method::kWindow, {}, 0);
   ASSERT_LT(plain.performance.summary.hits, plain.performance.summary.notes) << "the plan was expected to miss a shift";
-  const perform::Rehearsal r = perform::rehearse(score, board, "window", {}, 6);
+  const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, 6);
   EXPECT_EQ(r.performance.summary.hits, r.performance.summary.notes);
 }

@@ -91,7 +91,6 @@ class Fretboard {
 
 // What to do with notes no string can play.
 enum class OutOfRange { kTranspose, kSkip, kError };
-OutOfRange parse_out_of_range(std::string_view text);
 
 struct Score;
 // Applies the policy to every note of the score; appends a warning naming each note it changed or

@@ -11,6 +11,7 @@
 
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
+#include "gtr/fingering/planner.h"
 
 namespace gtr::fingering {
 
@@ -77,11 +78,8 @@ Tally score_truth(const std::vector<TruthNote>& truth);
 // column ("real", "gap"): name -> kind. Empty when there is no such file or column.
 std::map<std::string, std::string> piece_lengths(const std::filesystem::path& dir);
 
-// The planners by name: "lowest", "window", "global", "live". InputError for any other.
-Plan plan_by_name(std::string_view method, const Score& score, const Fretboard& board, const HandrixOptions& options);
-
 struct EvalOptions {
-  std::vector<std::string> methods{"lowest", "window", "global", "live"};
+  std::vector<Method> methods{Method::kLowest, Method::kWindow, Method::kGlobal, Method::kLive};  // planners (plan_with)
   HandrixOptions handrix;
   bool include_tune = true, include_held_out = true;
 };
@@ -94,7 +92,7 @@ struct PieceResult {
 };
 
 struct EvalResult {
-  std::vector<std::string> methods;
+  std::vector<Method> methods;
   std::vector<PieceResult> pieces;
   std::vector<std::string> warnings;  // pieces that could not be read, with the reason
   // Pooled over the pieces of one split (or both).

@@ -29,10 +29,17 @@ struct NoteFingering {
   Unplayable unplayable = Unplayable::kNone;  // its chord as the optimiser found it (window, global)
 };
 
+// Who made a plan: one of the planners (plan_with, planner.h), the file's own fingering ("given"),
+// or nobody yet (a Plan built by hand).
+enum class Method : char { kNone, kLowest, kWindow, kGlobal, kLive, kGiven };
+// "lowest", "window", "global", "live", "given"; "" for kNone (the name the report and `tab
+// --json` print, and the CLI's --fingering takes).
+const char* to_string(Method m);
+
 struct Plan {
   std::vector<NoteFingering> notes;   // parallel to Score::notes
   std::vector<std::string> warnings;  // e.g. a chord no hand can hold, with its notes and time
-  std::string method;                 // "lowest", "window", "global", "live"
+  Method method = Method::kNone;
 };
 
 // Indices of the notes that sound together (same onset within `tolerance_s`), in score order.

@@ -41,14 +41,19 @@ struct Rehearsal {
 std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, const fingering::Plan& plan,
                                                            const Performance& performance, double chord_tolerance_s);
 
-// Plans with `method` ("window" or "global": the modes that take rehearsal feedback), then up to
-// `rounds` re-plannings. rounds = 0 is the plain pipeline (plan, motion, perform).
-Rehearsal rehearse(const Score& score, const Fretboard& board, std::string_view method,
+// Whether a plan of this method takes rehearsal feedback (window and global do).
+bool rehearsable(fingering::Method method);
+
+// Plans with `method` (window or global: the modes that take rehearsal feedback), then up to
+// `rounds` (0..16) re-plannings; every take's motion is built with `motion_options`. rounds = 0 is
+// the plain pipeline (plan, motion, perform).
+Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Method method,
                    fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body = {},
-                   const PerformOptions& perform_options = {});
+                   const PerformOptions& perform_options = {}, const ik::MotionOptions& motion_options = {});
 // The same from a plan already made (its `method` is the one re-planned with); rounds = 0 plays it
 // as it is, whatever its method.
 Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                   int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {});
+                   int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
+                   const ik::MotionOptions& motion_options = {});
 
 }  // namespace gtr::perform

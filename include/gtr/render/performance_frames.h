@@ -14,11 +14,12 @@ namespace gtr::render {
 
 class PerformanceFrames {
  public:
-  // `motion` may be null (e.g. the ideal performance): one is built from score, plan and board.
-  // `outcomes`: per score note +1 hit, -1 missed (the perform stage's verdict); empty = matched
-  // from `sounded`. score, plan, board and motion must outlive this object.
+  // `motion` may be null (e.g. the ideal performance): one is built from score, plan and board with
+  // `motion_options`. `outcomes`: per score note +1 hit, -1 missed (the perform stage's verdict);
+  // empty = matched from `sounded`. score, plan, board and motion must outlive this object.
   PerformanceFrames(const Score& score, const fingering::Plan& plan, const Fretboard& board, const ik::Motion* motion,
-                    std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes = {});
+                    std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes = {},
+                    const ik::MotionOptions& motion_options = {});
 
   const ik::Scene& scene() const { return motion_->scene(); }
   const ik::Motion& motion() const { return *motion_; }
