@@ -1,4 +1,4 @@
-gtr_add_stage(synth SOURCES guitar_synth.cpp stream_engine.cpp wav_file.cpp DEPS gtr::core PkgConfig::SNDFILE)
+gtr_add_stage(synth SOURCES guitar_synth.cpp stream_engine.cpp wav_file.cpp wav_recorder.cpp DEPS gtr::core PkgConfig::SNDFILE)
 
 # The RtAudio stream lives in its own target so every other part of the synth (and its tests)
 # builds without an audio library.

@@ -24,6 +24,7 @@
 #include "realtime_common.h"
 #endif
 #ifdef GTR_WITH_RENDER
+#include "app_window.h"
 #include "gtr/render/performance_frames.h"
 #include "gtr/render/window.h"
 #endif
@@ -73,7 +74,7 @@ void run_play(const PlayOptions& o) {
   // The window, when there is a display: drawn on this (main) thread from the same poses.
   std::unique_ptr<render::PerformanceFrames> frames;
   std::unique_ptr<render::Window> window;
-  if (!o.no_window && std::getenv("DISPLAY")) {
+  if (!o.no_window && has_display()) {
     std::vector<int> outcomes;
     for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
     const fingering::HandrixOptions h = make_handrix_options(o.fingering);
@@ -81,15 +82,7 @@ void run_play(const PlayOptions& o) {
                         o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
     frames = std::make_unique<render::PerformanceFrames>(p->score, p->plan, p->board, p->motion.get(), p->performance.events,
                                                          hud, outcomes, p->motion_options);
-    window = std::make_unique<render::Window>(frames->scene());
-    try {
-      window->open(1280, 720, "guitarist: " + hud.piece);
-    } catch (const std::exception& e) {
-      std::cerr << "guitarist: no window (" << e.what() << "); playing without one\n";
-      window.reset();
-    }
-  } else if (!o.no_window) {
-    std::cerr << "guitarist: no display; playing without a window (--no-window)\n";
+    window = open_window(frames->scene(), "guitarist: " + hud.piece);
   }
   render::FrameInput frame_in;
 #else

@@ -2,9 +2,18 @@
 
 #ifdef GTR_WITH_AUDIO
 
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 namespace gtr::app {
@@ -55,6 +64,53 @@ bool StreamWatch::lost() {
 std::string StreamWatch::message(const synth::RealtimeOutput& out) {
   return "the audio stream stopped (" + out.api_name() +
          (out.server_gone() ? ": the JACK server is gone)" : ": its clock stood still, the device is gone)");
+}
+
+// Whether any other thread of this process runs real-time (SCHED_FIFO/SCHED_RR) above `priority`:
+// the audio threads do when the audio system schedules them so (a JACK server started with -R, the
+// default of jackd; RtAudio's ALSA/Pulse thread with RTAUDIO_SCHEDULE_REALTIME and the permission).
+// Read from /proc/self/task/*/stat (fields 40 rt_priority and 41 policy, proc(5)).
+bool other_threads_realtime_above(int priority) {
+  const long self = ::syscall(SYS_gettid);
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    if (task.path().filename().string() == std::to_string(self)) continue;
+    std::ifstream in(task.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 1));
+    std::string f;
+    long rt_priority = 0, policy = 0;
+    for (int n = 3; n <= 41 && fields >> f; ++n) {
+      if (n == 40) rt_priority = std::atol(f.c_str());
+      if (n == 41) policy = std::atol(f.c_str());
+    }
+    if ((policy == SCHED_FIFO || policy == SCHED_RR) && rt_priority > priority) return true;
+  }
+  return false;
+}
+
+// The performer is soft real time: a note-on must be handed to the stream before the next audio
+// buffer starts. It asks for a low real-time priority (SCHED_FIFO 10, below JACK's, which defaults
+// to 70 and up), but only when the audio threads are real-time themselves: above audio threads at
+// normal priority (a JACK server with --no-realtime) a busy performer (a flood of MIDI) would take
+// the CPU from them and cause the xruns it must never cause. Called after the stream started (the
+// audio threads exist then). Returns how it runs, for the start line.
+std::string make_performer_realtime(pthread_t thread) {
+  constexpr int kPriority = 10;
+  if (!other_threads_realtime_above(kPriority))
+    return "at normal priority (the audio threads are not real-time, so neither is it)";
+  sched_param sp{};
+  sp.sched_priority = kPriority;
+  if (::pthread_setschedparam(thread, SCHED_FIFO, &sp) != 0) return "at normal priority (no real-time permission)";
+  return "real-time (SCHED_FIFO 10)";
+}
+
+// Linux: nice applies per thread (setpriority on a thread id), and threads started from this one
+// inherit it. Best effort: a refusal leaves the priority as it was.
+void lower_this_threads_priority() {
+  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10);
 }
 
 }  // namespace gtr::app

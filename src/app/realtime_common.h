@@ -4,6 +4,8 @@
 
 #ifdef GTR_WITH_AUDIO
 
+#include <pthread.h>
+
 #include <chrono>
 #include <functional>
 #include <string>
@@ -42,6 +44,16 @@ class StreamWatch {
   double last_clock_s_;
   std::chrono::steady_clock::time_point last_progress_;
 };
+
+// The real-time priorities around a stream (`live`'s performer thread; Linux).
+// Whether any other thread of this process runs real-time (SCHED_FIFO/SCHED_RR) above `priority`.
+bool other_threads_realtime_above(int priority);
+// Asks SCHED_FIFO 10 for `thread` when the audio threads are real-time themselves; how it runs, for
+// the start line.
+std::string make_performer_realtime(pthread_t thread);
+// nice 10 for the calling thread (and the threads it starts): the picture never takes the CPU from
+// what makes the sound.
+void lower_this_threads_priority();
 
 }  // namespace gtr::app
 

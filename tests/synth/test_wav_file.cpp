@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "gtr/core/error.h"
+#include "gtr/synth/guitar_synth.h"
 #include "gtr/synth/wav_file.h"
+#include "gtr/synth/wav_recorder.h"
 
 namespace fs = std::filesystem;
 using namespace gtr;
@@ -106,5 +108,41 @@ TEST(WavWriter, WriteAfterCommitIsRefused) {
   w.commit();
   EXPECT_THROW(w.write(samples(10)), InputError);
   EXPECT_EQ(entries(dir), std::vector<std::string>{"x.wav"});
+  fs::remove_all(dir);
+}
+
+// The live recording: what the same synth renders for the same events, written as it goes, whole
+// under the final name only after finish(), and nothing left behind without it.
+TEST(WavRecorder, RecordsWhatTheSynthRendersAndLeavesNothingUnfinished) {
+  const fs::path dir = fresh_dir("recorder");
+  synth::SynthConfig config;
+  const SoundEvent pluck{0.01, 1, 64, 0.8f, SoundKind::kPluck};
+  {
+    synth::WavRecorder abandoned((dir / "gone.wav").string(), config);
+    abandoned.add(pluck);
+    abandoned.advance_to(4800);
+    EXPECT_EQ(entries(dir).size(), 1u);  // the temporary
+  }
+  EXPECT_TRUE(entries(dir).empty());
+  const std::string path = (dir / "take.wav").string();
+  synth::WavRecorder r(path, config);
+  r.add(pluck);
+  r.advance_to(1000);
+  r.advance_to(9600);  // in pieces, as the performer does
+  EXPECT_EQ(r.frames(), 9600u);
+  EXPECT_FALSE(fs::exists(path));
+  r.finish();
+  const auto back = synth::read_audio(path);
+  ASSERT_EQ(back.samples.size(), 9600u);
+  synth::GuitarSynth reference(config);
+  std::vector<float> want(9600);
+  std::vector<SoundEvent> events{pluck};
+  reference.render(want.data(), want.size(), events);
+  double peak = 0.0;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_NEAR(back.samples[i], want[i], 1.0 / (1 << 22)) << i;  // 24-bit
+    peak = std::max(peak, static_cast<double>(std::abs(want[i])));
+  }
+  EXPECT_GT(peak, 0.05);
   fs::remove_all(dir);
 }

@@ -1,0 +1,53 @@
+// One keyboard's messages into sound, for `guitarist live`: each MIDI channel message is fingered
+// (fingering::LiveFingerer: no future notes), played by the live hands (LiveHands: when and what it
+// sounds) and entered in the ledger (LiveLedger). Plain logic, no threads, devices or clocks: the
+// performer thread calls on_message for each message popped from the MIDI queue, a test feeds it
+// bytes. No allocation per message unless a report is kept. One thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "gtr/core/guitar.h"
+#include "gtr/fingering/handrix.h"
+#include "gtr/perform/live_hands.h"
+#include "gtr/perform/live_ledger.h"
+
+namespace gtr::perform {
+
+class LivePerformer {
+ public:
+  // `transpose`: keys outside the guitar's range are moved by octaves into it (--out-of-range
+  // transpose); otherwise the fingerer finds them no string. `keep_report`: the ledger keeps the
+  // notes and events for a report. `board` must outlive this object.
+  LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands, bool transpose,
+                bool keep_report);
+
+  // What one message did: the sound events it decided (a delayed pluck may come after the
+  // immediate events of later notes), and for a note-on the note as the hands played it.
+  struct Step {
+    bool is_note = false;
+    LiveNote note;
+    LiveEvents events;
+  };
+  // A MIDI channel message (status with its channel in the low nibble, two data bytes) at `t_s` on
+  // the stream clock (non-decreasing): note-on (velocity 0: note-off), note-off, CC 64 (the sustain
+  // pedal), CC 120/123 (all sound / notes off). Anything else does nothing.
+  void on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t_s, Step& out);
+
+  const LiveHands& hands() const { return hands_; }
+  LiveLedger& ledger() { return ledger_; }
+  const LiveLedger& ledger() const { return ledger_; }
+  std::uint64_t transposed() const { return transposed_; }  // note-ons moved by octaves
+
+ private:
+  const Fretboard* board_;
+  fingering::LiveFingerer fingerer_;
+  LiveHands hands_;
+  LiveLedger ledger_;
+  bool transpose_;
+  std::array<int, 128> sounding_pitch_{};  // fingered pitch per key (after transposing), -1 none
+  std::uint64_t transposed_ = 0;
+};
+
+}  // namespace gtr::perform
