@@ -70,7 +70,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     if (cur_fret < 0) {
       cur_fret = hp;
       cur_blend = blend;
-      hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
+      hand_.add({-1e9, -1e9, {cur_fret, cur_blend}, {cur_fret, cur_blend}});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
       const double T0 = o.limits.shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
       double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
@@ -90,7 +90,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       start = std::max(arrive - T, earliest);
       if (start < hand_.back().t1) hand_at(start, f0, b0);
       arrive = start + T;  // late when start was held back: the fingers will press late
-      hand_.push_back({start, arrive, f0, static_cast<double>(hp), b0, blend});
+      hand_.add({start, arrive, {f0, b0}, {static_cast<double>(hp), blend}});
       // A change of the wrist's blend alone does not hold the fingers back: they follow it.
       if (std::abs(f0 - hp) > 1e-6) fret_arrival = arrive;
       cur_fret = hp;
@@ -99,7 +99,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     event_arrival[e] = fret_arrival;
     prev_onset = onset;
   }
-  if (hand_.empty()) hand_.push_back({-1e9, -1e9, 1.0, 1.0, 0.5, 0.5});
+  if (hand_.empty()) hand_.add({-1e9, -1e9, {1.0, 0.5}, {1.0, 0.5}});
 
   // --- Fretting presses ---------------------------------------------------------------------
   const double r = o.fingertip_radius_mm;
@@ -215,9 +215,8 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
           // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
           const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
           bool hand_stays = true;
-          for (auto h = std::upper_bound(hand_.begin(), hand_.end(), chain_onset, [](double v, const HandKey& hk) { return v < hk.t0; });
-               h != hand_.end() && h->t0 <= p.onset; ++h)
-            hand_stays &= std::abs(h->fret1 - h->fret0) <= 1e-9;
+          for (auto h = hand_.after(chain_onset); h != hand_.keys().end() && h->t0 <= p.onset; ++h)
+            hand_stays &= std::abs(h->to.x - h->from.x) <= 1e-9;
           if (same && no_time && hand_stays) {
             held.end = std::max(held.end, p.end);
             chain_onset = p.onset;
@@ -258,10 +257,8 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       }
       // The hand leaving for another fret, or the same finger needed next, cuts the note short (a
       // change of the wrist's blend alone does not: the fingers follow it).
-      // (hand_ is sorted by t0.)
-      for (auto h = std::upper_bound(hand_.begin(), hand_.end(), p.onset, [](double v, const HandKey& hk) { return v < hk.t0; });
-           h != hand_.end() && h->t0 < p.release_end; ++h)
-        if (std::abs(h->fret1 - h->fret0) > 1e-9) {
+      for (auto h = hand_.after(p.onset); h != hand_.keys().end() && h->t0 < p.release_end; ++h)
+        if (std::abs(h->to.x - h->from.x) > 1e-9) {
           p.release_end = std::max(min_end, h->t0);
           break;
         }
@@ -431,9 +428,10 @@ void Motion::plan_held_planes() {
     for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
     return m;
   };
-  const auto& palm_keys = palm_[static_cast<std::size_t>(Side::kLeft)];
-  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_);
-  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_, hand_end, a, b); };
+  const auto& palm_keys = palm_[static_cast<std::size_t>(Side::kLeft)].keys();
+  const auto& hand_keys = hand_.keys();
+  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
+  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
   for (int f = 1; f < kFingers; ++f) {
     const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
     for (Press& p : presses_[static_cast<std::size_t>(f)]) {
@@ -743,7 +741,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         start = std::max(w.arrive_by - unhurried(glm::length(w.offset - from), w.turn - from_turn), earliest);
         where(start);
         const double arrive = std::max(w.arrive_by, start + duration(glm::length(w.offset - from), w.turn - from_turn));  // late when held back
-        keys.push_back({start, arrive, from, w.offset, from_turn, w.turn});
+        keys.add({start, arrive, {from, from_turn}, {w.offset, w.turn}});
         prev = w.offset;
         prev_turn = w.turn;
         last_end = arrive;
@@ -759,22 +757,10 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
 }
 
 FretboardVector Motion::palm_offset(Side side, double t) const {
-  const auto& keys = palm_[static_cast<std::size_t>(side)];
-  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
-  if (it == keys.begin()) return FretboardVector(0, 0, 0);
-  const PalmKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  return FretboardVector(lerp(k.off0, k.off1, s));
+  return FretboardVector(palm_[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
 }
 
-glm::dvec2 Motion::palm_turn_deg(Side side, double t) const {
-  const auto& keys = palm_[static_cast<std::size_t>(side)];
-  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
-  if (it == keys.begin()) return glm::dvec2(0.0);
-  const PalmKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  return k.turn0 + (k.turn1 - k.turn0) * s;
-}
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return palm_[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
 
 glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
   const glm::dmat3& m = scene_.world_from_fretboard().linear;
@@ -800,16 +786,9 @@ HandFrame Motion::fretting_hand_at(double t) const {
 }
 
 void Motion::hand_at(double t, double& fret, double& blend) const {
-  auto it = std::upper_bound(hand_.begin(), hand_.end(), t, [](double v, const HandKey& k) { return v < k.t0; });
-  if (it == hand_.begin()) {
-    fret = hand_.front().fret0;
-    blend = hand_.front().blend0;
-    return;
-  }
-  const HandKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  fret = k.fret0 + (k.fret1 - k.fret0) * s;
-  blend = k.blend0 + (k.blend1 - k.blend0) * s;
+  const glm::dvec2 h = hand_.at(t, hand_.front().from);
+  fret = h.x;
+  blend = h.y;
 }
 
 FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, PlanePlan* plane) const {
@@ -1038,13 +1017,9 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
 }
 
 bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) const {
-  const auto& list = joint_moves_[static_cast<std::size_t>(finger)];
-  auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const JointMove& m) { return v < m.t0; });
-  if (it == list.begin()) return false;
-  const JointMove& m = *(it - 1);
-  if (t >= m.t1) return false;
-  const double u = min_jerk((t - m.t0) / std::max(1e-9, m.t1 - m.t0));
-  for (std::size_t k = 0; k < 4; ++k) q[k] = m.q0[k] + (m.q1[k] - m.q0[k]) * u;
+  const JointMove* m = joint_moves_[static_cast<std::size_t>(finger)].key_at(t);
+  if (!m || t >= m->t1) return false;
+  q = m->at(t);
   return true;
 }
 
@@ -1111,8 +1086,9 @@ void Motion::plan_joint_moves() {
     for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
     return r;
   };
-  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, std::vector<JointMove>&, int)> split;
-  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, std::vector<JointMove>& moves,
+  using Moves = MinJerkTrack<std::array<double, 4>>;
+  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)> split;
+  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, Moves& moves,
               int depth) {
     double worst = kDip, at = 0.0;
     if (depth < kVias)
@@ -1133,10 +1109,10 @@ void Motion::plan_joint_moves() {
         return;
       }
     }
-    moves.push_back({a, b, qa, qb});
+    moves.add({a, b, qa, qb});
   };
   auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
-                           std::vector<JointMove>& moves) { split(finger, a, b, qa, qb, moves, 0); };
+                           Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
   for (int finger = 1; finger < kFingers; ++finger) {
     for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
     const auto& list = presses_[static_cast<std::size_t>(finger)];

@@ -49,6 +49,7 @@
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/arm_ik.h"
+#include "gtr/ik/min_jerk_track.h"
 #include "gtr/ik/scene.h"
 #include "gtr/ik/skeleton.h"
 
@@ -177,10 +178,9 @@ class Motion {
   FretboardVector palm_offset(Side side, double t) const;
 
  private:
-  struct HandKey {
-    double t0, t1;   // minimum-jerk from (fret0, blend0) at t0 to (fret1, blend1) at t1
-    double fret0, fret1, blend0, blend1;
-  };
+  // The fretting hand along the neck: x its position (the fret under the index), y the wrist's
+  // blend between the bass-only and the treble-only hand (see Scene::fretting_hand).
+  using HandKey = MinJerkKey<glm::dvec2>;
   struct Press {
     int finger, string, fret;
     bool barre;
@@ -211,10 +211,13 @@ class Motion {
     double lift_weight = 0.0, lift_plane = 0.0;
     double press_weight = 0.0, press_plane = 0.0;
   };
-  struct PalmKey {
-    double t0, t1;           // minimum-jerk from off0 at t0 to off1 at t1
-    glm::dvec3 off0, off1;   // wrist offset, fretboard frame (mm)
-    glm::dvec2 turn0, turn1; // palm turn (deg) about the board normal and the neck axis (fretting hand)
+  // The planned palm (wrist) correction of a hand.
+  struct PalmPose {
+    glm::dvec3 offset{0.0};  // wrist offset, fretboard frame (mm)
+    glm::dvec2 turn{0.0};    // palm turn (deg) about the board normal and the neck axis (fretting hand)
+    friend PalmPose operator+(const PalmPose& a, const PalmPose& b) { return {a.offset + b.offset, a.turn + b.turn}; }
+    friend PalmPose operator-(const PalmPose& a, const PalmPose& b) { return {a.offset - b.offset, a.turn - b.turn}; }
+    friend PalmPose operator*(const PalmPose& a, double s) { return {a.offset * s, a.turn * s}; }
   };
   struct Stroke {
     double onset;  // the note event's onset
@@ -235,10 +238,7 @@ class Motion {
   // A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
   // fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
   // moves there on a minimum-jerk path in joint space between the solve's poses at its ends.
-  struct JointMove {
-    double t0, t1;
-    std::array<double, 4> q0, q1;  // MCP abduction, MCP flexion, PIP, DIP (rad)
-  };
+  using JointMove = MinJerkKey<std::array<double, 4>>;  // MCP abduction, MCP flexion, PIP, DIP (rad)
   // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
   // (what the joint moves' end poses are taken from and checked against).
   void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const;
@@ -263,10 +263,10 @@ class Motion {
   Scene scene_;
   MotionOptions options_;
   double duration_s_ = 0.0;
-  std::vector<HandKey> hand_;
-  std::array<std::vector<PalmKey>, 2> palm_;  // [Side], by time
+  MinJerkTrack<glm::dvec2> hand_;
+  std::array<MinJerkTrack<PalmPose>, 2> palm_;  // [Side]
   std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
-  std::array<std::vector<JointMove>, kFingers> joint_moves_;  // per left finger, by time, disjoint
+  std::array<MinJerkTrack<std::array<double, 4>>, kFingers> joint_moves_;  // per left finger, disjoint
   std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
   std::vector<FretTarget> fret_targets_;
   std::vector<std::pair<int, std::size_t>> fret_target_press_;  // (finger, index in presses_)
