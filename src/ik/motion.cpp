@@ -1,5 +1,7 @@
 #include "gtr/ik/motion.h"
 
+#include "motion_schedule.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -16,7 +18,7 @@ glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a +
 
 Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
                const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
-    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options) {
+    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options), s_(std::make_unique<MotionSchedule>()) {
   const MotionOptions& o = options_;
   const auto events = fingering::group_events(score);
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
@@ -70,17 +72,17 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     if (cur_fret < 0) {
       cur_fret = hp;
       cur_blend = blend;
-      hand_.add({-1e9, -1e9, {cur_fret, cur_blend}, {cur_fret, cur_blend}});
+      s_->hand.add({-1e9, -1e9, {cur_fret, cur_blend}, {cur_fret, cur_blend}});
     } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
       const double T0 = o.limits.shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret));
       double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
       // The previous event's notes are plucked before the hand leaves.
-      const double earliest = std::max(prev_onset + 0.02, hand_.back().t0 + 1e-6);
+      const double earliest = std::max(prev_onset + 0.02, s_->hand.back().t0 + 1e-6);
       double start = std::max(arrive - T0, earliest);
       // Still on the way to the previous target then (a late shift): change course from where the
       // hand is rather than queueing behind it, so one late shift does not make every later one late.
       double f0 = cur_fret, b0 = cur_blend;
-      if (start < hand_.back().t1) hand_at(start, f0, b0);
+      if (start < s_->hand.back().t1) hand_at(start, f0, b0);
       const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(f0));
       // The wrist's flexion follows the blend: keep it under ~70 % of the wrist's top speed too.
       const HandPlacement& hpl = scene_.hands();
@@ -88,9 +90,9 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
       const double T = std::max(o.limits.shift_duration_s(d), kMinJerkPeakSpeed * flex_rad / (0.7 * wrist_speed));
       start = std::max(arrive - T, earliest);
-      if (start < hand_.back().t1) hand_at(start, f0, b0);
+      if (start < s_->hand.back().t1) hand_at(start, f0, b0);
       arrive = start + T;  // late when start was held back: the fingers will press late
-      hand_.add({start, arrive, {f0, b0}, {static_cast<double>(hp), blend}});
+      s_->hand.add({start, arrive, {f0, b0}, {static_cast<double>(hp), blend}});
       // A change of the wrist's blend alone does not hold the fingers back: they follow it.
       if (std::abs(f0 - hp) > 1e-6) fret_arrival = arrive;
       cur_fret = hp;
@@ -99,13 +101,13 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     event_arrival[e] = fret_arrival;
     prev_onset = onset;
   }
-  if (hand_.empty()) hand_.add({-1e9, -1e9, {1.0, 0.5}, {1.0, 0.5}});
+  if (s_->hand.empty()) s_->hand.add({-1e9, -1e9, {1.0, 0.5}, {1.0, 0.5}});
 
   // --- Fretting presses ---------------------------------------------------------------------
   const double r = o.fingertip_radius_mm;
   for (std::size_t e = 0; e < events.size(); ++e) {
     const double onset = score.notes[events[e][0]].onset_s;
-    std::vector<std::pair<int, std::size_t>> in_event;  // (finger, index in presses_)
+    std::vector<std::pair<int, std::size_t>> in_event;  // (finger, index in s_->presses)
     double cur_hand_fret = 1.0, cur_hand_blend = 0.5;
     hand_at(std::max(onset, event_arrival[e]), cur_hand_fret, cur_hand_blend);  // once arrived
     int barre_fret = -1, barre_string = 0;
@@ -130,34 +132,34 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       // A barre is one press of the index, its tip on the barre's lowest-pitched string.
       if (barre) {
         auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
-          return p.first == 1 && presses_[1][p.second].barre;
+          return p.first == 1 && s_->presses[1][p.second].barre;
         });
         if (it != in_event.end()) {
-          Press& b = presses_[1][it->second];
+          Press& b = s_->presses[1][it->second];
           b.end = std::max(b.end, note.onset_s + note.duration_s);
-          fret_target_press_.push_back(*it);
+          s_->fret_target_press.push_back(*it);
           continue;
         }
       }
       const int string = barre ? barre_string : f.string;
       const Vec2mm pp = board.press_point(string, f.fret);
       Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
-      p.created = presses_[static_cast<std::size_t>(finger)].size();
+      p.created = s_->presses[static_cast<std::size_t>(finger)].size();
       p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + std::max(0.0, o.press_s - o.press_during_shift_s));
       p.press_start = p.pressed_at - o.press_s;
-      presses_[static_cast<std::size_t>(finger)].push_back(p);
-      in_event.emplace_back(finger, presses_[static_cast<std::size_t>(finger)].size() - 1);
-      fret_target_press_.push_back(in_event.back());
+      s_->presses[static_cast<std::size_t>(finger)].push_back(p);
+      in_event.emplace_back(finger, s_->presses[static_cast<std::size_t>(finger)].size() - 1);
+      s_->fret_target_press.push_back(in_event.back());
     }
     // Collisions: pads on neighbouring strings may not overlap; the lower-pitched string's finger
     // gives way toward the nut, inside its own fret. High strings first, so shifts cascade.
     std::sort(in_event.begin(), in_event.end(), [&](auto& a, auto& b) {
-      return presses_[static_cast<std::size_t>(a.first)][a.second].string < presses_[static_cast<std::size_t>(b.first)][b.second].string;
+      return s_->presses[static_cast<std::size_t>(a.first)][a.second].string < s_->presses[static_cast<std::size_t>(b.first)][b.second].string;
     });
     for (std::size_t a = 0; a < in_event.size(); ++a)
       for (std::size_t b = a + 1; b < in_event.size(); ++b) {
-        const Press& hi = presses_[static_cast<std::size_t>(in_event[a].first)][in_event[a].second];
-        Press& lo = presses_[static_cast<std::size_t>(in_event[b].first)][in_event[b].second];
+        const Press& hi = s_->presses[static_cast<std::size_t>(in_event[a].first)][in_event[a].second];
+        Press& lo = s_->presses[static_cast<std::size_t>(in_event[b].first)][in_event[b].second];
         if (hi.finger == lo.finger || lo.string - hi.string != 1) continue;
         const double dx = std::abs(hi.x_mm - lo.x_mm), dy = hi.y_mm - lo.y_mm;
         if (dx * dx + dy * dy >= 4 * r * r) continue;
@@ -177,12 +179,12 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   all_onsets.reserve(n_notes);
   for (std::size_t i = 0; i < n_notes; ++i) all_onsets.push_back(score.notes[i].onset_s);
   std::sort(all_onsets.begin(), all_onsets.end());
-  // fret_target_press_ indices were taken at creation: map them to the sorted order (linear: each
+  // s_->fret_target_press indices were taken at creation: map them to the sorted order (linear: each
   // press remembers its creation index).
   {
     std::array<std::vector<std::size_t>, kFingers> sorted_at;
     for (std::size_t f = 0; f < kFingers; ++f) {
-      auto& list = presses_[f];
+      auto& list = s_->presses[f];
       std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
       std::vector<std::size_t> created_of(list.size());
       for (std::size_t k = 0; k < list.size(); ++k) created_of[k] = list[k].created;
@@ -215,7 +217,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
           // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
           const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
           bool hand_stays = true;
-          for (auto h = hand_.after(chain_onset); h != hand_.keys().end() && h->t0 <= p.onset; ++h)
+          for (auto h = s_->hand.after(chain_onset); h != s_->hand.keys().end() && h->t0 <= p.onset; ++h)
             hand_stays &= std::abs(h->to.x - h->from.x) <= 1e-9;
           if (same && no_time && hand_stays) {
             held.end = std::max(held.end, p.end);
@@ -236,9 +238,9 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       sorted_at[f].resize(kept_at.size());
       for (std::size_t c = 0; c < kept_at.size(); ++c) sorted_at[f][c] = kept_at[created_to_sorted[c]];
     }
-    for (auto& [finger, k] : fret_target_press_) k = sorted_at[static_cast<std::size_t>(finger)][k];
+    for (auto& [finger, k] : s_->fret_target_press) k = sorted_at[static_cast<std::size_t>(finger)][k];
   }
-  for (auto& list : presses_)
+  for (auto& list : s_->presses)
     for (std::size_t k = 0; k < list.size(); ++k) {
       Press& p = list[k];
       // Whatever cuts a note short, it is still pressed when its string is plucked, and a lift takes
@@ -257,7 +259,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       }
       // The hand leaving for another fret, or the same finger needed next, cuts the note short (a
       // change of the wrist's blend alone does not: the fingers follow it).
-      for (auto h = hand_.after(p.onset); h != hand_.keys().end() && h->t0 < p.release_end; ++h)
+      for (auto h = s_->hand.after(p.onset); h != s_->hand.keys().end() && h->t0 < p.release_end; ++h)
         if (std::abs(h->to.x - h->from.x) > 1e-9) {
           p.release_end = std::max(min_end, h->t0);
           break;
@@ -279,7 +281,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
     }
 
   for (std::size_t i = 0; i < fret_targets_.size(); ++i) {
-    const Press& p = presses_[static_cast<std::size_t>(fret_target_press_[i].first)][fret_target_press_[i].second];
+    const Press& p = s_->presses[static_cast<std::size_t>(s_->fret_target_press[i].first)][s_->fret_target_press[i].second];
     fret_targets_[i].pressed_at_s = p.pressed_at;
     fret_targets_[i].released_s = p.release_end;
   }
@@ -352,21 +354,21 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
       s.start = onset - tau[0] * T;  // the first string is crossed at the onset
       s.end = s.start + T;
       for (int j = 0; j < s.string_count; ++j) s.cross_time[static_cast<std::size_t>(j)] = s.start + tau[static_cast<std::size_t>(j)] * T;
-      strokes_[static_cast<std::size_t>(finger)].push_back(s);
+      s_->strokes[static_cast<std::size_t>(finger)].push_back(s);
     }
   }
-  for (auto& list : strokes_)
+  for (auto& list : s_->strokes)
     std::stable_sort(list.begin(), list.end(), [](const Stroke& a, const Stroke& b) { return a.start < b.start; });
 
   // The plucking hand stays put; its relaxed fingertips are where strokes start from and end at.
-  plucking_hand_ = scene_.plucking_hand();
+  s_->plucking_hand = scene_.plucking_hand();
   Pose rest;
-  solve_arm(skeleton_, Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, scene_.elbow_hint(Side::kRight), rest);
+  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, scene_.elbow_hint(Side::kRight), rest);
   skeleton_.relax_fingers(rest, Side::kRight);
   PoseState st;
   skeleton_.forward(rest, st);
   for (int f = 0; f < kFingers; ++f)
-    pluck_rest_fretboard_[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
 
   std::vector<double> onsets;
   onsets.reserve(events.size());
@@ -375,10 +377,12 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
 
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
-    for (Press& p : presses_[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
+    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
   plan_held_planes();
   plan_joint_moves();
 }
+
+Motion::~Motion() = default;
 
 FretboardPoint Motion::pad_point(const Press& p) const {
   return FretboardPoint(p.x_mm, p.y_mm, options_.fret_height_mm + options_.fingertip_radius_mm);
@@ -428,13 +432,13 @@ void Motion::plan_held_planes() {
     for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
     return m;
   };
-  const auto& palm_keys = palm_[static_cast<std::size_t>(Side::kLeft)].keys();
-  const auto& hand_keys = hand_.keys();
+  const auto& palm_keys = s_->palm[static_cast<std::size_t>(Side::kLeft)].keys();
+  const auto& hand_keys = s_->hand.keys();
   const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
   auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
   for (int f = 1; f < kFingers; ++f) {
     const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
-    for (Press& p : presses_[static_cast<std::size_t>(f)]) {
+    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) {
       if (p.release_start <= p.pressed_at || !moves_during(p.pressed_at, p.release_start)) continue;
       double q = p.plane_on;
       p.plane_track.emplace_back(p.pressed_at, q);
@@ -481,14 +485,14 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
   };
   std::array<std::vector<Want>, 2> wants;
   Pose pose;
-  // Each plucking finger's strokes by onset (strokes_ is sorted by start, which a strum's spread can
+  // Each plucking finger's strokes by onset (s_->strokes is sorted by start, which a strum's spread can
   // reorder): one binary search per onset instead of a scan over every stroke.
   std::array<std::vector<std::size_t>, 4> strokes_by_onset;
   for (std::size_t f = 0; f < 4; ++f) {
-    strokes_by_onset[f].resize(strokes_[f].size());
-    for (std::size_t k = 0; k < strokes_[f].size(); ++k) strokes_by_onset[f][k] = k;
+    strokes_by_onset[f].resize(s_->strokes[f].size());
+    for (std::size_t k = 0; k < s_->strokes[f].size(); ++k) strokes_by_onset[f][k] = k;
     std::stable_sort(strokes_by_onset[f].begin(), strokes_by_onset[f].end(),
-                     [&](std::size_t a, std::size_t b) { return strokes_[f][a].onset < strokes_[f][b].onset; });
+                     [&](std::size_t a, std::size_t b) { return s_->strokes[f][a].onset < s_->strokes[f][b].onset; });
   }
   // The last onset whose palm was placed for the notes just after it too (see palm_group_s).
   struct Group {
@@ -541,7 +545,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         sounds_now[static_cast<std::size_t>(ft->finger)] = true;
       for (int f = 1; f < kFingers; ++f) {
         FingerTarget ft = fretting_target(f, t, fret);
-        const auto& list = presses_[static_cast<std::size_t>(f)];
+        const auto& list = s_->presses[static_cast<std::size_t>(f)];
         auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
         const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
         ft.weight = 0.0;
@@ -655,7 +659,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
     {
       // This finger's strokes of onsets in [from, to] (by_onset: its strokes' indices sorted by onset).
       auto strokes_in = [&](int f, double from, double to) {
-        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
         const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
         auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
         auto k1 = k0;
@@ -672,7 +676,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
       // Strokes the palm was already placed for with an earlier onset, too soon after it for a move.
       if (covered) continue;
       pluck_group.valid = false;
-      ArmIkJob job = arm_job(Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, o.palm_plan_iterations);
+      ArmIkJob job = arm_job(Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, o.palm_plan_iterations);
       job.pose = &pose;
       double first_start = t;
       bool any = false, any_soon = false;
@@ -680,7 +684,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
       for (int f = 0; f < 4; ++f) {
         FingerTarget ft = plucking_target(f, t);
         ft.weight = 0.0;
-        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
         // Its strokes of this onset; a finger with none here is placed for its first stroke within
         // palm_group_s (a bass and a treble note a few ms apart: no palm move fits between them).
         auto [k0, k1] = strokes_in(f, t, t);
@@ -706,13 +710,13 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         ArmSolve r;
         job.result = &r;
         job.Run();
-        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - plucking_hand_.wrist.mm), glm::dvec2(0.0)});
+        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - s_->plucking_hand.wrist.mm), glm::dvec2(0.0)});
       }
     }
   }
   // Minimum-jerk moves between the planned offsets, as fast as needed but no faster than allowed.
   for (int s = 0; s < 2; ++s) {
-    auto& keys = palm_[static_cast<std::size_t>(s)];
+    auto& keys = s_->palm[static_cast<std::size_t>(s)];
     glm::dvec3 prev(0.0);
     glm::dvec2 prev_turn(0.0);
     double prev_onset = -1e9, last_end = -1e9;
@@ -757,10 +761,10 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
 }
 
 FretboardVector Motion::palm_offset(Side side, double t) const {
-  return FretboardVector(palm_[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
+  return FretboardVector(s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
 }
 
-glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return palm_[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
 
 glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
   const glm::dmat3& m = scene_.world_from_fretboard().linear;
@@ -775,8 +779,8 @@ glm::dvec3 Motion::hand_ref(double t) const {
 }
 
 FretboardPoint Motion::press_point(std::size_t target) const {
-  const auto [finger, k] = fret_target_press_[target];
-  return pad_point(presses_[static_cast<std::size_t>(finger)][k]);
+  const auto [finger, k] = s_->fret_target_press[target];
+  return pad_point(s_->presses[static_cast<std::size_t>(finger)][k]);
 }
 
 HandFrame Motion::fretting_hand_at(double t) const {
@@ -786,14 +790,14 @@ HandFrame Motion::fretting_hand_at(double t) const {
 }
 
 void Motion::hand_at(double t, double& fret, double& blend) const {
-  const glm::dvec2 h = hand_.at(t, hand_.front().from);
+  const glm::dvec2 h = s_->hand.at(t, s_->hand.front().from);
   fret = h.x;
   blend = h.y;
 }
 
 FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, PlanePlan* plane) const {
   const MotionOptions& o = options_;
-  const auto& list = presses_[static_cast<std::size_t>(finger)];
+  const auto& list = s_->presses[static_cast<std::size_t>(finger)];
   const double pad = o.fingertip_radius_mm;
   auto hover = [&](double x, double y) { return glm::dvec3(x, y, scene_.string_height_mm(y) + pad + o.hover_mm); };
   // Idle: over the finger's home fret, moved along the board with the planned palm (but never lower
@@ -891,10 +895,10 @@ FingerTarget Motion::plucking_target(int finger, double t) const {
   const MotionOptions& o = options_;
   FingerTarget out;
   if (finger > 3) return out;
-  const auto& list = strokes_[static_cast<std::size_t>(finger)];
+  const auto& list = s_->strokes[static_cast<std::size_t>(finger)];
   // The relaxed fingertip moves with the planned palm, so a finger coming to rest or leaving it never
   // aims at a point its moved hand cannot reach (its nearest pose would jump between frames).
-  const glm::dvec3 rest = pluck_rest_fretboard_[static_cast<std::size_t>(finger)] + palm_offset(Side::kRight, t).v;
+  const glm::dvec3 rest = s_->pluck_rest_fretboard[static_cast<std::size_t>(finger)] + palm_offset(Side::kRight, t).v;
   auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Stroke& s) { return v < s.start; });
   const Stroke* cur = it == list.begin() ? nullptr : &*(it - 1);
   const Stroke* next = it == list.end() ? nullptr : &*it;
@@ -966,7 +970,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       }
     } else {
       // The palm correction is planned (plan_palm), not searched per query.
-      job = arm_job(side, plucking_hand_.rotation, WorldPoint(plucking_hand_.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
+      job = arm_job(side, s_->plucking_hand.rotation, WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
     }
     job.fingers = targets;
     job.pose = &out.pose;
@@ -1017,7 +1021,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
 }
 
 bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) const {
-  const JointMove* m = joint_moves_[static_cast<std::size_t>(finger)].key_at(t);
+  const JointMove* m = s_->joint_moves[static_cast<std::size_t>(finger)].key_at(t);
   if (!m || t >= m->t1) return false;
   q = m->at(t);
   return true;
@@ -1115,8 +1119,8 @@ void Motion::plan_joint_moves() {
                            Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
   for (int finger = 1; finger < kFingers; ++finger) {
     for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
-    const auto& list = presses_[static_cast<std::size_t>(finger)];
-    auto& moves = joint_moves_[static_cast<std::size_t>(finger)];
+    const auto& list = s_->presses[static_cast<std::size_t>(finger)];
+    auto& moves = s_->joint_moves[static_cast<std::size_t>(finger)];
     // The stretches between one press being lifted (lo) and the next being down (hi); the first press
     // from kBefore before its press starts, the last one until kAfter after its lift ends.
     for (std::size_t k = 0; k <= list.size(); ++k) {
@@ -1192,7 +1196,7 @@ Contact Motion::contact(const MotionFrame& frame) const {
     sc = {finger, fret, state, dist};
   };
   for (int f = 1; f < kFingers; ++f) {
-    const auto& list = presses_[static_cast<std::size_t>(f)];
+    const auto& list = s_->presses[static_cast<std::size_t>(f)];
     auto it = std::upper_bound(list.begin(), list.end(), frame.time_s, [](double v, const Press& p) { return v < p.press_start; });
     const Press* cur = (it != list.begin() && frame.time_s < (it - 1)->release_end) ? &*(it - 1) : nullptr;
     auto check_point = [&](const glm::dvec3& p, bool tip) {
@@ -1239,7 +1243,7 @@ Crossings Motion::crossings(double t0, double t1) const {
   const double pad = options_.fingertip_radius_mm;
   MotionFrame a, b;
   for (int f = 0; f < 4; ++f) {
-    const auto& list = strokes_[static_cast<std::size_t>(f)];
+    const auto& list = s_->strokes[static_cast<std::size_t>(f)];
     auto it = std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
     for (; it != list.end() && it->start < t1; ++it) {
       for (int j = 0; j < it->string_count; ++j) {

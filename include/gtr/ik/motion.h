@@ -42,6 +42,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "gtr/core/guitar.h"
@@ -49,7 +50,6 @@
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/arm_ik.h"
-#include "gtr/ik/min_jerk_track.h"
 #include "gtr/ik/scene.h"
 #include "gtr/ik/skeleton.h"
 
@@ -81,7 +81,7 @@ struct MotionOptions {
   int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
   double palm_turn_max_deg = 24.0;    // the planned palm may also turn this much when fingers cannot reach
   FingerSolver finger_solver = FingerSolver::kClosedForm;
-  // A fretting finger's plane off the string (see Motion::PlanePlan): measured from this far behind
+  // A fretting finger's plane off the string (see PlanePlan, motion_schedule.h): measured from this far behind
   // its knuckle (a fingertip sweeping past its knuckle at ~1 m/s would otherwise turn the abduction
   // faster than a finger can), and blended into the exact plane of a press over this long.
   double plane_behind_mm = 60.0;
@@ -129,10 +129,17 @@ struct MotionFrame {
   std::array<std::array<FingerTarget, kFingers>, 2> targets{};  // what each finger aimed at
 };
 
+// The schedule the planners make (hand shifts, presses, strokes, palm, planes, joint moves): plain
+// data, private to the stage (src/ik/motion_schedule.h).
+struct MotionSchedule;
+struct Press;
+struct PlanePlan;
+
 class Motion {
  public:
   Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body = {},
          const MotionOptions& options = {}, const GuitarPlacement& guitar = {}, const HandPlacement& hands = {});
+  ~Motion();
   Motion(const Motion&) = delete;  // holds a Scene that points into itself
   Motion& operator=(const Motion&) = delete;
 
@@ -178,67 +185,12 @@ class Motion {
   FretboardVector palm_offset(Side side, double t) const;
 
  private:
-  // The fretting hand along the neck: x its position (the fret under the index), y the wrist's
-  // blend between the bass-only and the treble-only hand (see Scene::fretting_hand).
-  using HandKey = MinJerkKey<glm::dvec2>;
-  struct Press {
-    int finger, string, fret;
-    bool barre;
-    double x_mm, y_mm;  // press point on the board (collision-adjusted)
-    double press_start, pressed_at, release_start, release_end;
-    double onset, end;
-    // The plane (MCP abduction, rad) through the press point when the finger is first down, with the
-    // hand and palm where pose(pressed_at) puts them: kept while it holds the note (see PlanePlan).
-    double plane_on = 0.0;
-    // While it is held and the hand or the palm moves on (for later notes): the plane through the
-    // press point as the palm frame moves, followed no faster than the abduction may turn, sampled
-    // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
-    std::vector<std::pair<double, double>> plane_track{};
-    std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
-  };
-  // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
-  // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
-  // stays; a palm moving on for a later note drags the held finger rather than twisting it). The
-  // press points lie near the knuckles' abduction axes (a curled fingertip under its knuckle), where
-  // the plane through a point turns at v / rho as the palm moves: so the plane is never made to
-  // follow one. Otherwise: a well-conditioned plane toward its target (measured from
-  // `plane_behind_mm` behind the knuckle), blended over `plane_blend_s` out of the plane of the
-  // press it lifts from (`lift_weight`) and into the plane of the press it heads for
-  // (`press_weight`, 1 when it is down).
-  struct PlanePlan {
-    bool held = false;
-    double held_plane = 0.0;
-    double lift_weight = 0.0, lift_plane = 0.0;
-    double press_weight = 0.0, press_plane = 0.0;
-  };
-  // The planned palm (wrist) correction of a hand.
-  struct PalmPose {
-    glm::dvec3 offset{0.0};  // wrist offset, fretboard frame (mm)
-    glm::dvec2 turn{0.0};    // palm turn (deg) about the board normal and the neck axis (fretting hand)
-    friend PalmPose operator+(const PalmPose& a, const PalmPose& b) { return {a.offset + b.offset, a.turn + b.turn}; }
-    friend PalmPose operator-(const PalmPose& a, const PalmPose& b) { return {a.offset - b.offset, a.turn - b.turn}; }
-    friend PalmPose operator*(const PalmPose& a, double s) { return {a.offset * s, a.turn * s}; }
-  };
-  struct Stroke {
-    double onset;  // the note event's onset
-    int finger;  // 0 thumb, 1 i, 2 m, 3 a
-    std::array<int, kStrings> strings{};
-    int string_count = 0;
-    double start, end;          // the stroke's own motion
-    double x0, x1, y, z;        // fretboard: across x0 -> x1 at (y, z)
-    std::array<double, kStrings> cross_time{};
-  };
-
   void hand_at(double t, double& fret, double& blend) const;
   FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
   // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
   double plane_through_press(int finger, const Press& p, double t) const;
   double held_plane_at(const Press& p, double t) const;  // plane_on, or plane_track at t
   void plan_held_planes();
-  // A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
-  // fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
-  // moves there on a minimum-jerk path in joint space between the solve's poses at its ends.
-  using JointMove = MinJerkKey<std::array<double, 4>>;  // MCP abduction, MCP flexion, PIP, DIP (rad)
   // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
   // (what the joint moves' end poses are taken from and checked against).
   void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const;
@@ -263,15 +215,8 @@ class Motion {
   Scene scene_;
   MotionOptions options_;
   double duration_s_ = 0.0;
-  MinJerkTrack<glm::dvec2> hand_;
-  std::array<MinJerkTrack<PalmPose>, 2> palm_;  // [Side]
-  std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
-  std::array<MinJerkTrack<std::array<double, 4>>, kFingers> joint_moves_;  // per left finger, disjoint
-  std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
   std::vector<FretTarget> fret_targets_;
-  std::vector<std::pair<int, std::size_t>> fret_target_press_;  // (finger, index in presses_)
-  std::array<glm::dvec3, kFingers> pluck_rest_fretboard_{};       // relaxed right fingertips
-  HandFrame plucking_hand_;
+  std::unique_ptr<MotionSchedule> s_;  // the planners' output (motion_schedule.h)
 };
 
 }  // namespace gtr::ik

@@ -1,0 +1,85 @@
+// The motion's schedule: what the planners make, once, from the score and its plan, and what
+// Motion's queries read (plain data between the planners, ozz style). Private to src/ik.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "gtr/core/guitar.h"
+#include "gtr/ik/min_jerk_track.h"
+#include "gtr/ik/scene.h"
+
+namespace gtr::ik {
+
+// The fretting hand along the neck: x its position (the fret under the index), y the wrist's
+// blend between the bass-only and the treble-only hand (see Scene::fretting_hand).
+using HandKey = MinJerkKey<glm::dvec2>;
+
+struct Press {
+  int finger, string, fret;
+  bool barre;
+  double x_mm, y_mm;  // press point on the board (collision-adjusted)
+  double press_start, pressed_at, release_start, release_end;
+  double onset, end;
+  // The plane (MCP abduction, rad) through the press point when the finger is first down, with the
+  // hand and palm where pose(pressed_at) puts them: kept while it holds the note (see PlanePlan).
+  double plane_on = 0.0;
+  // While it is held and the hand or the palm moves on (for later notes): the plane through the
+  // press point as the palm frame moves, followed no faster than the abduction may turn, sampled
+  // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
+  std::vector<std::pair<double, double>> plane_track{};
+  std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
+};
+// How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
+// down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
+// stays; a palm moving on for a later note drags the held finger rather than twisting it). The
+// press points lie near the knuckles' abduction axes (a curled fingertip under its knuckle), where
+// the plane through a point turns at v / rho as the palm moves: so the plane is never made to
+// follow one. Otherwise: a well-conditioned plane toward its target (measured from
+// `plane_behind_mm` behind the knuckle), blended over `plane_blend_s` out of the plane of the
+// press it lifts from (`lift_weight`) and into the plane of the press it heads for
+// (`press_weight`, 1 when it is down).
+struct PlanePlan {
+  bool held = false;
+  double held_plane = 0.0;
+  double lift_weight = 0.0, lift_plane = 0.0;
+  double press_weight = 0.0, press_plane = 0.0;
+};
+// The planned palm (wrist) correction of a hand.
+struct PalmPose {
+  glm::dvec3 offset{0.0};  // wrist offset, fretboard frame (mm)
+  glm::dvec2 turn{0.0};    // palm turn (deg) about the board normal and the neck axis (fretting hand)
+  friend PalmPose operator+(const PalmPose& a, const PalmPose& b) { return {a.offset + b.offset, a.turn + b.turn}; }
+  friend PalmPose operator-(const PalmPose& a, const PalmPose& b) { return {a.offset - b.offset, a.turn - b.turn}; }
+  friend PalmPose operator*(const PalmPose& a, double s) { return {a.offset * s, a.turn * s}; }
+};
+struct Stroke {
+  double onset;  // the note event's onset
+  int finger;  // 0 thumb, 1 i, 2 m, 3 a
+  std::array<int, kStrings> strings{};
+  int string_count = 0;
+  double start, end;          // the stroke's own motion
+  double x0, x1, y, z;        // fretboard: across x0 -> x1 at (y, z)
+  std::array<double, kStrings> cross_time{};
+};
+
+
+// A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
+// fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
+// moves there on a minimum-jerk path in joint space between the solve's poses at its ends.
+using JointMove = MinJerkKey<std::array<double, 4>>;  // MCP abduction, MCP flexion, PIP, DIP (rad)
+
+struct MotionSchedule {
+  MinJerkTrack<glm::dvec2> hand;                                      // the fretting hand's shifts (HandKey)
+  std::array<MinJerkTrack<PalmPose>, 2> palm;                         // [Side]
+  std::array<std::vector<Press>, kFingers> presses;                   // per left finger, by time
+  std::array<MinJerkTrack<std::array<double, 4>>, kFingers> joint_moves;  // per left finger, disjoint (JointMove)
+  std::array<std::vector<Stroke>, 4> strokes;                         // per right finger, by time
+  std::vector<std::pair<int, std::size_t>> fret_target_press;         // per fret target: (finger, index in presses)
+  std::array<glm::dvec3, kFingers> pluck_rest_fretboard{};            // relaxed right fingertips
+  HandFrame plucking_hand;
+};
+
+}  // namespace gtr::ik
