@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+#include "gtr/fingering/plan.h"
 #include "gtr/ik/min_jerk_track.h"
+#include "gtr/ik/motion.h"
 #include "gtr/ik/scene.h"
 
 namespace gtr::ik {
@@ -81,5 +84,17 @@ struct MotionSchedule {
   std::array<glm::dvec3, kFingers> pluck_rest_fretboard{};            // relaxed right fingertips
   HandFrame plucking_hand;
 };
+
+// The planners, in the order Motion::Motion runs them; each a free function over plain data, in a
+// file of its own where it has been moved out of motion.cpp.
+
+// Plucking strokes (strokes.cpp): per right finger (0 thumb, 1 i, 2 m, 3 a), sorted by start. The
+// thumb takes the strings the plan gives it, i m a the others (one treble finger given two strings of
+// a chord: spread over i m a from the lowest string); each stroke is a minimum-jerk sweep across its
+// strings whose first crossing is at the onset; one finger with several strings of a chord sweeps
+// them in order, about strum_spread_s apart. `events`: fingering::group_events(score).
+std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const fingering::Plan& plan,
+                                                const std::vector<std::vector<std::size_t>>& events, const Fretboard& board,
+                                                const Scene& scene, const MotionOptions& options);
 
 }  // namespace gtr::ik
