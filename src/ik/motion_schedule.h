@@ -13,6 +13,7 @@
 #include "gtr/ik/min_jerk_track.h"
 #include "gtr/ik/motion.h"
 #include "gtr/ik/scene.h"
+#include "gtr/ik/skeleton.h"
 
 namespace gtr::ik {
 
@@ -87,6 +88,19 @@ struct MotionSchedule {
 
 // The planners, in the order Motion::Motion runs them; each a free function over plain data, in a
 // file of its own where it has been moved out of motion.cpp.
+
+// Hand shifts (hand_shifts.cpp): the fretting hand's position and wrist blend over time, each
+// shift a minimum-jerk move timed to arrive press_s + press_lead_s (less press_during_shift_s)
+// before its event but never faster than the hand's limits (and the wrist's speed for the blend):
+// late when there is not time, leaving right after the previous onset. Open strings leave the hand
+// where it is; events within palm_group_s in one position are placed for at the first.
+// `event_arrival[e]`: when the hand has arrived at the fret of event e (-1e9 for none yet).
+struct HandShifts {
+  MinJerkTrack<glm::dvec2> hand;  // HandKey: x the position, y the blend; never empty
+  std::vector<double> event_arrival;
+};
+HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
+                            const Scene& scene, const Skeleton& skeleton, const MotionOptions& options);
 
 // Plucking strokes (strokes.cpp): per right finger (0 thumb, 1 i, 2 m, 3 a), sorted by start. The
 // thumb takes the strings the plan gives it, i m a the others (one treble finger given two strings of
