@@ -65,19 +65,18 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
         if (it != in_event.end()) {
           Press& b = s_->presses[1][it->second];
           b.end = std::max(b.end, note.onset_s + note.duration_s);
-          s_->fret_target_press.push_back(*it);
+          b.targets.push_back(fret_targets_.size() - 1);
           continue;
         }
       }
       const int string = barre ? barre_string : f.string;
       const Vec2mm pp = board.press_point(string, f.fret);
       Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
-      p.created = s_->presses[static_cast<std::size_t>(finger)].size();
+      p.targets.push_back(fret_targets_.size() - 1);
       p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + std::max(0.0, o.press_s - o.press_during_shift_s));
       p.press_start = p.pressed_at - o.press_s;
       s_->presses[static_cast<std::size_t>(finger)].push_back(p);
       in_event.emplace_back(finger, s_->presses[static_cast<std::size_t>(finger)].size() - 1);
-      s_->fret_target_press.push_back(in_event.back());
     }
     // Collisions: pads on neighbouring strings may not overlap; the lower-pitched string's finger
     // gives way toward the nut, inside its own fret. High strings first, so shifts cascade.
@@ -107,21 +106,15 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   all_onsets.reserve(n_notes);
   for (std::size_t i = 0; i < n_notes; ++i) all_onsets.push_back(score.notes[i].onset_s);
   std::sort(all_onsets.begin(), all_onsets.end());
-  // s_->fret_target_press indices were taken at creation: map them to the sorted order (linear: each
-  // press remembers its creation index).
   {
-    std::array<std::vector<std::size_t>, kFingers> sorted_at;
     for (std::size_t f = 0; f < kFingers; ++f) {
       auto& list = s_->presses[f];
       std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
-      std::vector<std::size_t> created_of(list.size());
-      for (std::size_t k = 0; k < list.size(); ++k) created_of[k] = list[k].created;
       // A note repeated by the same finger at the same fret of the same string (a repeated chord)
       // with no time to lift and come down again in between is one press held through both: the
       // pluck sounds the string again, as a player's finger stays down; lifting and pressing again
       // could only make the second note late. (With time to spare the finger lifts after the note,
       // which damps it, and comes down again, as before.)
-      std::vector<std::size_t> kept_at(list.size());
       std::size_t n = 0;
       double chain_onset = 0.0;  // the last note list[n - 1] holds on through
       const double repress_s = 0.017 + o.lift_s + o.limits.finger_travel_s(0.0) + o.press_s + o.press_lead_s;
@@ -149,25 +142,23 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
             hand_stays &= std::abs(h->to.x - h->from.x) <= 1e-9;
           if (same && no_time && hand_stays) {
             held.end = std::max(held.end, p.end);
+            held.targets.insert(held.targets.end(), p.targets.begin(), p.targets.end());
             chain_onset = p.onset;
-            kept_at[k] = n - 1;
             continue;
           }
         }
-        kept_at[k] = n;
         chain_onset = list[k].onset;
-        if (n != k) list[n] = list[k];
+        if (n != k) list[n] = std::move(list[k]);
         ++n;
       }
       list.resize(n);
-      // creation index -> sorted index -> kept index
-      std::vector<std::size_t> created_to_sorted(kept_at.size());
-      for (std::size_t k = 0; k < kept_at.size(); ++k) created_to_sorted[created_of[k]] = k;
-      sorted_at[f].resize(kept_at.size());
-      for (std::size_t c = 0; c < kept_at.size(); ++c) sorted_at[f][c] = kept_at[created_to_sorted[c]];
     }
-    for (auto& [finger, k] : s_->fret_target_press) k = sorted_at[static_cast<std::size_t>(finger)][k];
   }
+  // Each fret target's press, from the targets the presses carry.
+  s_->fret_target_press.assign(fret_targets_.size(), {0, 0});
+  for (std::size_t f = 0; f < kFingers; ++f)
+    for (std::size_t k = 0; k < s_->presses[f].size(); ++k)
+      for (const std::size_t t : s_->presses[f][k].targets) s_->fret_target_press[t] = {static_cast<int>(f), k};
   for (auto& list : s_->presses)
     for (std::size_t k = 0; k < list.size(); ++k) {
       Press& p = list[k];

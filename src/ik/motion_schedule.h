@@ -34,7 +34,8 @@ struct Press {
   // press point as the palm frame moves, followed no faster than the abduction may turn, sampled
   // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
   std::vector<std::pair<double, double>> plane_track{};
-  std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
+  std::vector<std::size_t> targets{};  // the fret targets it plays (Motion::fret_targets(): a barre's
+                                      // strings, a note held on through its repeats)
 };
 // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
 // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
