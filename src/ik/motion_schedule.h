@@ -103,6 +103,17 @@ struct HandShifts {
 HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
                             const Scene& scene, const Skeleton& skeleton, const MotionOptions& options);
 
+// Fretting presses (presses.cpp), on the hand's shifts (schedule.hand, with plan_hand_shifts' arrivals):
+// one press per fretted note (a barre: one for its strings), down press_lead_s before its onset or
+// as soon after the hand's arrival as it can be; pads on neighbouring strings moved apart; a note
+// repeated with no time to lift held through; each held until its note ends, its string's next
+// pluck, the hand's leaving or its finger's next press (which is late when the finger cannot travel
+// in time), lifted in lift_s. Fills schedule.presses, schedule.fret_target_press and `fret_targets` (one per
+// fretted note, with the times the schedule knows).
+void plan_presses(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
+                  const std::vector<double>& event_arrival, const Fretboard& board, const Scene& scene, const MotionOptions& options,
+                  MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets);
+
 // Plucking strokes (strokes.cpp): per right finger (0 thumb, 1 i, 2 m, 3 a), sorted by start. The
 // thumb takes the strings the plan gives it, i m a the others (one treble finger given two strings of
 // a chord: spread over i m a from the lowest string); each stroke is a minimum-jerk sweep across its
