@@ -13,14 +13,13 @@ namespace gtr::fingering {
 
 using detail::CostModel;
 using detail::EventTable;
-using detail::HandState;
 using detail::Option;
 
 Skill parse_skill(std::string_view text) {
   if (text == "novice") return Skill::kNovice;
   if (text == "intermediate") return Skill::kIntermediate;
   if (text == "expert") return Skill::kExpert;
-  throw InputError("--skill: '" + std::string(text) + "' is not one of novice, intermediate, expert");
+  throw InputError("skill: '" + std::string(text) + "' is not one of novice, intermediate, expert");
 }
 
 const char* to_string(Skill skill) {
@@ -57,7 +56,7 @@ HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_si
   }
   if (hand_size_mm) {
     if (!(*hand_size_mm >= 120.0 && *hand_size_mm <= 260.0))
-      throw InputError("--hand-size: " + std::to_string(*hand_size_mm) + " mm is not a human hand (120..260)");
+      throw InputError("hand_size_mm: " + std::to_string(*hand_size_mm) + " mm is not a human hand (120..260)");
     h.hand_size_mm = *hand_size_mm;
   }
   return o;
@@ -76,9 +75,9 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
   };
   const Field fields[] = {{"hand_size_mm", &h.hand_size_mm},
                           {"span_fraction", &h.span_fraction},
-                          {"shift_speed_mm_s", &h.shift_speed_mm_s},
-                          {"shift_accel_mm_s2", &h.shift_accel_mm_s2},
-                          {"min_shift_s", &h.min_shift_s},
+                          {"shift_speed_mm_s", &h.limits.hand_speed_mm_s},
+                          {"shift_accel_mm_s2", &h.limits.hand_accel_mm_s2},
+                          {"min_shift_s", &h.limits.min_shift_s},
                           {"wrist_turn_s", &h.wrist_turn_s},
                           {"shift_lost_s", &h.shift_lost_s},
                           {"rehearsal_too_fast_cost", &h.rehearsal_too_fast_cost},
@@ -111,14 +110,14 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
     if (what == "lambda") return void(p.lambda = value);
     if (what == "m") return void(p.m = value);
   }
-  throw InputError("--param: unknown parameter '" + std::string(name) + "'");
+  throw InputError("unknown parameter '" + std::string(name) + "'");
 }
 
 namespace {
 
 void check(const HandrixOptions& o) {
-  if (o.lookahead < 1 || o.lookahead > 256) throw InputError("--lookahead: must be between 1 and 256");
-  if (o.window_beam < 1) throw InputError("window_beam: must be at least 1");
+  if (o.lookahead < 1 || o.lookahead > 256) throw InputError("HandrixOptions::lookahead: must be between 1 and 256");
+  if (o.window_beam < 1) throw InputError("HandrixOptions::window_beam: must be at least 1");
 }
 
 }  // namespace
@@ -126,7 +125,7 @@ void check(const HandrixOptions& o) {
 namespace {
 
 // The plan that plays option path[e] at every event e of the table.
-Plan plan_of_path(const char* method, const Score& score, const EventTable& table, const CostModel& model, const std::vector<int>& path,
+Plan plan_of_path(Method method, const Score& score, const EventTable& table, const CostModel& model, const std::vector<int>& path,
                   const HandrixOptions& options) {
   Plan plan;
   plan.method = method;
@@ -150,7 +149,7 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
   const std::vector<int> path = detail::fixed_lag_path(table, model, static_cast<std::size_t>(options.lookahead),
                                                        static_cast<std::size_t>(options.window_beam));
-  return plan_of_path("window", score, table, model, path, options);
+  return plan_of_path(Method::kWindow, score, table, model, path, options);
 }
 
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
@@ -158,7 +157,7 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
   const CostModel model(board, options.hand);
   const EventTable table = detail::build_event_table(score, model, options.chord_tolerance_s, options.avoid);
   const std::vector<int> path = detail::cheapest_path(table, model, [](std::size_t, std::size_t) { return 0.0; });
-  return plan_of_path("global", score, table, model, path, options);
+  return plan_of_path(Method::kGlobal, score, table, model, path, options);
 }
 
 }  // namespace gtr::fingering

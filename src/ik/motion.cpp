@@ -1,5 +1,7 @@
 #include "gtr/ik/motion.h"
 
+#include "motion_schedule.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -10,29 +12,13 @@ namespace gtr::ik {
 
 namespace {
 
-// Minimum-jerk profile (Flash & Hogan 1985): s(0)=0, s(1)=1, zero velocity and acceleration at
-// both ends; s(1/2) = 1/2 exactly, which puts a stroke's string crossing at its midpoint.
-double min_jerk(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
-// Inverse of min_jerk by bisection (it is monotone).
-double min_jerk_inverse(double s) {
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 50; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (min_jerk(mid) < s ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a + (b - a) * s; }
 
 }  // namespace
 
 Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
                const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
-    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options) {
+    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options), s_(std::make_unique<MotionSchedule>()) {
   const MotionOptions& o = options_;
   const auto events = fingering::group_events(score);
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
@@ -41,351 +27,25 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   duration_s_ = std::max(duration_s_, score.length_s);
 
   // --- Hand shifts -------------------------------------------------------------------------
-  double cur_fret = -1.0, cur_blend = 0.5, prev_onset = -1e9;
-  std::vector<double> event_arrival(events.size(), -1e9);
-  double fret_arrival = -1e9;  // when the hand last arrived at (or will arrive at) its fret
-  // An event's hand position (0: open strings only) and the highest and lowest strings it stops.
-  auto event_hand = [&](std::size_t e, int& hp, int& s_hi, int& s_lo) {
-    hp = 0, s_hi = 7, s_lo = 0;
-    for (std::size_t idx : events[e]) {
-      if (idx >= n_notes) continue;
-      const auto& f = plan.notes[idx];
-      if (f.fret <= 0) continue;
-      if (hp == 0) hp = std::max(1, f.hand_position);
-      s_hi = std::min(s_hi, f.string);
-      s_lo = std::max(s_lo, f.string);
-    }
-  };
-  // Events in one position within palm_group_s of the first (a grace note, a rolled chord): the hand
-  // is placed for all of them at the first, as the palm is (plan_palm): nothing moves in between.
-  int group_hp = 0;
-  double group_end = -1e9;
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const double onset = score.notes[events[e][0]].onset_s;
-    int hp, s_hi, s_lo;
-    event_hand(e, hp, s_hi, s_lo);
-    // Open strings only: the hand is not needed for them (its fingers are off the strings), so it
-    // stays put and may leave for the next fretted note as soon as the last fretted one is plucked,
-    // not after the open strings (it waited: canonico 32.7 s, fret 1 -> 8 with 0.9 s free came 125 ms late).
-    if (hp == 0) continue;
-    if (hp == group_hp && onset <= group_end + 1e-9) {
-      event_arrival[e] = fret_arrival;
-      prev_onset = onset;
-      continue;
-    }
-    group_hp = 0;
-    for (std::size_t e2 = e + 1; e2 < events.size() && score.notes[events[e2][0]].onset_s <= onset + o.palm_group_s + 1e-9; ++e2) {
-      int hp2, hi2, lo2;
-      event_hand(e2, hp2, hi2, lo2);
-      if (hp2 == 0) continue;
-      if (hp2 != hp) break;
-      s_hi = std::min(s_hi, hi2), s_lo = std::max(s_lo, lo2);
-      group_hp = hp, group_end = onset + o.palm_group_s;
-    }
-    const double blend = std::clamp((s_hi + s_lo - 2) / 10.0, 0.0, 1.0);
-    if (cur_fret < 0) {
-      cur_fret = hp;
-      cur_blend = blend;
-      hand_.push_back({-1e9, -1e9, cur_fret, cur_fret, cur_blend, cur_blend});
-    } else if (hp != cur_fret || std::abs(blend - cur_blend) > 1e-9) {
-      const double T0 = hand_shift_duration_s(scene_.fret_y_mm(hp) - scene_.fret_y_mm(cur_fret), o);
-      double arrive = onset - o.press_lead_s - std::max(0.0, o.press_s - o.press_during_shift_s);
-      // The previous event's notes are plucked before the hand leaves.
-      const double earliest = std::max(prev_onset + 0.02, hand_.back().t0 + 1e-6);
-      double start = std::max(arrive - T0, earliest);
-      // Still on the way to the previous target then (a late shift): change course from where the
-      // hand is rather than queueing behind it, so one late shift does not make every later one late.
-      double f0 = cur_fret, b0 = cur_blend;
-      if (start < hand_.back().t1) hand_at(start, f0, b0);
-      const double d = std::abs(scene_.fret_y_mm(hp) - scene_.fret_y_mm(f0));
-      // The wrist's flexion follows the blend: keep it under ~70 % of the wrist's top speed too.
-      const HandPlacement& hpl = scene_.hands();
-      const double flex_rad = std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
-      const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
-      const double T = std::max(hand_shift_duration_s(d, o), 1.875 * flex_rad / (0.7 * wrist_speed));
-      start = std::max(arrive - T, earliest);
-      if (start < hand_.back().t1) hand_at(start, f0, b0);
-      arrive = start + T;  // late when start was held back: the fingers will press late
-      hand_.push_back({start, arrive, f0, static_cast<double>(hp), b0, blend});
-      // A change of the wrist's blend alone does not hold the fingers back: they follow it.
-      if (std::abs(f0 - hp) > 1e-6) fret_arrival = arrive;
-      cur_fret = hp;
-      cur_blend = blend;
-    }
-    event_arrival[e] = fret_arrival;
-    prev_onset = onset;
-  }
-  if (hand_.empty()) hand_.push_back({-1e9, -1e9, 1.0, 1.0, 0.5, 0.5});
+  HandShifts shifts = plan_hand_shifts(score, plan, events, scene_, skeleton_, o);
+  s_->hand = std::move(shifts.hand);
+  const std::vector<double>& event_arrival = shifts.event_arrival;
 
   // --- Fretting presses ---------------------------------------------------------------------
-  const double r = o.fingertip_radius_mm;
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const double onset = score.notes[events[e][0]].onset_s;
-    std::vector<std::pair<int, std::size_t>> in_event;  // (finger, index in presses_)
-    double cur_hand_fret = 1.0, cur_hand_blend = 0.5;
-    hand_at(std::max(onset, event_arrival[e]), cur_hand_fret, cur_hand_blend);  // once arrived
-    int barre_fret = -1, barre_string = 0;
-    for (std::size_t idx : events[e]) {
-      if (idx >= n_notes) continue;
-      const auto& f = plan.notes[idx];
-      if (f.barre && f.fret > 0 && (f.finger == 1 || f.finger == 0) && f.string > barre_string) {
-        barre_fret = f.fret;
-        barre_string = f.string;
-      }
-    }
-    for (std::size_t idx : events[e]) {
-      if (idx >= n_notes) continue;
-      const auto& f = plan.notes[idx];
-      if (f.fret <= 0) continue;
-      int finger = f.finger;
-      if (finger < 1 || finger > 4) finger = std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
-      const bool barre = f.barre && f.fret == barre_fret && finger == 1;
-      const Note& note = score.notes[idx];
-      fret_targets_.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, cur_hand_fret, cur_hand_blend,
-                               0.0, 0.0, event_arrival[e], -1e9, 0.0, false});
-      // A barre is one press of the index, its tip on the barre's lowest-pitched string.
-      if (barre) {
-        auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
-          return p.first == 1 && presses_[1][p.second].barre;
-        });
-        if (it != in_event.end()) {
-          Press& b = presses_[1][it->second];
-          b.end = std::max(b.end, note.onset_s + note.duration_s);
-          fret_target_press_.push_back(*it);
-          continue;
-        }
-      }
-      const int string = barre ? barre_string : f.string;
-      const Vec2mm pp = board.press_point(string, f.fret);
-      Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
-      p.created = presses_[static_cast<std::size_t>(finger)].size();
-      p.pressed_at = std::max(onset - o.press_lead_s, event_arrival[e] + std::max(0.0, o.press_s - o.press_during_shift_s));
-      p.press_start = p.pressed_at - o.press_s;
-      presses_[static_cast<std::size_t>(finger)].push_back(p);
-      in_event.emplace_back(finger, presses_[static_cast<std::size_t>(finger)].size() - 1);
-      fret_target_press_.push_back(in_event.back());
-    }
-    // Collisions: pads on neighbouring strings may not overlap; the lower-pitched string's finger
-    // gives way toward the nut, inside its own fret. High strings first, so shifts cascade.
-    std::sort(in_event.begin(), in_event.end(), [&](auto& a, auto& b) {
-      return presses_[static_cast<std::size_t>(a.first)][a.second].string < presses_[static_cast<std::size_t>(b.first)][b.second].string;
-    });
-    for (std::size_t a = 0; a < in_event.size(); ++a)
-      for (std::size_t b = a + 1; b < in_event.size(); ++b) {
-        const Press& hi = presses_[static_cast<std::size_t>(in_event[a].first)][in_event[a].second];
-        Press& lo = presses_[static_cast<std::size_t>(in_event[b].first)][in_event[b].second];
-        if (hi.finger == lo.finger || lo.string - hi.string != 1) continue;
-        const double dx = std::abs(hi.x_mm - lo.x_mm), dy = hi.y_mm - lo.y_mm;
-        if (dx * dx + dy * dy >= 4 * r * r) continue;
-        const double need = std::sqrt(std::max(0.0, 4 * r * r - dx * dx));
-        const double floor_y = scene_.fret_y_mm(lo.fret - 1) + 1.0;
-        lo.y_mm = std::max(floor_y, std::min(lo.y_mm, hi.y_mm - need));
-        lo.x_mm = board.string_x_mm(lo.string, lo.y_mm);
-      }
-  }
-  // Onsets per string: a finger still on a string when it is plucked again would change the note.
-  // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
-  std::array<std::vector<std::pair<double, int>>, kStrings + 1> string_onsets;  // (onset, fret)
-  for (std::size_t i = 0; i < n_notes; ++i)
-    string_onsets[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
-  for (auto& v : string_onsets) std::sort(v.begin(), v.end());
-  std::vector<double> all_onsets;
-  all_onsets.reserve(n_notes);
-  for (std::size_t i = 0; i < n_notes; ++i) all_onsets.push_back(score.notes[i].onset_s);
-  std::sort(all_onsets.begin(), all_onsets.end());
-  // fret_target_press_ indices were taken at creation: map them to the sorted order (linear: each
-  // press remembers its creation index).
-  {
-    std::array<std::vector<std::size_t>, kFingers> sorted_at;
-    for (std::size_t f = 0; f < kFingers; ++f) {
-      auto& list = presses_[f];
-      std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
-      std::vector<std::size_t> created_of(list.size());
-      for (std::size_t k = 0; k < list.size(); ++k) created_of[k] = list[k].created;
-      // A note repeated by the same finger at the same fret of the same string (a repeated chord)
-      // with no time to lift and come down again in between is one press held through both: the
-      // pluck sounds the string again, as a player's finger stays down; lifting and pressing again
-      // could only make the second note late. (With time to spare the finger lifts after the note,
-      // which damps it, and comes down again, as before.)
-      std::vector<std::size_t> kept_at(list.size());
-      std::size_t n = 0;
-      double chain_onset = 0.0;  // the last note list[n - 1] holds on through
-      const double repress_s = 0.017 + o.lift_s + finger_travel_s(0.0, o) + o.press_s + o.press_lead_s;
-      for (std::size_t k = 0; k < list.size(); ++k) {
-        if (n > 0 && o.hold_repeated_notes) {
-          Press& held = list[n - 1];
-          const Press& p = list[k];
-          // The string's very next note (a finger on a lower fret under a trill on its string lifts).
-          const auto& on = string_onsets[static_cast<std::size_t>(p.string)];
-          const auto nx = std::upper_bound(on.begin(), on.end(), std::pair{chain_onset + 1e-6, -1});
-          // (Alone on its string at that onset: two notes planned on one string at once are not a repeat.)
-          const bool next_on_string = nx != on.end() && std::abs(nx->first - p.onset) < 1e-6 &&
-                                      (nx + 1 == on.end() || std::abs((nx + 1)->first - p.onset) >= 1e-6) &&
-                                      (nx == on.begin() || std::abs((nx - 1)->first - chain_onset) >= 1e-6 || nx - 1 == on.begin() ||
-                                       std::abs((nx - 2)->first - chain_onset) >= 1e-6);
-          // And no other note at all in between (a repeated note or chord): with others between, the
-          // palm moves for them and would drag the held finger.
-          const auto na = std::upper_bound(all_onsets.begin(), all_onsets.end(), chain_onset + 1e-6);
-          const bool next_at_all = na != all_onsets.end() && std::abs(*na - p.onset) < 1e-6;
-          const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string && next_at_all;
-          // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
-          const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
-          bool hand_stays = true;
-          for (auto h = std::upper_bound(hand_.begin(), hand_.end(), chain_onset, [](double v, const HandKey& hk) { return v < hk.t0; });
-               h != hand_.end() && h->t0 <= p.onset; ++h)
-            hand_stays &= std::abs(h->fret1 - h->fret0) <= 1e-9;
-          if (same && no_time && hand_stays) {
-            held.end = std::max(held.end, p.end);
-            chain_onset = p.onset;
-            kept_at[k] = n - 1;
-            continue;
-          }
-        }
-        kept_at[k] = n;
-        chain_onset = list[k].onset;
-        if (n != k) list[n] = list[k];
-        ++n;
-      }
-      list.resize(n);
-      // creation index -> sorted index -> kept index
-      std::vector<std::size_t> created_to_sorted(kept_at.size());
-      for (std::size_t k = 0; k < kept_at.size(); ++k) created_to_sorted[created_of[k]] = k;
-      sorted_at[f].resize(kept_at.size());
-      for (std::size_t c = 0; c < kept_at.size(); ++c) sorted_at[f][c] = kept_at[created_to_sorted[c]];
-    }
-    for (auto& [finger, k] : fret_target_press_) k = sorted_at[static_cast<std::size_t>(finger)][k];
-  }
-  for (auto& list : presses_)
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      Press& p = list[k];
-      // Whatever cuts a note short, it is still pressed when its string is plucked, and a lift takes
-      // at least 12 ms (a finger is no faster).
-      const double hold_until = std::max(p.pressed_at, p.onset) + 0.005;
-      const double min_end = hold_until + 0.012;
-      p.release_start = std::max(p.end, p.pressed_at);
-      p.release_end = p.release_start + o.lift_s;
-      // Off the string (lifted) before that string's next pluck; the strings a barre covers too.
-      for (int s = p.barre ? 1 : p.string; s <= p.string; ++s) {
-        const auto& on = string_onsets[static_cast<std::size_t>(s)];
-        auto nx = std::upper_bound(on.begin(), on.end(), std::pair{p.onset + 1e-6, -1});
-        while (nx != on.end() && nx->second >= p.fret && nx->first < p.release_end) ++nx;
-        if (nx != on.end() && nx->first < p.release_end)
-          p.release_end = std::max(min_end, nx->first - 0.005);
-      }
-      // The hand leaving for another fret, or the same finger needed next, cuts the note short (a
-      // change of the wrist's blend alone does not: the fingers follow it).
-      // (hand_ is sorted by t0.)
-      for (auto h = std::upper_bound(hand_.begin(), hand_.end(), p.onset, [](double v, const HandKey& hk) { return v < hk.t0; });
-           h != hand_.end() && h->t0 < p.release_end; ++h)
-        if (std::abs(h->fret1 - h->fret0) > 1e-9) {
-          p.release_end = std::max(min_end, h->t0);
-          break;
-        }
-      if (k + 1 < list.size()) {
-        // The same finger's next press: it must travel between the two hover points no faster than a
-        // fingertip moves (finger_travel_s). The note is cut short for it first; when even that is not
-        // enough, the next press starts late (its note is then late: the motion shows it).
-        Press& next = list[k + 1];
-        const double travel = finger_travel_s(std::hypot(next.x_mm - p.x_mm, next.y_mm - p.y_mm), o);
-        p.release_end = std::min(p.release_end, std::max(min_end, next.press_start - travel));
-        if (next.press_start < p.release_end + travel) {
-          const double late = p.release_end + travel - next.press_start;
-          next.press_start += late;
-          next.pressed_at += late;
-        }
-      }
-      p.release_start = std::clamp(p.release_end - o.lift_s, hold_until, p.release_end);
-    }
-
-  for (std::size_t i = 0; i < fret_targets_.size(); ++i) {
-    const Press& p = presses_[static_cast<std::size_t>(fret_target_press_[i].first)][fret_target_press_[i].second];
-    fret_targets_[i].pressed_at_s = p.pressed_at;
-    fret_targets_[i].released_s = p.release_end;
-  }
+  plan_presses(score, plan, events, event_arrival, board, scene_, o, *s_, fret_targets_);
 
   // --- Plucking strokes ---------------------------------------------------------------------
-  const double py = scene_.pluck_y_mm();
-  for (const auto& ev : events) {
-    const double onset = score.notes[ev[0]].onset_s;
-    std::vector<int> thumb, treble;
-    std::array<int, 4> treble_finger_count{};
-    for (std::size_t idx : ev) {
-      if (idx >= n_notes) continue;
-      const auto& f = plan.notes[idx];
-      if (f.pluck == fingering::PluckFinger::kThumb) {
-        thumb.push_back(f.string);
-      } else {
-        treble.push_back(f.string);
-        const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
-        ++treble_finger_count[static_cast<std::size_t>(k)];
-      }
-    }
-    std::vector<std::pair<int, std::vector<int>>> groups;  // (finger, strings in crossing order)
-    if (!thumb.empty()) {
-      std::sort(thumb.begin(), thumb.end(), std::greater<>());  // the thumb moves toward string 1
-      groups.push_back({0, thumb});
-    }
-    if (!treble.empty()) {
-      const bool distinct = *std::max_element(treble_finger_count.begin(), treble_finger_count.end()) <= 1;
-      if (distinct) {
-        for (std::size_t idx : ev) {
-          if (idx >= n_notes) continue;
-          const auto& f = plan.notes[idx];
-          if (f.pluck == fingering::PluckFinger::kThumb) continue;
-          const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
-          groups.push_back({k, {f.string}});
-        }
-      } else {
-        std::sort(treble.begin(), treble.end(), std::greater<>());  // i on the lowest treble string
-        for (std::size_t k = 0; k < treble.size(); ++k) {
-          const int finger = static_cast<int>(std::min<std::size_t>(k, 2)) + 1;
-          if (k < 3) groups.push_back({finger, {treble[k]}});
-          else groups.back().second.insert(groups.back().second.begin(), treble[k]);
-        }
-        for (auto& g : groups)
-          if (g.first > 0) std::sort(g.second.begin(), g.second.end());  // i m a move toward string 6
-      }
-    }
-    for (auto& [finger, strings] : groups) {
-      Stroke s{};
-      s.onset = onset;
-      s.finger = finger;
-      s.y = finger == 0 ? py - 20.0 : py;
-      s.z = scene_.string_height_mm(s.y);
-      const double dir = finger == 0 ? 1.0 : -1.0;  // thumb toward string 1 (+x), fingers toward string 6
-      const double A = o.stroke_half_width_mm;
-      s.x0 = board.string_x_mm(strings.front(), s.y) - dir * A;
-      s.x1 = board.string_x_mm(strings.back(), s.y) + dir * A;
-      s.string_count = static_cast<int>(std::min<std::size_t>(strings.size(), kStrings));
-      std::array<double, kStrings> tau{};
-      for (int j = 0; j < s.string_count; ++j) {
-        s.strings[static_cast<std::size_t>(j)] = strings[static_cast<std::size_t>(j)];
-        const double xs = board.string_x_mm(strings[static_cast<std::size_t>(j)], s.y);
-        tau[static_cast<std::size_t>(j)] = min_jerk_inverse((xs - s.x0) / (s.x1 - s.x0));
-      }
-      double T = o.stroke_s;
-      if (s.string_count > 1) {
-        const double span = tau[static_cast<std::size_t>(s.string_count - 1)] - tau[0];
-        T = std::max(T, (s.string_count - 1) * o.strum_spread_s / span);
-      }
-      s.start = onset - tau[0] * T;  // the first string is crossed at the onset
-      s.end = s.start + T;
-      for (int j = 0; j < s.string_count; ++j) s.cross_time[static_cast<std::size_t>(j)] = s.start + tau[static_cast<std::size_t>(j)] * T;
-      strokes_[static_cast<std::size_t>(finger)].push_back(s);
-    }
-  }
-  for (auto& list : strokes_)
-    std::stable_sort(list.begin(), list.end(), [](const Stroke& a, const Stroke& b) { return a.start < b.start; });
+  s_->strokes = plan_strokes(score, plan, events, board, scene_, o);
 
   // The plucking hand stays put; its relaxed fingertips are where strokes start from and end at.
-  plucking_hand_ = scene_.plucking_hand();
+  s_->plucking_hand = scene_.plucking_hand();
   Pose rest;
-  solve_arm(skeleton_, Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, scene_.elbow_hint(Side::kRight), rest);
+  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, scene_.elbow_hint(Side::kRight), rest);
   skeleton_.relax_fingers(rest, Side::kRight);
   PoseState st;
   skeleton_.forward(rest, st);
   for (int f = 0; f < kFingers; ++f)
-    pluck_rest_fretboard_[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
 
   std::vector<double> onsets;
   onsets.reserve(events.size());
@@ -394,10 +54,12 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
 
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
-    for (Press& p : presses_[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
+    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
   plan_held_planes();
   plan_joint_moves();
 }
+
+Motion::~Motion() = default;
 
 FretboardPoint Motion::pad_point(const Press& p) const {
   return FretboardPoint(p.x_mm, p.y_mm, options_.fret_height_mm + options_.fingertip_radius_mm);
@@ -447,12 +109,13 @@ void Motion::plan_held_planes() {
     for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
     return m;
   };
-  const auto& palm_keys = palm_[static_cast<std::size_t>(Side::kLeft)];
-  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_);
-  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_, hand_end, a, b); };
+  const auto& palm_keys = s_->palm[static_cast<std::size_t>(Side::kLeft)].keys();
+  const auto& hand_keys = s_->hand.keys();
+  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
+  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
   for (int f = 1; f < kFingers; ++f) {
     const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
-    for (Press& p : presses_[static_cast<std::size_t>(f)]) {
+    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) {
       if (p.release_start <= p.pressed_at || !moves_during(p.pressed_at, p.release_start)) continue;
       double q = p.plane_on;
       p.plane_track.emplace_back(p.pressed_at, q);
@@ -499,14 +162,14 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
   };
   std::array<std::vector<Want>, 2> wants;
   Pose pose;
-  // Each plucking finger's strokes by onset (strokes_ is sorted by start, which a strum's spread can
+  // Each plucking finger's strokes by onset (s_->strokes is sorted by start, which a strum's spread can
   // reorder): one binary search per onset instead of a scan over every stroke.
   std::array<std::vector<std::size_t>, 4> strokes_by_onset;
   for (std::size_t f = 0; f < 4; ++f) {
-    strokes_by_onset[f].resize(strokes_[f].size());
-    for (std::size_t k = 0; k < strokes_[f].size(); ++k) strokes_by_onset[f][k] = k;
+    strokes_by_onset[f].resize(s_->strokes[f].size());
+    for (std::size_t k = 0; k < s_->strokes[f].size(); ++k) strokes_by_onset[f][k] = k;
     std::stable_sort(strokes_by_onset[f].begin(), strokes_by_onset[f].end(),
-                     [&](std::size_t a, std::size_t b) { return strokes_[f][a].onset < strokes_[f][b].onset; });
+                     [&](std::size_t a, std::size_t b) { return s_->strokes[f][a].onset < s_->strokes[f][b].onset; });
   }
   // The last onset whose palm was placed for the notes just after it too (see palm_group_s).
   struct Group {
@@ -559,7 +222,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         sounds_now[static_cast<std::size_t>(ft->finger)] = true;
       for (int f = 1; f < kFingers; ++f) {
         FingerTarget ft = fretting_target(f, t, fret);
-        const auto& list = presses_[static_cast<std::size_t>(f)];
+        const auto& list = s_->presses[static_cast<std::size_t>(f)];
         auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
         const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
         ft.weight = 0.0;
@@ -673,7 +336,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
     {
       // This finger's strokes of onsets in [from, to] (by_onset: its strokes' indices sorted by onset).
       auto strokes_in = [&](int f, double from, double to) {
-        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
         const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
         auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
         auto k1 = k0;
@@ -690,7 +353,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
       // Strokes the palm was already placed for with an earlier onset, too soon after it for a move.
       if (covered) continue;
       pluck_group.valid = false;
-      ArmIkJob job = arm_job(Side::kRight, plucking_hand_.rotation, plucking_hand_.wrist, o.palm_plan_iterations);
+      ArmIkJob job = arm_job(Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, o.palm_plan_iterations);
       job.pose = &pose;
       double first_start = t;
       bool any = false, any_soon = false;
@@ -698,7 +361,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
       for (int f = 0; f < 4; ++f) {
         FingerTarget ft = plucking_target(f, t);
         ft.weight = 0.0;
-        const auto& list = strokes_[static_cast<std::size_t>(f)];
+        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
         // Its strokes of this onset; a finger with none here is placed for its first stroke within
         // palm_group_s (a bass and a treble note a few ms apart: no palm move fits between them).
         auto [k0, k1] = strokes_in(f, t, t);
@@ -724,13 +387,13 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         ArmSolve r;
         job.result = &r;
         job.Run();
-        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - plucking_hand_.wrist.mm), glm::dvec2(0.0)});
+        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - s_->plucking_hand.wrist.mm), glm::dvec2(0.0)});
       }
     }
   }
   // Minimum-jerk moves between the planned offsets, as fast as needed but no faster than allowed.
   for (int s = 0; s < 2; ++s) {
-    auto& keys = palm_[static_cast<std::size_t>(s)];
+    auto& keys = s_->palm[static_cast<std::size_t>(s)];
     glm::dvec3 prev(0.0);
     glm::dvec2 prev_turn(0.0);
     double prev_onset = -1e9, last_end = -1e9;
@@ -739,8 +402,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         // The turn is bounded by the wrist's speed as the blend is (70 % of its top speed).
         const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
         auto duration = [&](double d, const glm::dvec2& dturn) {
-          return std::max({o.min_palm_move_s, 1.875 * d / o.palm_speed_mm_s, std::sqrt(5.774 * d / o.palm_accel_mm_s2),
-                           1.875 * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed)});
+          return std::max(o.limits.palm_move_s(d), kMinJerkPeakSpeed * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed));
         };
         const double earliest = std::max(prev_onset + 0.005, keys.empty() ? -1e9 : keys.back().t0 + 1e-6);
         // Unhurried when there is time: over the whole gap since the last onset, up to palm_move_max_s
@@ -760,7 +422,7 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
         start = std::max(w.arrive_by - unhurried(glm::length(w.offset - from), w.turn - from_turn), earliest);
         where(start);
         const double arrive = std::max(w.arrive_by, start + duration(glm::length(w.offset - from), w.turn - from_turn));  // late when held back
-        keys.push_back({start, arrive, from, w.offset, from_turn, w.turn});
+        keys.add({start, arrive, {from, from_turn}, {w.offset, w.turn}});
         prev = w.offset;
         prev_turn = w.turn;
         last_end = arrive;
@@ -776,22 +438,10 @@ void Motion::plan_palm(const std::vector<double>& onsets) {
 }
 
 FretboardVector Motion::palm_offset(Side side, double t) const {
-  const auto& keys = palm_[static_cast<std::size_t>(side)];
-  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
-  if (it == keys.begin()) return FretboardVector(0, 0, 0);
-  const PalmKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  return FretboardVector(lerp(k.off0, k.off1, s));
+  return FretboardVector(s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
 }
 
-glm::dvec2 Motion::palm_turn_deg(Side side, double t) const {
-  const auto& keys = palm_[static_cast<std::size_t>(side)];
-  auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const PalmKey& k) { return v < k.t0; });
-  if (it == keys.begin()) return glm::dvec2(0.0);
-  const PalmKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  return k.turn0 + (k.turn1 - k.turn0) * s;
-}
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
 
 glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
   const glm::dmat3& m = scene_.world_from_fretboard().linear;
@@ -806,8 +456,8 @@ glm::dvec3 Motion::hand_ref(double t) const {
 }
 
 FretboardPoint Motion::press_point(std::size_t target) const {
-  const auto [finger, k] = fret_target_press_[target];
-  return pad_point(presses_[static_cast<std::size_t>(finger)][k]);
+  const auto [finger, k] = s_->fret_target_press[target];
+  return pad_point(s_->presses[static_cast<std::size_t>(finger)][k]);
 }
 
 HandFrame Motion::fretting_hand_at(double t) const {
@@ -817,21 +467,14 @@ HandFrame Motion::fretting_hand_at(double t) const {
 }
 
 void Motion::hand_at(double t, double& fret, double& blend) const {
-  auto it = std::upper_bound(hand_.begin(), hand_.end(), t, [](double v, const HandKey& k) { return v < k.t0; });
-  if (it == hand_.begin()) {
-    fret = hand_.front().fret0;
-    blend = hand_.front().blend0;
-    return;
-  }
-  const HandKey& k = *(it - 1);
-  const double s = k.t1 > k.t0 ? min_jerk((t - k.t0) / (k.t1 - k.t0)) : 1.0;
-  fret = k.fret0 + (k.fret1 - k.fret0) * s;
-  blend = k.blend0 + (k.blend1 - k.blend0) * s;
+  const glm::dvec2 h = s_->hand.at(t, s_->hand.front().from);
+  fret = h.x;
+  blend = h.y;
 }
 
 FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, PlanePlan* plane) const {
   const MotionOptions& o = options_;
-  const auto& list = presses_[static_cast<std::size_t>(finger)];
+  const auto& list = s_->presses[static_cast<std::size_t>(finger)];
   const double pad = o.fingertip_radius_mm;
   auto hover = [&](double x, double y) { return glm::dvec3(x, y, scene_.string_height_mm(y) + pad + o.hover_mm); };
   // Idle: over the finger's home fret, moved along the board with the planned palm (but never lower
@@ -875,7 +518,7 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     glm::dvec3 from = home();
     // The drift home takes as long as a fingertip transit of that distance (after a hand shift home
     // can be far from the last press).
-    const double drift_s = cur ? std::max(0.15, finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)), o)) : 0.15;
+    const double drift_s = cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
     // Points on the board off the press being held are taken along with the hand as it moves on
     // (a finger travels with its hand during a shift: aiming at the board instead, the fingertip
     // would sweep past its knuckle at the hand's speed).
@@ -890,7 +533,7 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
       if (cur) d = std::max(d, glm::length(to - hover(cur->x_mm, cur->y_mm)));
       // Not before the last lift has ended (the schedule leaves at least this long when it can):
       // starting earlier would make the target jump at the end of the lift.
-      const double start = std::max(next->press_start - finger_travel_s(d, o), cur ? cur->release_end : -1e9);
+      const double start = std::max(next->press_start - o.limits.finger_travel_s(d), cur ? cur->release_end : -1e9);
       const double T = std::max(1e-3, next->press_start - start);
       if (t >= start) {
         // Where the drift was when the anticipation began, so the path stays continuous.
@@ -929,10 +572,10 @@ FingerTarget Motion::plucking_target(int finger, double t) const {
   const MotionOptions& o = options_;
   FingerTarget out;
   if (finger > 3) return out;
-  const auto& list = strokes_[static_cast<std::size_t>(finger)];
+  const auto& list = s_->strokes[static_cast<std::size_t>(finger)];
   // The relaxed fingertip moves with the planned palm, so a finger coming to rest or leaving it never
   // aims at a point its moved hand cannot reach (its nearest pose would jump between frames).
-  const glm::dvec3 rest = pluck_rest_fretboard_[static_cast<std::size_t>(finger)] + palm_offset(Side::kRight, t).v;
+  const glm::dvec3 rest = s_->pluck_rest_fretboard[static_cast<std::size_t>(finger)] + palm_offset(Side::kRight, t).v;
   auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Stroke& s) { return v < s.start; });
   const Stroke* cur = it == list.begin() ? nullptr : &*(it - 1);
   const Stroke* next = it == list.end() ? nullptr : &*it;
@@ -1004,7 +647,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       }
     } else {
       // The palm correction is planned (plan_palm), not searched per query.
-      job = arm_job(side, plucking_hand_.rotation, WorldPoint(plucking_hand_.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
+      job = arm_job(side, s_->plucking_hand.rotation, WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
     }
     job.fingers = targets;
     job.pose = &out.pose;
@@ -1055,13 +698,9 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
 }
 
 bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) const {
-  const auto& list = joint_moves_[static_cast<std::size_t>(finger)];
-  auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const JointMove& m) { return v < m.t0; });
-  if (it == list.begin()) return false;
-  const JointMove& m = *(it - 1);
-  if (t >= m.t1) return false;
-  const double u = min_jerk((t - m.t0) / std::max(1e-9, m.t1 - m.t0));
-  for (std::size_t k = 0; k < 4; ++k) q[k] = m.q0[k] + (m.q1[k] - m.q0[k]) * u;
+  const JointMove* m = s_->joint_moves[static_cast<std::size_t>(finger)].key_at(t);
+  if (!m || t >= m->t1) return false;
+  q = m->at(t);
   return true;
 }
 
@@ -1125,11 +764,12 @@ void Motion::plan_joint_moves() {
   // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
   auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
     double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, 1.875 * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
+    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
     return r;
   };
-  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, std::vector<JointMove>&, int)> split;
-  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, std::vector<JointMove>& moves,
+  using Moves = MinJerkTrack<std::array<double, 4>>;
+  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)> split;
+  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, Moves& moves,
               int depth) {
     double worst = kDip, at = 0.0;
     if (depth < kVias)
@@ -1150,14 +790,14 @@ void Motion::plan_joint_moves() {
         return;
       }
     }
-    moves.push_back({a, b, qa, qb});
+    moves.add({a, b, qa, qb});
   };
   auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
-                           std::vector<JointMove>& moves) { split(finger, a, b, qa, qb, moves, 0); };
+                           Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
   for (int finger = 1; finger < kFingers; ++finger) {
     for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
-    const auto& list = presses_[static_cast<std::size_t>(finger)];
-    auto& moves = joint_moves_[static_cast<std::size_t>(finger)];
+    const auto& list = s_->presses[static_cast<std::size_t>(finger)];
+    auto& moves = s_->joint_moves[static_cast<std::size_t>(finger)];
     // The stretches between one press being lifted (lo) and the next being down (hi); the first press
     // from kBefore before its press starts, the last one until kAfter after its lift ends.
     for (std::size_t k = 0; k <= list.size(); ++k) {
@@ -1233,7 +873,7 @@ Contact Motion::contact(const MotionFrame& frame) const {
     sc = {finger, fret, state, dist};
   };
   for (int f = 1; f < kFingers; ++f) {
-    const auto& list = presses_[static_cast<std::size_t>(f)];
+    const auto& list = s_->presses[static_cast<std::size_t>(f)];
     auto it = std::upper_bound(list.begin(), list.end(), frame.time_s, [](double v, const Press& p) { return v < p.press_start; });
     const Press* cur = (it != list.begin() && frame.time_s < (it - 1)->release_end) ? &*(it - 1) : nullptr;
     auto check_point = [&](const glm::dvec3& p, bool tip) {
@@ -1280,7 +920,7 @@ Crossings Motion::crossings(double t0, double t1) const {
   const double pad = options_.fingertip_radius_mm;
   MotionFrame a, b;
   for (int f = 0; f < 4; ++f) {
-    const auto& list = strokes_[static_cast<std::size_t>(f)];
+    const auto& list = s_->strokes[static_cast<std::size_t>(f)];
     auto it = std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
     for (; it != list.end() && it->start < t1; ++it) {
       for (int j = 0; j < it->string_count; ++j) {
@@ -1323,15 +963,6 @@ Crossings Motion::crossings(double t0, double t1) const {
   }
   std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
   return out;
-}
-
-double finger_travel_s(double distance_mm, const MotionOptions& o) {
-  return std::clamp(1.875 * std::abs(distance_mm) / o.finger_speed_mm_s, 0.05, 0.30);
-}
-
-double hand_shift_duration_s(double distance_mm, const MotionOptions& o) {
-  const double d = std::abs(distance_mm);
-  return std::max({o.min_shift_s, 1.875 * d / o.hand_speed_mm_s, std::sqrt(5.774 * d / o.hand_accel_mm_s2)});
 }
 
 }  // namespace gtr::ik

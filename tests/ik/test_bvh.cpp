@@ -111,7 +111,7 @@ Step biggest_rotation_step(const BvhDocument& doc) {
 
 // The optimiser's own plan (window mode, intermediate player).
 Motion motion_of(const Score& score, const Fretboard& board) {
-  return Motion(score, fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate)), board);
+  return Motion(score, fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate)), board);
 }
 
 // The built-in piece: no channel steps more than 30 degrees from one frame to the next (540

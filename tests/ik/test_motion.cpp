@@ -266,7 +266,7 @@ TEST(Motion, RomanceWithLowestFretPlan) {
 }
 
 fingering::Plan window_plan(const Score& score, const Fretboard& board) {
-  return fingering::plan_by_name("window", score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
+  return fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
 }
 
 // A strummed passage: four-string chords every half beat at 120 bpm, alternating two shapes, p i m a.

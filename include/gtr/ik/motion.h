@@ -4,7 +4,7 @@
 // `pose(t)` for any t solves both arms with FABRIK (arm_ik.h) for the targets at t, with constant
 // memory per query (nothing is allocated; the same t always gives the same pose). The schedule:
 //  - Hand shifts follow a minimum-jerk path, timed to arrive `press_s + press_lead_s` before the
-//    next event but never faster than `hand_speed_mm_s` / `hand_accel_mm_s2` allow; if there is not
+//    next event but never faster than the limits (`limits`, HandLimits) allow; if there is not
 //    enough time the hand leaves right after the previous onset and arrives late, and the fingers
 //    press late — the pose shows where they really are.
 //  - A fretting finger hovers over its next target (anticipation), presses in `press_s` (minimum
@@ -16,7 +16,7 @@
 //    static arm solve (arm_ik.h, the palm as FABRIK's sub-base) finds the wrist offset from which
 //    every finger pressing a new note reaches it; fingers still holding an earlier note count with
 //    `held_weight` and give way (lift) when both cannot be had. The offset then follows a
-//    minimum-jerk path between events (bounded by `palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
+//    minimum-jerk path between events (bounded by `limits.palm_speed_mm_s` / `palm_accel_mm_s2`), arriving
 //    `press_lead_s` before the onset, so pose(t) never jumps and joints stay within human speed.
 //  - Notes pressed within `palm_group_s` of an onset in the same position (a grace note, a rolled
 //    chord, a fast arpeggio): the hand and the palm are placed for all of them at the first, since
@@ -42,9 +42,11 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/arm_ik.h"
@@ -63,20 +65,15 @@ struct MotionOptions {
   double fingertip_radius_mm = 6.0;  // pad radius: the chain's tip is the pad centre
   double fret_height_mm = 1.2;     // a pressed string touches the fret wire at this height
   double press_tolerance_mm = 0.6; // pad within this of the wire height counts as pressing
-  double hand_speed_mm_s = 1500.0;
-  double hand_accel_mm_s2 = 40000.0;
-  double min_shift_s = 0.060;
-  double finger_speed_mm_s = 1000.0;  // peak fingertip speed between hover points (the finger joints'
-                                      // limits: ~1000 mm/s at a 60-80 mm lever is ~800-1000 deg/s)
+  // How fast the hand shifts, a fingertip travels between hover points and the palm moves (the
+  // same limits the fingering's optimiser and the live hands hold).
+  HandLimits limits;
   double stroke_s = 0.040;            // one pluck stroke; it crosses the string at its midpoint
   double stroke_half_width_mm = 6.0;  // stroke starts/ends this far either side of the string
   double approach_s = 0.120;          // plucking finger: rest -> stroke start, stroke end -> rest
   double strum_spread_s = 0.008;      // one finger sweeping several strings: about this apart
   double held_weight = 0.25;          // a finger holding an earlier note, in the palm's centroid (new = 1)
   double barre_weight = 50.0;         // a new barre in the palm's centroid: it holds several strings, so the others give way
-  double palm_speed_mm_s = 600.0;     // peak speed of the planned palm (wrist) correction
-  double palm_accel_mm_s2 = 20000.0;
-  double min_palm_move_s = 0.040;
   double palm_move_max_s = 0.250;     // a palm correction takes the time there is since the last onset, up to this
   // Notes pressed this soon after an onset (a grace note, a rolled chord, a fast arpeggio) are
   // placed for with that onset's: no palm move of at least min_palm_move_s fits between them.
@@ -84,7 +81,7 @@ struct MotionOptions {
   int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
   double palm_turn_max_deg = 24.0;    // the planned palm may also turn this much when fingers cannot reach
   FingerSolver finger_solver = FingerSolver::kClosedForm;
-  // A fretting finger's plane off the string (see Motion::PlanePlan): measured from this far behind
+  // A fretting finger's plane off the string (see PlanePlan, motion_schedule.h): measured from this far behind
   // its knuckle (a fingertip sweeping past its knuckle at ~1 m/s would otherwise turn the abduction
   // faster than a finger can), and blended into the exact plane of a press over this long.
   double plane_behind_mm = 60.0;
@@ -94,13 +91,6 @@ struct MotionOptions {
   // held down (one press through both: the pluck sounds the string again).
   bool hold_repeated_notes = true;
 };
-
-// Fastest minimum-jerk hand shift of `distance_mm` (either sign) within the options' limits: peak
-// speed of such a move over T is 1.875 D/T, peak acceleration 5.774 D/T^2. The live hands use it too.
-double hand_shift_duration_s(double distance_mm, const MotionOptions& options);
-// A fretting fingertip's minimum-jerk transit of `distance_mm` between two hover points at
-// `finger_speed_mm_s` peak (50 ms at least, 300 ms at most).
-double finger_travel_s(double distance_mm, const MotionOptions& options);
 
 enum class PressState { kNone, kTouching, kPressing };
 
@@ -139,10 +129,17 @@ struct MotionFrame {
   std::array<std::array<FingerTarget, kFingers>, 2> targets{};  // what each finger aimed at
 };
 
+// The schedule the planners make (hand shifts, presses, strokes, palm, planes, joint moves): plain
+// data, private to the stage (src/ik/motion_schedule.h).
+struct MotionSchedule;
+struct Press;
+struct PlanePlan;
+
 class Motion {
  public:
   Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body = {},
          const MotionOptions& options = {}, const GuitarPlacement& guitar = {}, const HandPlacement& hands = {});
+  ~Motion();
   Motion(const Motion&) = delete;  // holds a Scene that points into itself
   Motion& operator=(const Motion&) = delete;
 
@@ -188,68 +185,12 @@ class Motion {
   FretboardVector palm_offset(Side side, double t) const;
 
  private:
-  struct HandKey {
-    double t0, t1;   // minimum-jerk from (fret0, blend0) at t0 to (fret1, blend1) at t1
-    double fret0, fret1, blend0, blend1;
-  };
-  struct Press {
-    int finger, string, fret;
-    bool barre;
-    double x_mm, y_mm;  // press point on the board (collision-adjusted)
-    double press_start, pressed_at, release_start, release_end;
-    double onset, end;
-    // The plane (MCP abduction, rad) through the press point when the finger is first down, with the
-    // hand and palm where pose(pressed_at) puts them: kept while it holds the note (see PlanePlan).
-    double plane_on = 0.0;
-    // While it is held and the hand or the palm moves on (for later notes): the plane through the
-    // press point as the palm frame moves, followed no faster than the abduction may turn, sampled
-    // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
-    std::vector<std::pair<double, double>> plane_track{};
-    std::size_t created = 0;  // index in its finger's list before the lists are sorted by time
-  };
-  // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
-  // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
-  // stays; a palm moving on for a later note drags the held finger rather than twisting it). The
-  // press points lie near the knuckles' abduction axes (a curled fingertip under its knuckle), where
-  // the plane through a point turns at v / rho as the palm moves: so the plane is never made to
-  // follow one. Otherwise: a well-conditioned plane toward its target (measured from
-  // `plane_behind_mm` behind the knuckle), blended over `plane_blend_s` out of the plane of the
-  // press it lifts from (`lift_weight`) and into the plane of the press it heads for
-  // (`press_weight`, 1 when it is down).
-  struct PlanePlan {
-    bool held = false;
-    double held_plane = 0.0;
-    double lift_weight = 0.0, lift_plane = 0.0;
-    double press_weight = 0.0, press_plane = 0.0;
-  };
-  struct PalmKey {
-    double t0, t1;           // minimum-jerk from off0 at t0 to off1 at t1
-    glm::dvec3 off0, off1;   // wrist offset, fretboard frame (mm)
-    glm::dvec2 turn0, turn1; // palm turn (deg) about the board normal and the neck axis (fretting hand)
-  };
-  struct Stroke {
-    double onset;  // the note event's onset
-    int finger;  // 0 thumb, 1 i, 2 m, 3 a
-    std::array<int, kStrings> strings{};
-    int string_count = 0;
-    double start, end;          // the stroke's own motion
-    double x0, x1, y, z;        // fretboard: across x0 -> x1 at (y, z)
-    std::array<double, kStrings> cross_time{};
-  };
-
   void hand_at(double t, double& fret, double& blend) const;
   FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
   // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
   double plane_through_press(int finger, const Press& p, double t) const;
   double held_plane_at(const Press& p, double t) const;  // plane_on, or plane_track at t
   void plan_held_planes();
-  // A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
-  // fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
-  // moves there on a minimum-jerk path in joint space between the solve's poses at its ends.
-  struct JointMove {
-    double t0, t1;
-    std::array<double, 4> q0, q1;  // MCP abduction, MCP flexion, PIP, DIP (rad)
-  };
   // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
   // (what the joint moves' end poses are taken from and checked against).
   void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const;
@@ -274,15 +215,8 @@ class Motion {
   Scene scene_;
   MotionOptions options_;
   double duration_s_ = 0.0;
-  std::vector<HandKey> hand_;
-  std::array<std::vector<PalmKey>, 2> palm_;  // [Side], by time
-  std::array<std::vector<Press>, kFingers> presses_;  // per left finger, by time
-  std::array<std::vector<JointMove>, kFingers> joint_moves_;  // per left finger, by time, disjoint
-  std::array<std::vector<Stroke>, 4> strokes_;        // per right finger, by time
   std::vector<FretTarget> fret_targets_;
-  std::vector<std::pair<int, std::size_t>> fret_target_press_;  // (finger, index in presses_)
-  std::array<glm::dvec3, kFingers> pluck_rest_fretboard_{};       // relaxed right fingertips
-  HandFrame plucking_hand_;
+  std::unique_ptr<MotionSchedule> s_;  // the planners' output (motion_schedule.h)
 };
 
 }  // namespace gtr::ik
