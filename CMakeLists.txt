@@ -77,6 +77,8 @@ function(gtr_add_stage name)
   gtr_warnings(gtr_${name})
 endfunction()
 
+include(cmake/BasicPitch.cmake)
+
 # Stages, in pipeline order: each may depend only on the ones above it.
 add_subdirectory(src/core)
 add_subdirectory(midi)

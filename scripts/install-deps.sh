@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # build
   build-essential cmake ninja-build pkg-config git
+  # the build fetches the Basic Pitch model over HTTPS (cmake/BasicPitch.cmake)
+  ca-certificates
   # libraries
   libcli11-dev nlohmann-json3-dev libsndfile1-dev librtaudio-dev librtmidi-dev
   libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri zlib1g-dev
