@@ -1,0 +1,844 @@
+#include "tfjs_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "gtr/core/error.h"
+
+// The 8-float vectors of the convolutions never cross a non-inlined call, so the ABI of passing
+// them, which -Wpsabi warns of when AVX is off, never matters.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace gtr::compare::detail {
+
+std::size_t Tensor::size() const {
+  std::size_t n = 1;
+  for (long d : shape) n *= static_cast<std::size_t>(d);
+  return n;
+}
+
+namespace {
+
+using Shape = std::vector<long>;
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) {
+  throw InputError(file + ": " + what);
+}
+
+std::vector<long> strides_of(const Shape& s) {
+  std::vector<long> st(s.size(), 1);
+  for (std::size_t k = s.size(); k-- > 1;) st[k - 1] = st[k] * s[k];
+  return st;
+}
+
+long norm_axis(long axis, std::size_t rank) {
+  return axis < 0 ? axis + static_cast<long>(rank) : axis;
+}
+
+Tensor make_float(Shape shape) {
+  Tensor t;
+  t.shape = std::move(shape);
+  t.f.assign(t.size(), 0.0f);
+  return t;
+}
+
+Tensor make_int(Shape shape) {
+  Tensor t;
+  t.shape = std::move(shape);
+  t.is_int = true;
+  t.i.assign(t.size(), 0);
+  return t;
+}
+
+// Copies a strided view of x (per output axis: the input offset of index 0 and the step) into
+// a new tensor, a row (the last axis) at a time: the copy behind slicing and transposing.
+template <typename T>
+void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& out_shape, const std::vector<long>& start,
+                 const std::vector<long>& step) {
+  const std::size_t rank = out_shape.size();
+  if (dst.empty()) return;
+  if (rank == 0) {
+    dst[0] = src[static_cast<std::size_t>(start.empty() ? 0 : start[0])];
+    return;
+  }
+  const long row = out_shape.back(), inner = step.back();
+  long base = 0;
+  for (long v : start) base += v;
+  std::vector<long> idx(rank - 1, 0);
+  long in = base;
+  for (std::size_t o = 0; o < dst.size(); o += static_cast<std::size_t>(row)) {
+    if (inner == 1) {
+      std::copy_n(src.begin() + in, row, dst.begin() + static_cast<long>(o));
+    } else {
+      for (long k = 0; k < row; ++k) dst[o + static_cast<std::size_t>(k)] = src[static_cast<std::size_t>(in + k * inner)];
+    }
+    for (std::size_t a = rank - 1; a-- > 0;) {
+      if (++idx[a] < out_shape[a]) {
+        in += step[a];
+        break;
+      }
+      in -= step[a] * (out_shape[a] - 1);
+      idx[a] = 0;
+    }
+  }
+}
+
+Tensor copy_layout(const Tensor& x, const Shape& out_shape, const std::vector<long>& start, const std::vector<long>& step) {
+  Tensor out = x.is_int ? make_int(out_shape) : make_float(out_shape);
+  if (x.is_int) gather_rows(x.i, out.i, out_shape, start, step);
+  else gather_rows(x.f, out.f, out_shape, start, step);
+  return out;
+}
+
+std::vector<long> ints_of(const Tensor& t) {
+  if (t.is_int) return t.i;
+  std::vector<long> v;
+  for (float x : t.f) v.push_back(static_cast<long>(x));
+  return v;
+}
+
+Tensor transpose(const Tensor& x, const std::vector<long>& perm) {
+  const auto st = strides_of(x.shape);
+  Shape out_shape;
+  std::vector<long> start(perm.size(), 0), step;
+  for (long p : perm) {
+    out_shape.push_back(x.shape[static_cast<std::size_t>(p)]);
+    step.push_back(st[static_cast<std::size_t>(p)]);
+  }
+  return copy_layout(x, out_shape, start, step);
+}
+
+Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long> end, std::vector<long> stride,
+                     long begin_mask, long end_mask, long shrink_mask, long new_axis_mask) {
+  // new_axis_mask inserts axes of size 1: expand the input at those spec positions first.
+  Tensor in = x;
+  Shape in_shape;
+  std::vector<bool> spec_is_new(begin.size(), false);
+  {
+    std::size_t src = 0;
+    for (std::size_t k = 0; k < begin.size(); ++k) {
+      if (new_axis_mask & (1L << k)) {
+        in_shape.push_back(1);
+        spec_is_new[k] = true;
+      } else if (src < x.shape.size()) {
+        in_shape.push_back(x.shape[src++]);
+      }
+    }
+    while (src < x.shape.size()) in_shape.push_back(x.shape[src++]);
+  }
+  in.shape = in_shape;
+  const auto st = strides_of(in_shape);
+  Shape out_shape, final_shape;
+  std::vector<long> start(in_shape.size(), 0), step(in_shape.size(), 0);
+  for (std::size_t a = 0; a < in_shape.size(); ++a) {
+    const long dim = in_shape[a];
+    long b = 0, e = dim, s = 1;
+    bool shrink = false;
+    if (a < begin.size() && !spec_is_new[a]) {
+      s = stride[a];
+      const bool bm = begin_mask & (1L << a), em = end_mask & (1L << a);
+      shrink = shrink_mask & (1L << a);
+      b = begin[a];
+      e = end[a];
+      if (b < 0) b += dim;
+      if (e < 0) e += dim;
+      if (s > 0) {
+        b = bm ? 0 : std::clamp(b, 0L, dim);
+        e = em ? dim : std::clamp(e, 0L, dim);
+      } else {
+        b = bm ? dim - 1 : std::clamp(b, -1L, dim - 1);
+        e = em ? -1 : std::clamp(e, -1L, dim - 1);
+      }
+      if (shrink) e = b + 1, s = 1;
+    }
+    long n = s > 0 ? (e - b + s - 1) / s : (b - e + (-s) - 1) / (-s);
+    n = std::max(n, 0L);
+    out_shape.push_back(n);
+    start[a] = b * st[a];
+    step[a] = s * st[a];
+    if (!shrink) final_shape.push_back(n);
+  }
+  Tensor out = copy_layout(in, out_shape, start, step);
+  out.shape = final_shape;
+  return out;
+}
+
+// Constant (zero) or reflecting padding, a row (the last axis) at a time.
+Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
+  const std::size_t rank = x.shape.size();
+  Shape out_shape(rank);
+  for (std::size_t a = 0; a < rank; ++a) out_shape[a] = x.shape[a] + pads[2 * a] + pads[2 * a + 1];
+  Tensor out = make_float(out_shape);
+  if (out.f.empty() || rank == 0) return out;
+  const auto ist = strides_of(x.shape);
+  auto source = [&](long p, long dim) {  // input index of output index p - pad, or -1 for a zero
+    if (p >= 0 && p < dim) return p;
+    if (!reflect) return -1L;
+    if (p < 0) p = -p;
+    if (p >= dim) p = 2 * (dim - 1) - p;
+    return p;
+  };
+  const long row = out_shape.back(), in_row = x.shape.back(), lpad = pads[2 * (rank - 1)];
+  std::vector<long> idx(rank - 1, 0);
+  for (std::size_t o = 0; o < out.f.size(); o += static_cast<std::size_t>(row)) {
+    long in = 0;
+    bool inside = true;
+    for (std::size_t a = 0; a + 1 < rank && inside; ++a) {
+      const long p = source(idx[a] - pads[2 * a], x.shape[a]);
+      inside = p >= 0;
+      in += p * ist[a];
+    }
+    if (inside)
+      for (long k = 0; k < row; ++k) {
+        const long p = source(k - lpad, in_row);
+        if (p >= 0) out.f[o + static_cast<std::size_t>(k)] = x.f[static_cast<std::size_t>(in + p)];
+      }
+    for (std::size_t a = rank - 1; a-- > 0;) {
+      if (++idx[a] < out_shape[a]) break;
+      idx[a] = 0;
+    }
+  }
+  return out;
+}
+
+// Numpy broadcasting of two float tensors.
+Tensor binary(const Tensor& a, const Tensor& b, const std::function<float(float, float)>& f) {
+  if (a.shape == b.shape) {
+    Tensor out = make_float(a.shape);
+    for (std::size_t k = 0; k < out.f.size(); ++k) out.f[k] = f(a.f[k], b.f[k]);
+    return out;
+  }
+  const std::size_t rank = std::max(a.shape.size(), b.shape.size());
+  Shape as(rank, 1), bs(rank, 1), os(rank, 1);
+  std::copy(a.shape.begin(), a.shape.end(), as.begin() + static_cast<long>(rank - a.shape.size()));
+  std::copy(b.shape.begin(), b.shape.end(), bs.begin() + static_cast<long>(rank - b.shape.size()));
+  for (std::size_t k = 0; k < rank; ++k) {
+    if (as[k] != bs[k] && as[k] != 1 && bs[k] != 1) throw std::runtime_error("shapes do not broadcast");
+    os[k] = std::max(as[k], bs[k]);
+  }
+  auto ast = strides_of(as), bst = strides_of(bs);
+  for (std::size_t k = 0; k < rank; ++k) {
+    if (as[k] == 1) ast[k] = 0;
+    if (bs[k] == 1) bst[k] = 0;
+  }
+  Tensor out = make_float(os);
+  std::vector<long> idx(rank, 0);
+  long ia = 0, ib = 0;
+  for (std::size_t o = 0; o < out.f.size(); ++o) {
+    out.f[o] = f(a.f[static_cast<std::size_t>(ia)], b.f[static_cast<std::size_t>(ib)]);
+    for (std::size_t k = rank; k-- > 0;) {
+      if (++idx[k] < os[k]) {
+        ia += ast[k];
+        ib += bst[k];
+        break;
+      }
+      ia -= ast[k] * (os[k] - 1);
+      ib -= bst[k] * (os[k] - 1);
+      idx[k] = 0;
+    }
+  }
+  return out;
+}
+
+Tensor reduce(const Tensor& x, std::vector<long> axes, bool keep, int kind) {
+  const std::size_t rank = x.shape.size();
+  std::vector<bool> red(rank, false);
+  for (long a : axes) red[static_cast<std::size_t>(norm_axis(a, rank))] = true;
+  Shape kept(rank);
+  for (std::size_t k = 0; k < rank; ++k) kept[k] = red[k] ? 1 : x.shape[k];
+  Tensor out = make_float(kept);
+  const float init = kind == 0 ? 0.0f : kind == 1 ? INFINITY : -INFINITY;
+  std::fill(out.f.begin(), out.f.end(), init);
+  const auto ost = strides_of(kept);
+  std::vector<long> idx(rank, 0);
+  for (std::size_t i = 0; i < x.f.size(); ++i) {
+    long o = 0;
+    for (std::size_t k = 0; k < rank; ++k)
+      if (!red[k]) o += idx[k] * ost[k];
+    float& r = out.f[static_cast<std::size_t>(o)];
+    const float v = x.f[i];
+    r = kind == 0 ? r + v : kind == 1 ? std::min(r, v) : std::max(r, v);
+    for (std::size_t k = rank; k-- > 0;) {
+      if (++idx[k] < x.shape[k]) break;
+      idx[k] = 0;
+    }
+  }
+  if (!keep) {
+    Shape s;
+    for (std::size_t k = 0; k < rank; ++k)
+      if (!red[k]) s.push_back(x.shape[k]);
+    out.shape = s;
+  }
+  return out;
+}
+
+Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
+  const std::size_t rank = xs[0]->shape.size();
+  const auto a = static_cast<std::size_t>(norm_axis(axis, rank));
+  Shape os = xs[0]->shape;
+  os[a] = 0;
+  for (const Tensor* t : xs) os[a] += t->shape[a];
+  long outer = 1;
+  for (std::size_t k = 0; k < a; ++k) outer *= os[k];
+  long inner = 1;
+  for (std::size_t k = a + 1; k < rank; ++k) inner *= os[k];
+  Tensor out = xs[0]->is_int ? make_int(os) : make_float(os);
+  long off = 0;
+  for (const Tensor* t : xs) {
+    const long chunk = t->shape[a] * inner;
+    for (long o = 0; o < outer; ++o) {
+      const auto src = static_cast<std::size_t>(o * chunk);
+      const auto dst = static_cast<std::size_t>(o * os[a] * inner + off);
+      if (t->is_int)
+        std::copy_n(t->i.begin() + static_cast<long>(src), chunk, out.i.begin() + static_cast<long>(dst));
+      else
+        std::copy_n(t->f.begin() + static_cast<long>(src), chunk, out.f.begin() + static_cast<long>(dst));
+    }
+    off += chunk;
+  }
+  return out;
+}
+
+// The convolutions' inner loops, built for AVX2/FMA where the CPU has them (the build targets
+// plain x86-64, and these loops are nearly all of the model's time).
+// (GCC only: clang's sanitizer and fuzz builds take the plain loops.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define GTR_CONV_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define GTR_INLINE __attribute__((always_inline)) inline
+#else
+#define GTR_CONV_CLONES
+#define GTR_INLINE inline
+#endif
+
+struct ConvGeometry {
+  long in_h, in_w, ci_n, kh_n, kw_n, co_n, sh, sw, dh, dw, out_h, out_w;
+};
+
+// Eight floats (GCC/clang vector extension: one AVX register, or two SSE ones in the default build).
+using V8 = float __attribute__((vector_size(32)));
+GTR_INLINE V8 load8(const float* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Output channels in blocks of 8, output pixels in blocks of NB: the accumulators stay in
+// registers, each weight load serves NB pixels, and 8 independent sums hide the FMA latency.
+template <int NB>
+GTR_INLINE void conv_block(const ConvGeometry& g, const float* in, const float* w, float* out, long oh, long ow) {
+  for (long cob = 0; cob < g.co_n; cob += 8) {
+    V8 acc[NB];
+    for (int j = 0; j < NB; ++j) acc[j] = V8{};
+    for (long kh = 0; kh < g.kh_n; ++kh) {
+      const float* row = in + ((oh * g.sh + kh * g.dh) * g.in_w) * g.ci_n;
+      if (g.dw == 1) {
+        // A kernel row's (kw, ci) taps are one contiguous run, in the input and in the filter.
+        const long len = g.kw_n * g.ci_n, step = g.sw * g.ci_n;
+        const float* x0 = row + ow * step;
+        const float* wp = w + kh * len * g.co_n + cob;
+        for (long t = 0; t < len; ++t) {
+          const V8 wv = load8(wp + t * g.co_n);
+          for (int j = 0; j < NB; ++j) acc[j] += x0[j * step + t] * wv;
+        }
+        continue;
+      }
+      for (long kw = 0; kw < g.kw_n; ++kw) {
+        const float* wp = w + ((kh * g.kw_n + kw) * g.ci_n) * g.co_n + cob;
+        const float* xp[NB];
+        for (int j = 0; j < NB; ++j) xp[j] = row + ((ow + j) * g.sw + kw * g.dw) * g.ci_n;
+        for (long ci = 0; ci < g.ci_n; ++ci) {
+          const V8 wv = load8(wp + ci * g.co_n);
+          for (int j = 0; j < NB; ++j) acc[j] += xp[j][ci] * wv;
+        }
+      }
+    }
+    for (int j = 0; j < NB; ++j) std::memcpy(out + ((oh * g.out_w) + ow + j) * g.co_n + cob, &acc[j], sizeof(V8));
+  }
+}
+
+GTR_CONV_CLONES
+void conv_blocked(const ConvGeometry& g, const float* in, const float* w, float* out) {
+  for (long oh = 0; oh < g.out_h; ++oh) {
+    long ow = 0;
+    for (; ow + 8 <= g.out_w; ow += 8) conv_block<8>(g, in, w, out, oh, ow);
+    for (; ow < g.out_w; ++ow) conv_block<1>(g, in, w, out, oh, ow);
+  }
+}
+
+// Any channel count with unit width dilation: each output is, per kernel row, a dot product of
+// a contiguous run of the input row (kw_n * ci_n values) with the filter transposed to
+// [co][kh][kw][ci]; summed in 16 lanes.
+GTR_CONV_CLONES
+void conv_dots(const ConvGeometry& g, const float* in, const float* wt, float* out) {
+  const long len = g.kw_n * g.ci_n;
+  for (long oh = 0; oh < g.out_h; ++oh)
+    for (long ow = 0; ow < g.out_w; ++ow)
+      for (long co = 0; co < g.co_n; ++co) {
+        V8 a = V8{}, b = V8{};
+        float tail = 0.0f;
+        for (long kh = 0; kh < g.kh_n; ++kh) {
+          const float* x = in + ((oh * g.sh + kh * g.dh) * g.in_w + ow * g.sw) * g.ci_n;
+          const float* wp = wt + (co * g.kh_n + kh) * len;
+          long k = 0;
+          for (; k + 16 <= len; k += 16) {
+            a += load8(x + k) * load8(wp + k);
+            b += load8(x + k + 8) * load8(wp + k + 8);
+          }
+          for (; k < len; ++k) tail += x[k] * wp[k];
+        }
+        a += b;
+        float sum = tail;
+        for (int l = 0; l < 8; ++l) sum += a[l];
+        out[(oh * g.out_w + ow) * g.co_n + co] = sum;
+      }
+}
+
+// Conv2D, NHWC input and HWIO filter, TF's VALID or SAME padding (SAME pads a copy of the input
+// with zeros, so the loops above never test bounds).
+Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides, const std::vector<long>& dil, bool same) {
+  const long n_b = x.shape[0];
+  ConvGeometry g{x.shape[1], x.shape[2], x.shape[3], w.shape[0], w.shape[1], w.shape[3], strides[1], strides[2],
+                 dil[1], dil[2], 0, 0};
+  if (w.shape[2] != g.ci_n) throw std::runtime_error("Conv2D: filter channels differ from the input's");
+  const long eff_h = (g.kh_n - 1) * g.dh + 1, eff_w = (g.kw_n - 1) * g.dw + 1;
+  const Tensor* src = &x;
+  Tensor padded;
+  if (same) {
+    g.out_h = (g.in_h + g.sh - 1) / g.sh;
+    g.out_w = (g.in_w + g.sw - 1) / g.sw;
+    const long pad_h = std::max((g.out_h - 1) * g.sh + eff_h - g.in_h, 0L);
+    const long pad_w = std::max((g.out_w - 1) * g.sw + eff_w - g.in_w, 0L);
+    padded = pad(x, {0, 0, pad_h / 2, pad_h - pad_h / 2, pad_w / 2, pad_w - pad_w / 2, 0, 0}, false);
+    src = &padded;
+    g.in_h += pad_h;
+    g.in_w += pad_w;
+  } else {
+    g.out_h = g.in_h >= eff_h ? (g.in_h - eff_h) / g.sh + 1 : 0;
+    g.out_w = g.in_w >= eff_w ? (g.in_w - eff_w) / g.sw + 1 : 0;
+  }
+  Tensor out = make_float({n_b, g.out_h, g.out_w, g.co_n});
+  std::vector<float> wt;
+  const bool blocked = g.co_n % 8 == 0;
+  if (!blocked) {
+    wt.resize(w.f.size());
+    const long taps = g.kh_n * g.kw_n * g.ci_n;
+    for (long t = 0; t < taps; ++t)
+      for (long co = 0; co < g.co_n; ++co) wt[static_cast<std::size_t>(co * taps + t)] = w.f[static_cast<std::size_t>(t * g.co_n + co)];
+  }
+  for (long n = 0; n < n_b; ++n) {
+    const float* in = src->f.data() + n * g.in_h * g.in_w * g.ci_n;
+    float* o = out.f.data() + n * g.out_h * g.out_w * g.co_n;
+    if (blocked) conv_blocked(g, in, w.f.data(), o);
+    else if (g.dw == 1) conv_dots(g, in, wt.data(), o);
+    else throw std::runtime_error("Conv2D: width dilation with an output channel count not a multiple of 8");
+  }
+  return out;
+}
+
+std::string attr_string(const nlohmann::json& v) {
+  // Strings are base64 in the JSON form of a GraphDef.
+  static const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  int val = 0, bits = -8;
+  for (char c : v.get<std::string>()) {
+    const auto p = chars.find(c);
+    if (p == std::string::npos) break;
+    val = (val << 6) + static_cast<int>(p);
+    bits += 6;
+    if (bits >= 0) {
+      out.push_back(static_cast<char>((val >> bits) & 0xFF));
+      bits -= 8;
+    }
+  }
+  return out;
+}
+
+float half_to_float(std::uint16_t h) {
+  const std::uint32_t sign = (h & 0x8000u) << 16, exp = (h >> 10) & 0x1F, mant = h & 0x3FF;
+  std::uint32_t bits = 0;
+  if (exp == 0) {
+    if (mant == 0) {
+      bits = sign;
+    } else {  // subnormal
+      float f = std::ldexp(static_cast<float>(mant), -24);
+      return sign ? -f : f;
+    }
+  } else if (exp == 31) {
+    bits = sign | 0x7F800000u | (mant << 13);
+  } else {
+    bits = sign | ((exp + 112) << 23) | (mant << 13);
+  }
+  float f = 0.0f;
+  std::memcpy(&f, &bits, 4);
+  return f;
+}
+
+const std::vector<std::string> kKnownOps{
+    "Const", "Placeholder", "Identity", "Shape", "StridedSlice", "Pack", "Reshape", "Pad", "MirrorPad", "Transpose",
+    "ExpandDims", "Squeeze", "Conv2D", "_FusedConv2D", "Neg", "Square", "Sqrt", "Log", "Sigmoid", "Relu", "Mul",
+    "Add", "AddV2", "Sub", "RealDiv", "DivNoNan", "Pow", "Sum", "Min", "Max", "ConcatV2"};
+
+}  // namespace
+
+Graph Graph::load(const std::string& dir) {
+  Graph g;
+  const std::string json_path = dir + "/model.json";
+  g.file_ = json_path;
+  std::ifstream in(json_path, std::ios::binary);
+  if (!in) fail(json_path, "cannot be read (the Basic Pitch model is fetched at build time; see README, Compare)");
+  nlohmann::json model;
+  try {
+    model = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail(json_path, std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    if (model.value("format", "") != "graph-model") fail(json_path, "not a TF.js graph model (format is not \"graph-model\")");
+    const auto& nodes = model.at("modelTopology").at("node");
+    // Weights: entries in order across the concatenated shards of each manifest group.
+    std::map<std::string, Tensor> weights;
+    for (const auto& group : model.at("weightsManifest")) {
+      std::string bytes;
+      for (const auto& p : group.at("paths")) {
+        const std::string shard = dir + "/" + p.get<std::string>();
+        std::ifstream s(shard, std::ios::binary);
+        if (!s) fail(shard, "cannot be read (a weight shard of " + json_path + ")");
+        bytes.append(std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>());
+      }
+      std::size_t offset = 0;
+      const std::string shard_name = dir + "/" + group.at("paths").at(0).get<std::string>();
+      for (const auto& w : group.at("weights")) {
+        Tensor t;
+        for (const auto& d : w.at("shape")) t.shape.push_back(d.get<long>());
+        const std::size_t n = t.size();
+        const std::string dtype = w.at("dtype").get<std::string>();
+        std::string stored = dtype;
+        double qmin = 0.0, qscale = 1.0;
+        if (w.contains("quantization")) {
+          const auto& q = w.at("quantization");
+          stored = q.at("dtype").get<std::string>();
+          qmin = q.value("min", 0.0);
+          qscale = q.value("scale", 1.0);
+        }
+        const std::size_t width = stored == "uint8" ? 1 : (stored == "uint16" || stored == "float16") ? 2 : 4;
+        if (stored != "float32" && stored != "int32" && stored != "uint8" && stored != "uint16" && stored != "float16")
+          fail(json_path, "weight " + w.at("name").get<std::string>() + ": unsupported dtype " + stored);
+        if (offset + n * width > bytes.size()) {
+          std::ostringstream m;
+          m << "truncated: weight " << w.at("name").get<std::string>() << " needs bytes " << offset << ".."
+            << offset + n * width << " but the shards hold " << bytes.size();
+          fail(shard_name, m.str());
+        }
+        const char* p = bytes.data() + offset;
+        if (dtype == "int32") {
+          t.is_int = true;
+          t.i.resize(n);
+          for (std::size_t k = 0; k < n; ++k) {
+            std::int32_t v = 0;
+            std::memcpy(&v, p + 4 * k, 4);
+            t.i[k] = v;
+          }
+        } else {
+          t.f.resize(n);
+          for (std::size_t k = 0; k < n; ++k) {
+            if (stored == "float32") {
+              std::memcpy(&t.f[k], p + 4 * k, 4);
+            } else if (stored == "float16") {
+              std::uint16_t h = 0;
+              std::memcpy(&h, p + 2 * k, 2);
+              t.f[k] = half_to_float(h);
+            } else {
+              unsigned v = 0;
+              if (width == 1) v = static_cast<unsigned char>(p[k]);
+              else {
+                std::uint16_t h = 0;
+                std::memcpy(&h, p + 2 * k, 2);
+                v = h;
+              }
+              t.f[k] = static_cast<float>(qmin + qscale * v);
+            }
+          }
+        }
+        offset += n * width;
+        weights[w.at("name").get<std::string>()] = std::move(t);
+      }
+      if (offset != bytes.size()) {
+        std::ostringstream m;
+        m << "holds " << bytes.size() << " bytes but the manifest in " << json_path << " describes " << offset;
+        fail(shard_name, m.str());
+      }
+    }
+    // Nodes.
+    std::vector<Node> raw;
+    std::vector<std::vector<std::string>> raw_inputs;
+    for (const auto& jn : nodes) {
+      Node n;
+      n.name = jn.at("name").get<std::string>();
+      n.op = jn.at("op").get<std::string>();
+      if (std::find(kKnownOps.begin(), kKnownOps.end(), n.op) == kKnownOps.end())
+        fail(json_path, "node " + n.name + ": op " + n.op + " is not supported");
+      std::vector<std::string> ins;
+      if (jn.contains("input"))
+        for (const auto& s : jn.at("input")) {
+          std::string name = s.get<std::string>();
+          if (!name.empty() && name[0] == '^') continue;  // control dependency
+          const auto colon = name.find(':');
+          if (colon != std::string::npos) {
+            if (name.substr(colon + 1) != "0") fail(json_path, "node " + n.name + ": multi-output input " + name);
+            name = name.substr(0, colon);
+          }
+          ins.push_back(name);
+        }
+      if (jn.contains("attr"))
+        for (const auto& [key, v] : jn.at("attr").items()) {
+          if (v.contains("i")) n.ints[key] = {std::stol(v.at("i").get<std::string>())};
+          else if (v.contains("b")) n.ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
+          else if (v.contains("s")) n.strings[key] = {attr_string(v.at("s"))};
+          else if (v.contains("list")) {
+            const auto& l = v.at("list");
+            if (l.contains("i")) {
+              std::vector<long> xs;
+              for (const auto& x : l.at("i")) xs.push_back(std::stol(x.get<std::string>()));
+              n.ints[key] = xs;
+            }
+            if (l.contains("s")) {
+              std::vector<std::string> xs;
+              for (const auto& x : l.at("s")) xs.push_back(attr_string(x));
+              n.strings[key] = xs;
+            }
+          }
+        }
+      if (n.op == "Const") {
+        auto it = weights.find(n.name);
+        if (it == weights.end()) fail(json_path, "constant " + n.name + " has no weights in the manifest");
+        n.constant = static_cast<int>(g.constants_.size());
+        g.constants_.push_back(std::move(it->second));
+      }
+      raw.push_back(std::move(n));
+      raw_inputs.push_back(std::move(ins));
+    }
+    // Topological order (depth first from every node).
+    std::map<std::string, int> raw_index;
+    for (std::size_t k = 0; k < raw.size(); ++k) raw_index[raw[k].name] = static_cast<int>(k);
+    std::vector<int> state(raw.size(), 0), order;
+    std::function<void(int)> visit = [&](int k) {
+      if (state[static_cast<std::size_t>(k)] == 2) return;
+      if (state[static_cast<std::size_t>(k)] == 1) fail(json_path, "the graph has a cycle at " + raw[static_cast<std::size_t>(k)].name);
+      state[static_cast<std::size_t>(k)] = 1;
+      for (const auto& in_name : raw_inputs[static_cast<std::size_t>(k)]) {
+        auto it = raw_index.find(in_name);
+        if (it == raw_index.end()) fail(json_path, "node " + raw[static_cast<std::size_t>(k)].name + ": unknown input " + in_name);
+        visit(it->second);
+      }
+      state[static_cast<std::size_t>(k)] = 2;
+      order.push_back(k);
+    };
+    for (std::size_t k = 0; k < raw.size(); ++k) visit(static_cast<int>(k));
+    std::vector<int> new_index(raw.size());
+    for (std::size_t k = 0; k < order.size(); ++k) new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+    for (int k : order) {
+      Node n = raw[static_cast<std::size_t>(k)];
+      for (const auto& in_name : raw_inputs[static_cast<std::size_t>(k)]) n.inputs.push_back(new_index[static_cast<std::size_t>(raw_index[in_name])]);
+      g.by_name_[n.name] = static_cast<int>(g.nodes_.size());
+      if (n.op == "Placeholder") {
+        if (g.placeholder_ >= 0) fail(json_path, "the graph has more than one input");
+        g.placeholder_ = static_cast<int>(g.nodes_.size());
+      }
+      g.nodes_.push_back(std::move(n));
+    }
+    if (g.placeholder_ < 0) fail(json_path, "the graph has no input");
+  } catch (const nlohmann::json::exception& e) {
+    fail(json_path, std::string("unexpected structure: ") + e.what());
+  }
+  return g;
+}
+
+std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::string>& outputs) const {
+  std::vector<int> wanted;
+  for (const auto& name : outputs) {
+    auto it = by_name_.find(name);
+    if (it == by_name_.end()) throw InputError(file_ + ": the graph has no node " + name);
+    wanted.push_back(it->second);
+  }
+  // Which nodes are needed, and how many later nodes read each (to free values early).
+  std::vector<int> readers(nodes_.size(), 0);
+  std::vector<bool> needed(nodes_.size(), false);
+  for (int w : wanted) needed[static_cast<std::size_t>(w)] = true;
+  for (std::size_t k = nodes_.size(); k-- > 0;) {
+    if (!needed[k]) continue;
+    for (int in : nodes_[k].inputs) {
+      needed[static_cast<std::size_t>(in)] = true;
+      ++readers[static_cast<std::size_t>(in)];
+    }
+  }
+  for (int w : wanted) ++readers[static_cast<std::size_t>(w)];
+  std::vector<Tensor> values(nodes_.size());
+  std::vector<const Tensor*> ref(nodes_.size(), nullptr);
+  auto ints_attr = [](const Node& n, const char* key, std::vector<long> fallback = {}) {
+    auto it = n.ints.find(key);
+    return it == n.ints.end() ? fallback : it->second;
+  };
+  auto int_attr = [&](const Node& n, const char* key, long fallback = 0) {
+    auto v = ints_attr(n, key);
+    return v.empty() ? fallback : v[0];
+  };
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    if (!needed[k]) continue;
+    const Node& n = nodes_[k];
+    auto in = [&](std::size_t j) -> const Tensor& { return *ref[static_cast<std::size_t>(n.inputs.at(j))]; };
+    auto unary = [&](const std::function<float(float)>& f) {
+      Tensor out = in(0);
+      for (float& v : out.f) v = f(v);
+      return out;
+    };
+    Tensor out;
+    const std::string& op = n.op;
+    try {
+      if (op == "Const") {
+        ref[k] = &constants_[static_cast<std::size_t>(n.constant)];
+        continue;
+      }
+      if (op == "Placeholder") {
+        ref[k] = &input;
+        continue;
+      }
+      if (op == "Identity") {
+        out = in(0);
+      } else if (op == "Shape") {
+        out = make_int({static_cast<long>(in(0).shape.size())});
+        out.i = in(0).shape;
+      } else if (op == "StridedSlice") {
+        out = strided_slice(in(0), ints_of(in(1)), ints_of(in(2)), ints_of(in(3)), int_attr(n, "begin_mask"),
+                            int_attr(n, "end_mask"), int_attr(n, "shrink_axis_mask"), int_attr(n, "new_axis_mask"));
+        if (int_attr(n, "ellipsis_mask") != 0) throw std::runtime_error("ellipsis_mask is not supported");
+      } else if (op == "Pack") {
+        const long axis = int_attr(n, "axis");
+        std::vector<const Tensor*> xs;
+        std::vector<Tensor> expanded;
+        for (std::size_t j = 0; j < n.inputs.size(); ++j) {
+          Tensor t = in(j);
+          const auto a = static_cast<std::size_t>(norm_axis(axis, t.shape.size() + 1));
+          t.shape.insert(t.shape.begin() + static_cast<long>(a), 1);
+          expanded.push_back(std::move(t));
+        }
+        for (const auto& t : expanded) xs.push_back(&t);
+        out = concat(xs, axis);
+      } else if (op == "Reshape") {
+        out = in(0);
+        auto s = ints_of(in(1));
+        long known = 1, unknown = -1;
+        for (std::size_t j = 0; j < s.size(); ++j) {
+          if (s[j] == -1) unknown = static_cast<long>(j);
+          else known *= s[j];
+        }
+        if (unknown >= 0) s[static_cast<std::size_t>(unknown)] = known ? static_cast<long>(out.size()) / known : 0;
+        Shape old = out.shape;
+        out.shape = s;
+        if (out.size() != (out.is_int ? out.i.size() : out.f.size())) throw std::runtime_error("Reshape: sizes differ");
+      } else if (op == "Pad" || op == "MirrorPad") {
+        bool reflect = false;
+        if (op == "MirrorPad") {
+          auto it = n.strings.find("mode");
+          reflect = it != n.strings.end() && it->second.at(0) == "REFLECT";
+          if (!reflect) throw std::runtime_error("MirrorPad: only REFLECT is supported");
+        }
+        out = pad(in(0), ints_of(in(1)), reflect);
+      } else if (op == "Transpose") {
+        out = transpose(in(0), ints_of(in(1)));
+      } else if (op == "ExpandDims") {
+        out = in(0);
+        const auto a = norm_axis(ints_of(in(1)).at(0), out.shape.size() + 1);
+        out.shape.insert(out.shape.begin() + a, 1);
+      } else if (op == "Squeeze") {
+        out = in(0);
+        auto dims = ints_attr(n, "squeeze_dims");
+        std::vector<bool> drop(out.shape.size(), false);
+        for (long d : dims) drop[static_cast<std::size_t>(norm_axis(d, out.shape.size()))] = true;
+        Shape s;
+        for (std::size_t j = 0; j < out.shape.size(); ++j)
+          if (!(dims.empty() ? out.shape[j] == 1 : drop[j])) s.push_back(out.shape[j]);
+        out.shape = s;
+      } else if (op == "Conv2D" || op == "_FusedConv2D") {
+        auto pad_it = n.strings.find("padding");
+        const std::string padding = pad_it == n.strings.end() ? "VALID" : pad_it->second.at(0);
+        if (padding != "VALID" && padding != "SAME") throw std::runtime_error("padding " + padding + " is not supported");
+        out = conv2d(in(0), in(1), ints_attr(n, "strides", {1, 1, 1, 1}), ints_attr(n, "dilations", {1, 1, 1, 1}),
+                     padding == "SAME");
+        if (op == "_FusedConv2D") {
+          auto fit = n.strings.find("fused_ops");
+          const std::vector<std::string> fused = fit == n.strings.end() ? std::vector<std::string>{} : fit->second;
+          for (const auto& f : fused) {
+            if (f == "BiasAdd") {
+              const Tensor& bias = in(2);
+              const auto co = static_cast<std::size_t>(out.shape.back());
+              for (std::size_t j = 0; j < out.f.size(); ++j) out.f[j] += bias.f[j % co];
+            } else if (f == "Relu") {
+              for (float& v : out.f) v = std::max(v, 0.0f);
+            } else {
+              throw std::runtime_error("fused op " + f + " is not supported");
+            }
+          }
+        }
+      } else if (op == "Neg") {
+        out = unary([](float v) { return -v; });
+      } else if (op == "Square") {
+        out = unary([](float v) { return v * v; });
+      } else if (op == "Sqrt") {
+        out = unary([](float v) { return std::sqrt(v); });
+      } else if (op == "Log") {
+        out = unary([](float v) { return std::log(v); });
+      } else if (op == "Sigmoid") {
+        out = unary([](float v) { return 1.0f / (1.0f + std::exp(-v)); });
+      } else if (op == "Relu") {
+        out = unary([](float v) { return std::max(v, 0.0f); });
+      } else if (op == "Mul") {
+        out = binary(in(0), in(1), [](float a, float b) { return a * b; });
+      } else if (op == "Add" || op == "AddV2") {
+        out = binary(in(0), in(1), [](float a, float b) { return a + b; });
+      } else if (op == "Sub") {
+        out = binary(in(0), in(1), [](float a, float b) { return a - b; });
+      } else if (op == "RealDiv") {
+        out = binary(in(0), in(1), [](float a, float b) { return a / b; });
+      } else if (op == "DivNoNan") {
+        out = binary(in(0), in(1), [](float a, float b) { return b == 0.0f ? 0.0f : a / b; });
+      } else if (op == "Pow") {
+        out = binary(in(0), in(1), [](float a, float b) { return b == 2.0f ? a * a : std::pow(a, b); });
+      } else if (op == "Sum" || op == "Min" || op == "Max") {
+        out = reduce(in(0), ints_of(in(1)), int_attr(n, "keep_dims") != 0, op == "Sum" ? 0 : op == "Min" ? 1 : 2);
+      } else if (op == "ConcatV2") {
+        std::vector<const Tensor*> xs;
+        for (std::size_t j = 0; j + 1 < n.inputs.size(); ++j) xs.push_back(&in(j));
+        out = concat(xs, ints_of(in(n.inputs.size() - 1)).at(0));
+      } else {
+        throw std::runtime_error("op is not supported");
+      }
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(file_ + ": node " + n.name + " (" + op + "): " + e.what());
+    }
+    values[k] = std::move(out);
+    ref[k] = &values[k];
+    // Free inputs nobody else reads.
+    for (int j : n.inputs) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (--readers[jj] == 0 && ref[jj] == &values[jj]) {
+        values[jj] = Tensor{};
+        ref[jj] = nullptr;
+      }
+    }
+  }
+  std::vector<Tensor> result;
+  for (int w : wanted) result.push_back(*ref[static_cast<std::size_t>(w)]);
+  return result;
+}
+
+}  // namespace gtr::compare::detail

@@ -1,0 +1,51 @@
+// A reader and interpreter of TensorFlow.js graph models (model.json: a GraphDef topology and a
+// weights manifest; the weights in binary shards beside it), for the ops Basic Pitch's graph uses:
+// convolutions (plain and fused with bias and ReLU), the shape and slicing ops of its CQT and
+// harmonic stacking, element-wise maths and reductions. float32 and int32 tensors; the manifest's
+// quantised float weights (uint8/uint16 with min/scale, float16) are dequantised on load.
+// Why an interpreter, not hand-written layers: the graph is the model, so a different export of
+// the same model (or a retrained one) runs without code changes, and nothing is copied by hand.
+// Private to src/compare. A Graph is immutable after loading; run() may be called from any thread.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gtr::compare::detail {
+
+struct Tensor {
+  std::vector<long> shape;
+  bool is_int = false;
+  std::vector<float> f;  // when !is_int
+  std::vector<long> i;   // when is_int
+  std::size_t size() const;
+};
+
+class Graph {
+ public:
+  // Reads `dir`/model.json and its weight shards. Throws gtr::InputError naming the file (and
+  // what is wrong with it: unreadable, not JSON, a shard shorter than its manifest, an op this
+  // interpreter does not know).
+  static Graph load(const std::string& dir);
+
+  // Evaluates the nodes named in `outputs` with `input` fed to the graph's only placeholder.
+  std::vector<Tensor> run(const Tensor& input, const std::vector<std::string>& outputs) const;
+
+ private:
+  struct Node {
+    std::string name, op;
+    std::vector<int> inputs;  // node indices
+    std::map<std::string, std::vector<long>> ints;      // integer and integer-list attributes
+    std::map<std::string, std::vector<std::string>> strings;  // string and string-list attributes
+    int constant = -1;        // index into constants_
+  };
+  std::vector<Node> nodes_;   // in an order where inputs come first
+  std::vector<Tensor> constants_;
+  std::map<std::string, int> by_name_;
+  int placeholder_ = -1;
+  std::string file_;
+};
+
+}  // namespace gtr::compare::detail
