@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "gtr/compare/basic_pitch.h"
 #include "gtr/compare/compare.h"
 #include "gtr/compare/report.h"
 #include "gtr/core/atomic_file.h"
@@ -22,6 +23,8 @@ struct CompareCommandOptions {
   bool offsets = false;
   double onset_tolerance_s = 0.05;
   std::optional<int> track, channel;
+  std::string transcriber = "basic-pitch";  // audio references: "basic-pitch" or "templates"
+  std::string audio_notes;                  // MIDI of what the audio plays (skips transcribing it)
 };
 
 bool is_midi(const std::string& path) {
@@ -43,8 +46,16 @@ void run_compare(const CompareCommandOptions& o) {
     ro.channel = o.channel;
     const Score score = midi::read_smf_file(o.reference, ro);
     c = compare::compare_to_score(audio, score, options);
-  } else {
+  } else if (o.transcriber == "templates") {
     c = compare::compare_to_audio(audio, compare::load_audio(o.reference), options);
+  } else {
+    const compare::BasicPitch model;  // throws naming the model file when it is missing or bad
+    std::vector<compare::TimedPitch> played;
+    if (!o.audio_notes.empty())
+      for (const Note& n : midi::read_smf_file(o.audio_notes).notes)
+        played.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+    c = compare::compare_to_audio_learned(audio, compare::load_audio(o.reference), model,
+                                          o.audio_notes.empty() ? nullptr : &played, options);
   }
   if (!o.report.empty()) write_file_atomically(o.report, compare::html_report(c, o.audio, o.reference));
   if (o.json) {
@@ -81,6 +92,13 @@ void register_compare_command(CLI::App& app) {
       ->check(CLI::Range(0.005, 1.0));
   cmd->add_option("--track", o->track, "MIDI reference: only this track (0-based chunk index)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--channel", o->channel, "MIDI reference: only this channel (1-16)")->check(CLI::Range(1, 16));
+  cmd->add_option("--transcriber", o->transcriber,
+                  "Audio reference: transcribe it with basic-pitch (Spotify's learned model, fetched at build time; "
+                  "the default) or templates (the harmonic-template analysis)")
+      ->check(CLI::IsMember({"basic-pitch", "templates"}));
+  cmd->add_option("--audio-notes", o->audio_notes,
+                  "Audio reference, basic-pitch: a MIDI file of what AUDIO plays (e.g. the score it was rendered "
+                  "from), used instead of transcribing it");
   cmd->callback([o] { run_compare(*o); });
 }
 

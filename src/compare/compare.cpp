@@ -1,8 +1,11 @@
 #include "gtr/compare/compare.h"
 
+#include "gtr/compare/basic_pitch.h"
+
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -708,6 +711,7 @@ Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, 
   update_length(expected);
   Comparison c = check_notes(a, std::move(audio_spec), expected, o, false);
   c.reference_kind = "audio";
+  c.transcriber = "templates";
   c.reference_duration_s = reference.duration_s();
   c.reference_spectrogram = std::move(reference_spec);
   c.alignment = alignment;
@@ -717,6 +721,104 @@ Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, 
     const double on = map_time(alignment, n.onset_s);
     n.offset_s = std::max(on, map_time(alignment, n.offset_s));
     n.onset_s = on;
+  }
+  std::sort(c.found.begin(), c.found.end(), [](const FoundNote& x, const FoundNote& y) {
+    return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch > y.pitch;
+  });
+  score_and_collect(c, o);
+  return c;
+}
+
+Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const BasicPitch& model,
+                                    const std::vector<TimedPitch>* audio_notes, const CompareOptions& o) {
+  auto to_timed = [](const std::vector<ModelNote>& notes) {
+    std::vector<TimedPitch> out;
+    for (const auto& n : notes)
+      out.push_back({model_frame_time(n.start_frame), model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
+    return out;
+  };
+  const Posteriorgrams post = model.posteriorgrams(resample(reference, kBasicPitchRate));
+  const auto blind = to_timed(notes_from_posteriorgrams(post));
+  std::vector<TimedPitch> ours;
+  if (audio_notes) {
+    ours = *audio_notes;
+  } else {
+    ours = to_timed(notes_from_posteriorgrams(model.posteriorgrams(resample(audio, kBasicPitchRate))));
+  }
+  // Align on the blind transcription, then check each of our notes in the reference's onset
+  // posteriorgram where the alignment puts it (as a score's notes are checked in audio): a note
+  // is in the reference when the onset posterior of its pitch peaks above `learned_evidence`
+  // within the onset tolerance, at the peak's time. The blind notes no note of ours explains
+  // (same pitch within the tolerance) are the reference's other notes.
+  Comparison c = compare_note_lists(audio, reference, ours, blind, o);
+  if (o.learned_evidence <= 0.0f || post.frames == 0) return c;
+  std::vector<double> frame_s(post.frames);
+  for (std::size_t f = 0; f < post.frames; ++f) frame_s[f] = model_frame_time(static_cast<int>(f));
+  const double tol = o.match.onset_tolerance_s;
+  std::vector<TimedPitch> confirmed;
+  for (const FoundNote& n : c.found) {  // our notes, reference time
+    const int bin = n.pitch - kBasicPitchLowestMidi;
+    if (bin < 0 || bin >= kBasicPitchNotes) continue;
+    const auto lo = static_cast<std::size_t>(std::lower_bound(frame_s.begin(), frame_s.end(), n.onset_s - tol) - frame_s.begin());
+    float best = 0.0f;
+    std::size_t at = lo;
+    for (std::size_t f = lo; f < post.frames && frame_s[f] <= n.onset_s + tol; ++f) {
+      const float v = post.onset[f * kBasicPitchNotes + static_cast<std::size_t>(bin)];
+      if (v > best) best = v, at = f;
+    }
+    if (best >= o.learned_evidence) confirmed.push_back({frame_s[at], n.offset_s, static_cast<double>(n.pitch)});
+  }
+  // A blind note is explained by a confirmed one of its pitch starting with it, by one ringing
+  // at its pitch (a sustained note re-detected), or by one ringing whose partial it sits on or
+  // an octave under (the transcriber's harmonic and octave errors: FluidSynth's guitar gives it
+  // many).
+  static constexpr int kPartialOffsets[] = {-12, 12, 19, 24, 28, 31, 34, 36};
+  std::vector<TimedPitch> reference_notes = confirmed;
+  for (const TimedPitch& b : blind) {
+    const bool explained = std::any_of(confirmed.begin(), confirmed.end(), [&](const TimedPitch& x) {
+      if (x.pitch == b.pitch && std::abs(x.onset_s - b.onset_s) <= tol) return true;
+      const bool ringing = b.onset_s >= x.onset_s - tol && b.onset_s < x.offset_s;
+      if (!ringing) return false;
+      const double d = b.pitch - x.pitch;
+      return d == 0.0 || std::any_of(std::begin(kPartialOffsets), std::end(kPartialOffsets), [&](int k) { return d == k; });
+    });
+    if (!explained) reference_notes.push_back(b);
+  }
+  std::sort(reference_notes.begin(), reference_notes.end(), [](const TimedPitch& x, const TimedPitch& y) {
+    return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch < y.pitch;
+  });
+  c.reference = std::move(reference_notes);
+  c.errors.clear();
+  score_and_collect(c, o);
+  return c;
+}
+
+Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+                              const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
+  const Analyser a(audio, o.analysis), r(reference, o.analysis);
+  Comparison c;
+  c.reference_kind = "audio";
+  c.transcriber = "basic-pitch";
+  c.audio_duration_s = audio.duration_s();
+  c.reference_duration_s = reference.duration_s();
+  std::vector<FoundNote> found, ref_notes;
+  for (const auto& n : audio_notes) found.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
+  for (const auto& n : reference_notes)
+    ref_notes.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
+  c.audio_spectrogram = a.spectrogram();
+  c.reference_spectrogram = r.spectrogram();
+  std::vector<double> audio_onsets, ref_onsets;
+  for (const FoundNote& n : found) audio_onsets.push_back(n.onset_s);
+  for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);
+  std::sort(audio_onsets.begin(), audio_onsets.end());
+  audio_onsets.erase(std::unique(audio_onsets.begin(), audio_onsets.end()), audio_onsets.end());
+  c.alignment = refine_alignment(align_by_chroma(c.audio_spectrogram, c.reference_spectrogram), audio_onsets, ref_onsets);
+  for (const FoundNote& n : ref_notes) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
+  for (FoundNote n : found) {
+    const double on = map_time(c.alignment, n.onset_s);
+    n.offset_s = std::max(on, map_time(c.alignment, n.offset_s));
+    n.onset_s = on;
+    c.found.push_back(n);
   }
   std::sort(c.found.begin(), c.found.end(), [](const FoundNote& x, const FoundNote& y) {
     return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch > y.pitch;

@@ -72,6 +72,7 @@ const char* kMatchedFill = "#9dbbd6", *kMissingFill = "#e0302b", *kWrongFill = "
 std::string to_json(const Comparison& c) {
   nlohmann::json j;
   j["reference_kind"] = c.reference_kind;
+  if (!c.transcriber.empty()) j["transcriber"] = c.transcriber;
   j["precision"] = c.scores.precision;
   j["recall"] = c.scores.recall;
   j["f1"] = c.scores.f1;
@@ -187,7 +188,11 @@ std::string html_report(const Comparison& c, const std::string& audio_name, cons
        "table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #eee;text-align:left}"
        ".k{display:inline-block;width:1em;height:0.8em;margin:0 4px 0 12px}</style></head><body>\n";
   h << "<h1>" << escape(audio_name) << " against " << escape(reference_name) << "</h1>\n";
-  h << "<p>Reference: " << (c.reference_kind == "midi" ? "MIDI score" : "audio (transcribed, aligned by chroma DTW)")
+  h << "<p>Reference: "
+    << (c.reference_kind == "midi"          ? "MIDI score"
+        : c.transcriber == "basic-pitch" ? "audio (transcribed by Basic Pitch, our notes checked in its onset posteriorgram; "
+                                           "aligned by chroma DTW and onsets)"
+                                         : "audio (transcribed with harmonic templates, aligned by chroma DTW)")
     << ". Precision <b>" << fmt("%.3f", c.scores.precision) << "</b>, recall <b>" << fmt("%.3f", c.scores.recall)
     << "</b>, F1 <b>" << fmt("%.3f", c.scores.f1) << "</b> (" << c.scores.matched << " of " << c.scores.reference_notes
     << " reference notes matched, " << c.scores.estimated_notes << " notes heard; onset within 50 ms, pitch within 50 cents).";

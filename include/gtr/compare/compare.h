@@ -61,10 +61,14 @@ struct CompareOptions {
   float expected_threshold = 0.06f;  // an expected note is heard above this
   float extra_threshold = 0.40f;     // an unexpected note: harmonic salience, share of the typical onset's
   float transcribe_threshold = 0.2f; // a transcribed note (audio reference): salience share, as above
+  // Audio reference, learned transcriber: one of our notes is in the reference when Basic Pitch's
+  // onset posterior of its pitch peaks above this within the onset tolerance (0: blind notes only).
+  float learned_evidence = 0.3f;
 };
 
 struct Comparison {
   std::string reference_kind;            // "midi" or "audio"
+  std::string transcriber;               // audio references: "templates" or "basic-pitch"
   Scores scores;                         // onset + pitch
   std::optional<Scores> with_offsets;    // when options.match.use_offsets
   std::vector<NoteError> errors;         // by time
@@ -87,6 +91,23 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& reference, cons
 // group's first merged into one (the longest duration, the loudest velocity); 0 keeps every note.
 Score merge_unisons(const Score& score, double window_s);
 Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& options = {});
+
+class BasicPitch;
+// Against audio with the learned transcriber (basic_pitch.h): the reference is transcribed blind
+// by Basic Pitch; the audio's notes are `audio_notes` when given (what the program played, audio
+// time) or Basic Pitch's transcription of it too. The two are aligned by the chroma path sharpened
+// with both sides' onsets (refine_alignment), the audio's notes carried into reference time, and
+// scored with mir_eval's conventions (options.match). Our notes are then checked in the
+// reference's onset posteriorgram where the alignment puts them (options.learned_evidence), as a
+// score's notes are checked in audio, and the blind notes none of ours explains are the
+// reference's other notes.
+Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const BasicPitch& model,
+                                    const std::vector<TimedPitch>* audio_notes = nullptr,
+                                    const CompareOptions& options = {});
+// The scoring behind it, with both note lists given (audio time and reference time): the
+// alignment, the audio's notes carried into reference time, mir_eval matching, the errors.
+Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+                              const std::vector<TimedPitch>& reference_notes, const CompareOptions& options = {});
 
 // The notes of a recording (onset detection + template decomposition), audio time.
 std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& options = {});
