@@ -79,3 +79,9 @@ target_link_libraries(scale_bench PRIVATE gtr::midi gtr::core)
 target_compile_definitions(scale_bench PRIVATE GTR_GUITARIST="$<TARGET_FILE:guitarist>")
 add_dependencies(scale_bench guitarist)
 gtr_warnings(scale_bench)
+# transcribe_sweep: the learned transcriber (Basic Pitch) blind on FluidSynth's and our renders of
+# every classtab-midi file, and our render against FluidSynth's through it (a program, like compare_sweep).
+add_executable(transcribe_sweep transcribe_sweep.cpp)
+target_link_libraries(transcribe_sweep PRIVATE gtr::compare gtr::midi gtr::fingering gtr::ik gtr::perform gtr::synth)
+target_compile_definitions(transcribe_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
+gtr_warnings(transcribe_sweep)

@@ -46,7 +46,8 @@ inline Score sounded_notes(const std::vector<SoundEvent>& events) {
 
 // `sounded`, when given, receives what the events play (sounded_notes): the notes a six-string
 // plan cannot hold (more than six at once) are not among them.
-inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nullptr) {
+inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nullptr,
+                                                synth::StringSet strings = synth::StringSet::kNylon) {
   const Fretboard board;
   sort_notes(score);
   fit_to_range(score, board, OutOfRange::kTranspose, "bench");
@@ -54,7 +55,9 @@ inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nu
   const auto events = perform::ideal_performance(score, plan, board);
   if (sounded) *sounded = sounded_notes(events);
   compare::MonoAudio audio;
-  audio.samples = synth::render_offline(events, synth::SynthConfig{}, 1.5);
+  synth::SynthConfig config;
+  config.strings = strings;
+  audio.samples = synth::render_offline(events, config, 1.5);
   compare::trim_silent_tail(audio);
   return audio;
 }
@@ -78,12 +81,14 @@ inline compare::MonoAudio render_with_hands(Score score, Score& sounded, double&
 }
 
 // fluidsynth -ni -F ref.wav -r 48000 -R 0 -C 0 /usr/share/sounds/sf2/FluidR3_GM.sf2 file.mid
-// With `cache_dir`, the WAV is kept there as <stem>.fluid.wav and reused.
-inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::MonoAudio& out, const std::string& cache_dir = {}) {
+// (with `effects`, FluidSynth's default reverb and chorus stay on: no -R 0 -C 0).
+// With `cache_dir`, the WAV is kept there as <stem>.fluid.wav (<stem>.fluidfx.wav) and reused.
+inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::MonoAudio& out, const std::string& cache_dir = {},
+                                   bool effects = false) {
   std::filesystem::path wav;
   if (!cache_dir.empty()) {
     std::filesystem::create_directories(cache_dir);
-    wav = std::filesystem::path(cache_dir) / (midi.stem().string() + ".fluid.wav");
+    wav = std::filesystem::path(cache_dir) / (midi.stem().string() + (effects ? ".fluidfx.wav" : ".fluid.wav"));
     if (std::filesystem::exists(wav)) {
       out = compare::load_audio(wav.string());
       return true;
@@ -92,7 +97,7 @@ inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::M
     wav = std::filesystem::temp_directory_path() / ("gtr_sweep_" + std::to_string(::getpid()) + ".wav");
   }
   const std::string cmd = "fluidsynth -ni -F '" + wav.string() +
-                          "' -r 48000 -R 0 -C 0 /usr/share/sounds/sf2/FluidR3_GM.sf2 '" + midi.string() + "' >/dev/null 2>&1";
+                          "' -r 48000 " + (effects ? "" : "-R 0 -C 0 ") + "/usr/share/sounds/sf2/FluidR3_GM.sf2 '" + midi.string() + "' >/dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) return false;
   out = compare::load_audio(wav.string());
   if (cache_dir.empty()) std::filesystem::remove(wav);
