@@ -5,9 +5,11 @@
 // compare is the peer to quote the audio compare against (same machine load, same run).
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <string>
 
 #include "compare_common.h"
+#include "gtr/compare/basic_pitch.h"
 
 namespace {
 
@@ -61,6 +63,46 @@ void BM_CompareToAudio_3min(benchmark::State& state) {
   state.SetLabel("f1 " + std::to_string(f1));
 }
 BENCHMARK(BM_CompareToAudio_3min)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+
+// The learned transcriber (Basic Pitch; target: a 3-minute audio compare under 10 s of CPU).
+// Skipped, saying so, when the build did not fetch the model.
+const gtr::compare::BasicPitch* model() {
+  static const auto m = []() -> std::unique_ptr<gtr::compare::BasicPitch> {
+    try {
+      return std::make_unique<gtr::compare::BasicPitch>();
+    } catch (const std::exception&) {
+      return nullptr;
+    }
+  }();
+  return m.get();
+}
+
+// Basic Pitch alone on the 3-minute render: resampling, the network, note creation.
+void BM_BasicPitchTranscribe_3min(benchmark::State& state) {
+  if (!model()) return state.SkipWithError("no Basic Pitch model (configure with -DGTR_FETCH_BASIC_PITCH=ON)");
+  const auto& a = audio();
+  std::size_t notes = 0;
+  for (auto _ : state) notes = gtr::compare::transcribe_basic_pitch(a, *model()).size();
+  state.counters["notes"] = static_cast<double>(notes);
+}
+BENCHMARK(BM_BasicPitchTranscribe_3min)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+
+// `guitarist compare render.wav recording.wav --audio-notes piece.mid`: the reference transcribed,
+// our side's notes known (what the program played).
+void BM_CompareToAudioLearned_3min(benchmark::State& state) {
+  if (!model()) return state.SkipWithError("no Basic Pitch model (configure with -DGTR_FETCH_BASIC_PITCH=ON)");
+  const auto& a = audio();
+  std::vector<gtr::compare::TimedPitch> played;
+  for (const gtr::Note& n : piece().notes) played.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+  double f1 = 0.0;
+  for (auto _ : state) {
+    auto c = gtr::compare::compare_to_audio_learned(a, a, *model(), state.range(0) ? &played : nullptr);
+    f1 = c.scores.f1;
+    benchmark::DoNotOptimize(c.scores.matched);
+  }
+  state.SetLabel((state.range(0) ? "our notes known, f1 " : "both transcribed, f1 ") + std::to_string(f1));
+}
+BENCHMARK(BM_CompareToAudioLearned_3min)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 

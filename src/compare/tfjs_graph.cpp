@@ -61,12 +61,27 @@ Tensor make_int(Shape shape) {
 // Copies a strided view of x (per output axis: the input offset of index 0 and the step) into
 // a new tensor, a row (the last axis) at a time: the copy behind slicing and transposing.
 template <typename T>
-void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& out_shape, const std::vector<long>& start,
-                 const std::vector<long>& step) {
-  const std::size_t rank = out_shape.size();
+void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& full_shape, const std::vector<long>& start,
+                 const std::vector<long>& full_step) {
   if (dst.empty()) return;
+  // Axes of size 1 dropped and neighbours that walk the input as one merged, so rows are long.
+  Shape out_shape;
+  std::vector<long> step;
+  for (std::size_t a = 0; a < full_shape.size(); ++a) {
+    if (full_shape[a] == 1) continue;
+    if (!out_shape.empty() && step.back() == full_step[a] * full_shape[a]) {
+      out_shape.back() *= full_shape[a];
+      step.back() = full_step[a];
+      continue;
+    }
+    out_shape.push_back(full_shape[a]);
+    step.push_back(full_step[a]);
+  }
+  const std::size_t rank = out_shape.size();
   if (rank == 0) {
-    dst[0] = src[static_cast<std::size_t>(start.empty() ? 0 : start[0])];
+    long at = 0;
+    for (long v : start) at += v;
+    dst[0] = src[static_cast<std::size_t>(at)];
     return;
   }
   const long row = out_shape.back(), inner = step.back();
@@ -171,13 +186,19 @@ Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long>
   return out;
 }
 
-// Constant (zero) or reflecting padding, a row (the last axis) at a time.
+// Constant (zero) or reflecting padding. The axes after the last padded one are copied as
+// blocks.
 Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
   const std::size_t rank = x.shape.size();
   Shape out_shape(rank);
   for (std::size_t a = 0; a < rank; ++a) out_shape[a] = x.shape[a] + pads[2 * a] + pads[2 * a + 1];
   Tensor out = make_float(out_shape);
   if (out.f.empty() || rank == 0) return out;
+  std::size_t last = 0;  // the last padded axis (0 when none is)
+  for (std::size_t a = 0; a < rank; ++a)
+    if (pads[2 * a] || pads[2 * a + 1]) last = a;
+  long block = 1;
+  for (std::size_t a = last + 1; a < rank; ++a) block *= x.shape[a];
   const auto ist = strides_of(x.shape);
   auto source = [&](long p, long dim) {  // input index of output index p - pad, or -1 for a zero
     if (p >= 0 && p < dim) return p;
@@ -186,12 +207,12 @@ Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
     if (p >= dim) p = 2 * (dim - 1) - p;
     return p;
   };
-  const long row = out_shape.back(), in_row = x.shape.back(), lpad = pads[2 * (rank - 1)];
-  std::vector<long> idx(rank - 1, 0);
-  for (std::size_t o = 0; o < out.f.size(); o += static_cast<std::size_t>(row)) {
+  const long row = out_shape[last], in_row = x.shape[last], lpad = pads[2 * last];
+  std::vector<long> idx(last, 0);
+  for (std::size_t o = 0; o < out.f.size(); o += static_cast<std::size_t>(row * block)) {
     long in = 0;
     bool inside = true;
-    for (std::size_t a = 0; a + 1 < rank && inside; ++a) {
+    for (std::size_t a = 0; a < last && inside; ++a) {
       const long p = source(idx[a] - pads[2 * a], x.shape[a]);
       inside = p >= 0;
       in += p * ist[a];
@@ -199,9 +220,10 @@ Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
     if (inside)
       for (long k = 0; k < row; ++k) {
         const long p = source(k - lpad, in_row);
-        if (p >= 0) out.f[o + static_cast<std::size_t>(k)] = x.f[static_cast<std::size_t>(in + p)];
+        if (p >= 0)
+          std::copy_n(x.f.begin() + in + p * block, block, out.f.begin() + static_cast<long>(o) + k * block);
       }
-    for (std::size_t a = rank - 1; a-- > 0;) {
+    for (std::size_t a = last; a-- > 0;) {
       if (++idx[a] < out_shape[a]) break;
       idx[a] = 0;
     }
@@ -294,6 +316,11 @@ Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
   long off = 0;
   for (const Tensor* t : xs) {
     const long chunk = t->shape[a] * inner;
+    if (chunk == 1 && !t->is_int) {  // one value per row (stacking channels)
+      for (long o = 0; o < outer; ++o) out.f[static_cast<std::size_t>(o * os[a] * inner + off)] = t->f[static_cast<std::size_t>(o)];
+      off += chunk;
+      continue;
+    }
     for (long o = 0; o < outer; ++o) {
       const auto src = static_cast<std::size_t>(o * chunk);
       const auto dst = static_cast<std::size_t>(o * os[a] * inner + off);
@@ -307,14 +334,14 @@ Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
   return out;
 }
 
-// The convolutions' inner loops, built for AVX2/FMA where the CPU has them (the build targets
-// plain x86-64, and these loops are nearly all of the model's time).
-// (GCC only: clang's sanitizer and fuzz builds take the plain loops.)
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define GTR_CONV_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+// The convolutions' inner loops, also built for AVX2/FMA and chosen at run time when the CPU has
+// them (the build targets plain x86-64, and these loops are nearly all of the model's time).
+// (GCC and clang on x86-64; elsewhere only the plain loops.)
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GTR_HAVE_AVX2_CLONE 1
 #define GTR_INLINE __attribute__((always_inline)) inline
 #else
-#define GTR_CONV_CLONES
+#define GTR_HAVE_AVX2_CLONE 0
 #define GTR_INLINE inline
 #endif
 
@@ -364,8 +391,7 @@ GTR_INLINE void conv_block(const ConvGeometry& g, const float* in, const float* 
   }
 }
 
-GTR_CONV_CLONES
-void conv_blocked(const ConvGeometry& g, const float* in, const float* w, float* out) {
+GTR_INLINE void conv_blocked(const ConvGeometry& g, const float* in, const float* w, float* out) {
   for (long oh = 0; oh < g.out_h; ++oh) {
     long ow = 0;
     for (; ow + 8 <= g.out_w; ow += 8) conv_block<8>(g, in, w, out, oh, ow);
@@ -376,8 +402,7 @@ void conv_blocked(const ConvGeometry& g, const float* in, const float* w, float*
 // Any channel count with unit width dilation: each output is, per kernel row, a dot product of
 // a contiguous run of the input row (kw_n * ci_n values) with the filter transposed to
 // [co][kh][kw][ci]; summed in 16 lanes.
-GTR_CONV_CLONES
-void conv_dots(const ConvGeometry& g, const float* in, const float* wt, float* out) {
+GTR_INLINE void conv_dots(const ConvGeometry& g, const float* in, const float* wt, float* out) {
   const long len = g.kw_n * g.ci_n;
   for (long oh = 0; oh < g.out_h; ++oh)
     for (long ow = 0; ow < g.out_w; ++ow)
@@ -399,6 +424,28 @@ void conv_dots(const ConvGeometry& g, const float* in, const float* wt, float* o
         for (int l = 0; l < 8; ++l) sum += a[l];
         out[(oh * g.out_w + ow) * g.co_n + co] = sum;
       }
+}
+
+void conv_blocked_plain(const ConvGeometry& g, const float* in, const float* w, float* out) { conv_blocked(g, in, w, out); }
+void conv_dots_plain(const ConvGeometry& g, const float* in, const float* w, float* out) { conv_dots(g, in, w, out); }
+#if GTR_HAVE_AVX2_CLONE
+__attribute__((target("avx2,fma"))) void conv_blocked_avx2(const ConvGeometry& g, const float* in, const float* w, float* out) {
+  conv_blocked(g, in, w, out);
+}
+__attribute__((target("avx2,fma"))) void conv_dots_avx2(const ConvGeometry& g, const float* in, const float* w, float* out) {
+  conv_dots(g, in, w, out);
+}
+bool cpu_has_avx2_fma() {
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return yes;
+}
+#endif
+
+void run_conv(bool blocked, const ConvGeometry& g, const float* in, const float* w, float* out) {
+#if GTR_HAVE_AVX2_CLONE
+  if (cpu_has_avx2_fma()) return blocked ? conv_blocked_avx2(g, in, w, out) : conv_dots_avx2(g, in, w, out);
+#endif
+  blocked ? conv_blocked_plain(g, in, w, out) : conv_dots_plain(g, in, w, out);
 }
 
 // Conv2D, NHWC input and HWIO filter, TF's VALID or SAME padding (SAME pads a copy of the input
@@ -436,9 +483,8 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides
   for (long n = 0; n < n_b; ++n) {
     const float* in = src->f.data() + n * g.in_h * g.in_w * g.ci_n;
     float* o = out.f.data() + n * g.out_h * g.out_w * g.co_n;
-    if (blocked) conv_blocked(g, in, w.f.data(), o);
-    else if (g.dw == 1) conv_dots(g, in, wt.data(), o);
-    else throw std::runtime_error("Conv2D: width dilation with an output channel count not a multiple of 8");
+    if (!blocked && g.dw != 1) throw std::runtime_error("Conv2D: width dilation with an output channel count not a multiple of 8");
+    run_conv(blocked, g, in, blocked ? w.f.data() : wt.data(), o);
   }
   return out;
 }
