@@ -9,6 +9,7 @@ void register_tab_command(CLI::App& app);
 void register_render_command(CLI::App& app);
 void register_play_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
+void register_transcribe_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_pose_command(CLI::App& app);
 void register_live_command(CLI::App& app);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   gtr::app::register_render_command(app);
   gtr::app::register_play_command(app);
   gtr::app::register_compare_command(app);
+  gtr::app::register_transcribe_command(app);
   gtr::app::register_eval_command(app);
   gtr::app::register_pose_command(app);
   gtr::app::register_live_command(app);

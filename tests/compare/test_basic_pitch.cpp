@@ -14,6 +14,7 @@
 #include "gtr/compare/basic_pitch.h"
 #include "gtr/compare/compare.h"
 #include "gtr/core/error.h"
+#include "gtr/midi/smf_reader.h"
 #include "gtr/midi/smf_writer.h"
 #include "render_helpers.h"
 #include "shared_data.h"
@@ -237,6 +238,17 @@ TEST(BasicPitchCommand, CompareAgainstARecordingAndAMissingModel) {
   const std::string page((std::istreambuf_iterator<char>(hf)), std::istreambuf_iterator<char>());
   EXPECT_NE(page.find("transcribed by Basic Pitch"), std::string::npos);
   EXPECT_NE(page.find("<svg"), std::string::npos);
+  // `transcribe`: the notes as JSON and as MIDI, the scale's first note among them.
+  const auto notes_json = dir / "notes.json", notes_mid = dir / "notes.mid";
+  ASSERT_EQ(std::system((bin + " transcribe '" + wav.string() + "' --json > '" + notes_json.string() + "'").c_str()), 0);
+  std::ifstream nf(notes_json);
+  const auto notes = nlohmann::json::parse(nf);
+  EXPECT_GE(notes.size(), 20u);
+  bool first = false;
+  for (const auto& n : notes) first = first || (n["pitch"] == 52 && std::abs(n["onset_s"].get<double>() - 0.2) < 0.05);
+  EXPECT_TRUE(first) << notes.dump();
+  ASSERT_EQ(std::system((bin + " transcribe '" + wav.string() + "' -o '" + notes_mid.string() + "' 2>/dev/null").c_str()), 0);
+  EXPECT_EQ(midi::read_smf_file(notes_mid.string()).notes.size(), notes.size());
   // Without the model: exit 1, and the message says which file is missing.
   EXPECT_NE(std::system(("GTR_BASIC_PITCH_MODEL=/nonexistent " + bin + " compare '" + wav.string() + "' '" + ref.string() +
                          "' 2> '" + err.string() + "'").c_str()), 0);
