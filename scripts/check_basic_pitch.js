@@ -7,7 +7,8 @@
 // Spotify's model and note creation (outputToNotesPoly with basic_pitch.inference.predict's
 // defaults: onset 0.5, frame 0.3, 11 frames, inferred onsets, melodia trick) and compares them
 // with ours: the largest difference of each posteriorgram, and the notes (onset and offset
-// within 1 ms, same pitch). Exits 1 when a posteriorgram differs by more than 1e-3 or a note differs.
+// within 1 ms, same pitch; a note the JS starts in the first frame may start one frame later in
+// ours, as in Python). Exits 1 when a posteriorgram differs by more than 1e-3 or a note differs.
 const fs = require('fs');
 const path = require('path');
 const tf = require('@tensorflow/tfjs');
@@ -63,7 +64,12 @@ async function main() {
   let differ = theirNotes.length !== myNotes.length ? Math.abs(theirNotes.length - myNotes.length) : 0;
   for (let i = 0; i < Math.min(theirNotes.length, myNotes.length); i++) {
     const a = theirNotes[i], b = myNotes[i];
-    if (a.pitch !== b.pitch || Math.abs(a.onset_s - b.onset_s) > 1e-3 || Math.abs(a.offset_s - b.offset_s) > 1e-3) differ++;
+    // The JS takes an onset peak in the very first frame, scipy's argrelmax (Python's, which we
+    // follow) never does: the note then starts a frame later (and its offset may move a frame).
+    const firstFrame = a.onset_s === 0 && b.onset_s < 0.012 && a.pitch === b.pitch && Math.abs(a.offset_s - b.offset_s) < 0.012;
+    if (!firstFrame && (a.pitch !== b.pitch || Math.abs(a.onset_s - b.onset_s) > 1e-3 || Math.abs(a.offset_s - b.offset_s) > 1e-3)) {
+      if (differ++ < 10) console.log(`  theirs ${JSON.stringify(a)}\n  ours   ${JSON.stringify(b)}`);
+    }
   }
   console.log(`notes: ${theirNotes.length} (ours ${myNotes.length}), ${differ} differ`);
   ok = ok && differ === 0;
