@@ -15,7 +15,8 @@
 //             our render played, no check in the posteriorgram).
 // Prints one line per file, then min / median / mean and the count under target per column, and
 // the CPU seconds per second of audio of the transcriber.
-// Usage: transcribe_sweep [--only SUBSTRING] [--cache DIR] [--reports DIR] [FOLDER]
+// Usage: transcribe_sweep [--only SUBSTRING] [--files FIRST:END] [--cache DIR] [--reports DIR] [FOLDER]
+//   --files FIRST:END  only the files FIRST..END-1 of the sorted list (to split a run in parts)
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -74,8 +75,10 @@ double cpu_s() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 int main(int argc, char** argv) {
   std::filesystem::path dir = GTR_SHARED_CLASSTAB_MIDI;
   std::string only, cache, reports;
+  std::size_t first = 0, end = static_cast<std::size_t>(-1);
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--files") && i + 1 < argc && std::sscanf(argv[i + 1], "%zu:%zu", &first, &end) == 2) ++i;
     else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc) cache = argv[++i];
     else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc) reports = argv[++i];
     else dir = argv[i];
@@ -89,6 +92,8 @@ int main(int argc, char** argv) {
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".mid" && e.path().filename().string().find(only) != std::string::npos) files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  files.erase(files.begin(), files.begin() + static_cast<long>(std::min(first, files.size())));
+  if (end >= first && end - first < files.size()) files.resize(end - first);
   Column fluid{"bp-fluid", 0.0, {}}, steel{"bp-steel", 0.0, {}}, cross{"r-vs-f", 0.90, {}}, cross2{"r-vs-f2", 0.0, {}};
   double audio_s = 0.0, transcribe_cpu = 0.0;
   std::printf("%-52s %8s %8s %8s %8s %6s\n", "file", "bp-fluid", "bp-steel", "r-vs-f", "r-vs-f2", "notes");
@@ -107,12 +112,15 @@ int main(int argc, char** argv) {
     cmp::MonoAudio fa;
     if (gtr::bench::render_with_fluidsynth(file, fa, cache, true)) {
       t0 = cpu_s();
-      const auto fluid_notes = timed(cmp::transcribe_basic_pitch(fa, model));
+      const auto fluid_post = model.posteriorgrams(cmp::resample(fa, cmp::kBasicPitchRate));
+      std::vector<cmp::TimedPitch> fluid_notes;
+      for (const auto& n : cmp::notes_from_posteriorgrams(fluid_post))
+        fluid_notes.push_back({cmp::model_frame_time(n.start_frame), cmp::model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
       transcribe_cpu += cpu_s() - t0;
       f_fluid = f1_of(fluid_notes, notes_of(score));
       audio_s += fa.duration_s();
       fluid.f1.push_back(f_fluid);
-      const auto x = cmp::compare_to_audio_learned(ours, fa, model, &played_notes);
+      const auto x = cmp::compare_to_audio_learned(ours, fa, fluid_post, played_notes);
       f_cross = x.scores.f1;
       cross.f1.push_back(f_cross);
       if (!reports.empty() && f_cross < cross.target) {

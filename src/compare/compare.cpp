@@ -729,22 +729,28 @@ Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, 
   return c;
 }
 
+namespace {
+
+std::vector<TimedPitch> timed_notes(const Posteriorgrams& p) {
+  std::vector<TimedPitch> out;
+  for (const auto& n : notes_from_posteriorgrams(p))
+    out.push_back({model_frame_time(n.start_frame), model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
+  return out;
+}
+
+}  // namespace
+
 Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const BasicPitch& model,
                                     const std::vector<TimedPitch>* audio_notes, const CompareOptions& o) {
-  auto to_timed = [](const std::vector<ModelNote>& notes) {
-    std::vector<TimedPitch> out;
-    for (const auto& n : notes)
-      out.push_back({model_frame_time(n.start_frame), model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
-    return out;
-  };
   const Posteriorgrams post = model.posteriorgrams(resample(reference, kBasicPitchRate));
-  const auto blind = to_timed(notes_from_posteriorgrams(post));
-  std::vector<TimedPitch> ours;
-  if (audio_notes) {
-    ours = *audio_notes;
-  } else {
-    ours = to_timed(notes_from_posteriorgrams(model.posteriorgrams(resample(audio, kBasicPitchRate))));
-  }
+  if (audio_notes) return compare_to_audio_learned(audio, reference, post, *audio_notes, o);
+  return compare_to_audio_learned(audio, reference, post,
+                                  timed_notes(model.posteriorgrams(resample(audio, kBasicPitchRate))), o);
+}
+
+Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const Posteriorgrams& post,
+                                    const std::vector<TimedPitch>& ours, const CompareOptions& o) {
+  const auto blind = timed_notes(post);
   // Align on the blind transcription, then check each of our notes in the reference's onset
   // posteriorgram where the alignment puts it (as a score's notes are checked in audio): a note
   // is in the reference when the onset posterior of its pitch peaks above `learned_evidence`
@@ -771,13 +777,15 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
   // A blind note is explained by a confirmed one of its pitch starting with it, by one ringing
   // at its pitch (a sustained note re-detected), or by one ringing whose partial it sits on or
   // an octave under (the transcriber's harmonic and octave errors: FluidSynth's guitar gives it
-  // many).
+  // many). A note rings a little past its written end (release, reverb): the next note's attack
+  // there makes the transcriber see it again.
+  constexpr double kRelease_s = 0.1;
   static constexpr int kPartialOffsets[] = {-12, 12, 19, 24, 28, 31, 34, 36};
   std::vector<TimedPitch> reference_notes = confirmed;
   for (const TimedPitch& b : blind) {
     const bool explained = std::any_of(confirmed.begin(), confirmed.end(), [&](const TimedPitch& x) {
       if (x.pitch == b.pitch && std::abs(x.onset_s - b.onset_s) <= tol) return true;
-      const bool ringing = b.onset_s >= x.onset_s - tol && b.onset_s < x.offset_s;
+      const bool ringing = b.onset_s >= x.onset_s - tol && b.onset_s < x.offset_s + kRelease_s;
       if (!ringing) return false;
       const double d = b.pitch - x.pitch;
       return d == 0.0 || std::any_of(std::begin(kPartialOffsets), std::end(kPartialOffsets), [&](int k) { return d == k; });

@@ -93,6 +93,7 @@ Score merge_unisons(const Score& score, double window_s);
 Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& options = {});
 
 class BasicPitch;
+struct Posteriorgrams;
 // Against audio with the learned transcriber (basic_pitch.h): the reference is transcribed blind
 // by Basic Pitch; the audio's notes are `audio_notes` when given (what the program played, audio
 // time) or Basic Pitch's transcription of it too. The two are aligned by the chroma path sharpened
@@ -104,6 +105,11 @@ class BasicPitch;
 Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const BasicPitch& model,
                                     const std::vector<TimedPitch>* audio_notes = nullptr,
                                     const CompareOptions& options = {});
+// The same with the reference's posteriorgrams already computed (BasicPitch::posteriorgrams of
+// it at 22,050 Hz) and the audio's notes given.
+Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference,
+                                    const Posteriorgrams& reference_posteriorgrams,
+                                    const std::vector<TimedPitch>& audio_notes, const CompareOptions& options = {});
 // The scoring behind it, with both note lists given (audio time and reference time): the
 // alignment, the audio's notes carried into reference time, mir_eval matching, the errors.
 Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
