@@ -539,7 +539,9 @@ Graph Graph::load(const std::string& dir) {
   const std::string json_path = dir + "/model.json";
   g.file_ = json_path;
   std::ifstream in(json_path, std::ios::binary);
-  if (!in) fail(json_path, "cannot be read (the Basic Pitch model is fetched at build time; see README, Compare)");
+  if (!in)
+    fail(json_path,
+         "cannot be read (the Basic Pitch model is fetched at build time: see the README, \"Comparing against a recording\")");
   nlohmann::json model;
   try {
     model = nlohmann::json::parse(in);
