@@ -43,17 +43,6 @@ bool is_video(const std::string& path) {
   return e == ".mp4" || e == ".mkv" || e == ".mov";
 }
 
-// The samples go to the WAV a chunk at a time as they are rendered (synth::render_offline_stream,
-// synth::WavWriter: temporary, then renamed), so the memory a render needs does not grow with the
-// piece's length beyond the performance itself. Returns the number of frames written.
-std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate) {
-  synth::WavWriter wav(path, rate);
-  const std::size_t frames =
-      synth::render_offline_stream(p.performance.events, config, [&](std::span<const float> chunk) { wav.write(chunk); });
-  wav.commit();
-  return frames;
-}
-
 #ifdef GTR_WITH_RENDER
 // The picture of the same performance the samples are rendered from; for a video file the audio
 // reaches ffmpeg through a temporary WAV beside the output, streamed like a WAV output.

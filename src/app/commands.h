@@ -13,5 +13,6 @@ void register_transcribe_command(CLI::App& app);
 void register_eval_command(CLI::App& app);
 void register_pose_command(CLI::App& app);
 void register_live_command(CLI::App& app);
+void register_batch_command(CLI::App& app);
 
 }  // namespace gtr::app

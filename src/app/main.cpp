@@ -25,13 +25,14 @@ int main(int argc, char** argv) {
   gtr::app::register_eval_command(app);
   gtr::app::register_pose_command(app);
   gtr::app::register_live_command(app);
+  gtr::app::register_batch_command(app);
 
   // Every output file of every command is refused before any work (or any device is opened) when
   // its folder does not exist, it is a directory or the folder is not writable: one line naming it.
   for (CLI::App* cmd : app.get_subcommands([](CLI::App*) { return true; })) {
     std::vector<CLI::Option*> outputs;
     for (const char* name : {"--output", "--report", "--record", "--bvh"})
-      if (CLI::Option* opt = cmd->get_option_no_throw(name)) outputs.push_back(opt);
+      if (CLI::Option* opt = cmd->get_option_no_throw(name); opt && opt->get_expected_min() > 0) outputs.push_back(opt);  // not batch's --bvh flag
     if (outputs.empty()) continue;
     cmd->parse_complete_callback([outputs] {
       for (const CLI::Option* opt : outputs)

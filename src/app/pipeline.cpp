@@ -1,11 +1,13 @@
 #include "pipeline.h"
 
 #include <iostream>
+#include <span>
 
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
 #include "gtr/perform/ideal_performance.h"
 #include "gtr/perform/report.h"
+#include "gtr/synth/wav_file.h"
 
 namespace gtr::app {
 
@@ -86,6 +88,14 @@ synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const 
     config.tuning.open_pitch[static_cast<std::size_t>(s - 1)] = board.open_pitch(s);
   config.scale_length_mm = board.spec().scale_length_mm;
   return config;
+}
+
+std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate) {
+  synth::WavWriter wav(path, rate);
+  const std::size_t frames =
+      synth::render_offline_stream(p.performance.events, config, [&](std::span<const float> chunk) { wav.write(chunk); });
+  wav.commit();
+  return frames;
 }
 
 }  // namespace gtr::app

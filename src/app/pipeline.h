@@ -63,4 +63,9 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf);
 
+// The samples go to the WAV a chunk at a time as they are rendered (synth::render_offline_stream,
+// synth::WavWriter: temporary, then renamed), so the memory a render needs does not grow with the
+// piece's length beyond the performance itself. Returns the number of frames written.
+std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate);
+
 }  // namespace gtr::app
