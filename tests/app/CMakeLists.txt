@@ -1,5 +1,5 @@
 # End-to-end tests of the `guitarist` command: they run the built binary (as a child process).
-gtr_add_test_suite(app SOURCES test_cli.cpp test_failures.cpp test_pathological.cpp test_corpora.cpp DEPS gtr::core gtr::ik nlohmann_json::nlohmann_json)
+gtr_add_test_suite(app SOURCES test_cli.cpp test_batch.cpp test_failures.cpp test_pathological.cpp test_corpora.cpp DEPS gtr::core gtr::ik nlohmann_json::nlohmann_json)
 add_dependencies(test_app guitarist)
 if(GTR_WITH_RENDER)
   target_compile_definitions(test_app PRIVATE GTR_WITH_RENDER)
