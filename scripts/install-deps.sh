@@ -21,6 +21,8 @@ packages=(
   musescore3 libxml2-utils
   # Blender imports our BVH in a test (headless; 79 packages, ~15 s to install on the dev machine)
   blender
+  # scripts/batch_dask.py: Dask's distributed scheduler, workers and LocalCluster
+  python3-distributed
 )
 
 missing=()
