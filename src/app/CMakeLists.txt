@@ -5,7 +5,7 @@ gtr_warnings(guitarist)
 if(GTR_WITH_RENDER)
   target_link_libraries(guitarist PRIVATE gtr::render)
   target_compile_definitions(guitarist PRIVATE GTR_WITH_RENDER)
-  target_sources(guitarist PRIVATE live_view.cpp app_window.cpp)  # the live window's picture, the windows' set-up
+  target_sources(guitarist PRIVATE live_view.cpp app_window.cpp video_output.cpp)  # the live window's picture, the windows' set-up
 endif()
 # Real-time audio for `play` (and `live`) when built with it.
 if(GTR_WITH_AUDIO)

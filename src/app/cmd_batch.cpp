@@ -1,6 +1,7 @@
 // `guitarist batch LIST -o DIR`: a corpus rendered item by item, each into DIR/NAME/ with the audio
 // (NAME.wav), the tab as played (NAME.csv), the report (NAME.report.json), the notes as sounded
-// with their fingering in JAMS (NAME.jams) and, with --bvh, the hands' motion (NAME.bvh).
+// with their fingering in JAMS (NAME.jams) and, with --bvh, the hands' motion (NAME.bvh), with
+// --video the animated guitarist (NAME.mp4).
 //
 // An item is written into a private folder beside DIR/NAME and renamed onto it whole, its status
 // file (.done) last, so DIR/NAME is either complete or absent: a rerun after a crash redoes only
@@ -58,6 +59,9 @@ struct BatchOptions {
   std::string shard = "0/1";
   double rate = 48000.0;
   bool bvh = false;
+  bool video = false;  // --video: NAME.mp4
+  std::string resolution = "1280x720";
+  std::string camera = "audience";
   double fps = 60.0;
   std::string options_text;  // the options that change the outputs, as the status file records them
 };
@@ -133,6 +137,7 @@ std::optional<std::string> file_fingerprint(const std::string& path) {
 std::vector<std::string> item_files(const Item& it, const BatchOptions& o) {
   std::vector<std::string> files{it.name + ".wav", it.name + ".csv", it.name + ".report.json", it.name + ".jams"};
   if (o.bvh) files.push_back(it.name + ".bvh");
+  if (o.video) files.push_back(it.name + ".mp4");
   return files;
 }
 
@@ -254,6 +259,12 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   if (o.bvh) {
     ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->motion, o.fps);
   }
+  if (o.video) {
+#ifdef GTR_WITH_RENDER
+    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path, o.fingering,
+                *p, config);
+#endif
+  }
   write_file_atomically((tmp / ".done").string(), status_text(it, fingerprint, o, audio_s));  // last
   return audio_s;
 }
@@ -315,6 +326,9 @@ enum class Outcome { kDone, kSkipped, kFailed };
 
 void run_batch(const BatchOptions& o) {
   const auto [shard, shards] = parse_shard(o.shard);
+#ifndef GTR_WITH_RENDER
+  if (o.video) throw InputError("batch: --video needs a build with GTR_WITH_RENDER=ON");
+#endif
   if (o.bvh && o.performance.mode == PerformanceMode::kIdeal)
     throw InputError("--bvh: the ideal performance has no hands to write (use --performance hands)");
   const std::vector<Item> items = read_list(o.list);
@@ -409,7 +423,10 @@ void register_batch_command(CLI::App& app) {
           "K/N"));  // a usage error (status 2), before any work
   cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000)")->check(CLI::Range(8000.0, 192000.0));
   cmd->add_flag("--bvh", o->bvh, "Also write the hands' motion as NAME.bvh");
-  cmd->add_option("--fps", o->fps, "BVH frames per second (default 60)")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_flag("--video", o->video, "Also write the animated guitarist with the audio as NAME.mp4 (needs a display or xvfb-run)");
+  cmd->add_option("--resolution", o->resolution, "Video size WxH (default 1280x720)");
+  cmd->add_option("--camera", o->camera, "Video camera: audience (default), player, closeup, side");
+  cmd->add_option("--fps", o->fps, "BVH and video frames per second (default 60)")->check(CLI::Range(1.0, 240.0));
   cmd->callback([o, cmd] {
     // What the status file records: every option that changes the outputs, as given (the list, the
     // folder and the shard are where the work goes, not what it is).

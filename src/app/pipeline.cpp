@@ -1,5 +1,6 @@
 #include "pipeline.h"
 
+#include <cctype>
 #include <iostream>
 #include <span>
 
@@ -88,6 +89,13 @@ synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const 
     config.tuning.open_pitch[static_cast<std::size_t>(s - 1)] = board.open_pitch(s);
   config.scale_length_mm = board.spec().scale_length_mm;
   return config;
+}
+
+bool is_video(const std::string& path) {
+  const auto dot = path.rfind('.');
+  std::string e = dot == std::string::npos ? "" : path.substr(dot);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e == ".mp4" || e == ".mkv" || e == ".mov";
 }
 
 std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate) {

@@ -68,4 +68,21 @@ synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const 
 // piece's length beyond the performance itself. Returns the number of frames written.
 std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate);
 
+// A video file by its extension (.mp4, .mkv, .mov, any case).
+bool is_video(const std::string& path);
+
+struct VideoOutput {
+  std::string output;  // .mp4/.mkv/.mov, or empty with frames_dir
+  double rate = 48000.0;
+  std::string resolution = "1280x720";  // WxH
+  double fps = 60.0;
+  std::string frames_dir;  // PNG frames
+  std::string camera = "audience";
+};
+// The picture of the same performance the samples are rendered from (video_output.cpp, in builds
+// with GTR_WITH_RENDER); for a video file the audio reaches ffmpeg through a temporary WAV beside
+// the output. `source` names the input on the picture's HUD. Throws InputError.
+void write_video(const VideoOutput& o, const std::string& source, const FingeringOptions& fingering, const Pipeline& p,
+                 const synth::SynthConfig& config);
+
 }  // namespace gtr::app

@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -249,3 +250,22 @@ TEST(Batch, AnInterruptedRunLeavesNoHalfItemAndTheRerunCompletesIt) {
   ASSERT_EQ(batch(d / "in" / "list.txt", d / "clean").exit_code, 0);
   EXPECT_EQ(tree(d / "out"), tree(d / "clean"));
 }
+
+#ifdef GTR_WITH_RENDER
+TEST(Batch, VideoWritesTheAnimatedGuitaristAndIsByteIdenticalOnARerun) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display (scripts/test.sh runs the suite under xvfb-run)";
+  const fs::path d = gtr::test::fresh_dir("batch_video");
+  gtr::test::write_bytes(d / "tune.mid", small_midi(4, 8));
+  std::ofstream(d / "list.txt") << "tune.mid\n";
+  const std::vector<std::string> video{"--video", "--resolution", "160x90", "--fps", "10"};
+  const ChildResult r = batch(d / "list.txt", d / "a", video);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string mp4 = gtr::test::slurp(d / "a" / "tune" / "tune.mp4");
+  ASSERT_GT(mp4.size(), 1000u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");  // an ISO media file
+  EXPECT_NE(gtr::test::slurp(d / "a" / "tune" / ".done").find("tune.mp4"), std::string::npos);
+  ASSERT_EQ(batch(d / "list.txt", d / "b", video).exit_code, 0);
+  EXPECT_EQ(tree(d / "a"), tree(d / "b"));
+  EXPECT_EQ(lines_starting(batch(d / "list.txt", d / "a", video).out, "skipped"), std::vector<std::string>{"tune"});
+}
+#endif

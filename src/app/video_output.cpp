@@ -1,0 +1,58 @@
+// The video path of `render -o out.mp4` and `batch --video`: the animated guitarist through ffmpeg.
+#include <cstdio>
+#include <iostream>
+
+#include "gtr/core/atomic_file.h"
+#include "gtr/core/error.h"
+#include "gtr/render/performance_frames.h"
+#include "gtr/render/video.h"
+#include "pipeline.h"
+
+namespace gtr::app {
+
+// The picture of the same performance the samples are rendered from; for a video file the audio
+// reaches ffmpeg through a temporary WAV beside the output, streamed like a WAV output.
+void write_video(const VideoOutput& o, const std::string& source, const FingeringOptions& fingering, const Pipeline& p,
+                 const synth::SynthConfig& config) {
+  render::VideoOptions v;
+  if (std::sscanf(o.resolution.c_str(), "%dx%d", &v.width, &v.height) != 2)
+    throw InputError("--resolution: expected WxH such as 1280x720, got '" + o.resolution + "'");
+  const auto cam = render::parse_camera_preset(o.camera);
+  if (!cam) throw InputError("--camera: expected audience, player, closeup or side, got '" + o.camera + "'");
+  v.camera = *cam;
+  v.fps = o.fps;
+  v.frames_dir = o.frames_dir;
+  v.duration_s = static_cast<double>(synth::offline_frames(p.performance.events, config)) / o.rate;
+  std::string wav;
+  if (is_video(o.output)) {
+    v.output_path = o.output;
+    wav = temporary_name_for(o.output) + ".wav";
+    register_temporary(wav);
+    try {
+      stream_wav(wav, p, config, o.rate);
+    } catch (const std::exception& e) {  // a full disk: the user knows the video's name, not ours
+      std::remove(wav.c_str()), unregister_temporary(wav);
+      throw InputError(o.output + ": not written: its audio track could not be written (" + e.what() + ")");
+    }
+    v.audio_wav = wav;
+  }
+  std::vector<int> outcomes;
+  for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+  const fingering::HandrixOptions h = make_handrix_options(fingering);
+  render::HudInfo hud{p.score.title.empty() ? (source.empty() ? "built-in piece" : source) : p.score.title,
+                      fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(fingering.method)};
+  try {
+    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.motion.get(), p.performance.events, hud, outcomes,
+                                           p.motion_options);
+    const render::VideoStats st = render::render_performance_video(frames, v);
+    std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames << " frames "
+              << v.width << "x" << v.height << " at " << v.fps << " fps, " << v.duration_s << " s, rendered in " << st.wall_s
+              << " s: " << v.duration_s / st.wall_s << "x real time)\n";
+  } catch (...) {
+    if (!wav.empty()) std::remove(wav.c_str()), unregister_temporary(wav);
+    throw;
+  }
+  if (!wav.empty()) std::remove(wav.c_str()), unregister_temporary(wav);
+}
+
+}  // namespace gtr::app
