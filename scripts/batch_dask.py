@@ -141,7 +141,11 @@ def main(argv=None):
         ap.error("--local: at least 1 worker")
     os.makedirs(out_dir, exist_ok=True)
 
-    from distributed import Client, LocalCluster
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        sys.exit(f"batch_dask: {sys.executable} has no Dask distributed: install Debian's python3-distributed "
+                 "(scripts/install-deps.sh) and run the script with /usr/bin/python3")
     cluster = LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True, dashboard_address=None) if a.local else None
     client = Client(cluster if cluster else a.scheduler)
     cores = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values())
