@@ -738,6 +738,41 @@ std::vector<TimedPitch> timed_notes(const Posteriorgrams& p) {
   return out;
 }
 
+// Both lists of notes, ours mapped to the reference's time by the chroma path refined with both
+// sides' onsets; not yet scored.
+Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+                              const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
+  const Analyser a(audio, o.analysis), r(reference, o.analysis);
+  Comparison c;
+  c.reference_kind = "audio";
+  c.transcriber = "basic-pitch";
+  c.audio_duration_s = audio.duration_s();
+  c.reference_duration_s = reference.duration_s();
+  std::vector<FoundNote> found, ref_notes;
+  for (const auto& n : audio_notes) found.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
+  for (const auto& n : reference_notes)
+    ref_notes.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
+  c.audio_spectrogram = a.spectrogram();
+  c.reference_spectrogram = r.spectrogram();
+  std::vector<double> audio_onsets, ref_onsets;
+  for (const FoundNote& n : found) audio_onsets.push_back(n.onset_s);
+  for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);
+  std::sort(audio_onsets.begin(), audio_onsets.end());
+  audio_onsets.erase(std::unique(audio_onsets.begin(), audio_onsets.end()), audio_onsets.end());
+  c.alignment = refine_alignment(align_by_chroma(c.audio_spectrogram, c.reference_spectrogram), audio_onsets, ref_onsets);
+  for (const FoundNote& n : ref_notes) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
+  for (FoundNote n : found) {
+    const double on = map_time(c.alignment, n.onset_s);
+    n.offset_s = std::max(on, map_time(c.alignment, n.offset_s));
+    n.onset_s = on;
+    c.found.push_back(n);
+  }
+  std::sort(c.found.begin(), c.found.end(), [](const FoundNote& x, const FoundNote& y) {
+    return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch > y.pitch;
+  });
+  return c;
+}
+
 }  // namespace
 
 Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& reference, const BasicPitch& model,
@@ -756,8 +791,11 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
   // is in the reference when the onset posterior of its pitch peaks above `learned_evidence`
   // within the onset tolerance, at the peak's time. The blind notes no note of ours explains
   // (same pitch within the tolerance) are the reference's other notes.
-  Comparison c = compare_note_lists(audio, reference, ours, blind, o);
-  if (o.learned_evidence <= 0.0f || post.frames == 0) return c;
+  Comparison c = aligned_note_lists(audio, reference, ours, blind, o);
+  if (o.learned_evidence <= 0.0f || post.frames == 0) {
+    score_and_collect(c, o);
+    return c;
+  }
   std::vector<double> frame_s(post.frames);
   for (std::size_t f = 0; f < post.frames; ++f) frame_s[f] = model_frame_time(static_cast<int>(f));
   const double tol = o.match.onset_tolerance_s;
@@ -796,41 +834,13 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
     return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch < y.pitch;
   });
   c.reference = std::move(reference_notes);
-  c.errors.clear();
   score_and_collect(c, o);
   return c;
 }
 
 Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
                               const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
-  const Analyser a(audio, o.analysis), r(reference, o.analysis);
-  Comparison c;
-  c.reference_kind = "audio";
-  c.transcriber = "basic-pitch";
-  c.audio_duration_s = audio.duration_s();
-  c.reference_duration_s = reference.duration_s();
-  std::vector<FoundNote> found, ref_notes;
-  for (const auto& n : audio_notes) found.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
-  for (const auto& n : reference_notes)
-    ref_notes.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
-  c.audio_spectrogram = a.spectrogram();
-  c.reference_spectrogram = r.spectrogram();
-  std::vector<double> audio_onsets, ref_onsets;
-  for (const FoundNote& n : found) audio_onsets.push_back(n.onset_s);
-  for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);
-  std::sort(audio_onsets.begin(), audio_onsets.end());
-  audio_onsets.erase(std::unique(audio_onsets.begin(), audio_onsets.end()), audio_onsets.end());
-  c.alignment = refine_alignment(align_by_chroma(c.audio_spectrogram, c.reference_spectrogram), audio_onsets, ref_onsets);
-  for (const FoundNote& n : ref_notes) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
-  for (FoundNote n : found) {
-    const double on = map_time(c.alignment, n.onset_s);
-    n.offset_s = std::max(on, map_time(c.alignment, n.offset_s));
-    n.onset_s = on;
-    c.found.push_back(n);
-  }
-  std::sort(c.found.begin(), c.found.end(), [](const FoundNote& x, const FoundNote& y) {
-    return x.onset_s != y.onset_s ? x.onset_s < y.onset_s : x.pitch > y.pitch;
-  });
+  Comparison c = aligned_note_lists(audio, reference, audio_notes, reference_notes, o);
   score_and_collect(c, o);
   return c;
 }

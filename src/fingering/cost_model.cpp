@@ -42,8 +42,6 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
     position_cost_[static_cast<std::size_t>(c)] = hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0) +
                                                   hand_.position_band_cost[static_cast<std::size_t>(position_band(c))];
   }
-  // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
-  // wires), under the hand's limits (HandLimits, the motion's).
   press_x_.assign(static_cast<std::size_t>(spot_code(kStrings, 31)) + 1, 0.0);
   for (int s = 1; s <= kStrings; ++s)
     for (int f = 0; f <= std::min(max_fret_, 31); ++f)
@@ -58,7 +56,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
           const double dx = press_x_[from] - press_x_[to];
           const double dy = stopped_y_[static_cast<std::size_t>(f)] - stopped_y_[static_cast<std::size_t>(f2)];
           finger_travel_s_[from * kSpotCodes + to] =
-              std::clamp(1.875 * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s, finger_travel_max_s_);
+              std::clamp(kMinJerkPeakSpeed * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s,
+                         finger_travel_max_s_);
         }
   const auto row = static_cast<std::size_t>(positions_ + 1);
   shift_cost_.assign(row * row, 0.0);
@@ -67,6 +66,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
       const double cm = std::abs(rest_y_[static_cast<std::size_t>(b)] - rest_y_[static_cast<std::size_t>(a)]) / 10.0;
       shift_cost_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] = hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
     }
+  // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
+  // wires), under the hand's limits (HandLimits, the motion's).
   shift_time_s_.assign(row * row, 0.0);
   for (int a = 1; a <= positions_; ++a)
     for (int b = 1; b <= positions_; ++b) {

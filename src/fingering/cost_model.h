@@ -209,8 +209,8 @@ class CostModel {
   std::vector<double> shift_time_s_;   // [from * (C + 1) + to]
   std::vector<double> press_x_;        // [spot_code] x of the press point (mm)
   static constexpr std::size_t kSpotCodes = (kStrings << 5) + 32;
-  std::vector<double> finger_travel_s_;
-  std::vector<double> shift_cost_;  // [from * (positions + 1) + to]  // [from * kSpotCodes + to] a fingertip's travel between spots (s)
+  std::vector<double> finger_travel_s_;  // [from * kSpotCodes + to] a fingertip's travel between spots (s)
+  std::vector<double> shift_cost_;       // [from * (C + 1) + to] f_wrist
   static constexpr double finger_travel_max_s_ = 0.30;
 };
 
