@@ -456,14 +456,22 @@ bool is_chord_chart(const std::vector<Line>& lines, const System& sys) {
   return true;
 }
 
-Score read_ascii_tab(std::string_view text, const std::string& source, const TabReadOptions& options, TabInfo* info) {
-  const std::vector<Line> lines = split_lines(text, source);
+namespace {
+
+// The tab's six-line systems; lines in one, and rows of chord diagrams (line numbers) set aside.
+struct Systems {
+  std::vector<System> systems;
+  std::vector<bool> in_system;
+  std::vector<std::size_t> chord_charts;
+};
+
+// Runs of staff lines, cut into systems of six where they line up best. InputError when there is
+// none to play: only chord diagrams, a run too short for six strings, or nothing like a tab.
+Systems find_systems(const std::vector<Line>& lines, const std::string& source) {
   std::vector<std::optional<StaffLine>> st(lines.size());
   for (std::size_t i = 0; i < lines.size(); ++i) st[i] = classify(lines[i].text);
-
-  // Runs of staff lines, cut into systems of six.
-  std::vector<System> systems;
-  std::vector<bool> in_system(lines.size(), false);
+  Systems out;
+  out.in_system.assign(lines.size(), false);
   std::optional<std::pair<std::size_t, std::size_t>> short_run;  // first run too short: line, count
   for (std::size_t i = 0; i < lines.size();) {
     if (!st[i]) {
@@ -485,9 +493,9 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
       for (std::size_t k = 0; k < kStrings; ++k) {
         sys.line[k] = best + k;
         sys.staff[k] = run[best + k - i];
-        in_system[best + k] = true;
+        out.in_system[best + k] = true;
       }
-      systems.push_back(sys);
+      out.systems.push_back(sys);
       at = best + kStrings;
     }
     if (j - i < kStrings && !short_run) {
@@ -498,151 +506,164 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
     }
     i = j;
   }
-  std::vector<std::size_t> chord_charts;  // line numbers, for a warning
-  std::erase_if(systems, [&](const System& sys) {
+  std::erase_if(out.systems, [&](const System& sys) {
     if (!is_chord_chart(lines, sys)) return false;
-    chord_charts.push_back(lines[sys.line[0]].number);
+    out.chord_charts.push_back(lines[sys.line[0]].number);
     return true;
   });
-  if (systems.empty()) {
-    if (!chord_charts.empty())
-      throw InputError::at_line(source, chord_charts.front(), "only chord diagrams, no six-line tab system to play");
+  if (out.systems.empty()) {
+    if (!out.chord_charts.empty())
+      throw InputError::at_line(source, out.chord_charts.front(), "only chord diagrams, no six-line tab system to play");
     if (short_run)
       throw InputError::at_line(source, short_run->first,
                                 std::to_string(short_run->second) + " tab lines where a system needs six strings");
     throw InputError::at_line(source, lines.empty() ? 1 : lines.front().number,
                               "no six-line tab system found (expected lines such as e|--0--3--|)");
   }
+  return out;
+}
 
-  Header h;
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (!in_system[i]) read_header_line(lines[i].text, h);
-  Score score;
-  for (std::size_t n : chord_charts) score.warnings.push_back("line " + std::to_string(n) + ": a row of chord diagrams, skipped");
-  if (options.tuning) {
-    h.tuning = options.tuning;
-  } else if (!h.tuning) {
-    // Labels that name another tuning ("D|---" on string 6).
-    const System& s0 = systems.front();
-    std::vector<std::string> labels;
-    for (auto& s : s0.staff)
-      if (s.labelled) labels.push_back(s.label);
-    if (labels.size() == kStrings) {
-      std::string up;
-      for (auto& l : labels) up += static_cast<char>(std::toupper(static_cast<unsigned char>(l[0] == 'h' || l[0] == 'H' ? 'B' : l[0])));
-      if (up != "EBGDAE") {
-        std::reverse(labels.begin(), labels.end());
-        for (auto& l : labels)
-          if (l[0] == 'h' || l[0] == 'H') l[0] = 'B';
-        if (auto t = tuning_from_letters(labels)) {
-          h.tuning = t;
-          score.warnings.push_back("tuning " + t->to_string() + " taken from the string labels");
-        }
+// A tuning named by the first system's string labels ("D|---" on string 6), or none.
+std::optional<Tuning> tuning_from_labels(const System& s0) {
+  std::vector<std::string> labels;
+  for (auto& s : s0.staff)
+    if (s.labelled) labels.push_back(s.label);
+  if (labels.size() != kStrings) return std::nullopt;
+  std::string up;
+  for (auto& l : labels) up += static_cast<char>(std::toupper(static_cast<unsigned char>(l[0] == 'h' || l[0] == 'H' ? 'B' : l[0])));
+  if (up == "EBGDAE") return std::nullopt;
+  std::reverse(labels.begin(), labels.end());
+  for (auto& l : labels)
+    if (l[0] == 'h' || l[0] == 'H') l[0] = 'B';
+  return tuning_from_letters(labels);
+}
+
+// The events of one system: its notes (digit runs split into frets) grouped by column, appended.
+void system_events(const std::vector<Line>& lines, const System& sys, std::size_t si,
+                   const std::array<std::vector<Run>, kStrings>& runs, bool two_digit_piece, std::vector<Event>& events) {
+  std::vector<RawNote> notes;
+  for (std::size_t k = 0; k < kStrings; ++k)
+    for (auto& r : runs[k])
+      for (auto [fret, off] : split_run(r.digits, two_digit_piece)) {
+        long col = static_cast<long>(r.col + off);
+        long width = fret >= 10 && r.digits.size() >= 2 ? 2 : 1;
+        notes.push_back({static_cast<int>(k) + 1, fret, col, col + width - 1});
       }
+  std::stable_sort(notes.begin(), notes.end(), [](const RawNote& a, const RawNote& b) { return a.col < b.col; });
+  const std::size_t first_event = events.size();
+  for (const RawNote& n : notes) {
+    if (events.size() > first_event && n.col <= events.back().last) {
+      Event& e = events.back();
+      e.last = std::max(e.last, n.last);
+      e.notes.push_back(n);
+    } else {
+      Event e;
+      e.col = n.col;
+      e.last = n.last;
+      e.system = si;
+      e.line_number = lines[sys.line[0]].number;
+      e.notes.push_back(n);
+      events.push_back(e);
     }
   }
-  const Tuning tuning = h.tuning.value_or(Tuning::standard());
+}
 
+// Gives events[first ..] the beats of the rhythm line's letters in their columns.
+void apply_rhythm(const std::vector<std::pair<long, double>>& rhythm, std::vector<Event>& events, std::size_t first) {
+  for (auto [col, beats] : rhythm) {
+    Event* best = nullptr;
+    long best_d = 2;
+    for (std::size_t e = first; e < events.size(); ++e) {
+      long d = std::abs(events[e].col - col);
+      if (d < best_d) best = &events[e], best_d = d;
+    }
+    if (best) best->beats = beats;
+  }
+}
+
+// The finger rows under a system: each event's digits there go to its fretted notes (or all its
+// notes), low string first, when the counts agree.
+void apply_finger_rows(const std::vector<Line>& lines, const System& sys, const std::vector<bool>& in_system,
+                       std::vector<Event>& events, std::size_t first) {
+  std::vector<std::size_t> rows;
+  std::size_t skipped = 0;
+  for (std::size_t li = sys.line[kStrings - 1] + 1; li < lines.size() && !in_system[li]; ++li) {
+    const std::string& t = lines[li].text;
+    if (trim(t).empty()) break;
+    if (finger_row(t)) rows.push_back(li);
+    else if (!rows.empty() || ++skipped > 2) break;
+  }
+  const std::size_t origin = sys.staff[kStrings - 1].origin;
+  for (std::size_t e = first; e < events.size(); ++e) {
+    Event& ev = events[e];
+    std::vector<int> digits;
+    for (std::size_t r : rows) {
+      const std::string& t = lines[r].text;
+      for (long c = ev.col; c <= ev.last; ++c) {
+        long raw = c + static_cast<long>(origin);
+        if (raw >= 0 && raw < static_cast<long>(t.size()) && is_digit(t[static_cast<std::size_t>(raw)]))
+          digits.push_back(t[static_cast<std::size_t>(raw)] - '0');
+      }
+    }
+    if (digits.empty()) continue;
+    std::vector<RawNote*> fretted, all;
+    std::sort(ev.notes.begin(), ev.notes.end(), [](const RawNote& a, const RawNote& b) { return a.string < b.string; });
+    for (auto& n : ev.notes) {
+      all.push_back(&n);
+      if (n.fret > 0) fretted.push_back(&n);
+    }
+    auto& targets = digits.size() == fretted.size() ? fretted : all;
+    if (digits.size() != targets.size()) continue;
+    for (std::size_t k = 0; k < digits.size(); ++k) targets[k]->finger = digits[k];
+  }
+}
+
+// Every system's events, with their rhythm-line beats and finger-row fingers. `all_rhythm` (in:
+// wanted) stays true only when every system with notes has a rhythm line.
+std::vector<Event> read_events(const std::vector<Line>& lines, const Systems& s, const Header& h, const TabReadOptions& options,
+                               bool& all_rhythm) {
   // Digit runs per system line; whether the piece uses two-digit frets decides how "108" splits.
-  std::vector<std::array<std::vector<Run>, kStrings>> runs(systems.size());
+  std::vector<std::array<std::vector<Run>, kStrings>> runs(s.systems.size());
   bool two_digit_piece = false;
-  for (std::size_t si = 0; si < systems.size(); ++si)
+  for (std::size_t si = 0; si < s.systems.size(); ++si)
     for (std::size_t k = 0; k < kStrings; ++k) {
-      runs[si][k] = digit_runs(lines[systems[si].line[k]].text, systems[si].staff[k]);
+      runs[si][k] = digit_runs(lines[s.systems[si].line[k]].text, s.systems[si].staff[k]);
       for (auto& r : runs[si][k])
         if (r.digits.size() == 2 && r.digits[0] != '0' && std::stoi(r.digits) <= 24) two_digit_piece = true;
     }
-
-  // Events, system by system.
   std::vector<Event> events;
-  std::vector<std::optional<std::vector<std::pair<long, double>>>> rhythms(systems.size());
-  bool all_rhythm = options.use_rhythm_line;
-  for (std::size_t si = 0; si < systems.size(); ++si) {
-    const System& sys = systems[si];
-    std::vector<RawNote> notes;
-    for (std::size_t k = 0; k < kStrings; ++k)
-      for (auto& r : runs[si][k])
-        for (auto [fret, off] : split_run(r.digits, two_digit_piece)) {
-          long col = static_cast<long>(r.col + off);
-          long width = fret >= 10 && r.digits.size() >= 2 ? 2 : 1;
-          notes.push_back({static_cast<int>(k) + 1, fret, col, col + width - 1});
-        }
-    std::stable_sort(notes.begin(), notes.end(), [](const RawNote& a, const RawNote& b) { return a.col < b.col; });
-    std::size_t first_event = events.size();
-    for (const RawNote& n : notes) {
-      if (events.size() > first_event && n.col <= events.back().last) {
-        Event& e = events.back();
-        e.last = std::max(e.last, n.last);
-        e.notes.push_back(n);
-      } else {
-        Event e;
-        e.col = n.col;
-        e.last = n.last;
-        e.system = si;
-        e.line_number = lines[sys.line[0]].number;
-        e.notes.push_back(n);
-        events.push_back(e);
-      }
-    }
+  for (std::size_t si = 0; si < s.systems.size(); ++si) {
+    const System& sys = s.systems[si];
+    const std::size_t first_event = events.size();
+    system_events(lines, sys, si, runs[si], two_digit_piece, events);
     // A rhythm line directly above the system.
     if (all_rhythm) {
-      std::size_t top = sys.line[0];
-      if (top > 0 && !in_system[top - 1]) rhythms[si] = rhythm_line(lines[top - 1].text, sys.staff[0].origin);
-      if (!rhythms[si] && events.size() > first_event) all_rhythm = false;
-      if (rhythms[si]) {
-        for (auto [col, beats] : *rhythms[si]) {
-          Event* best = nullptr;
-          long best_d = 2;
-          for (std::size_t e = first_event; e < events.size(); ++e) {
-            long d = std::abs(events[e].col - col);
-            if (d < best_d) best = &events[e], best_d = d;
-          }
-          if (best) best->beats = beats;
-        }
-      }
+      std::optional<std::vector<std::pair<long, double>>> rhythm;
+      const std::size_t top = sys.line[0];
+      if (top > 0 && !s.in_system[top - 1]) rhythm = rhythm_line(lines[top - 1].text, sys.staff[0].origin);
+      if (!rhythm && events.size() > first_event) all_rhythm = false;
+      if (rhythm) apply_rhythm(*rhythm, events, first_event);
     }
-    // Finger rows under the system.
-    if (options.read_fingers && h.fingers_below) {
-      std::vector<std::size_t> rows;
-      std::size_t skipped = 0;
-      for (std::size_t li = sys.line[kStrings - 1] + 1; li < lines.size() && !in_system[li]; ++li) {
-        const std::string& t = lines[li].text;
-        if (trim(t).empty()) break;
-        if (finger_row(t)) rows.push_back(li);
-        else if (!rows.empty() || ++skipped > 2) break;
-      }
-      const std::size_t origin = sys.staff[kStrings - 1].origin;
-      for (std::size_t e = first_event; e < events.size(); ++e) {
-        Event& ev = events[e];
-        std::vector<int> digits;
-        for (std::size_t r : rows) {
-          const std::string& t = lines[r].text;
-          for (long c = ev.col; c <= ev.last; ++c) {
-            long raw = c + static_cast<long>(origin);
-            if (raw >= 0 && raw < static_cast<long>(t.size()) && is_digit(t[static_cast<std::size_t>(raw)]))
-              digits.push_back(t[static_cast<std::size_t>(raw)] - '0');
-          }
-        }
-        if (digits.empty()) continue;
-        std::vector<RawNote*> fretted, all;
-        std::sort(ev.notes.begin(), ev.notes.end(), [](const RawNote& a, const RawNote& b) { return a.string < b.string; });
-        for (auto& n : ev.notes) {
-          all.push_back(&n);
-          if (n.fret > 0) fretted.push_back(&n);
-        }
-        auto& targets = digits.size() == fretted.size() ? fretted : all;
-        if (digits.size() != targets.size()) continue;
-        for (std::size_t k = 0; k < digits.size(); ++k) targets[k]->finger = digits[k];
-      }
-    }
+    if (options.read_fingers && h.fingers_below) apply_finger_rows(lines, sys, s.in_system, events, first_event);
   }
-  if (events.empty()) throw InputError::at_line(source, lines[systems.front().line[0]].number, "the tab systems hold no frets");
+  return events;
+}
 
-  // Onsets (seconds) and lengths of the events.
-  std::string timing = "spacing";
-  std::vector<double> onset(events.size()), length(events.size(), -1.0);
-  const double bpm = options.durations_beats.empty() && h.quarter_bpm ? *h.quarter_bpm : options.bpm;
-  const double beat_s = 60.0 / bpm;
+// When each event starts and how long its notes last (-1: by spacing), and from what.
+struct Timing {
+  std::string how = "spacing";
+  double bpm = 0.0;
+  std::vector<double> onset, length;
+};
+
+// The events' timing: from the durations list, else the rhythm lines, else the columns' spacing.
+Timing event_timing(const std::vector<Event>& events, const Header& h, const TabReadOptions& options, bool all_rhythm,
+                    const std::string& source) {
+  Timing t;
+  t.onset.assign(events.size(), 0.0);
+  t.length.assign(events.size(), -1.0);
+  t.bpm = options.durations_beats.empty() && h.quarter_bpm ? *h.quarter_bpm : options.bpm;
+  const double beat_s = 60.0 / t.bpm;
   if (!options.durations_beats.empty()) {
     if (options.durations_beats.size() < events.size())
       throw InputError::at_line(source, events[options.durations_beats.size()].line_number,
@@ -653,21 +674,21 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
     if (options.durations_beats.size() > events.size())
       throw InputError(source + ": the durations list gives " + std::to_string(options.durations_beats.size()) +
                        " lengths but the tab has " + std::to_string(events.size()) + " note events");
-    timing = "durations";
-    double t = 0;
+    t.how = "durations";
+    double at = 0;
     for (std::size_t e = 0; e < events.size(); ++e) {
-      onset[e] = t;
-      length[e] = options.durations_beats[e] * beat_s;
-      t += length[e];
+      t.onset[e] = at;
+      t.length[e] = options.durations_beats[e] * beat_s;
+      at += t.length[e];
     }
   } else if (all_rhythm) {
-    timing = "rhythm line";
-    double t = 0, last = 1.0;
+    t.how = "rhythm line";
+    double at = 0, last = 1.0;
     for (std::size_t e = 0; e < events.size(); ++e) {
       if (events[e].beats > 0) last = events[e].beats;
-      onset[e] = t;
-      length[e] = last * beat_s;
-      t += length[e];
+      t.onset[e] = at;
+      t.length[e] = last * beat_s;
+      at += t.length[e];
     }
   } else {
     for (std::size_t e = 1; e < events.size(); ++e) {
@@ -675,11 +696,16 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
       if (events[e].system == events[e - 1].system)
         step = std::clamp(options.seconds_per_column * static_cast<double>(events[e].col - events[e - 1].col),
                           options.min_step_s, options.max_step_s);
-      onset[e] = onset[e - 1] + step;
+      t.onset[e] = t.onset[e - 1] + step;
     }
   }
+  return t;
+}
 
-  // Notes; the same pitch twice in one event keeps the higher string.
+// The notes of the events, in event order: the same pitch twice in one event keeps the higher
+// string; lengths by spacing last until the next event on the string or the next onset of the pitch.
+std::vector<Note> place_notes(const std::vector<Event>& events, const Timing& timing, const Tuning& tuning, int capo,
+                              const TabReadOptions& options) {
   struct Placed {
     std::size_t event;
     Note note;
@@ -692,8 +718,8 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
       n.string = r.string;
       n.finger = r.finger;
       n.fret = r.fret;
-      n.pitch = tuning.open(n.string) + h.capo + n.fret;
-      n.onset_s = onset[e];
+      n.pitch = tuning.open(n.string) + capo + n.fret;
+      n.onset_s = timing.onset[e];
       n.track = static_cast<int>(events[e].system);
       bool dup = false;
       for (Note& o : ev)
@@ -707,11 +733,10 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
     }
     for (Note& n : ev) placed.push_back({e, n});
   }
-  // Lengths by spacing: until the next event on the string or the next onset of the pitch.
   for (std::size_t i = 0; i < placed.size(); ++i) {
     Note& n = placed[i].note;
-    if (length[placed[i].event] >= 0) {
-      n.duration_s = length[placed[i].event];
+    if (timing.length[placed[i].event] >= 0) {
+      n.duration_s = timing.length[placed[i].event];
       continue;
     }
     double end = n.onset_s + options.max_note_s;
@@ -726,10 +751,39 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
     }
     n.duration_s = std::clamp(end - n.onset_s, options.min_note_s, options.max_note_s);
   }
-  for (auto& p : placed) score.notes.push_back(p.note);
+  std::vector<Note> out;
+  out.reserve(placed.size());
+  for (auto& p : placed) out.push_back(p.note);
+  return out;
+}
+
+}  // namespace
+
+Score read_ascii_tab(std::string_view text, const std::string& source, const TabReadOptions& options, TabInfo* info) {
+  const std::vector<Line> lines = split_lines(text, source);
+  const Systems s = find_systems(lines, source);
+  Header h;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (!s.in_system[i]) read_header_line(lines[i].text, h);
+  Score score;
+  for (std::size_t n : s.chord_charts) score.warnings.push_back("line " + std::to_string(n) + ": a row of chord diagrams, skipped");
+  if (options.tuning) {
+    h.tuning = options.tuning;
+  } else if (!h.tuning) {
+    if (auto t = tuning_from_labels(s.systems.front())) {
+      h.tuning = t;
+      score.warnings.push_back("tuning " + t->to_string() + " taken from the string labels");
+    }
+  }
+  const Tuning tuning = h.tuning.value_or(Tuning::standard());
+  bool all_rhythm = options.use_rhythm_line;
+  const std::vector<Event> events = read_events(lines, s, h, options, all_rhythm);
+  if (events.empty()) throw InputError::at_line(source, lines[s.systems.front().line[0]].number, "the tab systems hold no frets");
+  const Timing timing = event_timing(events, h, options, all_rhythm, source);
+  score.notes = place_notes(events, timing, tuning, h.capo, options);
   sort_notes(score);
   update_length(score);
-  if (timing != "spacing") score.tempo.push_back({0.0, bpm});
+  if (timing.how != "spacing") score.tempo.push_back({0.0, timing.bpm});
   if (h.beats_per_bar > 0 && h.beat_type > 0) score.time_signature = {h.beats_per_bar, h.beat_type};
   for (const Line& l : lines) {
     std::string t = trim(l.text);
@@ -743,10 +797,10 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
   if (info) {
     info->tuning = tuning;
     info->capo = h.capo;
-    info->systems = static_cast<int>(systems.size());
+    info->systems = static_cast<int>(s.systems.size());
     info->events = static_cast<int>(events.size());
     info->fingers_below = h.fingers_below;
-    info->timing = timing;
+    info->timing = timing.how;
     info->beats_per_bar = h.beats_per_bar;
     info->beat_type = h.beat_type;
   }
