@@ -33,7 +33,7 @@ void on_error(RtMidiError::Type, const std::string& text, void* user) {
 MidiApi parse_midi_api(const std::string& text) {
   if (text == "jack") return MidiApi::kJack;
   if (text == "alsa") return MidiApi::kAlsa;
-  throw InputError("--midi-api: '" + text + "' is not one of jack, alsa");
+  throw InputError("MIDI API '" + text + "' is not one of jack, alsa");
 }
 
 LiveMidiInput::LiveMidiInput(MidiApi api, const std::string& client_name, std::size_t queue_capacity)
@@ -88,12 +88,11 @@ void LiveMidiInput::open_port(const std::string& name_or_index) {
         break;
       }
   if (index < 0 || index >= static_cast<int>(names.size()))
-    throw InputError("--port: no MIDI port '" + name_or_index + "' (" + std::to_string(names.size()) +
-                     " ports; see --list-ports)");
+    throw InputError("no MIDI input port '" + name_or_index + "' (" + std::to_string(names.size()) + " ports)");
   try {
     impl_->in->openPort(static_cast<unsigned>(index), "midi_in");
   } catch (const RtMidiError& e) {
-    throw InputError("--port: cannot open '" + names[static_cast<std::size_t>(index)] + "': " + e.getMessage());
+    throw InputError("cannot open MIDI input port '" + names[static_cast<std::size_t>(index)] + "': " + e.getMessage());
   }
 }
 

@@ -26,7 +26,7 @@ RtAudio::Api api_by_name(const std::string& name) {
     RtAudio::getCompiledApi(apis);
     std::string known;
     for (RtAudio::Api a : apis) known += (known.empty() ? "" : ", ") + RtAudio::getApiName(a);
-    throw InputError("--audio-api: '" + name + "' is not a compiled audio API (compiled: " + known + ")");
+    throw InputError("audio API '" + name + "' is not compiled in (compiled: " + known + ")");
   }
   return api;
 }
@@ -129,7 +129,7 @@ RealtimeOutput::RealtimeOutput(const SynthConfig& config, const AudioOutputOptio
     out.deviceId = audio.getDefaultOutputDevice();
     if (options.device) {
       if (*options.device >= audio.getDeviceCount())
-        throw InputError("--device: no audio device " + std::to_string(*options.device));
+        throw InputError("no audio device " + std::to_string(*options.device) + " (" + std::to_string(audio.getDeviceCount()) + " devices)");
       out.deviceId = *options.device;
     } else if (!options.device_name.empty()) {
       bool found = false;
@@ -140,7 +140,7 @@ RealtimeOutput::RealtimeOutput(const SynthConfig& config, const AudioOutputOptio
           found = true;
         }
       }
-      if (!found) throw InputError("--device: no output device named like '" + options.device_name + "'");
+      if (!found) throw InputError("no audio output device named like '" + options.device_name + "'");
     }
     out.nChannels = impl_->engine.channels();
     out.firstChannel = 0;

@@ -208,7 +208,7 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
 }
 
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
-  if (fo.folds < 2) throw InputError("--folds: at least 2");
+  if (fo.folds < 2) throw InputError("FitOptions::folds: at least 2");
   const Fretboard board;
   // One fold: fitted on the others, scored on its own pieces. Folds share nothing: run side by side.
   auto run_fold = [&](int fold) {
