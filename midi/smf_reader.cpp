@@ -573,17 +573,11 @@ std::string gm_program_name(int program) {
   return kNames[program];
 }
 
-Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, const ReadOptions& options) {
-  if (options.channel && (*options.channel < 1 || *options.channel > 16))
-    throw InputError(source + ": channel " + std::to_string(*options.channel) + " is not in 1..16");
-  if (options.track && *options.track < 0)
-    throw InputError(source + ": track " + std::to_string(*options.track) + " is negative");
+namespace {
 
-  Warnings warnings;
-  const Header header = read_header(bytes, source, warnings);
-
-  // Pass 1: chunks. Unknown chunks are skipped; a length past the end is read as far as the data goes.
-  std::optional<std::string> title;
+// Pass 1: the chunks. Unknown chunks are skipped; a length past the end is read as far as the data goes.
+std::vector<Track> read_tracks(std::span<const std::uint8_t> bytes, const std::string& source, const Header& header,
+                               Warnings& warnings, std::optional<std::string>& title) {
   TrackParser parser(bytes, source, warnings, title);
   std::vector<Track> tracks;
   std::size_t at = header.chunks_at;
@@ -619,25 +613,30 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
                                     " track(s), the file holds " + std::to_string(tracks.size()) + "; all are read");
   if (header.format == 0 && tracks.size() > 1)
     warnings.add("format0", source + ": format 0 with " + std::to_string(tracks.size()) + " tracks; read as format 1");
-  if (options.track && *options.track >= static_cast<int>(tracks.size()))
-    throw InputError(source + ": track " + std::to_string(*options.track) + " not in the file (it has " +
-                     std::to_string(tracks.size()) + " tracks, 0-based)");
+  return tracks;
+}
 
-  // Pass 2: time. Per track a function tick -> seconds and the time its first tick starts at.
-  Score score;
-  const bool smpte = (header.division & 0x8000) != 0;
-  std::vector<std::pair<double, double>> track_span(tracks.size());  // start_s, end_s
-  std::vector<std::vector<double>> onset_s(tracks.size()), offset_s(tracks.size());
+// Pass 2: every note's onset and offset in seconds, per track, and each track's span.
+struct TrackTimes {
+  std::vector<std::pair<double, double>> span;  // start_s, end_s
+  std::vector<std::vector<double>> onset_s, offset_s;
+};
+
+// The tracks' times, and the tempo map into score.tempo.
+TrackTimes track_times(const std::vector<Track>& tracks, const Header& header, const ReadOptions& options, Score& score) {
+  TrackTimes tt;
+  tt.span.resize(tracks.size());
+  tt.onset_s.resize(tracks.size());
+  tt.offset_s.resize(tracks.size());
   auto convert = [&](std::size_t t, const auto& to_s) {
     for (const RawNote& n : tracks[t].notes) {
-      onset_s[t].push_back(to_s(n.on_tick));
-      offset_s[t].push_back(to_s(n.off_tick));
+      tt.onset_s[t].push_back(to_s(n.on_tick));
+      tt.offset_s[t].push_back(to_s(n.off_tick));
     }
-    track_span[t] = {to_s(0), to_s(tracks[t].end_tick)};
+    tt.span[t] = {to_s(0), to_s(tracks[t].end_tick)};
   };
-
-  if (smpte) {
-    // Absolute time: frames/s x ticks/frame ticks per second; Set Tempo does not change it.
+  if ((header.division & 0x8000) != 0) {
+    // SMPTE, absolute time: frames/s x ticks/frame ticks per second; Set Tempo does not change it.
     const int fps_code = -static_cast<int>(static_cast<std::int8_t>(header.division >> 8));
     const double fps = fps_code == 29 ? 29.97 : fps_code;  // 29 = 30 drop-frame (29.97 frames/s)
     const double ticks_per_s = fps * (header.division & 0xFF);
@@ -648,7 +647,7 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
       convert(t, [&](std::int64_t tick) { return base + static_cast<double>(tick) / ticks_per_s; });
       for (const TempoEvent& e : tracks[t].tempo)
         score.tempo.push_back({base + static_cast<double>(e.tick) / ticks_per_s, 60e6 / static_cast<double>(e.us_per_quarter)});
-      start = track_span[t].second;
+      start = tt.span[t].second;
     }
     std::stable_sort(score.tempo.begin(), score.tempo.end(),
                      [](const TempoChange& a, const TempoChange& b) { return a.time_s < b.time_s; });
@@ -674,7 +673,7 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
       TempoMap map(tracks[t].tempo, header.division, start, us);
       convert(t, [&](std::int64_t tick) { return map.seconds(tick); });
       map.append_to(score.tempo);
-      start = track_span[t].second;
+      start = tt.span[t].second;
       us = map.us_at_end();
     }
   } else {
@@ -685,12 +684,13 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
     for (std::size_t t = 0; t < tracks.size(); ++t) convert(t, [&](std::int64_t tick) { return map.seconds(tick); });
     map.append_to(score.tempo);
   }
+  return tt;
+}
 
-  // Parts, then which of them play.
-  score.parts = find_parts(tracks, header.format);
-  std::map<std::pair<int, int>, std::size_t> part_of;  // (track, channel) -> index in score.parts
-  for (std::size_t i = 0; i < score.parts.size(); ++i) part_of[{score.parts[i].track, score.parts[i].channel}] = i;
-  auto by_options = [&](const Part& p) {  // --track, --channel and the drum rule
+// Which of score.parts play: the parts asked for, else the guitar parts (when asked and the file
+// has any), else what the track, channel and drum options let through.
+void select_parts(Score& score, const ReadOptions& options, const std::string& source) {
+  auto by_options = [&](const Part& p) {  // track, channel and the drum rule
     return (!options.track || p.track == *options.track) && (!options.channel || p.channel == *options.channel - 1) &&
            (p.channel != kDrumChannel || options.include_drums || options.channel);
   };
@@ -711,8 +711,31 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
     for (Part& p : score.parts) p.played = by_options(p);
     score.part_selection = options.track || options.channel ? PartSelection::kChosen : PartSelection::kAll;
   }
+}
 
-  // Emit.
+}  // namespace
+
+Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, const ReadOptions& options) {
+  if (options.channel && (*options.channel < 1 || *options.channel > 16))
+    throw InputError(source + ": channel " + std::to_string(*options.channel) + " is not in 1..16");
+  if (options.track && *options.track < 0)
+    throw InputError(source + ": track " + std::to_string(*options.track) + " is negative");
+
+  Warnings warnings;
+  const Header header = read_header(bytes, source, warnings);
+  std::optional<std::string> title;
+  const std::vector<Track> tracks = read_tracks(bytes, source, header, warnings, title);
+  if (options.track && *options.track >= static_cast<int>(tracks.size()))
+    throw InputError(source + ": track " + std::to_string(*options.track) + " not in the file (it has " +
+                     std::to_string(tracks.size()) + " tracks, 0-based)");
+  Score score;
+  const TrackTimes times = track_times(tracks, header, options, score);
+  score.parts = find_parts(tracks, header.format);
+  select_parts(score, options, source);
+  std::map<std::pair<int, int>, std::size_t> part_of;  // (track, channel) -> index in score.parts
+  for (std::size_t i = 0; i < score.parts.size(); ++i) part_of[{score.parts[i].track, score.parts[i].channel}] = i;
+
+  // The notes of the parts that play.
   std::size_t drums_left_out = 0;
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     if (options.track && static_cast<int>(t) != *options.track) continue;
@@ -725,15 +748,15 @@ Score read_smf(std::span<const std::uint8_t> bytes, const std::string& source, c
         continue;
       }
       Note n;
-      n.onset_s = onset_s[t][i];
-      n.duration_s = std::max(0.0, offset_s[t][i] - onset_s[t][i]);
+      n.onset_s = times.onset_s[t][i];
+      n.duration_s = std::max(0.0, times.offset_s[t][i] - times.onset_s[t][i]);
       n.pitch = r.pitch;
       n.velocity = r.velocity;
       n.channel = r.channel;
       n.track = static_cast<int>(t);
       score.notes.push_back(n);
     }
-    score.length_s = std::max(score.length_s, track_span[t].second);
+    score.length_s = std::max(score.length_s, times.span[t].second);
   }
   if (drums_left_out > 0)
     warnings.add("drums", source + ": " + std::to_string(drums_left_out) +
