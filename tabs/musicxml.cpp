@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "gtr/core/error.h"
@@ -303,6 +304,96 @@ std::string document_as_utf8(std::string_view text, const std::string& source, s
 
 }  // namespace
 
+namespace {
+
+// The score's metre from an <attributes>' first plain <time> (not "3+2" or a senza-misura).
+void read_time_signature(const xml::Node& attributes, Score& score) {
+  const xml::Node* t = attributes.child("time");
+  if (!t || score.time_signature.known()) return;
+  const std::string b = trimmed(t->child_text("beats")), bt = trimmed(t->child_text("beat-type"));
+  auto whole = [](const std::string& v) {
+    return !v.empty() && v.size() <= 2 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (whole(b) && whole(bt) && std::stoi(b) > 0 && std::stoi(bt) > 0) score.time_signature = {std::stoi(b), std::stoi(bt)};
+}
+
+// A pitched <note> at `onset` (quarters) lasting `len`: its pitch, staff, ties and the string,
+// fret and finger of its <technical>; none for a rest or an unpitched note.
+std::optional<RawNote> read_pitched_note(const xml::Node& e, double onset, double len, int part_index, const std::string& source) {
+  const xml::Node* p = e.child("pitch");
+  if (!p) return std::nullopt;  // rest or unpitched
+  std::string step = trimmed(p->child_text("step"));
+  static const std::map<std::string, int> semis{{"C", 0}, {"D", 2}, {"E", 4}, {"F", 5}, {"G", 7}, {"A", 9}, {"B", 11}};
+  auto it = semis.find(step);
+  if (it == semis.end()) throw InputError::at_line(source, p->line, "bad <step> '" + step + "'");
+  double alter = p->has("alter") ? child_number(*p, "alter", source) : 0.0;
+  double octave = child_number(*p, "octave", source);
+  const double pitch_d = (octave + 1) * 12 + it->second + alter;
+  const int pitch = pitch_d >= 0 && pitch_d <= 127 ? static_cast<int>(std::lround(pitch_d)) : -1;
+  if (pitch < 0 || pitch > 127) throw InputError::at_line(source, p->line, "pitch out of the MIDI range");
+  RawNote r;
+  r.onset_q = onset;
+  r.length_q = len;
+  r.pitch = pitch;
+  r.part = part_index;
+  r.staff = e.has("staff") ? small_int(child_number(e, "staff", source)) : 1;
+  r.line = e.line;
+  for (const xml::Node& c : e.children)
+    if (c.name == "tie") (c.attribute("type") == "start" ? r.tie_start : r.tie_stop) = true;
+  if (const xml::Node* nt = e.child("notations")) {
+    for (const xml::Node& c : nt->children) {
+      if (c.name == "tied") (c.attribute("type") == "stop" ? r.tie_stop : r.tie_start) = true;
+      if (c.name == "technical") {
+        if (c.has("string")) r.string = small_int(child_number(c, "string", source));
+        if (c.has("fret")) r.fret = small_int(child_number(c, "fret", source));
+        if (c.has("fingering")) {
+          std::string f = trimmed(c.child_text("fingering"));
+          if (f.size() == 1 && f[0] >= '0' && f[0] <= '4') r.finger = f[0] - '0';
+        }
+      }
+    }
+  }
+  if (r.string < 1 || r.string > kStrings || r.fret < 0 || r.fret > 36) r.string = r.fret = -1;
+  return r;
+}
+
+// Ties merged (a stopping note extends the open note of its pitch that ends where it starts),
+// and a part's second staff of the same notes (notation + tablature) kept once.
+std::vector<RawNote> merge_ties_and_staves(const std::vector<RawNote>& notes) {
+  // Ties: a stopping note extends the open note of its pitch that ends where it starts.
+  std::vector<RawNote> merged;
+  std::map<std::pair<int, int>, std::size_t> open;  // (part, pitch) -> index in merged
+  for (const RawNote& r : notes) {
+    auto key = std::pair(r.part, r.pitch);
+    auto it = open.find(key);
+    if (r.tie_stop && it != open.end() && std::abs(merged[it->second].onset_q + merged[it->second].length_q - r.onset_q) < 1e-6) {
+      merged[it->second].length_q += r.length_q;
+      if (!r.tie_start) open.erase(it);
+      continue;
+    }
+    merged.push_back(r);
+    if (r.tie_start) open[key] = merged.size() - 1;
+    else if (it != open.end()) open.erase(it);
+  }
+  // One part, two staves with the same notes (notation + tablature): keep each note once.
+  std::vector<RawNote> kept;
+  for (const RawNote& r : merged) {
+    bool dup = false;
+    for (auto k = kept.rbegin(); k != kept.rend() && k->onset_q > r.onset_q - 1e-6; ++k) {
+      if (k->part == r.part && k->staff != r.staff && k->pitch == r.pitch && std::abs(k->onset_q - r.onset_q) < 1e-6) {
+        if (k->string < 0) k->string = r.string, k->fret = r.fret;
+        if (k->finger < 0) k->finger = r.finger;
+        dup = true;
+        break;
+      }
+    }
+    if (!dup) kept.push_back(r);
+  }
+  return kept;
+}
+
+}  // namespace
+
 Score read_musicxml(std::string_view raw, const std::string& source) {
   std::vector<std::string> encoding_warnings;
   const std::string text = document_as_utf8(raw, source, encoding_warnings);
@@ -325,14 +416,7 @@ Score read_musicxml(std::string_view raw, const std::string& source) {
       double pos = measure_start, furthest = measure_start, last_onset = measure_start;
       for (const xml::Node& e : m.children) {
         if (e.name == "attributes") {
-          // The first plain <time> (not "3+2" or a senza-misura) is the score's metre.
-          if (const xml::Node* t = e.child("time"); t && !score.time_signature.known()) {
-            const std::string b = trimmed(t->child_text("beats")), bt = trimmed(t->child_text("beat-type"));
-            auto whole = [](const std::string& v) {
-              return !v.empty() && v.size() <= 2 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
-            };
-            if (whole(b) && whole(bt) && std::stoi(b) > 0 && std::stoi(bt) > 0) score.time_signature = {std::stoi(b), std::stoi(bt)};
-          }
+          read_time_signature(e, score);
           if (const xml::Node* d = e.child("divisions")) {
             divisions = number(d, source, "divisions");
             if (!(divisions > 0)) throw InputError::at_line(source, d->line, "<divisions> must be > 0");
@@ -366,41 +450,7 @@ Score read_musicxml(std::string_view raw, const std::string& source) {
             pos += len;
           }
           furthest = std::max(furthest, pos);
-          const xml::Node* p = e.child("pitch");
-          if (!p) continue;  // rest or unpitched
-          std::string step = trimmed(p->child_text("step"));
-          static const std::map<std::string, int> semis{{"C", 0}, {"D", 2}, {"E", 4}, {"F", 5}, {"G", 7}, {"A", 9}, {"B", 11}};
-          auto it = semis.find(step);
-          if (it == semis.end()) throw InputError::at_line(source, p->line, "bad <step> '" + step + "'");
-          double alter = p->has("alter") ? child_number(*p, "alter", source) : 0.0;
-          double octave = child_number(*p, "octave", source);
-          const double pitch_d = (octave + 1) * 12 + it->second + alter;
-          const int pitch = pitch_d >= 0 && pitch_d <= 127 ? static_cast<int>(std::lround(pitch_d)) : -1;
-          if (pitch < 0 || pitch > 127) throw InputError::at_line(source, p->line, "pitch out of the MIDI range");
-          RawNote r;
-          r.onset_q = onset;
-          r.length_q = len;
-          r.pitch = pitch;
-          r.part = part_index;
-          r.staff = e.has("staff") ? small_int(child_number(e, "staff", source)) : 1;
-          r.line = e.line;
-          for (const xml::Node& c : e.children)
-            if (c.name == "tie") (c.attribute("type") == "start" ? r.tie_start : r.tie_stop) = true;
-          if (const xml::Node* nt = e.child("notations")) {
-            for (const xml::Node& c : nt->children) {
-              if (c.name == "tied") (c.attribute("type") == "stop" ? r.tie_stop : r.tie_start) = true;
-              if (c.name == "technical") {
-                if (c.has("string")) r.string = small_int(child_number(c, "string", source));
-                if (c.has("fret")) r.fret = small_int(child_number(c, "fret", source));
-                if (c.has("fingering")) {
-                  std::string f = trimmed(c.child_text("fingering"));
-                  if (f.size() == 1 && f[0] >= '0' && f[0] <= '4') r.finger = f[0] - '0';
-                }
-              }
-            }
-          }
-          if (r.string < 1 || r.string > kStrings || r.fret < 0 || r.fret > 36) r.string = r.fret = -1;
-          notes.push_back(r);
+          if (auto r = read_pitched_note(e, onset, len, part_index, source)) notes.push_back(*r);
         }
       }
       measure_start = std::max(furthest, pos);
@@ -408,35 +458,7 @@ Score read_musicxml(std::string_view raw, const std::string& source) {
     ++part_index;
   }
 
-  // Ties: a stopping note extends the open note of its pitch that ends where it starts.
-  std::vector<RawNote> merged;
-  std::map<std::pair<int, int>, std::size_t> open;  // (part, pitch) -> index in merged
-  for (const RawNote& r : notes) {
-    auto key = std::pair(r.part, r.pitch);
-    auto it = open.find(key);
-    if (r.tie_stop && it != open.end() && std::abs(merged[it->second].onset_q + merged[it->second].length_q - r.onset_q) < 1e-6) {
-      merged[it->second].length_q += r.length_q;
-      if (!r.tie_start) open.erase(it);
-      continue;
-    }
-    merged.push_back(r);
-    if (r.tie_start) open[key] = merged.size() - 1;
-    else if (it != open.end()) open.erase(it);
-  }
-  // One part, two staves with the same notes (notation + tablature): keep each note once.
-  std::vector<RawNote> kept;
-  for (const RawNote& r : merged) {
-    bool dup = false;
-    for (auto k = kept.rbegin(); k != kept.rend() && k->onset_q > r.onset_q - 1e-6; ++k) {
-      if (k->part == r.part && k->staff != r.staff && k->pitch == r.pitch && std::abs(k->onset_q - r.onset_q) < 1e-6) {
-        if (k->string < 0) k->string = r.string, k->fret = r.fret;
-        if (k->finger < 0) k->finger = r.finger;
-        dup = true;
-        break;
-      }
-    }
-    if (!dup) kept.push_back(r);
-  }
+  const std::vector<RawNote> kept = merge_ties_and_staves(notes);
 
   // Quarter notes to seconds through the tempo map (120 bpm until the first tempo).
   std::stable_sort(tempo.begin(), tempo.end(), [](auto& a, auto& b) { return a.first < b.first; });
