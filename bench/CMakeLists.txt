@@ -35,6 +35,12 @@ add_executable(ik_perform_sweep ik_perform_sweep.cpp)
 target_link_libraries(ik_perform_sweep PRIVATE gtr::perform gtr::ik gtr::midi gtr::fingering)
 target_compile_definitions(ik_perform_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
 gtr_warnings(ik_perform_sweep)
+# live_sweep: every classtab-midi file through the live path (perform::LivePerformer) with a
+# simulated clock at its written tempo: hit % per file and the misses by reason.
+add_executable(live_sweep live_sweep.cpp)
+target_link_libraries(live_sweep PRIVATE gtr::perform gtr::midi gtr::fingering)
+target_compile_definitions(live_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
+gtr_warnings(live_sweep)
 # play_block_bench: the work of `guitarist play` per 64-frame block against the block's 1.33 ms.
 add_executable(play_block_bench play_block_bench.cpp)
 target_link_libraries(play_block_bench PRIVATE gtr::perform gtr::ik gtr::fingering gtr::synth benchmark::benchmark)

@@ -128,6 +128,15 @@ void perform_loop(Session& s, const std::atomic<bool>& quit, LiveViewQueue* view
     }
   };
 
+  auto take = [&](const perform::LivePerformer::Step& st) {
+    for (int k = 0; view && k < st.note_count; ++k) {
+      item.is_note = true;
+      item.note = st.notes[static_cast<std::size_t>(k)];
+      s.view_dropped += !view->push(item);
+    }
+    add_events(st.events);
+  };
+
   StreamWatch watch(out);
   // The clock pair of the previous pass (wall, stream), for the messages' stream times.
   double prev_wall = steady_s(), prev_now = out.time_s();
@@ -150,13 +159,10 @@ void perform_loop(Session& s, const std::atomic<bool>& quit, LiveViewQueue* view
       const double t = std::max(last_asked_s, std::min(now, prev_now - std::max(0.0, prev_wall - m.arrival_s)));
       last_asked_s = t;
       s.performer.on_message(m.status, m.data1, m.data2, t, step);
-      if (step.is_note && view) {
-        item.is_note = true;
-        item.note = step.note;
-        s.view_dropped += !view->push(item);
-      }
-      add_events(step.events);
+      take(step);
     }
+    s.performer.on_time(now, step);  // a gathered chord whose window has closed
+    take(step);
     // Hand over what is due before the end of the next buffer and 3 ms more, never earlier than
     // the stream's clock (that would be late) nor than the last event handed over (the stream
     // needs order). The 3 ms let a delayed pluck reach the stream in time when this thread wakes

@@ -1,5 +1,7 @@
 #include "gtr/perform/live_performer.h"
 
+#include <limits>
+
 namespace gtr::perform {
 
 LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands,
@@ -10,7 +12,7 @@ LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOpt
 
 void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t, Step& out) {
   out.events.count = 0;
-  out.is_note = false;
+  out.note_count = 0;
   const int type = status & 0xF0;
   const int key = data1 & 0x7F;
   if (type == 0x90 && data2 > 0) {
@@ -23,9 +25,9 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
     }
     const fingering::NoteFingering f = fingerer_.on_note(pitch, t, data2);
     sounding_pitch_[static_cast<std::size_t>(key)] = pitch;
-    hands_.on_note(pitch, data2, f, t, out.note, out.events);
-    ledger_.add(out.note);
-    out.is_note = true;
+    LiveNote& note = out.notes[static_cast<std::size_t>(out.note_count++)];
+    hands_.on_note(pitch, data2, f, t, note, out.events);
+    ledger_.add(note);
   } else if (type == 0x80 || type == 0x90) {
     const int pitch = sounding_pitch_[static_cast<std::size_t>(key)];
     if (pitch >= 0) {
@@ -46,5 +48,12 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
       }
   }
 }
+
+void LivePerformer::on_time(double /*t_s*/, Step& out) {
+  out.events.count = 0;
+  out.note_count = 0;
+}
+
+double LivePerformer::next_deadline_s() const { return std::numeric_limits<double>::infinity(); }
 
 }  // namespace gtr::perform

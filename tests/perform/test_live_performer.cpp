@@ -25,16 +25,16 @@ TEST(LivePerformer, ANoteOnIsFingeredPlayedAndCountedAndItsNoteOffDampsIt) {
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
   p.on_message(0x90, 64, 100, 1.0, step);  // E4, channel 1
-  ASSERT_TRUE(step.is_note);
-  EXPECT_EQ(step.note.pitch, 64);
-  EXPECT_EQ(step.note.status, NoteStatus::kHit);
-  EXPECT_EQ(board.pitch(step.note.fingering.string, step.note.fingering.fret), 64);
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_EQ(step.notes[0].pitch, 64);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
+  EXPECT_EQ(board.pitch(step.notes[0].fingering.string, step.notes[0].fingering.fret), 64);
   ASSERT_EQ(count_kind(step.events, SoundKind::kPluck), 1);
   EXPECT_EQ(p.ledger().counts().notes, 1u);
   EXPECT_EQ(p.ledger().counts().hits, 1u);
   // Velocity 0 is a note-off, on any channel.
   p.on_message(0x93, 64, 0, 1.5, step);
-  EXPECT_FALSE(step.is_note);
+  EXPECT_EQ(step.note_count, 0);
   EXPECT_EQ(count_kind(step.events, SoundKind::kDamp), 1);
   // A second note-off of the same key does nothing.
   p.on_message(0x80, 64, 0, 1.6, step);
@@ -46,11 +46,11 @@ TEST(LivePerformer, KeysOutOfRangeAreTransposedOnlyWhenAsked) {
   LivePerformer moved(board, {}, {}, true, false), kept(board, {}, {}, false, false);
   LivePerformer::Step step;
   moved.on_message(0x90, board.lowest_pitch() - 12, 90, 0.0, step);
-  EXPECT_EQ(step.note.pitch, board.lowest_pitch());
-  EXPECT_EQ(step.note.status, NoteStatus::kHit);
+  EXPECT_EQ(step.notes[0].pitch, board.lowest_pitch());
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
   EXPECT_EQ(moved.transposed(), 1u);
   kept.on_message(0x90, board.lowest_pitch() - 12, 90, 0.0, step);
-  EXPECT_EQ(step.note.status, NoteStatus::kMissed);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kMissed);
   EXPECT_EQ(count_kind(step.events, SoundKind::kPluck), 0);
   EXPECT_EQ(kept.transposed(), 0u);
 }

@@ -45,13 +45,17 @@ namespace gtr::perform {
 struct LiveHandsOptions {
   double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
   double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
+  // LivePerformer: a note that cannot sound at once (its hand must move) waits up to this long for
+  // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
+  // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
+  double gather_s = 0.0;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;
 };
 
-// Up to this many SoundEvents come out of one call (damps of lifted strings plus one pluck).
-inline constexpr int kMaxLiveEvents = kStrings + 2;
+// Up to this many SoundEvents come out of one call (damps of lifted strings plus the plucks of a chord).
+inline constexpr int kMaxLiveEvents = 4 * kStrings + 2;
 
 struct LiveEvents {
   std::array<SoundEvent, kMaxLiveEvents> items{};

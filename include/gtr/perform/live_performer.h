@@ -23,17 +23,25 @@ class LivePerformer {
   LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands, bool transpose,
                 bool keep_report);
 
-  // What one message did: the sound events it decided (a delayed pluck may come after the
-  // immediate events of later notes), and for a note-on the note as the hands played it.
+  // What one call decided: the notes played (a chord gathered over LiveHandsOptions::gather_s is
+  // played at once, so one call may play several notes, or none) and their sound events (a delayed
+  // pluck may come after the immediate events of later notes).
   struct Step {
-    bool is_note = false;
-    LiveNote note;
+    int note_count = 0;
+    std::array<LiveNote, 2 * kStrings> notes{};
     LiveEvents events;
   };
   // A MIDI channel message (status with its channel in the low nibble, two data bytes) at `t_s` on
   // the stream clock (non-decreasing): note-on (velocity 0: note-off), note-off, CC 64 (the sustain
   // pedal), CC 120/123 (all sound / notes off). Anything else does nothing.
   void on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t_s, Step& out);
+
+  // The clock has reached `t_s` with no message: plays what was waiting for it (a gathered chord
+  // whose window closed). The performer loop calls it every pass; a simulated clock at
+  // next_deadline_s(). What it decides does not depend on how often it is called.
+  void on_time(double t_s, Step& out);
+  // When on_time next has something to do (+inf: nothing waits).
+  double next_deadline_s() const;
 
   const LiveHands& hands() const { return hands_; }
   LiveLedger& ledger() { return ledger_; }
