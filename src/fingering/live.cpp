@@ -43,6 +43,15 @@ struct LiveFingerer::Impl {
   std::array<NoteFingering, kStrings> event_fing{};
   std::vector<detail::Voicing> voicings;  // capacity reserved once: never reallocates
   std::array<char, 160> warning{};                 // last_warning(), fixed storage
+  int pinned = 0;  // the current chord's first notes that have sounded (pin_chord)
+  // LiveReach prices (see reach_cost).
+  // LiveReach prices (reach_cost). live_sweep over the 60 classtab-midi files at --max-delay 50
+  // (hit %, all files / without avrv356p): no prices 95.54 / 97.54 (the note-by-note mode before them);
+  // 20 + 200/s late, 20/s delay: 97.52 / 99.23; 50 + 200/s, 100/s: 97.73 / 99.35; 50 + 200/s,
+  // 200/s: 97.74 / 99.36 (the same at 500/s and 1000/s); 3000/s: 97.15 / 99.06 (stays too long).
+  static constexpr double kLateCost = 50.0;
+  static constexpr double kLateCostPerS = 200.0;
+  static constexpr double kDelayCostPerS = 200.0;
 
   void reset() {
     hand = HandState{};
@@ -52,6 +61,7 @@ struct LiveFingerer::Impl {
     event_c = 0;
     event_strings = event_fingers = 0;
     event_barre_fret = event_notes = event_stopped = 0;
+    pinned = 0;
     string_of_pitch.fill(0);
   }
 
@@ -59,7 +69,7 @@ struct LiveFingerer::Impl {
     return hand.ringing_until_s[static_cast<std::size_t>(s)] > t ? options.hand.cut_sustain_cost : 0.0;
   }
 
-  NoteFingering on_note(int pitch, double t) {
+  NoteFingering on_note(int pitch, double t, const LiveReach* reach) {
     NoteFingering out;
     warning[0] = '\0';
     std::array<StringFret, kStrings> cands{};
@@ -70,7 +80,7 @@ struct LiveFingerer::Impl {
     }
     const HandModel& hm = options.hand;
     const bool in_chord = t - event_onset_s <= options.chord_tolerance_s && event_notes < kStrings;
-    if (options.live_revise_chord) return on_note_revising(pitch, t, in_chord);
+    if (options.live_revise_chord) return on_note_revising(pitch, t, in_chord, reach);
     double best = std::numeric_limits<double>::infinity();
     int best_s = cands[0].string, best_f = cands[0].fret, best_c = std::max(1, hand.c), best_finger = 0;
     bool best_barre = false;
@@ -177,12 +187,18 @@ struct LiveFingerer::Impl {
   // The chord so far re-solved as one event, as the window mode plays an event (W = 1): every
   // voicing of its pitches at every hand position, from the hand as it was before the event. The
   // earlier notes of the chord may move; chord_note(k) gives them. Decides from the past only.
-  NoteFingering on_note_revising(int pitch, double t, bool in_chord) {
+  NoteFingering on_note_revising(int pitch, double t, bool in_chord, const LiveReach* reach) {
     if (!in_chord) {
       before_event = hand;
       event_onset_s = t;
       event_notes = 0;
+      pinned = 0;
     }
+    // Notes that have sounded keep their string and fret; with a stopped one among them the hand
+    // stays where it is (moving would lift it).
+    int pinned_c = 0;
+    for (int k = 0; k < pinned; ++k)
+      if (event_fing[static_cast<std::size_t>(k)].fret > 0) pinned_c = event_fing[static_cast<std::size_t>(k)].hand_position;
     event_pitch[static_cast<std::size_t>(event_notes++)] = pitch;
     const int n = event_notes;
     voicings.clear();
@@ -192,16 +208,25 @@ struct LiveFingerer::Impl {
     double best = std::numeric_limits<double>::infinity();
     detail::Option pick;
     detail::Option o;
+    for (int pass = 0; pass < 2 && best == std::numeric_limits<double>::infinity(); ++pass)
     for (const detail::Voicing& v : voicings) {
+      if (pass == 0 && !keeps_pinned(v)) continue;  // pass 1: nothing kept them (least bad)
       int lo = 1, hi = model.positions();
       model.position_range(v, lo, hi);
+      if (pass == 0 && pinned_c > 0) {
+        lo = std::max(lo, pinned_c);
+        hi = std::min(hi, pinned_c);
+      } else if (reach && v.fretted == 0 && reach->hand_position > 0) {
+        lo = hi = reach->hand_position;  // open strings only: the hand stays
+      }
       o.v = v;
       const unsigned cuts = ringing & v.string_mask;
       const double cut = cuts ? options.hand.cut_sustain_cost * detail::strings_in(cuts) : 0.0;
       for (int c = lo; c <= hi; ++c) {
         // A lower bound of what this voicing costs here (each stopped note its cheapest finger,
         // the notes a barre could take at least one press), so most are never resolved.
-        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + model.voicing_extra(v);
+        const double rc = reach_cost(reach, c, v);
+        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + model.voicing_extra(v) + rc;
         double at_min = 0.0;
         int n_at_min = 0;
         for (int k = 0; k < v.n; ++k) {
@@ -229,7 +254,7 @@ struct LiveFingerer::Impl {
           if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = detail::spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
         }
         o.cost = o.fing.cost + model.voicing_extra(v);
-        const double total = o.cost + detail::context_cost(model, before_event, ringing, o, event_onset_s);
+        const double total = o.cost + rc + detail::context_cost(model, before_event, ringing, o, event_onset_s);
         if (total < best) best = total, pick = o;
       }
     }
@@ -278,6 +303,25 @@ struct LiveFingerer::Impl {
     return event_fing[static_cast<std::size_t>(n - 1)];
   }
 
+  // The chord's sounded notes (pin_chord) as they sounded.
+  bool keeps_pinned(const detail::Voicing& v) const {
+    for (int k = 0; k < pinned; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (v.string[ks] != event_fing[ks].string || v.fret[ks] != event_fing[ks].fret) return false;
+    }
+    return true;
+  }
+
+  // What the live hands' timing adds to voicing v at position c: a stopped note they cannot press
+  // within the max delay sounds wrong (priced above any choice of strings the learned costs make,
+  // so a way the fingers reach wins), one they press later than at once is that much late.
+  double reach_cost(const LiveReach* reach, int c, const detail::Voicing& v) const {
+    if (!reach || v.fretted == 0) return 0.0;
+    const double d = reach->delay(c);
+    const double lacking = d - reach->max_delay_s;
+    return lacking > 0.0 ? kLateCost + kLateCostPerS * lacking : kDelayCostPerS * d;
+  }
+
   void on_note_off(int pitch, double t) {
     if (pitch < 0 || pitch >= 128) return;
     const int s = string_of_pitch[static_cast<std::size_t>(pitch)];
@@ -294,9 +338,13 @@ struct LiveFingerer::Impl {
 
 LiveFingerer::LiveFingerer(const Fretboard& board, const HandrixOptions& options) : impl_(new Impl(board, options)) {}
 LiveFingerer::~LiveFingerer() { delete impl_; }
-NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: not used by the costs*/) {
-  return impl_->on_note(pitch, time_s);
+NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: not used by the costs*/, const LiveReach* reach) {
+  return impl_->on_note(pitch, time_s, reach);
 }
+bool LiveFingerer::joins_chord(double time_s) const {
+  return time_s - impl_->event_onset_s <= impl_->options.chord_tolerance_s && impl_->event_notes < kStrings;
+}
+void LiveFingerer::pin_chord() { impl_->pinned = impl_->options.live_revise_chord ? impl_->event_notes : 0; }
 void LiveFingerer::on_note_off(int pitch, double time_s) { impl_->on_note_off(pitch, time_s); }
 void LiveFingerer::reset() { impl_->reset(); }
 int LiveFingerer::hand_position() const { return impl_->hand.c; }

@@ -40,6 +40,27 @@ double LiveHands::reach_time_s(double t_s) const {
   return hi;
 }
 
+void LiveHands::reach(double t_s, fingering::LiveReach& out) const {
+  out.max_delay_s = options_.max_delay_s;
+  out.hand_position = std::max(0, target_position_);
+  const int capo = board_->spec().capo;
+  const double y_now = hand_y_mm(t_s);
+  const double reach = std::max(0.0, options_.limits.finger_reach_mm);
+  for (int c = 0; c < fingering::LiveReach::kPositions; ++c) {
+    double& d = out.press_delay_s[static_cast<std::size_t>(c)];
+    if (target_position_ < 0 || c == 0) {
+      d = 0.0;  // unplaced: the hand is already where the first note needs it
+    } else if (c == target_position_) {
+      d = reach_time_s(t_s) - t_s;
+    } else {
+      // A new shift from here (as on_note starts it): the finger presses once the hand is within
+      // its reach of the target, at min_jerk(u) = 1 - reach / D of the move.
+      const double dist = std::abs(board_->fret_y_mm(std::min(c, board_->max_fret()) + capo) - y_now);
+      d = dist <= reach ? 0.0 : min_jerk_inverse(1.0 - reach / dist) * options_.limits.shift_duration_s(dist);
+    }
+  }
+}
+
 int LiveHands::fret_space_at(double y_mm) const {
   const int capo = board_->spec().capo;
   for (int f = 1; f <= board_->max_fret(); ++f)
@@ -57,7 +78,7 @@ void LiveHands::damp(int string, double t_s, LiveEvents& out) {
 }
 
 void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note,
-                        LiveEvents& out) {
+                        LiveEvents& out, double start_s) {
   note = LiveNote{};
   note.asked_s = t_s;
   note.pitch = pitch;
@@ -71,30 +92,20 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
     note.sounded_pitch = -1;
     return;
   }
-  const int capo = board_->spec().capo;
-  double sounded_s = t_s;
+  const double start = std::max(t_s, start_s);
+  double sounded_s = start;
   int fret = f.fret;
   if (f.fret > 0) {
     const int hp = std::max(1, f.hand_position);
-    const double hand_target_y = board_->fret_y_mm(hp + capo);
     if (target_position_ < 0) {  // unplaced: the hand is already where the first note needs it
-      y0_mm_ = y1_mm_ = hand_target_y;
-      t0_s_ = t1_s_ = t_s;
+      y0_mm_ = y1_mm_ = board_->fret_y_mm(hp + board_->spec().capo);
+      t0_s_ = t1_s_ = start;
       target_position_ = hp;
-    } else if (hp != target_position_) {
-      // A new shift, from wherever the hand is now on its path. The fingers lift: strings fretted
-      // at the old position stop.
-      const double y_now = hand_y_mm(t_s);
-      for (int s = 1; s <= kStrings; ++s)
-        if (strings_[static_cast<std::size_t>(s - 1)].fret > 0) damp(s, t_s, out);
-      y0_mm_ = y_now;
-      y1_mm_ = hand_target_y;
-      t0_s_ = t_s;
-      t1_s_ = t_s + options_.limits.shift_duration_s(hand_target_y - y_now);
-      target_position_ = hp;
+    } else {
+      move_to(hp, start, out);
     }
     note.needs_shift = t1_s_ > t_s;
-    note.arrival_s = reach_time_s(t_s);
+    note.arrival_s = reach_time_s(start);
     const double deadline = t_s + options_.max_delay_s;
     if (note.arrival_s <= deadline + 1e-12) {
       sounded_s = note.arrival_s;
@@ -109,7 +120,7 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
       note.fingertip_error_mm = std::abs(finger_y - target_y);
     }
   } else {
-    note.arrival_s = t_s;
+    note.arrival_s = start;
   }
   // Never before the string's last event: a damp of its previous note can be later than this
   // note-on (a damp waits kMinRing_s after its pluck, or a delayed pluck, when keys come in a
@@ -131,6 +142,27 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
   const float v = static_cast<float>(std::clamp(velocity, 1, 127)) / 127.0f;
   out.add({sounded_s, f.string, note.sounded_pitch, v, SoundKind::kPluck});
   strings_[static_cast<std::size_t>(f.string - 1)] = StringState{pitch, fret, sounded_s, false};
+}
+
+void LiveHands::move_to(int position, double t_s, LiveEvents& out) {
+  if (target_position_ < 0 || position < 1 || position == target_position_) return;
+  // A new shift, from wherever the hand is now on its path. The fingers lift: strings fretted at
+  // the old position stop.
+  const double y_now = hand_y_mm(t_s);
+  const double y_target = board_->fret_y_mm(position + board_->spec().capo);
+  for (int s = 1; s <= kStrings; ++s)
+    if (strings_[static_cast<std::size_t>(s - 1)].fret > 0) damp(s, t_s, out);
+  y0_mm_ = y_now;
+  y1_mm_ = y_target;
+  t0_s_ = t_s;
+  t1_s_ = t_s + options_.limits.shift_duration_s(y_target - y_now);
+  target_position_ = position;
+}
+
+bool LiveHands::fretting() const {
+  for (const StringState& st : strings_)
+    if (st.pitch >= 0 && st.fret > 0) return true;
+  return false;
 }
 
 void LiveHands::on_note_off(int pitch, double t_s, LiveEvents& out) {

@@ -1,18 +1,74 @@
 #include "gtr/perform/live_performer.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace gtr::perform {
 
+namespace {
+
+// The performer fingers each chord as one event as its notes come (the notes already sounded kept:
+// LiveFingerer::pin_chord).
+fingering::HandrixOptions revising(fingering::HandrixOptions o) {
+  o.live_revise_chord = true;
+  return o;
+}
+
+}  // namespace
+
 LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands,
                              bool transpose, bool keep_report)
-    : board_(&board), fingerer_(board, fingering), hands_(board, hands), ledger_(keep_report), transpose_(transpose) {
+    : board_(&board), fingerer_(board, revising(fingering)), hands_(board, hands), ledger_(keep_report), transpose_(transpose) {
   sounding_pitch_.fill(-1);
+  // The window stays inside the max delay and inside the fingering's chord (one event).
+  gather_s_ = std::clamp(hands.gather_s, 0.0, std::min(hands.max_delay_s, fingering.chord_tolerance_s));
+}
+
+void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& out) {
+  sounding_pitch_[static_cast<std::size_t>(key)] = pitch;
+  // A waiting chord this note cannot join is played first (at its window's end, which is not
+  // later than now only if due: else now).
+  if (waiting_ > 0 && !fingerer_.joins_chord(t)) {
+    wait_until_s_ = std::min(wait_until_s_, t);
+    play_waiting(out);
+  }
+  hands_.reach(t, reach_);
+  const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
+  const bool joins = waiting_ > 0;
+  // Waits when it joins a waiting chord, or when its hand must move (it could not sound now anyway).
+  if (joins || (gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0)) {
+    if (!joins) {
+      wait_until_s_ = t + gather_s_;
+      hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
+    }
+    waiting_notes_[static_cast<std::size_t>(waiting_++)] = {key, pitch, velocity, t};
+    return;
+  }
+  LiveNote& note = next_note(out);
+  hands_.on_note(pitch, velocity, f, t, note, out.events);
+  ledger_.add(note);
+  fingerer_.pin_chord();
+}
+
+void LivePerformer::play_waiting(Step& out) {
+  // The chord's notes as the fingering re-solved it with its newest note (chord_note k: the k-th
+  // note of the event; the waiting ones are its last waiting_).
+  const int m = fingerer_.chord_size();
+  for (int k = 0; k < waiting_; ++k) {
+    const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
+    const fingering::NoteFingering f = fingerer_.chord_note(m - waiting_ + k);
+    LiveNote& note = next_note(out);
+    hands_.on_note(w.pitch, w.velocity, f, w.t_s, note, out.events, wait_until_s_);
+    ledger_.add(note);
+  }
+  waiting_ = 0;
+  fingerer_.pin_chord();
 }
 
 void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t, Step& out) {
   out.events.count = 0;
   out.note_count = 0;
+  play_due(t, out);
   const int type = status & 0xF0;
   const int key = data1 & 0x7F;
   if (type == 0x90 && data2 > 0) {
@@ -23,12 +79,16 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
       while (pitch > board_->highest_pitch()) pitch -= 12;
       transposed_ += pitch != p0;
     }
-    const fingering::NoteFingering f = fingerer_.on_note(pitch, t, data2);
-    sounding_pitch_[static_cast<std::size_t>(key)] = pitch;
-    LiveNote& note = out.notes[static_cast<std::size_t>(out.note_count++)];
-    hands_.on_note(pitch, data2, f, t, note, out.events);
-    ledger_.add(note);
-  } else if (type == 0x80 || type == 0x90) {
+    note_on(key, pitch, data2, t, out);
+    return;
+  }
+  // Anything else ends a waiting chord now: a key released or the pedal acts on what sounds.
+  const bool relevant = type == 0x80 || type == 0x90 || (type == 0xB0 && (data1 == 64 || data1 == 120 || data1 == 123));
+  if (relevant && waiting_ > 0) {
+    wait_until_s_ = t;
+    play_waiting(out);
+  }
+  if (type == 0x80 || type == 0x90) {
     const int pitch = sounding_pitch_[static_cast<std::size_t>(key)];
     if (pitch >= 0) {
       fingerer_.on_note_off(pitch, t);
@@ -49,11 +109,14 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
   }
 }
 
-void LivePerformer::on_time(double /*t_s*/, Step& out) {
+void LivePerformer::on_time(double t_s, Step& out) {
   out.events.count = 0;
   out.note_count = 0;
+  play_due(t_s, out);
 }
 
-double LivePerformer::next_deadline_s() const { return std::numeric_limits<double>::infinity(); }
+double LivePerformer::next_deadline_s() const {
+  return waiting_ > 0 ? wait_until_s_ : std::numeric_limits<double>::infinity();
+}
 
 }  // namespace gtr::perform

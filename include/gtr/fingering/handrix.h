@@ -208,6 +208,18 @@ void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s 
 // join it as a chord (strings and fingers already used stay taken). No allocation after
 // construction; one thread at a time (the live-input thread), not real-time-callback code only
 // because it is not needed there.
+// What the live hands can do at a note-on, for LiveFingerer::on_note (perform::LiveHands fills it
+// from where the hand really is and how fast it moves; the fingering prices it). Plain data.
+struct LiveReach {
+  static constexpr int kPositions = 32;  // hand positions 0..31 (0 unused)
+  // Per hand position c: seconds after the note-on before a finger of a hand at or heading for c
+  // can press (0: at once, the fingers are over it). Beyond kPositions: the last entry.
+  std::array<double, kPositions> press_delay_s{};
+  double max_delay_s = 0.050;  // a note whose finger presses later than this sounds wrong
+  int hand_position = 0;       // where the hand is or is heading (0: not placed yet: every c at once)
+  double delay(int c) const { return press_delay_s[static_cast<std::size_t>(c < kPositions ? c : kPositions - 1)]; }
+};
+
 class LiveFingerer {
  public:
   explicit LiveFingerer(const Fretboard& board, const HandrixOptions& options = {});
@@ -217,7 +229,16 @@ class LiveFingerer {
 
   // Decides string, fret, left finger, hand position and right finger for a note starting at
   // `time_s` (seconds, non-decreasing). A pitch outside the guitar's range comes back with fret -1.
-  NoteFingering on_note(int pitch, double time_s, int velocity = 80);
+  // With `reach` (the live hands' state), a way the hands cannot press by reach->max_delay_s is
+  // priced as the wrong note it would sound, one they press later as the delay it adds: the note
+  // under the fingers as they are is preferred, a stretch before a shift.
+  NoteFingering on_note(int pitch, double time_s, int velocity = 80, const LiveReach* reach = nullptr);
+  // With live_revise_chord: the current chord's notes so far have sounded; the notes still to come
+  // are placed around them and they are no longer revised.
+  void pin_chord();
+  // Whether a note at `time_s` would join the current chord (within the chord tolerance of its
+  // first note, a string left for it).
+  bool joins_chord(double time_s) const;
   // The note stops sounding: its string is free again and its finger may lift.
   void on_note_off(int pitch, double time_s);
   void reset();

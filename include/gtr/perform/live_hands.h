@@ -36,6 +36,7 @@
 
 #include "gtr/core/guitar.h"
 #include "gtr/core/sound_event.h"
+#include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/core/hand_limits.h"
 #include "gtr/perform/performance.h"
@@ -102,13 +103,27 @@ class LiveHands {
   // A note-on at `t_s` fingered as `f`. Fills `note` and appends the events to `out` (times >= the
   // ones given before, except that a delayed pluck may be later than a following note's events:
   // the caller keeps them sorted).
-  void on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note, LiveEvents& out);
+  // `start_s` (>= t_s; default t_s): when the hands learn of it (a gathered chord is decided at the
+  // end of its window): no shift toward it starts earlier, it sounds no earlier.
+  void on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note, LiveEvents& out,
+               double start_s = -1.0);
+  // Starts the hand toward hand position `position` at `t_s` (no note sounds; the fingers lift, as
+  // for any shift): a chord still gathering, or where the next notes are likely. Nothing when the
+  // hand is unplaced or already at or heading there.
+  void move_to(int position, double t_s, LiveEvents& out);
+  // Strings fretted (sounding a stopped note) now: a shift would lift them.
+  bool fretting() const;
   // A note-off: damps the string sounding `pitch` (or holds it while the pedal is down).
   void on_note_off(int pitch, double t_s, LiveEvents& out);
   // CC 64.
   void on_sustain(bool down, double t_s, LiveEvents& out);
   // CC 123 / CC 120.
   void all_notes_off(double t_s, LiveEvents& out);
+
+  // What the hands can do for a note-on at `t_s`: for each hand position, how long before a finger
+  // there can press (a shift from where the hand is on its path now, as on_note would start it),
+  // and the max delay. For the live fingering (fingering::LiveFingerer::on_note).
+  void reach(double t_s, fingering::LiveReach& out) const;
 
   // Where the index finger's fret is along the neck at t (mm from the nut, fretboard y), on the
   // shift path; and the hand position it is at or heading to. -1 while unplaced.

@@ -49,6 +49,20 @@ class LivePerformer {
   std::uint64_t transposed() const { return transposed_; }  // note-ons moved by octaves
 
  private:
+  // A note-on that needs the hand to move waits up to LiveHandsOptions::gather_s for the rest of
+  // its chord (the hand already moving toward its first note's place); then the chord is played as
+  // the fingering last re-solved it.
+  struct Waiting {
+    int key = 0, pitch = 0, velocity = 0;
+    double t_s = 0.0;
+  };
+  void note_on(int key, int pitch, int velocity, double t_s, Step& out);
+  void play_waiting(Step& out);  // at the window's end, wait_until_s_
+  void play_due(double t_s, Step& out) {
+    if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);
+  }
+  LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
+
   const Fretboard* board_;
   fingering::LiveFingerer fingerer_;
   LiveHands hands_;
@@ -56,6 +70,11 @@ class LivePerformer {
   bool transpose_;
   std::array<int, 128> sounding_pitch_{};  // fingered pitch per key (after transposing), -1 none
   std::uint64_t transposed_ = 0;
+  std::array<Waiting, kStrings> waiting_notes_{};
+  int waiting_ = 0;
+  double wait_until_s_ = 0.0;
+  double gather_s_ = 0.0;
+  fingering::LiveReach reach_;  // the hands' state handed to the fingering at each note-on
 };
 
 }  // namespace gtr::perform
