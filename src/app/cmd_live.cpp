@@ -68,6 +68,7 @@ struct LiveOptions {
   std::string record;
   std::string report;
   double max_delay_ms = 50.0;
+  double gather_ms = 0.0;
   std::size_t midi_queue = 4096;
   GuitarOptions guitar;
   std::string skill = "intermediate";
@@ -214,6 +215,7 @@ void run_live(const LiveOptions& o) {
   fo.hand_size_mm = o.hand_size_mm;
   perform::LiveHandsOptions ho;
   ho.max_delay_s = o.max_delay_ms / 1000.0;
+  ho.gather_s = std::min(o.gather_ms, o.max_delay_ms) / 1000.0;
   perform::LivePerformer player(board, make_handrix_options(fo), ho, o.guitar.out_of_range == OutOfRange::kTranspose,
                                 !o.report.empty());
 
@@ -391,6 +393,9 @@ void register_live_command(CLI::App& app) {
   cmd->add_option("--max-delay", o->max_delay_ms, "Latest a note sounds after its key, in ms (default 50): a hand shift "
                                                  "that arrives later sounds what the finger is over then")
       ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--gather", o->gather_ms, "A key whose hand must move waits up to this many ms for the rest of its chord, "
+                                             "so the chord gets one shape (default 0; part of its delay, at most --max-delay)")
+      ->check(CLI::Range(0.0, 25.0));
   cmd->add_option("--midi-queue", o->midi_queue, "Capacity of the MIDI queue, in messages (default 4096)")->check(CLI::Range(16, 1 << 20));
   add_guitar_options(*cmd, o->guitar);
   cmd->add_option("--skill", o->skill, "novice, intermediate (default) or expert")

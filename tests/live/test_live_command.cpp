@@ -5,11 +5,16 @@
 // JACK server ends the command with a clear message and the recording so far.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gtr/core/score.h"
+#include "gtr/fingering/handrix.h"
+#include "gtr/midi/smf_reader.h"
+#include "gtr/perform/live_performer.h"
 #include "gtr/synth/wav_file.h"
 #include "jack_server.h"
 #include "live_rig.h"
@@ -243,6 +248,69 @@ TEST(LiveCommand, AHandShiftPastMaxDelayIsHeardAsTheWrongNote) {
   const double gap = test::rms(run.rec->samples(), sent[1].frame + 720, 1200);  // +15..+40 ms
   const double after = test::rms(run.rec->samples(), sent[1].frame + 3600, 2400);  // +75..+125 ms
   EXPECT_LT(gap, 0.1 * after) << "gap " << gap << ", after " << after;
+}
+
+TEST(LiveCommand, ARealPieceAtItsWrittenTempoIsPlayedAsTheSimulatedClockPlaysIt) {
+  // The first 10 s of a ClassTab piece (its own sequenced MIDI, 96 notes with chords), played
+  // into the command's MIDI port at the file's tempo, paced on JACK's clock.
+  const std::string file = std::string(GTR_SHARED_CLASSTAB_MIDI) + "/giuliani_op048_05.mid";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (the shared data set): no real piece to play";
+  const Score score = midi::read_smf_file(file);
+  struct Msg {
+    double t;
+    int order;  // offs first at equal times
+    unsigned char status, key, vel;
+  };
+  std::vector<Msg> msgs;
+  for (const Note& n : score.notes)
+    if (n.onset_s < 10.0) {
+      msgs.push_back({n.onset_s, 1, 0x90, static_cast<unsigned char>(n.pitch), static_cast<unsigned char>(std::clamp(n.velocity, 1, 127))});
+      msgs.push_back({n.onset_s + n.duration_s, 0, 0x80, static_cast<unsigned char>(n.pitch), 0});
+    }
+  std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) { return a.t != b.t ? a.t < b.t : a.order < b.order; });
+  // What the simulated clock makes of the same messages (the command's defaults).
+  const Fretboard board;
+  perform::LivePerformer sim(board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate), {}, true, false);
+  perform::LivePerformer::Step step;
+  for (const Msg& m : msgs) sim.on_message(m.status, m.key, m.vel, m.t, step);
+  const std::size_t notes = sim.ledger().counts().notes, sim_hits = sim.ledger().counts().hits;
+  ASSERT_GT(notes, 80u);
+
+  LiveRun run;
+  ASSERT_TRUE(run.start({"--report", run.scratch / "piece.json", "--record", run.scratch / "piece.wav"}));
+  const std::size_t start = run.rec->frames() + 4800;
+  std::vector<std::size_t> on_frames;
+  for (const Msg& m : msgs) {
+    const std::size_t at = start + static_cast<std::size_t>(m.t * run.rec->rate());
+    while (run.rec->frames() < at) std::this_thread::sleep_for(200us);
+    std::vector<unsigned char> bytes{m.status, m.key, m.vel};
+    run.keyboard->sendMessage(&bytes);
+    if (m.status == 0x90) on_frames.push_back(at);
+  }
+  ASSERT_TRUE(run.rec->wait_for(run.rec->frames() + 24000)) << "the JACK clock stood still";
+  const int status = run.stop();
+  const std::string err = run.live->stderr_text();
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status << "; stderr:\n" << err;
+  const nlohmann::json report = read_json(run.scratch / "piece.json");
+  ASSERT_EQ(report["notes"].size(), notes) << err;
+  std::size_t hits = 0;
+  for (const auto& n : report["notes"]) {
+    if (n["status"] == "hit") {
+      ++hits;
+      // Sounded within the max delay and a period of its key (the stream's clock).
+      EXPECT_LE(n["sounded_onset_s"].get<double>() - n["onset_s"].get<double>(), 0.050 + 64.0 / 48000 + 1e-6);
+    } else {
+      EXPECT_FALSE(n["cause"].is_null()) << "a miss with no reason";  // every miss names why
+    }
+  }
+  // The keys arrive on JACK's cycles (64 frames), not at the file's exact times: the same figure
+  // as the simulated clock within a note or two.
+  EXPECT_GE(hits + 2, sim_hits) << "simulated " << sim_hits << " of " << notes << ", live " << hits << "; stderr:\n" << err;
+  EXPECT_GE(static_cast<double>(hits), 0.98 * static_cast<double>(notes));
+  // And the guitar was heard: the recording is loud where the notes were played.
+  std::size_t heard = 0;
+  for (std::size_t f : on_frames) heard += test::rms(run.rec->samples(), f, 4800) > 1e-3;
+  EXPECT_GE(heard, on_frames.size() - 2);
 }
 
 TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecording) {

@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -91,6 +94,198 @@ TEST(LivePerformer, TheLedgerWritesAskedAgainstSoundedAsThePerformReport) {
   EXPECT_EQ(j["notes"][0]["status"], "hit");
   EXPECT_FALSE(j["notes"][0]["sounded_onset_s"].is_null());
   EXPECT_EQ(j["summary"]["hit"], 1);
+}
+
+
+// Plays one message (a chord's notes may come back later, from on_time) and collects what it played.
+struct Played {
+  std::vector<LiveNote> notes;
+  std::vector<SoundEvent> events;
+  void take(const LivePerformer::Step& st) {
+    for (int k = 0; k < st.note_count; ++k) notes.push_back(st.notes[static_cast<std::size_t>(k)]);
+    for (int i = 0; i < st.events.count; ++i) events.push_back(st.events.items[static_cast<std::size_t>(i)]);
+  }
+};
+
+TEST(LivePerformer, ANoteReachableFromWhereTheHandIsDoesNotShiftIt) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 81, 90, 0.0, step);  // A5: string 1 fret 17 only; the hand goes there
+  ASSERT_EQ(step.note_count, 1);
+  const int hp = p.hands().hand_position();
+  ASSERT_GE(hp, 13);
+  p.on_message(0x80, 81, 0, 0.2, step);
+  // A falling line the hand covers where it is (E5 also at fret 12 of string 1, D5 at 10): every
+  // note at once, no shift, each a hit, 150 ms apart (too quick for any shift in time).
+  double t = 0.25;
+  for (int pitch : {79, 77, 76, 74, 76, 77}) {
+    p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
+    ASSERT_EQ(step.note_count, 1);
+    const LiveNote& n = step.notes[0];
+    EXPECT_FALSE(n.needs_shift) << pitch;
+    EXPECT_EQ(n.status, NoteStatus::kHit) << pitch;
+    EXPECT_DOUBLE_EQ(n.sounded_s, t) << pitch;
+    EXPECT_EQ(p.hands().hand_position(), hp) << pitch;
+    p.on_message(0x80, static_cast<std::uint8_t>(pitch), 0, t + 0.14, step);
+    t += 0.15;
+  }
+}
+
+TEST(LivePerformer, AChordArrivingOver5msGetsOneShapePlayedWhenItsWindowCloses) {
+  const Fretboard board;
+  LiveHandsOptions ho;
+  ho.gather_s = 0.006;
+  LivePerformer p(board, {}, ho, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 81, 90, 0.0, step);  // the hand high on the neck
+  p.on_message(0x80, 81, 0, 0.5, step);
+  // C major from the bass up, one key every 1.25 ms: the hand must come down for it.
+  const int chord[] = {48, 52, 55, 60, 64};
+  for (int k = 0; k < 5; ++k) {
+    p.on_message(0x90, static_cast<std::uint8_t>(chord[k]), 90, 1.0 + 0.00125 * k, step);
+    EXPECT_EQ(step.note_count, 0) << "note " << k << " played before its chord was whole";
+  }
+  EXPECT_DOUBLE_EQ(p.next_deadline_s(), 1.006);
+  p.on_time(1.004, step);  // not yet
+  EXPECT_EQ(step.note_count, 0);
+  p.on_time(1.010, step);
+  ASSERT_EQ(step.note_count, 5);
+  std::set<int> strings;
+  for (int k = 0; k < 5; ++k) {
+    const LiveNote& n = step.notes[static_cast<std::size_t>(k)];
+    EXPECT_EQ(n.pitch, chord[k]);
+    EXPECT_DOUBLE_EQ(n.asked_s, 1.0 + 0.00125 * k);
+    EXPECT_EQ(board.pitch(n.fingering.string, n.fingering.fret), chord[k]);
+    EXPECT_TRUE(strings.insert(n.fingering.string).second) << "two notes of the chord on string " << n.fingering.string;
+    EXPECT_GE(n.sounded_s, 1.006);  // not before the window closed
+    EXPECT_LE(n.sounded_s, n.asked_s + ho.max_delay_s + 1e-9);
+    if (n.fingering.fret > 0) {
+      EXPECT_EQ(n.fingering.hand_position, p.hands().hand_position());
+    }
+  }
+  EXPECT_EQ(p.next_deadline_s(), std::numeric_limits<double>::infinity());
+  // The same chord struck at once is given the same shape.
+  LivePerformer q(board, {}, ho, true, false);
+  q.on_message(0x90, 81, 90, 0.0, step);
+  q.on_message(0x80, 81, 0, 0.5, step);
+  for (int k = 0; k < 5; ++k) q.on_message(0x90, static_cast<std::uint8_t>(chord[k]), 90, 1.0, step);
+  q.on_time(1.010, step);
+  ASSERT_EQ(step.note_count, 5);
+  Played spread;
+  LivePerformer r(board, {}, ho, true, false);
+  r.on_message(0x90, 81, 90, 0.0, step);
+  r.on_message(0x80, 81, 0, 0.5, step);
+  for (int k = 0; k < 5; ++k) r.on_message(0x90, static_cast<std::uint8_t>(chord[k]), 90, 1.0 + 0.00125 * k, step);
+  r.on_time(1.010, step);
+  spread.take(step);
+  ASSERT_EQ(spread.notes.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(step.notes[k].fingering.string, spread.notes[k].fingering.string);
+    EXPECT_EQ(step.notes[k].fingering.fret, spread.notes[k].fingering.fret);
+  }
+}
+
+TEST(LivePerformer, WithoutAWindowAChordsFirstNoteSoundsAtOnceAndTheRestFitAroundIt) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  std::set<int> strings;
+  for (int pitch : {48, 52, 55, 60, 64}) {
+    p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, 1.0 + 0.001 * static_cast<double>(strings.size()), step);
+    ASSERT_EQ(step.note_count, 1);
+    EXPECT_TRUE(strings.insert(step.notes[0].fingering.string).second) << pitch;
+    EXPECT_EQ(step.notes[0].status, NoteStatus::kHit) << pitch;
+  }
+}
+
+TEST(LivePerformer, ASimulatedClockAndTheRealTimeLoopsPollingGiveTheSameEvents) {
+  const Fretboard board;
+  LiveHandsOptions ho;
+  ho.gather_s = 0.005;
+  // A phrase with jumps (so chords wait), spread chords, held notes and the pedal.
+  struct M {
+    double t;
+    std::uint8_t status, key, vel;
+  };
+  std::vector<M> msgs;
+  double t = 0.0;
+  const int phrase[][3] = {{81, 0, 0}, {48, 55, 64}, {76, 0, 0}, {45, 57, 64}, {79, 0, 0}, {40, 59, 67}, {71, 74, 0}};
+  for (const auto& ev : phrase) {
+    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k) msgs.push_back({t + 0.0015 * k, 0x90, static_cast<std::uint8_t>(ev[k]), 90});
+    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k) msgs.push_back({t + 0.21, 0x80, static_cast<std::uint8_t>(ev[k]), 0});
+    t += 0.25;
+  }
+  msgs.push_back({t, 0xB0, 64, 127});
+  msgs.push_back({t + 0.01, 0x90, 50, 80});
+  msgs.push_back({t + 0.1, 0x80, 50, 0});
+  msgs.push_back({t + 0.3, 0xB0, 64, 0});
+  LivePerformer sim(board, {}, ho, true, false), rt(board, {}, ho, true, false);
+  LivePerformer::Step step;
+  Played a, b;
+  for (const M& m : msgs) {  // simulated: on_time only where something is due
+    while (sim.next_deadline_s() <= m.t) sim.on_time(sim.next_deadline_s(), step), a.take(step);
+    sim.on_message(m.status, m.key, m.vel, m.t, step);
+    a.take(step);
+  }
+  sim.on_time(1e9, step);
+  a.take(step);
+  std::size_t i = 0;  // real time: a pass every 0.2 ms pops what has come, then on_time(now)
+  for (double now = 0.0; now < t + 1.0; now += 0.0002) {
+    while (i < msgs.size() && msgs[i].t <= now) rt.on_message(msgs[i].status, msgs[i].key, msgs[i].vel, msgs[i].t, step), b.take(step), ++i;
+    rt.on_time(now, step);
+    b.take(step);
+  }
+  ASSERT_EQ(a.notes.size(), b.notes.size());
+  ASSERT_EQ(a.events.size(), b.events.size());
+  EXPECT_GT(a.notes.size(), 10u);
+  for (std::size_t k = 0; k < a.notes.size(); ++k) {
+    EXPECT_EQ(a.notes[k].pitch, b.notes[k].pitch) << k;
+    EXPECT_EQ(a.notes[k].fingering.string, b.notes[k].fingering.string) << k;
+    EXPECT_DOUBLE_EQ(a.notes[k].sounded_s, b.notes[k].sounded_s) << k;
+  }
+  for (std::size_t k = 0; k < a.events.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a.events[k].time_s, b.events[k].time_s) << k;
+    EXPECT_EQ(a.events[k].string, b.events[k].string) << k;
+    EXPECT_EQ(a.events[k].pitch, b.events[k].pitch) << k;
+    EXPECT_EQ(a.events[k].kind, b.events[k].kind) << k;
+  }
+}
+
+TEST(LivePerformer, AJumpNoHandMakesInTimeIsAWrongNoteCalledTooFast) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 81, 90, 0.0, step);  // string 1 fret 17
+  p.on_message(0x80, 81, 0, 0.2, step);
+  p.on_message(0x90, 41, 90, 0.25, step);  // F2: string 6 fret 1 only
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_TRUE(step.notes[0].needs_shift);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kWrong);
+  EXPECT_EQ(step.notes[0].cause, MissCause::kTooFast);
+  EXPECT_DOUBLE_EQ(step.notes[0].sounded_s, 0.25 + 0.050);
+  EXPECT_EQ(p.ledger().counts().wrong, 1u);
+}
+
+TEST(LiveHands, ReachIsZeroWhereTheFingersAreAndPastTheMaxDelayFarAway) {
+  const Fretboard board;
+  LiveHands hands(board);
+  fingering::LiveReach r;
+  hands.reach(0.0, r);
+  EXPECT_EQ(r.hand_position, 0);  // unplaced: anywhere at once
+  for (int c = 1; c < fingering::LiveReach::kPositions; ++c) EXPECT_EQ(r.delay(c), 0.0);
+  LiveNote n;
+  LiveEvents ev;
+  fingering::NoteFingering f;
+  f.string = 1, f.fret = 3, f.finger = 1, f.hand_position = 3;
+  hands.on_note(67, 90, f, 0.0, n, ev);
+  hands.reach(1.0, r);
+  EXPECT_EQ(r.hand_position, 3);
+  EXPECT_EQ(r.delay(3), 0.0);
+  EXPECT_GT(r.delay(4), 0.0);            // one fret up: a short shift, the finger stretching
+  EXPECT_LT(r.delay(4), r.max_delay_s);  // ... in time
+  EXPECT_GT(r.delay(12), r.max_delay_s);
+  EXPECT_GT(r.delay(12), r.delay(8));
 }
 
 }  // namespace
