@@ -24,17 +24,67 @@ LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOpt
   gather_s_ = std::clamp(hands.gather_s, 0.0, std::min(hands.max_delay_s, fingering.chord_tolerance_s));
 }
 
+void LivePerformer::Memory::new_event() {
+  learn_key = prev != 0 || cur != 0 ? context(context(prev2, prev), cur) : 0;  // the new event's position goes here
+  prev2 = prev;
+  prev = cur;
+  cur = 0;
+}
+
+void LivePerformer::Memory::add_pitch(int pitch) {
+  // Order-free: a chord's notes in any order are the same set.
+  std::uint64_t h = static_cast<std::uint64_t>(pitch + 1) * 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 31;
+  cur += h;
+}
+
+void LivePerformer::Memory::played_at(int hand_position) {
+  if (learn_key == 0 || hand_position < 1) return;
+  const std::size_t slot = learn_key % kSlots;
+  key[slot] = learn_key;
+  position[slot] = static_cast<std::int8_t>(std::min(hand_position, 127));
+  learn_key = 0;
+}
+
+int LivePerformer::Memory::predict() const {
+  if (prev == 0 || cur == 0) return 0;
+  const std::uint64_t k = context(context(prev2, prev), cur);
+  const std::size_t slot = k % kSlots;
+  return key[slot] == k ? position[slot] : 0;
+}
+
+void LivePerformer::anticipate(double t, Step& out) {
+  if (waiting_ > 0 || hands_.fretting()) return;
+  const int next = memory_.predict();
+  if (next <= 0 || next == hands_.hand_position()) return;
+  // Only a move the hand could not make in time once the key comes: a nearer place is reached
+  // from here anyway, and a wrong guess costs less where the hand is.
+  hands_.reach(t, reach_);
+  if (reach_.delay(next) > reach_.max_delay_s) hands_.move_to(next, t, out.events);
+}
+
 void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& out) {
   sounding_pitch_[static_cast<std::size_t>(key)] = pitch;
+  if (!fingerer_.joins_chord(t)) {  // a new event: the last two name the context it follows
+    memory_.new_event();
+  }
+  memory_.add_pitch(pitch);
   // A waiting chord this note cannot join is played first (at its window's end, which is not
   // later than now only if due: else now).
   if (waiting_ > 0 && !fingerer_.joins_chord(t)) {
     wait_until_s_ = std::min(wait_until_s_, t);
     play_waiting(out);
   }
-  hands_.reach(t, reach_);
-  const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
   const bool joins = waiting_ > 0;
+  if (joins) {
+    // The chord is played when its window closes: what the hands can do then, against the first
+    // key's deadline.
+    hands_.reach(wait_until_s_, reach_);
+    reach_.max_delay_s -= wait_until_s_ - waiting_notes_[0].t_s;
+  } else {
+    hands_.reach(t, reach_);
+  }
+  const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
   // Waits when it joins a waiting chord, or when its hand must move (it could not sound now anyway).
   if (joins || (gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0)) {
     if (!joins) {
@@ -48,6 +98,8 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
   hands_.on_note(pitch, velocity, f, t, note, out.events);
   ledger_.add(note);
   fingerer_.pin_chord();
+  if (f.fret > 0) memory_.played_at(f.hand_position);
+  anticipate(t, out);  // open strings only: the hand is free at once
 }
 
 void LivePerformer::play_waiting(Step& out) {
@@ -60,6 +112,7 @@ void LivePerformer::play_waiting(Step& out) {
     LiveNote& note = next_note(out);
     hands_.on_note(w.pitch, w.velocity, f, w.t_s, note, out.events, wait_until_s_);
     ledger_.add(note);
+    if (f.fret > 0) memory_.played_at(f.hand_position);
   }
   waiting_ = 0;
   fingerer_.pin_chord();
@@ -95,6 +148,7 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
       hands_.on_note_off(pitch, t, out.events);
       ledger_.note_off(pitch, t);
       sounding_pitch_[static_cast<std::size_t>(key)] = -1;
+      anticipate(t, out);
     }
   } else if (type == 0xB0 && data1 == 64) {
     hands_.on_sustain(data2 >= 64, t, out.events);

@@ -252,6 +252,33 @@ TEST(LivePerformer, ASimulatedClockAndTheRealTimeLoopsPollingGiveTheSameEvents) 
   }
 }
 
+TEST(LivePerformer, APhrasePlayedAgainFindsTheHandAlreadyWhereItWentBefore) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  // F2 G2 Ab2 on the sixth string, a rest, then A5 (string 1 fret 17 only): too far a jump for the
+  // hand once the key comes. Played twice.
+  std::vector<LiveNote> jumps;
+  double t = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int pitch : {41, 43, 44}) {
+      p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
+      p.on_message(0x80, static_cast<std::uint8_t>(pitch), 0, t + 0.2, step);
+      t += 0.25;
+    }
+    t += 0.3;  // the rest: time enough for the shift, if the hand sets off at its start
+    p.on_message(0x90, 81, 90, t, step);
+    ASSERT_EQ(step.note_count, 1);
+    jumps.push_back(step.notes[0]);
+    p.on_message(0x80, 81, 0, t + 0.2, step);
+    t += 0.6;
+  }
+  EXPECT_EQ(jumps[0].status, NoteStatus::kWrong);  // the first time nothing says where it goes
+  EXPECT_EQ(jumps[0].cause, MissCause::kTooFast);
+  EXPECT_EQ(jumps[1].status, NoteStatus::kHit);    // the second time the hand went in the rest
+  EXPECT_LT(jumps[1].sounded_s - jumps[1].asked_s, 0.010);
+}
+
 TEST(LivePerformer, AJumpNoHandMakesInTimeIsAWrongNoteCalledTooFast) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, false);

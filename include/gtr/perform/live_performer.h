@@ -63,6 +63,29 @@ class LivePerformer {
   }
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
 
+  // Where the hand went after the same three events the last time (the piece's own repetitions: a
+  // phrase played again goes where it went before). Keyed by the pitch sets of the last three
+  // events; a fixed table, the newest kept. When the hand is free (no stopped string sounding) and
+  // that place is too far to reach in time once the key comes, the hand sets off toward it.
+  // live_sweep (hit %, all 60 files / without avrv356p): none 97.74 / 99.356; keyed by the last
+  // two events 97.91 / 99.280; by three 97.94 / 99.337; by three, moving only where the hand would
+  // be too late 97.93 / 99.347; trusting only a context seen to lead to the same place twice
+  // 97.78 / 99.357.
+  struct Memory {
+    static constexpr std::size_t kSlots = 4096;
+    std::array<std::uint64_t, kSlots> key{};
+    std::array<std::int8_t, kSlots> position{};
+    std::uint64_t prev2 = 0, prev = 0, cur = 0;  // pitch-set hashes of the two events before and the current one (0: none)
+  // pitch-set hashes of the events before and of the current one (0 none)
+    std::uint64_t learn_key = 0;      // the context the current event's position is to be stored under
+    static std::uint64_t context(std::uint64_t a, std::uint64_t b) { return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull); }
+    void new_event();
+    void add_pitch(int pitch);
+    void played_at(int hand_position);  // the current event's first stopped note's hand position
+    int predict() const;           // where the next event is likely played (0: no idea)
+  };
+  void anticipate(double t_s, Step& out);  // the hand is free: toward Memory::predict
+
   const Fretboard* board_;
   fingering::LiveFingerer fingerer_;
   LiveHands hands_;
@@ -74,7 +97,8 @@ class LivePerformer {
   int waiting_ = 0;
   double wait_until_s_ = 0.0;
   double gather_s_ = 0.0;
-  fingering::LiveReach reach_;  // the hands' state handed to the fingering at each note-on
+  fingering::LiveReach reach_;
+  Memory memory_;  // the hands' state handed to the fingering at each note-on
 };
 
 }  // namespace gtr::perform
