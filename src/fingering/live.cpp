@@ -1,5 +1,8 @@
 // Live mode: each note decided on arrival from the past only (the hand now, the strings still
-// sounding, the chord being built), with the same costs as the window mode at W = 1.
+// sounding, the chord being built), with the same costs as the window mode at W = 1. Given the live
+// hands' LiveReach (guitarist live), the costs also say what the hands can press in time: a way
+// they cannot press within the max delay is priced as the wrong note it would sound, so the note
+// under the fingers as they are wins and a stretch (the finger offset costs) beats a shift.
 #include <algorithm>
 #include <cstdio>
 #include <limits>

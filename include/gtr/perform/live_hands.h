@@ -22,6 +22,10 @@
 // until the pedal comes up (or the string is plucked again). All-notes-off (CC 123) and all-sound-
 // off (CC 120) damp every string at once and lift the pedal's hold.
 //
+// The live fingering asks first (reach(): how soon a finger can press at each hand position) and
+// prefers what the hand reaches in time; move_to() sets the hand off with no note (a gathered
+// chord, or where the next notes are likely, see LivePerformer).
+//
 // The hand starts unplaced: the first fretted note finds it already there (a player sets the hand
 // before playing), so the first note is never wrong for want of a shift.
 //

@@ -2,7 +2,10 @@
 // (fingering::LiveFingerer: no future notes), played by the live hands (LiveHands: when and what it
 // sounds) and entered in the ledger (LiveLedger). Plain logic, no threads, devices or clocks: the
 // performer thread calls on_message for each message popped from the MIDI queue, a test feeds it
-// bytes. No allocation per message unless a report is kept. One thread.
+// bytes. No allocation per message unless a report is kept. One thread. The fingering is told what
+// the hands can press in time (LiveHands::reach); a chord is re-solved as its notes come, those that
+// sounded kept; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other
+// notes (on_time plays it); in rests the hand sets off toward where the same phrase went before.
 #pragma once
 
 #include <array>
