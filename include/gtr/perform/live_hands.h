@@ -22,6 +22,10 @@
 // until the pedal comes up (or the string is plucked again). All-notes-off (CC 123) and all-sound-
 // off (CC 120) damp every string at once and lift the pedal's hold.
 //
+// The live fingering asks first (reach(): how soon a finger can press at each hand position) and
+// prefers what the hand reaches in time; move_to() sets the hand off with no note (a gathered
+// chord, or where the next notes are likely, see LivePerformer).
+//
 // The hand starts unplaced: the first fretted note finds it already there (a player sets the hand
 // before playing), so the first note is never wrong for want of a shift.
 //
@@ -36,6 +40,7 @@
 
 #include "gtr/core/guitar.h"
 #include "gtr/core/sound_event.h"
+#include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/core/hand_limits.h"
 #include "gtr/perform/performance.h"
@@ -45,13 +50,17 @@ namespace gtr::perform {
 struct LiveHandsOptions {
   double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
   double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
+  // LivePerformer: a note that cannot sound at once (its hand must move) waits up to this long for
+  // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
+  // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
+  double gather_s = 0.0;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;
 };
 
-// Up to this many SoundEvents come out of one call (damps of lifted strings plus one pluck).
-inline constexpr int kMaxLiveEvents = kStrings + 2;
+// Up to this many SoundEvents come out of one call (damps of lifted strings plus the plucks of a chord).
+inline constexpr int kMaxLiveEvents = 4 * kStrings + 2;
 
 struct LiveEvents {
   std::array<SoundEvent, kMaxLiveEvents> items{};
@@ -98,13 +107,27 @@ class LiveHands {
   // A note-on at `t_s` fingered as `f`. Fills `note` and appends the events to `out` (times >= the
   // ones given before, except that a delayed pluck may be later than a following note's events:
   // the caller keeps them sorted).
-  void on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note, LiveEvents& out);
+  // `start_s` (>= t_s; default t_s): when the hands learn of it (a gathered chord is decided at the
+  // end of its window): no shift toward it starts earlier, it sounds no earlier.
+  void on_note(int pitch, int velocity, const fingering::NoteFingering& f, double t_s, LiveNote& note, LiveEvents& out,
+               double start_s = -1.0);
+  // Starts the hand toward hand position `position` at `t_s` (no note sounds; the fingers lift, as
+  // for any shift): a chord still gathering, or where the next notes are likely. Nothing when the
+  // hand is unplaced or already at or heading there.
+  void move_to(int position, double t_s, LiveEvents& out);
+  // Strings fretted (sounding a stopped note) now: a shift would lift them.
+  bool fretting() const;
   // A note-off: damps the string sounding `pitch` (or holds it while the pedal is down).
   void on_note_off(int pitch, double t_s, LiveEvents& out);
   // CC 64.
   void on_sustain(bool down, double t_s, LiveEvents& out);
   // CC 123 / CC 120.
   void all_notes_off(double t_s, LiveEvents& out);
+
+  // What the hands can do for a note-on at `t_s`: for each hand position, how long before a finger
+  // there can press (a shift from where the hand is on its path now, as on_note would start it),
+  // and the max delay. For the live fingering (fingering::LiveFingerer::on_note).
+  void reach(double t_s, fingering::LiveReach& out) const;
 
   // Where the index finger's fret is along the neck at t (mm from the nut, fretboard y), on the
   // shift path; and the hand position it is at or heading to. -1 while unplaced.

@@ -2,7 +2,10 @@
 // (fingering::LiveFingerer: no future notes), played by the live hands (LiveHands: when and what it
 // sounds) and entered in the ledger (LiveLedger). Plain logic, no threads, devices or clocks: the
 // performer thread calls on_message for each message popped from the MIDI queue, a test feeds it
-// bytes. No allocation per message unless a report is kept. One thread.
+// bytes. No allocation per message unless a report is kept. One thread. The fingering is told what
+// the hands can press in time (LiveHands::reach); a chord is re-solved as its notes come, those that
+// sounded kept; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other
+// notes (on_time plays it); in rests the hand sets off toward where the same phrase went before.
 #pragma once
 
 #include <array>
@@ -23,11 +26,12 @@ class LivePerformer {
   LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands, bool transpose,
                 bool keep_report);
 
-  // What one message did: the sound events it decided (a delayed pluck may come after the
-  // immediate events of later notes), and for a note-on the note as the hands played it.
+  // What one call decided: the notes played (a chord gathered over LiveHandsOptions::gather_s is
+  // played at once, so one call may play several notes, or none) and their sound events (a delayed
+  // pluck may come after the immediate events of later notes).
   struct Step {
-    bool is_note = false;
-    LiveNote note;
+    int note_count = 0;
+    std::array<LiveNote, 2 * kStrings> notes{};
     LiveEvents events;
   };
   // A MIDI channel message (status with its channel in the low nibble, two data bytes) at `t_s` on
@@ -35,12 +39,56 @@ class LivePerformer {
   // pedal), CC 120/123 (all sound / notes off). Anything else does nothing.
   void on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t_s, Step& out);
 
+  // The clock has reached `t_s` with no message: plays what was waiting for it (a gathered chord
+  // whose window closed). The performer loop calls it every pass; a simulated clock at
+  // next_deadline_s(). What it decides does not depend on how often it is called.
+  void on_time(double t_s, Step& out);
+  // When on_time next has something to do (+inf: nothing waits).
+  double next_deadline_s() const;
+
   const LiveHands& hands() const { return hands_; }
   LiveLedger& ledger() { return ledger_; }
   const LiveLedger& ledger() const { return ledger_; }
   std::uint64_t transposed() const { return transposed_; }  // note-ons moved by octaves
 
  private:
+  // A note-on that needs the hand to move waits up to LiveHandsOptions::gather_s for the rest of
+  // its chord (the hand already moving toward its first note's place); then the chord is played as
+  // the fingering last re-solved it.
+  struct Waiting {
+    int key = 0, pitch = 0, velocity = 0;
+    double t_s = 0.0;
+  };
+  void note_on(int key, int pitch, int velocity, double t_s, Step& out);
+  void play_waiting(Step& out);  // at the window's end, wait_until_s_
+  void play_due(double t_s, Step& out) {
+    if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);
+  }
+  LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
+
+  // Where the hand went after the same three events the last time (the piece's own repetitions: a
+  // phrase played again goes where it went before). Keyed by the pitch sets of the last three
+  // events; a fixed table, the newest kept. When the hand is free (no stopped string sounding) and
+  // that place is too far to reach in time once the key comes, the hand sets off toward it.
+  // live_sweep (hit %, all 60 files / without avrv356p): none 97.74 / 99.356; keyed by the last
+  // two events 97.91 / 99.280; by three 97.94 / 99.337; by three, moving only where the hand would
+  // be too late 97.93 / 99.347; trusting only a context seen to lead to the same place twice
+  // 97.78 / 99.357.
+  struct Memory {
+    static constexpr std::size_t kSlots = 4096;
+    std::array<std::uint64_t, kSlots> key{};
+    std::array<std::int8_t, kSlots> position{};
+    std::uint64_t prev2 = 0, prev = 0, cur = 0;  // pitch-set hashes of the two events before and the current one (0: none)
+  // pitch-set hashes of the events before and of the current one (0 none)
+    std::uint64_t learn_key = 0;      // the context the current event's position is to be stored under
+    static std::uint64_t context(std::uint64_t a, std::uint64_t b) { return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull); }
+    void new_event();
+    void add_pitch(int pitch);
+    void played_at(int hand_position);  // the current event's first stopped note's hand position
+    int predict() const;           // where the next event is likely played (0: no idea)
+  };
+  void anticipate(double t_s, Step& out);  // the hand is free: toward Memory::predict
+
   const Fretboard* board_;
   fingering::LiveFingerer fingerer_;
   LiveHands hands_;
@@ -48,6 +96,12 @@ class LivePerformer {
   bool transpose_;
   std::array<int, 128> sounding_pitch_{};  // fingered pitch per key (after transposing), -1 none
   std::uint64_t transposed_ = 0;
+  std::array<Waiting, kStrings> waiting_notes_{};
+  int waiting_ = 0;
+  double wait_until_s_ = 0.0;
+  double gather_s_ = 0.0;
+  fingering::LiveReach reach_;
+  Memory memory_;  // the hands' state handed to the fingering at each note-on
 };
 
 }  // namespace gtr::perform
