@@ -105,92 +105,90 @@ double body_half_width(const GuitarDims& d, double y) {
   return std::max(0.0, catmull(outline(), v));
 }
 
-std::vector<Vertex> build_guitar(const ik::Scene& scene) {
-  const Fretboard& board = scene.board();
-  const GuitarDims d = guitar_dims(board);
-  Builder b;
+namespace {
+
+// Body: soundboard, back and sides from the outline.
+void add_body(Builder& b, const ik::Scene& scene, const GuitarDims& d) {
   const float top = static_cast<float>(d.top_z), back = static_cast<float>(d.top_z - d.depth);
-
-  // Body: soundboard, back and sides from the outline.
-  {
-    const int n = 96;
-    const double y0 = d.body_start_y - 8.0, y1 = y0 + outline().back().x;
-    std::vector<glm::vec2> ring;  // (x, y) around the outline
-    std::vector<double> ys;
-    for (int i = 0; i <= n; ++i) ys.push_back(y0 + (y1 - y0) * (0.5 - 0.5 * std::cos(std::numbers::pi * i / n)));
-    for (int i = 0; i < n; ++i) {
-      const double ya = ys[static_cast<std::size_t>(i)], yb = ys[static_cast<std::size_t>(i + 1)];
-      const float wa = static_cast<float>(body_half_width(d, ya)), wb = static_cast<float>(body_half_width(d, yb));
-      const float fa = static_cast<float>(ya), fb = static_cast<float>(yb);
-      b.quad({-wa, fa, top}, {wa, fa, top}, {wb, fb, top}, {-wb, fb, top}, {0, 0, 1}, kSpruce, 12.0f);
-      b.quad({-wa, fa, back}, {-wb, fb, back}, {wb, fb, back}, {wa, fa, back}, {0, 0, -1}, kSides, 20.0f);
-      // Sides, normals perpendicular to the outline.
-      for (float s : {-1.0f, 1.0f}) {
-        const glm::vec2 ta(s * wa, fa), tb(s * wb, fb);
-        const glm::vec2 t = tb - ta;
-        // Outward: the tangent turned a quarter away from the centre line.
-        const glm::vec3 nrm = glm::normalize(glm::vec3(s * t.y, -s * t.x, 0.0f) + glm::vec3(0, 0, 1e-6f));
-        b.quad({ta.x, ta.y, top}, {tb.x, tb.y, top}, {tb.x, tb.y, back}, {ta.x, ta.y, back}, nrm, kSides, 20.0f);
-      }
-    }
-    // Binding along the soundboard's edge, a thin light line.
-    for (int i = 0; i < n; ++i) {
-      const double ya = ys[static_cast<std::size_t>(i)], yb = ys[static_cast<std::size_t>(i + 1)];
-      const float wa = static_cast<float>(body_half_width(d, ya)), wb = static_cast<float>(body_half_width(d, yb));
-      for (float s : {-1.0f, 1.0f}) {
-        const float ia = std::max(0.0f, wa - 3.0f), ib = std::max(0.0f, wb - 3.0f);
-        b.quad({s * ia, static_cast<float>(ya), top + 0.05f}, {s * wa, static_cast<float>(ya), top + 0.05f},
-               {s * wb, static_cast<float>(yb), top + 0.05f}, {s * ib, static_cast<float>(yb), top + 0.05f}, {0, 0, 1}, kBone, 8.0f);
-      }
-    }
-    const glm::vec2 hole(0.0f, static_cast<float>(d.sound_hole_y));
-    const float r = static_cast<float>(d.sound_hole_radius);
-    b.disc(hole, 0.0f, r, top + 0.1f, kHole, 0.0f, 64);
-    b.disc(hole, r + 3.0f, r + 14.0f, top + 0.1f, kRosette, 6.0f, 64);
-    b.disc(hole, r + 6.0f, r + 8.0f, top + 0.15f, kBone, 6.0f, 64);
-    // Bridge with its tie block and saddle.
-    const float sy = static_cast<float>(d.saddle_y);
-    b.box({-92.0f, sy - 12.0f, top}, {92.0f, sy + 26.0f, top + 3.0f}, kRosewood, 30.0f);
-    b.box({-40.0f, sy - 8.0f, top}, {40.0f, sy + 26.0f, top + 9.0f}, kRosewood, 30.0f);
-    b.box({-40.0f, sy - 1.5f, top}, {40.0f, sy + 1.5f, static_cast<float>(scene.string_height_mm(d.saddle_y)) - 0.6f}, kBone, 20.0f);
-  }
-
-  // Neck under the fingerboard, from the headstock to the body: a rounded back.
-  {
-    const int slices = 12, steps = 24;
-    const float y_end = static_cast<float>(d.body_start_y) + 4.0f;
-    for (int i = 0; i < steps; ++i) {
-      const float ya = -6.0f + (y_end + 6.0f) * static_cast<float>(i) / steps;
-      const float yb = -6.0f + (y_end + 6.0f) * static_cast<float>(i + 1) / steps;
-      const float ha = static_cast<float>(d.half_width(board, std::max(0.0f, ya))), hb = static_cast<float>(d.half_width(board, yb));
-      const float da = 19.0f + 4.0f * ya / y_end, db = 19.0f + 4.0f * yb / y_end;
-      const float z0 = static_cast<float>(-d.board_thickness);
-      for (int k = 0; k < slices; ++k) {
-        const float a0 = kPi * static_cast<float>(k) / slices, a1 = kPi * static_cast<float>(k + 1) / slices;
-        auto pt = [&](float h, float dd, float a, float y) { return glm::vec3(h * std::cos(a), y, z0 - dd * std::sin(a)); };
-        const glm::vec3 n0 = glm::normalize(glm::vec3(std::cos(a0) / ha, 0, -std::sin(a0) / da));
-        b.quad(pt(ha, da, a0, ya), pt(hb, db, a0, yb), pt(hb, db, a1, yb), pt(ha, da, a1, ya), n0, kCedarNeck, 16.0f);
-      }
+  const int n = 96;
+  const double y0 = d.body_start_y - 8.0, y1 = y0 + outline().back().x;
+  std::vector<glm::vec2> ring;  // (x, y) around the outline
+  std::vector<double> ys;
+  for (int i = 0; i <= n; ++i) ys.push_back(y0 + (y1 - y0) * (0.5 - 0.5 * std::cos(std::numbers::pi * i / n)));
+  for (int i = 0; i < n; ++i) {
+    const double ya = ys[static_cast<std::size_t>(i)], yb = ys[static_cast<std::size_t>(i + 1)];
+    const float wa = static_cast<float>(body_half_width(d, ya)), wb = static_cast<float>(body_half_width(d, yb));
+    const float fa = static_cast<float>(ya), fb = static_cast<float>(yb);
+    b.quad({-wa, fa, top}, {wa, fa, top}, {wb, fb, top}, {-wb, fb, top}, {0, 0, 1}, kSpruce, 12.0f);
+    b.quad({-wa, fa, back}, {-wb, fb, back}, {wb, fb, back}, {wa, fa, back}, {0, 0, -1}, kSides, 20.0f);
+    // Sides, normals perpendicular to the outline.
+    for (float s : {-1.0f, 1.0f}) {
+      const glm::vec2 ta(s * wa, fa), tb(s * wb, fb);
+      const glm::vec2 t = tb - ta;
+      // Outward: the tangent turned a quarter away from the centre line.
+      const glm::vec3 nrm = glm::normalize(glm::vec3(s * t.y, -s * t.x, 0.0f) + glm::vec3(0, 0, 1e-6f));
+      b.quad({ta.x, ta.y, top}, {tb.x, tb.y, top}, {tb.x, tb.y, back}, {ta.x, ta.y, back}, nrm, kSides, 20.0f);
     }
   }
+  // Binding along the soundboard's edge, a thin light line.
+  for (int i = 0; i < n; ++i) {
+    const double ya = ys[static_cast<std::size_t>(i)], yb = ys[static_cast<std::size_t>(i + 1)];
+    const float wa = static_cast<float>(body_half_width(d, ya)), wb = static_cast<float>(body_half_width(d, yb));
+    for (float s : {-1.0f, 1.0f}) {
+      const float ia = std::max(0.0f, wa - 3.0f), ib = std::max(0.0f, wb - 3.0f);
+      b.quad({s * ia, static_cast<float>(ya), top + 0.05f}, {s * wa, static_cast<float>(ya), top + 0.05f},
+             {s * wb, static_cast<float>(yb), top + 0.05f}, {s * ib, static_cast<float>(yb), top + 0.05f}, {0, 0, 1}, kBone, 8.0f);
+    }
+  }
+  const glm::vec2 hole(0.0f, static_cast<float>(d.sound_hole_y));
+  const float r = static_cast<float>(d.sound_hole_radius);
+  b.disc(hole, 0.0f, r, top + 0.1f, kHole, 0.0f, 64);
+  b.disc(hole, r + 3.0f, r + 14.0f, top + 0.1f, kRosette, 6.0f, 64);
+  b.disc(hole, r + 6.0f, r + 8.0f, top + 0.15f, kBone, 6.0f, 64);
+  // Bridge with its tie block and saddle.
+  const float sy = static_cast<float>(d.saddle_y);
+  b.box({-92.0f, sy - 12.0f, top}, {92.0f, sy + 26.0f, top + 3.0f}, kRosewood, 30.0f);
+  b.box({-40.0f, sy - 8.0f, top}, {40.0f, sy + 26.0f, top + 9.0f}, kRosewood, 30.0f);
+  b.box({-40.0f, sy - 1.5f, top}, {40.0f, sy + 1.5f, static_cast<float>(scene.string_height_mm(d.saddle_y)) - 0.6f}, kBone, 20.0f);
+}
 
-  // Fingerboard: top, edges.
-  {
+// Neck under the fingerboard, from the headstock to the body: a rounded back.
+void add_neck(Builder& b, const Fretboard& board, const GuitarDims& d) {
+  const int slices = 12, steps = 24;
+  const float y_end = static_cast<float>(d.body_start_y) + 4.0f;
+  for (int i = 0; i < steps; ++i) {
+    const float ya = -6.0f + (y_end + 6.0f) * static_cast<float>(i) / steps;
+    const float yb = -6.0f + (y_end + 6.0f) * static_cast<float>(i + 1) / steps;
+    const float ha = static_cast<float>(d.half_width(board, std::max(0.0f, ya))), hb = static_cast<float>(d.half_width(board, yb));
+    const float da = 19.0f + 4.0f * ya / y_end, db = 19.0f + 4.0f * yb / y_end;
     const float z0 = static_cast<float>(-d.board_thickness);
-    const int steps = 20;
-    for (int i = 0; i < steps; ++i) {
-      const float ya = static_cast<float>(d.board_end_y) * static_cast<float>(i) / steps;
-      const float yb = static_cast<float>(d.board_end_y) * static_cast<float>(i + 1) / steps;
-      const float ha = static_cast<float>(d.half_width(board, ya)), hb = static_cast<float>(d.half_width(board, yb));
-      b.quad({-ha, ya, 0}, {ha, ya, 0}, {hb, yb, 0}, {-hb, yb, 0}, {0, 0, 1}, kRosewood, 24.0f);
-      b.quad({ha, ya, 0}, {ha, ya, z0}, {hb, yb, z0}, {hb, yb, 0}, {1, 0, 0}, kRosewood, 24.0f);
-      b.quad({-ha, ya, 0}, {-hb, yb, 0}, {-hb, yb, z0}, {-ha, ya, z0}, {-1, 0, 0}, kRosewood, 24.0f);
+    for (int k = 0; k < slices; ++k) {
+      const float a0 = kPi * static_cast<float>(k) / slices, a1 = kPi * static_cast<float>(k + 1) / slices;
+      auto pt = [&](float h, float dd, float a, float y) { return glm::vec3(h * std::cos(a), y, z0 - dd * std::sin(a)); };
+      const glm::vec3 n0 = glm::normalize(glm::vec3(std::cos(a0) / ha, 0, -std::sin(a0) / da));
+      b.quad(pt(ha, da, a0, ya), pt(hb, db, a0, yb), pt(hb, db, a1, yb), pt(ha, da, a1, ya), n0, kCedarNeck, 16.0f);
     }
-    const float he = static_cast<float>(d.half_width(board, d.board_end_y)), ye = static_cast<float>(d.board_end_y);
-    b.quad({-he, ye, 0}, {he, ye, 0}, {he, ye, z0}, {-he, ye, z0}, {0, 1, 0}, kRosewood, 24.0f);
   }
+}
 
-  // Fret wires (absolute frets 1..frets), rounded tops approximated by a bevelled box.
+// Fingerboard: top, edges.
+void add_fingerboard(Builder& b, const Fretboard& board, const GuitarDims& d) {
+  const float z0 = static_cast<float>(-d.board_thickness);
+  const int steps = 20;
+  for (int i = 0; i < steps; ++i) {
+    const float ya = static_cast<float>(d.board_end_y) * static_cast<float>(i) / steps;
+    const float yb = static_cast<float>(d.board_end_y) * static_cast<float>(i + 1) / steps;
+    const float ha = static_cast<float>(d.half_width(board, ya)), hb = static_cast<float>(d.half_width(board, yb));
+    b.quad({-ha, ya, 0}, {ha, ya, 0}, {hb, yb, 0}, {-hb, yb, 0}, {0, 0, 1}, kRosewood, 24.0f);
+    b.quad({ha, ya, 0}, {ha, ya, z0}, {hb, yb, z0}, {hb, yb, 0}, {1, 0, 0}, kRosewood, 24.0f);
+    b.quad({-ha, ya, 0}, {-hb, yb, 0}, {-hb, yb, z0}, {-ha, ya, z0}, {-1, 0, 0}, kRosewood, 24.0f);
+  }
+  const float he = static_cast<float>(d.half_width(board, d.board_end_y)), ye = static_cast<float>(d.board_end_y);
+  b.quad({-he, ye, 0}, {he, ye, 0}, {he, ye, z0}, {-he, ye, z0}, {0, 1, 0}, kRosewood, 24.0f);
+}
+
+// Fret wires (absolute frets 1..frets), rounded tops approximated by a bevelled box.
+void add_frets(Builder& b, const Fretboard& board, const GuitarDims& d) {
   for (int f = 1; f <= board.spec().frets; ++f) {
     const float y = static_cast<float>(board.fret_y_mm(f));
     const float h = static_cast<float>(d.half_width(board, y)) - 0.3f;
@@ -211,42 +209,58 @@ std::vector<Vertex> build_guitar(const ik::Scene& scene) {
     // Side dots on the bass edge, where the player looks.
     b.box({-h - 0.2f, y - 1.2f, -3.5f}, {-h + 0.3f, y + 1.2f, -1.1f}, kPearl, 40.0f);
   }
-  // Nut and, with a capo, the capo's bar.
-  {
-    const float h = static_cast<float>(d.half_width(board, 0.0));
-    b.box({-h, -6.0f, -1.0f}, {h, 0.0f, static_cast<float>(scene.string_height_mm(0.0)) - 0.5f}, kBone, 20.0f);
-    if (board.spec().capo > 0) {
-      const float y = static_cast<float>(board.press_point(1, 0).y) + 1.0f;
-      const float hc = static_cast<float>(d.half_width(board, y)) + 3.0f;
-      b.box({-hc, y - 4.0f, 2.5f}, {hc, y + 4.0f, 9.0f}, {0.03f, 0.03f, 0.03f}, 30.0f);
+}
+
+// Nut and, with a capo, the capo's bar.
+void add_nut_and_capo(Builder& b, const ik::Scene& scene, const Fretboard& board, const GuitarDims& d) {
+  const float h = static_cast<float>(d.half_width(board, 0.0));
+  b.box({-h, -6.0f, -1.0f}, {h, 0.0f, static_cast<float>(scene.string_height_mm(0.0)) - 0.5f}, kBone, 20.0f);
+  if (board.spec().capo > 0) {
+    const float y = static_cast<float>(board.press_point(1, 0).y) + 1.0f;
+    const float hc = static_cast<float>(d.half_width(board, y)) + 3.0f;
+    b.box({-hc, y - 4.0f, 2.5f}, {hc, y + 4.0f, 9.0f}, {0.03f, 0.03f, 0.03f}, 30.0f);
+  }
+}
+
+// Headstock: tilted back 12 degrees behind the nut, slotted, six tuner buttons.
+void add_headstock(Builder& b) {
+  const float tilt = 12.0f * kPi / 180.0f;
+  const float len = 190.0f, w0 = 27.0f, w1 = 38.0f, th = 19.0f;
+  Builder hs;
+  hs.box({-w0, -len, -th}, {w0, -6.0f, 0.0f}, kCedarNeck, 20.0f);
+  hs.box({-w1, -len, -th}, {w1, -len + 24.0f, 0.0f}, kCedarNeck, 20.0f);
+  hs.box({-w0 - 0.5f, -len - 0.5f, -0.4f}, {w0 + 0.5f, -10.0f, 0.3f}, kRosewood, 30.0f);  // face veneer
+  for (float sx : {-1.0f, 1.0f}) {
+    hs.box({sx * 12.0f - 5.0f, -len + 30.0f, 0.31f}, {sx * 12.0f + 5.0f, -30.0f, 0.4f}, kHole, 0.0f);  // slots
+    for (int k = 0; k < 3; ++k) {
+      const float y = -len + 50.0f + 40.0f * static_cast<float>(k);
+      hs.box({sx * w0, y - 5.0f, -th + 4.0f}, {sx * (w0 + 22.0f), y + 5.0f, -th + 12.0f}, kTuner, 50.0f);
+      hs.box({sx * (w0 + 16.0f), y - 9.0f, -th + 2.0f}, {sx * (w0 + 30.0f), y + 9.0f, -th + 14.0f}, kBone, 20.0f);
     }
   }
-  // Headstock: tilted back 12 degrees behind the nut, slotted, six tuner buttons.
-  {
-    const float tilt = 12.0f * kPi / 180.0f;
-    const float len = 190.0f, w0 = 27.0f, w1 = 38.0f, th = 19.0f;
-    Builder hs;
-    hs.box({-w0, -len, -th}, {w0, -6.0f, 0.0f}, kCedarNeck, 20.0f);
-    hs.box({-w1, -len, -th}, {w1, -len + 24.0f, 0.0f}, kCedarNeck, 20.0f);
-    hs.box({-w0 - 0.5f, -len - 0.5f, -0.4f}, {w0 + 0.5f, -10.0f, 0.3f}, kRosewood, 30.0f);  // face veneer
-    for (float sx : {-1.0f, 1.0f}) {
-      hs.box({sx * 12.0f - 5.0f, -len + 30.0f, 0.31f}, {sx * 12.0f + 5.0f, -30.0f, 0.4f}, kHole, 0.0f);  // slots
-      for (int k = 0; k < 3; ++k) {
-        const float y = -len + 50.0f + 40.0f * static_cast<float>(k);
-        hs.box({sx * w0, y - 5.0f, -th + 4.0f}, {sx * (w0 + 22.0f), y + 5.0f, -th + 12.0f}, kTuner, 50.0f);
-        hs.box({sx * (w0 + 16.0f), y - 9.0f, -th + 2.0f}, {sx * (w0 + 30.0f), y + 9.0f, -th + 14.0f}, kBone, 20.0f);
-      }
-    }
-    // Rotate about the nut's x axis (y = 0), the headstock bending away from the board's face.
-    for (Vertex& vx : hs.v) {
-      const auto rot = [&](const glm::vec3& p) {
-        return glm::vec3(p.x, p.y * std::cos(tilt) + p.z * std::sin(tilt), -p.y * std::sin(tilt) + p.z * std::cos(tilt));
-      };
-      vx.position = rot(vx.position - glm::vec3(0, -6.0f, 0)) + glm::vec3(0, -6.0f, 0);
-      vx.normal = rot(vx.normal);
-    }
-    b.v.insert(b.v.end(), hs.v.begin(), hs.v.end());
+  // Rotate about the nut's x axis (y = 0), the headstock bending away from the board's face.
+  for (Vertex& vx : hs.v) {
+    const auto rot = [&](const glm::vec3& p) {
+      return glm::vec3(p.x, p.y * std::cos(tilt) + p.z * std::sin(tilt), -p.y * std::sin(tilt) + p.z * std::cos(tilt));
+    };
+    vx.position = rot(vx.position - glm::vec3(0, -6.0f, 0)) + glm::vec3(0, -6.0f, 0);
+    vx.normal = rot(vx.normal);
   }
+  b.v.insert(b.v.end(), hs.v.begin(), hs.v.end());
+}
+
+}  // namespace
+
+std::vector<Vertex> build_guitar(const ik::Scene& scene) {
+  const Fretboard& board = scene.board();
+  const GuitarDims d = guitar_dims(board);
+  Builder b;
+  add_body(b, scene, d);
+  add_neck(b, board, d);
+  add_fingerboard(b, board, d);
+  add_frets(b, board, d);
+  add_nut_and_capo(b, scene, board, d);
+  add_headstock(b);
 
   // Fretboard -> world. The normals are directions: the orthonormal linear part maps them as is.
   const ik::WorldFromFretboard& m = scene.world_from_fretboard();
