@@ -6,3 +6,8 @@ foreach(target smf ascii_tab musicxml)
   target_link_libraries(fuzz_${target} PRIVATE gtr::midi gtr::tabs gtr::core)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# compare's TF.js graph-model reader (the Basic Pitch model; its header is private to src/compare).
+add_executable(fuzz_tfjs_graph fuzz_tfjs_graph.cpp)
+target_link_libraries(fuzz_tfjs_graph PRIVATE gtr::compare gtr::core)
+target_include_directories(fuzz_tfjs_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/compare)
+target_link_options(fuzz_tfjs_graph PRIVATE -fsanitize=fuzzer)

@@ -8,15 +8,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 runs=${2:--1}
-targets=${GTR_FUZZ_TARGETS:-smf ascii_tab musicxml}
+targets=${GTR_FUZZ_TARGETS:-smf ascii_tab musicxml tfjs_graph}
 corpus_root=${GTR_FUZZ_CORPUS:-build-fuzz/corpus}
 # Per-input limit in wall seconds; a niced run on a loaded machine needs more (GTR_FUZZ_TIMEOUT=120).
 timeout=${GTR_FUZZ_TIMEOUT:-10}
 ./scripts/install-deps.sh
 command -v clang++ >/dev/null || { echo "fuzz: needs clang++ (apt-get install clang libclang-rt-14-dev)"; exit 1; }
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGTR_FUZZ=ON -DGTR_BUILD_TESTS=OFF \
-  -DGTR_BUILD_BENCHMARKS=OFF -DGTR_WITH_AUDIO=OFF -DGTR_WITH_LIVE_MIDI=OFF -DGTR_WITH_RENDER=OFF >/dev/null
-cmake --build build-fuzz --target fuzz_smf fuzz_ascii_tab fuzz_musicxml -j "$(nproc)"
+  -DGTR_BUILD_BENCHMARKS=OFF -DGTR_WITH_AUDIO=OFF -DGTR_WITH_LIVE_MIDI=OFF -DGTR_WITH_RENDER=OFF -DGTR_FETCH_BASIC_PITCH=OFF >/dev/null
+cmake --build build-fuzz --target $(for t in $targets; do printf "fuzz_%s " "$t"; done) -j "${GTR_JOBS:-$(nproc)}"
 shared=${GTR_SHARED_DATA:-../shared/data}
 mkdir -p build-fuzz/artifacts
 # The targets run at once (one process each; on 2 cores three 60 s runs take 60 s, not 180 s):
@@ -30,11 +30,13 @@ fuzz_one() {
     smf) for d in midi-edge classtab-midi; do [[ -d $shared/$d ]] && seeds+=("$shared/$d"); done ;;
     ascii_tab) [[ -d $shared/classtab ]] && { mkdir -p build-fuzz/seed-tabs; cp -n "$shared"/classtab/*.txt build-fuzz/seed-tabs/ 2>/dev/null || true; seeds+=(build-fuzz/seed-tabs); } ;;
   esac
+  local extra=()
+  [[ -f fuzz/$target.dict ]] && extra+=(-dict="fuzz/$target.dict")  # the format's keywords
   echo "fuzz: $target for ${seconds}s (runs ${runs})"
   start=$(date +%s)
   local ok=0
   ./build-fuzz/fuzz/fuzz_$target "$corpus" "${seeds[@]}" -max_total_time="$seconds" -runs="$runs" -timeout="$timeout" \
-     -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$target- \
+     -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$target- "${extra[@]}" \
      2>build-fuzz/$target.log || ok=1
   [[ $ok == 0 ]] || echo "fuzz: $target FAILED, see build-fuzz/$target.log and build-fuzz/artifacts/"
   echo "fuzz: $target wall $(( $(date +%s) - start )) s"

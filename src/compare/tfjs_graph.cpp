@@ -1,6 +1,7 @@
 #include "tfjs_graph.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -507,6 +508,15 @@ std::string attr_string(const nlohmann::json& v) {
   return out;
 }
 
+// An integer attribute: GraphDef's JSON writes int64 as a decimal string.
+long attr_int(const nlohmann::json& v, const std::string& file, const std::string& node) {
+  const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+  long x = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (ec != std::errc() || end != text.data() + text.size()) fail(file, "node " + node + ": attribute " + text + " is not an integer");
+  return x;
+}
+
 float half_to_float(std::uint16_t h) {
   const std::uint32_t sign = (h & 0x8000u) << 16, exp = (h >> 10) & 0x1F, mant = h & 0x3FF;
   std::uint32_t bits = 0;
@@ -535,16 +545,28 @@ const std::vector<std::string> kKnownOps{
 }  // namespace
 
 Graph Graph::load(const std::string& dir) {
-  Graph g;
   const std::string json_path = dir + "/model.json";
-  g.file_ = json_path;
   std::ifstream in(json_path, std::ios::binary);
   if (!in)
     fail(json_path,
          "cannot be read (the Basic Pitch model is fetched at build time: see the README, \"Comparing against a recording\")");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse(text, json_path, [&](const std::string& name) {
+    const std::string shard = dir + "/" + name;
+    std::ifstream s(shard, std::ios::binary);
+    if (!s) fail(shard, "cannot be read (a weight shard of " + json_path + ")");
+    return std::string((std::istreambuf_iterator<char>(s)), std::istreambuf_iterator<char>());
+  });
+}
+
+Graph Graph::parse(const std::string& json_text, const std::string& json_path,
+                   const std::function<std::string(const std::string&)>& read_shard) {
+  Graph g;
+  g.file_ = json_path;
+  const std::string dir = json_path.substr(0, json_path.find_last_of('/') == std::string::npos ? 0 : json_path.find_last_of('/'));
   nlohmann::json model;
   try {
-    model = nlohmann::json::parse(in);
+    model = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::parse_error& e) {
     fail(json_path, std::string("not valid JSON: ") + e.what());
   }
@@ -555,18 +577,27 @@ Graph Graph::load(const std::string& dir) {
     std::map<std::string, Tensor> weights;
     for (const auto& group : model.at("weightsManifest")) {
       std::string bytes;
-      for (const auto& p : group.at("paths")) {
-        const std::string shard = dir + "/" + p.get<std::string>();
-        std::ifstream s(shard, std::ios::binary);
-        if (!s) fail(shard, "cannot be read (a weight shard of " + json_path + ")");
-        bytes.append(std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>());
-      }
+      for (const auto& p : group.at("paths")) bytes += read_shard(p.get<std::string>());
       std::size_t offset = 0;
-      const std::string shard_name = dir + "/" + group.at("paths").at(0).get<std::string>();
+      const std::string shard_name = (dir.empty() ? "" : dir + "/") + group.at("paths").at(0).get<std::string>();
       for (const auto& w : group.at("weights")) {
         Tensor t;
-        for (const auto& d : w.at("shape")) t.shape.push_back(d.get<long>());
-        const std::size_t n = t.size();
+        // Every element takes at least a byte of the shards: a shape that holds more is refused
+        // before anything is allocated (and before its size can overflow).
+        std::size_t n = 1;
+        for (const auto& d : w.at("shape")) {
+          if (!d.is_number_integer() || d.get<long long>() < 0)
+            fail(json_path, "weight " + w.at("name").get<std::string>() + ": a dimension is not a non-negative integer");
+          const auto dim = static_cast<std::size_t>(d.get<long long>());
+          if (dim != 0 && n > bytes.size() / dim) {
+            std::ostringstream m;
+            m << "weight " << w.at("name").get<std::string>() << ": its shape " << w.at("shape").dump()
+              << " holds more elements than its shards hold bytes (" << bytes.size() << ")";
+            fail(json_path, m.str());
+          }
+          n *= dim;
+          t.shape.push_back(static_cast<long>(dim));
+        }
         const std::string dtype = w.at("dtype").get<std::string>();
         std::string stored = dtype;
         double qmin = 0.0, qscale = 1.0;
@@ -582,7 +613,7 @@ Graph Graph::load(const std::string& dir) {
         if (offset + n * width > bytes.size()) {
           std::ostringstream m;
           m << "truncated: weight " << w.at("name").get<std::string>() << " needs bytes " << offset << ".."
-            << offset + n * width << " but the shards hold " << bytes.size();
+            << offset + n * width << " but the shards of " << json_path << " hold " << bytes.size();
           fail(shard_name, m.str());
         }
         const char* p = bytes.data() + offset;
@@ -647,14 +678,14 @@ Graph Graph::load(const std::string& dir) {
         }
       if (jn.contains("attr"))
         for (const auto& [key, v] : jn.at("attr").items()) {
-          if (v.contains("i")) n.ints[key] = {std::stol(v.at("i").get<std::string>())};
+          if (v.contains("i")) n.ints[key] = {attr_int(v.at("i"), json_path, n.name)};
           else if (v.contains("b")) n.ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
           else if (v.contains("s")) n.strings[key] = {attr_string(v.at("s"))};
           else if (v.contains("list")) {
             const auto& l = v.at("list");
             if (l.contains("i")) {
               std::vector<long> xs;
-              for (const auto& x : l.at("i")) xs.push_back(std::stol(x.get<std::string>()));
+              for (const auto& x : l.at("i")) xs.push_back(attr_int(x, json_path, n.name));
               n.ints[key] = xs;
             }
             if (l.contains("s")) {
@@ -675,21 +706,35 @@ Graph Graph::load(const std::string& dir) {
     }
     // Topological order (depth first from every node).
     std::map<std::string, int> raw_index;
-    for (std::size_t k = 0; k < raw.size(); ++k) raw_index[raw[k].name] = static_cast<int>(k);
+    for (std::size_t k = 0; k < raw.size(); ++k)
+      if (!raw_index.emplace(raw[k].name, static_cast<int>(k)).second) fail(json_path, "two nodes are named " + raw[k].name);
     std::vector<int> state(raw.size(), 0), order;
-    std::function<void(int)> visit = [&](int k) {
-      if (state[static_cast<std::size_t>(k)] == 2) return;
-      if (state[static_cast<std::size_t>(k)] == 1) fail(json_path, "the graph has a cycle at " + raw[static_cast<std::size_t>(k)].name);
-      state[static_cast<std::size_t>(k)] = 1;
-      for (const auto& in_name : raw_inputs[static_cast<std::size_t>(k)]) {
+    // Iterative, so that a long chain of nodes cannot overflow the stack: (node, next input).
+    std::vector<std::pair<int, std::size_t>> stack;
+    for (std::size_t root = 0; root < raw.size(); ++root) {
+      if (state[root] != 0) continue;
+      stack.push_back({static_cast<int>(root), 0});
+      state[root] = 1;
+      while (!stack.empty()) {
+        auto& [k, next] = stack.back();
+        const auto kk = static_cast<std::size_t>(k);
+        if (next == raw_inputs[kk].size()) {
+          state[kk] = 2;
+          order.push_back(k);
+          stack.pop_back();
+          continue;
+        }
+        const std::string& in_name = raw_inputs[kk][next++];
         auto it = raw_index.find(in_name);
-        if (it == raw_index.end()) fail(json_path, "node " + raw[static_cast<std::size_t>(k)].name + ": unknown input " + in_name);
-        visit(it->second);
+        if (it == raw_index.end()) fail(json_path, "node " + raw[kk].name + ": unknown input " + in_name);
+        const auto j = static_cast<std::size_t>(it->second);
+        if (state[j] == 1) fail(json_path, "the graph has a cycle at " + raw[j].name);
+        if (state[j] == 0) {
+          state[j] = 1;
+          stack.push_back({it->second, 0});
+        }
       }
-      state[static_cast<std::size_t>(k)] = 2;
-      order.push_back(k);
-    };
-    for (std::size_t k = 0; k < raw.size(); ++k) visit(static_cast<int>(k));
+    }
     std::vector<int> new_index(raw.size());
     for (std::size_t k = 0; k < order.size(); ++k) new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
     for (int k : order) {

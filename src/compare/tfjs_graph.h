@@ -9,8 +9,10 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gtr::compare::detail {
@@ -29,6 +31,33 @@ class Graph {
   // what is wrong with it: unreadable, not JSON, a shard shorter than its manifest, an op this
   // interpreter does not know).
   static Graph load(const std::string& dir);
+
+  // The same from memory (the fuzz target's entry): `json_text` is model.json's text, named
+  // `json_path` in errors; `read_shard` returns the bytes of a shard the manifest names (a path
+  // relative to model.json's folder) or throws InputError naming it. A shape is refused when it
+  // holds more elements than the shards hold bytes, so nothing is allocated beyond the input.
+  static Graph parse(const std::string& json_text, const std::string& json_path,
+                     const std::function<std::string(const std::string& shard)>& read_shard);
+
+  // The fuzz target's input format, also replayed by tests/readers: model.json's text, a NUL byte,
+  // then the bytes every shard path of the manifest reads (named `name` in errors). `served`, when
+  // given, receives how many shard bytes were read in all.
+  static Graph parse_bundle(std::string_view bytes, const std::string& name, std::size_t* served = nullptr) {
+    const auto nul = bytes.find('\0');
+    const std::string json(bytes.substr(0, nul));
+    const std::string shard = nul == std::string_view::npos ? std::string() : std::string(bytes.substr(nul + 1));
+    return parse(json, name, [&](const std::string&) {
+      if (served) *served += shard.size();
+      return shard;
+    });
+  }
+
+  // How many elements the graph's constants hold in all.
+  std::size_t weight_elements() const {
+    std::size_t n = 0;
+    for (const Tensor& t : constants_) n += t.is_int ? t.i.size() : t.f.size();
+    return n;
+  }
 
   // Evaluates the nodes named in `outputs` with `input` fed to the graph's only placeholder.
   std::vector<Tensor> run(const Tensor& input, const std::vector<std::string>& outputs) const;

@@ -7,6 +7,7 @@
 #include "gtr/midi/smf_reader.h"
 #include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_reader.h"
+#include "tfjs_graph.h"
 #include "shared_data.h"
 
 namespace fs = std::filesystem;
@@ -55,4 +56,18 @@ TEST(FuzzRegressions, AsciiTab) {
 
 TEST(FuzzRegressions, MusicXml) {
   replay("musicxml", [](const auto& b, const std::string& name) { return gtr::tabs::read_musicxml(text(b), name); });
+}
+
+// compare's TF.js model reader: model.json's text, a NUL, the shard bytes (fuzz/fuzz_tfjs_graph.cpp).
+TEST(FuzzRegressions, TfjsGraph) {
+  for (const fs::path& p : inputs("tfjs_graph")) {
+    const auto bytes = gtr::test::read_bytes(p);
+    try {
+      std::size_t served = 0;
+      const auto g = gtr::compare::detail::Graph::parse_bundle(text(bytes), p.string(), &served);
+      EXPECT_LE(g.weight_elements(), served) << p;
+    } catch (const gtr::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "error does not name the file: " << e.what();
+    }
+  }
 }

@@ -1,0 +1,20 @@
+// The TF.js graph-model reader (compare's Basic Pitch model; GTR_BASIC_PITCH_MODEL makes it user
+// input) on arbitrary bytes: model.json's text, a NUL, then the shard bytes. It may refuse them
+// with an InputError, nothing else; a loaded graph's weights hold what their shapes say.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "gtr/core/error.h"
+#include "tfjs_graph.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    std::size_t served = 0;
+    const auto g = gtr::compare::detail::Graph::parse_bundle(
+        std::string_view(reinterpret_cast<const char*>(data), size), "fuzz/model.json", &served);
+    if (g.weight_elements() > served) __builtin_trap();  // an element per shard byte at most
+  } catch (const gtr::InputError&) {
+  }
+  return 0;
+}
