@@ -40,14 +40,25 @@ std::vector<long> strides_of(const Shape& s) {
   return st;
 }
 
-long norm_axis(long axis, std::size_t rank) {
-  return axis < 0 ? axis + static_cast<long>(rank) : axis;
+// The most elements a tensor may hold while the graph runs (256 MB of floats): Basic Pitch's
+// largest holds 499,488 (its harmonic stack, for one 2 s window); a damaged graph asking for more
+// (a huge padding, reshape or broadcast) is refused rather than allocated.
+constexpr std::size_t kMaxElements = std::size_t{1} << 26;
+
+std::size_t checked_size(const Shape& shape) {
+  std::size_t n = 1;
+  for (long d : shape) {
+    if (d < 0) throw std::runtime_error("a negative dimension");
+    if (d != 0 && n > kMaxElements / static_cast<std::size_t>(d)) throw std::runtime_error("a tensor of more than 2^26 elements");
+    n *= static_cast<std::size_t>(d);
+  }
+  return n;
 }
 
 Tensor make_float(Shape shape) {
   Tensor t;
   t.shape = std::move(shape);
-  t.f.assign(t.size(), 0.0f);
+  t.f.assign(checked_size(t.shape), 0.0f);
   return t;
 }
 
@@ -55,7 +66,23 @@ Tensor make_int(Shape shape) {
   Tensor t;
   t.shape = std::move(shape);
   t.is_int = true;
-  t.i.assign(t.size(), 0);
+  t.i.assign(checked_size(t.shape), 0);
+  return t;
+}
+
+void require(bool ok, const char* what) {
+  if (!ok) throw std::runtime_error(what);
+}
+
+// An axis in [0, rank), negative ones counted from the end.
+std::size_t axis_in(long axis, std::size_t rank) {
+  const long a = axis < 0 ? axis + static_cast<long>(rank) : axis;
+  require(a >= 0 && a < static_cast<long>(rank), "an axis out of range");
+  return static_cast<std::size_t>(a);
+}
+
+const Tensor& floats(const Tensor& t) {
+  require(!t.is_int, "an int32 tensor where floats are needed");
   return t;
 }
 
@@ -122,6 +149,12 @@ std::vector<long> ints_of(const Tensor& t) {
 }
 
 Tensor transpose(const Tensor& x, const std::vector<long>& perm) {
+  require(perm.size() == x.shape.size(), "Transpose: the permutation's length is not the rank");
+  std::vector<bool> seen(perm.size(), false);
+  for (long p : perm) {
+    require(p >= 0 && p < static_cast<long>(perm.size()) && !seen[static_cast<std::size_t>(p)], "Transpose: not a permutation");
+    seen[static_cast<std::size_t>(p)] = true;
+  }
   const auto st = strides_of(x.shape);
   Shape out_shape;
   std::vector<long> start(perm.size(), 0), step;
@@ -134,6 +167,9 @@ Tensor transpose(const Tensor& x, const std::vector<long>& perm) {
 
 Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long> end, std::vector<long> stride,
                      long begin_mask, long end_mask, long shrink_mask, long new_axis_mask) {
+  require(begin.size() == end.size() && begin.size() == stride.size(), "StridedSlice: begin, end and strides differ in length");
+  require(std::none_of(stride.begin(), stride.end(), [](long v) { return v == 0; }), "StridedSlice: a stride of 0");
+  require(begin.size() <= 62, "StridedSlice: more than 62 axes");
   // new_axis_mask inserts axes of size 1: expand the input at those spec positions first.
   Tensor in = x;
   Shape in_shape;
@@ -173,7 +209,10 @@ Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long>
         b = bm ? dim - 1 : std::clamp(b, -1L, dim - 1);
         e = em ? -1 : std::clamp(e, -1L, dim - 1);
       }
-      if (shrink) e = b + 1, s = 1;
+      if (shrink) {
+        require(b >= 0 && b < dim, "StridedSlice: a shrunk axis' index out of range");
+        e = b + 1, s = 1;
+      }
     }
     long n = s > 0 ? (e - b + s - 1) / s : (b - e + (-s) - 1) / (-s);
     n = std::max(n, 0L);
@@ -191,6 +230,12 @@ Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long>
 // blocks.
 Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
   const std::size_t rank = x.shape.size();
+  floats(x);
+  require(pads.size() == 2 * rank, "Pad: not two amounts per axis");
+  for (std::size_t a = 0; a < 2 * rank; ++a) {
+    require(pads[a] >= 0 && pads[a] <= static_cast<long>(kMaxElements), "Pad: a negative or huge amount");
+    require(!reflect || pads[a] < x.shape[a / 2], "MirrorPad: an amount not under the axis' length");
+  }
   Shape out_shape(rank);
   for (std::size_t a = 0; a < rank; ++a) out_shape[a] = x.shape[a] + pads[2 * a] + pads[2 * a + 1];
   Tensor out = make_float(out_shape);
@@ -234,6 +279,8 @@ Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
 
 // Numpy broadcasting of two float tensors.
 Tensor binary(const Tensor& a, const Tensor& b, const std::function<float(float, float)>& f) {
+  floats(a);
+  floats(b);
   if (a.shape == b.shape) {
     Tensor out = make_float(a.shape);
     for (std::size_t k = 0; k < out.f.size(); ++k) out.f[k] = f(a.f[k], b.f[k]);
@@ -273,8 +320,9 @@ Tensor binary(const Tensor& a, const Tensor& b, const std::function<float(float,
 
 Tensor reduce(const Tensor& x, std::vector<long> axes, bool keep, int kind) {
   const std::size_t rank = x.shape.size();
+  floats(x);
   std::vector<bool> red(rank, false);
-  for (long a : axes) red[static_cast<std::size_t>(norm_axis(a, rank))] = true;
+  for (long a : axes) red[axis_in(a, rank)] = true;
   Shape kept(rank);
   for (std::size_t k = 0; k < rank; ++k) kept[k] = red[k] ? 1 : x.shape[k];
   Tensor out = make_float(kept);
@@ -304,8 +352,13 @@ Tensor reduce(const Tensor& x, std::vector<long> axes, bool keep, int kind) {
 }
 
 Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
+  require(!xs.empty(), "Concat: no inputs");
   const std::size_t rank = xs[0]->shape.size();
-  const auto a = static_cast<std::size_t>(norm_axis(axis, rank));
+  const auto a = axis_in(axis, rank);
+  for (const Tensor* t : xs) {
+    require(t->is_int == xs[0]->is_int && t->shape.size() == rank, "Concat: inputs of another type or rank");
+    for (std::size_t k = 0; k < rank; ++k) require(k == a || t->shape[k] == xs[0]->shape[k], "Concat: inputs' shapes differ");
+  }
   Shape os = xs[0]->shape;
   os[a] = 0;
   for (const Tensor* t : xs) os[a] += t->shape[a];
@@ -452,6 +505,13 @@ void run_conv(bool blocked, const ConvGeometry& g, const float* in, const float*
 // Conv2D, NHWC input and HWIO filter, TF's VALID or SAME padding (SAME pads a copy of the input
 // with zeros, so the loops above never test bounds).
 Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides, const std::vector<long>& dil, bool same) {
+  floats(x);
+  floats(w);
+  require(x.shape.size() == 4 && w.shape.size() == 4, "Conv2D: input or filter not of rank 4");
+  require(strides.size() == 4 && dil.size() == 4, "Conv2D: strides or dilations not of length 4");
+  for (std::size_t k = 1; k < 3; ++k)
+    require(strides[k] >= 1 && dil[k] >= 1 && strides[k] <= 1 << 16 && dil[k] <= 1 << 16, "Conv2D: a stride or dilation out of range");
+  require(w.shape[0] >= 1 && w.shape[1] >= 1 && w.shape[3] >= 1, "Conv2D: an empty filter");
   const long n_b = x.shape[0];
   ConvGeometry g{x.shape[1], x.shape[2], x.shape[3], w.shape[0], w.shape[1], w.shape[3], strides[1], strides[2],
                  dil[1], dil[2], 0, 0};
@@ -567,7 +627,7 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
   nlohmann::json model;
   try {
     model = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     fail(json_path, std::string("not valid JSON: ") + e.what());
   }
   try {
@@ -788,7 +848,7 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
     const Node& n = nodes_[k];
     auto in = [&](std::size_t j) -> const Tensor& { return *ref[static_cast<std::size_t>(n.inputs.at(j))]; };
     auto unary = [&](const std::function<float(float)>& f) {
-      Tensor out = in(0);
+      Tensor out = floats(in(0));
       for (float& v : out.f) v = f(v);
       return out;
     };
@@ -818,7 +878,7 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
         std::vector<Tensor> expanded;
         for (std::size_t j = 0; j < n.inputs.size(); ++j) {
           Tensor t = in(j);
-          const auto a = static_cast<std::size_t>(norm_axis(axis, t.shape.size() + 1));
+          const auto a = axis_in(axis, t.shape.size() + 1);
           t.shape.insert(t.shape.begin() + static_cast<long>(a), 1);
           expanded.push_back(std::move(t));
         }
@@ -829,8 +889,9 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
         auto s = ints_of(in(1));
         long known = 1, unknown = -1;
         for (std::size_t j = 0; j < s.size(); ++j) {
+          require(s[j] >= -1 && (s[j] != -1 || unknown < 0), "Reshape: a dimension under -1, or two -1");
           if (s[j] == -1) unknown = static_cast<long>(j);
-          else known *= s[j];
+          else known = static_cast<long>(checked_size({known, s[j]}));
         }
         if (unknown >= 0) s[static_cast<std::size_t>(unknown)] = known ? static_cast<long>(out.size()) / known : 0;
         Shape old = out.shape;
@@ -848,13 +909,13 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
         out = transpose(in(0), ints_of(in(1)));
       } else if (op == "ExpandDims") {
         out = in(0);
-        const auto a = norm_axis(ints_of(in(1)).at(0), out.shape.size() + 1);
-        out.shape.insert(out.shape.begin() + a, 1);
+        const auto a = axis_in(ints_of(in(1)).at(0), out.shape.size() + 1);
+        out.shape.insert(out.shape.begin() + static_cast<long>(a), 1);
       } else if (op == "Squeeze") {
         out = in(0);
         auto dims = ints_attr(n, "squeeze_dims");
         std::vector<bool> drop(out.shape.size(), false);
-        for (long d : dims) drop[static_cast<std::size_t>(norm_axis(d, out.shape.size()))] = true;
+        for (long d : dims) drop[axis_in(d, out.shape.size())] = true;
         Shape s;
         for (std::size_t j = 0; j < out.shape.size(); ++j)
           if (!(dims.empty() ? out.shape[j] == 1 : drop[j])) s.push_back(out.shape[j]);
@@ -870,8 +931,9 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
           const std::vector<std::string> fused = fit == n.strings.end() ? std::vector<std::string>{} : fit->second;
           for (const auto& f : fused) {
             if (f == "BiasAdd") {
-              const Tensor& bias = in(2);
+              const Tensor& bias = floats(in(2));
               const auto co = static_cast<std::size_t>(out.shape.back());
+              require(bias.f.size() == co, "BiasAdd: the bias' length is not the output channels'");
               for (std::size_t j = 0; j < out.f.size(); ++j) out.f[j] += bias.f[j % co];
             } else if (f == "Relu") {
               for (float& v : out.f) v = std::max(v, 0.0f);

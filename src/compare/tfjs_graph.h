@@ -59,7 +59,16 @@ class Graph {
     return n;
   }
 
+  // Every node's name, in an order where inputs come first.
+  std::vector<std::string> node_names() const {
+    std::vector<std::string> names;
+    for (const Node& n : nodes_) names.push_back(n.name);
+    return names;
+  }
+
   // Evaluates the nodes named in `outputs` with `input` fed to the graph's only placeholder.
+  // A graph that cannot run (shapes that do not fit its ops, a tensor of more than 2^26 elements)
+  // throws InputError naming model.json and the node.
   std::vector<Tensor> run(const Tensor& input, const std::vector<std::string>& outputs) const;
 
  private:

@@ -66,6 +66,10 @@ TEST(FuzzRegressions, TfjsGraph) {
       std::size_t served = 0;
       const auto g = gtr::compare::detail::Graph::parse_bundle(text(bytes), p.string(), &served);
       EXPECT_LE(g.weight_elements(), served) << p;
+      gtr::compare::detail::Tensor x;  // run as the fuzz target runs it
+      x.shape = {1, 16, 1};
+      x.f.assign(16, 0.25f);
+      for (const auto& t : g.run(x, g.node_names())) EXPECT_EQ(t.size(), t.is_int ? t.i.size() : t.f.size()) << p;
     } catch (const gtr::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "error does not name the file: " << e.what();
     }
