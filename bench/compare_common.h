@@ -45,9 +45,10 @@ inline Score sounded_notes(const std::vector<SoundEvent>& events) {
 }
 
 // `sounded`, when given, receives what the events play (sounded_notes): the notes a six-string
-// plan cannot hold (more than six at once) are not among them.
+// plan cannot hold (more than six at once) are not among them. `tail_s`: rendered past the last
+// event (`guitarist render` keeps 2 s), then the silent end trimmed as load_audio trims it.
 inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nullptr,
-                                                synth::StringSet strings = synth::StringSet::kNylon) {
+                                                synth::StringSet strings = synth::StringSet::kNylon, double tail_s = 1.5) {
   const Fretboard board;
   sort_notes(score);
   fit_to_range(score, board, OutOfRange::kTranspose, "bench");
@@ -57,7 +58,7 @@ inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nu
   compare::MonoAudio audio;
   synth::SynthConfig config;
   config.strings = strings;
-  audio.samples = synth::render_offline(events, config, 1.5);
+  audio.samples = synth::render_offline(events, config, tail_s);
   compare::trim_silent_tail(audio);
   return audio;
 }

@@ -15,10 +15,14 @@
 //             our render played, no check in the posteriorgram).
 // Prints one line per file, then min / median / mean and the count under target per column, and
 // the CPU seconds per second of audio of the transcriber.
-// Usage: transcribe_sweep [--only SUBSTRING] [--files FIRST:END] [--cache DIR] [--reports DIR] [FOLDER]
+// Usage: transcribe_sweep [--only SUBSTRING] [--files FIRST:END] [--cache DIR] [--reports DIR] [--tail S]
+//                         [--cross-only] [FOLDER]
 //   --files FIRST:END  only the files FIRST..END-1 of the sorted list (to split a run in parts)
+//   --tail S           our render kept S seconds past its last event (default 1.5; the command keeps 2)
+//   --cross-only       only the r-vs-f column (no blind transcription of our render: about half the time)
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -76,11 +80,15 @@ int main(int argc, char** argv) {
   std::filesystem::path dir = GTR_SHARED_CLASSTAB_MIDI;
   std::string only, cache, reports;
   std::size_t first = 0, end = static_cast<std::size_t>(-1);
+  double tail_s = 1.5;
+  bool cross_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--files") && i + 1 < argc && std::sscanf(argv[i + 1], "%zu:%zu", &first, &end) == 2) ++i;
     else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc) cache = argv[++i];
     else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc) reports = argv[++i];
+    else if (!std::strcmp(argv[i], "--tail") && i + 1 < argc) tail_s = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-only")) cross_only = true;
     else dir = argv[i];
   }
   if (!std::filesystem::is_directory(dir)) {
@@ -96,22 +104,26 @@ int main(int argc, char** argv) {
   if (end >= first && end - first < files.size()) files.resize(end - first);
   Column fluid{"bp-fluid", 0.0, {}}, steel{"bp-steel", 0.0, {}}, cross{"r-vs-f", 0.90, {}}, cross2{"r-vs-f2", 0.0, {}};
   double audio_s = 0.0, transcribe_cpu = 0.0;
-  std::printf("%-52s %8s %8s %8s %8s %6s\n", "file", "bp-fluid", "bp-steel", "r-vs-f", "r-vs-f2", "notes");
+  std::printf("%-52s %8s %8s %8s %8s %6s %7s %7s\n", "file", "bp-fluid", "bp-steel", "r-vs-f", "r-vs-f2", "notes", "ours_s",
+              "fluid_s");
   for (const auto& file : files) {
     const gtr::Score score = gtr::midi::read_smf_file(file.string());
     gtr::Score played;
-    const auto ours = gtr::bench::render_with_our_synth(score, &played, gtr::synth::StringSet::kSteel);
+    const auto ours = gtr::bench::render_with_our_synth(score, &played, gtr::synth::StringSet::kSteel, tail_s);
     const auto played_notes = notes_of(played);
-    double t0 = cpu_s();
-    const auto ours_notes = timed(cmp::transcribe_basic_pitch(ours, model));
-    transcribe_cpu += cpu_s() - t0;
-    const double f_steel = f1_of(ours_notes, played_notes);
-    audio_s += ours.duration_s();
-    steel.f1.push_back(f_steel);
-    double f_fluid = -1, f_cross = -1, f_cross2 = -1;
+    double f_steel = -1, f_fluid = -1, f_cross = -1, f_cross2 = -1;
+    std::vector<cmp::TimedPitch> ours_notes;
+    if (!cross_only) {
+      const double t0 = cpu_s();
+      ours_notes = timed(cmp::transcribe_basic_pitch(ours, model));
+      transcribe_cpu += cpu_s() - t0;
+      f_steel = f1_of(ours_notes, played_notes);
+      audio_s += ours.duration_s();
+      steel.f1.push_back(f_steel);
+    }
     cmp::MonoAudio fa;
     if (gtr::bench::render_with_fluidsynth(file, fa, cache, true)) {
-      t0 = cpu_s();
+      const double t0 = cpu_s();
       const auto fluid_post = model.posteriorgrams(cmp::resample(fa, cmp::kBasicPitchRate));
       std::vector<cmp::TimedPitch> fluid_notes;
       for (const auto& n : cmp::notes_from_posteriorgrams(fluid_post))
@@ -128,11 +140,13 @@ int main(int argc, char** argv) {
         std::ofstream(std::filesystem::path(reports) / (file.stem().string() + ".html"))
             << cmp::html_report(x, "our render (steel, its own notes)", "fluidsynth (Basic Pitch)");
       }
-      f_cross2 = cmp::compare_note_lists(ours, fa, ours_notes, fluid_notes).scores.f1;
-      cross2.f1.push_back(f_cross2);
+      if (!cross_only) {
+        f_cross2 = cmp::compare_note_lists(ours, fa, ours_notes, fluid_notes).scores.f1;
+        cross2.f1.push_back(f_cross2);
+      }
     }
-    std::printf("%-52.52s %8.3f %8.3f %8.3f %8.3f %6zu\n", file.filename().c_str(), f_fluid, f_steel, f_cross, f_cross2,
-                score.notes.size());
+    std::printf("%-52.52s %8.3f %8.3f %8.3f %8.3f %6zu %7.2f %7.2f\n", file.filename().c_str(), f_fluid, f_steel, f_cross,
+                f_cross2, score.notes.size(), ours.duration_s(), fa.duration_s());
     std::fflush(stdout);
   }
   fluid.summary();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 
 #include "gtr/compare/compare.h"
 
@@ -37,13 +38,44 @@ std::vector<std::array<float, 12>> chroma(const Spectrogram& s, std::size_t grou
 
 }  // namespace
 
+namespace {
+
+// The first and one past the last pooled frame whose loudest band is within kActive_dB of the
+// recording's loudest: silence (or a faint hum) before and after the music is left out.
+std::pair<std::size_t, std::size_t> active_frames(const Spectrogram& s, std::size_t group) {
+  constexpr float kActive_dB = 50.0f;
+  float peak = -1e30f;
+  for (float v : s.db) peak = std::max(peak, v);
+  std::size_t first = s.frames, last = 0;
+  for (std::size_t f = 0; f < s.frames; ++f) {
+    float loudest = -1e30f;
+    for (int b = 0; b < kBands; ++b) loudest = std::max(loudest, s.at(f, b));
+    if (loudest >= peak - kActive_dB) {
+      first = std::min(first, f);
+      last = f;
+    }
+  }
+  if (first == s.frames) return {0, (s.frames + group - 1) / group};
+  return {first / group, last / group + 1};
+}
+
+}  // namespace
+
 std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio, const Spectrogram& reference) {
   if (audio.frames == 0 || reference.frames == 0) return {};
   // Keep the cost matrix within a few tens of megabytes: pool frames for long pieces.
   constexpr std::size_t kMaxFrames = 5000;
   const std::size_t longest = std::max(audio.frames, reference.frames);
   const std::size_t group = std::max<std::size_t>(2, (longest + kMaxFrames - 1) / kMaxFrames);
-  const auto ca = chroma(audio, group), cr = chroma(reference, group);
+  const auto ca_all = chroma(audio, group), cr_all = chroma(reference, group);
+  // The path runs between the first and last frames of music on each side: one recording's
+  // longer silence before or after it (an appended pause, a hum, a recording left running) would
+  // otherwise be forced onto the other's first or last notes, bending the path over seconds.
+  // Outside, map_time carries the path on at slope 1.
+  const auto [a0, a1] = active_frames(audio, group);
+  const auto [r0, r1] = active_frames(reference, group);
+  const std::vector<std::array<float, 12>> ca(ca_all.begin() + static_cast<long>(a0), ca_all.begin() + static_cast<long>(a1)),
+      cr(cr_all.begin() + static_cast<long>(r0), cr_all.begin() + static_cast<long>(r1));
   const std::size_t n = ca.size(), m = cr.size();
   // Accumulated cost, two rows at a time; the steps taken, one byte per cell (0 diag, 1 from
   // the previous audio frame, 2 from the previous reference frame).
@@ -82,8 +114,8 @@ std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio,
   // Frame k pools spectrogram frames [k*group, (k+1)*group): its centre time.
   const double centre = 0.5 * static_cast<double>(group - 1);
   while (true) {
-    path.push_back({(static_cast<double>(i) + centre / static_cast<double>(group)) * ha,
-                    (static_cast<double>(j) + centre / static_cast<double>(group)) * hr});
+    path.push_back({(static_cast<double>(i + a0) + centre / static_cast<double>(group)) * ha,
+                    (static_cast<double>(j + r0) + centre / static_cast<double>(group)) * hr});
     if (i == 0 && j == 0) break;
     const std::uint8_t s = step[i * m + j];
     if (s == 0) --i, --j;
@@ -94,25 +126,15 @@ std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio,
   return path;
 }
 
-std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::pair<double, double>>& path,
-                                                        const std::vector<double>& audio_onsets,
-                                                        std::vector<double> reference_onsets, double search_s) {
-  if (path.empty() || audio_onsets.empty() || reference_onsets.empty()) return path;
-  std::sort(reference_onsets.begin(), reference_onsets.end());
-  reference_onsets.erase(std::unique(reference_onsets.begin(), reference_onsets.end()), reference_onsets.end());
-  std::vector<std::pair<double, double>> inverse;  // (reference s, audio s)
-  for (const auto& [a, r] : path) inverse.push_back({r, a});
-  // Anchors: (reference s, offset of the nearest audio onset from the path's audio time).
-  std::vector<std::pair<double, double>> anchors;
-  for (double r : reference_onsets) {
-    const double a0 = map_time(inverse, r);
-    const auto it = std::lower_bound(audio_onsets.begin(), audio_onsets.end(), a0 - search_s);
-    double best = search_s + 1.0;
-    for (auto k = it; k != audio_onsets.end() && *k <= a0 + search_s; ++k)
-      if (std::abs(*k - a0) < std::abs(best)) best = *k - a0;
-    if (std::abs(best) <= search_s) anchors.push_back({r, best});
-  }
-  // Drop anchors whose offset disagrees with their neighbours' (a wrong onset taken).
+namespace {
+
+// The path moved onto anchors (reference s, offset of the audio onset from where the path puts
+// it): anchors whose offset disagrees with their neighbours' (median of 9) by more than 25 ms are
+// dropped (a wrong onset taken), the path's points are shifted by the interpolated offset, the
+// anchors themselves added, and the result kept non-decreasing.
+std::vector<std::pair<double, double>> move_onto_anchors(const std::vector<std::pair<double, double>>& path,
+                                                         const std::vector<std::pair<double, double>>& inverse,
+                                                         const std::vector<std::pair<double, double>>& anchors) {
   std::vector<std::pair<double, double>> kept;
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     const std::size_t lo = i >= 4 ? i - 4 : 0, hi = std::min(anchors.size(), i + 5);
@@ -131,7 +153,6 @@ std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::p
     const auto& a = *(it - 1);
     return a.second + (r - a.first) / (b.first - a.first) * (b.second - a.second);
   };
-  // The path's points shifted, and the anchors themselves; then kept non-decreasing.
   std::vector<std::pair<double, double>> points;
   for (const auto& [a, r] : path) points.push_back({a + offset_at(r), r});
   for (const auto& [r, off] : kept) points.push_back({map_time(inverse, r) + off, r});
@@ -142,6 +163,87 @@ std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::p
   for (const auto& p : points)
     if (out.empty() || (p.first >= out.back().first && p.second >= out.back().second)) out.push_back(p);
   return out;
+}
+
+std::vector<std::pair<double, double>> inverse_of(const std::vector<std::pair<double, double>>& path) {
+  std::vector<std::pair<double, double>> inverse;  // (reference s, audio s)
+  for (const auto& [a, r] : path) inverse.push_back({r, a});
+  return inverse;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::pair<double, double>>& path,
+                                                        const std::vector<double>& audio_onsets,
+                                                        std::vector<double> reference_onsets, double search_s) {
+  if (path.empty() || audio_onsets.empty() || reference_onsets.empty()) return path;
+  std::sort(reference_onsets.begin(), reference_onsets.end());
+  reference_onsets.erase(std::unique(reference_onsets.begin(), reference_onsets.end()), reference_onsets.end());
+  const auto inverse = inverse_of(path);
+  // Anchors: (reference s, offset of the nearest audio onset from the path's audio time).
+  std::vector<std::pair<double, double>> anchors;
+  for (double r : reference_onsets) {
+    const double a0 = map_time(inverse, r);
+    const auto it = std::lower_bound(audio_onsets.begin(), audio_onsets.end(), a0 - search_s);
+    double best = search_s + 1.0;
+    for (auto k = it; k != audio_onsets.end() && *k <= a0 + search_s; ++k)
+      if (std::abs(*k - a0) < std::abs(best)) best = *k - a0;
+    if (std::abs(best) <= search_s) anchors.push_back({r, best});
+  }
+  return move_onto_anchors(path, inverse, anchors);
+}
+
+std::vector<std::pair<double, double>> refine_alignment_by_notes(const std::vector<std::pair<double, double>>& path,
+                                                                 const std::vector<TimedPitch>& audio_notes,
+                                                                 std::vector<TimedPitch> reference_notes, double search_s) {
+  if (path.empty() || audio_notes.empty() || reference_notes.empty()) return path;
+  constexpr double kAgree_s = 0.025;   // offsets this close count as one
+  constexpr double kNeighbours_s = 1.5;  // the stretch of reference notes that votes on an offset
+  std::sort(reference_notes.begin(), reference_notes.end(),
+            [](const TimedPitch& x, const TimedPitch& y) { return x.onset_s < y.onset_s; });
+  // The audio's onsets by pitch, sorted.
+  std::map<long, std::vector<double>> by_pitch;
+  for (const TimedPitch& n : audio_notes) by_pitch[std::lround(n.pitch)].push_back(n.onset_s);
+  for (auto& [p, v] : by_pitch) std::sort(v.begin(), v.end());
+  const auto inverse = inverse_of(path);
+  // Each reference note's candidates: offsets from the path of the audio's onsets of its pitch
+  // within `search_s`. A chroma path can sit a few hundred ms off for seconds (a sustained
+  // passage whose two timbres decay differently), further than the spacing of the notes, so the
+  // nearest onset of any pitch would be a neighbour's; of the same pitch it rarely is.
+  const std::size_t n = reference_notes.size();
+  std::vector<std::vector<double>> cands(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto it = by_pitch.find(std::lround(reference_notes[k].pitch));
+    if (it == by_pitch.end()) continue;
+    const double a0 = map_time(inverse, reference_notes[k].onset_s);
+    for (auto a = std::lower_bound(it->second.begin(), it->second.end(), a0 - search_s);
+         a != it->second.end() && *a <= a0 + search_s; ++a)
+      cands[k].push_back(*a - a0);
+  }
+  // The offset of a stretch is the one most of its notes agree on (ties: the smaller shift); each
+  // note's candidate nearest to it, within kAgree_s, is an anchor.
+  std::vector<std::pair<double, double>> anchors;
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (cands[k].empty()) continue;
+    const double r = reference_notes[k].onset_s;
+    while (reference_notes[lo].onset_s < r - kNeighbours_s) ++lo;
+    while (hi < n && reference_notes[hi].onset_s <= r + kNeighbours_s) ++hi;
+    double best = 0.0;
+    int best_votes = -1;
+    for (std::size_t j = lo; j < hi; ++j)
+      for (double d : cands[j]) {
+        int votes = 0;
+        for (std::size_t i = lo; i < hi; ++i)
+          votes += std::any_of(cands[i].begin(), cands[i].end(), [&](double c) { return std::abs(c - d) <= kAgree_s; });
+        if (votes > best_votes || (votes == best_votes && std::abs(d) < std::abs(best))) best = d, best_votes = votes;
+      }
+    double nearest = search_s + 1.0;
+    for (double c : cands[k])
+      if (std::abs(c - best) < std::abs(nearest - best)) nearest = c;
+    if (std::abs(nearest - best) <= kAgree_s && (anchors.empty() || anchors.back().first != r)) anchors.push_back({r, nearest});
+  }
+  return move_onto_anchors(path, inverse, anchors);
 }
 
 double map_time(const std::vector<std::pair<double, double>>& path, double audio_s) {

@@ -739,7 +739,7 @@ std::vector<TimedPitch> timed_notes(const Posteriorgrams& p) {
 }
 
 // Both lists of notes, ours mapped to the reference's time by the chroma path refined with both
-// sides' onsets; not yet scored.
+// sides' notes (refine_alignment_by_notes); not yet scored.
 Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
                               const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
   const Analyser a(audio, o.analysis), r(reference, o.analysis);
@@ -754,12 +754,9 @@ Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference
     ref_notes.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
   c.audio_spectrogram = a.spectrogram();
   c.reference_spectrogram = r.spectrogram();
-  std::vector<double> audio_onsets, ref_onsets;
-  for (const FoundNote& n : found) audio_onsets.push_back(n.onset_s);
-  for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);
-  std::sort(audio_onsets.begin(), audio_onsets.end());
-  audio_onsets.erase(std::unique(audio_onsets.begin(), audio_onsets.end()), audio_onsets.end());
-  c.alignment = refine_alignment(align_by_chroma(c.audio_spectrogram, c.reference_spectrogram), audio_onsets, ref_onsets);
+  // Both sides have pitched notes: pairs of the same pitch sharpen the chroma path.
+  c.alignment = refine_alignment_by_notes(align_by_chroma(c.audio_spectrogram, c.reference_spectrogram), audio_notes,
+                                          reference_notes);
   for (const FoundNote& n : ref_notes) c.reference.push_back({n.onset_s, n.offset_s, static_cast<double>(n.pitch)});
   for (FoundNote n : found) {
     const double on = map_time(c.alignment, n.onset_s);

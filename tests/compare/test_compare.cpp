@@ -229,6 +229,72 @@ TEST(Align, OnsetsSharpenTheChromaPath) {
   EXPECT_EQ(compare::refine_alignment(path, {}, reference_onsets), path);
 }
 
+TEST(Align, NotesPullBackAPathFurtherOffThanTheirSpacing) {
+  // Notes every 0.25 s up and down a scale (each pitch returns every 2 s or so), the audio 30 ms
+  // behind the reference. The chroma path is right but between 3 and 7 s, where it sits 0.2 s
+  // late (as the path of pavana's sustained bars 32-39 s did against FluidSynth's render): the
+  // nearest onset there is the next note's, 50 ms away, so onsets alone (refine_alignment) map
+  // every note of the stretch to its neighbour, 0.25 s off. Pitched notes pull it back.
+  static constexpr int kScale[] = {60, 62, 64, 65, 67, 69, 71, 72, 71, 69, 67, 65, 64, 62};
+  std::vector<compare::TimedPitch> audio, reference;
+  for (int k = 0; k < 40; ++k) {
+    const double r = 0.5 + 0.25 * k;
+    const double p = kScale[k % 14];
+    reference.push_back({r, r + 0.2, p});
+    audio.push_back({r + 0.03, r + 0.23, p});
+  }
+  auto late = [](double r) {  // the path's error: up over 2.5-3 s, 0.2 s until 7 s, down by 7.5 s
+    if (r < 2.5 || r > 7.5) return 0.0;
+    if (r < 3.0) return 0.2 * (r - 2.5) / 0.5;
+    if (r > 7.0) return 0.2 * (7.5 - r) / 0.5;
+    return 0.2;
+  };
+  std::vector<std::pair<double, double>> path;
+  for (int i = 0; i <= 600; ++i) {
+    const double r = 0.02 * i;
+    path.push_back({r + 0.03 + late(r), r});
+  }
+  const auto refined = compare::refine_alignment_by_notes(path, audio, reference);
+  for (const auto& n : audio) EXPECT_NEAR(compare::map_time(refined, n.onset_s), n.onset_s - 0.03, 1e-3) << n.onset_s;
+  for (std::size_t i = 1; i < refined.size(); ++i) {
+    EXPECT_GE(refined[i].first, refined[i - 1].first);
+    EXPECT_GE(refined[i].second, refined[i - 1].second);
+  }
+  // A wrong note in the audio (another pitch) gives no pair and does not bend the path.
+  auto wrong = audio;
+  wrong[20].pitch += 1;
+  const auto with_wrong = compare::refine_alignment_by_notes(path, wrong, reference);
+  EXPECT_NEAR(compare::map_time(with_wrong, audio[20].onset_s), audio[20].onset_s - 0.03, 0.01);
+  EXPECT_NEAR(compare::map_time(with_wrong, audio[21].onset_s), audio[21].onset_s - 0.03, 1e-3);
+  // Nothing to sharpen with: the path as it was.
+  EXPECT_EQ(compare::refine_alignment_by_notes(path, {}, reference), path);
+}
+
+TEST(Align, SilenceAroundOneRecordingDoesNotBendThePath) {
+  // The same recording with 6 s of silence (or a faint buzz, -60 dB) after it, or 2 s before it:
+  // the chroma path must not spread the extra frames over the first or last notes (it did, by up
+  // to 6 s, when the path ran from both recordings' first frames to their last).
+  const auto audio = test::render_with_our_synth(test_piece());
+  for (double before : {0.0, 2.0})
+    for (float level : {0.0f, 1e-3f}) {
+      compare::MonoAudio reference;
+      reference.sample_rate = audio.sample_rate;
+      float buzz = level;
+      auto pad = [&](double seconds) {
+        for (auto i = static_cast<std::size_t>(seconds * reference.sample_rate); i > 0; --i)
+          reference.samples.push_back(buzz = -buzz);  // a faint high buzz, not silence, when level > 0
+      };
+      pad(before);
+      reference.samples.insert(reference.samples.end(), audio.samples.begin(), audio.samples.end());
+      pad(before > 0 ? 0.0 : 6.0);
+      const auto c = compare::compare_note_lists(audio, reference, {}, {});
+      const auto path = compare::align_by_chroma(c.audio_spectrogram, c.reference_spectrogram);
+      ASSERT_FALSE(path.empty());
+      for (double t = 0.2; t < audio.duration_s() - 0.3; t += 0.1)
+        EXPECT_NEAR(compare::map_time(path, t), t + before, 0.05) << "t " << t << " before " << before << " level " << level;
+    }
+}
+
 TEST(CompareToAudio, AnotherInstrumentBothWays) {
   // Audio against audio across instruments (FluidSynth's guitar against our strings): only the
   // reference is transcribed, and its notes are looked for in the audio as a score's would be, so

@@ -119,6 +119,9 @@ Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference
 std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& options = {});
 
 // Dynamic time warping of chroma: pairs (audio s, reference s) along the optimal path, both ascending.
+// It runs from each recording's first to its last frame of music (a band within 50 dB of the
+// loudest): silence or a faint hum before or after one of them is left out, not forced onto the
+// other's first or last notes.
 std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio, const Spectrogram& reference);
 // Sharpens a chroma path with onsets: each reference onset is paired with the audio onset nearest
 // to where the path puts it (within `search_s`), pairs whose offset from the path disagrees with
@@ -128,6 +131,15 @@ std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio,
 std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::pair<double, double>>& path,
                                                         const std::vector<double>& audio_onsets,
                                                         std::vector<double> reference_onsets, double search_s = 0.08);
+// The same with pitched notes on both sides (the learned compare has them): each reference note
+// is paired with an audio note of its pitch within `search_s` of where the path puts it, at the
+// offset most notes within 1.5 s agree on (25 ms), so a path that sits further off than the notes'
+// spacing for a while (a sustained passage) is pulled back onto the notes, not onto neighbours.
+// Then as refine_alignment: outliers dropped, the path moved onto the pairs.
+std::vector<std::pair<double, double>> refine_alignment_by_notes(const std::vector<std::pair<double, double>>& path,
+                                                                 const std::vector<TimedPitch>& audio_notes,
+                                                                 std::vector<TimedPitch> reference_notes,
+                                                                 double search_s = 0.5);
 // Maps a time through a path from align_by_chroma (piecewise linear; clamped at the ends).
 double map_time(const std::vector<std::pair<double, double>>& path, double audio_s);
 
