@@ -109,7 +109,12 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   // 1. What the plucking hand crosses, and what the fretting hand does there at that instant.
   std::vector<Sounded> sounded;
   const double end_s = std::max(motion.duration_s(), score.length_s) + options.late_limit_s;
-  for (double t0 = 0.0; t0 < end_s; t0 += options.scan_window_s) {
+  // From the window before the first note's (no stroke crosses a string before its note's onset; a
+  // passage of a long piece is not scanned from the piece's start).
+  const double first_onset_s = score.notes.empty() ? 0.0 : score.notes.front().onset_s;
+  const double scan_from_s =
+      std::max(0.0, std::floor((first_onset_s - options.late_limit_s) / options.scan_window_s) * options.scan_window_s);
+  for (double t0 = scan_from_s; t0 < end_s; t0 += options.scan_window_s) {
     const ik::Crossings crossings = motion.crossings(t0, t0 + options.scan_window_s);
     for (int k = 0; k < crossings.count; ++k) {
       const ik::Crossing& c = crossings.items[static_cast<std::size_t>(k)];

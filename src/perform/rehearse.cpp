@@ -1,7 +1,7 @@
 #include "gtr/perform/rehearse.h"
 
 #include <algorithm>
-#include <optional>
+#include <memory>
 #include <set>
 #include <string>
 #include <tuple>
@@ -54,51 +54,210 @@ std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, c
   return out;
 }
 
+
 namespace {
 
 bool same_way(const fingering::NoteFingering& a, const fingering::NoteFingering& b) {
   return a.string == b.string && a.fret == b.fret && a.finger == b.finger && a.hand_position == b.hand_position &&
          a.barre == b.barre;
 }
-bool missed(const Performance& p, std::size_t i) {
-  return p.notes[i].status != NoteStatus::kHit && p.notes[i].status != NoteStatus::kLate;
+bool missed(const NoteOutcome& o) { return o.status != NoteStatus::kHit && o.status != NoteStatus::kLate; }
+
+// Passage sizes, in note events (chords). The re-plan starts this many events before the first miss
+// (more than the window's look-ahead: its choices there come from a history of their own, so it is
+// spliced in only from where it agrees with the previous take) and reads at least this many past
+// the last (more until it agrees with the previous take again).
+constexpr std::size_t kPlanBefore = 10;
+constexpr std::size_t kPlanAfter = 10;
+// The hands play a passage from at least this many events (and this long) before what changed, so
+// their state where it begins is the piece's rather than a standing start, and are judged on a few
+// events past it (a new fingering may leave the hand too late for the old notes after it).
+constexpr std::size_t kWarmUpEvents = 6;
+constexpr double kWarmUpS = 1.5;
+constexpr std::size_t kJudgeAfter = 4;
+// Misses whose re-plans would overlap are one passage.
+constexpr std::size_t kJoinGap = kPlanBefore + kPlanAfter;
+
+// The piece's events (chords: onsets within the chord tolerance) as contiguous note ranges.
+struct Events {
+  std::vector<std::size_t> first;    // first note of each event, then the note count
+  std::vector<std::size_t> of_note;  // the event of each note
+  std::size_t size() const { return first.size() - 1; }
+};
+Events events_of(const Score& score, double chord_tolerance_s) {
+  Events e;
+  e.of_note.resize(score.notes.size());
+  for (const auto& ev : fingering::group_events(score, chord_tolerance_s)) {
+    e.first.push_back(ev.front());
+    for (std::size_t i : ev) e.of_note[i] = e.first.size() - 1;
+  }
+  e.first.push_back(score.notes.size());
+  return e;
 }
 
-// The two plans cut into passages at the events they play alike; each passage taken from the plan
-// whose hands missed fewer of its notes. The right hand is assigned again over the whole. Empty
-// when `b` wins no passage (or every one: then it is `b`).
-std::optional<fingering::Plan> merge_passages(const Score& score, const fingering::Plan& a, const Performance& pa,
-                                              const fingering::Plan& b, const Performance& pb, double chord_tolerance_s) {
-  const auto events = fingering::group_events(score, chord_tolerance_s);
-  fingering::Plan merged = a;
-  std::size_t taken = 0, differing = 0;
-  std::size_t e = 0;
-  while (e < events.size()) {
-    auto alike = [&](std::size_t ev) {
-      return std::all_of(events[ev].begin(), events[ev].end(), [&](std::size_t i) { return same_way(a.notes[i], b.notes[i]); });
-    };
-    if (alike(e)) {
-      ++e;
-      continue;
-    }
-    std::size_t end = e;
-    int miss_a = 0, miss_b = 0;
-    while (end < events.size() && !alike(end)) {
-      for (std::size_t i : events[end]) miss_a += missed(pa, i), miss_b += missed(pb, i);
-      ++end;
-    }
-    ++differing;
-    if (miss_b < miss_a) {
-      ++taken;
-      for (std::size_t ev = e; ev < end; ++ev)
-        for (std::size_t i : events[ev]) merged.notes[i] = b.notes[i];
-    }
-    e = end;
-  }
-  if (taken == 0 || taken == differing) return std::nullopt;
-  fingering::assign_right_hand(score, merged, chord_tolerance_s);
-  return merged;
+// The notes of events [e0, e1), at their times in the piece.
+Score passage_score(const Score& score, const Events& ev, std::size_t e0, std::size_t e1) {
+  Score s;
+  s.title = score.title;
+  s.tempo = score.tempo;
+  s.time_signature = score.time_signature;
+  s.notes.assign(score.notes.begin() + static_cast<std::ptrdiff_t>(ev.first[e0]),
+                 score.notes.begin() + static_cast<std::ptrdiff_t>(ev.first[e1]));
+  update_length(s);
+  return s;
 }
+fingering::Plan passage_plan(const fingering::Plan& plan, const Events& ev, std::size_t e0, std::size_t e1) {
+  fingering::Plan p;
+  p.method = plan.method;
+  p.notes.assign(plan.notes.begin() + static_cast<std::ptrdiff_t>(ev.first[e0]),
+                 plan.notes.begin() + static_cast<std::ptrdiff_t>(ev.first[e1]));
+  return p;
+}
+
+// Rehearsal by passage: a miss re-plans the events around it, not the piece, so a round costs what
+// its misses need, whatever the piece's length.
+class PassageRehearsal {
+ public:
+  PassageRehearsal(const Score& score, const Fretboard& board, fingering::Method method, const fingering::HandrixOptions& options,
+                   const ik::Anthropometry& body, const PerformOptions& perform_options, const ik::MotionOptions& motion_options)
+      : score_(score), board_(board), method_(method), options_(options), body_(body), perform_options_(perform_options),
+        motion_options_(motion_options), ev_(events_of(score, options.chord_tolerance_s)) {}
+
+  const Events& events() const { return ev_; }
+  void avoid(const fingering::AvoidedFingering& a) { options_.avoid.push_back(a); }
+
+  // The passage around the misses of events [m0, m1]: re-planned with every avoided way priced,
+  // spliced into `plan` from the last event before the misses where both agree to the first after
+  // them where they agree again, and played by the hands both ways from the same warm-up. Kept when
+  // the hands miss fewer of its notes (and of the few after it) than with `plan`; `outcomes`
+  // (parallel to the score's notes) then takes what they did. True when kept.
+  bool try_passage(std::size_t m0, std::size_t m1, fingering::Plan& plan, std::vector<NoteOutcome>& outcomes,
+                   Rehearsal& account, std::vector<fingering::AvoidedFingering>& tried_failed) const {
+    const std::size_t E = ev_.size();
+    const std::size_t p0 = m0 > kPlanBefore ? m0 - kPlanBefore : 0;
+    fingering::Plan replanned;
+    std::size_t a = p0, b = p0;
+    for (std::size_t after = kPlanAfter;; after *= 2) {
+      const std::size_t p1 = std::min(E, m1 + 1 + after);
+      replanned = replan(p0, p1);
+      auto alike = [&](std::size_t e) {
+        for (std::size_t i = ev_.first[e]; i < ev_.first[e + 1]; ++i)
+          if (!same_way(plan.notes[i], replanned.notes[i - ev_.first[p0]])) return false;
+        return true;
+      };
+      a = p0;
+      for (std::size_t e = m0; e-- > p0;)
+        if (alike(e)) {
+          a = e + 1;
+          break;
+        }
+      b = p1;
+      for (std::size_t e = m1 + 1; e < p1; ++e)
+        if (alike(e)) {
+          b = e;
+          break;
+        }
+      if (b < p1 || p1 == E) break;  // else still different at its end: read further
+    }
+    bool differs = false;
+    for (std::size_t i = ev_.first[a]; i < ev_.first[b] && !differs; ++i)
+      differs = !same_way(plan.notes[i], replanned.notes[i - ev_.first[p0]]);
+    if (!differs) return false;  // the re-plan plays the passage as before
+
+    std::size_t q0 = a;
+    while (q0 > 0 && (a - q0 < kWarmUpEvents || score_.notes[ev_.first[a]].onset_s - score_.notes[ev_.first[q0]].onset_s < kWarmUpS))
+      --q0;
+    const std::size_t judge_end = std::min(E, b + kJudgeAfter);
+    const std::size_t q1 = std::min(E, judge_end + kJudgeAfter);
+    const Score passage = passage_score(score_, ev_, q0, q1);
+    fingering::Plan before = passage_plan(plan, ev_, q0, q1);
+    fingering::assign_right_hand(passage, before, options_.chord_tolerance_s);  // both from the same standing start
+    fingering::Plan after = before;
+    const std::size_t base = ev_.first[q0];
+    for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i) after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
+    fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
+    const Performance old_take = play(passage, before), new_take = play(passage, after);
+    ++account.passages_tried;
+    account.passage_notes += 2 * passage.notes.size();
+    const std::size_t j0 = ev_.first[a] - base, j1 = ev_.first[judge_end] - base;
+    // What the new way missed is worth avoiding next round, kept or not (as a player tries a third
+    // way after a second that failed too).
+    for (const fingering::AvoidedFingering& f : failed_fingerings(passage, after, new_take, options_.chord_tolerance_s))
+      if (f.note >= j0 && f.note < j1) tried_failed.push_back({f.note + base, f.string, f.fret, f.finger});
+    // The passage in stretches where the two plans differ, each taken from the way whose hands
+    // missed fewer of its notes (and of the few events after it).
+    auto misses = [&](const Performance& p, std::size_t e0, std::size_t e1) {
+      int n = 0;
+      for (std::size_t i = ev_.first[e0]; i < ev_.first[e1]; ++i) n += missed(p.notes[i - base]);
+      return n;
+    };
+    auto differs_at = [&](std::size_t e) {
+      for (std::size_t i = ev_.first[e]; i < ev_.first[e + 1]; ++i)
+        if (!same_way(before.notes[i - base], after.notes[i - base])) return true;
+      return false;
+    };
+    fingering::Plan mixed = before;
+    std::size_t taken = 0, stretches = 0;
+    for (std::size_t e = a; e < b;) {
+      if (!differs_at(e)) {
+        ++e;
+        continue;
+      }
+      std::size_t end = e;
+      while (end < b && differs_at(end)) ++end;
+      const std::size_t judged_to = std::min(E, end + kJudgeAfter);
+      ++stretches;
+      if (misses(new_take, e, judged_to) < misses(old_take, e, judged_to)) {
+        ++taken;
+        for (std::size_t i = ev_.first[e]; i < ev_.first[end]; ++i) mixed.notes[i - base] = after.notes[i - base];
+      }
+      e = end;
+    }
+    if (taken == 0) return false;
+    Performance mixed_take;
+    const Performance* kept = &new_take;
+    if (taken < stretches) {
+      fingering::assign_right_hand(passage, mixed, options_.chord_tolerance_s);
+      mixed_take = play(passage, mixed);
+      account.passage_notes += passage.notes.size();
+      kept = &mixed_take;
+    } else {
+      mixed = after;
+    }
+    int old_misses = 0, new_misses = 0;
+    for (std::size_t j = j0; j < j1; ++j) old_misses += missed(old_take.notes[j]), new_misses += missed(kept->notes[j]);
+    if (new_misses >= old_misses) return false;
+    for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i) plan.notes[i] = mixed.notes[i - base];
+    for (std::size_t j = j0; j < j1; ++j) outcomes[base + j] = kept->notes[j];
+    ++account.passages_kept;
+    return true;
+  }
+
+ private:
+  Performance play(const Score& passage, const fingering::Plan& plan) const {
+    const ik::Motion motion(passage, plan, board_, body_, motion_options_);
+    return perform(passage, plan, motion, board_, perform_options_);
+  }
+  // The optimiser's plan of events [e0, e1) alone, with the avoided ways among its notes.
+  fingering::Plan replan(std::size_t e0, std::size_t e1) const {
+    const Score passage = passage_score(score_, ev_, e0, e1);
+    fingering::HandrixOptions o = options_;
+    o.avoid.clear();
+    const std::size_t lo = ev_.first[e0], hi = ev_.first[e1];
+    for (const fingering::AvoidedFingering& x : options_.avoid)
+      if (x.note >= lo && x.note < hi) o.avoid.push_back({x.note - lo, x.string, x.fret, x.finger});
+    return fingering::plan_with(method_, passage, board_, o);
+  }
+
+  const Score& score_;
+  const Fretboard& board_;
+  fingering::Method method_;
+  fingering::HandrixOptions options_;
+  const ik::Anthropometry& body_;
+  const PerformOptions& perform_options_;
+  const ik::MotionOptions& motion_options_;
+  Events ev_;
+};
 
 }  // namespace
 
@@ -111,8 +270,7 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   if (rounds < 0 || rounds > 16) throw InputError("rehearse: rounds " + std::to_string(rounds) + " (0..16)");
   if (rounds > 0 && !rehearsable(method))
     throw InputError(std::string("rehearse: the ") + fingering::to_string(method) + " fingering takes no rehearsal (window or global do)");
-  int round = 0;
-  auto play = [&](fingering::Plan plan) {
+  auto play_whole = [&](fingering::Plan plan, int round) {
     Rehearsal r;
     r.plan = std::move(plan);
     r.motion = std::make_unique<ik::Motion>(score, r.plan, board, body, motion_options);
@@ -122,22 +280,13 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   };
   // The first plan's warnings that are not about its chords (the caller's: "the file's fingering is
   // not used", ...) stand for every take; a take's chord warnings are rebuilt from its notes (a take
-  // mixed from two plans has the chords of both).
+  // mixed from several re-plans has the chords of each).
   std::vector<std::string> general = first.warnings;
   for (const std::string& w : fingering::unplayable_warnings(score, first, options.chord_tolerance_s))
     if (auto it = std::find(general.begin(), general.end(), w); it != general.end()) general.erase(it);
-  auto warn = [&](fingering::Plan& plan) {
-    std::vector<std::string> w = general;
-    for (std::string& c : fingering::unplayable_warnings(score, plan, options.chord_tolerance_s)) w.push_back(std::move(c));
-    plan.warnings = std::move(w);
-  };
-  Rehearsal best = play(std::move(first));
+  Rehearsal best = play_whole(std::move(first), 0);
   best.first_hits = best.performance.summary.hits;
-  std::vector<fingering::AvoidedFingering> failed = failed_fingerings(score, best.plan, best.performance, options.chord_tolerance_s);
-  // What was already avoided, by (note, string, fret, finger): a sorted set, not a scan per miss.
-  auto key = [](const fingering::AvoidedFingering& a) { return std::tuple(a.note, a.string, a.fret, a.finger); };
-  std::set<decltype(key(failed.front()))> known;
-  for (const fingering::AvoidedFingering& a : options.avoid) known.insert(key(a));
+  if (rounds == 0) return best;
   // Hands too slow for a shift the plan thought it could make: the re-plans price lack of time as
   // these hands need it (HandModel::rehearsal_too_fast_cost).
   if (std::any_of(best.performance.notes.begin(), best.performance.notes.end(),
@@ -146,31 +295,57 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
     h.too_fast_cost = std::max(h.too_fast_cost, h.rehearsal_too_fast_cost);
     h.too_fast_cost_per_s = std::max(h.too_fast_cost_per_s, h.rehearsal_too_fast_cost_per_s);
   }
-  for (round = 1; round <= rounds; ++round) {
-    std::size_t added = 0;
-    for (const fingering::AvoidedFingering& a : failed)
-      if (known.insert(key(a)).second) options.avoid.push_back(a), ++added;
-    if (added == 0) break;  // nothing new to try: another round would play the same plan
-    fingering::Plan replanned = fingering::plan_with(method, score, board, options);
-    warn(replanned);
-    Rehearsal next = play(std::move(replanned));
-    best.rounds_played = round + 1;
-    failed = failed_fingerings(score, next.plan, next.performance, options.chord_tolerance_s);
-    // A new plan mends some passages and spoils others: the best of both, played again (what
-    // sounds is always what the hands did with the plan they played).
-    std::optional<Rehearsal> mixed;
-    if (auto m = merge_passages(score, best.plan, best.performance, next.plan, next.performance, options.chord_tolerance_s)) {
-      warn(*m);
-      mixed = play(std::move(*m));
+  // What was already avoided, by (note, string, fret, finger): a sorted set, not a scan per miss.
+  using Key = std::tuple<std::size_t, int, int, int>;
+  auto key = [](const fingering::AvoidedFingering& a) { return Key(a.note, a.string, a.fret, a.finger); };
+  std::set<Key> known;
+  for (const fingering::AvoidedFingering& a : options.avoid) known.insert(key(a));
+  PassageRehearsal passages(score, board, method, options, body, perform_options, motion_options);
+  const Events& ev = passages.events();
+  fingering::Plan plan = best.plan;
+  Performance judged;  // what the hands did, note by note: the first take, then each kept passage's
+  judged.notes = best.performance.notes;
+  int rounds_played = 1, last_kept = 0;
+  std::vector<fingering::AvoidedFingering> tried_failed;  // what the passages' new ways missed
+  for (int round = 1; round <= rounds; ++round) {
+    // The notes missed so far, or by a way tried for them, that have a way not yet tried, by event.
+    std::vector<fingering::AvoidedFingering> candidates = failed_fingerings(score, plan, judged, options.chord_tolerance_s);
+    candidates.insert(candidates.end(), tried_failed.begin(), tried_failed.end());
+    tried_failed.clear();
+    std::vector<std::size_t> new_events;
+    for (const fingering::AvoidedFingering& a : candidates)
+      if (known.insert(key(a)).second) {
+        passages.avoid(a);
+        new_events.push_back(ev.of_note[a.note]);
+      }
+    if (new_events.empty()) break;  // nothing new to try: another round would play the same plan
+    rounds_played = round + 1;
+    std::sort(new_events.begin(), new_events.end());
+    bool kept = false;
+    for (std::size_t k = 0; k < new_events.size();) {
+      std::size_t m1 = new_events[k], j = k + 1;
+      while (j < new_events.size() && new_events[j] <= m1 + kJoinGap) m1 = new_events[j++];
+      kept = passages.try_passage(new_events[k], m1, plan, judged.notes, best, tried_failed) || kept;
+      k = j;
     }
-    for (Rehearsal* r : {&next, mixed ? &*mixed : nullptr}) {
-      if (!r || r->performance.summary.hits <= best.performance.summary.hits) continue;
-      r->rounds_played = best.rounds_played;
-      r->first_hits = best.first_hits;
-      best = std::move(*r);
-    }
+    if (kept) last_kept = round;
   }
-  return best;
+  best.rounds_played = rounds_played;
+  if (last_kept == 0) return best;
+  // The kept passages played by the hands over the whole piece: what sounds is what they did with
+  // the plan they played, kept when it hits more than the first take.
+  fingering::assign_right_hand(score, plan, options.chord_tolerance_s);
+  std::vector<std::string> w = general;
+  for (std::string& c : fingering::unplayable_warnings(score, plan, options.chord_tolerance_s)) w.push_back(std::move(c));
+  plan.warnings = std::move(w);
+  Rehearsal last = play_whole(std::move(plan), last_kept);
+  if (last.performance.summary.hits <= best.performance.summary.hits) return best;
+  last.rounds_played = rounds_played;
+  last.first_hits = best.first_hits;
+  last.passages_tried = best.passages_tried;
+  last.passages_kept = best.passages_kept;
+  last.passage_notes = best.passage_notes;
+  return last;
 }
 
 Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Method method, fingering::HandrixOptions options,

@@ -245,3 +245,40 @@ TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
   const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, o, 6);
   EXPECT_EQ(r.performance.summary.hits, r.performance.summary.notes);
 }
+
+// Rehearsal by passage: a round re-plans and plays again the passages around its misses, not the
+// piece. The built-in piece read 3 events ahead (one shift too fast, mended as above), then an
+// open-position phrase the hands play cleanly for 1 or for 8 minutes: the same passages are tried,
+// with the same notes, whatever follows; and every note is hit in both.
+TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
+  const Fretboard board;
+  fingering::HandrixOptions o;
+  o.lookahead = 3;
+  auto piece = [](double minutes) {
+    Score s = builtin_romance();
+    const int phrase[] = {48, 52, 55, 60, 62, 64, 65, 67, 64, 60};
+    double t = s.length_s + 1.0;
+    for (int k = 0; t < minutes * 60.0; ++k, t += 0.5) s.notes.push_back({t, 0.45, phrase[k % 10], 80});
+    sort_notes(s);
+    update_length(s);
+    return s;
+  };
+  const Score short_piece = piece(1.0), long_piece = piece(8.0);
+  const perform::Rehearsal a = perform::rehearse(short_piece, board, fingering::Method::kWindow, o, 6);
+  const perform::Rehearsal b = perform::rehearse(long_piece, board, fingering::Method::kWindow, o, 6);
+  ASSERT_LT(a.first_hits, short_piece.notes.size()) << "the shift at 14.5 s was expected to be too fast";
+  EXPECT_EQ(a.performance.summary.hits, short_piece.notes.size());
+  EXPECT_EQ(b.performance.summary.hits, long_piece.notes.size());
+  EXPECT_GE(a.passages_kept, 1u);
+  EXPECT_EQ(a.passages_tried, b.passages_tried);
+  EXPECT_EQ(a.passage_notes, b.passage_notes);
+  EXPECT_LT(b.passage_notes, 200u) << "the passages played " << b.passage_notes << " notes of " << long_piece.notes.size();
+  // Away from the passage the plan is the first plan's (the right hand's fingers aside).
+  const fingering::Plan first = fingering::plan_window(long_piece, board, o);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < first.notes.size(); ++i)
+    changed += first.notes[i].string != b.plan.notes[i].string || first.notes[i].fret != b.plan.notes[i].fret ||
+               first.notes[i].finger != b.plan.notes[i].finger;
+  EXPECT_GE(changed, 1u);
+  EXPECT_LE(changed, 40u);
+}
