@@ -85,3 +85,17 @@ add_executable(transcribe_sweep transcribe_sweep.cpp)
 target_link_libraries(transcribe_sweep PRIVATE gtr::compare gtr::midi gtr::fingering gtr::ik gtr::perform gtr::synth)
 target_compile_definitions(transcribe_sweep PRIVATE GTR_SHARED_CLASSTAB_MIDI="${PROJECT_SOURCE_DIR}/../shared/data/classtab-midi")
 gtr_warnings(transcribe_sweep)
+
+# play_first_sound: launch of `guitarist play FILE` to its first sample above -40 dBFS, heard by a
+# JACK client of its own on a private dummy-driver server.
+if(GTR_WITH_LIVE_MIDI AND GTR_WITH_AUDIO)
+  pkg_check_modules(JACK IMPORTED_TARGET jack)
+  if(JACK_FOUND)
+    add_executable(play_first_sound play_first_sound.cpp)
+    target_include_directories(play_first_sound PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/live)
+    target_link_libraries(play_first_sound PRIVATE gtr::midi gtr::core PkgConfig::JACK PkgConfig::RTMIDI)
+    target_compile_definitions(play_first_sound PRIVATE GTR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    add_dependencies(play_first_sound guitarist)
+    gtr_warnings(play_first_sound)
+  endif()
+endif()

@@ -3,7 +3,7 @@
 // Runs the built-in piece and every .mid file of ../shared/data/classtab-midi (or the files/folder
 // given) at their written tempo and prints hit % per file, the misses by cause, and a total.
 //   ik_perform_sweep [--fingering window|global|lowest|live] [--misses] [--why] [--tempo F] [--param NAME=VALUE ...]
-//                    [--rehearse N] [FILE.mid|FOLDER ...]
+//                    [--rehearse N] [--stream] [FILE.mid|FOLDER ...]
 // `--rehearse N` (default 0 here, the optimiser's plan alone): up to N rounds of perform::rehearse,
 // as `guitarist render` does by default.
 // `--param` sets a fingering model parameter (gtr::fingering::set_parameter), for A/B runs.
@@ -32,6 +32,7 @@
 #include "gtr/perform/performance.h"
 #include "gtr/fingering/planner.h"
 #include "gtr/perform/rehearse.h"
+#include "gtr/perform/stream.h"
 
 namespace {
 
@@ -43,6 +44,7 @@ struct Totals {
 };
 bool g_why = false;
 int g_rehearse = 0;
+bool g_stream = false;  // --stream: the performance a window at a time (perform::PerformanceStream), as play and render do
 
 gtr::fingering::HandrixOptions g_options = gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
 
@@ -55,7 +57,9 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   gtr::fingering::Method m = gtr::fingering::Method::kNone;
   for (const gtr::fingering::Method k : gtr::fingering::kPlanners)
     if (method == gtr::fingering::to_string(k)) m = k;
-  const gtr::perform::Rehearsal rehearsal = gtr::perform::rehearse(score, board, m, g_options, g_rehearse);
+  const gtr::perform::Rehearsal rehearsal =
+      g_stream ? gtr::perform::perform_streamed(score, board, gtr::fingering::plan_with(m, score, board, g_options), g_options, g_rehearse)
+               : gtr::perform::rehearse(score, board, m, g_options, g_rehearse);
   const gtr::fingering::Plan& plan = rehearsal.plan;
   const gtr::perform::Performance& perf = rehearsal.performance;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -79,18 +83,20 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
                   o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
       if (why) std::printf("              cannot play as written: %s\n", why);
       // What the IK planned for it: press, hand and palm arrival relative to the onset, settled miss.
-      for (const auto& t : rehearsal.motion->fret_targets())
-        if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
-          std::printf("              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f mm%s\n",
-                      t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s, t.released_s - t.onset_s,
-                      t.settled_miss_mm, t.arm_clamped ? ", arm clamped" : "");
+      if (rehearsal.motion)  // (a stream keeps no motion)
+        for (const auto& t : rehearsal.motion->fret_targets())
+          if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
+            std::printf("              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f mm%s\n",
+                        t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s, t.released_s - t.onset_s,
+                        t.settled_miss_mm, t.arm_clamped ? ", arm clamped" : "");
     }
   }
   const std::size_t n = perf.notes.size();
   std::printf("%-58s %6zu notes %6.2f %% hit  (%.1f s)", name.c_str(), n, n ? 100.0 * static_cast<double>(hits) / static_cast<double>(n) : 100.0, secs);
   if (g_rehearse > 0)
-    std::printf("  [rehearsal: first plan %zu hit, kept round %d of %d]", rehearsal.first_hits, rehearsal.kept_round,
-                rehearsal.rounds_played);
+    std::printf("  [rehearsal: first plan %zu hit, kept round %d of %d; %zu of %zu passages kept, %zu notes played in them]",
+                rehearsal.first_hits, rehearsal.kept_round, rehearsal.rounds_played, rehearsal.passages_kept,
+                rehearsal.passages_tried, rehearsal.passage_notes);
   for (const auto& [k, v] : causes) std::printf("  [%s %zu]", k.c_str(), v);
   std::printf("\n");
   if (g_why && !by_fingering.empty()) {
@@ -122,6 +128,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--builtin")) builtin_only = true;
     else if (!std::strcmp(argv[i], "--why")) g_why = true;
     else if (!std::strcmp(argv[i], "--rehearse") && i + 1 < argc) g_rehearse = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stream")) g_stream = true;
     else if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');

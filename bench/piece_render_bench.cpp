@@ -14,7 +14,8 @@
 //   4. STK: one Plucked per string (a guitar has six), noteOn at every pluck (and mute), noteOff at
 //      every damp, at the same frames; the samples go to a buffer and then to a WAV file through
 //      libsndfile (the same writer ours uses), --runs times in this process: CPU and wall medians.
-//   5. Where our time goes: each stage timed in this process (CPU), medians over the runs.
+//   5. Where our time goes: each stage timed in this process (CPU), medians over the runs (the hands:
+//      perform::perform_streamed, as render runs them).
 //
 // Run: build-dir/bench/piece_render_bench [--runs N] [--minutes M] [--piece arpeggio|romance] [--keep DIR]
 #include <Plucked.h>
@@ -51,6 +52,7 @@
 #include "gtr/midi/smf_reader.h"
 #include "gtr/midi/smf_writer.h"
 #include "gtr/perform/performance.h"
+#include "gtr/perform/stream.h"
 #include "gtr/synth/guitar_synth.h"
 #include "gtr/synth/wav_file.h"
 
@@ -61,6 +63,7 @@ using namespace gtr;
 namespace {
 
 constexpr double kRate = 48000.0;  // guitarist render's default
+constexpr int kRehearsalRounds = 6;  // and its rehearsal (app::kDefaultRehearsalRounds)
 
 // ---- the piece ----------------------------------------------------------------------------------
 
@@ -180,9 +183,9 @@ std::vector<char> file_bytes(const std::string& path) {
 
 // ---- our stages, in process, with `guitarist render`'s defaults ----------------------------------
 
-enum Stage { kRead, kFit, kPlan, kMotion, kPerform, kSynth, kWav, kStageCount };
-constexpr const char* kStageNames[kStageCount] = {"read MIDI (midi)",        "fit to range (core)", "fingering window W (fingering)",
-                                                  "hands' motion (ik)",      "contact check (perform)",
+enum Stage { kRead, kFit, kPlan, kHands, kSynth, kWav, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"read MIDI (midi)", "fit to range (core)", "fingering window W (fingering)",
+                                                  "hands by window: motion, contact, rehearsal (ik, perform)",
                                                   "synth render_offline (synth)", "WAV write (synth)"};
 
 struct OurRun {
@@ -204,13 +207,12 @@ OurRun run_ours_in_process(const std::string& midi_path, const std::string& wav_
   lap(kRead);
   fit_to_range(score, board, OutOfRange::kTranspose, midi_path);
   lap(kFit);
-  const fingering::Plan plan =
-      fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::parse_skill("intermediate")));
+  const fingering::HandrixOptions options = fingering::HandrixOptions::preset(fingering::parse_skill("intermediate"));
+  fingering::Plan plan = fingering::plan_with(fingering::Method::kWindow, score, board, options);
   lap(kPlan);
-  const ik::Motion motion(score, plan, board, ik::Anthropometry{});
-  lap(kMotion);
-  perform::Performance performance = perform::perform(score, plan, motion, board);
-  lap(kPerform);
+  // As render does: the stream run as fast as it goes, with the default rehearsal.
+  perform::Performance performance = perform::perform_streamed(score, board, std::move(plan), options, kRehearsalRounds).performance;
+  lap(kHands);
   synth::SynthConfig config;  // as app::make_synth_config with the defaults
   config.sample_rate = kRate;
   for (int s = 1; s <= kStrings; ++s) config.tuning.open_pitch[static_cast<std::size_t>(s - 1)] = board.open_pitch(s);

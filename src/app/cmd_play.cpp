@@ -1,8 +1,15 @@
-// `guitarist play [FILE]`: the whole pipeline in real time. The hands' performance is computed
-// first (it is deterministic), then its events stream to the RtAudio output on the audio clock.
+// `guitarist play [FILE]`: the whole pipeline in real time. The hands play a window at a time
+// ahead of the playhead (perform::PerformanceStream, on a thread of its own here), so the first
+// sound comes as soon as the first short window is done; their events stream to the RtAudio
+// output on the audio clock. With the window (a picture of the hands) or --report, the whole
+// performance is computed first, as before (the picture and the report read it whole).
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
+#include <atomic>
 #include <chrono>
 #include <csignal>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
@@ -39,7 +46,7 @@ struct PlayOptions {
   FingeringOptions fingering;
   PerformanceOptions performance = [] {
     PerformanceOptions p;
-    p.rehearse = kPlayRehearsalRounds;  // play waits for the rehearsal before the first sound
+    p.rehearse = kPlayRehearsalRounds;
     return p;
   }();
   std::string audio_api;  // empty: the first API that works
@@ -51,9 +58,88 @@ struct PlayOptions {
 };
 
 #ifdef GTR_WITH_AUDIO
+// The performance stream on a thread of its own, a few seconds ahead of the playhead; the play
+// loop collects its events (main thread). Nothing here runs on the audio thread.
+class Feed {
+ public:
+  static constexpr double kAheadS = 6.0;  // windows are computed while they start less than this ahead
+
+  explicit Feed(perform::PerformanceStream& stream) : stream_(stream), thread_([this] { run(); }) {}
+  ~Feed() {
+    stop_.store(true);
+    thread_.join();
+  }
+  Feed(const Feed&) = delete;
+  Feed& operator=(const Feed&) = delete;
+
+  void set_playhead(double piece_s) { playhead_.store(piece_s); }
+  // Appends the events computed since the last call; rethrows what the stream threw.
+  void collect(std::vector<SoundEvent>& events) {
+    std::lock_guard lock(m_);
+    if (error_) std::rethrow_exception(error_);
+    for (auto& chunk : ready_) events.insert(events.end(), chunk.begin(), chunk.end());
+    ready_.clear();
+  }
+  double computed_to_s() const { return computed_to_.load(); }  // the piece is performed up to here
+  bool done() const { return done_.load(); }
+  std::size_t hits() const { return hits_.load(); }
+
+ private:
+  void run() {
+    try {
+      perform::StreamChunk chunk;
+      while (!stop_.load()) {
+        if (computed_to_.load() > playhead_.load() + kAheadS) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          continue;
+        }
+        if (!stream_.next(chunk)) break;
+        std::size_t h = 0;
+        for (const perform::NoteOutcome& n : chunk.outcomes) h += n.status == perform::NoteStatus::kHit;
+        hits_ += h;
+        {
+          std::lock_guard lock(m_);
+          ready_.push_back(std::move(chunk.events));
+        }
+        computed_to_.store(chunk.to_s);
+      }
+    } catch (...) {
+      std::lock_guard lock(m_);
+      error_ = std::current_exception();
+    }
+    computed_to_.store(1e300);
+    done_.store(true);
+  }
+
+  perform::PerformanceStream& stream_;
+  std::mutex m_;
+  std::deque<std::vector<SoundEvent>> ready_;
+  std::exception_ptr error_;
+  std::atomic<double> playhead_{0.0}, computed_to_{0.0};
+  std::atomic<bool> stop_{false}, done_{false};
+  std::atomic<std::size_t> hits_{0};
+  std::thread thread_;  // last: started once the rest is in place
+};
+
 void run_play(const PlayOptions& o) {
-  const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
-  const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
+#ifdef GTR_WITH_RENDER
+  const bool want_window = !o.no_window && has_display();
+#else
+  const bool want_window = false;
+#endif
+  // The picture and the report read the performance whole; sound alone streams.
+  const bool streamed = !want_window && o.performance.mode == PerformanceMode::kHands && o.performance.report.empty();
+  std::unique_ptr<Pipeline> p;
+  std::unique_ptr<StreamedPipeline> sp;
+  if (streamed) sp = start_stream(o.input, o.guitar, o.fingering, o.performance);
+  else p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
+  const Fretboard& board = streamed ? sp->board : p->board;
+  const Score& score = streamed ? sp->score : p->score;
+  std::unique_ptr<Feed> feed;
+  if (streamed) feed = std::make_unique<Feed>(*sp->stream);  // planning while the device opens
+  std::vector<SoundEvent> streamed_events;
+  const std::vector<SoundEvent>& events = streamed ? streamed_events : p->performance.events;
+  const synth::SynthConfig config = make_synth_config(board, o.rate, o.performance);
   synth::AudioOutputOptions ao;
   ao.api = o.audio_api;
   ao.buffer_frames = o.buffer;
@@ -74,7 +160,7 @@ void run_play(const PlayOptions& o) {
   // The window, when there is a display: drawn on this (main) thread from the same poses.
   std::unique_ptr<render::PerformanceFrames> frames;
   std::unique_ptr<render::Window> window;
-  if (!o.no_window && has_display()) {
+  if (want_window) {
     std::vector<int> outcomes;
     for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
     const fingering::HandrixOptions h = make_handrix_options(o.fingering);
@@ -88,8 +174,14 @@ void run_play(const PlayOptions& o) {
 #else
   if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
 #endif
-  const double end_s = std::max(p->score.length_s, p->performance.events.empty() ? 0.0 : p->performance.events.back().time_s) + 1.5;
-  perform::Transport transport(p->performance.events, end_s);
+  // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.
+  const double end_s = streamed ? score.length_s + perform::PerformOptions{}.late_limit_s + 1.5
+                                : std::max(score.length_s, events.empty() ? 0.0 : events.back().time_s) + 1.5;
+  perform::Transport transport(events, end_s);
+  if (feed) {  // the first window, before the clock starts
+    while (!feed->done() && feed->computed_to_s() <= 0.0 && !stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    feed->collect(streamed_events);
+  }
   const double lead_s = out->latency_s() + 0.010;  // schedule this far ahead of the audio clock
   transport.start(out->time_s() + lead_s);
   std::vector<SoundEvent> due;
@@ -100,10 +192,16 @@ void run_play(const PlayOptions& o) {
   while (!stop_requested() && !transport.finished(out->time_s())) {
     const double now = out->time_s();
     if ((lost = watch.lost())) break;
+    if (feed) {
+      feed->collect(streamed_events);
+      feed->set_playhead(transport.piece_time(now));
+    }
+    // Seeking ahead goes no further than the stream has performed.
+    auto seek_to = [&](double piece_s) { return feed ? std::min(piece_s, feed->computed_to_s()) : piece_s; };
     switch (keys.poll()) {
       case Key::kSpace: transport.toggle_pause(now + lead_s, due); break;
       case Key::kLeft: transport.seek(now + lead_s, transport.piece_time(now) - 5.0, due); break;
-      case Key::kRight: transport.seek(now + lead_s, transport.piece_time(now) + 5.0, due); break;
+      case Key::kRight: transport.seek(now + lead_s, seek_to(transport.piece_time(now) + 5.0), due); break;
       case Key::kPlus: transport.set_tempo(now, transport.tempo() * 1.1); break;
       case Key::kMinus: transport.set_tempo(now, transport.tempo() / 1.1); break;
       case Key::kQuit: set_soft_stop(false), ::raise(SIGINT); break;
@@ -139,7 +237,8 @@ void run_play(const PlayOptions& o) {
     std::snprintf(at, sizeof at, " at %.2f s of the piece", transport.piece_time(out->time_s()));
     throw std::runtime_error(StreamWatch::message(*out) + at);
   }
-  std::cerr << "guitarist: played " << p->score.notes.size() << " notes through " << out->api_name() << " ("
+  if (feed) std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size() << " in the piece)\n";
+  std::cerr << "guitarist: played " << score.notes.size() << " notes through " << out->api_name() << " ("
             << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
             << (stop_requested() ? "; stopped" : "") << '\n';
 }

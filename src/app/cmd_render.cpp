@@ -36,7 +36,9 @@ void run_render(const RenderOptions& o) {
   if (o.output.empty() && o.frames_dir.empty()) throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
   if (!o.output.empty()) check_output_path(o.output);  // refuse before the work, not after it
   set_interrupted_output(o.output.empty() ? o.frames_dir : o.output);
-  const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
+  // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole).
+  const bool picture = is_video(o.output) || !o.frames_dir.empty();
+  const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, picture);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
   if (is_video(o.output) || !o.frames_dir.empty()) {

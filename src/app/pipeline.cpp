@@ -36,7 +36,7 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
 }
 
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf) {
+                                       const PerformanceOptions& perf, bool with_motion) {
   if (!perf.report.empty()) check_output_path(perf.report);
   auto p = std::make_unique<Pipeline>(Pipeline{{}, make_fretboard(guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
@@ -52,7 +52,8 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
   } else {
     ik::Anthropometry body;
     if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
-    perform::Rehearsal r = plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options);
+    perform::Rehearsal r = with_motion ? plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options)
+                                       : plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options);
     p->plan = std::move(r.plan);
     p->motion = std::move(r.motion);
     p->performance = std::move(r.performance);
@@ -60,6 +61,44 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
   }
   if (!perf.report.empty())
     write_file_atomically(perf.report, perform::report_json(p->score, p->plan, p->performance));
+  return p;
+}
+
+namespace {
+
+void print_rehearsal(const perform::Rehearsal& r, std::size_t notes) {
+  if (r.rounds_played > 1)
+    std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << notes << " notes; "
+              << r.rounds_played - 1 << " more round" << (r.rounds_played > 2 ? "s" : "") << " of passages ("
+              << r.passages_kept << " of " << r.passages_tried << " kept), " << r.performance.summary.hits << " hit\n";
+}
+
+}  // namespace
+
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
+  fingering::Plan plan = make_plan(score, board, fingering);
+  const bool rehearsable = perform::rehearsable(plan.method);
+  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
+                                                   body, {}, motion);
+  print_rehearsal(r, score.notes.size());
+  print_warnings(source, r.plan.warnings);
+  return r;
+}
+
+std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
+                                               const PerformanceOptions& perf) {
+  auto p = std::make_unique<StreamedPipeline>();
+  p->board = make_fretboard(guitar);
+  const std::string source = in.file.empty() ? "built-in piece" : in.file;
+  p->score = load_score(in, p->board, guitar.out_of_range);
+  ik::Anthropometry body;
+  if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
+  fingering::Plan plan = make_plan(p->score, p->board, fingering);
+  print_warnings(source, plan.warnings);
+  const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
+  p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
+                                                           body, perform::PerformOptions{}, p->motion_options);
   return p;
 }
 
@@ -71,11 +110,7 @@ perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, con
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::Rehearsal r = perform::rehearse(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
                                            body, {}, motion);
-  if (r.rounds_played > 1)
-    std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << score.notes.size()
-              << " notes; " << r.rounds_played - 1 << " more take" << (r.rounds_played > 2 ? "s" : "") << ", kept "
-              << (r.kept_round == 0 ? std::string("the first") : "take " + std::to_string(r.kept_round + 1)) << " ("
-              << r.performance.summary.hits << " hit)\n";
+  print_rehearsal(r, score.notes.size());
   print_warnings(source, r.plan.warnings);
   return r;
 }

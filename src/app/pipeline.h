@@ -11,6 +11,7 @@
 #include "gtr/ik/motion.h"
 #include "gtr/perform/performance.h"
 #include "gtr/perform/rehearse.h"
+#include "gtr/perform/stream.h"
 #include "gtr/synth/guitar_synth.h"
 #include "options.h"
 
@@ -21,9 +22,10 @@ namespace gtr::app {
 // 4: 373 (94 s), 5: 361 (106 s); since (7c81437): 3: 326, 5: 303 (99 s), 6: 297 (108 s; 99.00 % of
 // all 29,706 notes, the fewest rounds that reach it). Rounds stop early once a take finds nothing new to avoid, so
 // pieces the hands play cleanly cost no more. `play` waits for its rehearsal before the first
-// sound, so it rehearses fewer (hvlchoro, 2,358 notes: 10 s of CPU at 3 rounds, 14 s at 5).
+// sound, so it rehearsed fewer; since it streams (perform::PerformanceStream: the first window
+// sounds at once), it rehearses as render does, and plays what render writes.
 inline constexpr int kDefaultRehearsalRounds = 6;
-inline constexpr int kPlayRehearsalRounds = 3;
+inline constexpr int kPlayRehearsalRounds = kDefaultRehearsalRounds;
 
 // hands: only what the fingertips reach sounds; ideal: every note as planned.
 enum class PerformanceMode { kHands, kIdeal };
@@ -43,6 +45,9 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 // The plan, the hands' motion and what they sounded: the file's own fingering when it states one
 // (played as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window
 // and global modes (perform::rehearse). Prints the plan's warnings and the rehearsal's line.
+// The same, the hands playing a window at a time (perform::perform_streamed): no motion kept.
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {});
 perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
                                  const ik::Anthropometry& body, const std::string& source,
                                  const ik::MotionOptions& motion = {});
@@ -57,9 +62,21 @@ struct Pipeline {
 };
 
 // Runs every stage up to the synth's input; prints warnings and, in hands mode, the one-screen
-// summary on stderr; writes the JSON report when asked. Throws InputError.
+// summary on stderr; writes the JSON report when asked. Throws InputError. Without `with_motion`
+// (a WAV, no picture) the hands play a window at a time (perform::perform_streamed, as `play`
+// does) and `motion` stays null: memory follows the window, not the piece.
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf);
+                                       const PerformanceOptions& perf, bool with_motion = true);
+
+// `play`'s path: the score, and the stream of its performance (nothing performed yet; hands mode).
+struct StreamedPipeline {
+  ik::MotionOptions motion_options;
+  Fretboard board;
+  Score score;
+  std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
+};
+std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
+                                               const PerformanceOptions& perf);
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf);
 

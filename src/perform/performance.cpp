@@ -84,6 +84,12 @@ Summary score_events(const Score& score, const std::vector<SoundEvent>& events, 
 
 Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
                     const PerformOptions& options) {
+  std::vector<Sound> sounds;
+  return perform_sounds(score, plan, motion, board, options, sounds);
+}
+
+Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
+                           const PerformOptions& options, std::vector<Sound>& sounds) {
   Performance out;
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   out.notes.resize(score.notes.size());
@@ -139,7 +145,7 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   }
 
   // 2. Events for the synth: each sound lasts as long as its note was meant to.
-  std::vector<Sound> sounds;
+  sounds.clear();
   sounds.reserve(sounded.size());
   for (const Sounded& s : sounded) {
     SoundEvent e;
@@ -153,7 +159,7 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
       e.velocity = static_cast<float>(std::clamp(n.velocity, 1, 127)) / 127.0f;
       end = std::max(n.onset_s + n.duration_s, s.time_s + 0.05);
     }
-    sounds.push_back({e, end});
+    sounds.push_back({e, end, s.note});
   }
   out.events = schedule_voices(sounds);
 

@@ -1,0 +1,85 @@
+// The performance a window at a time, ahead of the playhead: fingering rehearsal, the hands'
+// motion and the contact check on a horizon of a few seconds, handing over the sound events, the
+// notes' outcomes and the hands for each window as it is done, and keeping nothing of it after.
+// `play` takes the windows as the music needs them (it sounds once the first short window is
+// done); `render` runs the same stream as fast as it goes (perform_streamed), so what `render`
+// writes is what `play` plays.
+//
+// A window's hands are a Motion of its notes and of the notes around it: from `context_s` before
+// (at least three events: what the hands last played shapes how they come into the window) to
+// `ahead_s` past it (what they prepare for). What sounds in a window is what its hands did. Its
+// poses stand for the window's own stretch of time; the next window's motion takes over at the
+// seam. Not yet seamless: each window's Motion is planned afresh, and an idle finger's
+// anticipation reaches past the look-ahead, so a joint can jump at a seam (tests/perform
+// test_stream.cpp, the disabled seam test): the picture, `pose` and the video keep the
+// whole-piece motion (perform::rehearse).
+//
+// The fingering of the whole piece is planned first (the window mode's fixed-lag search: cheap
+// and flat in memory); rehearsal then re-plans passages around each window's misses, never before
+// the window's start (what was played stays played).
+//
+// Plain data and functions; one thread at a time.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "gtr/core/guitar.h"
+#include "gtr/core/score.h"
+#include "gtr/core/sound_event.h"
+#include "gtr/fingering/handrix.h"
+#include "gtr/fingering/plan.h"
+#include "gtr/ik/motion.h"
+#include "gtr/perform/performance.h"
+#include "gtr/perform/rehearse.h"
+
+namespace gtr::perform {
+
+struct StreamOptions {
+  double first_window_s = 1.0;  // the first window (short: the first sound waits for it)
+  double window_s = 16.0;       // every later one (longer: less of each motion is context)
+  double context_s = 1.5;       // a window's motion starts this long before it
+  double ahead_s = 1.5;         // ... and reads this long past it
+};
+
+struct StreamChunk {
+  double from_s = 0.0, to_s = 0.0;                  // its stretch of the piece (the last: to +inf)
+  std::size_t first_note = 0, end_note = 0;         // the score's notes it played
+  std::vector<fingering::NoteFingering> fingering;  // their fingering as played
+  std::vector<NoteOutcome> outcomes;                // what the hands did with them
+  std::vector<SoundEvent> events;                   // the synth's events from 10 ms before from_s to 10 ms
+                                                    // before to_s, by time (in order across chunks)
+  std::shared_ptr<const ik::Motion> motion;         // the hands, for t in [from_s, to_s)
+};
+
+class PerformanceStream {
+ public:
+  // `first`: the whole piece's plan (its method is re-planned with); `rounds`: rehearsal rounds
+  // per window (0..16; 0 plays the plan as it is).
+  PerformanceStream(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options, int rounds,
+                    const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
+                    const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {});
+  ~PerformanceStream();
+  PerformanceStream(const PerformanceStream&) = delete;
+  PerformanceStream& operator=(const PerformanceStream&) = delete;
+
+  // The next window; false when the piece is done.
+  bool next(StreamChunk& out);
+  bool done() const;
+  // The plan of the notes played so far (later ones may still change) and the first plan's hits
+  // so far, and the rehearsal's account (passages tried, kept, notes played in them).
+  const fingering::Plan& plan() const;
+  const Rehearsal& account() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+// The stream run to its end: the plan as played, every window's events and outcomes (summary
+// over the piece), no motion. Rehearsal's fields as perform::rehearse fills them.
+Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
+                           int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
+                           const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {});
+
+}  // namespace gtr::perform
