@@ -84,6 +84,12 @@ Summary score_events(const Score& score, const std::vector<SoundEvent>& events, 
 
 Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
                     const PerformOptions& options) {
+  std::vector<Sound> sounds;
+  return perform_sounds(score, plan, motion, board, options, sounds);
+}
+
+Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
+                           const PerformOptions& options, std::vector<Sound>& sounds) {
   Performance out;
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   out.notes.resize(score.notes.size());
@@ -109,7 +115,12 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   // 1. What the plucking hand crosses, and what the fretting hand does there at that instant.
   std::vector<Sounded> sounded;
   const double end_s = std::max(motion.duration_s(), score.length_s) + options.late_limit_s;
-  for (double t0 = 0.0; t0 < end_s; t0 += options.scan_window_s) {
+  // From the window before the first note's (no stroke crosses a string before its note's onset; a
+  // passage of a long piece is not scanned from the piece's start).
+  const double first_onset_s = score.notes.empty() ? 0.0 : score.notes.front().onset_s;
+  const double scan_from_s =
+      std::max(0.0, std::floor((first_onset_s - options.late_limit_s) / options.scan_window_s) * options.scan_window_s);
+  for (double t0 = scan_from_s; t0 < end_s; t0 += options.scan_window_s) {
     const ik::Crossings crossings = motion.crossings(t0, t0 + options.scan_window_s);
     for (int k = 0; k < crossings.count; ++k) {
       const ik::Crossing& c = crossings.items[static_cast<std::size_t>(k)];
@@ -134,7 +145,7 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   }
 
   // 2. Events for the synth: each sound lasts as long as its note was meant to.
-  std::vector<Sound> sounds;
+  sounds.clear();
   sounds.reserve(sounded.size());
   for (const Sounded& s : sounded) {
     SoundEvent e;
@@ -148,7 +159,7 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
       e.velocity = static_cast<float>(std::clamp(n.velocity, 1, 127)) / 127.0f;
       end = std::max(n.onset_s + n.duration_s, s.time_s + 0.05);
     }
-    sounds.push_back({e, end});
+    sounds.push_back({e, end, s.note});
   }
   out.events = schedule_voices(sounds);
 
