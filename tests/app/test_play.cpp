@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -112,10 +113,18 @@ TEST(PlayJack, AudioPortsAreNamedOutLeftAndOutRight) {
   o.timeout_s = 120;
   o.signal = SIGINT;
   std::string ports;
+  // RtAudio registers "outport 0", "outport 1" one by one and we rename them as soon as it has: a
+  // listing taken in between shows RtAudio's names. Stop once both are renamed, or 5 s after the
+  // first port appeared (then the checks below say what is wrong).
+  std::optional<std::chrono::steady_clock::time_point> first_seen;
   o.when = [&] {
     if (std::system(("jack_lsp > '" + listing.string() + "' 2>/dev/null").c_str()) != 0) return false;
     ports = slurp(listing);
-    return ports.find("guitarist:") != std::string::npos;
+    if (ports.find("guitarist:") == std::string::npos) return false;
+    if (!first_seen) first_seen = std::chrono::steady_clock::now();
+    const bool renamed = ports.find("guitarist:out_left\n") != std::string::npos &&
+                         ports.find("guitarist:out_right\n") != std::string::npos && ports.find("outport") == std::string::npos;
+    return renamed || std::chrono::steady_clock::now() - *first_seen > std::chrono::seconds(5);
   };
   const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--no-window", "--quiet"}, o);
   EXPECT_EQ(r.term_signal, 0) << r.err;
