@@ -50,8 +50,7 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
     p->performance.notes.assign(p->score.notes.size(), as_planned);
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
-    ik::Anthropometry body;
-    if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
+    const ik::Anthropometry body = make_body(fingering);
     perform::Rehearsal r = with_motion ? plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options)
                                        : plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options);
     p->plan = std::move(r.plan);
@@ -75,15 +74,41 @@ void print_rehearsal(const perform::Rehearsal& r, std::size_t notes) {
 
 }  // namespace
 
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
+namespace {
+
+// plan_and_play and plan_and_stream: `perform_with` is perform::rehearse or perform::perform_streamed.
+template <class Perform>
+perform::Rehearsal plan_and_perform(Perform&& perform_with, const Score& score, const Fretboard& board, const FingeringOptions& fingering,
+                                    int rounds, const ik::Anthropometry& body, const std::string& source,
+                                    const ik::MotionOptions& motion) {
   fingering::Plan plan = make_plan(score, board, fingering);
+  // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
-  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
-                                                   body, {}, motion);
+  perform::Rehearsal r = perform_with(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0, body,
+                                      perform::PerformOptions{}, motion);
   print_rehearsal(r, score.notes.size());
   print_warnings(source, r.plan.warnings);
   return r;
+}
+
+}  // namespace
+
+ik::Anthropometry make_body(const FingeringOptions& fingering) {
+  ik::Anthropometry body;
+  if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
+  return body;
+}
+
+perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                 const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
+  return plan_and_perform(
+      [](auto&&... a) { return perform::rehearse(std::forward<decltype(a)>(a)...); }, score, board, fingering, rounds, body, source, motion);
+}
+
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
+  return plan_and_perform([](auto&&... a) { return perform::perform_streamed(std::forward<decltype(a)>(a)...); }, score, board, fingering,
+                          rounds, body, source, motion);
 }
 
 std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
@@ -92,27 +117,13 @@ std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const Gui
   p->board = make_fretboard(guitar);
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
   p->score = load_score(in, p->board, guitar.out_of_range);
-  ik::Anthropometry body;
-  if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
+  const ik::Anthropometry body = make_body(fingering);
   fingering::Plan plan = make_plan(p->score, p->board, fingering);
   print_warnings(source, plan.warnings);
   const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
   p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
                                                            body, perform::PerformOptions{}, p->motion_options);
   return p;
-}
-
-perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                 const ik::Anthropometry& body, const std::string& source,
-                                 const ik::MotionOptions& motion) {
-  fingering::Plan plan = make_plan(score, board, fingering);
-  // A file's own fingering ("given") and the baselines are played as they are.
-  const bool rehearsable = perform::rehearsable(plan.method);
-  perform::Rehearsal r = perform::rehearse(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
-                                           body, {}, motion);
-  print_rehearsal(r, score.notes.size());
-  print_warnings(source, r.plan.warnings);
-  return r;
 }
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf) {

@@ -42,15 +42,18 @@ struct PerformanceOptions {
 void add_rehearse_option(CLI::App& cmd, int& rounds);
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 
+// The player's body: the default one, with the fingering's --hand-size when given.
+ik::Anthropometry make_body(const FingeringOptions& fingering);
+
 // The plan, the hands' motion and what they sounded: the file's own fingering when it states one
 // (played as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window
 // and global modes (perform::rehearse). Prints the plan's warnings and the rehearsal's line.
-// The same, the hands playing a window at a time (perform::perform_streamed): no motion kept.
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {});
 perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
                                  const ik::Anthropometry& body, const std::string& source,
                                  const ik::MotionOptions& motion = {});
+// The same, the hands playing a window at a time (perform::perform_streamed): no motion kept.
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {});
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
