@@ -345,50 +345,64 @@ std::vector<FoundNote> transcribe(const MonoAudio& audio, const CompareOptions& 
 
 namespace {
 
-// The onset-aware check of `reference`'s notes in the analysed audio, and the extra notes; found
-// notes in reference time (audio time - lag). `audio_spectrogram` is the analyser's. The
-// reference spectrogram and the scores are left to the caller.
-Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, const Score& reference,
-                       const CompareOptions& o, bool estimate_delay) {
-  const MonoAudio& audio = analyser.audio();
-  Comparison c;
-  c.audio_duration_s = audio.duration_s();
-  c.reference_duration_s = reference.length_s;
-  const double tol = o.match.onset_tolerance_s;
-
-  std::vector<double> expected_onsets;
-  for (const Note& n : reference.notes) {
-    c.reference.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
-    expected_onsets.push_back(n.onset_s);
+// The reference's notes in onset order, for window look-ups.
+struct ReferenceIndex {
+  explicit ReferenceIndex(const Score& reference) : score(reference), by_onset(reference.notes.size()) {
+    for (std::size_t i = 0; i < by_onset.size(); ++i) by_onset[i] = i;
+    std::sort(by_onset.begin(), by_onset.end(),
+              [&](std::size_t a, std::size_t b) { return reference.notes[a].onset_s < reference.notes[b].onset_s; });
+    for (std::size_t i : by_onset) sorted_onsets.push_back(reference.notes[i].onset_s);
+    for (const Note& n : reference.notes) longest_s = std::max(longest_s, n.duration_s);
   }
-  std::sort(expected_onsets.begin(), expected_onsets.end());
-  expected_onsets.erase(std::unique(expected_onsets.begin(), expected_onsets.end()), expected_onsets.end());
-
-  const std::vector<double> detected = analyser.onsets();
-  // The rise at every detected onset, for the delay and the checks below.
-  std::vector<Event> events;
-  for (double t : detected) {
-    Event e{t, true, {}, 0.0f, {}, {}, {}};
-    e.rise = analyser.rise_at(t, &e.level, &e.level_before);
-    events.push_back(std::move(e));
+  // The notes with onsets within `window` of `ref_time`.
+  std::vector<std::size_t> near(double ref_time, double window) const {
+    std::vector<std::size_t> out;
+    auto it = std::lower_bound(sorted_onsets.begin(), sorted_onsets.end(), ref_time - window);
+    for (; it != sorted_onsets.end() && *it <= ref_time + window; ++it)
+      out.push_back(by_onset[static_cast<std::size_t>(it - sorted_onsets.begin())]);
+    return out;
   }
+  const Score& score;
+  std::vector<std::size_t> by_onset;
+  std::vector<double> sorted_onsets;
+  double longest_s = 0.0;
+};
+
+// The onset-aware check of a reference's notes in analysed audio, phase by phase (check_notes
+// runs them in order): the events at the detected onsets, the delay, candidate onsets where
+// none was detected, their decompositions, the expected notes confirmed, the extra notes.
+class NoteCheck {
+ public:
+  NoteCheck(const Analyser& analyser, const Score& reference, const CompareOptions& o)
+      : analyser_(analyser), reference_(reference), index_(reference), o_(o), tol_(o.match.onset_tolerance_s) {
+    for (const Note& n : reference.notes) expected_onsets_.push_back(n.onset_s);
+    std::sort(expected_onsets_.begin(), expected_onsets_.end());
+    expected_onsets_.erase(std::unique(expected_onsets_.begin(), expected_onsets_.end()), expected_onsets_.end());
+    detected_ = analyser.onsets();
+    // The rise at every detected onset, for the delay and the checks below.
+    for (double t : detected_) {
+      Event e{t, true, {}, 0.0f, {}, {}, {}};
+      e.rise = analyser.rise_at(t, &e.level, &e.level_before);
+      events_.push_back(std::move(e));
+    }
+  }
+
   // The delay follows the detected onsets that show one of the expected onset's pitches (at its
   // fundamental or octave band, a quarter of the onset's strongest rise), so a regular rhythm's
   // neighbouring onsets, other pitches, do not pull it. The curve may reach twice max_lag.
-  const double lag_range = 2.0 * o.max_lag_s;
-  LagCurve lag;
-  if (estimate_delay) {
-    std::vector<std::vector<int>> pitches(expected_onsets.size());
-    for (const Note& n : reference.notes)
-      pitches[static_cast<std::size_t>(std::lower_bound(expected_onsets.begin(), expected_onsets.end(), n.onset_s) -
-                                        expected_onsets.begin())]
+  void estimate_delay() {
+    const double lag_range = 2.0 * o_.max_lag_s;
+    std::vector<std::vector<int>> pitches(expected_onsets_.size());
+    for (const Note& n : reference_.notes)
+      pitches[static_cast<std::size_t>(std::lower_bound(expected_onsets_.begin(), expected_onsets_.end(), n.onset_s) -
+                                        expected_onsets_.begin())]
           .push_back(n.pitch);
-    std::vector<std::vector<double>> candidates(expected_onsets.size());
-    for (std::size_t i = 0; i < expected_onsets.size(); ++i) {
-      const double t = expected_onsets[i];
-      for (auto it = std::lower_bound(detected.begin(), detected.end(), t - lag_range - 0.02);
-           it != detected.end() && *it <= t + lag_range + 0.02; ++it) {
-        const auto& rise = events[static_cast<std::size_t>(it - detected.begin())].rise;
+    std::vector<std::vector<double>> candidates(expected_onsets_.size());
+    for (std::size_t i = 0; i < expected_onsets_.size(); ++i) {
+      const double t = expected_onsets_[i];
+      for (auto it = std::lower_bound(detected_.begin(), detected_.end(), t - lag_range - 0.02);
+           it != detected_.end() && *it <= t + lag_range + 0.02; ++it) {
+        const auto& rise = events_[static_cast<std::size_t>(it - detected_.begin())].rise;
         const float top = *std::max_element(rise.begin(), rise.end());
         bool shows = false;
         for (int p : pitches[i])
@@ -399,158 +413,178 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
         if (shows) candidates[i].push_back(*it);
       }
     }
-    lag = estimate_lag_curve(candidates, expected_onsets, lag_range);
+    lag_ = estimate_lag_curve(candidates, expected_onsets_, lag_range);
   }
-  c.lag_s = lag.median();
+  double lag_s() const { return lag_.median(); }
 
   // Candidate onsets: every detected one, plus each expected onset with none detected near it
-  // (a soft note under loud ones may not move the broadband onset function).
-  for (double t : expected_onsets) {
-    const double at = t + lag.at_ref(t);
-    const auto it = std::lower_bound(detected.begin(), detected.end(), at - 0.03);
-    if (it == detected.end() || *it > at + 0.03) events.push_back({std::max(0.0, at), false, {}, 0.0f, {}, {}, {}});
-  }
-  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.time_s < b.time_s; });
-
-  // Sorted note onsets for window look-ups.
-  std::vector<std::size_t> by_onset(reference.notes.size());
-  for (std::size_t i = 0; i < by_onset.size(); ++i) by_onset[i] = i;
-  std::sort(by_onset.begin(), by_onset.end(),
-            [&](std::size_t a, std::size_t b) { return reference.notes[a].onset_s < reference.notes[b].onset_s; });
-  std::vector<double> sorted_onsets;
-  for (std::size_t i : by_onset) sorted_onsets.push_back(reference.notes[i].onset_s);
-  double longest_s = 0.0;
-  for (const Note& n : reference.notes) longest_s = std::max(longest_s, n.duration_s);
-  auto notes_near = [&](double ref_time, double window) {
-    std::vector<std::size_t> out;
-    auto it = std::lower_bound(sorted_onsets.begin(), sorted_onsets.end(), ref_time - window);
-    for (; it != sorted_onsets.end() && *it <= ref_time + window; ++it)
-      out.push_back(by_onset[static_cast<std::size_t>(it - sorted_onsets.begin())]);
-    return out;
-  };
-
-  for (Event& e : events) {
-    std::vector<int> expected;
-    for (std::size_t i : notes_near(lag.to_ref(e.time_s), tol)) expected.push_back(reference.notes[i].pitch);
-    if (!e.detected) e.rise = analyser.rise_at(e.time_s, &e.level, &e.level_before);
-    e.act = analyser.decompose(e.rise, penalties(e.rise, expected));
-    finish_event(e);
-  }
-  const float typical = typical_strength(events);
-  const float typical_sal = typical_salience(events);
-
-  // The onset-aware check: each expected note takes the candidate onset within tolerance where
-  // its pitch rises most; one found note per (onset, pitch).
-  std::vector<std::vector<int>> used(events.size());
-  std::vector<char> confirmed(reference.notes.size(), 0);
-  std::vector<double> event_times;
-  for (const Event& e : events) event_times.push_back(e.time_s);
-  for (std::size_t i : by_onset) {
-    const Note& n = reference.notes[i];
-    if (!in_pitch_range(n.pitch)) continue;
-    const double at = n.onset_s + lag.at_ref(n.onset_s);
-    long best = -1;
-    float best_a = -1.0f;
-    auto it = std::lower_bound(event_times.begin(), event_times.end(), at - tol);
-    for (; it != event_times.end() && *it <= at + tol; ++it) {
-      const auto k = static_cast<std::size_t>(it - event_times.begin());
-      if (std::find(used[k].begin(), used[k].end(), n.pitch) != used[k].end()) continue;
-      const float a = events[k].act[pitch_index(n.pitch)];
-      if (a > best_a) {
-        best_a = a;
-        best = static_cast<long>(k);
-      }
+  // (a soft note under loud ones may not move the broadband onset function); each decomposed
+  // with the pitches expected near it made cheap.
+  void decompose_candidates() {
+    for (double t : expected_onsets_) {
+      const double at = t + lag_.at_ref(t);
+      const auto it = std::lower_bound(detected_.begin(), detected_.end(), at - 0.03);
+      if (it == detected_.end() || *it > at + 0.03) events_.push_back({std::max(0.0, at), false, {}, 0.0f, {}, {}, {}});
     }
-    if (best >= 0) {
-      // The note's own lowest partials (harmonics 1 to 4) must rise, unless every one of them
-      // is also a partial of another note of this onset: then (an octave above a lower note) the
-      // templates give its energy to the lower note, and its band rising is all the evidence.
+    std::sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.time_s < b.time_s; });
+    for (Event& e : events_) {
+      std::vector<int> expected;
+      for (std::size_t i : index_.near(lag_.to_ref(e.time_s), tol_)) expected.push_back(reference_.notes[i].pitch);
+      if (!e.detected) e.rise = analyser_.rise_at(e.time_s, &e.level, &e.level_before);
+      e.act = analyser_.decompose(e.rise, penalties(e.rise, expected));
+      finish_event(e);
+    }
+    typical_ = typical_strength(events_);
+    typical_sal_ = typical_salience(events_);
+    used_.assign(events_.size(), {});
+    confirmed_.assign(reference_.notes.size(), 0);
+  }
+
+  // Each expected note takes the candidate onset within tolerance where its pitch rises most;
+  // one found note per (onset, pitch). Appends the confirmed notes to `found`.
+  void confirm_expected(std::vector<FoundNote>& found) {
+    std::vector<double> event_times;
+    for (const Event& e : events_) event_times.push_back(e.time_s);
+    for (std::size_t i : index_.by_onset) {
+      const Note& n = reference_.notes[i];
+      if (!in_pitch_range(n.pitch)) continue;
+      const double at = n.onset_s + lag_.at_ref(n.onset_s);
+      long best = -1;
+      float best_a = -1.0f;
+      auto it = std::lower_bound(event_times.begin(), event_times.end(), at - tol_);
+      for (; it != event_times.end() && *it <= at + tol_; ++it) {
+        const auto k = static_cast<std::size_t>(it - event_times.begin());
+        if (std::find(used_[k].begin(), used_[k].end(), n.pitch) != used_[k].end()) continue;
+        const float a = events_[k].act[pitch_index(n.pitch)];
+        if (a > best_a) {
+          best_a = a;
+          best = static_cast<long>(k);
+        }
+      }
+      if (best >= 0) best_a = evidence(i, events_[static_cast<std::size_t>(best)], best_a);
+      if (best < 0 || best_a < o_.expected_threshold * typical_) continue;
       const auto k = static_cast<std::size_t>(best);
-      const auto near = notes_near(n.onset_s, tol);
-      auto shared = [&](int band_pitch) {
-        for (std::size_t j : near) {
-          if (j == i) continue;
-          for (int off : template_offsets())
-            if (reference.notes[j].pitch + off == band_pitch) return true;
-        }
-        return false;
-      };
-      float own = -1.0f, any = 0.0f;
-      for (int band_pitch : {n.pitch, n.pitch + 12, n.pitch + 19, n.pitch + 24}) {
-        if (band_pitch > kHighestBand) continue;
-        const float r = events[k].rise[static_cast<std::size_t>(band_pitch - kLowestBand)];
-        any = std::max(any, r);
-        if (!shared(band_pitch)) own = std::max(own, r);
-      }
-      const float floor = 0.05f * typical;
-      // Re-plucked while the same pitch still rang: a fresh pluck need not be louder than the
-      // ringing one, so what sounds after the (detected) onset is the evidence instead.
-      bool repeated = false;
-      for (std::size_t j : notes_near(n.onset_s, 2.0))
-        repeated = repeated || (j != i && reference.notes[j].pitch == n.pitch && reference.notes[j].onset_s < n.onset_s - tol &&
-                                reference.notes[j].onset_s + reference.notes[j].duration_s > n.onset_s - tol);
-      // The ringing note was to stop here; if nothing plucked the pitch again it fades across
-      // the onset, a re-pluck holds it up.
-      if (repeated && events[k].detected) {
-        for (int band_pitch : {n.pitch, n.pitch + 12}) {
-          if (band_pitch > kHighestBand) continue;
-          const auto b = static_cast<std::size_t>(band_pitch - kLowestBand);
-          if (events[k].level[b] >= 0.8f * events[k].level_before[b]) {
-            own = std::max(own, events[k].level[b]);
-            best_a = std::max(best_a, o.expected_threshold * typical);
-          }
-        }
-      }
-      // In an ensemble that doubles its parts at the octave, every low partial band of a note
-      // can be another note's partial but one that does not happen to rise (a string patch's
-      // weak third harmonic): a fundamental band rising by at least a typical note's strength,
-      // with the decomposition giving the note half of one, is its own evidence.
-      const float fundamental_rise = events[k].rise[static_cast<std::size_t>(n.pitch - kLowestBand)];
-      if (own >= 0.0f && own < floor && fundamental_rise >= typical && best_a >= 0.5f * typical) own = fundamental_rise;
-      if (own >= 0.0f ? own < floor : any < 2.0f * floor) best_a = 0.0f;
-      else if (own < 0.0f) best_a = std::max(best_a, o.expected_threshold * typical);
+      used_[k].push_back(n.pitch);
+      confirmed_[i] = 1;
+      found.push_back({lag_.to_ref(events_[k].time_s), 0.0, n.pitch, best_a / typical_});
     }
-    if (best < 0 || best_a < o.expected_threshold * typical) continue;
-    const auto k = static_cast<std::size_t>(best);
-    used[k].push_back(n.pitch);
-    confirmed[i] = 1;
-    c.found.push_back({lag.to_ref(events[k].time_s), 0.0, n.pitch, best_a / typical});
   }
 
   // Extra notes: strong pitches at detected onsets that no expected note explains.
-  std::vector<FoundNote> extras;
-  for (std::size_t k = 0; k < events.size(); ++k) {
-    const Event& e = events[k];
-    if (!e.detected) continue;
-    const double ref_time = lag.to_ref(e.time_s);
-    // What the score explains here: the notes found at this onset and those expected near it.
-    std::vector<int> known = used[k];
-    for (std::size_t i : notes_near(ref_time, 2.0 * tol))
-      if (confirmed[i]) known.push_back(reference.notes[i].pitch);
-    // The notes the score has sounding here: a sustained instrument's vibrato, tremolo or
-    // re-bowing makes onsets at pitches that already ring. Their partials are not cleared
-    // beforehand (a wrong note a semitone from a ringing one, or on one of its partials, must
-    // stay audible); a sounding pitch, or a band of its harmonics 2 to 4, that the search takes
-    // as the strongest is used up there and not reported when its band already sounded at half
-    // its level after the onset (see sounding_before). A fresh pluck of that pitch, from a note
-    // confirmed on leakage alone or long decayed, stays an extra; a voice's vibrato swings a
-    // band's level by 2-4x within a cycle of ~0.2 s, so the frame just before the onset alone
-    // is not enough. A note missing where it was due (a slow attack) still sounds; played late,
-    // it finds its band silent before the onset: an extra.
-    struct Sounding {
-      int pitch;
-      double onset_audio_s;
-    };
-    std::vector<Sounding> ringing;
-    const auto upto = std::upper_bound(sorted_onsets.begin(), sorted_onsets.end(), ref_time);
-    for (auto it = upto; it != sorted_onsets.begin();) {
-      --it;
-      if (*it < ref_time - longest_s) break;
-      const std::size_t i = by_onset[static_cast<std::size_t>(it - sorted_onsets.begin())];
-      const Note& n = reference.notes[i];
-      if (n.onset_s + n.duration_s > ref_time && (confirmed[i] || n.onset_s < ref_time - tol))
-        ringing.push_back({n.pitch, n.onset_s + lag.at_ref(n.onset_s)});
+  std::vector<FoundNote> find_extras(const Spectrogram& audio_spectrogram) const {
+    std::vector<FoundNote> extras;
+    for (std::size_t k = 0; k < events_.size(); ++k) {
+      const Event& e = events_[k];
+      if (!e.detected) continue;
+      const double ref_time = lag_.to_ref(e.time_s);
+      // What the score explains here: the notes found at this onset and those expected near it.
+      std::vector<int> known = used_[k];
+      for (std::size_t i : index_.near(ref_time, 2.0 * tol_))
+        if (confirmed_[i]) known.push_back(reference_.notes[i].pitch);
+      const std::vector<Sounding> ringing = sounding_at(ref_time);
+      constexpr int kMaxExtras = 8;
+      for (const PitchSalience& ps : find_pitches(e.rise, known, o_.extra_threshold * typical_sal_, analyser_.bin_hz(),
+                                                  kMaxExtras + static_cast<int>(ringing.size())))
+        if (!sounding_before(e, ringing, audio_spectrogram, ps.pitch)) extras.push_back({ref_time, 0.0, ps.pitch, ps.salience / typical_sal_});
     }
+    drop_doubles(extras, 0.1);
+    return extras;
+  }
+
+  const LagCurve& lag() const { return lag_; }
+
+ private:
+  // A pitch the score has sounding at an onset: its pitch and its own onset in audio time.
+  struct Sounding {
+    int pitch;
+    double onset_audio_s;
+  };
+
+  // How much the evidence at event `ev` says reference note i sounds (`act`: the decomposition's
+  // activation there), 0 when it does not.
+  float evidence(std::size_t i, const Event& ev, float act) const {
+    const Note& n = reference_.notes[i];
+    float best_a = act;
+    // The note's own lowest partials (harmonics 1 to 4) must rise, unless every one of them
+    // is also a partial of another note of this onset: then (an octave above a lower note) the
+    // templates give its energy to the lower note, and its band rising is all the evidence.
+    const auto near = index_.near(n.onset_s, tol_);
+    auto shared = [&](int band_pitch) {
+      for (std::size_t j : near) {
+        if (j == i) continue;
+        for (int off : template_offsets())
+          if (reference_.notes[j].pitch + off == band_pitch) return true;
+      }
+      return false;
+    };
+    float own = -1.0f, any = 0.0f;
+    for (int band_pitch : {n.pitch, n.pitch + 12, n.pitch + 19, n.pitch + 24}) {
+      if (band_pitch > kHighestBand) continue;
+      const float r = ev.rise[static_cast<std::size_t>(band_pitch - kLowestBand)];
+      any = std::max(any, r);
+      if (!shared(band_pitch)) own = std::max(own, r);
+    }
+    const float floor = 0.05f * typical_;
+    // Re-plucked while the same pitch still rang: a fresh pluck need not be louder than the
+    // ringing one, so what sounds after the (detected) onset is the evidence instead.
+    bool repeated = false;
+    for (std::size_t j : index_.near(n.onset_s, 2.0))
+      repeated = repeated || (j != i && reference_.notes[j].pitch == n.pitch && reference_.notes[j].onset_s < n.onset_s - tol_ &&
+                              reference_.notes[j].onset_s + reference_.notes[j].duration_s > n.onset_s - tol_);
+    // The ringing note was to stop here; if nothing plucked the pitch again it fades across
+    // the onset, a re-pluck holds it up.
+    if (repeated && ev.detected) {
+      for (int band_pitch : {n.pitch, n.pitch + 12}) {
+        if (band_pitch > kHighestBand) continue;
+        const auto b = static_cast<std::size_t>(band_pitch - kLowestBand);
+        if (ev.level[b] >= 0.8f * ev.level_before[b]) {
+          own = std::max(own, ev.level[b]);
+          best_a = std::max(best_a, o_.expected_threshold * typical_);
+        }
+      }
+    }
+    // In an ensemble that doubles its parts at the octave, every low partial band of a note
+    // can be another note's partial but one that does not happen to rise (a string patch's
+    // weak third harmonic): a fundamental band rising by at least a typical note's strength,
+    // with the decomposition giving the note half of one, is its own evidence.
+    const float fundamental_rise = ev.rise[static_cast<std::size_t>(n.pitch - kLowestBand)];
+    if (own >= 0.0f && own < floor && fundamental_rise >= typical_ && best_a >= 0.5f * typical_) own = fundamental_rise;
+    if (own >= 0.0f ? own < floor : any < 2.0f * floor) best_a = 0.0f;
+    else if (own < 0.0f) best_a = std::max(best_a, o_.expected_threshold * typical_);
+    return best_a;
+  }
+
+  // The notes the score has sounding at `ref_time`: a sustained instrument's vibrato, tremolo or
+  // re-bowing makes onsets at pitches that already ring. Their partials are not cleared
+  // beforehand (a wrong note a semitone from a ringing one, or on one of its partials, must
+  // stay audible); a sounding pitch, or a band of its harmonics 2 to 4, that the search takes
+  // as the strongest is used up there and not reported when its band already sounded at half
+  // its level after the onset (see sounding_before). A fresh pluck of that pitch, from a note
+  // confirmed on leakage alone or long decayed, stays an extra; a voice's vibrato swings a
+  // band's level by 2-4x within a cycle of ~0.2 s, so the frame just before the onset alone
+  // is not enough. A note missing where it was due (a slow attack) still sounds; played late,
+  // it finds its band silent before the onset: an extra.
+  std::vector<Sounding> sounding_at(double ref_time) const {
+    std::vector<Sounding> ringing;
+    const auto& sorted = index_.sorted_onsets;
+    const auto upto = std::upper_bound(sorted.begin(), sorted.end(), ref_time);
+    for (auto it = upto; it != sorted.begin();) {
+      --it;
+      if (*it < ref_time - index_.longest_s) break;
+      const std::size_t i = index_.by_onset[static_cast<std::size_t>(it - sorted.begin())];
+      const Note& n = reference_.notes[i];
+      if (n.onset_s + n.duration_s > ref_time && (confirmed_[i] || n.onset_s < ref_time - tol_))
+        ringing.push_back({n.pitch, n.onset_s + lag_.at_ref(n.onset_s)});
+    }
+    return ringing;
+  }
+
+  // Whether a pitch the search took at event `e` is a sounding note, or a band of its harmonics
+  // 2 to 4, that had this level already: in the frame just before the onset, or in the last
+  // kRecent_s of the note's sustain (from kAttack_s after its own onset, so that a note's
+  // attack does not vouch for a re-pluck of its pitch just after it).
+  bool sounding_before(const Event& e, const std::vector<Sounding>& ringing, const Spectrogram& audio_spectrogram, int pitch) const {
+    if (pitch > kHighestBand) return false;
     // The band's loudest spectrogram frame among those centred in [from_s, to_s] (audio time).
     auto loudest = [&](int band, double from_s, double to_s) {
       const double hop = audio_spectrogram.hop_s;
@@ -562,50 +596,71 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
         db = std::max(db, audio_spectrogram.at(static_cast<std::size_t>(f), band));
       return std::pow(10.0f, db / 20.0f);
     };
-    // Whether a pitch the search took is a sounding note, or a band of its harmonics 2 to 4,
-    // that had this level already: in the frame just before the onset, or in the last
-    // kRecent_s of the note's sustain (from kAttack_s after its own onset, so that a note's
-    // attack does not vouch for a re-pluck of its pitch just after it).
-    auto sounding_before = [&](int pitch) {
-      if (pitch > kHighestBand) return false;
-      const auto b = static_cast<std::size_t>(pitch - kLowestBand);
-      const float after = e.level[b];
-      // Spectrogram frames are as long as the pitch frames and centred on their time; the last
-      // one looked at ends where the "before" frame does.
-      const double last_centre = e.time_s - 0.012 - 0.5 * analyser.pitch_window_s();
-      for (const Sounding& r : ringing)
-        for (int h = 1; h <= 4; ++h) {
-          if (r.pitch + harmonic_offset(h) != pitch) continue;
-          if (e.level_before[b] >= 0.5f * after) return true;
-          const double from = std::max(last_centre - kRecent_s, r.onset_audio_s + kAttack_s);
-          if (from <= last_centre && loudest(static_cast<int>(b), from, last_centre) >= 0.5f * after) return true;
-        }
-      return false;
-    };
-    constexpr int kMaxExtras = 8;
-    for (const PitchSalience& ps : find_pitches(e.rise, known, o.extra_threshold * typical_sal, analyser.bin_hz(),
-                                                kMaxExtras + static_cast<int>(ringing.size())))
-      if (!sounding_before(ps.pitch)) extras.push_back({ref_time, 0.0, ps.pitch, ps.salience / typical_sal});
-  }
-  drop_doubles(extras, 0.1);
-  // An expected note heard only weakly, whose band is a partial of an unexpected note found at
-  // the same onset and much stronger than it, was that note's partial (a wrong E2 in place of
-  // F2 rings at G#5 with its 10th harmonic): it is not counted as heard.
-  {
-    constexpr float kWeak = 0.3f;  // of a typical note
-    std::vector<char> keep(c.found.size(), 1);
-    for (const FoundNote& x : extras)
-      for (std::size_t f = 0; f < c.found.size(); ++f) {
-        const FoundNote& n = c.found[f];
-        if (n.onset_s != x.onset_s || n.strength >= kWeak || 2.0f * n.strength > x.strength) continue;
-        for (int h = 2; h <= 16; ++h)
-          if (x.pitch + static_cast<int>(std::lround(12.0 * std::log2(static_cast<double>(h)))) == n.pitch) keep[f] = 0;
+    const auto b = static_cast<std::size_t>(pitch - kLowestBand);
+    const float after = e.level[b];
+    // Spectrogram frames are as long as the pitch frames and centred on their time; the last
+    // one looked at ends where the "before" frame does.
+    const double last_centre = e.time_s - 0.012 - 0.5 * analyser_.pitch_window_s();
+    for (const Sounding& r : ringing)
+      for (int h = 1; h <= 4; ++h) {
+        if (r.pitch + harmonic_offset(h) != pitch) continue;
+        if (e.level_before[b] >= 0.5f * after) return true;
+        const double from = std::max(last_centre - kRecent_s, r.onset_audio_s + kAttack_s);
+        if (from <= last_centre && loudest(static_cast<int>(b), from, last_centre) >= 0.5f * after) return true;
       }
-    std::size_t w = 0;
-    for (std::size_t f = 0; f < c.found.size(); ++f)
-      if (keep[f]) c.found[w++] = c.found[f];
-    c.found.resize(w);
+    return false;
   }
+
+  const Analyser& analyser_;
+  const Score& reference_;
+  const ReferenceIndex index_;
+  const CompareOptions& o_;
+  const double tol_;
+  std::vector<double> expected_onsets_, detected_;
+  std::vector<Event> events_;
+  LagCurve lag_;
+  float typical_ = 0.0f, typical_sal_ = 0.0f;
+  std::vector<std::vector<int>> used_;  // per event: the pitches found there
+  std::vector<char> confirmed_;         // per reference note
+};
+
+// An expected note heard only weakly, whose band is a partial of an unexpected note found at
+// the same onset and much stronger than it, was that note's partial (a wrong E2 in place of
+// F2 rings at G#5 with its 10th harmonic): it is not counted as heard.
+void drop_partials_of_extras(std::vector<FoundNote>& found, const std::vector<FoundNote>& extras) {
+  constexpr float kWeak = 0.3f;  // of a typical note
+  std::vector<char> keep(found.size(), 1);
+  for (const FoundNote& x : extras)
+    for (std::size_t f = 0; f < found.size(); ++f) {
+      const FoundNote& n = found[f];
+      if (n.onset_s != x.onset_s || n.strength >= kWeak || 2.0f * n.strength > x.strength) continue;
+      for (int h = 2; h <= 16; ++h)
+        if (x.pitch + static_cast<int>(std::lround(12.0 * std::log2(static_cast<double>(h)))) == n.pitch) keep[f] = 0;
+    }
+  std::size_t w = 0;
+  for (std::size_t f = 0; f < found.size(); ++f)
+    if (keep[f]) found[w++] = found[f];
+  found.resize(w);
+}
+
+// The onset-aware check of `reference`'s notes in the analysed audio, and the extra notes; found
+// notes in reference time (audio time - lag). `audio_spectrogram` is the analyser's. The
+// reference spectrogram and the scores are left to the caller.
+Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, const Score& reference,
+                       const CompareOptions& o, bool estimate_delay) {
+  const MonoAudio& audio = analyser.audio();
+  Comparison c;
+  c.audio_duration_s = audio.duration_s();
+  c.reference_duration_s = reference.length_s;
+  for (const Note& n : reference.notes) c.reference.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+
+  NoteCheck check(analyser, reference, o);
+  if (estimate_delay) check.estimate_delay();
+  c.lag_s = check.lag_s();
+  check.decompose_candidates();
+  check.confirm_expected(c.found);
+  const std::vector<FoundNote> extras = check.find_extras(audio_spectrogram);
+  drop_partials_of_extras(c.found, extras);
   c.found.insert(c.found.end(), extras.begin(), extras.end());
   std::sort(c.found.begin(), c.found.end(), [](const FoundNote& a, const FoundNote& b) {
     return a.onset_s != b.onset_s ? a.onset_s < b.onset_s : a.pitch > b.pitch;
@@ -613,6 +668,7 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
 
   c.audio_spectrogram = std::move(audio_spectrogram);
   // Offsets are measured in audio time, then brought back to reference time.
+  const LagCurve& lag = check.lag();
   std::vector<double> lag_of_found;
   for (FoundNote& n : c.found) {
     lag_of_found.push_back(lag.at_ref(n.onset_s));
