@@ -602,6 +602,340 @@ const std::vector<std::string> kKnownOps{
     "ExpandDims", "Squeeze", "Conv2D", "_FusedConv2D", "Neg", "Square", "Sqrt", "Log", "Sigmoid", "Relu", "Mul",
     "Add", "AddV2", "Sub", "RealDiv", "DivNoNan", "Pow", "Sum", "Min", "Max", "ConcatV2"};
 
+// One entry of a weights manifest, read from its group's concatenated shards at `offset`
+// (advanced past it).
+Tensor read_weight(const nlohmann::json& w, const std::string& bytes, std::size_t& offset, const std::string& json_path,
+                   const std::string& shard_name) {
+  Tensor t;
+  // Every element takes at least a byte of the shards: a shape that holds more is refused
+  // before anything is allocated (and before its size can overflow).
+  std::size_t n = 1;
+  for (const auto& d : w.at("shape")) {
+    if (!d.is_number_integer() || d.get<long long>() < 0)
+      fail(json_path, "weight " + w.at("name").get<std::string>() + ": a dimension is not a non-negative integer");
+    const auto dim = static_cast<std::size_t>(d.get<long long>());
+    if (dim != 0 && n > bytes.size() / dim) {
+      std::ostringstream m;
+      m << "weight " << w.at("name").get<std::string>() << ": its shape " << w.at("shape").dump()
+        << " holds more elements than its shards hold bytes (" << bytes.size() << ")";
+      fail(json_path, m.str());
+    }
+    n *= dim;
+    t.shape.push_back(static_cast<long>(dim));
+  }
+  const std::string dtype = w.at("dtype").get<std::string>();
+  std::string stored = dtype;
+  double qmin = 0.0, qscale = 1.0;
+  if (w.contains("quantization")) {
+    const auto& q = w.at("quantization");
+    stored = q.at("dtype").get<std::string>();
+    qmin = q.value("min", 0.0);
+    qscale = q.value("scale", 1.0);
+  }
+  const std::size_t width = stored == "uint8" ? 1 : (stored == "uint16" || stored == "float16") ? 2 : 4;
+  if (stored != "float32" && stored != "int32" && stored != "uint8" && stored != "uint16" && stored != "float16")
+    fail(json_path, "weight " + w.at("name").get<std::string>() + ": unsupported dtype " + stored);
+  if (offset + n * width > bytes.size()) {
+    std::ostringstream m;
+    m << "truncated: weight " << w.at("name").get<std::string>() << " needs bytes " << offset << ".."
+      << offset + n * width << " but the shards of " << json_path << " hold " << bytes.size();
+    fail(shard_name, m.str());
+  }
+  const char* p = bytes.data() + offset;
+  if (dtype == "int32") {
+    t.is_int = true;
+    t.i.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::int32_t v = 0;
+      std::memcpy(&v, p + 4 * k, 4);
+      t.i[k] = v;
+    }
+  } else {
+    t.f.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (stored == "float32") {
+        std::memcpy(&t.f[k], p + 4 * k, 4);
+      } else if (stored == "float16") {
+        std::uint16_t h = 0;
+        std::memcpy(&h, p + 2 * k, 2);
+        t.f[k] = half_to_float(h);
+      } else {
+        unsigned v = 0;
+        if (width == 1) v = static_cast<unsigned char>(p[k]);
+        else {
+          std::uint16_t h = 0;
+          std::memcpy(&h, p + 2 * k, 2);
+          v = h;
+        }
+        t.f[k] = static_cast<float>(qmin + qscale * v);
+      }
+    }
+  }
+  offset += n * width;
+  return t;
+}
+
+// Every weight of the manifest by name: entries in order across the concatenated shards of each
+// manifest group.
+std::map<std::string, Tensor> read_weights(const nlohmann::json& model, const std::string& json_path, const std::string& dir,
+                                           const std::function<std::string(const std::string&)>& read_shard) {
+  std::map<std::string, Tensor> weights;
+  for (const auto& group : model.at("weightsManifest")) {
+    std::string bytes;
+    for (const auto& p : group.at("paths")) bytes += read_shard(p.get<std::string>());
+    std::size_t offset = 0;
+    const std::string shard_name = (dir.empty() ? "" : dir + "/") + group.at("paths").at(0).get<std::string>();
+    for (const auto& w : group.at("weights")) {
+      Tensor t = read_weight(w, bytes, offset, json_path, shard_name);
+      weights[w.at("name").get<std::string>()] = std::move(t);
+    }
+    if (offset != bytes.size()) {
+      std::ostringstream m;
+      m << "holds " << bytes.size() << " bytes but the manifest in " << json_path << " describes " << offset;
+      fail(shard_name, m.str());
+    }
+  }
+  return weights;
+}
+
+// A node's inputs by name (control dependencies dropped; only first outputs are supported).
+std::vector<std::string> read_inputs(const nlohmann::json& jn, const std::string& json_path, const std::string& node) {
+  std::vector<std::string> ins;
+  if (!jn.contains("input")) return ins;
+  for (const auto& s : jn.at("input")) {
+    std::string name = s.get<std::string>();
+    if (!name.empty() && name[0] == '^') continue;  // control dependency
+    const auto colon = name.find(':');
+    if (colon != std::string::npos) {
+      if (name.substr(colon + 1) != "0") fail(json_path, "node " + node + ": multi-output input " + name);
+      name = name.substr(0, colon);
+    }
+    ins.push_back(name);
+  }
+  return ins;
+}
+
+// A node's attributes: integers and booleans into `ints`, strings into `strings` (lists too).
+void read_attributes(const nlohmann::json& jn, const std::string& json_path, const std::string& node,
+                     std::map<std::string, std::vector<long>>& ints, std::map<std::string, std::vector<std::string>>& strings) {
+  if (!jn.contains("attr")) return;
+  for (const auto& [key, v] : jn.at("attr").items()) {
+    if (v.contains("i")) ints[key] = {attr_int(v.at("i"), json_path, node)};
+    else if (v.contains("b")) ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
+    else if (v.contains("s")) strings[key] = {attr_string(v.at("s"))};
+    else if (v.contains("list")) {
+      const auto& l = v.at("list");
+      if (l.contains("i")) {
+        std::vector<long> xs;
+        for (const auto& x : l.at("i")) xs.push_back(attr_int(x, json_path, node));
+        ints[key] = xs;
+      }
+      if (l.contains("s")) {
+        std::vector<std::string> xs;
+        for (const auto& x : l.at("s")) xs.push_back(attr_string(x));
+        strings[key] = xs;
+      }
+    }
+  }
+}
+
+// The nodes (by name, with their inputs by name) in an order where every input comes before its
+// reader: depth first from every node. `index` gets each name's position in `names`.
+std::vector<int> topological_order(const std::vector<std::string>& names, const std::vector<std::vector<std::string>>& inputs,
+                                   const std::string& json_path, std::map<std::string, int>& index) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!index.emplace(names[k], static_cast<int>(k)).second) fail(json_path, "two nodes are named " + names[k]);
+  std::vector<int> state(names.size(), 0), order;
+  // Iterative, so that a long chain of nodes cannot overflow the stack: (node, next input).
+  std::vector<std::pair<int, std::size_t>> stack;
+  for (std::size_t root = 0; root < names.size(); ++root) {
+    if (state[root] != 0) continue;
+    stack.push_back({static_cast<int>(root), 0});
+    state[root] = 1;
+    while (!stack.empty()) {
+      auto& [k, next] = stack.back();
+      const auto kk = static_cast<std::size_t>(k);
+      if (next == inputs[kk].size()) {
+        state[kk] = 2;
+        order.push_back(k);
+        stack.pop_back();
+        continue;
+      }
+      const std::string& in_name = inputs[kk][next++];
+      auto it = index.find(in_name);
+      if (it == index.end()) fail(json_path, "node " + names[kk] + ": unknown input " + in_name);
+      const auto j = static_cast<std::size_t>(it->second);
+      if (state[j] == 1) fail(json_path, "the graph has a cycle at " + names[j]);
+      if (state[j] == 0) {
+        state[j] = 1;
+        stack.push_back({it->second, 0});
+      }
+    }
+  }
+  return order;
+}
+
+// The attributes of a node, and what each op reads of them.
+struct OpAttributes {
+  const std::map<std::string, std::vector<long>>& ints;
+  const std::map<std::string, std::vector<std::string>>& strings;
+  std::vector<long> list(const char* key, std::vector<long> fallback = {}) const {
+    auto it = ints.find(key);
+    return it == ints.end() ? fallback : it->second;
+  }
+  long one(const char* key, long fallback = 0) const {
+    auto v = list(key);
+    return v.empty() ? fallback : v[0];
+  }
+};
+using OpInputs = std::vector<const Tensor*>;
+
+// The ops that move or reshape values (or read shapes); false if `op` is not one of them.
+bool layout_op(const std::string& op, const OpInputs& ins, const OpAttributes& attr, Tensor& out) {
+  auto in = [&](std::size_t j) -> const Tensor& { return *ins.at(j); };
+  auto int_attr = [&](const char* key) { return attr.one(key); };
+  auto ints_attr = [&](const char* key) { return attr.list(key); };
+  const auto& strings = attr.strings;
+  if (op == "Identity") {
+    out = in(0);
+  } else if (op == "Shape") {
+    out = make_int({static_cast<long>(in(0).shape.size())});
+    out.i = in(0).shape;
+  } else if (op == "StridedSlice") {
+    out = strided_slice(in(0), ints_of(in(1)), ints_of(in(2)), ints_of(in(3)), int_attr("begin_mask"),
+                        int_attr("end_mask"), int_attr("shrink_axis_mask"), int_attr("new_axis_mask"));
+    if (int_attr("ellipsis_mask") != 0) throw std::runtime_error("ellipsis_mask is not supported");
+  } else if (op == "Pack") {
+    const long axis = int_attr("axis");
+    std::vector<const Tensor*> xs;
+    std::vector<Tensor> expanded;
+    for (std::size_t j = 0; j < ins.size(); ++j) {
+      Tensor t = in(j);
+      const auto a = axis_in(axis, t.shape.size() + 1);
+      t.shape.insert(t.shape.begin() + static_cast<long>(a), 1);
+      expanded.push_back(std::move(t));
+    }
+    for (const auto& t : expanded) xs.push_back(&t);
+    out = concat(xs, axis);
+  } else if (op == "Reshape") {
+    out = in(0);
+    auto s = ints_of(in(1));
+    long known = 1, unknown = -1;
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      require(s[j] >= -1 && (s[j] != -1 || unknown < 0), "Reshape: a dimension under -1, or two -1");
+      if (s[j] == -1) unknown = static_cast<long>(j);
+      else known = static_cast<long>(checked_size({known, s[j]}));
+    }
+    if (unknown >= 0) s[static_cast<std::size_t>(unknown)] = known ? static_cast<long>(out.size()) / known : 0;
+    Shape old = out.shape;
+    out.shape = s;
+    if (out.size() != (out.is_int ? out.i.size() : out.f.size())) throw std::runtime_error("Reshape: sizes differ");
+  } else if (op == "Pad" || op == "MirrorPad") {
+    bool reflect = false;
+    if (op == "MirrorPad") {
+      auto it = strings.find("mode");
+      reflect = it != strings.end() && it->second.at(0) == "REFLECT";
+      if (!reflect) throw std::runtime_error("MirrorPad: only REFLECT is supported");
+    }
+    out = pad(in(0), ints_of(in(1)), reflect);
+  } else if (op == "Transpose") {
+    out = transpose(in(0), ints_of(in(1)));
+  } else if (op == "ExpandDims") {
+    out = in(0);
+    const auto a = axis_in(ints_of(in(1)).at(0), out.shape.size() + 1);
+    out.shape.insert(out.shape.begin() + static_cast<long>(a), 1);
+  } else if (op == "Squeeze") {
+    out = in(0);
+    auto dims = ints_attr("squeeze_dims");
+    std::vector<bool> drop(out.shape.size(), false);
+    for (long d : dims) drop[axis_in(d, out.shape.size())] = true;
+    Shape s;
+    for (std::size_t j = 0; j < out.shape.size(); ++j)
+      if (!(dims.empty() ? out.shape[j] == 1 : drop[j])) s.push_back(out.shape[j]);
+    out.shape = s;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// Conv2D and _FusedConv2D (with BiasAdd and Relu fused); false for any other op.
+bool conv_op(const std::string& op, const OpInputs& ins, const OpAttributes& attr, Tensor& out) {
+  auto in = [&](std::size_t j) -> const Tensor& { return *ins.at(j); };
+  auto ints_attr = [&](const char* key, std::vector<long> fallback) { return attr.list(key, std::move(fallback)); };
+  const auto& strings = attr.strings;
+  if (op == "Conv2D" || op == "_FusedConv2D") {
+    auto pad_it = strings.find("padding");
+    const std::string padding = pad_it == strings.end() ? "VALID" : pad_it->second.at(0);
+    if (padding != "VALID" && padding != "SAME") throw std::runtime_error("padding " + padding + " is not supported");
+    out = conv2d(in(0), in(1), ints_attr("strides", {1, 1, 1, 1}), ints_attr("dilations", {1, 1, 1, 1}),
+                 padding == "SAME");
+    if (op == "_FusedConv2D") {
+      auto fit = strings.find("fused_ops");
+      const std::vector<std::string> fused = fit == strings.end() ? std::vector<std::string>{} : fit->second;
+      for (const auto& f : fused) {
+        if (f == "BiasAdd") {
+          const Tensor& bias = floats(in(2));
+          const auto co = static_cast<std::size_t>(out.shape.back());
+          require(bias.f.size() == co, "BiasAdd: the bias' length is not the output channels'");
+          for (std::size_t j = 0; j < out.f.size(); ++j) out.f[j] += bias.f[j % co];
+        } else if (f == "Relu") {
+          for (float& v : out.f) v = std::max(v, 0.0f);
+        } else {
+          throw std::runtime_error("fused op " + f + " is not supported");
+        }
+      }
+    }
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The element-wise, reducing and joining ops; false for any other op.
+bool math_op(const std::string& op, const OpInputs& ins, const OpAttributes& attr, Tensor& out) {
+  auto in = [&](std::size_t j) -> const Tensor& { return *ins.at(j); };
+  auto unary = [&](const std::function<float(float)>& f) {
+    Tensor t = floats(in(0));
+    for (float& v : t.f) v = f(v);
+    return t;
+  };
+  if (op == "Neg") {
+    out = unary([](float v) { return -v; });
+  } else if (op == "Square") {
+    out = unary([](float v) { return v * v; });
+  } else if (op == "Sqrt") {
+    out = unary([](float v) { return std::sqrt(v); });
+  } else if (op == "Log") {
+    out = unary([](float v) { return std::log(v); });
+  } else if (op == "Sigmoid") {
+    out = unary([](float v) { return 1.0f / (1.0f + std::exp(-v)); });
+  } else if (op == "Relu") {
+    out = unary([](float v) { return std::max(v, 0.0f); });
+  } else if (op == "Mul") {
+    out = binary(in(0), in(1), [](float a, float b) { return a * b; });
+  } else if (op == "Add" || op == "AddV2") {
+    out = binary(in(0), in(1), [](float a, float b) { return a + b; });
+  } else if (op == "Sub") {
+    out = binary(in(0), in(1), [](float a, float b) { return a - b; });
+  } else if (op == "RealDiv") {
+    out = binary(in(0), in(1), [](float a, float b) { return a / b; });
+  } else if (op == "DivNoNan") {
+    out = binary(in(0), in(1), [](float a, float b) { return b == 0.0f ? 0.0f : a / b; });
+  } else if (op == "Pow") {
+    out = binary(in(0), in(1), [](float a, float b) { return b == 2.0f ? a * a : std::pow(a, b); });
+  } else if (op == "Sum" || op == "Min" || op == "Max") {
+    out = reduce(in(0), ints_of(in(1)), attr.one("keep_dims") != 0, op == "Sum" ? 0 : op == "Min" ? 1 : 2);
+  } else if (op == "ConcatV2") {
+    std::vector<const Tensor*> xs;
+    for (std::size_t j = 0; j + 1 < ins.size(); ++j) xs.push_back(&in(j));
+    out = concat(xs, ints_of(in(ins.size() - 1)).at(0));
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Graph Graph::load(const std::string& dir) {
@@ -633,90 +967,10 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
   try {
     if (model.value("format", "") != "graph-model") fail(json_path, "not a TF.js graph model (format is not \"graph-model\")");
     const auto& nodes = model.at("modelTopology").at("node");
-    // Weights: entries in order across the concatenated shards of each manifest group.
-    std::map<std::string, Tensor> weights;
-    for (const auto& group : model.at("weightsManifest")) {
-      std::string bytes;
-      for (const auto& p : group.at("paths")) bytes += read_shard(p.get<std::string>());
-      std::size_t offset = 0;
-      const std::string shard_name = (dir.empty() ? "" : dir + "/") + group.at("paths").at(0).get<std::string>();
-      for (const auto& w : group.at("weights")) {
-        Tensor t;
-        // Every element takes at least a byte of the shards: a shape that holds more is refused
-        // before anything is allocated (and before its size can overflow).
-        std::size_t n = 1;
-        for (const auto& d : w.at("shape")) {
-          if (!d.is_number_integer() || d.get<long long>() < 0)
-            fail(json_path, "weight " + w.at("name").get<std::string>() + ": a dimension is not a non-negative integer");
-          const auto dim = static_cast<std::size_t>(d.get<long long>());
-          if (dim != 0 && n > bytes.size() / dim) {
-            std::ostringstream m;
-            m << "weight " << w.at("name").get<std::string>() << ": its shape " << w.at("shape").dump()
-              << " holds more elements than its shards hold bytes (" << bytes.size() << ")";
-            fail(json_path, m.str());
-          }
-          n *= dim;
-          t.shape.push_back(static_cast<long>(dim));
-        }
-        const std::string dtype = w.at("dtype").get<std::string>();
-        std::string stored = dtype;
-        double qmin = 0.0, qscale = 1.0;
-        if (w.contains("quantization")) {
-          const auto& q = w.at("quantization");
-          stored = q.at("dtype").get<std::string>();
-          qmin = q.value("min", 0.0);
-          qscale = q.value("scale", 1.0);
-        }
-        const std::size_t width = stored == "uint8" ? 1 : (stored == "uint16" || stored == "float16") ? 2 : 4;
-        if (stored != "float32" && stored != "int32" && stored != "uint8" && stored != "uint16" && stored != "float16")
-          fail(json_path, "weight " + w.at("name").get<std::string>() + ": unsupported dtype " + stored);
-        if (offset + n * width > bytes.size()) {
-          std::ostringstream m;
-          m << "truncated: weight " << w.at("name").get<std::string>() << " needs bytes " << offset << ".."
-            << offset + n * width << " but the shards of " << json_path << " hold " << bytes.size();
-          fail(shard_name, m.str());
-        }
-        const char* p = bytes.data() + offset;
-        if (dtype == "int32") {
-          t.is_int = true;
-          t.i.resize(n);
-          for (std::size_t k = 0; k < n; ++k) {
-            std::int32_t v = 0;
-            std::memcpy(&v, p + 4 * k, 4);
-            t.i[k] = v;
-          }
-        } else {
-          t.f.resize(n);
-          for (std::size_t k = 0; k < n; ++k) {
-            if (stored == "float32") {
-              std::memcpy(&t.f[k], p + 4 * k, 4);
-            } else if (stored == "float16") {
-              std::uint16_t h = 0;
-              std::memcpy(&h, p + 2 * k, 2);
-              t.f[k] = half_to_float(h);
-            } else {
-              unsigned v = 0;
-              if (width == 1) v = static_cast<unsigned char>(p[k]);
-              else {
-                std::uint16_t h = 0;
-                std::memcpy(&h, p + 2 * k, 2);
-                v = h;
-              }
-              t.f[k] = static_cast<float>(qmin + qscale * v);
-            }
-          }
-        }
-        offset += n * width;
-        weights[w.at("name").get<std::string>()] = std::move(t);
-      }
-      if (offset != bytes.size()) {
-        std::ostringstream m;
-        m << "holds " << bytes.size() << " bytes but the manifest in " << json_path << " describes " << offset;
-        fail(shard_name, m.str());
-      }
-    }
-    // Nodes.
+    std::map<std::string, Tensor> weights = read_weights(model, json_path, dir, read_shard);
+    // Nodes, in file order.
     std::vector<Node> raw;
+    std::vector<std::string> raw_names;
     std::vector<std::vector<std::string>> raw_inputs;
     for (const auto& jn : nodes) {
       Node n;
@@ -724,77 +978,21 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
       n.op = jn.at("op").get<std::string>();
       if (std::find(kKnownOps.begin(), kKnownOps.end(), n.op) == kKnownOps.end())
         fail(json_path, "node " + n.name + ": op " + n.op + " is not supported");
-      std::vector<std::string> ins;
-      if (jn.contains("input"))
-        for (const auto& s : jn.at("input")) {
-          std::string name = s.get<std::string>();
-          if (!name.empty() && name[0] == '^') continue;  // control dependency
-          const auto colon = name.find(':');
-          if (colon != std::string::npos) {
-            if (name.substr(colon + 1) != "0") fail(json_path, "node " + n.name + ": multi-output input " + name);
-            name = name.substr(0, colon);
-          }
-          ins.push_back(name);
-        }
-      if (jn.contains("attr"))
-        for (const auto& [key, v] : jn.at("attr").items()) {
-          if (v.contains("i")) n.ints[key] = {attr_int(v.at("i"), json_path, n.name)};
-          else if (v.contains("b")) n.ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
-          else if (v.contains("s")) n.strings[key] = {attr_string(v.at("s"))};
-          else if (v.contains("list")) {
-            const auto& l = v.at("list");
-            if (l.contains("i")) {
-              std::vector<long> xs;
-              for (const auto& x : l.at("i")) xs.push_back(attr_int(x, json_path, n.name));
-              n.ints[key] = xs;
-            }
-            if (l.contains("s")) {
-              std::vector<std::string> xs;
-              for (const auto& x : l.at("s")) xs.push_back(attr_string(x));
-              n.strings[key] = xs;
-            }
-          }
-        }
+      std::vector<std::string> ins = read_inputs(jn, json_path, n.name);
+      read_attributes(jn, json_path, n.name, n.ints, n.strings);
       if (n.op == "Const") {
         auto it = weights.find(n.name);
         if (it == weights.end()) fail(json_path, "constant " + n.name + " has no weights in the manifest");
         n.constant = static_cast<int>(g.constants_.size());
         g.constants_.push_back(std::move(it->second));
       }
+      raw_names.push_back(n.name);
       raw.push_back(std::move(n));
       raw_inputs.push_back(std::move(ins));
     }
-    // Topological order (depth first from every node).
+    // ... then in the order they run, their inputs as indices into it.
     std::map<std::string, int> raw_index;
-    for (std::size_t k = 0; k < raw.size(); ++k)
-      if (!raw_index.emplace(raw[k].name, static_cast<int>(k)).second) fail(json_path, "two nodes are named " + raw[k].name);
-    std::vector<int> state(raw.size(), 0), order;
-    // Iterative, so that a long chain of nodes cannot overflow the stack: (node, next input).
-    std::vector<std::pair<int, std::size_t>> stack;
-    for (std::size_t root = 0; root < raw.size(); ++root) {
-      if (state[root] != 0) continue;
-      stack.push_back({static_cast<int>(root), 0});
-      state[root] = 1;
-      while (!stack.empty()) {
-        auto& [k, next] = stack.back();
-        const auto kk = static_cast<std::size_t>(k);
-        if (next == raw_inputs[kk].size()) {
-          state[kk] = 2;
-          order.push_back(k);
-          stack.pop_back();
-          continue;
-        }
-        const std::string& in_name = raw_inputs[kk][next++];
-        auto it = raw_index.find(in_name);
-        if (it == raw_index.end()) fail(json_path, "node " + raw[kk].name + ": unknown input " + in_name);
-        const auto j = static_cast<std::size_t>(it->second);
-        if (state[j] == 1) fail(json_path, "the graph has a cycle at " + raw[j].name);
-        if (state[j] == 0) {
-          state[j] = 1;
-          stack.push_back({it->second, 0});
-        }
-      }
-    }
+    const std::vector<int> order = topological_order(raw_names, raw_inputs, json_path, raw_index);
     std::vector<int> new_index(raw.size());
     for (std::size_t k = 0; k < order.size(); ++k) new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
     for (int k : order) {
@@ -835,146 +1033,26 @@ std::vector<Tensor> Graph::run(const Tensor& input, const std::vector<std::strin
   for (int w : wanted) ++readers[static_cast<std::size_t>(w)];
   std::vector<Tensor> values(nodes_.size());
   std::vector<const Tensor*> ref(nodes_.size(), nullptr);
-  auto ints_attr = [](const Node& n, const char* key, std::vector<long> fallback = {}) {
-    auto it = n.ints.find(key);
-    return it == n.ints.end() ? fallback : it->second;
-  };
-  auto int_attr = [&](const Node& n, const char* key, long fallback = 0) {
-    auto v = ints_attr(n, key);
-    return v.empty() ? fallback : v[0];
-  };
+  OpInputs ins;
   for (std::size_t k = 0; k < nodes_.size(); ++k) {
     if (!needed[k]) continue;
     const Node& n = nodes_[k];
-    auto in = [&](std::size_t j) -> const Tensor& { return *ref[static_cast<std::size_t>(n.inputs.at(j))]; };
-    auto unary = [&](const std::function<float(float)>& f) {
-      Tensor out = floats(in(0));
-      for (float& v : out.f) v = f(v);
-      return out;
-    };
-    Tensor out;
     const std::string& op = n.op;
+    if (op == "Const") {
+      ref[k] = &constants_[static_cast<std::size_t>(n.constant)];
+      continue;
+    }
+    if (op == "Placeholder") {
+      ref[k] = &input;
+      continue;
+    }
+    ins.clear();
+    for (int j : n.inputs) ins.push_back(ref[static_cast<std::size_t>(j)]);
+    const OpAttributes attr{n.ints, n.strings};
+    Tensor out;
     try {
-      if (op == "Const") {
-        ref[k] = &constants_[static_cast<std::size_t>(n.constant)];
-        continue;
-      }
-      if (op == "Placeholder") {
-        ref[k] = &input;
-        continue;
-      }
-      if (op == "Identity") {
-        out = in(0);
-      } else if (op == "Shape") {
-        out = make_int({static_cast<long>(in(0).shape.size())});
-        out.i = in(0).shape;
-      } else if (op == "StridedSlice") {
-        out = strided_slice(in(0), ints_of(in(1)), ints_of(in(2)), ints_of(in(3)), int_attr(n, "begin_mask"),
-                            int_attr(n, "end_mask"), int_attr(n, "shrink_axis_mask"), int_attr(n, "new_axis_mask"));
-        if (int_attr(n, "ellipsis_mask") != 0) throw std::runtime_error("ellipsis_mask is not supported");
-      } else if (op == "Pack") {
-        const long axis = int_attr(n, "axis");
-        std::vector<const Tensor*> xs;
-        std::vector<Tensor> expanded;
-        for (std::size_t j = 0; j < n.inputs.size(); ++j) {
-          Tensor t = in(j);
-          const auto a = axis_in(axis, t.shape.size() + 1);
-          t.shape.insert(t.shape.begin() + static_cast<long>(a), 1);
-          expanded.push_back(std::move(t));
-        }
-        for (const auto& t : expanded) xs.push_back(&t);
-        out = concat(xs, axis);
-      } else if (op == "Reshape") {
-        out = in(0);
-        auto s = ints_of(in(1));
-        long known = 1, unknown = -1;
-        for (std::size_t j = 0; j < s.size(); ++j) {
-          require(s[j] >= -1 && (s[j] != -1 || unknown < 0), "Reshape: a dimension under -1, or two -1");
-          if (s[j] == -1) unknown = static_cast<long>(j);
-          else known = static_cast<long>(checked_size({known, s[j]}));
-        }
-        if (unknown >= 0) s[static_cast<std::size_t>(unknown)] = known ? static_cast<long>(out.size()) / known : 0;
-        Shape old = out.shape;
-        out.shape = s;
-        if (out.size() != (out.is_int ? out.i.size() : out.f.size())) throw std::runtime_error("Reshape: sizes differ");
-      } else if (op == "Pad" || op == "MirrorPad") {
-        bool reflect = false;
-        if (op == "MirrorPad") {
-          auto it = n.strings.find("mode");
-          reflect = it != n.strings.end() && it->second.at(0) == "REFLECT";
-          if (!reflect) throw std::runtime_error("MirrorPad: only REFLECT is supported");
-        }
-        out = pad(in(0), ints_of(in(1)), reflect);
-      } else if (op == "Transpose") {
-        out = transpose(in(0), ints_of(in(1)));
-      } else if (op == "ExpandDims") {
-        out = in(0);
-        const auto a = axis_in(ints_of(in(1)).at(0), out.shape.size() + 1);
-        out.shape.insert(out.shape.begin() + static_cast<long>(a), 1);
-      } else if (op == "Squeeze") {
-        out = in(0);
-        auto dims = ints_attr(n, "squeeze_dims");
-        std::vector<bool> drop(out.shape.size(), false);
-        for (long d : dims) drop[axis_in(d, out.shape.size())] = true;
-        Shape s;
-        for (std::size_t j = 0; j < out.shape.size(); ++j)
-          if (!(dims.empty() ? out.shape[j] == 1 : drop[j])) s.push_back(out.shape[j]);
-        out.shape = s;
-      } else if (op == "Conv2D" || op == "_FusedConv2D") {
-        auto pad_it = n.strings.find("padding");
-        const std::string padding = pad_it == n.strings.end() ? "VALID" : pad_it->second.at(0);
-        if (padding != "VALID" && padding != "SAME") throw std::runtime_error("padding " + padding + " is not supported");
-        out = conv2d(in(0), in(1), ints_attr(n, "strides", {1, 1, 1, 1}), ints_attr(n, "dilations", {1, 1, 1, 1}),
-                     padding == "SAME");
-        if (op == "_FusedConv2D") {
-          auto fit = n.strings.find("fused_ops");
-          const std::vector<std::string> fused = fit == n.strings.end() ? std::vector<std::string>{} : fit->second;
-          for (const auto& f : fused) {
-            if (f == "BiasAdd") {
-              const Tensor& bias = floats(in(2));
-              const auto co = static_cast<std::size_t>(out.shape.back());
-              require(bias.f.size() == co, "BiasAdd: the bias' length is not the output channels'");
-              for (std::size_t j = 0; j < out.f.size(); ++j) out.f[j] += bias.f[j % co];
-            } else if (f == "Relu") {
-              for (float& v : out.f) v = std::max(v, 0.0f);
-            } else {
-              throw std::runtime_error("fused op " + f + " is not supported");
-            }
-          }
-        }
-      } else if (op == "Neg") {
-        out = unary([](float v) { return -v; });
-      } else if (op == "Square") {
-        out = unary([](float v) { return v * v; });
-      } else if (op == "Sqrt") {
-        out = unary([](float v) { return std::sqrt(v); });
-      } else if (op == "Log") {
-        out = unary([](float v) { return std::log(v); });
-      } else if (op == "Sigmoid") {
-        out = unary([](float v) { return 1.0f / (1.0f + std::exp(-v)); });
-      } else if (op == "Relu") {
-        out = unary([](float v) { return std::max(v, 0.0f); });
-      } else if (op == "Mul") {
-        out = binary(in(0), in(1), [](float a, float b) { return a * b; });
-      } else if (op == "Add" || op == "AddV2") {
-        out = binary(in(0), in(1), [](float a, float b) { return a + b; });
-      } else if (op == "Sub") {
-        out = binary(in(0), in(1), [](float a, float b) { return a - b; });
-      } else if (op == "RealDiv") {
-        out = binary(in(0), in(1), [](float a, float b) { return a / b; });
-      } else if (op == "DivNoNan") {
-        out = binary(in(0), in(1), [](float a, float b) { return b == 0.0f ? 0.0f : a / b; });
-      } else if (op == "Pow") {
-        out = binary(in(0), in(1), [](float a, float b) { return b == 2.0f ? a * a : std::pow(a, b); });
-      } else if (op == "Sum" || op == "Min" || op == "Max") {
-        out = reduce(in(0), ints_of(in(1)), int_attr(n, "keep_dims") != 0, op == "Sum" ? 0 : op == "Min" ? 1 : 2);
-      } else if (op == "ConcatV2") {
-        std::vector<const Tensor*> xs;
-        for (std::size_t j = 0; j + 1 < n.inputs.size(); ++j) xs.push_back(&in(j));
-        out = concat(xs, ints_of(in(n.inputs.size() - 1)).at(0));
-      } else {
+      if (!layout_op(op, ins, attr, out) && !conv_op(op, ins, attr, out) && !math_op(op, ins, attr, out))
         throw std::runtime_error("op is not supported");
-      }
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {
