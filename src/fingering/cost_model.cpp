@@ -64,7 +64,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   for (int a = 1; a <= positions_; ++a)
     for (int b = 1; b <= positions_; ++b) {
       const double cm = std::abs(rest_y_[static_cast<std::size_t>(b)] - rest_y_[static_cast<std::size_t>(a)]) / 10.0;
-      shift_cost_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] = hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm;
+      shift_cost_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] =
+          hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm + hand_.shift_distance_cost[static_cast<std::size_t>(shift_band(std::abs(b - a)))];
     }
   // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
   // wires), under the hand's limits (HandLimits, the motion's).
@@ -367,10 +368,79 @@ void price_avoided(EventTable& t, const Score& score, double cost, const std::ve
   }
 }
 
+// EventTable::unreached and reach_price: prefix sums per reach key of the notes each event has
+// within reach there, so every (event, key) costs O(1).
+void price_phrase_reach(EventTable& t, const Score& score, const CostModel& model, bool features) {
+  const HandModel& hand = model.hand();
+  bool priced = false;
+  for (double w : hand.phrase_reach_cost) priced = priced || w != 0.0;
+  if (!priced && !features) return;
+  const std::size_t E = t.events.size();
+  const int C = t.positions;
+  const auto row = static_cast<std::size_t>(EventTable::reach_keys(C));
+  // reach[x][(e + 1) * row + key]: notes of events 0..e within reach of `key` (EventTable::
+  // reach_key) with x frets of stretch either side; notes[e + 1]: all notes of 0..e.
+  std::array<std::vector<std::uint32_t>, 2> reach;
+  for (auto& r : reach) r.assign((E + 1) * row, 0);
+  std::vector<std::uint32_t> notes(E + 1, 0);
+  std::array<StringFret, kStrings> cands{};
+  std::vector<char> at(row);
+  for (std::size_t e = 0; e < E; ++e) {
+    for (auto& r : reach) std::copy_n(r.begin() + static_cast<std::ptrdiff_t>(e * row), row, r.begin() + static_cast<std::ptrdiff_t>((e + 1) * row));
+    notes[e + 1] = notes[e];
+    for (std::size_t idx : t.events[e]) {
+      const int n = model.candidates(score.notes[idx].pitch, cands);
+      if (n == 0) continue;
+      ++notes[e + 1];
+      for (int x = 0; x < 2; ++x) {
+        std::fill(at.begin(), at.end(), 0);
+        for (int k = 0; k < n; ++k) {
+          const int f = cands[static_cast<std::size_t>(k)].fret;
+          if (f == 0) {
+            std::fill(at.begin(), at.end(), 1);
+            break;
+          }
+          // The hand at c: frets c..c+3 (and x more either side).
+          for (int c = std::max(1, f - 3 - x); c <= std::min(f + x, C); ++c) at[static_cast<std::size_t>(c)] = 1;
+          // A stopped voicing centred on fret m: m - 2 .. m + 2 (and x more).
+          for (int m = std::max(1, f - 2 - x); m <= std::min(f + 2 + x, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
+        }
+        auto& r = reach[static_cast<std::size_t>(x)];
+        for (std::size_t key = 0; key < row; ++key) r[(e + 1) * row + key] += static_cast<std::uint32_t>(at[key]);
+      }
+    }
+  }
+  if (features) t.unreached.assign(E * row * kReachScales, 0.0f);
+  if (priced) t.reach_price.assign(E * row, 0.0);
+  std::vector<std::int32_t> reached(row);
+  for (std::size_t e = 0; e < E; ++e)
+    for (int k = 0; k < kReachScales; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      const std::size_t w = kReachEvents[ks];
+      const std::size_t lo = e > w ? e - w : 0, hi = std::min(E, e + w + 1);
+      const double around = notes[hi] - notes[lo] - (notes[e + 1] - notes[e]);
+      if (around <= 0) continue;
+      const auto& r = reach[static_cast<std::size_t>(kReachStretch[ks])];
+      const std::uint32_t *r_hi = &r[hi * row], *r_lo = &r[lo * row], *r_after = &r[(e + 1) * row], *r_at = &r[e * row];
+      // The notes around reached from each key (whole-array loops: the compiler vectorises them).
+      for (std::size_t key = 0; key < row; ++key)
+        reached[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
+      const double inv = 1.0 / around;
+      if (priced) {
+        const double weight = hand.phrase_reach_cost[ks];
+        double* price = &t.reach_price[e * row];
+        for (std::size_t key = 0; key < row; ++key) price[key] += weight - weight * inv * reached[key];
+      }
+      if (features)
+        for (std::size_t key = 0; key < row; ++key)
+          t.unreached[(e * row + key) * kReachScales + ks] = static_cast<float>(1.0 - reached[key] * inv);
+    }
+}
+
 }  // namespace
 
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid) {
+                             const std::vector<AvoidedFingering>& avoid, bool phrase_features) {
   EventTable t;
   t.events = group_events(score, chord_tolerance_s);
   const std::size_t E = t.events.size();
@@ -447,6 +517,7 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
+  price_phrase_reach(t, score, model, phrase_features);
   return t;
 }
 

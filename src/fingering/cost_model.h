@@ -106,7 +106,8 @@ class CostModel {
   // break it): a search may then stop reading predecessors once their cost alone is too high.
   bool transitions_non_negative() const {
     const HandModel& h = hand_;
-    return h.shift_cost_fixed >= 0 && h.shift_cost_per_cm >= 0 && h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 &&
+    return h.shift_cost_fixed >= 0 && h.shift_cost_per_cm >= 0 &&
+           *std::min_element(h.shift_distance_cost.begin(), h.shift_distance_cost.end()) >= 0 && h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 &&
            h.too_fast_cost >= 0 && h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
            h.finger_slide_cost >= 0 && h.finger_cross_cost >= 0;
   }
@@ -233,6 +234,23 @@ struct EventTable {
   std::vector<std::uint32_t> proto;
   std::vector<std::uint32_t> proto_c_start;
   std::vector<std::uint8_t> ringing_notes;  // per event, bit k: its k-th note still sounds at the next event
+  // The phrase around each event, seen from where an option plays it (reach_key): per scale
+  // (kReachEvents, kReachStretch), the share of the notes of the events within that many on
+  // either side (not the event's own) that neither an open string nor a stop within reach plays,
+  // [(e * reach_keys + key) * kReachScales + k] (built for the fit only); and what that costs (HandModel::
+  // phrase_reach_cost), [e * reach_keys + key]. Within reach: of a stopped voicing, 2 frets
+  // either side of its middle fret; of open strings, the hand's four frets from c.
+  std::vector<float> unreached;
+  std::vector<double> reach_price;
+  static int reach_keys(int positions) { return 2 * (positions + 1); }
+  int reach_key(const Option& o) const {
+    if (o.v.fretted == 0) return o.c;
+    return positions + 1 + std::clamp((o.v.fmin + o.v.fmax + 1) / 2, 1, positions);
+  }
+  double reach_cost(std::size_t e, const Option& o) const {
+    return reach_price.empty() ? 0.0
+                               : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) + static_cast<std::size_t>(reach_key(o))];
+  }
   const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
   std::uint32_t c_begin(std::size_t e, int c) const {
     return proto_c_start[static_cast<std::size_t>(proto[e]) * static_cast<std::size_t>(positions + 2) + static_cast<std::size_t>(c)];
@@ -249,9 +267,10 @@ struct EventTable {
 };
 
 // `avoid`: rehearsal feedback; an event with an avoided note gets its own copy of the options, the
-// avoided ones priced HandModel::avoid_cost more.
+// avoided ones priced HandModel::avoid_cost more. `phrase_features`: also fill
+// EventTable::unreached (the fit's features; the searches need only reach_price).
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
-                             const std::vector<AvoidedFingering>& avoid = {});
+                             const std::vector<AvoidedFingering>& avoid = {}, bool phrase_features = false);
 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;

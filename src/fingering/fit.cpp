@@ -60,6 +60,7 @@ void add_path_features(const CostModel& model, const EventTable& table, const st
   for (std::size_t e = 0; e < path.size(); ++e) {
     const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
     detail::add_option_features(model, o, phi.data());
+    detail::add_event_features(table, e, o, phi.data());
     if (e == 0) continue;
     const Option& a = table.options(e - 1)[static_cast<std::size_t>(path[e - 1])];
     detail::add_transition_features(model, a, table.rings_mask(e - 1, a), o, table.onset_s[e] - table.onset_s[e - 1], phi.data());
@@ -75,7 +76,7 @@ struct Example {
 Example example(const FitPiece& p, const std::vector<NoteTruth>& truth, const HandrixOptions& o, const Fretboard& board,
                 const FitOptions& fo) {
   const CostModel model(board, o.hand);
-  const EventTable table = detail::build_event_table(p.score, model, o.chord_tolerance_s, {});
+  const EventTable table = detail::build_event_table(p.score, model, o.chord_tolerance_s, {}, true);
   const std::size_t E = table.events.size();
   // Events where some option plays the tab's notes where the tab does (else the tab's path is free there).
   std::vector<char> constrained(E, 0);

@@ -27,9 +27,11 @@ enum : int {
   kUnison,
   kShiftFixed,
   kShiftPerCm,
-  kQuickShift,
+  kShiftBand,                         // per band of the shift's length
+  kQuickShift = kShiftBand + kShiftBands,
   kTopStringChange,
-  kTooFast,
+  kPhraseReach,                       // per kReachEvents scale
+  kTooFast = kPhraseReach + kReachScales,
   kTooFastPerS,
   kCutSustain,
   kFingerMove,
@@ -98,8 +100,16 @@ std::vector<Weight> model_weights(HandModel& h) {
   w[kUnison] = weight("unison_cost", &h.unison_cost);
   w[kShiftFixed] = weight("shift_cost_fixed", &h.shift_cost_fixed, true, false);
   w[kShiftPerCm] = weight("shift_cost_per_cm", &h.shift_cost_per_cm);
+  static const char* shifts[kShiftBands] = {"1", "2", "3_4", "5_7", "8_up"};
+  for (int b = 0; b < kShiftBands; ++b)
+    w[static_cast<std::size_t>(kShiftBand + b)] =
+        weight(std::string("shift") + shifts[b] + "_cost", &h.shift_distance_cost[static_cast<std::size_t>(b)], true, true, "shift_distance_cost");
   w[kQuickShift] = weight("quick_shift_cost", &h.quick_shift_cost);
   w[kTopStringChange] = weight("top_string_change_cost", &h.top_string_change_cost);
+  for (int k = 0; k < kReachScales; ++k)
+    w[static_cast<std::size_t>(kPhraseReach + k)] = weight("phrase" + std::to_string(kReachEvents[static_cast<std::size_t>(k)]) +
+                                                                (kReachStretch[static_cast<std::size_t>(k)] ? "_stretch" : "") + "_reach_cost",
+                                                     &h.phrase_reach_cost[static_cast<std::size_t>(k)], true, true, "phrase_reach_cost");
   w[kTooFast] = weight("too_fast_cost", &h.too_fast_cost, true, false);
   w[kTooFastPerS] = weight("too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false);
   w[kCutSustain] = weight("cut_sustain_cost", &h.cut_sustain_cost);
@@ -159,12 +169,19 @@ void add_option_features(const CostModel& m, const Option& o, double* phi) {
   }
 }
 
+void add_event_features(const EventTable& t, std::size_t e, const Option& o, double* phi) {
+  const std::size_t at =
+      (e * static_cast<std::size_t>(EventTable::reach_keys(t.positions)) + static_cast<std::size_t>(t.reach_key(o))) * kReachScales;
+  for (int k = 0; k < kReachScales; ++k) phi[kPhraseReach + k] += t.unreached[at + static_cast<std::size_t>(k)];
+}
+
 void add_transition_features(const CostModel& m, const Option& a, unsigned a_rings, const Option& b, double gap_s,
                              double* phi) {
   const HandModel& h = m.hand();
   if (a.c > 0 && a.c != b.c) {
     phi[kShiftFixed] += 1.0;
     phi[kShiftPerCm] += std::abs(m.hand_y_mm(b.c) - m.hand_y_mm(a.c)) / 10.0;
+    phi[kShiftBand + shift_band(std::abs(b.c - a.c))] += 1.0;
     if (gap_s < h.quick_shift_gap_s) phi[kQuickShift] += 1.0;
   }
   if (a.v.top_string > 0) phi[kTopStringChange] += std::abs(a.v.top_string - b.v.top_string);

@@ -31,6 +31,8 @@ void set_hand_set_weights(HandModel& hand);
 
 // Adds the features of option `o` (voicing, position, resolved fingers) to phi[0 .. count).
 void add_option_features(const CostModel& model, const Option& o, double* phi);
+// Adds the features of EventTable::reach_cost(e, o).
+void add_event_features(const EventTable& table, std::size_t e, const Option& o, double* phi);
 // Adds the features of transition_cost(model, a, a_rings, b, gap_s).
 void add_transition_features(const CostModel& model, const Option& a, unsigned a_rings, const Option& b, double gap_s,
                              double* phi);

@@ -56,7 +56,7 @@ class ForwardStep {
         const double v = acc_prev[i] + transition_cost(model, prev[i], rings_[i], cur[j], gap_s);
         if (v < best || (v == best && static_cast<int>(i) < arg)) best = v, arg = static_cast<int>(i);
       }
-      acc_cur[j] = best + cur[j].cost + x;
+      acc_cur[j] = best + cur[j].cost + table.reach_cost(e, cur[j]) + x;
       from[j] = arg;
     }
   }
@@ -79,7 +79,7 @@ std::vector<int> cheapest_path(const EventTable& table, const CostModel& model, 
   std::vector<std::vector<int>> from(E);
   acc[0].resize(table.options(0).size());
   from[0].assign(table.options(0).size(), -1);
-  for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost + adjust(std::size_t{0}, j);
+  for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost + table.reach_cost(0, table.options(0)[j]) + adjust(std::size_t{0}, j);
   ForwardStep step;
   for (std::size_t e = 1; e < E; ++e)
     step(table, model, e, acc[e - 1], [&](std::size_t j) { return adjust(e, j); }, acc[e], from[e]);
@@ -136,7 +136,7 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
     int pick = 0;
     for (std::size_t j = 0; j < opts.size(); ++j) {
       if (ahead[j] == inf) continue;
-      const double v = transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + ahead[j];
+      const double v = transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + table.reach_cost(T, opts[j]) + ahead[j];
       if (v < cheapest) cheapest = v, pick = static_cast<int>(j);
     }
     path[T] = pick;
@@ -147,7 +147,7 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
     if (e == 0) {
       acc[0].resize(cur.size());
       from[0].assign(cur.size(), -1);
-      for (std::size_t j = 0; j < cur.size(); ++j) acc[0][j] = cur[j].cost;
+      for (std::size_t j = 0; j < cur.size(); ++j) acc[0][j] = cur[j].cost + table.reach_cost(0, cur[j]);
     } else {
       step(table, model, e, acc[(e - 1) % R], [](std::size_t) { return 0.0; }, acc[e % R], from[e % R]);
     }

@@ -20,10 +20,10 @@ struct Pinned {
   const char* lengths;
   double lowest, window, global, live;
 };
-constexpr Pinned kPinned[] = {{"real", 82.60, 85.93, 85.92, 85.85},
-                              {"gap", 79.36, 82.42, 82.43, 82.09},
-                              {"legato", 79.36, 82.50, 82.50, 82.21}};
-constexpr double kPinnedWindowFinger = 59.26;  // window, fingered notes, real + gap pieces of the folder
+constexpr Pinned kPinned[] = {{"real", 82.60, 86.19, 86.26, 85.01},
+                              {"gap", 79.36, 83.01, 82.97, 81.60},
+                              {"legato", 79.36, 83.08, 83.02, 81.61}};
+constexpr double kPinnedWindowFinger = 58.90;  // window, fingered notes, real + gap pieces of the folder
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);
@@ -123,7 +123,7 @@ TEST(ClassTab, FiguresByNoteLengthsDoNotFallBelowTheMeasured) {
 TEST(ClassTab, TheDefaultsCrossValidatedFiguresBeatLowestFret) {
   for (const auto* cv : {&fitted::cv_real, &fitted::cv_gap, &fitted::cv_legato}) {
     EXPECT_GT((*cv)[0], 75.0) << "lowest-fret as measured";
-    EXPECT_GE((*cv)[1], (*cv)[0] + 2.9) << "window";
-    EXPECT_GE((*cv)[2], (*cv)[0] + 2.8) << "global";
+    EXPECT_GE((*cv)[1], (*cv)[0] + 3.4) << "window";
+    EXPECT_GE((*cv)[2], (*cv)[0] + 3.3) << "global";
   }
 }

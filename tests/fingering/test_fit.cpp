@@ -41,14 +41,15 @@ HandModel random_model(unsigned seed) {
 }  // namespace
 
 // The fit moves weights along features: that is only right if every cost the searches add is
-// exactly dot(weights, features). Checked on every option and on the transitions of the path.
+// exactly dot(weights, features). Checked on every option (its own cost and the phrase's reach
+// there) and on the transitions of the path.
 TEST(LinearModel, EveryOptionAndTransitionCostIsTheDotProductOfWeightsAndFeatures) {
   const Fretboard board;
   for (unsigned seed = 1; seed <= 4; ++seed) {
     HandModel hand = random_model(seed);
     const detail::CostModel model(board, hand);
     const Score score = busy_piece(seed);
-    const detail::EventTable table = detail::build_event_table(score, model, 0.025, {});
+    const detail::EventTable table = detail::build_event_table(score, model, 0.025, {}, true);
     const auto weights = detail::model_weights(hand);
     const std::size_t K = detail::model_weight_count();
     ASSERT_EQ(weights.size(), K);
@@ -57,16 +58,21 @@ TEST(LinearModel, EveryOptionAndTransitionCostIsTheDotProductOfWeightsAndFeature
       for (std::size_t k = 0; k < K; ++k) v += *weights[k].value * phi[k];
       return v;
     };
-    long checked = 0;
+    long checked = 0, reached = 0;
     for (std::size_t e = 0; e < table.events.size(); ++e)
       for (const detail::Option& o : table.options(e)) {
         if (o.cost >= hand.large_cost / 2) continue;  // L is no weight
         std::vector<double> phi(K, 0.0);
         detail::add_option_features(model, o, phi.data());
         ASSERT_NEAR(dot(phi), o.cost, 1e-9) << "event " << e << " position " << o.c;
+        std::vector<double> reach(K, 0.0);
+        detail::add_event_features(table, e, o, reach.data());
+        ASSERT_NEAR(dot(reach), table.reach_cost(e, o), 1e-6) << "event " << e << " position " << o.c;  // features are floats
+        if (table.reach_cost(e, o) > 0.0) ++reached;
         ++checked;
       }
     EXPECT_GT(checked, 1000);
+    EXPECT_GT(reached, checked / 10);  // the phrase reach is priced somewhere
     const auto path = detail::cheapest_path(table, model, [](std::size_t, std::size_t) { return 0.0; });
     for (std::size_t e = 1; e < path.size(); ++e) {
       const detail::Option& a = table.options(e - 1)[static_cast<std::size_t>(path[e - 1])];

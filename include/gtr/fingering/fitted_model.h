@@ -6,45 +6,47 @@
 
 namespace gtr::fingering::fitted {
 
-inline constexpr double finger1_alpha = 1.86948;
-inline constexpr double finger2_alpha = 1.10737;
-inline constexpr double finger3_alpha = 2.59072;
-inline constexpr double finger4_alpha = 0.788838;
-inline constexpr double finger1_beta = 1.16041;
-inline constexpr double finger2_beta = 0.680812;
-inline constexpr double finger3_beta = 0.387761;
-inline constexpr double finger4_beta = 0.225419;
-inline constexpr double finger1_use = -0.0465129;
-inline constexpr double finger2_use = 0.0437015;
-inline constexpr double finger3_use = -0.0133142;
-inline constexpr double finger4_use = 0.423778;
-inline constexpr double press_cost = 0.166199;
-inline constexpr double barre_cost = 0.0707885;
-inline constexpr double barre_per_string = 0.117403;
-inline constexpr double height_cost_per_cm = 0.0310795;
-inline constexpr double open_in_position_cost = 0.799064;
-inline constexpr double open_cost = -0.0194458;
-inline constexpr std::array<double, 6> string_cost{-0.445073, -0.311179, -0.220482, 0.249528, 0.882708, 1.16383};
-inline constexpr std::array<double, 7> position_band_cost{-0.00178605, -0.0710294, -0.159059, -0.500841, -0.911059, -0.677403, -0.296519};
-inline constexpr std::array<double, 42> string_band_cost{-0.726384, -0.686262, -0.664796, -0.269455, 0.493429, 1.00439, 0.925137, -0.807182, -0.735797, -0.449076, -0.132829, 0.467615, 0.66988, 1.10851, -0.456299, -0.126169, -0.0534064, -0.0441581, 0.14097, 0.912167, 1.1152, -0.0252478, -0.142582, -0.0693958, 0.118124, 0.229822, 0.450601, 2.01802, -0.181753, -0.161592, 0.289197, 0.202811, 0.294018, 0.322962, 1.41641, 0.478272, 0.322148, 0.681451, 0.472777, 0.834698, 0.974093, 1.65923};
-inline constexpr std::array<double, 20> finger_offset_cost{0, 0.327553, 0, 0.289458, 0.0285731, 0, 0.0807894, 0, 0.152979, 0.441832, 1.58495, 0.349117, 0, 1.13072, 1.16065, 0.055224, 0.0185105, 0, 0.232003, 0.257043};
-inline constexpr double span_cost_per_fret = 0.22424;
+inline constexpr double finger1_alpha = 1.79605;
+inline constexpr double finger2_alpha = 1.17088;
+inline constexpr double finger3_alpha = 2.51076;
+inline constexpr double finger4_alpha = 0.65032;
+inline constexpr double finger1_beta = 0.89173;
+inline constexpr double finger2_beta = 0.674558;
+inline constexpr double finger3_beta = 0.212783;
+inline constexpr double finger4_beta = 0.222884;
+inline constexpr double finger1_use = -0.022035;
+inline constexpr double finger2_use = 0.0647498;
+inline constexpr double finger3_use = 0.02022;
+inline constexpr double finger4_use = 0.432222;
+inline constexpr double press_cost = 0.16258;
+inline constexpr double barre_cost = 0.0649283;
+inline constexpr double barre_per_string = 0.116398;
+inline constexpr double height_cost_per_cm = 0.0333137;
+inline constexpr double open_in_position_cost = 0.800313;
+inline constexpr double open_cost = 0.0174635;
+inline constexpr std::array<double, 6> string_cost{-0.419577, -0.359479, -0.212523, 0.248919, 0.883623, 1.14384};
+inline constexpr std::array<double, 7> position_band_cost{-0.0339501, -0.0678368, -0.172591, -0.458672, -0.779079, -0.491812, 0.0404394};
+inline constexpr std::array<double, 42> string_band_cost{-0.840341, -0.820411, -0.755944, -0.29387, 0.523362, 1.09326, 0.904171, -0.753649, -0.687941, -0.387276, -0.153025, 0.513573, 0.743303, 1.19267, -0.379418, -0.129729, -0.0426621, -0.0485261, 0.0628718, 0.878559, 1.32926, 0.0620561, -0.078647, -0.0365908, 0.0631056, 0.141158, 0.434907, 2.17999, -0.0753181, -0.0812267, 0.267027, 0.25896, 0.232653, 0.241183, 1.26256, 0.504315, 0.394246, 0.722571, 0.497786, 0.914711, 0.796916, 1.61573};
+inline constexpr std::array<double, 20> finger_offset_cost{0, 0.694179, 0, 0.257605, 0.269476, 0, 0.0930674, 0, 0.0956979, 0.364994, 1.97059, 0.35131, 0, 0.394727, 0.499496, 0.0683521, 0.0189277, 0, 0.488953, 0.289631};
+inline constexpr double span_cost_per_fret = 0.229567;
 inline constexpr double unison_cost = 20;
 inline constexpr double shift_cost_fixed = 0.4;
-inline constexpr double shift_cost_per_cm = 0.116264;
-inline constexpr double quick_shift_cost = 0.049871;
-inline constexpr double top_string_change_cost = 0.0128319;
+inline constexpr double shift_cost_per_cm = 0.0218693;
+inline constexpr std::array<double, 5> shift_distance_cost{0.0329164, 0.184768, 0.768547, 0.985972, 0.608848};
+inline constexpr double quick_shift_cost = 0.0798098;
+inline constexpr double top_string_change_cost = 0.0299944;
+inline constexpr std::array<double, 4> phrase_reach_cost{1.94062, 0.986872, 0.65933, 0.942954};
 inline constexpr double too_fast_cost = 1;
 inline constexpr double too_fast_cost_per_s = 20;
-inline constexpr double cut_sustain_cost = 0.0972009;
-inline constexpr double finger_move_cost = 0.018049;
-inline constexpr double finger_slide_cost = 0.00872581;
-inline constexpr double finger_cross_cost = 0.121645;
+inline constexpr double cut_sustain_cost = 0.0921501;
+inline constexpr double finger_move_cost = 0.0405724;
+inline constexpr double finger_slide_cost = 0.0110775;
+inline constexpr double finger_cross_cost = 0.103033;
 
 // String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,
 // window, global (what `guitarist eval` prints beside its own figures).
-inline constexpr std::array<double, 3> cv_real{82.5989, 85.8434, 85.7602};
-inline constexpr std::array<double, 3> cv_gap{79.3607, 82.3566, 82.3484};
-inline constexpr std::array<double, 3> cv_legato{79.3607, 82.448, 82.453};
+inline constexpr std::array<double, 3> cv_real{82.5989, 86.0651, 86.0004};
+inline constexpr std::array<double, 3> cv_gap{79.3607, 82.8937, 82.8452};
+inline constexpr std::array<double, 3> cv_legato{79.3607, 82.9479, 82.9252};
 
 }  // namespace gtr::fingering::fitted

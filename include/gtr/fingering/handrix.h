@@ -53,6 +53,16 @@ struct FingerParams {
 inline constexpr int kPositionBands = 7;
 inline int position_band(int c) { return c <= 1 ? 0 : c >= 13 ? 6 : c >= 10 ? 5 : c / 2; }
 
+// The phrase around an event, for HandModel::phrase_reach_cost: this many events on either side.
+inline constexpr int kReachScales = 4;
+inline constexpr std::array<std::size_t, kReachScales> kReachEvents{2, 4, 8, 16};
+// ... and the frets of stretch either side of the hand's four (0 or 1).
+inline constexpr std::array<int, kReachScales> kReachStretch{1, 1, 1, 1};
+
+// Bands of a shift's length in frets for HandModel::shift_distance_cost: 1, 2, 3-4, 5-7, 8 up.
+inline constexpr int kShiftBands = 5;
+inline int shift_band(int frets) { return frets <= 2 ? std::max(frets, 1) - 1 : frets <= 4 ? 2 : frets <= 7 ? 3 : 4; }
+
 enum class Skill { kNovice, kIntermediate, kExpert };
 Skill parse_skill(std::string_view text);  // "novice" | "intermediate" | "expert"; InputError otherwise
 const char* to_string(Skill skill);
@@ -75,6 +85,7 @@ struct HandModel {
   double open_in_position_cost = fitted::open_in_position_cost;  // an open string while the hand is at fret >= 5 (timbre, legato)
   double shift_cost_per_cm = fitted::shift_cost_per_cm;   // f_wrist: moving the hand along the neck, per cm
   double shift_cost_fixed = fitted::shift_cost_fixed;     // f_wrist: any shift at all (the hand lifts and lands)
+  std::array<double, kShiftBands> shift_distance_cost = fitted::shift_distance_cost;  // ... learned, by shift_band of its length
   // The treble strings lie nearest the palm, so the fingers curl more to stop them and their
   // spread along the neck narrows: a first-position G or D on strings 1-2 falls to the little
   // finger, the same fret on the bass strings to the ring finger (as in the tabs). How far the
@@ -144,6 +155,10 @@ struct HandModel {
   double quick_shift_cost = fitted::quick_shift_cost;                   // a shift into an event under quick_shift_gap_s after the last
   double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
   double top_string_change_cost = fitted::top_string_change_cost;             // per string the event's highest string moves (a melody kept on one string)
+  // The hand where the phrase around it does not fit: per kReachEvents scale, times the share of
+  // its notes no finger of the hand's four frets (nor an open string) plays (a position held
+  // across a phrase).
+  std::array<double, kReachScales> phrase_reach_cost = fitted::phrase_reach_cost;
   // Rehearsal (HandrixOptions::avoid): what a way of playing a note costs more once the hands were
   // seen to fail with it: more than most alternatives' extra cost, so another way is tried, yet a
   // price, not a ban. ClassTab MIDI misses without avrv356p after 4 rounds (ik_perform_sweep
