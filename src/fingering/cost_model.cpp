@@ -378,36 +378,31 @@ void price_phrase_reach(EventTable& t, const Score& score, const CostModel& mode
   const std::size_t E = t.events.size();
   const int C = t.positions;
   const auto row = static_cast<std::size_t>(EventTable::reach_keys(C));
-  // reach[x][(e + 1) * row + key]: notes of events 0..e within reach of `key` (EventTable::
-  // reach_key) with x frets of stretch either side; notes[e + 1]: all notes of 0..e.
-  std::array<std::vector<std::uint32_t>, 2> reach;
-  for (auto& r : reach) r.assign((E + 1) * row, 0);
-  std::vector<std::uint32_t> notes(E + 1, 0);
+  // reach[(e + 1) * row + key]: notes of events 0..e within reach of `key` (EventTable::reach_key);
+  // notes[e + 1]: all notes of 0..e.
+  std::vector<std::uint32_t> reach((E + 1) * row, 0), notes(E + 1, 0);
   std::array<StringFret, kStrings> cands{};
   std::vector<char> at(row);
   for (std::size_t e = 0; e < E; ++e) {
-    for (auto& r : reach) std::copy_n(r.begin() + static_cast<std::ptrdiff_t>(e * row), row, r.begin() + static_cast<std::ptrdiff_t>((e + 1) * row));
+    std::copy_n(reach.begin() + static_cast<std::ptrdiff_t>(e * row), row, reach.begin() + static_cast<std::ptrdiff_t>((e + 1) * row));
     notes[e + 1] = notes[e];
     for (std::size_t idx : t.events[e]) {
       const int n = model.candidates(score.notes[idx].pitch, cands);
       if (n == 0) continue;
       ++notes[e + 1];
-      for (int x = 0; x < 2; ++x) {
-        std::fill(at.begin(), at.end(), 0);
-        for (int k = 0; k < n; ++k) {
-          const int f = cands[static_cast<std::size_t>(k)].fret;
-          if (f == 0) {
-            std::fill(at.begin(), at.end(), 1);
-            break;
-          }
-          // The hand at c: frets c..c+3 (and x more either side).
-          for (int c = std::max(1, f - 3 - x); c <= std::min(f + x, C); ++c) at[static_cast<std::size_t>(c)] = 1;
-          // A stopped voicing centred on fret m: m - 2 .. m + 2 (and x more).
-          for (int m = std::max(1, f - 2 - x); m <= std::min(f + 2 + x, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
+      std::fill(at.begin(), at.end(), 0);
+      for (int k = 0; k < n; ++k) {
+        const int f = cands[static_cast<std::size_t>(k)].fret;
+        if (f == 0) {
+          std::fill(at.begin(), at.end(), 1);
+          break;
         }
-        auto& r = reach[static_cast<std::size_t>(x)];
-        for (std::size_t key = 0; key < row; ++key) r[(e + 1) * row + key] += static_cast<std::uint32_t>(at[key]);
+        // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
+        for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at[static_cast<std::size_t>(c)] = 1;
+        // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
+        for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
       }
+      for (std::size_t key = 0; key < row; ++key) reach[(e + 1) * row + key] += static_cast<std::uint32_t>(at[key]);
     }
   }
   if (features) t.unreached.assign(E * row * kReachScales, 0.0f);
@@ -420,7 +415,7 @@ void price_phrase_reach(EventTable& t, const Score& score, const CostModel& mode
       const std::size_t lo = e > w ? e - w : 0, hi = std::min(E, e + w + 1);
       const double around = notes[hi] - notes[lo] - (notes[e + 1] - notes[e]);
       if (around <= 0) continue;
-      const auto& r = reach[static_cast<std::size_t>(kReachStretch[ks])];
+      const auto& r = reach;
       const std::uint32_t *r_hi = &r[hi * row], *r_lo = &r[lo * row], *r_after = &r[(e + 1) * row], *r_at = &r[e * row];
       // The notes around reached from each key (whole-array loops: the compiler vectorises them).
       for (std::size_t key = 0; key < row; ++key)

@@ -235,11 +235,12 @@ struct EventTable {
   std::vector<std::uint32_t> proto_c_start;
   std::vector<std::uint8_t> ringing_notes;  // per event, bit k: its k-th note still sounds at the next event
   // The phrase around each event, seen from where an option plays it (reach_key): per scale
-  // (kReachEvents, kReachStretch), the share of the notes of the events within that many on
+  // (kReachEvents), the share of the notes of the events within that many on
   // either side (not the event's own) that neither an open string nor a stop within reach plays,
   // [(e * reach_keys + key) * kReachScales + k] (built for the fit only); and what that costs (HandModel::
-  // phrase_reach_cost), [e * reach_keys + key]. Within reach: of a stopped voicing, 2 frets
-  // either side of its middle fret; of open strings, the hand's four frets from c.
+  // phrase_reach_cost), [e * reach_keys + key]. Within reach: of a stopped voicing, 3 frets
+  // either side of its middle fret; of open strings, the hand's four frets from c and one more
+  // either side.
   std::vector<float> unreached;
   std::vector<double> reach_price;
   static int reach_keys(int positions) { return 2 * (positions + 1); }

@@ -107,8 +107,7 @@ std::vector<Weight> model_weights(HandModel& h) {
   w[kQuickShift] = weight("quick_shift_cost", &h.quick_shift_cost);
   w[kTopStringChange] = weight("top_string_change_cost", &h.top_string_change_cost);
   for (int k = 0; k < kReachScales; ++k)
-    w[static_cast<std::size_t>(kPhraseReach + k)] = weight("phrase" + std::to_string(kReachEvents[static_cast<std::size_t>(k)]) +
-                                                                (kReachStretch[static_cast<std::size_t>(k)] ? "_stretch" : "") + "_reach_cost",
+    w[static_cast<std::size_t>(kPhraseReach + k)] = weight("phrase" + std::to_string(kReachEvents[static_cast<std::size_t>(k)]) + "_stretch_reach_cost",
                                                      &h.phrase_reach_cost[static_cast<std::size_t>(k)], true, true, "phrase_reach_cost");
   w[kTooFast] = weight("too_fast_cost", &h.too_fast_cost, true, false);
   w[kTooFastPerS] = weight("too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false);

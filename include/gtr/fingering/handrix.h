@@ -56,8 +56,6 @@ inline int position_band(int c) { return c <= 1 ? 0 : c >= 13 ? 6 : c >= 10 ? 5 
 // The phrase around an event, for HandModel::phrase_reach_cost: this many events on either side.
 inline constexpr int kReachScales = 4;
 inline constexpr std::array<std::size_t, kReachScales> kReachEvents{2, 4, 8, 16};
-// ... and the frets of stretch either side of the hand's four (0 or 1).
-inline constexpr std::array<int, kReachScales> kReachStretch{1, 1, 1, 1};
 
 // Bands of a shift's length in frets for HandModel::shift_distance_cost: 1, 2, 3-4, 5-7, 8 up.
 inline constexpr int kShiftBands = 5;
@@ -156,8 +154,8 @@ struct HandModel {
   double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
   double top_string_change_cost = fitted::top_string_change_cost;             // per string the event's highest string moves (a melody kept on one string)
   // The hand where the phrase around it does not fit: per kReachEvents scale, times the share of
-  // its notes no finger of the hand's four frets (nor an open string) plays (a position held
-  // across a phrase).
+  // its notes neither an open string nor a stop within reach plays (a position held across a
+  // phrase; detail::EventTable::unreached says what is within reach).
   std::array<double, kReachScales> phrase_reach_cost = fitted::phrase_reach_cost;
   // Rehearsal (HandrixOptions::avoid): what a way of playing a note costs more once the hands were
   // seen to fail with it: more than most alternatives' extra cost, so another way is tried, yet a
