@@ -687,13 +687,51 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
         }
     }
   }
+  const bool lead_in = joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
+  if (lead_in) add_lead_in(t, out.pose);
   skeleton_.forward(out.pose, out.state);
-  for (int f = 1; f < kFingers; ++f) {
-    if (!in_air[static_cast<std::size_t>(f)]) continue;
-    FingerSolve& fs = out.solve[0].fingers[static_cast<std::size_t>(f)];
-    fs.tip_world = WorldPoint(out.state.tip_world_mm[0][static_cast<std::size_t>(f)]);
-    fs.distance_mm = glm::length(fs.tip_world.mm - out.targets[0][static_cast<std::size_t>(f)].tip_world.mm);
-    fs.reached = fs.distance_mm <= 0.5;
+  // Where the finger is not where the solve put it (a joint move, the lead-in), the solve's report
+  // follows the pose.
+  for (int s = 0; s < (lead_in ? 2 : 1); ++s)
+    for (int f = s == 0 ? 1 : 0; f < kFingers; ++f) {
+      const auto S = static_cast<std::size_t>(s), F = static_cast<std::size_t>(f);
+      if (!in_air[F] && !lead_in) continue;
+      FingerSolve& fs = out.solve[S].fingers[F];
+      fs.tip_world = WorldPoint(out.state.tip_world_mm[S][F]);
+      if (out.targets[S][F].goal == FingerGoal::kRelaxed) continue;
+      fs.distance_mm = glm::length(fs.tip_world.mm - out.targets[S][F].tip_world.mm);
+      fs.reached = fs.distance_mm <= 0.5;
+    }
+}
+
+void Motion::take_over_from(const Pose& from, double seam_s) {
+  lead_in_s_ = 0.0;  // this motion's own pose at the seam
+  MotionFrame own;
+  pose(seam_s, own);
+  double longest = kMinLeadInS;
+  for (int j = 0; j < kJoints; ++j) {
+    const JointDef& d = skeleton_.joint(j);
+    for (int k = 0; k < d.dof_count; ++k) {
+      const auto J = static_cast<std::size_t>(j), K = static_cast<std::size_t>(k);
+      lead_in_delta_.q[J][K] = from.q[J][K] - own.pose.q[J][K];
+      if (d.max_speed_rad_s > 0.0)
+        longest = std::max(longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
+    }
+  }
+  lead_in_from_s_ = seam_s;
+  lead_in_s_ = std::min(longest, kMaxLeadInS);
+}
+
+void Motion::add_lead_in(double t, Pose& pose) const {
+  const double keep = 1.0 - min_jerk((t - lead_in_from_s_) / lead_in_s_);
+  for (int j = 0; j < kJoints; ++j) {
+    const JointDef& d = skeleton_.joint(j);
+    for (int k = 0; k < d.dof_count; ++k) {
+      double& q = pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+      // Both poses are within the joint's range; the sum may not be where this one nears a limit.
+      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)], d.dof[static_cast<std::size_t>(k)].min_rad,
+                     d.dof[static_cast<std::size_t>(k)].max_rad);
+    }
   }
 }
 

@@ -36,6 +36,7 @@ struct PerformanceStream::State {
   Performance judged;  // outcomes, parallel to the score's notes (what the passages are judged against)
   Rehearsal account;
   VoiceStream voices;
+  std::shared_ptr<const ik::Motion> hands;  // the last window's motion (what posed the hands at from_s)
   bool time_priced = false;
   std::size_t next_note = 0;
   double from_s = 0.0;
@@ -54,6 +55,8 @@ struct PerformanceStream::State {
     const Score passage = passage_score(score, ev, e0, e1);
     const fingering::Plan p = passage_plan(plan, ev, e0, e1);
     t.motion = std::make_shared<ik::Motion>(passage, p, board, body, motion_options);
+    // The hands come into the window as the last window's left them (no joint jumps at the seam).
+    if (hands) t.motion->take_over_from(hands->pose(from_s).pose, from_s);
     t.performance = perform_sounds(passage, p, *t.motion, board, perform_options, t.sounds);
     t.base = ev.first[e0];
     return t;
@@ -151,8 +154,9 @@ bool PerformanceStream::next(StreamChunk& out) {
     }
     out.fingering.assign(s.plan.notes.begin() + static_cast<std::ptrdiff_t>(lo), s.plan.notes.begin() + static_cast<std::ptrdiff_t>(hi));
     out.outcomes.assign(s.judged.notes.begin() + static_cast<std::ptrdiff_t>(lo), s.judged.notes.begin() + static_cast<std::ptrdiff_t>(hi));
-    out.motion = std::move(take.motion);
+    s.hands = take.motion;
   }
+  out.motion = s.hands;  // a window without notes: the hands as the last one left them
   // Every stroke before to_s is known now, but for a hair: later windows' notes begin at to_s or
   // after, and a stroke crosses its string at its onset (rounding may put it a few microseconds early).
   s.voices.take_before(last ? out.to_s : out.to_s - kSeamMarginS, out.events);

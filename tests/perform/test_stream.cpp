@@ -1,13 +1,16 @@
 // The performance a window at a time: the stream's windows, taken one by one and dropped, give the
 // events perform_streamed (render's path) gives; the hands hit what the whole-piece performance
-// hits; a window's motion holds only its notes and their surroundings. (Not yet: no joint jumping
-// where one window's hands hand over to the next; see the disabled test.)
+// hits; a window's motion holds only its notes and their surroundings; no joint jumps where one
+// window's hands hand over to the next.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
+#include <glm/glm.hpp>
+
 #include "gtr/core/builtin_piece.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
@@ -28,6 +31,7 @@ struct Walk {
   std::size_t hits = 0, notes = 0, windows = 0, max_targets = 0;
   double worst_seam_ratio = 0.0;  // fastest joint turn across a seam, over its limit
   std::string worst_seam;
+  double worst_tip_mm_s = 0.0;  // fastest fingertip across a seam and its lead-in
 };
 
 Walk walk(const Score& score, const Fretboard& board, int rounds, const perform::StreamOptions& so) {
@@ -48,21 +52,30 @@ Walk walk(const Score& score, const Fretboard& board, int rounds, const perform:
     }
     if (!chunk.motion) continue;
     w.max_targets = std::max(w.max_targets, chunk.motion->fret_targets().size());
-    if (previous) {
-      // The seam: the last frame of the previous window's hands, the first of this one's.
+    if (previous && previous != chunk.motion) {
+      // The seam: the last frame of the previous window's hands, then this one's through its lead-in
+      // (where the two motions are blended), frame by frame.
       const ik::Skeleton& s = chunk.motion->skeleton();
-      const ik::MotionFrame before = previous->pose(chunk.from_s - kDt), after = chunk.motion->pose(chunk.from_s);
-      for (int j = 1; j < ik::kJoints; ++j)
-        for (int q = 0; q < s.joint(j).dof_count; ++q) {
-          const auto J = static_cast<std::size_t>(j), Q = static_cast<std::size_t>(q);
-          const double ratio = std::abs(after.pose.q[J][Q] - before.pose.q[J][Q]) / kDt / s.joint(j).max_speed_rad_s;
-          if (ratio > w.worst_seam_ratio) {
-            w.worst_seam_ratio = ratio;
-            char at[96];
-            std::snprintf(at, sizeof at, "%s dof %d at %.3f s", s.joint(j).name.c_str(), q, chunk.from_s);
-            w.worst_seam = at;
+      ik::MotionFrame before = previous->pose(chunk.from_s - kDt);
+      const double lead_in_end = std::max(chunk.motion->lead_in_end_s(), chunk.from_s + kDt);
+      for (double t = chunk.from_s; t < lead_in_end + kDt; t += kDt) {
+        const ik::MotionFrame after = chunk.motion->pose(t);
+        for (int j = 1; j < ik::kJoints; ++j)
+          for (int q = 0; q < s.joint(j).dof_count; ++q) {
+            const auto J = static_cast<std::size_t>(j), Q = static_cast<std::size_t>(q);
+            const double ratio = std::abs(after.pose.q[J][Q] - before.pose.q[J][Q]) / kDt / s.joint(j).max_speed_rad_s;
+            if (ratio > w.worst_seam_ratio) {
+              w.worst_seam_ratio = ratio;
+              char at[96];
+              std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)", s.joint(j).name.c_str(), q, t, chunk.from_s);
+              w.worst_seam = at;
+            }
           }
-        }
+        for (std::size_t side = 0; side < 2; ++side)
+          for (std::size_t f = 0; f < ik::kFingers; ++f)
+            w.worst_tip_mm_s = std::max(w.worst_tip_mm_s, glm::length(after.state.tip_world_mm[side][f] - before.state.tip_world_mm[side][f]) / kDt);
+        before = after;
+      }
     }
     previous = chunk.motion;  // the one before is dropped here
   }
@@ -129,19 +142,23 @@ TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
   EXPECT_GE(w.hits + 4, w.notes);
 }
 
-// Not yet: where the next window's hands take over, no joint should turn faster than its limit
-// between two frames at 240 fps. Each window's Motion is planned afresh from its notes and the
-// notes around it, and an idle finger's anticipation (it hovers over its next target, however far
-// ahead) reaches past the look-ahead: the fretting shoulder jumps at 33 s (691 % of its limit,
-// 2026-12-24). Carrying the hands' state into the next window needs the planners (hand shifts,
-// presses, palm) to start from a given state; until then `play` with its picture, `pose` and the
-// video take the whole-piece motion.
-TEST(Stream, DISABLED_NoJointJumpsAtASeam) {
+// Where the next window's hands take over, no joint turns faster than its limit between two
+// frames at 240 fps, at the seam or through the lead-in that blends the last window's pose into
+// this one's (ik::Motion::take_over_from). Each window's Motion is planned afresh from its notes
+// and the notes around it, and an idle finger's anticipation (it hovers over its next target,
+// however far ahead) reaches past the look-ahead: without the lead-in the fretting shoulder jumped
+// at 33 s (691 % of its limit, 2026-12-24). No fingertip moves faster than the hand and a finger
+// together may (HandLimits: 1,500 + 1,000 mm/s).
+TEST(Stream, NoJointJumpsAtASeam) {
   const Fretboard board;
   perform::StreamOptions so;
   so.window_s = 2.0;
   const Walk w = walk(four_romances(), board, 3, so);
+  std::printf("fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s\n", 100 * w.worst_seam_ratio,
+              w.worst_seam.c_str(), w.worst_tip_mm_s);
   EXPECT_LE(w.worst_seam_ratio, 1.0) << w.worst_seam;
+  const HandLimits limits;
+  EXPECT_LE(w.worst_tip_mm_s, limits.hand_speed_mm_s + limits.finger_speed_mm_s);
 }
 
 // A piece the hands miss in (ClassTab MIDI ff_28_06): window by window, rehearsal mends as the

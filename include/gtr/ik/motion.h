@@ -154,6 +154,16 @@ class Motion {
     pose(t, f);
     return f;
   }
+  // Takes over from another motion's pose (a seam between two windows of perform::PerformanceStream,
+  // each planned from its own notes): from `seam_s` the pose is this motion's own plus what `from`
+  // differs from it at the seam, joint angle by joint angle, fading to nothing on a minimum-jerk ramp
+  // (a lead-in) timed so the fade turns no joint faster than kLeadInSpeedShare of its speed limit
+  // (at least kMinLeadInS, at most kMaxLeadInS): pose(seam_s) is `from`, and no joint jumps. The
+  // contact and the crossings measure the pose with its lead-in, so what sounds is what is posed.
+  // Call before any query (not concurrently with one); a second call replaces the first.
+  static constexpr double kLeadInSpeedShare = 0.5, kMinLeadInS = 0.040, kMaxLeadInS = 0.400;
+  void take_over_from(const Pose& from, double seam_s);
+  double lead_in_end_s() const { return lead_in_from_s_ + lead_in_s_; }  // no lead-in: 0
   Contact contact(double t) const;
   Contact contact(const MotionFrame& frame) const;
   // Strings the plucking fingers cross in [t0, t1), measured on the posed fingertips at the planned
@@ -210,12 +220,16 @@ class Motion {
   ArmIkJob fretting_job(double t) const;
   FingerTarget plucking_target(int finger, double t) const;
 
+  void add_lead_in(double t, Pose& pose) const;
+
   Skeleton skeleton_;
   const Fretboard* board_;
   Scene scene_;
   MotionOptions options_;
   double duration_s_ = 0.0;
   std::vector<FretTarget> fret_targets_;
+  Pose lead_in_delta_{};  // take_over_from: the pose's difference at the seam, faded over lead_in_s_
+  double lead_in_from_s_ = 0.0, lead_in_s_ = 0.0;
   std::unique_ptr<MotionSchedule> s_;  // the planners' output (motion_schedule.h)
 };
 
