@@ -436,3 +436,80 @@ TEST(Motion, HeldFingersStayOnTheirStringsWhileThePalmMovesForANewOne) {
 
 }  // namespace
 }  // namespace gtr::ik
+
+namespace gtr::ik {
+namespace {
+
+// The notes of `score` (and their fingering) with onsets in [from_s, to_s): one window's motion.
+void notes_between(const Score& score, const fingering::Plan& plan, double from_s, double to_s, Score& out, fingering::Plan& out_plan) {
+  out = Score{};
+  out_plan = fingering::Plan{};
+  out_plan.method = plan.method;
+  for (std::size_t i = 0; i < score.notes.size(); ++i)
+    if (score.notes[i].onset_s >= from_s && score.notes[i].onset_s < to_s)
+      out.notes.push_back(score.notes[i]), out_plan.notes.push_back(plan.notes[i]);
+  update_length(out);
+}
+
+// A seam as perform::PerformanceStream makes one: the built-in piece twice (a second's rest between)
+// cut every 2 s, each window's motion planned from its notes and 1.5 s either side. A fretting fingertip planned afresh lands
+// somewhere else than the last window left it (an idle finger hovers over a next target the last
+// window never saw); taking over from the last window's pose (Motion::take_over_from), it starts
+// exactly where that left it, moves no faster than a hand and a finger together may through the
+// lead-in, and is this window's own motion after it.
+TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
+  const Fretboard board;
+  Score score;
+  const Score one = builtin_romance();
+  for (int k = 0; k < 2; ++k)
+    for (Note n : one.notes) n.onset_s += k * (one.length_s + 1.0), score.notes.push_back(n);
+  sort_notes(score);
+  update_length(score);
+  const fingering::Plan plan = window_plan(score, board);
+  const HandLimits limits;
+  constexpr double kDt = 1.0 / 240.0, kSide = 1.5;
+  double worst_fresh_mm = 0.0, worst_taken_mm = 0.0, worst_speed = 0.0;
+  int seams = 0;
+  for (double seam = 1.0; seam < score.length_s - 1.0; seam += 2.0) {
+    Score a_score, b_score;
+    fingering::Plan a_plan, b_plan;
+    notes_between(score, plan, seam - 2.0 - kSide, seam + kSide, a_score, a_plan);
+    notes_between(score, plan, seam - kSide, seam + 2.0 + kSide, b_score, b_plan);
+    if (a_score.notes.empty() || b_score.notes.empty()) continue;
+    ++seams;
+    const Motion a(a_score, a_plan, board), fresh(b_score, b_plan, board);
+    Motion b(b_score, b_plan, board);
+    const MotionFrame last = a.pose(seam);
+    b.take_over_from(last.pose, seam);
+    EXPECT_GT(b.lead_in_end_s(), seam);
+    EXPECT_LE(b.lead_in_end_s(), seam + Motion::kMaxLeadInS);
+    const MotionFrame own = fresh.pose(seam);
+    MotionFrame before = last;
+    for (std::size_t f = 1; f < kFingers; ++f) {
+      worst_fresh_mm = std::max(worst_fresh_mm, glm::length(own.state.tip_world_mm[0][f] - last.state.tip_world_mm[0][f]));
+    }
+    for (double t = seam; t < b.lead_in_end_s() + kDt; t += kDt) {
+      const MotionFrame now = b.pose(t);
+      for (std::size_t f = 1; f < kFingers; ++f) {
+        const double step = glm::length(now.state.tip_world_mm[0][f] - before.state.tip_world_mm[0][f]);
+        if (t == seam) worst_taken_mm = std::max(worst_taken_mm, step);
+        else worst_speed = std::max(worst_speed, step / kDt);
+      }
+      before = now;
+    }
+    // After the lead-in, the window's own motion, exactly.
+    const double after = b.lead_in_end_s() + 0.01;
+    const MotionFrame mine = b.pose(after), theirs = fresh.pose(after);
+    for (std::size_t f = 1; f < kFingers; ++f) EXPECT_EQ(mine.state.tip_world_mm[0][f], theirs.state.tip_world_mm[0][f]) << seam;
+  }
+  std::printf("%d seams: a fretting fingertip planned afresh lands up to %.1f mm from where the last window left it; taken over %.4f mm, "
+              "then at most %.0f mm/s through the lead-in\n",
+              seams, worst_fresh_mm, worst_taken_mm, worst_speed);
+  EXPECT_GE(seams, 5);
+  EXPECT_GT(worst_fresh_mm, 5.0) << "the seams should jump without the take-over (else this test shows nothing)";
+  EXPECT_LT(worst_taken_mm, 1e-6);
+  EXPECT_LE(worst_speed, limits.hand_speed_mm_s + limits.finger_speed_mm_s);
+}
+
+}  // namespace
+}  // namespace gtr::ik
