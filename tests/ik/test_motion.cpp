@@ -13,6 +13,7 @@
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/ik/motion.h"
+#include "repeated_piece.h"
 
 namespace gtr::ik {
 namespace {
@@ -459,12 +460,7 @@ void notes_between(const Score& score, const fingering::Plan& plan, double from_
 // lead-in, and is this window's own motion after it.
 TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
   const Fretboard board;
-  Score score;
-  const Score one = builtin_romance();
-  for (int k = 0; k < 2; ++k)
-    for (Note n : one.notes) n.onset_s += k * (one.length_s + 1.0), score.notes.push_back(n);
-  sort_notes(score);
-  update_length(score);
+  const Score score = test::repeated_romance(2);
   const fingering::Plan plan = window_plan(score, board);
   const HandLimits limits;
   constexpr double kDt = 1.0 / 240.0, kSide = 1.5;

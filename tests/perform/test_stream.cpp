@@ -15,6 +15,7 @@
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
 #include "midi_piece.h"
+#include "repeated_piece.h"
 #include "shared_data.h"
 
 using namespace gtr;
@@ -119,15 +120,7 @@ TEST(Stream, OneWindowIsTheWholePiecePerformance) {
 // A long piece (the built-in piece four times, 2-second windows): each window's motion plans only
 // its own notes and those around it, however long the piece (memory flat in its length), and the
 // hands still hit what they hit in one piece.
-Score four_romances() {
-  Score score;
-  const Score one = builtin_romance();
-  for (int k = 0; k < 4; ++k)
-    for (Note n : one.notes) n.onset_s += k * (one.length_s + 1.0), score.notes.push_back(n);
-  sort_notes(score);
-  update_length(score);
-  return score;
-}
+Score four_romances() { return test::repeated_romance(4); }
 
 TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
   const Fretboard board;
