@@ -246,7 +246,7 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
 double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, const std::string& fingerprint) {
   InputOptions in = o.input;
   in.file = it.path;
-  const auto p = run_pipeline(in, o.guitar, o.fingering, o.performance);
+  const auto p = run_pipeline(in, o.guitar, o.fingering, o.performance, o.bvh || o.video);
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
   const double audio_s = static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
   Score played = p->score;
@@ -257,7 +257,7 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   write_file_atomically((tmp / (it.name + ".report.json")).string(), perform::report_json(p->score, p->plan, p->performance));
   write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.guitar, audio_s));
   if (o.bvh) {
-    ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->motion, o.fps);
+    ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
   }
   if (o.video) {
 #ifdef GTR_WITH_RENDER

@@ -1,8 +1,10 @@
 // `guitarist play [FILE]`: the whole pipeline in real time. The hands play a window at a time
 // ahead of the playhead (perform::PerformanceStream, on a thread of its own here), so the first
 // sound comes as soon as the first short window is done; their events stream to the RtAudio
-// output on the audio clock. With the window (a picture of the hands) or --report, the whole
-// performance is computed first, as before (the picture and the report read it whole).
+// output on the audio clock, and the window (a picture of the hands) draws each window's motion
+// as it comes (ik::MotionSequence: each takes over from the pose the last left). With --report
+// the same stream is run to its end first (the report reads the performance whole); the events
+// are the same.
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
 #include <atomic>
 #include <chrono>
@@ -73,11 +75,11 @@ class Feed {
   Feed& operator=(const Feed&) = delete;
 
   void set_playhead(double piece_s) { playhead_.store(piece_s); }
-  // Appends the events computed since the last call; rethrows what the stream threw.
-  void collect(std::vector<SoundEvent>& events) {
+  // Hands over the windows computed since the last call, in order; rethrows what the stream threw.
+  void collect(std::vector<perform::StreamChunk>& chunks) {
     std::lock_guard lock(m_);
     if (error_) std::rethrow_exception(error_);
-    for (auto& chunk : ready_) events.insert(events.end(), chunk.begin(), chunk.end());
+    for (auto& chunk : ready_) chunks.push_back(std::move(chunk));
     ready_.clear();
   }
   double computed_to_s() const { return computed_to_.load(); }  // the piece is performed up to here
@@ -97,11 +99,12 @@ class Feed {
         std::size_t h = 0;
         for (const perform::NoteOutcome& n : chunk.outcomes) h += n.status == perform::NoteStatus::kHit;
         hits_ += h;
+        const double to_s = chunk.to_s;
         {
           std::lock_guard lock(m_);
-          ready_.push_back(std::move(chunk.events));
+          ready_.push_back(std::move(chunk));
         }
-        computed_to_.store(chunk.to_s);
+        computed_to_.store(to_s);
       }
     } catch (...) {
       std::lock_guard lock(m_);
@@ -113,7 +116,7 @@ class Feed {
 
   perform::PerformanceStream& stream_;
   std::mutex m_;
-  std::deque<std::vector<SoundEvent>> ready_;
+  std::deque<perform::StreamChunk> ready_;
   std::exception_ptr error_;
   std::atomic<double> playhead_{0.0}, computed_to_{0.0};
   std::atomic<bool> stop_{false}, done_{false};
@@ -127,18 +130,22 @@ void run_play(const PlayOptions& o) {
 #else
   const bool want_window = false;
 #endif
-  // The picture and the report read the performance whole; sound alone streams.
-  const bool streamed = !want_window && o.performance.mode == PerformanceMode::kHands && o.performance.report.empty();
+  // The report reads the performance whole (the same stream, run to its end first); the sound and
+  // the picture stream.
+  const bool streamed = o.performance.mode == PerformanceMode::kHands && o.performance.report.empty();
   std::unique_ptr<Pipeline> p;
   std::unique_ptr<StreamedPipeline> sp;
   if (streamed) sp = start_stream(o.input, o.guitar, o.fingering, o.performance);
-  else p = run_pipeline(o.input, o.guitar, o.fingering, o.performance);
+  else p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, want_window);
   const Fretboard& board = streamed ? sp->board : p->board;
   const Score& score = streamed ? sp->score : p->score;
   std::unique_ptr<Feed> feed;
   if (streamed) feed = std::make_unique<Feed>(*sp->stream);  // planning while the device opens
   std::vector<SoundEvent> streamed_events;
   const std::vector<SoundEvent>& events = streamed ? streamed_events : p->performance.events;
+  // Streamed: the windows' hands and fingering as they come (what the picture draws), main thread.
+  ik::MotionSequence streamed_hands;
+  std::vector<perform::StreamChunk> chunks;
   const synth::SynthConfig config = make_synth_config(board, o.rate, o.performance);
   synth::AudioOutputOptions ao;
   ao.api = o.audio_api;
@@ -156,32 +163,66 @@ void run_play(const PlayOptions& o) {
   }
   set_soft_stop(true);
   TerminalKeys keys;
-#ifdef GTR_WITH_RENDER
-  // The window, when there is a display: drawn on this (main) thread from the same poses.
-  std::unique_ptr<render::PerformanceFrames> frames;
-  std::unique_ptr<render::Window> window;
-  if (want_window) {
-    std::vector<int> outcomes;
-    for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-    const fingering::HandrixOptions h = make_handrix_options(o.fingering);
-    render::HudInfo hud{p->score.title.empty() ? "built-in piece" : p->score.title, o.fingering.skill,
-                        o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
-    frames = std::make_unique<render::PerformanceFrames>(p->score, p->plan, p->board, p->motion.get(), p->performance.events,
-                                                         hud, outcomes, p->motion_options);
-    window = open_window(frames->scene(), "guitarist: " + hud.piece);
-  }
-  render::FrameInput frame_in;
-#else
-  if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
-#endif
   // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.
   const double end_s = streamed ? score.length_s + perform::PerformOptions{}.late_limit_s + 1.5
                                 : std::max(score.length_s, events.empty() ? 0.0 : events.back().time_s) + 1.5;
   perform::Transport transport(events, end_s);
+#ifdef GTR_WITH_RENDER
+  // The window, when there is a display: drawn on this (main) thread from the same poses. Streamed,
+  // it opens with the first window's hands, and each window's verdicts and strings join it as they
+  // come.
+  std::unique_ptr<render::PerformanceFrames> frames;
+  std::unique_ptr<render::Window> window;
+  render::FrameInput frame_in;
+  std::vector<perform::StreamChunk> unseen;  // windows performed before the picture opened
+  auto show = [&](const perform::StreamChunk& c) {
+    std::vector<int> verdicts;
+    for (const auto& n : c.outcomes) verdicts.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+    frames->view().add_sounded(c.events);
+    frames->view().set_outcomes(c.first_note, verdicts);
+  };
+  auto open_picture = [&] {
+    if (!want_window || frames || (streamed && streamed_hands.empty())) return;
+    std::vector<int> outcomes;
+    if (!streamed)
+      for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+    const fingering::HandrixOptions h = make_handrix_options(o.fingering);
+    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, o.fingering.skill,
+                        o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
+    if (streamed)
+      frames = std::make_unique<render::PerformanceFrames>(score, sp->plan, board, &streamed_hands, std::vector<SoundEvent>{}, hud,
+                                                           std::vector<int>{}, sp->motion_options);
+    else
+      frames = std::make_unique<render::PerformanceFrames>(score, p->plan, board, p->hands.get(), p->performance.events, hud, outcomes,
+                                                           p->motion_options);
+    for (const perform::StreamChunk& c : unseen) show(c);
+    unseen.clear();
+    window = open_window(frames->scene(), "guitarist: " + hud.piece);
+  };
+#else
+  if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
+#endif
+  // Streamed: a window's events go to the transport, its fingering and hands to the picture.
+  auto take_windows = [&] {
+    chunks.clear();
+    feed->collect(chunks);
+    for (perform::StreamChunk& c : chunks) {
+      streamed_events.insert(streamed_events.end(), c.events.begin(), c.events.end());
+      std::copy(c.fingering.begin(), c.fingering.end(), sp->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
+      if (c.motion) streamed_hands.add(c.from_s, c.motion);
+#ifdef GTR_WITH_RENDER
+      if (frames) show(c);
+      else if (want_window) unseen.push_back(std::move(c));
+#endif
+    }
+  };
   if (feed) {  // the first window, before the clock starts
     while (!feed->done() && feed->computed_to_s() <= 0.0 && !stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    feed->collect(streamed_events);
+    take_windows();
   }
+#ifdef GTR_WITH_RENDER
+  open_picture();
+#endif
   const double lead_s = out->latency_s() + 0.010;  // schedule this far ahead of the audio clock
   transport.start(out->time_s() + lead_s);
   std::vector<SoundEvent> due;
@@ -193,8 +234,11 @@ void run_play(const PlayOptions& o) {
     const double now = out->time_s();
     if ((lost = watch.lost())) break;
     if (feed) {
-      feed->collect(streamed_events);
+      take_windows();
       feed->set_playhead(transport.piece_time(now));
+#ifdef GTR_WITH_RENDER
+      open_picture();
+#endif
     }
     // Seeking ahead goes no further than the stream has performed.
     auto seek_to = [&](double piece_s) { return feed ? std::min(piece_s, feed->computed_to_s()) : piece_s; };

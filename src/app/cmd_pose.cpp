@@ -1,4 +1,5 @@
-// `guitarist pose [FILE] --bvh out.bvh`: both arms and hands posed by FABRIK over the whole piece,
+// `guitarist pose [FILE] --bvh out.bvh`: both arms and hands posed by FABRIK over the whole piece (a
+// window at a time, as render and play perform it: perform::PerformanceStream),
 // written as a BVH animation (Blender: File > Import > Motion Capture, scale 0.001 for metres).
 #include <cmath>
 #include <cstdio>
@@ -34,19 +35,21 @@ void run_pose(const PoseOptions& o) {
   const Score score = load_score(o.input, board, o.guitar.out_of_range);
   ik::Anthropometry body;
   body.hand_length_mm = o.hand_length_mm;
-  const perform::Rehearsal played =
-      plan_and_play(score, board, o.fingering, o.rehearse, body, o.input.file.empty() ? "built-in piece" : o.input.file);
-  const ik::Motion& motion = *played.motion;
-  ik::write_bvh(o.bvh, motion, o.fps);
+  // The hands as render and play perform them: a window at a time, each taking over from the last.
+  const perform::Rehearsal played = plan_and_stream(score, board, o.fingering, o.rehearse, body,
+                                                    o.input.file.empty() ? "built-in piece" : o.input.file, {}, true);
+  const ik::MotionSequence& hands = *played.windows;
+  ik::write_bvh(o.bvh, hands, o.fps);
   // What the hands actually did: fretted targets within 1 mm of their press point at the onset.
   int hit = 0;
-  const auto& targets = motion.fret_targets();
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    const ik::MotionFrame f = motion.pose(targets[i].onset_s);
-    const glm::dvec3 want = motion.scene().to_world(motion.press_point(i)).mm;
-    if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] - want) <= 1.0) ++hit;
+  const std::vector<ik::MotionSequence::Target> targets = hands.fret_targets();
+  for (const ik::MotionSequence::Target& t : targets) {
+    const ik::Motion::FretTarget& target = t.motion->fret_targets()[t.index];
+    const ik::MotionFrame f = hands.pose(target.onset_s);
+    const glm::dvec3 want = t.motion->scene().to_world(t.motion->press_point(t.index)).mm;
+    if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(target.finger)] - want) <= 1.0) ++hit;
   }
-  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(motion.duration_s() * o.fps)) + 1 << " frames at " << o.fps
+  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(hands.duration_s() * o.fps)) + 1 << " frames at " << o.fps
             << " fps; fretted targets reached at their onset: " << hit << " / " << targets.size() << ")\n";
 }
 

@@ -100,7 +100,7 @@ void run_tab(const TabOptions& o) {
   const std::string source = o.input.file.empty() ? "built-in piece" : o.input.file;
   fingering::Plan plan;
   if (o.rehearse > 0) {  // the fingering the hands played best, as render would play it
-    plan = std::move(plan_and_play(score, board, o.fingering, o.rehearse, make_body(o.fingering), source).plan);
+    plan = std::move(plan_and_stream(score, board, o.fingering, o.rehearse, make_body(o.fingering), source).plan);
   } else {
     plan = make_plan(score, board, o.fingering);
     print_warnings(source, plan.warnings);

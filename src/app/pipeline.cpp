@@ -51,10 +51,9 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
     const ik::Anthropometry body = make_body(fingering);
-    perform::Rehearsal r = with_motion ? plan_and_play(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options)
-                                       : plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options);
+    perform::Rehearsal r = plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options, with_motion);
     p->plan = std::move(r.plan);
-    p->motion = std::move(r.motion);
+    p->hands = std::move(r.windows);
     p->performance = std::move(r.performance);
     perform::print_summary(std::cerr, p->score, p->plan, p->performance);
   }
@@ -74,41 +73,25 @@ void print_rehearsal(const perform::Rehearsal& r, std::size_t notes) {
 
 }  // namespace
 
-namespace {
-
-// plan_and_play and plan_and_stream: `perform_with` is perform::rehearse or perform::perform_streamed.
-template <class Perform>
-perform::Rehearsal plan_and_perform(Perform&& perform_with, const Score& score, const Fretboard& board, const FingeringOptions& fingering,
-                                    int rounds, const ik::Anthropometry& body, const std::string& source,
-                                    const ik::MotionOptions& motion) {
-  fingering::Plan plan = make_plan(score, board, fingering);
-  // A file's own fingering ("given") and the baselines are played as they are.
-  const bool rehearsable = perform::rehearsable(plan.method);
-  perform::Rehearsal r = perform_with(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0, body,
-                                      perform::PerformOptions{}, motion);
-  print_rehearsal(r, score.notes.size());
-  print_warnings(source, r.plan.warnings);
-  return r;
-}
-
-}  // namespace
-
 ik::Anthropometry make_body(const FingeringOptions& fingering) {
   ik::Anthropometry body;
   if (fingering.hand_size_mm) body.hand_length_mm = *fingering.hand_size_mm;
   return body;
 }
 
-perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                 const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
-  return plan_and_perform(
-      [](auto&&... a) { return perform::rehearse(std::forward<decltype(a)>(a)...); }, score, board, fingering, rounds, body, source, motion);
-}
-
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion) {
-  return plan_and_perform([](auto&&... a) { return perform::perform_streamed(std::forward<decltype(a)>(a)...); }, score, board, fingering,
-                          rounds, body, source, motion);
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion,
+                                   bool keep_motion) {
+  fingering::Plan plan = make_plan(score, board, fingering);
+  // A file's own fingering ("given") and the baselines are played as they are.
+  const bool rehearsable = perform::rehearsable(plan.method);
+  perform::StreamOptions stream;
+  stream.keep_motion = keep_motion;
+  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
+                                                   body, perform::PerformOptions{}, motion, stream);
+  print_rehearsal(r, score.notes.size());
+  print_warnings(source, r.plan.warnings);
+  return r;
 }
 
 std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
@@ -121,6 +104,7 @@ std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const Gui
   fingering::Plan plan = make_plan(p->score, p->board, fingering);
   print_warnings(source, plan.warnings);
   const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
+  p->plan = plan;
   p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
                                                            body, perform::PerformOptions{}, p->motion_options);
   return p;

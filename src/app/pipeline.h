@@ -9,6 +9,7 @@
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/motion.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/perform/performance.h"
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
@@ -45,29 +46,29 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 // The player's body: the default one, with the fingering's --hand-size when given.
 ik::Anthropometry make_body(const FingeringOptions& fingering);
 
-// The plan, the hands' motion and what they sounded: the file's own fingering when it states one
-// (played as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window
-// and global modes (perform::rehearse). Prints the plan's warnings and the rehearsal's line.
-perform::Rehearsal plan_and_play(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                 const ik::Anthropometry& body, const std::string& source,
-                                 const ik::MotionOptions& motion = {});
-// The same, the hands playing a window at a time (perform::perform_streamed): no motion kept.
+// The plan, the hands and what they sounded: the file's own fingering when it states one (played
+// as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window and
+// global modes; the hands play a window at a time (perform::perform_streamed), keeping every
+// window's motion with `keep_motion` (Rehearsal::windows). Prints the plan's warnings and the
+// rehearsal's line.
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {});
+                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {},
+                                   bool keep_motion = false);
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
   Fretboard board;
   Score score;
   fingering::Plan plan;
-  std::unique_ptr<ik::Motion> motion;  // null in ideal mode
+  std::unique_ptr<ik::MotionSequence> hands;  // every window's motion (with_motion in hands mode), else null
   perform::Performance performance;    // events for the synth, and per-note outcomes
 };
 
 // Runs every stage up to the synth's input; prints warnings and, in hands mode, the one-screen
-// summary on stderr; writes the JSON report when asked. Throws InputError. Without `with_motion`
-// (a WAV, no picture) the hands play a window at a time (perform::perform_streamed, as `play`
-// does) and `motion` stays null: memory follows the window, not the piece.
+// summary on stderr; writes the JSON report when asked. Throws InputError. The hands play a
+// window at a time (perform::perform_streamed, as `play` does), so the WAV, the video and the
+// picture have the same events; without `with_motion` (a WAV, no picture) `hands` stays null and
+// memory follows the window, not the piece.
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
                                        const PerformanceOptions& perf, bool with_motion = true);
 
@@ -76,6 +77,7 @@ struct StreamedPipeline {
   ik::MotionOptions motion_options;
   Fretboard board;
   Score score;
+  fingering::Plan plan;  // the first plan (a copy: the stream re-plans its own as it rehearses)
   std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
 };
 std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,

@@ -42,7 +42,7 @@ void write_video(const VideoOutput& o, const std::string& source, const Fingerin
   render::HudInfo hud{p.score.title.empty() ? (source.empty() ? "built-in piece" : source) : p.score.title,
                       fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(fingering.method)};
   try {
-    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.motion.get(), p.performance.events, hud, outcomes,
+    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.hands.get(), p.performance.events, hud, outcomes,
                                            p.motion_options);
     const render::VideoStats st = render::render_performance_video(frames, v);
     std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames << " frames "

@@ -127,7 +127,10 @@ std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose, const std:
   return v;
 }
 
-std::string bvh_text(const Motion& motion, double fps) {
+namespace {
+
+template <class Hands>
+std::string bvh_text_of(const Hands& motion, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError("write_bvh: fps must be a positive number");
   const Skeleton& s = motion.skeleton();
   std::string out = "HIERARCHY\n";
@@ -151,7 +154,12 @@ std::string bvh_text(const Motion& motion, double fps) {
   return out;
 }
 
+}  // namespace
+
+std::string bvh_text(const Motion& motion, double fps) { return bvh_text_of(motion, fps); }
+std::string bvh_text(const MotionSequence& hands, double fps) { return bvh_text_of(hands, fps); }
 void write_bvh(const std::string& path, const Motion& motion, double fps) { write_file_atomically(path, bvh_text(motion, fps)); }
+void write_bvh(const std::string& path, const MotionSequence& hands, double fps) { write_file_atomically(path, bvh_text(hands, fps)); }
 
 int BvhDocument::channel_count() const {
   int n = 0;

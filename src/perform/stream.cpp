@@ -180,7 +180,9 @@ Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering
   Rehearsal r;
   r.performance.notes.reserve(score.notes.size());
   StreamChunk chunk;
+  if (stream.keep_motion) r.windows = std::make_unique<ik::MotionSequence>();
   while (st.next(chunk)) {
+    if (r.windows && chunk.motion) r.windows->add(chunk.from_s, chunk.motion);
     r.performance.events.insert(r.performance.events.end(), chunk.events.begin(), chunk.events.end());
     r.performance.notes.insert(r.performance.notes.end(), chunk.outcomes.begin(), chunk.outcomes.end());
   }

@@ -150,6 +150,25 @@ PerformanceView::PerformanceView(const Score& score, const fingering::Plan& plan
   }
 }
 
+void PerformanceView::add_sounded(const std::vector<SoundEvent>& events) {
+  const bool in_order = events.empty() || sounded_.empty() || sounded_.back().time_s <= events.front().time_s;
+  for (const SoundEvent& e : events) {
+    if (e.string >= 1 && e.string <= kStrings) by_string_[static_cast<std::size_t>(e.string - 1)].push_back(sounded_.size());
+    sounded_.push_back(e);
+  }
+  if (in_order && std::is_sorted(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; }))
+    return;
+  // Out of order (never from the stream): sort and index again.
+  std::stable_sort(sounded_.begin(), sounded_.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  for (auto& list : by_string_) list.clear();
+  for (std::size_t i = 0; i < sounded_.size(); ++i)
+    if (sounded_[i].string >= 1 && sounded_[i].string <= kStrings) by_string_[static_cast<std::size_t>(sounded_[i].string - 1)].push_back(i);
+}
+
+void PerformanceView::set_outcomes(std::size_t first_note, const std::vector<int>& outcomes) {
+  for (std::size_t i = 0; i < outcomes.size() && first_note + i < outcome_.size(); ++i) outcome_[first_note + i] = outcomes[i];
+}
+
 int PerformanceView::hits_until(double t) const {
   int n = 0;
   for (std::size_t i = 0; i < outcome_.size(); ++i) n += (score_->notes[i].onset_s <= t && outcome_[i] > 0);

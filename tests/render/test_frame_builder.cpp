@@ -84,6 +84,40 @@ TEST(FrameBuilder, StringsVibrateAfterAPluckAndStopWhenDamped) {
   EXPECT_EQ(view.string_at(3, 0.5).amplitude_mm, 0.0f);  // never plucked
 }
 
+// `play` with its window streams: each window's sounds and verdicts join the view as they come,
+// and the view then draws what it would have drawn from the whole performance.
+TEST(FrameBuilder, WindowsAddedOneByOneShowWhatTheWholePerformanceShows) {
+  Piece p;
+  p.add(6, 0, 0, 0.0, 2.0);
+  p.add(1, 3, 3, 0.0, 0.2);
+  p.add(2, 5, 1, 1.0, 0.5);
+  std::vector<SoundEvent> first, second;
+  first.push_back({0.0, 6, 40, 0.8f, SoundKind::kPluck});
+  first.push_back({0.0, 1, 67, 0.8f, SoundKind::kPluck});
+  first.push_back({0.2, 1, 67, 0.8f, SoundKind::kDamp});
+  second.push_back({1.0, 2, p.board.pitch(2, 5), 0.7f, SoundKind::kPluck});
+  std::vector<SoundEvent> all = first;
+  all.insert(all.end(), second.begin(), second.end());
+  const PerformanceView whole(p.score, p.plan, p.board, all, {});
+  PerformanceView streamed(p.score, p.plan, p.board, {}, {});
+  EXPECT_EQ(streamed.string_at(6, 0.1).amplitude_mm, 0.0f);  // nothing performed yet
+  streamed.add_sounded(first);
+  streamed.set_outcomes(0, {1, 1});
+  streamed.add_sounded(second);
+  streamed.set_outcomes(2, {-1});  // the perform stage's verdict, not matched from the events
+  EXPECT_EQ(streamed.outcomes(), (std::vector<int>{1, 1, -1}));
+  for (int s = 1; s <= kStrings; ++s)
+    for (double t : {0.1, 0.3, 1.2, 1.9}) {
+      EXPECT_EQ(streamed.string_at(s, t).amplitude_mm, whole.string_at(s, t).amplitude_mm) << s << " " << t;
+      EXPECT_EQ(streamed.string_at(s, t).stopped_fret, whole.string_at(s, t).stopped_fret) << s << " " << t;
+    }
+  // Out of order (not what the stream does): sorted in again.
+  PerformanceView backwards(p.score, p.plan, p.board, {}, {});
+  backwards.add_sounded(second);
+  backwards.add_sounded(first);
+  for (int s = 1; s <= kStrings; ++s) EXPECT_EQ(backwards.string_at(s, 1.2).amplitude_mm, whole.string_at(s, 1.2).amplitude_mm) << s;
+}
+
 TEST(FrameBuilder, HitsMissesTargetsAndTab) {
   Piece p;
   p.add(2, 5, 1, 0.5, 0.5);

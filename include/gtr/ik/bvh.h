@@ -23,14 +23,18 @@
 #include <glm/glm.hpp>
 
 #include "gtr/ik/motion.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/ik/skeleton.h"
 
 namespace gtr::ik {
 
-// The whole animation as BVH text: frames at t = k / fps for k = 0 .. ceil(duration * fps).
+// The whole animation as BVH text: frames at t = k / fps for k = 0 .. ceil(duration * fps), of one
+// motion or of a stream's windows (MotionSequence).
 std::string bvh_text(const Motion& motion, double fps = 60.0);
+std::string bvh_text(const MotionSequence& hands, double fps = 60.0);
 // The same, written through gtr::write_file_atomically (throws InputError naming the path).
 void write_bvh(const std::string& path, const Motion& motion, double fps = 60.0);
+void write_bvh(const std::string& path, const MotionSequence& hands, double fps = 60.0);
 // One frame's channel values (the MOTION line) of a pose, in HIERARCHY order, in degrees.
 // `previous`: the frame before (same layout), whose values the Euler triples are chosen nearest
 // to; without it, each triple has its middle (X) angle within +-90 and the others within +-180.

@@ -25,6 +25,7 @@
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
 #include "gtr/ik/motion.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/perform/performance.h"
 
 namespace gtr::perform {
@@ -32,7 +33,8 @@ namespace gtr::perform {
 struct Rehearsal {
   fingering::Plan plan;                // the kept round's plan (warnings: the first plan's that are not
                                        // about its chords, then the kept notes' chord warnings)
-  std::unique_ptr<ik::Motion> motion;  // ... its motion
+  std::unique_ptr<ik::Motion> motion;  // ... its motion (perform::rehearse)
+  std::unique_ptr<ik::MotionSequence> windows;  // perform_streamed with StreamOptions::keep_motion: every window's hands
   Performance performance;             // ... and what it sounded
   int rounds_played = 1;               // rounds with something new to try, and the first (1 = the first plan only)
   int kept_round = 0;                  // the last round a kept passage came from (0 = the first plan)

@@ -9,10 +9,11 @@
 // (at least three events: what the hands last played shapes how they come into the window) to
 // `ahead_s` past it (what they prepare for). What sounds in a window is what its hands did. Its
 // poses stand for the window's own stretch of time; the next window's motion takes over at the
-// seam. Not yet seamless: each window's Motion is planned afresh, and an idle finger's
-// anticipation reaches past the look-ahead, so a joint can jump at a seam (tests/perform
-// test_stream.cpp, the disabled seam test): the picture, `pose` and the video keep the
-// whole-piece motion (perform::rehearse).
+// seam from the pose the last one left (ik::Motion::take_over_from: each window's Motion is
+// planned afresh, and an idle finger's anticipation reaches past the look-ahead, so the two differ
+// there; a short lead-in blends one into the other within the joints' speed limits, and the
+// contact check measures the blended hands). The picture, `pose` and the video read the windows'
+// motions in turn (ik::MotionSequence).
 //
 // The fingering of the whole piece is planned first (the window mode's fixed-lag search: cheap
 // and flat in memory); rehearsal then re-plans passages around each window's misses, never before
@@ -40,6 +41,9 @@ struct StreamOptions {
   double window_s = 16.0;       // every later one (longer: less of each motion is context)
   double context_s = 1.5;       // a window's motion starts this long before it
   double ahead_s = 1.5;         // ... and reads this long past it
+  // perform_streamed keeps every window's hands (Rehearsal::windows) for the picture, the video
+  // and the BVH; memory then grows with the piece.
+  bool keep_motion = false;
 };
 
 struct StreamChunk {
@@ -77,7 +81,8 @@ class PerformanceStream {
 };
 
 // The stream run to its end: the plan as played, every window's events and outcomes (summary
-// over the piece), no motion. Rehearsal's fields as perform::rehearse fills them.
+// over the piece), the windows' motions with stream.keep_motion. Rehearsal's fields as
+// perform::rehearse fills them (`motion` stays null).
 Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
                            int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
                            const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {});

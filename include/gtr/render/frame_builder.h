@@ -53,6 +53,11 @@ class PerformanceView {
   void set_outcomes(std::vector<int> outcomes) {
     if (outcomes.size() == outcome_.size()) outcome_ = std::move(outcomes);
   }
+  // Streaming (`play` with its window): what a window sounded (after what was added before, by
+  // time) and its notes' verdicts (+1 hit, -1 missed, from score note `first_note` on), as the
+  // windows are performed.
+  void add_sounded(const std::vector<SoundEvent>& events);
+  void set_outcomes(std::size_t first_note, const std::vector<int>& outcomes);
   int hits_until(double t_s) const;
   int misses_until(double t_s) const;
   // The vibration of string s (1..6) at t from the sounded events (tests use it directly).
