@@ -45,6 +45,22 @@ TEST(PlayJack, PlaysAShortPieceToTheEnd) {
   EXPECT_EQ(r.err.find("; stopped"), std::string::npos) << r.err;
 }
 
+// With its window (a display: ctest runs under xvfb-run): the picture follows the stream as the
+// sound does, so the hands' hits of the performed notes are reported, and it plays to the end.
+TEST(PlayJack, WithItsWindowPlaysTheStreamToTheEnd) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display (run under xvfb-run)";
+  JackServer jack{256};
+  ASSERT_TRUE(jack.ok()) << "jackd -d dummy did not start (Debian: jackd2)";
+  const fs::path dir = fresh_dir("play_window");
+  const std::string mid = short_piece(dir, 8).string();  // 2 s
+  ChildOptions o;
+  o.timeout_s = 120;
+  const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--quiet"}, o);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("guitarist: the hands hit 8 of the notes performed (8 in the piece)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("guitarist: played 8 notes through"), std::string::npos) << r.err;
+}
+
 TEST(PlayJack, SigintStopsItCleanly) {
   JackServer jack{256};
   ASSERT_TRUE(jack.ok()) << "jackd -d dummy did not start (Debian: jackd2)";
