@@ -7,8 +7,9 @@
 // sample whose magnitude exceeds -40 dBFS. The first note's onset in the piece is printed beside
 // it: time to first sound minus that onset is what the program itself adds (reading, planning,
 // opening the stream). Then the command is stopped (SIGINT). The real `play` path end to end.
+// `--window`: with the picture (no --no-window; needs a display, e.g. under xvfb-run).
 //
-//   play_first_sound [--runs N] [--timeout S] [--guitarist PATH] FILE.mid ...   (default: the built-in piece)
+//   play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...   (default: the built-in piece)
 #include <jack/jack.h>
 
 #include <algorithm>
@@ -95,12 +96,15 @@ int main(int argc, char** argv) {
   double timeout_s = 120.0;
   std::vector<std::string> files;
   std::string guitarist = gtr::test::guitarist_binary();
+  bool window = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
     else if (a == "--timeout" && i + 1 < argc) timeout_s = std::atof(argv[++i]);
     else if (a == "--guitarist" && i + 1 < argc) guitarist = argv[++i];
-    else if (!a.empty() && a[0] == '-') return std::fprintf(stderr, "usage: play_first_sound [--runs N] [--timeout S] [--guitarist PATH] FILE.mid ...\n"), 2;
+    else if (a == "--window") window = true;
+    else if (!a.empty() && a[0] == '-')
+      return std::fprintf(stderr, "usage: play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...\n"), 2;
     else files.push_back(a);
   }
   if (files.empty()) files.push_back("");  // the built-in piece
@@ -109,7 +113,8 @@ int main(int argc, char** argv) {
   Listener listener;
   if (!listener.ok()) return std::fprintf(stderr, "play_first_sound: no JACK client\n"), 1;
   const std::string log = (std::filesystem::temp_directory_path() / "play_first_sound_guitarist.txt").string();
-  std::printf("guitarist play to the first sample above -40 dBFS (dummy JACK driver, 256-frame period), median of %d runs\n", runs);
+  std::printf("guitarist play%s to the first sample above -40 dBFS (dummy JACK driver, 256-frame period), median of %d runs\n",
+              window ? " with its window" : "", runs);
   std::printf("%-56s %9s %9s %9s %9s\n", "piece", "first s", "median s", "min s", "max s");
   int failures = 0;
   for (const std::string& file : files) {
@@ -125,7 +130,8 @@ int main(int argc, char** argv) {
     for (int r = 0; r < runs; ++r) {
       std::vector<std::string> args = {guitarist, "play"};
       if (!file.empty()) args.push_back(file);
-      for (const char* a : {"--audio-api", "jack", "--no-window", "--quiet"}) args.emplace_back(a);
+      for (const char* a : {"--audio-api", "jack", "--quiet"}) args.emplace_back(a);
+      if (!window) args.emplace_back("--no-window");
       listener.arm();
       const auto launched = Clock::now();
       gtr::test::Child play(args, log);
