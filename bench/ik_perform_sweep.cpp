@@ -3,7 +3,7 @@
 // Runs the built-in piece and every .mid file of ../shared/data/classtab-midi (or the files/folder
 // given) at their written tempo and prints hit % per file, the misses by cause, and a total.
 //   ik_perform_sweep [--fingering window|global|lowest|live] [--misses] [--why] [--tempo F] [--param NAME=VALUE ...]
-//                    [--rehearse N] [--stream] [FILE.mid|FOLDER ...]
+//                    [--rehearse N] [--stream [--seams]] [FILE.mid|FOLDER ...]
 // `--rehearse N` (default 0 here, the optimiser's plan alone): up to N rounds of perform::rehearse,
 // as `guitarist render` does by default.
 // `--param` sets a fingering model parameter (gtr::fingering::set_parameter), for A/B runs.
@@ -12,6 +12,11 @@
 // fingering itself found no playable way for: span too wide, more stopped notes than fingers, more
 // notes than strings) and lists the plan's warnings; the rest are the motion's misses (the causes
 // above). The total line always splits the notes so.
+// `--seams` (with --stream) keeps the windows' motions and adds, per file and over all, the fastest
+// joint turn where one window's hands take over from the last (ik::MotionSequence::seam_speed, at
+// 240 fps through each lead-in) as a share of its speed limit, and the most a seam adds to what the
+// windows' own motions do there (the motion alone can turn a finger joint past its limit at 240 fps
+// on some pieces; the seam's share is what the lead-in bounds).
 // `--builtin` runs only the built-in piece. Exit code 0 always (a figure, not a gate: the tests gate).
 #include <algorithm>
 #include <chrono>
@@ -28,6 +33,7 @@
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/ik/motion.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/perform/performance.h"
 #include "gtr/fingering/planner.h"
@@ -41,10 +47,15 @@ struct Totals {
   std::map<std::string, std::size_t> causes;
   std::map<std::string, std::size_t> fingering_flagged;  // misses the model cannot play as written, by reason
   std::size_t cannot_play = 0;
+  std::size_t seams = 0;
+  double seam_ratio = 0.0;  // --seams: the fastest joint across a seam, over its limit
+  std::string seam_where;
+  double seam_added = 0.0;  // --seams: the most a seam adds to a joint's own speed, over its limit
 };
 bool g_why = false;
 int g_rehearse = 0;
 bool g_stream = false;  // --stream: the performance a window at a time (perform::PerformanceStream), as play and render do
+bool g_seams = false;   // --seams: and how fast the joints move across its seams
 
 gtr::fingering::HandrixOptions g_options = gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
 
@@ -57,8 +68,11 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   gtr::fingering::Method m = gtr::fingering::Method::kNone;
   for (const gtr::fingering::Method k : gtr::fingering::kPlanners)
     if (method == gtr::fingering::to_string(k)) m = k;
+  gtr::perform::StreamOptions stream;
+  stream.keep_motion = g_seams;
   const gtr::perform::Rehearsal rehearsal =
-      g_stream ? gtr::perform::perform_streamed(score, board, gtr::fingering::plan_with(m, score, board, g_options), g_options, g_rehearse)
+      g_stream ? gtr::perform::perform_streamed(score, board, gtr::fingering::plan_with(m, score, board, g_options), g_options, g_rehearse,
+                                                {}, {}, {}, stream)
                : gtr::perform::rehearse(score, board, m, g_options, g_rehearse);
   const gtr::fingering::Plan& plan = rehearsal.plan;
   const gtr::perform::Performance& perf = rehearsal.performance;
@@ -98,6 +112,17 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
                 rehearsal.first_hits, rehearsal.kept_round, rehearsal.rounds_played, rehearsal.passages_kept,
                 rehearsal.passages_tried, rehearsal.passage_notes);
   for (const auto& [k, v] : causes) std::printf("  [%s %zu]", k.c_str(), v);
+  if (rehearsal.windows) {
+    const gtr::ik::MotionSequence::SeamSpeed sp = rehearsal.windows->seam_speed();
+    char where[160] = "";
+    if (sp.joint >= 0)
+      std::snprintf(where, sizeof where, "%s dof %d at %.3f s", rehearsal.windows->skeleton().joint(sp.joint).name.c_str(), sp.dof, sp.time_s);
+    std::printf("  [seams %zu: fastest joint %.0f %% of its limit%s%s; the seam adds at most %.0f %%]", sp.seams, 100.0 * sp.ratio,
+                where[0] ? ", " : "", where, 100.0 * sp.added_ratio);
+    all.seams += sp.seams;
+    all.seam_added = std::max(all.seam_added, sp.added_ratio);
+    if (sp.ratio > all.seam_ratio) all.seam_ratio = sp.ratio, all.seam_where = name + " " + where;
+  }
   std::printf("\n");
   if (g_why && !by_fingering.empty()) {
     std::size_t total = 0;
@@ -129,6 +154,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--why")) g_why = true;
     else if (!std::strcmp(argv[i], "--rehearse") && i + 1 < argc) g_rehearse = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--stream")) g_stream = true;
+    else if (!std::strcmp(argv[i], "--seams")) g_seams = true;
     else if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -164,6 +190,10 @@ int main(int argc, char** argv) {
                 files_only.notes ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(files_only.notes) : 100.0);
     for (const auto& [k, v] : files_only.causes) std::printf("  [%s %zu]", k.c_str(), v);
     std::printf("\n");
+    if (g_seams && g_stream)
+      std::printf("  seams: %zu; the fastest joint across one %.0f %% of its limit (%s); a seam adds at most %.0f %% of a limit to what "
+                  "the windows' own motions do there\n",
+                  files_only.seams, 100.0 * files_only.seam_ratio, files_only.seam_where.c_str(), 100.0 * files_only.seam_added);
     // The misses split: notes the model cannot play as written, and the hands' own.
     const std::size_t playable = files_only.notes - files_only.cannot_play;
     std::printf("  of %zu notes, %zu the model cannot play as written; of the other %zu, %.2f %% hit (%zu misses)\n",

@@ -607,9 +607,10 @@ FingerTarget Motion::plucking_target(int finger, double t) const {
   return out;
 }
 
-void Motion::pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false); }
+void Motion::pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false, true); }
+void Motion::own_pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false, false); }
 
-void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const {
+void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only, bool with_lead_in) const {
   out.time_s = t;
   out.pose = Pose{};
   double fret, blend;
@@ -687,7 +688,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
         }
     }
   }
-  const bool lead_in = joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
+  const bool lead_in = with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
   if (lead_in) add_lead_in(t, out.pose);
   skeleton_.forward(out.pose, out.state);
   // Where the finger is not where the solve put it (a joint move, the lead-in), the solve's report
@@ -705,9 +706,8 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
 }
 
 void Motion::take_over_from(const Pose& from, double seam_s) {
-  lead_in_s_ = 0.0;  // this motion's own pose at the seam
   MotionFrame own;
-  pose(seam_s, own);
+  own_pose(seam_s, own);
   double longest = kMinLeadInS;
   for (int j = 0; j < kJoints; ++j) {
     const JointDef& d = skeleton_.joint(j);
@@ -765,7 +765,7 @@ void Motion::plan_joint_moves() {
     const double g = std::round(t / kStep);
     const bool on_grid = std::abs(t - g * kStep) < 1e-12;
     auto solve = [&](std::array<std::array<double, 4>, kFingers>& all) {
-      pose_impl(t, f, false, true);
+      pose_impl(t, f, false, true, false);
       for (int h = 1; h < kFingers; ++h) {
         const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
         all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
@@ -789,7 +789,7 @@ void Motion::plan_joint_moves() {
     return tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
   };
   auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
-    pose_impl(t, f, false, true);
+    pose_impl(t, f, false, true, false);
     solved = pad_clearance(finger);
     f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
     f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};

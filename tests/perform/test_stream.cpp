@@ -7,11 +7,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include <glm/glm.hpp>
-
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/hand_limits.h"
 #include "gtr/fingering/handrix.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
 #include "midi_piece.h"
@@ -33,6 +32,7 @@ struct Walk {
   double worst_seam_ratio = 0.0;  // fastest joint turn across a seam, over its limit
   std::string worst_seam;
   double worst_tip_mm_s = 0.0;  // fastest fingertip across a seam and its lead-in
+  double worst_added = 0.0;     // the most a seam adds to a joint's own speed, over its limit
 };
 
 Walk walk(const Score& score, const Fretboard& board, int rounds, const perform::StreamOptions& so) {
@@ -56,27 +56,18 @@ Walk walk(const Score& score, const Fretboard& board, int rounds, const perform:
     if (previous && previous != chunk.motion) {
       // The seam: the last frame of the previous window's hands, then this one's through its lead-in
       // (where the two motions are blended), frame by frame.
-      const ik::Skeleton& s = chunk.motion->skeleton();
-      ik::MotionFrame before = previous->pose(chunk.from_s - kDt);
-      const double lead_in_end = std::max(chunk.motion->lead_in_end_s(), chunk.from_s + kDt);
-      for (double t = chunk.from_s; t < lead_in_end + kDt; t += kDt) {
-        const ik::MotionFrame after = chunk.motion->pose(t);
-        for (int j = 1; j < ik::kJoints; ++j)
-          for (int q = 0; q < s.joint(j).dof_count; ++q) {
-            const auto J = static_cast<std::size_t>(j), Q = static_cast<std::size_t>(q);
-            const double ratio = std::abs(after.pose.q[J][Q] - before.pose.q[J][Q]) / kDt / s.joint(j).max_speed_rad_s;
-            if (ratio > w.worst_seam_ratio) {
-              w.worst_seam_ratio = ratio;
-              char at[96];
-              std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)", s.joint(j).name.c_str(), q, t, chunk.from_s);
-              w.worst_seam = at;
-            }
-          }
-        for (std::size_t side = 0; side < 2; ++side)
-          for (std::size_t f = 0; f < ik::kFingers; ++f)
-            w.worst_tip_mm_s = std::max(w.worst_tip_mm_s, glm::length(after.state.tip_world_mm[side][f] - before.state.tip_world_mm[side][f]) / kDt);
-        before = after;
+      ik::MotionSequence seam(previous);
+      seam.add(chunk.from_s, chunk.motion);
+      const ik::MotionSequence::SeamSpeed sp = seam.seam_speed(kDt);
+      if (sp.ratio > w.worst_seam_ratio) {
+        w.worst_seam_ratio = sp.ratio;
+        char at[96];
+        std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)", chunk.motion->skeleton().joint(sp.joint).name.c_str(), sp.dof,
+                      sp.time_s, chunk.from_s);
+        w.worst_seam = at;
       }
+      w.worst_tip_mm_s = std::max(w.worst_tip_mm_s, sp.tip_mm_s);
+      w.worst_added = std::max(w.worst_added, sp.added_ratio);
     }
     previous = chunk.motion;  // the one before is dropped here
   }
@@ -141,15 +132,17 @@ TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
 // and the notes around it, and an idle finger's anticipation (it hovers over its next target,
 // however far ahead) reaches past the look-ahead: without the lead-in the fretting shoulder jumped
 // at 33 s (691 % of its limit, 2026-12-24). No fingertip moves faster than the hand and a finger
-// together may (HandLimits: 1,500 + 1,000 mm/s).
+// together may (HandLimits: 1,500 + 1,000 mm/s). The seam itself adds at most the lead-in's share
+// of a joint's limit to what the windows' own motions do there.
 TEST(Stream, NoJointJumpsAtASeam) {
   const Fretboard board;
   perform::StreamOptions so;
   so.window_s = 2.0;
   const Walk w = walk(four_romances(), board, 3, so);
-  std::printf("fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s\n", 100 * w.worst_seam_ratio,
-              w.worst_seam.c_str(), w.worst_tip_mm_s);
+  std::printf("fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s; a seam adds at most %.0f %%\n",
+              100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.worst_tip_mm_s, 100 * w.worst_added);
   EXPECT_LE(w.worst_seam_ratio, 1.0) << w.worst_seam;
+  EXPECT_LE(w.worst_added, ik::Motion::kLeadInSpeedShare + 1e-6);
   const HandLimits limits;
   EXPECT_LE(w.worst_tip_mm_s, limits.hand_speed_mm_s + limits.finger_speed_mm_s);
 }

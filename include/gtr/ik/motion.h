@@ -164,6 +164,7 @@ class Motion {
   static constexpr double kLeadInSpeedShare = 0.5, kMinLeadInS = 0.040, kMaxLeadInS = 0.400;
   void take_over_from(const Pose& from, double seam_s);
   double lead_in_end_s() const { return lead_in_from_s_ + lead_in_s_; }  // no lead-in: 0
+  void own_pose(double t, MotionFrame& out) const;  // the pose without the lead-in (as planned)
   Contact contact(double t) const;
   Contact contact(const MotionFrame& frame) const;
   // Strings the plucking fingers cross in [t0, t1), measured on the posed fingertips at the planned
@@ -203,7 +204,7 @@ class Motion {
   void plan_held_planes();
   // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
   // (what the joint moves' end poses are taken from and checked against).
-  void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const;
+  void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only, bool with_lead_in) const;
   bool joint_move_angles(int finger, double t, std::array<double, 4>& q) const;
   void plan_joint_moves();
   glm::dvec2 palm_turn_deg(Side side, double t) const;

@@ -51,6 +51,21 @@ class MotionSequence {
   };
   std::vector<Target> fret_targets() const;
 
+  // How fast the hands move where one motion takes over from the last: between frames `dt` apart
+  // from the last frame before each seam through the next motion's lead-in (Motion::lead_in_end_s),
+  // the fastest joint turn as a share of its speed limit (<= 1: no jump) and the fastest fingertip;
+  // and how much faster the seam makes any joint turn than the motions themselves do there (the
+  // last one's into the seam, the next one's own pose through its lead-in, Motion::own_pose).
+  struct SeamSpeed {
+    std::size_t seams = 0;
+    double ratio = 0.0;  // the fastest joint's speed over its limit
+    double time_s = 0.0;
+    int joint = -1, dof = -1;
+    double tip_mm_s = 0.0;      // the fastest fingertip (either hand)
+    double added_ratio = 0.0;   // the most the seam adds to a joint's own speed, over its limit
+  };
+  SeamSpeed seam_speed(double dt = 1.0 / 240.0) const;
+
  private:
   std::vector<Segment> segments_;
 };
