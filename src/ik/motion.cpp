@@ -607,9 +607,10 @@ FingerTarget Motion::plucking_target(int finger, double t) const {
   return out;
 }
 
-void Motion::pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false); }
+void Motion::pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false, true); }
+void Motion::own_pose(double t, MotionFrame& out) const { pose_impl(t, out, true, false, false); }
 
-void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only) const {
+void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only, bool with_lead_in) const {
   out.time_s = t;
   out.pose = Pose{};
   double fret, blend;
@@ -687,13 +688,50 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
         }
     }
   }
+  const bool lead_in = with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
+  if (lead_in) add_lead_in(t, out.pose);
   skeleton_.forward(out.pose, out.state);
-  for (int f = 1; f < kFingers; ++f) {
-    if (!in_air[static_cast<std::size_t>(f)]) continue;
-    FingerSolve& fs = out.solve[0].fingers[static_cast<std::size_t>(f)];
-    fs.tip_world = WorldPoint(out.state.tip_world_mm[0][static_cast<std::size_t>(f)]);
-    fs.distance_mm = glm::length(fs.tip_world.mm - out.targets[0][static_cast<std::size_t>(f)].tip_world.mm);
-    fs.reached = fs.distance_mm <= 0.5;
+  // Where the finger is not where the solve put it (a joint move, the lead-in), the solve's report
+  // follows the pose.
+  for (int s = 0; s < (lead_in ? 2 : 1); ++s)
+    for (int f = s == 0 ? 1 : 0; f < kFingers; ++f) {
+      const auto S = static_cast<std::size_t>(s), F = static_cast<std::size_t>(f);
+      if (!in_air[F] && !lead_in) continue;
+      FingerSolve& fs = out.solve[S].fingers[F];
+      fs.tip_world = WorldPoint(out.state.tip_world_mm[S][F]);
+      if (out.targets[S][F].goal == FingerGoal::kRelaxed) continue;
+      fs.distance_mm = glm::length(fs.tip_world.mm - out.targets[S][F].tip_world.mm);
+      fs.reached = fs.distance_mm <= 0.5;
+    }
+}
+
+void Motion::take_over_from(const Pose& from, double seam_s) {
+  MotionFrame own;
+  own_pose(seam_s, own);
+  double longest = kMinLeadInS;
+  for (int j = 0; j < kJoints; ++j) {
+    const JointDef& d = skeleton_.joint(j);
+    for (int k = 0; k < d.dof_count; ++k) {
+      const auto J = static_cast<std::size_t>(j), K = static_cast<std::size_t>(k);
+      lead_in_delta_.q[J][K] = from.q[J][K] - own.pose.q[J][K];
+      if (d.max_speed_rad_s > 0.0)
+        longest = std::max(longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
+    }
+  }
+  lead_in_from_s_ = seam_s;
+  lead_in_s_ = std::min(longest, kMaxLeadInS);
+}
+
+void Motion::add_lead_in(double t, Pose& pose) const {
+  const double keep = 1.0 - min_jerk((t - lead_in_from_s_) / lead_in_s_);
+  for (int j = 0; j < kJoints; ++j) {
+    const JointDef& d = skeleton_.joint(j);
+    for (int k = 0; k < d.dof_count; ++k) {
+      double& q = pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+      // Both poses are within the joint's range; the sum may not be where this one nears a limit.
+      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)], d.dof[static_cast<std::size_t>(k)].min_rad,
+                     d.dof[static_cast<std::size_t>(k)].max_rad);
+    }
   }
 }
 
@@ -727,7 +765,7 @@ void Motion::plan_joint_moves() {
     const double g = std::round(t / kStep);
     const bool on_grid = std::abs(t - g * kStep) < 1e-12;
     auto solve = [&](std::array<std::array<double, 4>, kFingers>& all) {
-      pose_impl(t, f, false, true);
+      pose_impl(t, f, false, true, false);
       for (int h = 1; h < kFingers; ++h) {
         const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
         all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
@@ -751,7 +789,7 @@ void Motion::plan_joint_moves() {
     return tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
   };
   auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
-    pose_impl(t, f, false, true);
+    pose_impl(t, f, false, true, false);
     solved = pad_clearance(finger);
     f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
     f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};

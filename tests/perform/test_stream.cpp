@@ -1,17 +1,20 @@
 // The performance a window at a time: the stream's windows, taken one by one and dropped, give the
 // events perform_streamed (render's path) gives; the hands hit what the whole-piece performance
-// hits; a window's motion holds only its notes and their surroundings. (Not yet: no joint jumping
-// where one window's hands hand over to the next; see the disabled test.)
+// hits; a window's motion holds only its notes and their surroundings; no joint jumps where one
+// window's hands hand over to the next.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "gtr/core/builtin_piece.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/fingering/handrix.h"
+#include "gtr/ik/motion_sequence.h"
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
 #include "midi_piece.h"
+#include "repeated_piece.h"
 #include "shared_data.h"
 
 using namespace gtr;
@@ -28,6 +31,8 @@ struct Walk {
   std::size_t hits = 0, notes = 0, windows = 0, max_targets = 0;
   double worst_seam_ratio = 0.0;  // fastest joint turn across a seam, over its limit
   std::string worst_seam;
+  double worst_tip_mm_s = 0.0;  // fastest fingertip across a seam and its lead-in
+  double worst_added = 0.0;     // the most a seam adds to a joint's own speed, over its limit
 };
 
 Walk walk(const Score& score, const Fretboard& board, int rounds, const perform::StreamOptions& so) {
@@ -48,21 +53,21 @@ Walk walk(const Score& score, const Fretboard& board, int rounds, const perform:
     }
     if (!chunk.motion) continue;
     w.max_targets = std::max(w.max_targets, chunk.motion->fret_targets().size());
-    if (previous) {
-      // The seam: the last frame of the previous window's hands, the first of this one's.
-      const ik::Skeleton& s = chunk.motion->skeleton();
-      const ik::MotionFrame before = previous->pose(chunk.from_s - kDt), after = chunk.motion->pose(chunk.from_s);
-      for (int j = 1; j < ik::kJoints; ++j)
-        for (int q = 0; q < s.joint(j).dof_count; ++q) {
-          const auto J = static_cast<std::size_t>(j), Q = static_cast<std::size_t>(q);
-          const double ratio = std::abs(after.pose.q[J][Q] - before.pose.q[J][Q]) / kDt / s.joint(j).max_speed_rad_s;
-          if (ratio > w.worst_seam_ratio) {
-            w.worst_seam_ratio = ratio;
-            char at[96];
-            std::snprintf(at, sizeof at, "%s dof %d at %.3f s", s.joint(j).name.c_str(), q, chunk.from_s);
-            w.worst_seam = at;
-          }
-        }
+    if (previous && previous != chunk.motion) {
+      // The seam: the last frame of the previous window's hands, then this one's through its lead-in
+      // (where the two motions are blended), frame by frame.
+      ik::MotionSequence seam(previous);
+      seam.add(chunk.from_s, chunk.motion);
+      const ik::MotionSequence::SeamSpeed sp = seam.seam_speed(kDt);
+      if (sp.ratio > w.worst_seam_ratio) {
+        w.worst_seam_ratio = sp.ratio;
+        char at[96];
+        std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)", chunk.motion->skeleton().joint(sp.joint).name.c_str(), sp.dof,
+                      sp.time_s, chunk.from_s);
+        w.worst_seam = at;
+      }
+      w.worst_tip_mm_s = std::max(w.worst_tip_mm_s, sp.tip_mm_s);
+      w.worst_added = std::max(w.worst_added, sp.added_ratio);
     }
     previous = chunk.motion;  // the one before is dropped here
   }
@@ -106,15 +111,7 @@ TEST(Stream, OneWindowIsTheWholePiecePerformance) {
 // A long piece (the built-in piece four times, 2-second windows): each window's motion plans only
 // its own notes and those around it, however long the piece (memory flat in its length), and the
 // hands still hit what they hit in one piece.
-Score four_romances() {
-  Score score;
-  const Score one = builtin_romance();
-  for (int k = 0; k < 4; ++k)
-    for (Note n : one.notes) n.onset_s += k * (one.length_s + 1.0), score.notes.push_back(n);
-  sort_notes(score);
-  update_length(score);
-  return score;
-}
+Score four_romances() { return test::repeated_romance(4); }
 
 TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
   const Fretboard board;
@@ -129,19 +126,25 @@ TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
   EXPECT_GE(w.hits + 4, w.notes);
 }
 
-// Not yet: where the next window's hands take over, no joint should turn faster than its limit
-// between two frames at 240 fps. Each window's Motion is planned afresh from its notes and the
-// notes around it, and an idle finger's anticipation (it hovers over its next target, however far
-// ahead) reaches past the look-ahead: the fretting shoulder jumps at 33 s (691 % of its limit,
-// 2026-12-24). Carrying the hands' state into the next window needs the planners (hand shifts,
-// presses, palm) to start from a given state; until then `play` with its picture, `pose` and the
-// video take the whole-piece motion.
-TEST(Stream, DISABLED_NoJointJumpsAtASeam) {
+// Where the next window's hands take over, no joint turns faster than its limit between two
+// frames at 240 fps, at the seam or through the lead-in that blends the last window's pose into
+// this one's (ik::Motion::take_over_from). Each window's Motion is planned afresh from its notes
+// and the notes around it, and an idle finger's anticipation (it hovers over its next target,
+// however far ahead) reaches past the look-ahead: without the lead-in the fretting shoulder jumped
+// at 33 s (691 % of its limit, 2026-12-24). No fingertip moves faster than the hand and a finger
+// together may (HandLimits: 1,500 + 1,000 mm/s). The seam itself adds at most the lead-in's share
+// of a joint's limit to what the windows' own motions do there.
+TEST(Stream, NoJointJumpsAtASeam) {
   const Fretboard board;
   perform::StreamOptions so;
   so.window_s = 2.0;
   const Walk w = walk(four_romances(), board, 3, so);
+  std::printf("fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s; a seam adds at most %.0f %%\n",
+              100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.worst_tip_mm_s, 100 * w.worst_added);
   EXPECT_LE(w.worst_seam_ratio, 1.0) << w.worst_seam;
+  EXPECT_LE(w.worst_added, ik::Motion::kLeadInSpeedShare + 1e-6);
+  const HandLimits limits;
+  EXPECT_LE(w.worst_tip_mm_s, limits.hand_speed_mm_s + limits.finger_speed_mm_s);
 }
 
 // A piece the hands miss in (ClassTab MIDI ff_28_06): window by window, rehearsal mends as the
