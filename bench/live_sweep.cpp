@@ -35,7 +35,7 @@ struct Message {
 };
 
 struct Totals {
-  std::size_t notes = 0, hits = 0;
+  std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
   std::map<std::string, std::size_t> reasons;
 };
 
@@ -94,12 +94,15 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   const std::vector<Message> msgs = messages_of(score, st);
   gtr::perform::LivePerformer performer(board, st.fingering, st.hands, true, false);
   gtr::perform::LivePerformer::Step step;
-  std::size_t notes = 0, hits = 0;
+  std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
   std::map<std::string, std::size_t> reasons;
   auto take = [&](const gtr::perform::LivePerformer::Step& s) {
     for (int k = 0; k < s.note_count; ++k) {
+      const gtr::perform::LiveNote& n = s.notes[static_cast<std::size_t>(k)];
       ++notes;
-      count(s.notes[static_cast<std::size_t>(k)], hits, reasons, st.misses);
+      copies += n.unison_copy;
+      copy_hits += n.unison_copy && n.status == gtr::perform::NoteStatus::kHit;
+      count(n, hits, reasons, st.misses);
     }
   };
   for (const Message& m : msgs) {
@@ -115,6 +118,8 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   std::fflush(stdout);
   all.notes += notes;
   all.hits += hits;
+  all.copies += copies;
+  all.copy_hits += copy_hits;
   for (const auto& [k, v] : reasons) all.reasons[k] += v;
 }
 
@@ -176,5 +181,10 @@ int main(int argc, char** argv) {
               all.notes ? 100.0 * static_cast<double>(all.hits) / static_cast<double>(all.notes) : 100.0);
   for (const auto& [k, v] : all.reasons) std::printf("  [%s %zu]", k.c_str(), v);
   std::printf("\n");
+  // The offline path (make_playable) merges such keys before it plans: the figure without them.
+  const std::size_t own = all.notes - all.copies, own_hits = all.hits - all.copy_hits;
+  std::printf("unison copies (a key doubling a pitch its chord sounds, played once on its string): %zu, %zu of them hit; "
+              "without them: %zu notes, %.2f %% hit\n",
+              all.copies, all.copy_hits, own, own ? 100.0 * static_cast<double>(own_hits) / static_cast<double>(own) : 100.0);
   return 0;
 }

@@ -42,8 +42,14 @@ struct LiveFingerer::Impl {
   // Chord revision (HandrixOptions::live_revise_chord): the hand before the event, its pitches
   // in arrival order, and the event as last re-solved.
   HandState before_event;
-  std::array<int, kStrings> event_pitch{};
-  std::array<NoteFingering, kStrings> event_fing{};
+  static constexpr int kKeys = LiveFingerer::kMaxChordKeys;
+  std::array<int, kKeys> event_pitch{};
+  std::array<NoteFingering, kKeys> event_fing{};
+  // live_as_played: the note each chord note sounds with (itself, or the first of its pitch: a
+  // unison copy), and whether its hand could press it in time (reach) when it was placed.
+  std::array<std::int8_t, kKeys> event_lead{};
+  std::array<bool, kKeys> event_late{};
+  int max_keys() const { return options.live_revise_chord && options.live_as_played ? kKeys : kStrings; }
   std::vector<detail::Voicing> voicings;  // capacity reserved once: never reallocates
   std::array<char, 160> warning{};                 // last_warning(), fixed storage
   int pinned = 0;  // the current chord's first notes that have sounded (pin_chord)
@@ -55,6 +61,10 @@ struct LiveFingerer::Impl {
   static constexpr double kLateCost = 50.0;
   static constexpr double kLateCostPerS = 200.0;
   static constexpr double kDelayCostPerS = 200.0;
+  // A chord note left out (live_as_played): a miss, priced as one late note; the highest or lowest more.
+  static constexpr double kLeftOutCost = 50.0;
+  static constexpr double kOuterVoiceCost = 10.0;
+  static constexpr bool kDropForTime = false;
 
   void reset() {
     hand = HandState{};
@@ -82,7 +92,7 @@ struct LiveFingerer::Impl {
       return out;
     }
     const HandModel& hm = options.hand;
-    const bool in_chord = t - event_onset_s <= options.chord_tolerance_s && event_notes < kStrings;
+    const bool in_chord = t - event_onset_s <= options.chord_tolerance_s && event_notes < max_keys();
     if (options.live_revise_chord) return on_note_revising(pitch, t, in_chord, reach);
     double best = std::numeric_limits<double>::infinity();
     int best_s = cands[0].string, best_f = cands[0].fret, best_c = std::max(1, hand.c), best_finger = 0;
@@ -190,6 +200,7 @@ struct LiveFingerer::Impl {
   // The chord so far re-solved as one event, as the window mode plays an event (W = 1): every
   // voicing of its pitches at every hand position, from the hand as it was before the event. The
   // earlier notes of the chord may move; chord_note(k) gives them. Decides from the past only.
+  // With live_as_played, see HandrixOptions: unison copies, notes left out, late notes let go.
   NoteFingering on_note_revising(int pitch, double t, bool in_chord, const LiveReach* reach) {
     if (!in_chord) {
       before_event = hand;
@@ -197,23 +208,155 @@ struct LiveFingerer::Impl {
       event_notes = 0;
       pinned = 0;
     }
+    const bool played = options.live_as_played;
+    const int kn = event_notes++;
+    const auto kns = static_cast<std::size_t>(kn);
+    event_pitch[kns] = pitch;
+    event_lead[kns] = static_cast<std::int8_t>(kn);
+    event_late[kns] = false;
+    event_fing[kns] = NoteFingering{};
+    if (played) {
+      int lead = -1;
+      for (int k = 0; k < kn; ++k)
+        if (event_pitch[static_cast<std::size_t>(k)] == pitch) {
+          lead = event_lead[static_cast<std::size_t>(k)];
+          break;
+        }
+      if (lead >= 0) {  // a unison copy: one string, one press, sounding with its first note
+        event_lead[kns] = static_cast<std::int8_t>(lead);
+        event_fing[kns] = event_fing[static_cast<std::size_t>(lead)];
+        return event_fing[kns];
+      }
+    }
+    Solved s = solve(reach, played && kn > 0);
+    if (played && reach && kn > pinned) {
+      // Two or more notes still to sound and the chord lies beyond the hand (not holdable, or
+      // holdable only where it cannot get in time: every stopped note of it wrong): the one a
+      // guitarist omits, if the rest is then played in time. Each note left out counts as one
+      // miss against each stopped note the late chord sounds wrong; the melody (highest) and the
+      // bass (lowest) are kept before an inner voice.
+      const double L = options.hand.large_cost;
+      auto misses = [&](const Solved& x) {
+        const bool late = x.pick.v.fretted > 0 && reach->delay(x.pick.c) > reach->max_delay_s;
+        return x.best + (late ? kLateCost * (x.pick.v.fretted - 1) : 0.0);
+      };
+      const bool beyond = s.best >= L || (kDropForTime && s.pick.v.fretted > 0 && reach->delay(s.pick.c) > reach->max_delay_s);
+      if (beyond && s.na >= 2) {
+        int hi = -1, lo = -1;
+        for (int j = 0; j < s.na; ++j) {
+          const int k = s.idx[static_cast<std::size_t>(j)];
+          if (hi < 0 || event_pitch[static_cast<std::size_t>(k)] > event_pitch[static_cast<std::size_t>(hi)]) hi = k;
+          if (lo < 0 || event_pitch[static_cast<std::size_t>(k)] < event_pitch[static_cast<std::size_t>(lo)]) lo = k;
+        }
+        double best = misses(s);
+        int out = -1;
+        Solved kept;
+        for (int j = 0; j < s.na; ++j) {
+          const int k = s.idx[static_cast<std::size_t>(j)];
+          if (k < pinned) continue;
+          Solved d = solve(reach, true, 1u << k);
+          const double m = misses(d) + kLeftOutCost + (k == hi || k == lo ? kOuterVoiceCost : 0.0);
+          const bool in_time = d.pick.v.fretted == 0 || reach->delay(d.pick.c) <= reach->max_delay_s;
+          if (d.best < L && in_time && m < best) best = m, out = k, kept = d;
+        }
+        if (out >= 0) {
+          const Unplayable why = s.best < L ? Unplayable::kInTime
+                                 : s.pick.v.doubled ? Unplayable::kStrings
+                                 : !s.pick.v.holdable ? Unplayable::kSpan
+                                                      : Unplayable::kFingers;
+          event_fing[static_cast<std::size_t>(out)] = NoteFingering{};
+          event_fing[static_cast<std::size_t>(out)].fret = -1;
+          event_fing[static_cast<std::size_t>(out)].unplayable = why;
+          s = kept;
+        }
+      }
+    }
+    // Nothing keeps the sounded notes where they are (no position of theirs places the new one):
+    // re-solved as a whole, moving them, unless no string is left for it at all.
+    if (played && kn > 0 && s.best == std::numeric_limits<double>::infinity() && s.na > 0 && has_free_string(pitch, s)) s = solve(reach, false);
+    if (played && kn > 0 && s.best >= options.hand.large_cost) {
+      // No hand holds the new note with the chord as it sounds: a guitarist leaves it out.
+      const Unplayable why = s.best == std::numeric_limits<double>::infinity() || s.pick.v.doubled ? Unplayable::kStrings
+                             : !s.pick.v.holdable                                               ? Unplayable::kSpan
+                                                                                                 : Unplayable::kFingers;
+      event_fing[kns].fret = -1;
+      event_fing[kns].unplayable = why;
+      s = solve(reach, false);
+      apply(s, reach);
+      event_fing[kns] = NoteFingering{};
+      event_fing[kns].fret = -1;
+      event_fing[kns].unplayable = why;
+      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
+      std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)", names[pitch % 12], pitch / 12 - 1,
+                    event_onset_s, why == Unplayable::kStrings ? "no string left" : why == Unplayable::kSpan ? "beyond the hand's span" : "no finger left");
+      return event_fing[kns];
+    }
+    apply(s, reach);
+    if (s.best >= options.hand.large_cost) {
+      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
+      std::snprintf(warning.data(), warning.size(),
+                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", names[pitch % 12],
+                    pitch / 12 - 1, event_onset_s);
+    }
+    return event_fing[kns];
+  }
+
+  // The notes a re-solve places (index k of the event per voicing note) and its pick.
+  struct Solved {
+    int na = 0;
+    std::array<int, kStrings> idx{};
+    unsigned taken = 0;  // strings (bit s-1) of sounded notes the re-solve leaves where they are
+    double best = std::numeric_limits<double>::infinity();
+    detail::Option pick;
+  };
+
+  // `strict`: only ways that keep the sounded notes (no least-bad fallback moving them).
+  // `drop`: a chord note (bit k) the re-solve tries without.
+  Solved solve(const LiveReach* reach, bool strict, unsigned drop = 0) {
+    const bool played = options.live_as_played;
+    Solved s;
+    std::array<int, kStrings> pitches{};
+    for (int k = 0; k < event_notes; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (played) {
+        if (event_lead[ks] != k || event_fing[ks].fret < 0 || (drop & (1u << k))) continue;  // a copy, or left out
+        if (k < pinned && event_late[ks]) {  // sounded wrong: its string is taken, the hand not held
+          s.taken |= 1u << (event_fing[ks].string - 1);
+          continue;
+        }
+      }
+      if (s.na == kStrings) {  // a seventh pitch: no string left (the re-solve's caller leaves it out)
+        s.best = std::numeric_limits<double>::infinity();
+        s.na = 0;
+        return s;
+      }
+      s.idx[static_cast<std::size_t>(s.na)] = k;
+      pitches[static_cast<std::size_t>(s.na++)] = event_pitch[ks];
+    }
     // Notes that have sounded keep their string and fret; with a stopped one among them the hand
     // stays where it is (moving would lift it).
     int pinned_c = 0;
-    for (int k = 0; k < pinned; ++k)
-      if (event_fing[static_cast<std::size_t>(k)].fret > 0) pinned_c = event_fing[static_cast<std::size_t>(k)].hand_position;
-    event_pitch[static_cast<std::size_t>(event_notes++)] = pitch;
-    const int n = event_notes;
+    for (int j = 0; j < s.na; ++j) {
+      const int k = s.idx[static_cast<std::size_t>(j)];
+      if (k < pinned && event_fing[static_cast<std::size_t>(k)].fret > 0) pinned_c = event_fing[static_cast<std::size_t>(k)].hand_position;
+    }
+    if (s.na == 0) {  // every note sounded late or is left out: the hand heads where it was sent
+      s.best = 0.0;
+      s.pick.c = std::max(1, before_event.c);
+      for (int k = 0; k < pinned; ++k)
+        if (event_late[static_cast<std::size_t>(k)]) s.pick.c = event_fing[static_cast<std::size_t>(k)].hand_position;
+      s.pick.v.top_string = static_cast<std::int8_t>(before_event.top_string);
+      return s;
+    }
     voicings.clear();
-    model.voicings(event_pitch.data(), n, voicings);
+    model.voicings(pitches.data(), s.na, voicings);
     const unsigned ringing = detail::ringing_mask(before_event, event_onset_s);
-    const double L = options.hand.large_cost;
     double best = std::numeric_limits<double>::infinity();
     detail::Option pick;
     detail::Option o;
-    for (int pass = 0; pass < 2 && best == std::numeric_limits<double>::infinity(); ++pass)
+    for (int pass = 0; pass < (strict ? 1 : 2) && best == std::numeric_limits<double>::infinity(); ++pass)
     for (const detail::Voicing& v : voicings) {
-      if (pass == 0 && !keeps_pinned(v)) continue;  // pass 1: nothing kept them (least bad)
+      if (pass == 0 && !keeps_pinned(v, s)) continue;  // pass 1: nothing kept them (least bad)
       int lo = 1, hi = model.positions();
       model.position_range(v, lo, hi);
       if (pass == 0 && pinned_c > 0) {
@@ -233,16 +376,16 @@ struct LiveFingerer::Impl {
         double at_min = 0.0;
         int n_at_min = 0;
         for (int k = 0; k < v.n; ++k) {
-          const int s = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
+          const int vs = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
           if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
-          bound += model.string_band_cost(s, c);
+          bound += model.string_band_cost(vs, c);
           if (f == 0) {
             bound += model.open_cost(c);
             continue;
           }
-          double g = model.finger_cost(1, c, s, f) + options.hand.finger[0].use;
+          double g = model.finger_cost(1, c, vs, f) + options.hand.finger[0].use;
           for (int i = 2; i <= detail::kFingers; ++i)
-            g = std::min(g, model.finger_cost(i, c, s, f) + options.hand.finger[static_cast<std::size_t>(i - 1)].use);
+            g = std::min(g, model.finger_cost(i, c, vs, f) + options.hand.finger[static_cast<std::size_t>(i - 1)].use);
           g += options.hand.press_cost;
           if (f == v.fmin) at_min += g, ++n_at_min;
           else bound += g;
@@ -261,56 +404,106 @@ struct LiveFingerer::Impl {
         if (total < best) best = total, pick = o;
       }
     }
-    // The hand after the chord so far; its notes ring until their note-offs.
+    s.best = best;
+    s.pick = pick;
+    return s;
+  }
+
+  // The hand after the chord so far (its notes ring until their note-offs) and the chord's notes.
+  void apply(const Solved& s, const LiveReach* reach) {
+    const detail::Option& pick = s.pick;
+    const int n = event_notes;
     hand = before_event;
     hand.c = pick.c;
     hand.top_string = pick.v.top_string;
+    // Not the event's time (last_onset_s, fretted_c, last_press_s, as detail::advance keeps
+    // them): with them the next event's too_fast / finger_too_fast / quick_shift_cost apply, and
+    // that lost (guitarist eval live string % real / gap / legato 85.85 / 82.09 / 82.21 ->
+    // 85.62 / 81.92 / 81.85; live_sweep 32,048 -> 32,032 hits): the learned weights were fitted
+    // without them; the performer's reach prices carry the timing.
+    // The strings the chord sounds, in its order (copies and notes left out take none of their own).
     std::array<int, kStrings> strings{};
-    for (int k = 0; k < n; ++k) {
+    std::array<int, kStrings> string_note{};  // the chord note of strings[m]
+    int ns = 0;
+    for (int k = 0; k < n; ++k) {  // sounded late: still ringing where they were plucked
       const auto ks = static_cast<std::size_t>(k);
-      const int s = pick.v.string[ks];
-      strings[ks] = s;
-      hand.ringing_until_s[static_cast<std::size_t>(s)] = std::numeric_limits<double>::infinity();
+      if (!options.live_as_played || event_lead[ks] != k) continue;
+      if (k < pinned && event_late[ks] && event_fing[ks].fret >= 0) {
+        hand.ringing_until_s[static_cast<std::size_t>(event_fing[ks].string)] = std::numeric_limits<double>::infinity();
+        string_of_pitch[static_cast<std::size_t>(event_pitch[ks])] = static_cast<std::int8_t>(event_fing[ks].string);
+      } else if (event_fing[ks].fret < 0) {
+        string_of_pitch[static_cast<std::size_t>(event_pitch[ks])] = 0;
+      }
+    }
+    for (int j = 0; j < s.na; ++j) {
+      const auto js = static_cast<std::size_t>(j);
+      const int st = pick.v.string[js];
+      hand.ringing_until_s[static_cast<std::size_t>(st)] = std::numeric_limits<double>::infinity();
       for (int i = 0; i < detail::kFingers; ++i) {
         auto& sp = hand.spot[static_cast<std::size_t>(i)];
-        if (sp >= 0 && (sp >> 5) == s && sp != pick.spot[static_cast<std::size_t>(i)]) sp = -1;
+        if (sp >= 0 && (sp >> 5) == st && sp != pick.spot[static_cast<std::size_t>(i)]) sp = -1;
       }
-      string_of_pitch[static_cast<std::size_t>(event_pitch[ks])] = static_cast<std::int8_t>(s);
+      string_of_pitch[static_cast<std::size_t>(event_pitch[static_cast<std::size_t>(s.idx[js])])] = static_cast<std::int8_t>(st);
     }
     for (int i = 0; i < detail::kFingers; ++i)
       if (pick.spot[static_cast<std::size_t>(i)] >= 0) hand.spot[static_cast<std::size_t>(i)] = pick.spot[static_cast<std::size_t>(i)];
-    std::array<PluckFinger, kStrings> pl{};
-    if (n == 1) {
-      pl[0] = right.single(strings[0]);
-    } else {
-      detail::RightHand probe;
-      probe.chord(strings.data(), n, pl.data());
+    for (int j = 0; j < s.na; ++j) {
+      const auto js = static_cast<std::size_t>(j);
+      const int k = s.idx[js];
+      NoteFingering& f = event_fing[static_cast<std::size_t>(k)];
+      f.string = pick.v.string[js];
+      f.fret = pick.v.fret[js];
+      f.finger = pick.fing.finger[js];
+      f.hand_position = pick.c;
+      f.barre = pick.fing.barre && f.finger == 1;
+      f.unplayable = Unplayable::kNone;
+      f.cost = s.best / std::max(1, s.na);
+      // Pressed too late for the hands where they are (they reach it past the max delay).
+      if (k >= pinned) event_late[static_cast<std::size_t>(k)] = reach && f.fret > 0 && reach->delay(pick.c) > reach->max_delay_s;
     }
     for (int k = 0; k < n; ++k) {
       const auto ks = static_cast<std::size_t>(k);
-      NoteFingering& f = event_fing[ks];
-      f.string = pick.v.string[ks];
-      f.fret = pick.v.fret[ks];
-      f.finger = pick.fing.finger[ks];
-      f.hand_position = pick.c;
-      f.barre = pick.fing.barre && f.finger == 1;
-      f.pluck = pl[ks];
-      f.cost = best / n;
+      if (event_lead[ks] != k) {
+        event_fing[ks] = event_fing[static_cast<std::size_t>(event_lead[ks])];
+        event_late[ks] = event_late[static_cast<std::size_t>(event_lead[ks])];
+      } else if (event_fing[ks].fret >= 0 && ns < kStrings) {
+        string_note[static_cast<std::size_t>(ns)] = k;
+        strings[static_cast<std::size_t>(ns++)] = event_fing[ks].string;
+      }
     }
-    if (best >= L) {
-      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
-      std::snprintf(warning.data(), warning.size(),
-                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", names[pitch % 12],
-                    pitch / 12 - 1, event_onset_s);
+    std::array<PluckFinger, kStrings> pl{};
+    if (ns == 1) {
+      pl[0] = right.single(strings[0]);
+    } else if (ns > 1) {
+      detail::RightHand probe;
+      probe.chord(strings.data(), ns, pl.data());
     }
-    return event_fing[static_cast<std::size_t>(n - 1)];
+    for (int m = 0; m < ns; ++m) event_fing[static_cast<std::size_t>(string_note[static_cast<std::size_t>(m)])].pluck = pl[static_cast<std::size_t>(m)];
+    for (int k = 0; k < n; ++k)
+      if (event_lead[static_cast<std::size_t>(k)] != k) event_fing[static_cast<std::size_t>(k)].pluck = event_fing[static_cast<std::size_t>(event_lead[static_cast<std::size_t>(k)])].pluck;
   }
 
-  // The chord's sounded notes (pin_chord) as they sounded.
-  bool keeps_pinned(const detail::Voicing& v) const {
-    for (int k = 0; k < pinned; ++k) {
-      const auto ks = static_cast<std::size_t>(k);
-      if (v.string[ks] != event_fing[ks].string || v.fret[ks] != event_fing[ks].fret) return false;
+  // Whether a string other than those the chord's other notes sound could play `pitch`.
+  bool has_free_string(int pitch, const Solved& s) const {
+    unsigned used = s.taken;
+    for (int j = 0; j < s.na; ++j) {
+      const auto k = static_cast<std::size_t>(s.idx[static_cast<std::size_t>(j)]);
+      if (event_pitch[k] != pitch) used |= 1u << (event_fing[k].string - 1);
+    }
+    std::array<StringFret, kStrings> cands{};
+    const int n = model.candidates(pitch, cands);
+    for (int i = 0; i < n; ++i)
+      if (!(used & (1u << (cands[static_cast<std::size_t>(i)].string - 1)))) return true;
+    return false;
+  }
+
+  // The chord's sounded notes (pin_chord) as they sounded; none of the strings they leave taken.
+  bool keeps_pinned(const detail::Voicing& v, const Solved& s) const {
+    if (v.string_mask & s.taken) return false;
+    for (int j = 0; j < s.na; ++j) {
+      const auto k = static_cast<std::size_t>(s.idx[static_cast<std::size_t>(j)]);
+      if (static_cast<int>(k) >= pinned) continue;
+      if (v.string[static_cast<std::size_t>(j)] != event_fing[k].string || v.fret[static_cast<std::size_t>(j)] != event_fing[k].fret) return false;
     }
     return true;
   }
@@ -345,7 +538,7 @@ NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: no
   return impl_->on_note(pitch, time_s, reach);
 }
 bool LiveFingerer::joins_chord(double time_s) const {
-  return time_s - impl_->event_onset_s <= impl_->options.chord_tolerance_s && impl_->event_notes < kStrings;
+  return time_s - impl_->event_onset_s <= impl_->options.chord_tolerance_s && impl_->event_notes < impl_->max_keys();
 }
 void LiveFingerer::pin_chord() { impl_->pinned = impl_->options.live_revise_chord ? impl_->event_notes : 0; }
 void LiveFingerer::on_note_off(int pitch, double time_s) { impl_->on_note_off(pitch, time_s); }
@@ -353,7 +546,11 @@ void LiveFingerer::reset() { impl_->reset(); }
 int LiveFingerer::hand_position() const { return impl_->hand.c; }
 int LiveFingerer::chord_size() const { return impl_->options.live_revise_chord ? impl_->event_notes : 0; }
 NoteFingering LiveFingerer::chord_note(int k) const {
-  return impl_->event_fing[static_cast<std::size_t>(std::clamp(k, 0, kStrings - 1))];
+  return impl_->event_fing[static_cast<std::size_t>(std::clamp(k, 0, Impl::kKeys - 1))];
+}
+int LiveFingerer::chord_lead(int k) const {
+  if (k < 0 || k >= chord_size()) return -1;
+  return impl_->event_lead[static_cast<std::size_t>(k)];
 }
 const char* LiveFingerer::last_warning() const { return impl_->warning.data(); }
 

@@ -86,7 +86,12 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
   note.fingering = f;
   if (f.fret < 0 || f.string < 1 || f.string > kStrings) {  // no string of this guitar plays it
     note.status = NoteStatus::kMissed;
-    note.cause = MissCause::kOutOfReach;
+    // Left out of its chord by the fingering (no hand holds it with the rest), or no string at all.
+    note.cause = f.unplayable == fingering::Unplayable::kSpan      ? MissCause::kSpan
+                 : f.unplayable == fingering::Unplayable::kFingers ? MissCause::kNoFinger
+                 : f.unplayable == fingering::Unplayable::kStrings ? MissCause::kSharedString
+                 : f.unplayable == fingering::Unplayable::kInTime  ? MissCause::kTooFast
+                                                                   : MissCause::kOutOfReach;
     note.arrival_s = note.sounded_s = t_s;
     note.sounded_fret = -1;
     note.sounded_pitch = -1;

@@ -1,6 +1,7 @@
 #include "gtr/perform/live_performer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace gtr::perform {
@@ -11,6 +12,7 @@ namespace {
 // LiveFingerer::pin_chord).
 fingering::HandrixOptions revising(fingering::HandrixOptions o) {
   o.live_revise_chord = true;
+  o.live_as_played = true;
   return o;
 }
 
@@ -55,7 +57,8 @@ int LivePerformer::Memory::predict() const {
 
 void LivePerformer::anticipate(double t, Step& out) {
   if (waiting_ > 0 || hands_.fretting()) return;
-  const int next = memory_.predict();
+  int next = memory_.predict();
+  if (next <= 0 && kRegisterWeight > 0.0 && register_ > 0.0) next = static_cast<int>(std::lround(register_));
   if (next <= 0 || next == hands_.hand_position()) return;
   // Only a move the hand could not make in time once the key comes: a nearer place is reached
   // from here anyway, and a wrong guess costs less where the hand is.
@@ -85,21 +88,44 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
     hands_.reach(t, reach_);
   }
   const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
-  // Waits when it joins a waiting chord, or when its hand must move (it could not sound now anyway).
-  if (joins || (gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0)) {
+  // Waits when it joins a waiting chord, or when its hand must move (it could not sound now
+  // anyway), or (kSameInstant) until the clock passes its instant: keys that came at once are one
+  // chord, decided together; the performer loop passes on_time(now) once it has popped them all.
+  const bool moves = gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0;
+  if (joins || moves || kSameInstant) {
     if (!joins) {
-      wait_until_s_ = t + gather_s_;
-      hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
+      wait_until_s_ = moves ? t + gather_s_ : t;
+      if (moves) hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
     }
     waiting_notes_[static_cast<std::size_t>(waiting_++)] = {key, pitch, velocity, t};
     return;
   }
   LiveNote& note = next_note(out);
-  hands_.on_note(pitch, velocity, f, t, note, out.events);
+  play(fingerer_.chord_size() - 1, pitch, velocity, f, t, note, out, -1.0);
   ledger_.add(note);
   fingerer_.pin_chord();
-  if (f.fret > 0) memory_.played_at(f.hand_position);
+  if (f.fret > 0) {
+    memory_.played_at(f.hand_position);
+    follow_register(f.hand_position);
+  }
   anticipate(t, out);  // open strings only: the hand is free at once
+}
+
+void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out,
+                         double start_s) {
+  const int lead = fingerer_.chord_lead(k);
+  if (lead >= 0 && lead != k) {
+    // A unison copy: the string its first note sounds is the sound of both keys (no second stroke).
+    note = chord_notes_[static_cast<std::size_t>(lead)];
+    note.asked_s = t;
+    note.pitch = pitch;
+    note.velocity = velocity;
+    note.fingering = f;
+    note.unison_copy = true;
+  } else {
+    hands_.on_note(pitch, velocity, f, t, note, out.events, start_s);
+  }
+  if (k >= 0 && k < fingering::LiveFingerer::kMaxChordKeys) chord_notes_[static_cast<std::size_t>(k)] = note;
 }
 
 void LivePerformer::play_waiting(Step& out) {
@@ -110,12 +136,17 @@ void LivePerformer::play_waiting(Step& out) {
     const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
     const fingering::NoteFingering f = fingerer_.chord_note(m - waiting_ + k);
     LiveNote& note = next_note(out);
-    hands_.on_note(w.pitch, w.velocity, f, w.t_s, note, out.events, wait_until_s_);
+    play(m - waiting_ + k, w.pitch, w.velocity, f, w.t_s, note, out, wait_until_s_);
     ledger_.add(note);
-    if (f.fret > 0) memory_.played_at(f.hand_position);
+    if (f.fret > 0) {
+      memory_.played_at(f.hand_position);
+      follow_register(f.hand_position);
+    }
   }
+  const double t = wait_until_s_;
   waiting_ = 0;
   fingerer_.pin_chord();
+  anticipate(t, out);
 }
 
 void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t, Step& out) {
@@ -166,7 +197,7 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
 void LivePerformer::on_time(double t_s, Step& out) {
   out.events.count = 0;
   out.note_count = 0;
-  play_due(t_s, out);
+  if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);  // the clock has reached its window's end
 }
 
 double LivePerformer::next_deadline_s() const {

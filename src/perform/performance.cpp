@@ -27,13 +27,17 @@ const char* to_string(MissCause c) {
     case MissCause::kNotPlucked: return "not plucked";
     case MissCause::kUnison: return "unison on one string";
     case MissCause::kSharedString: return "string shared in the chord";
+    case MissCause::kSpan: return "beyond the hand's span in its chord";
+    case MissCause::kNoFinger: return "no finger left in its chord";
   }
   return "?";
 }
 
 const char* cannot_play(const fingering::NoteFingering& planned, const NoteOutcome& outcome) {
   if (outcome.status == NoteStatus::kHit) return nullptr;
-  if (outcome.cause == MissCause::kUnison || outcome.cause == MissCause::kSharedString) return to_string(outcome.cause);
+  if (outcome.cause == MissCause::kUnison || outcome.cause == MissCause::kSharedString || outcome.cause == MissCause::kSpan ||
+      outcome.cause == MissCause::kNoFinger)
+    return to_string(outcome.cause);
   if (planned.unplayable != fingering::Unplayable::kNone) return fingering::to_string(planned.unplayable);
   return nullptr;
 }

@@ -294,6 +294,59 @@ TEST(LivePerformer, AJumpNoHandMakesInTimeIsAWrongNoteCalledTooFast) {
   EXPECT_EQ(p.ledger().counts().wrong, 1u);
 }
 
+TEST(LivePerformer, AUnisonDoublingIsPlayedOnceOnOneStringAndSharesItsNotesOutcome) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 60, 90, 1.0, step);  // C4
+  ASSERT_EQ(step.note_count, 1);
+  const LiveNote first = step.notes[0];
+  EXPECT_FALSE(first.unison_copy);
+  p.on_message(0x91, 60, 80, 1.0, step);  // C4 again on another channel: the same chord
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_TRUE(step.notes[0].unison_copy);
+  EXPECT_EQ(step.notes[0].fingering.string, first.fingering.string);
+  EXPECT_EQ(step.notes[0].fingering.fret, first.fingering.fret);
+  EXPECT_EQ(step.notes[0].status, first.status);
+  EXPECT_EQ(step.events.count, 0);  // no second stroke, nothing damped
+  EXPECT_EQ(p.ledger().counts().hits, 2u);
+}
+
+TEST(LivePerformer, AChordNoteNoHandHoldsWithTheNotesSoundedIsLeftOutNamingWhy) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 48, 90, 1.0, step);  // C3, low on the neck
+  ASSERT_EQ(step.note_count, 1);
+  ASSERT_EQ(step.notes[0].status, NoteStatus::kHit);
+  ASSERT_GT(step.notes[0].fingering.fret, 0);
+  p.on_message(0x90, 84, 90, 1.0, step);  // C6: string 1 fret 20 only, no hand spans it with C3
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kMissed);
+  EXPECT_EQ(step.notes[0].cause, MissCause::kSpan);
+  EXPECT_EQ(step.notes[0].fingering.unplayable, fingering::Unplayable::kSpan);
+  EXPECT_EQ(step.events.count, 0);  // not plucked; C3 not lifted
+  EXPECT_EQ(p.ledger().counts().missed, 1u);
+  EXPECT_EQ(p.ledger().counts().hits, 1u);
+}
+
+TEST(LivePerformer, ANoteSoundedTooLateDoesNotHoldItsChordWhereItWasAsked) {
+  const Fretboard board;
+  LivePerformer p(board, {}, {}, true, false);
+  LivePerformer::Step step;
+  p.on_message(0x90, 41, 90, 0.0, step);  // F2: string 6 fret 1, the hand in the first position
+  p.on_message(0x80, 41, 0, 0.2, step);
+  p.on_message(0x90, 84, 90, 0.25, step);  // C6: string 1 fret 20 only: no hand gets there in 50 ms
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kWrong);
+  EXPECT_EQ(step.notes[0].cause, MissCause::kTooFast);
+  p.on_message(0x90, 64, 90, 0.25, step);  // E4 in the same chord: played where the hand reaches
+  ASSERT_EQ(step.note_count, 1);
+  EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
+  EXPECT_NE(step.notes[0].fingering.string, 1);  // C6 took string 1
+  EXPECT_LT(step.notes[0].fingering.hand_position, 10);
+}
+
 TEST(LiveHands, ReachIsZeroWhereTheFingersAreAndPastTheMaxDelayFarAway) {
   const Fretboard board;
   LiveHands hands(board);

@@ -182,6 +182,14 @@ struct HandrixOptions {
   // note is placed around the ones already announced and never moves them. plan_live turns it on;
   // a caller that cannot revise what it already sent leaves it off.
   bool live_revise_chord = false;
+  // Live mode as the live hands play it (perform::LivePerformer; with live_revise_chord): a chord
+  // is voiced as a guitarist voices what the keys ask. A unison copy (a pitch already in the
+  // chord) is played once, on its first note's string (LiveFingerer::chord_lead). A new note no
+  // hand can hold with the chord's notes already sounded (span, a string, a finger) is left out:
+  // fret -1, NoteFingering::unplayable says why, the chord as it was. A sounded note whose hand
+  // could not press it in time (reach) sounded wrong anyway: it no longer holds the hand where it
+  // was asked, the rest of the chord is placed where the hand reaches. Up to kMaxChordKeys keys.
+  bool live_as_played = false;
 
   // Presets: novice prefers the open position, reads little ahead, stretches little; expert reads
   // far ahead, shifts cheaply and is at home high on the neck. `hand_size_mm` overrides the preset's.
@@ -222,6 +230,9 @@ struct LiveReach {
 
 class LiveFingerer {
  public:
+  // Keys one chord takes with HandrixOptions::live_as_played (unison copies and notes left out
+  // among them); otherwise one per string.
+  static constexpr int kMaxChordKeys = 2 * kStrings;
   explicit LiveFingerer(const Fretboard& board, const HandrixOptions& options = {});
   ~LiveFingerer();
   LiveFingerer(const LiveFingerer&) = delete;
@@ -248,6 +259,10 @@ class LiveFingerer {
   // the last on_note left them (k < chord_size()); chord_size() is 0 when revision is off.
   int chord_size() const;
   NoteFingering chord_note(int k) const;
+  // The chord note that chord note k sounds with: k itself, or with live_as_played the first of
+  // its pitch when k is a unison copy (one string: no stroke of its own); -1 when k is not a note
+  // of the current chord.
+  int chord_lead(int k) const;
   // Why the last on_note could not be played well (a chord no hand can hold as its notes came),
   // naming the note and time; "" when it could.
   const char* last_warning() const;

@@ -84,6 +84,9 @@ struct LiveNote {
   NoteStatus status = NoteStatus::kHit;  // kHit, kLate (right pitch past the tolerance), kWrong, kMissed (no string)
   MissCause cause = MissCause::kNone;    // kTooFast for a shift that could not arrive in time
   double fingertip_error_mm = 0.0;       // along the neck, from the fret it sounded to the fret asked
+  // A key doubling a pitch its chord already sounds: played once, on that note's string; its
+  // outcome is that note's (LivePerformer).
+  bool unison_copy = false;
 };
 
 // The note as a Score note with its planned string, fret and finger, starting at `onset_s` (the

@@ -31,7 +31,7 @@ class LivePerformer {
   // pluck may come after the immediate events of later notes).
   struct Step {
     int note_count = 0;
-    std::array<LiveNote, 2 * kStrings> notes{};
+    std::array<LiveNote, fingering::LiveFingerer::kMaxChordKeys + 1> notes{};  // a gathered chord and the note after it
     LiveEvents events;
   };
   // A MIDI channel message (status with its channel in the low nibble, two data bytes) at `t_s` on
@@ -61,10 +61,15 @@ class LivePerformer {
   };
   void note_on(int key, int pitch, int velocity, double t_s, Step& out);
   void play_waiting(Step& out);  // at the window's end, wait_until_s_
+  // A message at `t_s` plays the chord whose window closed before it (one at its window's end joins).
   void play_due(double t_s, Step& out) {
-    if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);
+    if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
   }
+  static constexpr bool kSameInstant = false;
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
+  // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
+  // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
+  void play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out, double start_s);
 
   // Where the hand went after the same three events the last time (the piece's own repetitions: a
   // phrase played again goes where it went before). Keyed by the pitch sets of the last three
@@ -88,6 +93,14 @@ class LivePerformer {
     int predict() const;           // where the next event is likely played (0: no idea)
   };
   void anticipate(double t_s, Step& out);  // the hand is free: toward Memory::predict
+  // The register of what was just played: an exponential average of the stopped notes' hand
+  // positions (the newest weighted kRegisterWeight), where the hand heads in a rest when the
+  // memory has no idea.
+  static constexpr double kRegisterWeight = 0.3;
+  double register_ = 0.0;
+  void follow_register(int hand_position) {
+    register_ = register_ <= 0.0 ? hand_position : register_ + kRegisterWeight * (hand_position - register_);
+  }
 
   const Fretboard* board_;
   fingering::LiveFingerer fingerer_;
@@ -96,7 +109,8 @@ class LivePerformer {
   bool transpose_;
   std::array<int, 128> sounding_pitch_{};  // fingered pitch per key (after transposing), -1 none
   std::uint64_t transposed_ = 0;
-  std::array<Waiting, kStrings> waiting_notes_{};
+  std::array<Waiting, fingering::LiveFingerer::kMaxChordKeys> waiting_notes_{};
+  std::array<LiveNote, fingering::LiveFingerer::kMaxChordKeys> chord_notes_{};  // the current chord's, as played
   int waiting_ = 0;
   double wait_until_s_ = 0.0;
   double gather_s_ = 0.0;

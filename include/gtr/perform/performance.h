@@ -36,8 +36,10 @@ const char* to_string(NoteStatus s);
 // Why a note was not hit, as far as the hands tell. The last two are notes the model cannot play
 // as written: the plan put them on a string another note of the same chord also sounds (kUnison:
 // the same pitch, as two voices of an arrangement meet, sounds once; kSharedString: a different
-// pitch, in a chord of more notes than free strings).
-enum class MissCause { kNone, kOutOfReach, kTooFast, kJointLimit, kCollision, kNotPlucked, kUnison, kSharedString };
+// pitch, in a chord of more notes than free strings). The live path leaves such notes out as a
+// guitarist does (fingering::HandrixOptions::live_as_played): kSharedString, and kSpan / kNoFinger
+// for a note no hand holds with its chord's other notes (beyond the span, no finger left).
+enum class MissCause { kNone, kOutOfReach, kTooFast, kJointLimit, kCollision, kNotPlucked, kUnison, kSharedString, kSpan, kNoFinger };
 const char* to_string(MissCause c);
 
 struct NoteOutcome {
