@@ -49,6 +49,7 @@ struct LiveFingerer::Impl {
   // unison copy), and whether its hand could press it in time (reach) when it was placed.
   std::array<std::int8_t, kKeys> event_lead{};
   std::array<bool, kKeys> event_late{};
+  bool fits = true;  // chord_fits()
   int max_keys() const { return options.live_revise_chord && options.live_as_played ? kKeys : kStrings; }
   std::vector<detail::Voicing> voicings;  // capacity reserved once: never reallocates
   std::array<char, 160> warning{};                 // last_warning(), fixed storage
@@ -286,12 +287,16 @@ struct LiveFingerer::Impl {
       event_fing[kns] = NoteFingering{};
       event_fing[kns].fret = -1;
       event_fing[kns].unplayable = why;
+      fits = false;
       static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
       std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)", names[pitch % 12], pitch / 12 - 1,
                     event_onset_s, why == Unplayable::kStrings ? "no string left" : why == Unplayable::kSpan ? "beyond the hand's span" : "no finger left");
       return event_fing[kns];
     }
     apply(s, reach);
+    bool whole = s.best < options.hand.large_cost && (!reach || s.pick.v.fretted == 0 || reach->delay(s.pick.c) <= reach->max_delay_s);
+    for (int k = 0; k < event_notes; ++k) whole = whole && event_fing[static_cast<std::size_t>(k)].fret >= 0;
+    fits = whole;
     if (s.best >= options.hand.large_cost) {
       static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
       std::snprintf(warning.data(), warning.size(),
@@ -547,6 +552,13 @@ int LiveFingerer::hand_position() const { return impl_->hand.c; }
 int LiveFingerer::chord_size() const { return impl_->options.live_revise_chord ? impl_->event_notes : 0; }
 NoteFingering LiveFingerer::chord_note(int k) const {
   return impl_->event_fing[static_cast<std::size_t>(std::clamp(k, 0, Impl::kKeys - 1))];
+}
+bool LiveFingerer::chord_fits() const { return impl_->fits; }
+void LiveFingerer::restart_chord() {
+  impl_->hand = impl_->before_event;
+  impl_->event_notes = 0;
+  impl_->pinned = 0;
+  impl_->fits = true;
 }
 int LiveFingerer::chord_lead(int k) const {
   if (k < 0 || k >= chord_size()) return -1;

@@ -129,9 +129,32 @@ void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFi
 }
 
 void LivePerformer::play_waiting(Step& out) {
+  const int m = fingerer_.chord_size();
+  if (kSameInstant && waiting_ > 1 && m == waiting_ && !fingerer_.chord_fits()) {
+    // The whole chord is beyond the hand (not held, or not in time): played note by note as the
+    // keys came, each placed around those sounded (its first notes where the hand reaches).
+    fingerer_.restart_chord();
+    for (int k = 0; k < waiting_; ++k) {
+      const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
+      hands_.reach(wait_until_s_, reach_);
+      reach_.max_delay_s -= wait_until_s_ - w.t_s;
+      const fingering::NoteFingering f = fingerer_.on_note(w.pitch, w.t_s, w.velocity, &reach_);
+      LiveNote& note = next_note(out);
+      play(fingerer_.chord_size() - 1, w.pitch, w.velocity, f, w.t_s, note, out, wait_until_s_);
+      ledger_.add(note);
+      fingerer_.pin_chord();
+      if (f.fret > 0) {
+        memory_.played_at(f.hand_position);
+        follow_register(f.hand_position);
+      }
+    }
+    const double t = wait_until_s_;
+    waiting_ = 0;
+    anticipate(t, out);
+    return;
+  }
   // The chord's notes as the fingering re-solved it with its newest note (chord_note k: the k-th
   // note of the event; the waiting ones are its last waiting_).
-  const int m = fingerer_.chord_size();
   for (int k = 0; k < waiting_; ++k) {
     const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
     const fingering::NoteFingering f = fingerer_.chord_note(m - waiting_ + k);

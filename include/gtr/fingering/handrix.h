@@ -263,6 +263,11 @@ class LiveFingerer {
   // its pitch when k is a unison copy (one string: no stroke of its own); -1 when k is not a note
   // of the current chord.
   int chord_lead(int k) const;
+  // With live_as_played and a reach: whether the chord as last re-solved is played whole, held by
+  // one hand and pressed within the max delay (no note left out).
+  bool chord_fits() const;
+  // Forgets the current chord's notes (the hand as before it), to play them again one by one.
+  void restart_chord();
   // Why the last on_note could not be played well (a chord no hand can hold as its notes came),
   // naming the note and time; "" when it could.
   const char* last_warning() const;

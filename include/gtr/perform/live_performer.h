@@ -65,7 +65,7 @@ class LivePerformer {
   void play_due(double t_s, Step& out) {
     if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
   }
-  static constexpr bool kSameInstant = false;
+  static constexpr bool kSameInstant = true;
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
   // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
   // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
