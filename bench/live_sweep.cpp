@@ -6,7 +6,9 @@
 // the ledger are the code that runs in real time. Prints hit % per file, the totals and the misses
 // by reason (the status and cause the report names).
 //   live_sweep [--max-delay MS] [--gather MS] [--spread MS] [--seconds S] [--tempo F] [--misses]
-//              [--param NAME=VALUE ...] [FILE.mid|FOLDER ...]
+//              [--one-by-one] [--param NAME=VALUE ...] [FILE.mid|FOLDER ...]
+// --one-by-one: each key decided on arrival, not the keys of one instant together
+// (LiveHandsOptions::same_instant_chords off).
 // --spread MS: the notes of one chord arrive spread over MS (the k-th of n at k/(n-1) of it), as a
 // keyboard player's do; default 0 (the file's own timing). --seconds S: only the notes starting in
 // the first S seconds. --gather MS: the performer's chord gathering window (default the command's).
@@ -136,6 +138,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seconds") && has_value) st.seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--tempo") && has_value) st.tempo = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--misses")) st.misses = true;
+    else if (!std::strcmp(argv[i], "--one-by-one")) st.hands.same_instant_chords = false;
     else if (!std::strcmp(argv[i], "--param") && has_value) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -166,8 +169,9 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) return std::printf("live_sweep: no .mid files to play: nothing measured\n"), 0;
   std::sort(files.begin(), files.end());
-  std::printf("live path, simulated clock: max delay %.0f ms, gather %.1f ms, chord spread %.1f ms, tempo x%.2f%s\n",
+  std::printf("live path, simulated clock: max delay %.0f ms, gather %.1f ms, chord spread %.1f ms, tempo x%.2f%s%s\n",
               st.hands.max_delay_s * 1000.0, st.hands.gather_s * 1000.0, st.spread_s * 1000.0, st.tempo,
+              st.hands.same_instant_chords ? "" : ", keys one by one",
               st.seconds > 0.0 ? (", first " + std::to_string(st.seconds) + " s").c_str() : "");
   Totals all;
   for (const auto& f : files) {

@@ -24,6 +24,7 @@ LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOpt
   sounding_pitch_.fill(-1);
   // The window stays inside the max delay and inside the fingering's chord (one event).
   gather_s_ = std::clamp(hands.gather_s, 0.0, std::min(hands.max_delay_s, fingering.chord_tolerance_s));
+  same_instant_ = hands.same_instant_chords;
 }
 
 void LivePerformer::Memory::new_event() {
@@ -89,10 +90,17 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
   }
   const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
   // Waits when it joins a waiting chord, or when its hand must move (it could not sound now
-  // anyway), or (kSameInstant) until the clock passes its instant: keys that came at once are one
-  // chord, decided together; the performer loop passes on_time(now) once it has popped them all.
+  // anyway), or (same_instant_chords) until the clock passes its instant: keys that came at once
+  // are one chord, decided together; the performer loop calls on_time(now) once it popped them all.
   const bool moves = gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0;
-  if (joins || moves || kSameInstant) {
+  // A key no string plays is no note of the chord (the fingering kept none): its miss at once.
+  if (f.fret < 0 && f.unplayable == fingering::Unplayable::kNone) {
+    LiveNote& note = next_note(out);
+    hands_.on_note(pitch, velocity, f, t, note, out.events);
+    ledger_.add(note);
+    return;
+  }
+  if (joins || moves || same_instant_) {
     if (!joins) {
       wait_until_s_ = moves ? t + gather_s_ : t;
       if (moves) hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
@@ -130,7 +138,8 @@ void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFi
 
 void LivePerformer::play_waiting(Step& out) {
   const int m = fingerer_.chord_size();
-  if (kSameInstant && waiting_ > 1 && m == waiting_ && !fingerer_.chord_fits()) {
+  // (A chord gathered over a window keeps one shape: LiveHandsOptions::gather_s.)
+  if (same_instant_ && waiting_ > 1 && m == waiting_ && wait_until_s_ <= waiting_notes_[0].t_s && !fingerer_.chord_fits()) {
     // The whole chord is beyond the hand (not held, or not in time): played note by note as the
     // keys came, each placed around those sounded (its first notes where the hand reaches).
     fingerer_.restart_chord();

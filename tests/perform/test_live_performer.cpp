@@ -23,11 +23,21 @@ int count_kind(const LiveEvents& ev, SoundKind kind) {
   return n;
 }
 
+// One message and the clock passing its instant, as the performer loop does (on_message, then
+// on_time(now)): a key is played once no other key of its instant can come (what both played).
+void press(LivePerformer& p, std::uint8_t status, std::uint8_t key, std::uint8_t velocity, double t, LivePerformer::Step& step) {
+  p.on_message(status, key, velocity, t, step);
+  LivePerformer::Step later;
+  p.on_time(t, later);
+  for (int k = 0; k < later.note_count; ++k) step.notes[static_cast<std::size_t>(step.note_count++)] = later.notes[static_cast<std::size_t>(k)];
+  for (int i = 0; i < later.events.count; ++i) step.events.add(later.events.items[static_cast<std::size_t>(i)]);
+}
+
 TEST(LivePerformer, ANoteOnIsFingeredPlayedAndCountedAndItsNoteOffDampsIt) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
-  p.on_message(0x90, 64, 100, 1.0, step);  // E4, channel 1
+  press(p, 0x90, 64, 100, 1.0, step);  // E4, channel 1
   ASSERT_EQ(step.note_count, 1);
   EXPECT_EQ(step.notes[0].pitch, 64);
   EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
@@ -48,11 +58,11 @@ TEST(LivePerformer, KeysOutOfRangeAreTransposedOnlyWhenAsked) {
   const Fretboard board;
   LivePerformer moved(board, {}, {}, true, false), kept(board, {}, {}, false, false);
   LivePerformer::Step step;
-  moved.on_message(0x90, board.lowest_pitch() - 12, 90, 0.0, step);
+  press(moved, 0x90, board.lowest_pitch() - 12, 90, 0.0, step);
   EXPECT_EQ(step.notes[0].pitch, board.lowest_pitch());
   EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
   EXPECT_EQ(moved.transposed(), 1u);
-  kept.on_message(0x90, board.lowest_pitch() - 12, 90, 0.0, step);
+  press(kept, 0x90, board.lowest_pitch() - 12, 90, 0.0, step);
   EXPECT_EQ(step.notes[0].status, NoteStatus::kMissed);
   EXPECT_EQ(count_kind(step.events, SoundKind::kPluck), 0);
   EXPECT_EQ(kept.transposed(), 0u);
@@ -80,7 +90,7 @@ TEST(LivePerformer, TheLedgerWritesAskedAgainstSoundedAsThePerformReport) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, true);
   LivePerformer::Step step;
-  p.on_message(0x90, 64, 90, 0.0, step);
+  press(p, 0x90, 64, 90, 0.0, step);
   for (int i = 0; i < step.events.count; ++i) p.ledger().sounded(step.events.items[static_cast<std::size_t>(i)]);
   p.on_message(0x80, 64, 0, 0.4, step);
   const auto path = std::filesystem::temp_directory_path() / "gtr_live_performer_report.json";
@@ -111,7 +121,7 @@ TEST(LivePerformer, ANoteReachableFromWhereTheHandIsDoesNotShiftIt) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
-  p.on_message(0x90, 81, 90, 0.0, step);  // A5: string 1 fret 17 only; the hand goes there
+  press(p, 0x90, 81, 90, 0.0, step);  // A5: string 1 fret 17 only; the hand goes there
   ASSERT_EQ(step.note_count, 1);
   const int hp = p.hands().hand_position();
   ASSERT_GE(hp, 13);
@@ -120,7 +130,7 @@ TEST(LivePerformer, ANoteReachableFromWhereTheHandIsDoesNotShiftIt) {
   // note at once, no shift, each a hit, 150 ms apart (too quick for any shift in time).
   double t = 0.25;
   for (int pitch : {79, 77, 76, 74, 76, 77}) {
-    p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
+    press(p, 0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
     ASSERT_EQ(step.note_count, 1);
     const LiveNote& n = step.notes[0];
     EXPECT_FALSE(n.needs_shift) << pitch;
@@ -192,7 +202,7 @@ TEST(LivePerformer, WithoutAWindowAChordsFirstNoteSoundsAtOnceAndTheRestFitAroun
   LivePerformer::Step step;
   std::set<int> strings;
   for (int pitch : {48, 52, 55, 60, 64}) {
-    p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, 1.0 + 0.001 * static_cast<double>(strings.size()), step);
+    press(p, 0x90, static_cast<std::uint8_t>(pitch), 90, 1.0 + 0.001 * static_cast<double>(strings.size()), step);
     ASSERT_EQ(step.note_count, 1);
     EXPECT_TRUE(strings.insert(step.notes[0].fingering.string).second) << pitch;
     EXPECT_EQ(step.notes[0].status, NoteStatus::kHit) << pitch;
@@ -262,12 +272,12 @@ TEST(LivePerformer, APhrasePlayedAgainFindsTheHandAlreadyWhereItWentBefore) {
   double t = 0.0;
   for (int pass = 0; pass < 2; ++pass) {
     for (int pitch : {41, 43, 44}) {
-      p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
+      press(p, 0x90, static_cast<std::uint8_t>(pitch), 90, t, step);
       p.on_message(0x80, static_cast<std::uint8_t>(pitch), 0, t + 0.2, step);
       t += 0.25;
     }
     t += 0.3;  // the rest: time enough for the shift, if the hand sets off at its start
-    p.on_message(0x90, 81, 90, t, step);
+    press(p, 0x90, 81, 90, t, step);
     ASSERT_EQ(step.note_count, 1);
     jumps.push_back(step.notes[0]);
     p.on_message(0x80, 81, 0, t + 0.2, step);
@@ -283,9 +293,9 @@ TEST(LivePerformer, AJumpNoHandMakesInTimeIsAWrongNoteCalledTooFast) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
-  p.on_message(0x90, 81, 90, 0.0, step);  // string 1 fret 17
+  press(p, 0x90, 81, 90, 0.0, step);  // string 1 fret 17
   p.on_message(0x80, 81, 0, 0.2, step);
-  p.on_message(0x90, 41, 90, 0.25, step);  // F2: string 6 fret 1 only
+  press(p, 0x90, 41, 90, 0.25, step);  // F2: string 6 fret 1 only
   ASSERT_EQ(step.note_count, 1);
   EXPECT_TRUE(step.notes[0].needs_shift);
   EXPECT_EQ(step.notes[0].status, NoteStatus::kWrong);
@@ -299,52 +309,86 @@ TEST(LivePerformer, AUnisonDoublingIsPlayedOnceOnOneStringAndSharesItsNotesOutco
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
   p.on_message(0x90, 60, 90, 1.0, step);  // C4
-  ASSERT_EQ(step.note_count, 1);
-  const LiveNote first = step.notes[0];
-  EXPECT_FALSE(first.unison_copy);
   p.on_message(0x91, 60, 80, 1.0, step);  // C4 again on another channel: the same chord
-  ASSERT_EQ(step.note_count, 1);
-  EXPECT_TRUE(step.notes[0].unison_copy);
-  EXPECT_EQ(step.notes[0].fingering.string, first.fingering.string);
-  EXPECT_EQ(step.notes[0].fingering.fret, first.fingering.fret);
-  EXPECT_EQ(step.notes[0].status, first.status);
-  EXPECT_EQ(step.events.count, 0);  // no second stroke, nothing damped
+  p.on_time(1.0, step);
+  ASSERT_EQ(step.note_count, 2);
+  const LiveNote& first = step.notes[0];
+  EXPECT_FALSE(first.unison_copy);
+  EXPECT_TRUE(step.notes[1].unison_copy);
+  EXPECT_EQ(step.notes[1].fingering.string, first.fingering.string);
+  EXPECT_EQ(step.notes[1].fingering.fret, first.fingering.fret);
+  EXPECT_EQ(step.notes[1].status, first.status);
+  EXPECT_EQ(step.events.count, 1);  // one stroke, nothing damped
   EXPECT_EQ(p.ledger().counts().hits, 2u);
 }
 
 TEST(LivePerformer, AChordNoteNoHandHoldsWithTheNotesSoundedIsLeftOutNamingWhy) {
   const Fretboard board;
-  LivePerformer p(board, {}, {}, true, false);
-  LivePerformer::Step step;
-  p.on_message(0x90, 48, 90, 1.0, step);  // C3, low on the neck
-  ASSERT_EQ(step.note_count, 1);
-  ASSERT_EQ(step.notes[0].status, NoteStatus::kHit);
-  ASSERT_GT(step.notes[0].fingering.fret, 0);
-  p.on_message(0x90, 84, 90, 1.0, step);  // C6: string 1 fret 20 only, no hand spans it with C3
-  ASSERT_EQ(step.note_count, 1);
-  EXPECT_EQ(step.notes[0].status, NoteStatus::kMissed);
-  EXPECT_EQ(step.notes[0].cause, MissCause::kSpan);
-  EXPECT_EQ(step.notes[0].fingering.unplayable, fingering::Unplayable::kSpan);
-  EXPECT_EQ(step.events.count, 0);  // not plucked; C3 not lifted
-  EXPECT_EQ(p.ledger().counts().missed, 1u);
-  EXPECT_EQ(p.ledger().counts().hits, 1u);
+  LiveHandsOptions one_by_one;
+  one_by_one.same_instant_chords = false;
+  for (const LiveHandsOptions& ho : {LiveHandsOptions{}, one_by_one}) {
+    LivePerformer p(board, {}, ho, true, false);
+    LivePerformer::Step step;
+    press(p, 0x90, 48, 90, 1.0, step);  // C3, low on the neck
+    ASSERT_EQ(step.note_count, 1);
+    ASSERT_EQ(step.notes[0].status, NoteStatus::kHit);
+    ASSERT_GT(step.notes[0].fingering.fret, 0);
+    press(p, 0x90, 84, 90, 1.0, step);  // C6 in its chord: string 1 fret 20 only, no hand spans it with C3
+    ASSERT_EQ(step.note_count, 1);
+    EXPECT_EQ(step.notes[0].status, NoteStatus::kMissed);
+    EXPECT_EQ(step.notes[0].cause, MissCause::kSpan);
+    EXPECT_EQ(step.notes[0].fingering.unplayable, fingering::Unplayable::kSpan);
+    EXPECT_EQ(step.events.count, 0);  // not plucked; C3 not lifted
+    EXPECT_EQ(p.ledger().counts().missed, 1u);
+    EXPECT_EQ(p.ledger().counts().hits, 1u);
+  }
 }
 
 TEST(LivePerformer, ANoteSoundedTooLateDoesNotHoldItsChordWhereItWasAsked) {
   const Fretboard board;
   LivePerformer p(board, {}, {}, true, false);
   LivePerformer::Step step;
-  p.on_message(0x90, 41, 90, 0.0, step);  // F2: string 6 fret 1, the hand in the first position
+  press(p, 0x90, 41, 90, 0.0, step);  // F2: string 6 fret 1, the hand in the first position
   p.on_message(0x80, 41, 0, 0.2, step);
   p.on_message(0x90, 84, 90, 0.25, step);  // C6: string 1 fret 20 only: no hand gets there in 50 ms
-  ASSERT_EQ(step.note_count, 1);
+  p.on_message(0x90, 64, 90, 0.25, step);  // E4 in the same chord
+  p.on_time(0.25, step);
+  ASSERT_EQ(step.note_count, 2);
   EXPECT_EQ(step.notes[0].status, NoteStatus::kWrong);
   EXPECT_EQ(step.notes[0].cause, MissCause::kTooFast);
-  p.on_message(0x90, 64, 90, 0.25, step);  // E4 in the same chord: played where the hand reaches
-  ASSERT_EQ(step.note_count, 1);
-  EXPECT_EQ(step.notes[0].status, NoteStatus::kHit);
-  EXPECT_NE(step.notes[0].fingering.string, 1);  // C6 took string 1
-  EXPECT_LT(step.notes[0].fingering.hand_position, 10);
+  EXPECT_EQ(step.notes[1].status, NoteStatus::kHit);  // played where the hand reaches
+  EXPECT_NE(step.notes[1].fingering.string, 1);  // C6 took string 1
+  EXPECT_LT(step.notes[1].fingering.hand_position, 10);
+}
+
+TEST(LivePerformer, KeysOfOneInstantAreOneChordWithOneShape) {
+  const Fretboard board;
+  LiveHandsOptions one_by_one;
+  one_by_one.same_instant_chords = false;
+  // F#4 C4 A3 from the top down, as a file lists them (aguado lesson 15 at 8.57 s).
+  const int chord[] = {66, 60, 57};
+  std::vector<NoteStatus> together, apart;
+  for (const LiveHandsOptions& ho : {LiveHandsOptions{}, one_by_one}) {
+    LivePerformer p(board, {}, ho, true, false);
+    LivePerformer::Step step;
+    press(p, 0x90, 50, 90, 0.0, step);  // D3 open: the hand in the first position
+    p.on_message(0x80, 50, 0, 0.4, step);
+    Played got;
+    for (int pitch : chord) p.on_message(0x90, static_cast<std::uint8_t>(pitch), 90, 0.43, step), got.take(step);
+    p.on_time(0.43, step);
+    got.take(step);
+    ASSERT_EQ(got.notes.size(), 3u);
+    auto& out = ho.same_instant_chords ? together : apart;
+    std::set<int> strings;
+    for (const LiveNote& n : got.notes) {
+      out.push_back(n.status);
+      if (n.fingering.fret >= 0) {
+        EXPECT_TRUE(strings.insert(n.fingering.string).second);
+      }
+    }
+  }
+  for (NoteStatus st : together) EXPECT_EQ(st, NoteStatus::kHit);
+  EXPECT_NE(apart, together) << "one by one, the first keys leave the last no string the hand holds";
 }
 
 TEST(LiveHands, ReachIsZeroWhereTheFingersAreAndPastTheMaxDelayFarAway) {

@@ -54,6 +54,12 @@ struct LiveHandsOptions {
   // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
   // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
   double gather_s = 0.0;
+  // LivePerformer: keys that come at the same instant are one chord, decided together once the
+  // clock passes that instant (on_time(now), which the performer loop calls in the same pass as it
+  // pops them: no added latency). The chord gets one shape when one hand holds it in time; else
+  // its notes are played as they came, each around those sounded. false: each key on arrival.
+  // live_sweep: 97.74 % hit one by one, 98.06 % together.
+  bool same_instant_chords = true;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;

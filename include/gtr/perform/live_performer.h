@@ -65,7 +65,6 @@ class LivePerformer {
   void play_due(double t_s, Step& out) {
     if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
   }
-  static constexpr bool kSameInstant = true;
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
   // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
   // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
@@ -114,6 +113,7 @@ class LivePerformer {
   int waiting_ = 0;
   double wait_until_s_ = 0.0;
   double gather_s_ = 0.0;
+  bool same_instant_ = true;  // LiveHandsOptions::same_instant_chords
   fingering::LiveReach reach_;
   Memory memory_;  // the hands' state handed to the fingering at each note-on
 };
