@@ -1,7 +1,6 @@
 #include "gtr/perform/live_performer.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 
 namespace gtr::perform {
@@ -58,8 +57,7 @@ int LivePerformer::Memory::predict() const {
 
 void LivePerformer::anticipate(double t, Step& out) {
   if (waiting_ > 0 || hands_.fretting()) return;
-  int next = memory_.predict();
-  if (next <= 0 && kRegisterWeight > 0.0 && register_ > 0.0) next = static_cast<int>(std::lround(register_));
+  const int next = memory_.predict();
   if (next <= 0 || next == hands_.hand_position()) return;
   // Only a move the hand could not make in time once the key comes: a nearer place is reached
   // from here anyway, and a wrong guess costs less where the hand is.
@@ -114,7 +112,6 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
   fingerer_.pin_chord();
   if (f.fret > 0) {
     memory_.played_at(f.hand_position);
-    follow_register(f.hand_position);
   }
   anticipate(t, out);  // open strings only: the hand is free at once
 }
@@ -154,7 +151,6 @@ void LivePerformer::play_waiting(Step& out) {
       fingerer_.pin_chord();
       if (f.fret > 0) {
         memory_.played_at(f.hand_position);
-        follow_register(f.hand_position);
       }
     }
     const double t = wait_until_s_;
@@ -172,7 +168,6 @@ void LivePerformer::play_waiting(Step& out) {
     ledger_.add(note);
     if (f.fret > 0) {
       memory_.played_at(f.hand_position);
-      follow_register(f.hand_position);
     }
   }
   const double t = wait_until_s_;

@@ -78,6 +78,11 @@ class LivePerformer {
   // two events 97.91 / 99.280; by three 97.94 / 99.337; by three, moving only where the hand would
   // be too late 97.93 / 99.347; trusting only a context seen to lead to the same place twice
   // 97.78 / 99.357.
+  // A register predictor beside it, where the memory has no idea (the hand toward an exponential
+  // average of the stopped notes' positions, weight w, or toward the trend of the last two
+  // positions), with keys of one instant decided together (hit %, all files / first 45 s): none
+  // 98.07 / 98.61; w 0.1 98.08 / 98.52; w 0.3 98.06 / 98.53; w 0.6 98.07 / 98.56; the trend
+  // 97.67 / 98.26. Not kept: only the piece's own repetitions win.
   struct Memory {
     static constexpr std::size_t kSlots = 4096;
     std::array<std::uint64_t, kSlots> key{};
@@ -92,14 +97,6 @@ class LivePerformer {
     int predict() const;           // where the next event is likely played (0: no idea)
   };
   void anticipate(double t_s, Step& out);  // the hand is free: toward Memory::predict
-  // The register of what was just played: an exponential average of the stopped notes' hand
-  // positions (the newest weighted kRegisterWeight), where the hand heads in a rest when the
-  // memory has no idea.
-  static constexpr double kRegisterWeight = 0.3;
-  double register_ = 0.0;
-  void follow_register(int hand_position) {
-    register_ = register_ <= 0.0 ? hand_position : register_ + kRegisterWeight * (hand_position - register_);
-  }
 
   const Fretboard* board_;
   fingering::LiveFingerer fingerer_;
