@@ -62,10 +62,13 @@ struct LiveFingerer::Impl {
   static constexpr double kLateCost = 50.0;
   static constexpr double kLateCostPerS = 200.0;
   static constexpr double kDelayCostPerS = 200.0;
-  // A chord note left out (live_as_played): a miss, priced as one late note; the highest or lowest more.
-  static constexpr double kLeftOutCost = 50.0;
+  // A chord no hand holds (live_as_played): which note to leave out. Leaving out the highest or
+  // lowest (the melody, the bass) costs this more, as a guitarist keeps them (live_sweep, all files
+  // / 45 s: 0 98.15 / 98.66, 10 98.11 / 98.63, 30 98.13 / 98.63). Leaving a note out also where
+  // the chord is held but only too far away (priced as one late note against each stopped note it
+  // sounds wrong) keeps the hand where it is while the melody runs away: 97.43 / 97.98. A chord
+  // played whole with its note left out, not note by note: 98.07 -> 98.11 %.
   static constexpr double kOuterVoiceCost = 10.0;
-  static constexpr bool kDropForTime = false;
 
   void reset() {
     hand = HandState{};
@@ -230,46 +233,33 @@ struct LiveFingerer::Impl {
       }
     }
     Solved s = solve(reach, played && kn > 0);
-    if (played && reach && kn > pinned) {
-      // Two or more notes still to sound and the chord lies beyond the hand (not holdable, or
-      // holdable only where it cannot get in time: every stopped note of it wrong): the one a
-      // guitarist omits, if the rest is then played in time. Each note left out counts as one
-      // miss against each stopped note the late chord sounds wrong; the melody (highest) and the
-      // bass (lowest) are kept before an inner voice.
-      const double L = options.hand.large_cost;
-      auto misses = [&](const Solved& x) {
-        const bool late = x.pick.v.fretted > 0 && reach->delay(x.pick.c) > reach->max_delay_s;
-        return x.best + (late ? kLateCost * (x.pick.v.fretted - 1) : 0.0);
-      };
-      const bool beyond = s.best >= L || (kDropForTime && s.pick.v.fretted > 0 && reach->delay(s.pick.c) > reach->max_delay_s);
-      if (beyond && s.na >= 2) {
-        int hi = -1, lo = -1;
-        for (int j = 0; j < s.na; ++j) {
-          const int k = s.idx[static_cast<std::size_t>(j)];
-          if (hi < 0 || event_pitch[static_cast<std::size_t>(k)] > event_pitch[static_cast<std::size_t>(hi)]) hi = k;
-          if (lo < 0 || event_pitch[static_cast<std::size_t>(k)] < event_pitch[static_cast<std::size_t>(lo)]) lo = k;
-        }
-        double best = misses(s);
-        int out = -1;
-        Solved kept;
-        for (int j = 0; j < s.na; ++j) {
-          const int k = s.idx[static_cast<std::size_t>(j)];
-          if (k < pinned) continue;
-          Solved d = solve(reach, true, 1u << k);
-          const double m = misses(d) + kLeftOutCost + (k == hi || k == lo ? kOuterVoiceCost : 0.0);
-          const bool in_time = d.pick.v.fretted == 0 || reach->delay(d.pick.c) <= reach->max_delay_s;
-          if (d.best < L && in_time && m < best) best = m, out = k, kept = d;
-        }
-        if (out >= 0) {
-          const Unplayable why = s.best < L ? Unplayable::kInTime
-                                 : s.pick.v.doubled ? Unplayable::kStrings
-                                 : !s.pick.v.holdable ? Unplayable::kSpan
-                                                      : Unplayable::kFingers;
-          event_fing[static_cast<std::size_t>(out)] = NoteFingering{};
-          event_fing[static_cast<std::size_t>(out)].fret = -1;
-          event_fing[static_cast<std::size_t>(out)].unplayable = why;
-          s = kept;
-        }
+    if (played && reach && kn > pinned && s.best >= options.hand.large_cost && s.na >= 2) {
+      // Two or more notes still to sound and no hand holds the chord: the one a guitarist omits,
+      // if one hand then holds the rest in time (the melody, highest, and the bass, lowest, kept
+      // before an inner voice).
+      int hi = -1, lo = -1;
+      for (int j = 0; j < s.na; ++j) {
+        const int k = s.idx[static_cast<std::size_t>(j)];
+        if (hi < 0 || event_pitch[static_cast<std::size_t>(k)] > event_pitch[static_cast<std::size_t>(hi)]) hi = k;
+        if (lo < 0 || event_pitch[static_cast<std::size_t>(k)] < event_pitch[static_cast<std::size_t>(lo)]) lo = k;
+      }
+      double best = std::numeric_limits<double>::infinity();
+      int out = -1;
+      Solved kept;
+      for (int j = 0; j < s.na; ++j) {
+        const int k = s.idx[static_cast<std::size_t>(j)];
+        if (k < pinned) continue;
+        Solved d = solve(reach, true, 1u << k);
+        const bool in_time = d.pick.v.fretted == 0 || reach->delay(d.pick.c) <= reach->max_delay_s;
+        const double m = d.best + (k == hi || k == lo ? kOuterVoiceCost : 0.0);
+        if (d.best < options.hand.large_cost && in_time && m < best) best = m, out = k, kept = d;
+      }
+      if (out >= 0) {
+        NoteFingering& f = event_fing[static_cast<std::size_t>(out)];
+        f = NoteFingering{};
+        f.fret = -1;
+        f.unplayable = s.pick.v.doubled ? Unplayable::kStrings : !s.pick.v.holdable ? Unplayable::kSpan : Unplayable::kFingers;
+        s = kept;
       }
     }
     // Nothing keeps the sounded notes where they are (no position of theirs places the new one):
@@ -295,7 +285,6 @@ struct LiveFingerer::Impl {
     }
     apply(s, reach);
     bool whole = s.best < options.hand.large_cost && (!reach || s.pick.v.fretted == 0 || reach->delay(s.pick.c) <= reach->max_delay_s);
-    for (int k = 0; k < event_notes; ++k) whole = whole && event_fing[static_cast<std::size_t>(k)].fret >= 0;
     fits = whole;
     if (s.best >= options.hand.large_cost) {
       static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
@@ -424,8 +413,8 @@ struct LiveFingerer::Impl {
     // Not the event's time (last_onset_s, fretted_c, last_press_s, as detail::advance keeps
     // them): with them the next event's too_fast / finger_too_fast / quick_shift_cost apply, and
     // that lost (guitarist eval live string % real / gap / legato 85.85 / 82.09 / 82.21 ->
-    // 85.62 / 81.92 / 81.85; live_sweep 32,048 -> 32,032 hits): the learned weights were fitted
-    // without them; the performer's reach prices carry the timing.
+    // 85.62 / 81.92 / 81.85; live_sweep 32,166 -> 32,167 hits, its first 45 s 14,081 -> 14,080):
+    // the learned weights were fitted without them; the performer's reach prices carry the timing.
     // The strings the chord sounds, in its order (copies and notes left out take none of their own).
     std::array<int, kStrings> strings{};
     std::array<int, kStrings> string_note{};  // the chord note of strings[m]

@@ -12,7 +12,6 @@ const char* to_string(Unplayable u) {
     case Unplayable::kSpan: return "no hand can hold this chord (span too wide); least bad fingering";
     case Unplayable::kFingers: return "more stopped notes than fingers; least bad fingering";
     case Unplayable::kStrings: return "more notes than free strings; doubled a string";
-    case Unplayable::kInTime: return "left out: its chord lies where the hand cannot get in time";
   }
   return "?";
 }

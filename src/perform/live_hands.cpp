@@ -90,7 +90,6 @@ void LiveHands::on_note(int pitch, int velocity, const fingering::NoteFingering&
     note.cause = f.unplayable == fingering::Unplayable::kSpan      ? MissCause::kSpan
                  : f.unplayable == fingering::Unplayable::kFingers ? MissCause::kNoFinger
                  : f.unplayable == fingering::Unplayable::kStrings ? MissCause::kSharedString
-                 : f.unplayable == fingering::Unplayable::kInTime  ? MissCause::kTooFast
                                                                    : MissCause::kOutOfReach;
     note.arrival_s = note.sounded_s = t_s;
     note.sounded_fret = -1;

@@ -15,9 +15,7 @@ enum class PluckFinger : char { kThumb = 'p', kIndex = 'i', kMiddle = 'm', kRing
 // Why the optimiser found no playable way for a note's chord (its least bad fingering is kept,
 // and the plan warns): the chord's stopped notes span more than the hand stretches, need more
 // fingers than four, or the chord has more notes than free strings (a string doubled).
-// kInTime (live only, HandrixOptions::live_as_played): left out of a chord whose every holdable
-// voicing with it lies where the hand cannot get by the max delay; the rest is played in reach.
-enum class Unplayable : char { kNone, kSpan, kFingers, kStrings, kInTime };
+enum class Unplayable : char { kNone, kSpan, kFingers, kStrings };
 const char* to_string(Unplayable u);  // "" for kNone
 
 struct NoteFingering {
