@@ -58,7 +58,7 @@ struct LiveHandsOptions {
   // clock passes that instant (on_time(now), which the performer loop calls in the same pass as it
   // pops them: no added latency). The chord gets one shape when one hand holds it in time; else
   // its notes are played as they came, each around those sounded. false: each key on arrival.
-  // live_sweep: 97.74 % hit one by one, 98.06 % together.
+  // live_sweep (all files / first 45 s): 97.69 / 98.32 % hit one by one, 98.11 / 98.63 together.
   bool same_instant_chords = true;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).

@@ -4,8 +4,11 @@
 // performer thread calls on_message for each message popped from the MIDI queue, a test feeds it
 // bytes. No allocation per message unless a report is kept. One thread. The fingering is told what
 // the hands can press in time (LiveHands::reach); a chord is re-solved as its notes come, those that
-// sounded kept; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other
-// notes (on_time plays it); in rests the hand sets off toward where the same phrase went before.
+// sounded kept; the keys of one instant wait for on_time to pass it and are decided together
+// (LiveHandsOptions::same_instant_chords), a chord no hand holds in time then played as its keys
+// came; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other notes (on_time
+// plays it); in rests the hand sets off toward where the same phrase went before. Chords are voiced
+// as a guitarist voices them (fingering::HandrixOptions::live_as_played).
 #pragma once
 
 #include <array>
