@@ -251,9 +251,11 @@ TEST(LiveCommand, AHandShiftPastMaxDelayIsHeardAsTheWrongNote) {
 }
 
 TEST(LiveCommand, ARealPieceAtItsWrittenTempoIsPlayedAsTheSimulatedClockPlaysIt) {
-  // The first 10 s of a ClassTab piece (its own sequenced MIDI, 96 notes with chords), played
-  // into the command's MIDI port at the file's tempo, paced on JACK's clock.
-  const std::string file = std::string(GTR_SHARED_CLASSTAB_MIDI) + "/giuliani_op048_05.mid";
+  // The first 20 s of a ClassTab piece (its own sequenced MIDI, 169 notes with chords), played
+  // into the command's MIDI port at the file's tempo, paced on JACK's clock. Its chords' keys come
+  // at one instant and are voiced together only if the loop groups what arrives in one burst (the
+  // simulated clock: 169 hits; each key on arrival: 165).
+  const std::string file = std::string(GTR_SHARED_CLASSTAB_MIDI) + "/hvlchoro.mid";
   if (!fs::exists(file)) GTEST_SKIP() << file << " is absent (the shared data set): no real piece to play";
   const Score score = midi::read_smf_file(file);
   struct Msg {
@@ -263,7 +265,7 @@ TEST(LiveCommand, ARealPieceAtItsWrittenTempoIsPlayedAsTheSimulatedClockPlaysIt)
   };
   std::vector<Msg> msgs;
   for (const Note& n : score.notes)
-    if (n.onset_s < 10.0) {
+    if (n.onset_s < 20.0) {
       msgs.push_back({n.onset_s, 1, 0x90, static_cast<unsigned char>(n.pitch), static_cast<unsigned char>(std::clamp(n.velocity, 1, 127))});
       msgs.push_back({n.onset_s + n.duration_s, 0, 0x80, static_cast<unsigned char>(n.pitch), 0});
     }

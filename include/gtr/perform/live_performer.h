@@ -64,13 +64,12 @@ class LivePerformer {
   };
   void note_on(int key, int pitch, int velocity, double t_s, Step& out);
   void play_waiting(Step& out);  // at the window's end, wait_until_s_
-  // A message at `t_s` plays the chord whose window closed before it. One at its window's end, or
-  // within kInstant_s after, joins: the keys of one instant reach the performer loop in one burst
-  // (RtMidi stamps each as it hands it over, microseconds apart), and its passes are 0.2 ms apart.
+  // A message at `t_s` plays the chord whose window closed before it (one at its window's end
+  // joins). The performer loop gives every message it pops in one pass the same time (the stream
+  // clock of the pass before, live_loop.cpp), so a burst of keys is one instant.
   void play_due(double t_s, Step& out) {
-    if (waiting_ > 0 && wait_until_s_ + kInstant_s < t_s) play_waiting(out);
+    if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
   }
-  static constexpr double kInstant_s = 1e-4;
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
   // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
   // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
