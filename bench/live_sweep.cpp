@@ -6,7 +6,9 @@
 // the ledger are the code that runs in real time. Prints hit % per file, the totals and the misses
 // by reason (the status and cause the report names).
 //   live_sweep [--max-delay MS] [--gather MS] [--spread MS] [--seconds S] [--tempo F] [--misses]
-//              [--param NAME=VALUE ...] [FILE.mid|FOLDER ...]
+//              [--one-by-one] [--param NAME=VALUE ...] [FILE.mid|FOLDER ...]
+// --one-by-one: each key decided on arrival, not the keys of one instant together
+// (LiveHandsOptions::same_instant_chords off).
 // --spread MS: the notes of one chord arrive spread over MS (the k-th of n at k/(n-1) of it), as a
 // keyboard player's do; default 0 (the file's own timing). --seconds S: only the notes starting in
 // the first S seconds. --gather MS: the performer's chord gathering window (default the command's).
@@ -35,7 +37,7 @@ struct Message {
 };
 
 struct Totals {
-  std::size_t notes = 0, hits = 0;
+  std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
   std::map<std::string, std::size_t> reasons;
 };
 
@@ -94,12 +96,15 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   const std::vector<Message> msgs = messages_of(score, st);
   gtr::perform::LivePerformer performer(board, st.fingering, st.hands, true, false);
   gtr::perform::LivePerformer::Step step;
-  std::size_t notes = 0, hits = 0;
+  std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
   std::map<std::string, std::size_t> reasons;
   auto take = [&](const gtr::perform::LivePerformer::Step& s) {
     for (int k = 0; k < s.note_count; ++k) {
+      const gtr::perform::LiveNote& n = s.notes[static_cast<std::size_t>(k)];
       ++notes;
-      count(s.notes[static_cast<std::size_t>(k)], hits, reasons, st.misses);
+      copies += n.unison_copy;
+      copy_hits += n.unison_copy && n.status == gtr::perform::NoteStatus::kHit;
+      count(n, hits, reasons, st.misses);
     }
   };
   for (const Message& m : msgs) {
@@ -115,6 +120,8 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   std::fflush(stdout);
   all.notes += notes;
   all.hits += hits;
+  all.copies += copies;
+  all.copy_hits += copy_hits;
   for (const auto& [k, v] : reasons) all.reasons[k] += v;
 }
 
@@ -131,6 +138,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seconds") && has_value) st.seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--tempo") && has_value) st.tempo = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--misses")) st.misses = true;
+    else if (!std::strcmp(argv[i], "--one-by-one")) st.hands.same_instant_chords = false;
     else if (!std::strcmp(argv[i], "--param") && has_value) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -161,8 +169,9 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) return std::printf("live_sweep: no .mid files to play: nothing measured\n"), 0;
   std::sort(files.begin(), files.end());
-  std::printf("live path, simulated clock: max delay %.0f ms, gather %.1f ms, chord spread %.1f ms, tempo x%.2f%s\n",
+  std::printf("live path, simulated clock: max delay %.0f ms, gather %.1f ms, chord spread %.1f ms, tempo x%.2f%s%s\n",
               st.hands.max_delay_s * 1000.0, st.hands.gather_s * 1000.0, st.spread_s * 1000.0, st.tempo,
+              st.hands.same_instant_chords ? "" : ", keys one by one",
               st.seconds > 0.0 ? (", first " + std::to_string(st.seconds) + " s").c_str() : "");
   Totals all;
   for (const auto& f : files) {
@@ -176,5 +185,10 @@ int main(int argc, char** argv) {
               all.notes ? 100.0 * static_cast<double>(all.hits) / static_cast<double>(all.notes) : 100.0);
   for (const auto& [k, v] : all.reasons) std::printf("  [%s %zu]", k.c_str(), v);
   std::printf("\n");
+  // The offline path (make_playable) merges such keys before it plans: the figure without them.
+  const std::size_t own = all.notes - all.copies, own_hits = all.hits - all.copy_hits;
+  std::printf("unison copies (a key doubling a pitch its chord sounds, played once on its string): %zu, %zu of them hit; "
+              "without them: %zu notes, %.2f %% hit\n",
+              all.copies, all.copy_hits, own, own ? 100.0 * static_cast<double>(own_hits) / static_cast<double>(own) : 100.0);
   return 0;
 }

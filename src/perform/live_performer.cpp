@@ -11,6 +11,7 @@ namespace {
 // LiveFingerer::pin_chord).
 fingering::HandrixOptions revising(fingering::HandrixOptions o) {
   o.live_revise_chord = true;
+  o.live_as_played = true;
   return o;
 }
 
@@ -22,6 +23,7 @@ LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOpt
   sounding_pitch_.fill(-1);
   // The window stays inside the max delay and inside the fingering's chord (one event).
   gather_s_ = std::clamp(hands.gather_s, 0.0, std::min(hands.max_delay_s, fingering.chord_tolerance_s));
+  same_instant_ = hands.same_instant_chords;
 }
 
 void LivePerformer::Memory::new_event() {
@@ -85,37 +87,93 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
     hands_.reach(t, reach_);
   }
   const fingering::NoteFingering f = fingerer_.on_note(pitch, t, velocity, &reach_);
-  // Waits when it joins a waiting chord, or when its hand must move (it could not sound now anyway).
-  if (joins || (gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0)) {
+  // Waits when it joins a waiting chord, or when its hand must move (it could not sound now
+  // anyway), or (same_instant_chords) until the clock passes its instant: keys that came at once
+  // are one chord, decided together; the performer loop calls on_time(now) once it popped them all.
+  const bool moves = gather_s_ > 0.0 && f.fret > 0 && reach_.hand_position > 0 && reach_.delay(f.hand_position) > 0.0;
+  // A key no string plays is no note of the chord (the fingering kept none): its miss at once.
+  if (f.fret < 0 && f.unplayable == fingering::Unplayable::kNone) {
+    LiveNote& note = next_note(out);
+    hands_.on_note(pitch, velocity, f, t, note, out.events);
+    ledger_.add(note);
+    return;
+  }
+  if (joins || moves || same_instant_) {
     if (!joins) {
-      wait_until_s_ = t + gather_s_;
-      hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
+      wait_until_s_ = moves ? t + gather_s_ : t;
+      if (moves) hands_.move_to(f.hand_position, t, out.events);  // the hand sets off at once
     }
     waiting_notes_[static_cast<std::size_t>(waiting_++)] = {key, pitch, velocity, t};
     return;
   }
   LiveNote& note = next_note(out);
-  hands_.on_note(pitch, velocity, f, t, note, out.events);
+  play(fingerer_.chord_size() - 1, pitch, velocity, f, t, note, out, -1.0);
   ledger_.add(note);
   fingerer_.pin_chord();
-  if (f.fret > 0) memory_.played_at(f.hand_position);
+  if (f.fret > 0) {
+    memory_.played_at(f.hand_position);
+  }
   anticipate(t, out);  // open strings only: the hand is free at once
 }
 
+void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out,
+                         double start_s) {
+  const int lead = fingerer_.chord_lead(k);
+  if (lead >= 0 && lead != k) {
+    // A unison copy: the string its first note sounds is the sound of both keys (no second stroke).
+    note = chord_notes_[static_cast<std::size_t>(lead)];
+    note.asked_s = t;
+    note.pitch = pitch;
+    note.velocity = velocity;
+    note.fingering = f;
+    note.unison_copy = true;
+  } else {
+    hands_.on_note(pitch, velocity, f, t, note, out.events, start_s);
+  }
+  if (k >= 0 && k < fingering::LiveFingerer::kMaxChordKeys) chord_notes_[static_cast<std::size_t>(k)] = note;
+}
+
 void LivePerformer::play_waiting(Step& out) {
+  const int m = fingerer_.chord_size();
+  // (A chord gathered over a window keeps one shape: LiveHandsOptions::gather_s.)
+  if (same_instant_ && waiting_ > 1 && m == waiting_ && wait_until_s_ <= waiting_notes_[0].t_s && !fingerer_.chord_fits()) {
+    // The whole chord is beyond the hand (not held, or not in time): played note by note as the
+    // keys came, each placed around those sounded (its first notes where the hand reaches).
+    fingerer_.restart_chord();
+    for (int k = 0; k < waiting_; ++k) {
+      const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
+      hands_.reach(wait_until_s_, reach_);
+      reach_.max_delay_s -= wait_until_s_ - w.t_s;
+      const fingering::NoteFingering f = fingerer_.on_note(w.pitch, w.t_s, w.velocity, &reach_);
+      LiveNote& note = next_note(out);
+      play(fingerer_.chord_size() - 1, w.pitch, w.velocity, f, w.t_s, note, out, wait_until_s_);
+      ledger_.add(note);
+      fingerer_.pin_chord();
+      if (f.fret > 0) {
+        memory_.played_at(f.hand_position);
+      }
+    }
+    const double t = wait_until_s_;
+    waiting_ = 0;
+    anticipate(t, out);
+    return;
+  }
   // The chord's notes as the fingering re-solved it with its newest note (chord_note k: the k-th
   // note of the event; the waiting ones are its last waiting_).
-  const int m = fingerer_.chord_size();
   for (int k = 0; k < waiting_; ++k) {
     const Waiting& w = waiting_notes_[static_cast<std::size_t>(k)];
     const fingering::NoteFingering f = fingerer_.chord_note(m - waiting_ + k);
     LiveNote& note = next_note(out);
-    hands_.on_note(w.pitch, w.velocity, f, w.t_s, note, out.events, wait_until_s_);
+    play(m - waiting_ + k, w.pitch, w.velocity, f, w.t_s, note, out, wait_until_s_);
     ledger_.add(note);
-    if (f.fret > 0) memory_.played_at(f.hand_position);
+    if (f.fret > 0) {
+      memory_.played_at(f.hand_position);
+    }
   }
+  const double t = wait_until_s_;
   waiting_ = 0;
   fingerer_.pin_chord();
+  anticipate(t, out);
 }
 
 void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uint8_t data2, double t, Step& out) {
@@ -166,7 +224,7 @@ void LivePerformer::on_message(std::uint8_t status, std::uint8_t data1, std::uin
 void LivePerformer::on_time(double t_s, Step& out) {
   out.events.count = 0;
   out.note_count = 0;
-  play_due(t_s, out);
+  if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);  // the clock has reached its window's end
 }
 
 double LivePerformer::next_deadline_s() const {

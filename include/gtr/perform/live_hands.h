@@ -54,6 +54,12 @@ struct LiveHandsOptions {
   // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
   // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
   double gather_s = 0.0;
+  // LivePerformer: keys that come at the same instant are one chord, decided together once the
+  // clock passes that instant (on_time(now), which the performer loop calls in the same pass as it
+  // pops them: no added latency). The chord gets one shape when one hand holds it in time; else
+  // its notes are played as they came, each around those sounded. false: each key on arrival.
+  // live_sweep (all files / first 45 s): 97.69 / 98.32 % hit one by one, 98.11 / 98.63 together.
+  bool same_instant_chords = true;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;
@@ -84,6 +90,9 @@ struct LiveNote {
   NoteStatus status = NoteStatus::kHit;  // kHit, kLate (right pitch past the tolerance), kWrong, kMissed (no string)
   MissCause cause = MissCause::kNone;    // kTooFast for a shift that could not arrive in time
   double fingertip_error_mm = 0.0;       // along the neck, from the fret it sounded to the fret asked
+  // A key doubling a pitch its chord already sounds: played once, on that note's string; its
+  // outcome is that note's (LivePerformer).
+  bool unison_copy = false;
 };
 
 // The note as a Score note with its planned string, fret and finger, starting at `onset_s` (the

@@ -4,8 +4,11 @@
 // performer thread calls on_message for each message popped from the MIDI queue, a test feeds it
 // bytes. No allocation per message unless a report is kept. One thread. The fingering is told what
 // the hands can press in time (LiveHands::reach); a chord is re-solved as its notes come, those that
-// sounded kept; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other
-// notes (on_time plays it); in rests the hand sets off toward where the same phrase went before.
+// sounded kept; the keys of one instant wait for on_time to pass it and are decided together
+// (LiveHandsOptions::same_instant_chords), a chord no hand holds in time then played as its keys
+// came; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other notes (on_time
+// plays it); in rests the hand sets off toward where the same phrase went before. Chords are voiced
+// as a guitarist voices them (fingering::HandrixOptions::live_as_played).
 #pragma once
 
 #include <array>
@@ -31,7 +34,7 @@ class LivePerformer {
   // pluck may come after the immediate events of later notes).
   struct Step {
     int note_count = 0;
-    std::array<LiveNote, 2 * kStrings> notes{};
+    std::array<LiveNote, fingering::LiveFingerer::kMaxChordKeys + 1> notes{};  // a gathered chord and the note after it
     LiveEvents events;
   };
   // A MIDI channel message (status with its channel in the low nibble, two data bytes) at `t_s` on
@@ -61,10 +64,16 @@ class LivePerformer {
   };
   void note_on(int key, int pitch, int velocity, double t_s, Step& out);
   void play_waiting(Step& out);  // at the window's end, wait_until_s_
+  // A message at `t_s` plays the chord whose window closed before it (one at its window's end
+  // joins). The performer loop gives every message it pops in one pass the same time (the stream
+  // clock of the pass before, live_loop.cpp), so a burst of keys is one instant.
   void play_due(double t_s, Step& out) {
-    if (waiting_ > 0 && wait_until_s_ <= t_s) play_waiting(out);
+    if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
   }
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
+  // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
+  // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
+  void play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out, double start_s);
 
   // Where the hand went after the same three events the last time (the piece's own repetitions: a
   // phrase played again goes where it went before). Keyed by the pitch sets of the last three
@@ -74,6 +83,11 @@ class LivePerformer {
   // two events 97.91 / 99.280; by three 97.94 / 99.337; by three, moving only where the hand would
   // be too late 97.93 / 99.347; trusting only a context seen to lead to the same place twice
   // 97.78 / 99.357.
+  // A register predictor beside it, where the memory has no idea (the hand toward an exponential
+  // average of the stopped notes' positions, weight w, or toward the trend of the last two
+  // positions), with keys of one instant decided together (hit %, all files / first 45 s): none
+  // 98.07 / 98.61; w 0.1 98.08 / 98.52; w 0.3 98.06 / 98.53; w 0.6 98.07 / 98.56; the trend
+  // 97.67 / 98.26. Not kept: only the piece's own repetitions win.
   struct Memory {
     static constexpr std::size_t kSlots = 4096;
     std::array<std::uint64_t, kSlots> key{};
@@ -96,10 +110,12 @@ class LivePerformer {
   bool transpose_;
   std::array<int, 128> sounding_pitch_{};  // fingered pitch per key (after transposing), -1 none
   std::uint64_t transposed_ = 0;
-  std::array<Waiting, kStrings> waiting_notes_{};
+  std::array<Waiting, fingering::LiveFingerer::kMaxChordKeys> waiting_notes_{};
+  std::array<LiveNote, fingering::LiveFingerer::kMaxChordKeys> chord_notes_{};  // the current chord's, as played
   int waiting_ = 0;
   double wait_until_s_ = 0.0;
   double gather_s_ = 0.0;
+  bool same_instant_ = true;  // LiveHandsOptions::same_instant_chords
   fingering::LiveReach reach_;
   Memory memory_;  // the hands' state handed to the fingering at each note-on
 };
