@@ -225,13 +225,20 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
   EXPECT_GE(r.performance.summary.hits, score.notes.size() - 6);
 }
 
-// The built-in piece read 3 events ahead: the shift to the C4 at 14.524 s comes too soon after the
-// note the hand leaves from. The re-plans also try the note the hand
-// shifted from another way, so every note sounds (the note shifted to, alone avoided, stayed wrong
-// through every take).
+// The built-in piece at 1.72 times its tempo (every time x 0.58), read 3 events ahead: the plan's
+// shift to the F#4 at 16.157 s comes too soon after the note the hand leaves from (at the written
+// tempo the fitted plan misses none). The re-plans also try the note the hand shifted from another
+// way, so every note sounds.
+Score fast_romance() {
+  Score s = builtin_romance();
+  for (Note& n : s.notes) n.onset_s *= 0.58, n.duration_s *= 0.58;
+  update_length(s);
+  return s;
+}
+
 TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
   const Fretboard board;
-  const Score score = builtin_romance();
+  const Score score = fast_romance();
   fingering::HandrixOptions o;
   o.lookahead = 3;
   const perform::Rehearsal plain = perform::rehearse(score, board, fingering::Method::kWindow, o, 0);
@@ -247,7 +254,7 @@ TEST(Rehearse, ATooFastShiftIsMendedAtTheNoteTheHandLeftFrom) {
 }
 
 // Rehearsal by passage: a round re-plans and plays again the passages around its misses, not the
-// piece. The built-in piece read 3 events ahead (one shift too fast, mended as above), then an
+// piece. The fast built-in piece read 3 events ahead (one shift too fast, mended as above), then an
 // open-position phrase the hands play cleanly for 1 or for 8 minutes: the same passages are tried,
 // with the same notes, whatever follows; and every note is hit in both.
 TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
@@ -255,7 +262,7 @@ TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
   fingering::HandrixOptions o;
   o.lookahead = 3;
   auto piece = [](double minutes) {
-    Score s = builtin_romance();
+    Score s = fast_romance();
     const int phrase[] = {48, 52, 55, 60, 62, 64, 65, 67, 64, 60};
     double t = s.length_s + 1.0;
     for (int k = 0; t < minutes * 60.0; ++k, t += 0.5) s.notes.push_back({t, 0.45, phrase[k % 10], 80});
@@ -266,7 +273,7 @@ TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
   const Score short_piece = piece(1.0), long_piece = piece(8.0);
   const perform::Rehearsal a = perform::rehearse(short_piece, board, fingering::Method::kWindow, o, 6);
   const perform::Rehearsal b = perform::rehearse(long_piece, board, fingering::Method::kWindow, o, 6);
-  ASSERT_LT(a.first_hits, short_piece.notes.size()) << "the shift at 14.5 s was expected to be too fast";
+  ASSERT_LT(a.first_hits, short_piece.notes.size()) << "the shift at 16.2 s was expected to be too fast";
   EXPECT_EQ(a.performance.summary.hits, short_piece.notes.size());
   EXPECT_EQ(b.performance.summary.hits, long_piece.notes.size());
   EXPECT_GE(a.passages_kept, 1u);
