@@ -27,6 +27,7 @@
 // Plain functions over plain data; any thread. LiveFingerer is one object per stream, not shared.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
