@@ -415,8 +415,7 @@ void price_phrase_reach(EventTable& t, const Score& score, const CostModel& mode
       const std::size_t lo = e > w ? e - w : 0, hi = std::min(E, e + w + 1);
       const double around = notes[hi] - notes[lo] - (notes[e + 1] - notes[e]);
       if (around <= 0) continue;
-      const auto& r = reach;
-      const std::uint32_t *r_hi = &r[hi * row], *r_lo = &r[lo * row], *r_after = &r[(e + 1) * row], *r_at = &r[e * row];
+      const std::uint32_t *r_hi = &reach[hi * row], *r_lo = &reach[lo * row], *r_after = &reach[(e + 1) * row], *r_at = &reach[e * row];
       // The notes around reached from each key (whole-array loops: the compiler vectorises them).
       for (std::size_t key = 0; key < row; ++key)
         reached[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
@@ -535,7 +534,7 @@ void warn_if_impossible(Plan& plan, const Score& score, const EventTable& table,
                         const HandModel& hand) {
   const bool too_many = table.events[e].size() > static_cast<std::size_t>(kMaxChord);
   if (o.cost < hand.large_cost && !too_many) return;
-  const Unplayable why = o.v.doubled || too_many ? Unplayable::kStrings : !o.v.holdable ? Unplayable::kSpan : Unplayable::kFingers;
+  const Unplayable why = too_many ? Unplayable::kStrings : unplayable_reason(o.v);
   for (std::size_t idx : table.events[e]) plan.notes[idx].unplayable = why;
   plan.warnings.push_back(unplayable_warning(score, table.events[e], why));
 }

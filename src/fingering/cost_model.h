@@ -350,6 +350,12 @@ inline double transition_cost(const CostModel& model, const Option& a, unsigned 
   return cost;
 }
 
+// Why no hand plays a voicing as it stands (large_cost): a string doubled, a span too wide, or
+// more stopped notes than fingers.
+inline Unplayable unplayable_reason(const Voicing& v) {
+  return v.doubled ? Unplayable::kStrings : !v.holdable ? Unplayable::kSpan : Unplayable::kFingers;
+}
+
 // Writes the option chosen for event e into the plan (string, fret, finger, position, barre, cost).
 void commit(Plan& plan, const EventTable& table, std::size_t e, const Option& o, double extra_cost);
 // "E4+B3 at 1.250 s: ..." warning when the option is not holdable.

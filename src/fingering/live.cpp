@@ -14,6 +14,12 @@
 
 namespace gtr::fingering {
 
+namespace {
+// Pitch classes for the warnings, written into the fingerer's fixed buffer (a live decision does
+// not allocate; note_name returns a string).
+constexpr const char* kPitchNames[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
+}  // namespace
+
 using detail::CostModel;
 using detail::HandState;
 
@@ -177,11 +183,10 @@ struct LiveFingerer::Impl {
     string_of_pitch[static_cast<std::size_t>(pitch)] = static_cast<std::int8_t>(best_s);
 
     if (best >= hm.large_cost) {
-      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
       std::snprintf(warning.data(), warning.size(),
                     "%s%d at %.3f s: no string, finger or stretch left for it in its chord (decided note by note); "
                     "least bad fingering",
-                    names[pitch % 12], pitch / 12 - 1, event_onset_s);
+                    kPitchNames[pitch % 12], pitch / 12 - 1, event_onset_s);
     }
     out.string = best_s;
     out.fret = best_f;
@@ -258,7 +263,7 @@ struct LiveFingerer::Impl {
         NoteFingering& f = event_fing[static_cast<std::size_t>(out)];
         f = NoteFingering{};
         f.fret = -1;
-        f.unplayable = s.pick.v.doubled ? Unplayable::kStrings : !s.pick.v.holdable ? Unplayable::kSpan : Unplayable::kFingers;
+        f.unplayable = detail::unplayable_reason(s.pick.v);
         s = kept;
       }
     }
@@ -267,9 +272,7 @@ struct LiveFingerer::Impl {
     if (played && kn > 0 && s.best == std::numeric_limits<double>::infinity() && s.na > 0 && has_free_string(pitch, s)) s = solve(reach, false);
     if (played && kn > 0 && s.best >= options.hand.large_cost) {
       // No hand holds the new note with the chord as it sounds: a guitarist leaves it out.
-      const Unplayable why = s.best == std::numeric_limits<double>::infinity() || s.pick.v.doubled ? Unplayable::kStrings
-                             : !s.pick.v.holdable                                               ? Unplayable::kSpan
-                                                                                                 : Unplayable::kFingers;
+      const Unplayable why = s.best == std::numeric_limits<double>::infinity() ? Unplayable::kStrings : detail::unplayable_reason(s.pick.v);
       event_fing[kns].fret = -1;
       event_fing[kns].unplayable = why;
       s = solve(reach, false);
@@ -278,8 +281,7 @@ struct LiveFingerer::Impl {
       event_fing[kns].fret = -1;
       event_fing[kns].unplayable = why;
       fits = false;
-      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
-      std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)", names[pitch % 12], pitch / 12 - 1,
+      std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)", kPitchNames[pitch % 12], pitch / 12 - 1,
                     event_onset_s, why == Unplayable::kStrings ? "no string left" : why == Unplayable::kSpan ? "beyond the hand's span" : "no finger left");
       return event_fing[kns];
     }
@@ -287,9 +289,8 @@ struct LiveFingerer::Impl {
     bool whole = s.best < options.hand.large_cost && (!reach || s.pick.v.fretted == 0 || reach->delay(s.pick.c) <= reach->max_delay_s);
     fits = whole;
     if (s.best >= options.hand.large_cost) {
-      static const char* names[] = {"C", "C#", "D", "D#", "E", "F", "F#", "G", "G#", "A", "A#", "B"};
       std::snprintf(warning.data(), warning.size(),
-                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", names[pitch % 12],
+                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", kPitchNames[pitch % 12],
                     pitch / 12 - 1, event_onset_s);
     }
     return event_fing[kns];
