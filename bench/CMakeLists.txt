@@ -85,6 +85,13 @@ target_link_libraries(scale_bench PRIVATE gtr::midi gtr::core)
 target_compile_definitions(scale_bench PRIVATE GTR_GUITARIST="$<TARGET_FILE:guitarist>")
 add_dependencies(scale_bench guitarist)
 gtr_warnings(scale_bench)
+# memory_bench: peak RSS of `guitarist render` and `pose` on the arpeggio study at 5 and 40 minutes
+# (their ratio) and of render on a million notes, optionally against another build's binary.
+add_executable(memory_bench memory_bench.cpp)
+target_link_libraries(memory_bench PRIVATE gtr::midi gtr::core)
+target_compile_definitions(memory_bench PRIVATE GTR_GUITARIST="$<TARGET_FILE:guitarist>")
+add_dependencies(memory_bench guitarist)
+gtr_warnings(memory_bench)
 # transcribe_sweep: the learned transcriber (Basic Pitch) blind on FluidSynth's and our renders of
 # every classtab-midi file, and our render against FluidSynth's through it (a program, like compare_sweep).
 add_executable(transcribe_sweep transcribe_sweep.cpp)

@@ -43,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_pieces.h"
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/guitar.h"
 #include "gtr/core/score.h"
@@ -66,70 +67,6 @@ constexpr double kRate = 48000.0;  // guitarist render's default
 constexpr int kRehearsalRounds = 6;  // and its rehearsal (app::kDefaultRehearsalRounds)
 
 // ---- the piece ----------------------------------------------------------------------------------
-
-// One pitch per string, index 0 = string 6 (low E) .. 5 = string 1. Open chords, then barre shapes
-// up the neck so the hand has to shift.
-constexpr std::array<std::array<int, 6>, 16> kChords{{
-    {40, 47, 52, 55, 59, 64},  // Em
-    {40, 45, 52, 57, 60, 64},  // Am/E
-    {42, 45, 50, 57, 62, 66},  // D/F#
-    {43, 47, 50, 55, 59, 67},  // G
-    {43, 48, 52, 55, 60, 64},  // C/G
-    {40, 45, 52, 57, 60, 64},  // Am/E
-    {42, 47, 51, 57, 59, 66},  // B7/F#
-    {40, 47, 52, 55, 59, 64},  // Em
-    {45, 52, 57, 60, 64, 69},  // Am, barre 5
-    {45, 50, 57, 62, 65, 69},  // Dm/A, barre 5
-    {43, 50, 55, 59, 62, 67},  // G, barre 3
-    {48, 55, 60, 64, 67, 72},  // C, barre 8
-    {41, 48, 53, 57, 60, 65},  // F, barre 1
-    {47, 54, 59, 62, 66, 71},  // Bm, barre 7
-    {47, 52, 59, 64, 68, 71},  // E/B, barre 7
-    {45, 52, 57, 60, 64, 69},  // Am, barre 5
-}};
-// Strings (index into a chord) in the order they are plucked within a bar: all six every bar.
-constexpr std::array<int, 8> kPattern{0, 2, 3, 4, 5, 4, 3, 1};
-constexpr double kStepS = 0.2;  // sixteenths at 75 bpm
-
-Score make_piece(double minutes) {
-  Score s;
-  s.title = "six-string arpeggio study";
-  s.tempo.push_back({0.0, 75.0});
-  const double bar_s = kStepS * static_cast<double>(kPattern.size());
-  const auto bars = static_cast<int>(std::ceil(minutes * 60.0 / bar_s));
-  for (int b = 0; b < bars; ++b) {
-    const auto& chord = kChords[static_cast<std::size_t>(b) % kChords.size()];
-    const double bar_t = b * bar_s;
-    for (std::size_t k = 0; k < kPattern.size(); ++k) {
-      Note n;
-      n.onset_s = bar_t + static_cast<double>(k) * kStepS;
-      n.duration_s = bar_t + bar_s - n.onset_s;  // rings to the end of the bar
-      n.pitch = chord[static_cast<std::size_t>(kPattern[k])];
-      n.velocity = k == 0 ? 96 : 64 + static_cast<int>((k * 7 + static_cast<std::size_t>(b)) % 24);
-      s.notes.push_back(n);
-    }
-  }
-  sort_notes(s);
-  update_length(s);
-  return s;
-}
-
-// The built-in piece played again and again until `minutes` have passed.
-Score loop_romance(double minutes) {
-  const Score one = builtin_romance();
-  Score s;
-  s.title = one.title + " (looped)";
-  s.tempo = one.tempo;
-  const double period = one.length_s;
-  for (int k = 0; k * period < minutes * 60.0; ++k)
-    for (Note n : one.notes) {
-      n.onset_s += k * period;
-      s.notes.push_back(n);
-    }
-  sort_notes(s);
-  update_length(s);
-  return s;
-}
 
 // ---- timing helpers -----------------------------------------------------------------------------
 
@@ -288,7 +225,7 @@ int main(int argc, char** argv) {
     const std::string midi = (dir / "piece.mid").string(), ours_wav = (dir / "ours.wav").string(),
                       check_wav = (dir / "check.wav").string(), stk_wav = (dir / "stk.wav").string(),
                       log = (dir / "guitarist.log").string();
-    const Score piece = piece_name == "romance" ? loop_romance(minutes) : make_piece(minutes);
+    const Score piece = piece_name == "romance" ? bench::loop_romance(minutes) : bench::arpeggio_study(minutes);
     {
       const auto bytes = midi::write_smf(piece);
       std::ofstream out(midi, std::ios::binary);

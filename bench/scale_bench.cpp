@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_pieces.h"
 #include "gtr/core/score.h"
 #include "gtr/midi/smf_writer.h"
 
@@ -30,24 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  double wall_s = 0, cpu_s = 0;
-  long peak_rss_kb = 0;
-  int status = -1;
-};
-
-Run run_child(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> a = args;
-  std::vector<char*> argv;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!freopen("/dev/null", "w", stdout) || !freopen(log.c_str(), "w", stderr)) _exit(125);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
   int st = 0;
   rusage ru{};
   wait4(pid, &st, 0, &ru);
@@ -57,36 +40,6 @@ Run run_child(const std::vector<std::string>& args, const std::string& log) {
   r.peak_rss_kb = ru.ru_maxrss;
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   return r;
-}
-
-// Chord shapes (MIDI pitches, standard tuning) a guitarist plays: E, A, D, G, C, Am, Em, B7, F.
-const std::vector<std::vector<int>> kShapes = {
-    {40, 47, 52, 56, 59, 64}, {45, 52, 57, 61, 64}, {50, 57, 62, 66}, {43, 47, 50, 55, 59, 67},
-    {48, 52, 55, 60, 64},     {45, 52, 57, 60, 64}, {40, 47, 52, 55, 59, 64}, {47, 51, 57, 59, 66},
-    {41, 48, 53, 57, 60, 65}, {50, 57, 62, 65}, {40, 52, 55}, {45, 57, 60}};
-
-gtr::Score make_piece(long notes) {
-  gtr::Score s;
-  s.title = "scale bench " + std::to_string(notes);
-  s.tempo.push_back({0.0, 120.0});
-  s.notes.reserve(static_cast<std::size_t>(notes));
-  long made = 0;
-  for (long c = 0; made < notes; ++c) {
-    const auto& shape = kShapes[static_cast<std::size_t>((c * 7 + c / 12) % static_cast<long>(kShapes.size()))];
-    for (int p : shape) {
-      if (made == notes) break;
-      gtr::Note n;
-      n.onset_s = static_cast<double>(c) * 0.125;
-      n.duration_s = 0.12;
-      n.pitch = p;
-      n.velocity = 70 + static_cast<int>(c % 3) * 10;
-      s.notes.push_back(n);
-      ++made;
-    }
-  }
-  gtr::sort_notes(s);
-  gtr::update_length(s);
-  return s;
 }
 
 std::vector<long> parse_list(const std::string& text) {
@@ -132,12 +85,12 @@ int main(int argc, char** argv) {
   for (long n : sizes) {
     const fs::path mid = fs::path(dir) / ("piece_" + std::to_string(n) + ".mid");
     {
-      const auto bytes = gtr::midi::write_smf(make_piece(n));
+      const auto bytes = gtr::midi::write_smf(bench::chord_piece(n));
       std::ofstream f(mid, std::ios::binary);
       f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
     const double mb = static_cast<double>(fs::file_size(mid)) / 1e6;
-    auto report = [&](const char* what, const Run& r, Prev& prev) {
+    auto report = [&](const char* what, const bench::Run& r, Prev& prev) {
       char growth[16] = "";
       if (prev.n && prev.cpu > 0 && r.cpu_s > 0)
         std::snprintf(growth, sizeof growth, "%.2f", std::log(r.cpu_s / prev.cpu) / std::log(static_cast<double>(n) / static_cast<double>(prev.n)));
@@ -148,11 +101,11 @@ int main(int argc, char** argv) {
       prev = {n, r.cpu_s};
       failures += r.status != 0;
     };
-    const Run tab = run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
+    const bench::Run tab = bench::run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
     report("tab", tab, prev_tab);
     if (n <= render_max) {
       const fs::path wav = fs::path(dir) / "out.wav";
-      const Run render = run_child({bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
+      const bench::Run render = bench::run_child({bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
                                    (fs::path(dir) / "render.log").string());
       report("render", render, prev_render);
       fs::remove(wav);

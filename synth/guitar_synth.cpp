@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #if defined(__SSE__) || defined(__x86_64__)
 #include <xmmintrin.h>
@@ -467,20 +469,70 @@ std::size_t render_offline_stream(const std::vector<SoundEvent>& events, const S
                                   const std::function<void(std::span<const float>)>& sink, double tail_s,
                                   std::size_t block_frames) {
   const std::vector<SoundEvent> sorted = sorted_by_time(events);
-  GuitarSynth synth(config);
-  const std::size_t total = offline_frames(sorted, config, tail_s);
-  block_frames = std::max<std::size_t>(1, block_frames);
-  const std::size_t chunk = std::max<std::size_t>(1, kOfflineChunkFrames / block_frames) * block_frames;
-  std::vector<float> buf(std::min(chunk, total), 0.0f);
-  std::span<const SoundEvent> pending(sorted);
-  for (std::size_t start = 0; start < total; start += chunk) {
-    const std::size_t len = std::min(chunk, total - start);
-    for (std::size_t pos = 0; pos < len; pos += block_frames) {
-      const std::size_t n = std::min(block_frames, len - pos);
-      pending = pending.subspan(synth.render(buf.data() + pos, n, pending));
+  OfflineRenderer r(config, sink, tail_s, block_frames);
+  r.add(sorted, std::numeric_limits<double>::infinity());
+  return r.finish();
+}
+
+OfflineRenderer::OfflineRenderer(const SynthConfig& config, std::function<void(std::span<const float>)> sink, double tail_s,
+                                 std::size_t block_frames)
+    : synth_(config),
+      sink_(std::move(sink)),
+      tail_s_(tail_s),
+      rate_(std::clamp(config.sample_rate, 8000.0, 192000.0)),
+      block_(std::max<std::size_t>(1, block_frames)),
+      chunk_(std::max<std::size_t>(1, kOfflineChunkFrames / block_) * block_) {}
+
+std::size_t OfflineRenderer::frames_for(double end_s) const {
+  return static_cast<std::size_t>(std::ceil((end_s + std::max(0.0, tail_s_)) * rate_));  // offline_frames'
+}
+
+std::size_t OfflineRenderer::render_to(std::size_t frame, std::span<const SoundEvent> events, bool last) {
+  std::size_t taken = 0;
+  while (rendered_ + (last ? 1 : block_) <= frame) {
+    if (buf_.empty()) buf_.assign(chunk_, 0.0f);
+    const std::size_t n = std::min(block_, frame - rendered_);
+    taken += synth_.render(buf_.data() + buffered_, n, events.subspan(taken));
+    buffered_ += n;
+    rendered_ += n;
+    if (buffered_ == chunk_ || (last && rendered_ == frame)) {
+      sink_(std::span<const float>(buf_.data(), buffered_));
+      buffered_ = 0;
     }
-    sink(std::span<const float>(buf.data(), len));
   }
+  return taken;
+}
+
+void OfflineRenderer::add(std::span<const SoundEvent> events, double until_s) {
+  if (finished_) throw std::invalid_argument("OfflineRenderer::add: after finish");
+  if (until_s < until_s_) throw std::invalid_argument("OfflineRenderer::add: the horizon went back");
+  double last = last_s_;
+  for (const SoundEvent& e : events) {
+    if (e.time_s < until_s_ || e.time_s < last)
+      throw std::invalid_argument("OfflineRenderer::add: an event at " + std::to_string(e.time_s) + " s, out of order");
+    last = e.time_s;
+  }
+  if (!events.empty()) last_s_ = last, end_s_ = std::max(end_s_, last);
+  until_s_ = until_s;
+  // No later event sounds before frame floor(until * rate) (an event starts at its nearest frame),
+  // and the piece lasts at least as long as the events so far say.
+  std::size_t frame = frames_for(end_s_);
+  if (until_s < std::numeric_limits<double>::infinity()) frame = std::min(frame, static_cast<std::size_t>(std::max(0.0, std::floor(until_s * rate_))));
+  if (pending_.empty()) {  // straight from the caller's events; keep what the rendering did not reach
+    const std::size_t taken = render_to(frame, events);
+    pending_.assign(events.begin() + static_cast<std::ptrdiff_t>(taken), events.end());
+  } else {
+    pending_.insert(pending_.end(), events.begin(), events.end());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(render_to(frame, pending_)));
+  }
+}
+
+std::size_t OfflineRenderer::finish() {
+  if (finished_) throw std::invalid_argument("OfflineRenderer::finish: twice");
+  finished_ = true;
+  const std::size_t total = frames_for(end_s_);
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(render_to(total, pending_, true)));
+  if (buffered_ > 0) sink_(std::span<const float>(buf_.data(), buffered_)), buffered_ = 0;
   return total;
 }
 

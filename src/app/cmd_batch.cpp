@@ -246,7 +246,12 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
 double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, const std::string& fingerprint) {
   InputOptions in = o.input;
   in.file = it.path;
-  const auto p = run_pipeline(in, o.guitar, o.fingering, o.performance, o.bvh || o.video);
+  // The BVH alone is written as the stream goes (the video needs the windows' motions whole).
+  std::unique_ptr<StreamedBvh> bvh;
+  if (o.bvh && !o.video) bvh = std::make_unique<StreamedBvh>((tmp / (it.name + ".bvh")).string(), o.fps);
+  ChunkSink each;
+  if (bvh) each = [&](const perform::StreamChunk& c) { bvh->add(c); };
+  const auto p = run_pipeline(in, o.guitar, o.fingering, o.performance, o.video, each);
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
   const double audio_s = static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
   Score played = p->score;
@@ -256,9 +261,8 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   write_file_atomically((tmp / (it.name + ".csv")).string(), csv.str());
   write_file_atomically((tmp / (it.name + ".report.json")).string(), perform::report_json(p->score, p->plan, p->performance));
   write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.guitar, audio_s));
-  if (o.bvh) {
-    ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
-  }
+  if (bvh) bvh->commit();
+  else if (o.bvh) ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
   if (o.video) {
 #ifdef GTR_WITH_RENDER
     write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path, o.fingering,

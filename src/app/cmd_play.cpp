@@ -3,8 +3,8 @@
 // sound comes as soon as the first short window is done; their events stream to the RtAudio
 // output on the audio clock, and the window (a picture of the hands) draws each window's motion
 // as it comes (ik::MotionSequence: each takes over from the pose the last left). With --report
-// the same stream is run to its end first (the report reads the performance whole); the events
-// are the same.
+// the windows are also recorded as they come and the report written once the stream is done (the
+// rest of the piece is performed for it if playing stopped early): the sound still starts at once.
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
 #include <atomic>
 #include <chrono>
@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -60,6 +61,9 @@ struct PlayOptions {
 };
 
 #ifdef GTR_WITH_AUDIO
+// The picture keeps the streamed hands of this long behind the playhead (seeking back stops there).
+constexpr double kKeepBehindS = 20.0;
+
 // The performance stream on a thread of its own, a few seconds ahead of the playhead; the play
 // loop collects its events (main thread). Nothing here runs on the audio thread.
 class Feed {
@@ -130,9 +134,8 @@ void run_play(const PlayOptions& o) {
 #else
   const bool want_window = false;
 #endif
-  // The report reads the performance whole (the same stream, run to its end first); the sound and
-  // the picture stream.
-  const bool streamed = o.performance.mode == PerformanceMode::kHands && o.performance.report.empty();
+  // The hands' performance streams (the report too, written at the end); the ideal one is computed first.
+  const bool streamed = o.performance.mode == PerformanceMode::kHands;
   std::unique_ptr<Pipeline> p;
   std::unique_ptr<StreamedPipeline> sp;
   if (streamed) sp = start_stream(o.input, o.guitar, o.fingering, o.performance);
@@ -207,9 +210,10 @@ void run_play(const PlayOptions& o) {
     chunks.clear();
     feed->collect(chunks);
     for (perform::StreamChunk& c : chunks) {
+      if (sp->record) sp->record->add(c);
       streamed_events.insert(streamed_events.end(), c.events.begin(), c.events.end());
       std::copy(c.fingering.begin(), c.fingering.end(), sp->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
-      if (c.motion) streamed_hands.add(c.from_s, c.motion);
+      if (c.motion && want_window) streamed_hands.add(c.from_s, c.motion);
 #ifdef GTR_WITH_RENDER
       if (frames) show(c);
       else if (want_window) unseen.push_back(std::move(c));
@@ -240,11 +244,15 @@ void run_play(const PlayOptions& o) {
       open_picture();
 #endif
     }
-    // Seeking ahead goes no further than the stream has performed.
+    // Seeking ahead goes no further than the stream has performed; back, no further than the
+    // picture keeps the hands (kKeepBehindS behind the playhead: memory follows the window, not
+    // the piece).
     auto seek_to = [&](double piece_s) { return feed ? std::min(piece_s, feed->computed_to_s()) : piece_s; };
+    auto seek_back_to = [&](double piece_s) { return streamed_hands.empty() ? piece_s : std::max(piece_s, streamed_hands.kept_from_s()); };
+    if (feed) streamed_hands.drop_before(transport.piece_time(now) - kKeepBehindS);
     switch (keys.poll()) {
       case Key::kSpace: transport.toggle_pause(now + lead_s, due); break;
-      case Key::kLeft: transport.seek(now + lead_s, transport.piece_time(now) - 5.0, due); break;
+      case Key::kLeft: transport.seek(now + lead_s, seek_back_to(transport.piece_time(now) - 5.0), due); break;
       case Key::kRight: transport.seek(now + lead_s, seek_to(transport.piece_time(now) + 5.0), due); break;
       case Key::kPlus: transport.set_tempo(now, transport.tempo() * 1.1); break;
       case Key::kMinus: transport.set_tempo(now, transport.tempo() / 1.1); break;
@@ -282,6 +290,14 @@ void run_play(const PlayOptions& o) {
     throw std::runtime_error(StreamWatch::message(*out) + at);
   }
   if (feed) std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size() << " in the piece)\n";
+  if (sp && sp->record) {  // the rest of the piece, for the report
+    if (!feed->done()) std::cerr << "guitarist: performing the rest of the piece for the report\n";
+    feed->set_playhead(std::numeric_limits<double>::infinity());
+    while (!feed->done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    take_windows();
+    feed.reset();
+    write_stream_report(*sp, o.performance.report);
+  }
   std::cerr << "guitarist: played " << score.notes.size() << " notes through " << out->api_name() << " ("
             << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
             << (stop_requested() ? "; stopped" : "") << '\n';

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "commands.h"
 #include "gtr/core/atomic_file.h"
@@ -36,21 +37,30 @@ void run_pose(const PoseOptions& o) {
   ik::Anthropometry body;
   body.hand_length_mm = o.hand_length_mm;
   // The hands as render and play perform them: a window at a time, each taking over from the last.
-  const perform::Rehearsal played = plan_and_stream(score, board, o.fingering, o.rehearse, body,
-                                                    o.input.file.empty() ? "built-in piece" : o.input.file, {}, true);
-  const ik::MotionSequence& hands = *played.windows;
-  ik::write_bvh(o.bvh, hands, o.fps);
-  // What the hands actually did: fretted targets within 1 mm of their press point at the onset.
+  // Each window's frames go to the file once the next window takes over, and the windows behind
+  // the frames written are dropped (StreamedBvh): memory follows the window, not the piece.
+  // What the hands actually did: fretted targets within 1 mm of their press point at the onset,
+  // counted per window once its stretch is complete.
   int hit = 0;
-  const std::vector<ik::MotionSequence::Target> targets = hands.fret_targets();
-  for (const ik::MotionSequence::Target& t : targets) {
-    const ik::Motion::FretTarget& target = t.motion->fret_targets()[t.index];
-    const ik::MotionFrame f = hands.pose(target.onset_s);
-    const glm::dvec3 want = t.motion->scene().to_world(t.motion->press_point(t.index)).mm;
-    if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(target.finger)] - want) <= 1.0) ++hit;
-  }
+  std::size_t targets = 0;
+  std::vector<ik::MotionSequence::Target> done;
+  StreamedBvh bvh(o.bvh, o.fps, [&](const ik::MotionSequence& hands, std::size_t k) {
+    done.clear();
+    hands.fret_targets(k, done);
+    targets += done.size();
+    for (const ik::MotionSequence::Target& t : done) {
+      const ik::Motion::FretTarget& target = t.motion->fret_targets()[t.index];
+      const ik::MotionFrame f = hands.pose(target.onset_s);
+      const glm::dvec3 want = t.motion->scene().to_world(t.motion->press_point(t.index)).mm;
+      if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(target.finger)] - want) <= 1.0) ++hit;
+    }
+  });
+  plan_and_stream(score, board, o.fingering, o.rehearse, body, o.input.file.empty() ? "built-in piece" : o.input.file, {}, false,
+                  [&](const perform::StreamChunk& c) { bvh.add(c); }, false);
+  bvh.commit();
+  const ik::MotionSequence& hands = bvh.hands();
   std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(hands.duration_s() * o.fps)) + 1 << " frames at " << o.fps
-            << " fps; fretted targets reached at their onset: " << hit << " / " << targets.size() << ")\n";
+            << " fps; fretted targets reached at their onset: " << hit << " / " << targets << ")\n";
 }
 
 }  // namespace

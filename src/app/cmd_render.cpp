@@ -32,12 +32,29 @@ struct RenderOptions {
   std::string camera = "audience";
 };
 
+void print_written(const RenderOptions& o, const Score& score, std::size_t frames) {
+  std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, " << static_cast<double>(frames) / o.rate
+            << " s at " << o.rate << " Hz)\n";
+}
+
 void run_render(const RenderOptions& o) {
   if (o.output.empty() && o.frames_dir.empty()) throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
   if (!o.output.empty()) check_output_path(o.output);  // refuse before the work, not after it
   set_interrupted_output(o.output.empty() ? o.frames_dir : o.output);
-  // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole).
+  // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole),
+  // and the synth renders each window's events into the file as they come.
   const bool picture = is_video(o.output) || !o.frames_dir.empty();
+  if (!picture && o.performance.mode == PerformanceMode::kHands) {
+    const synth::SynthConfig config = make_synth_config(make_fretboard(o.guitar), o.rate, o.performance);
+    synth::WavWriter wav(o.output, o.rate);
+    synth::OfflineRenderer synth(config, [&](std::span<const float> chunk) { wav.write(chunk); });
+    const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, false,
+                                [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
+    const std::size_t frames = synth.finish();
+    wav.commit();
+    print_written(o, p->score, frames);
+    return;
+  }
   const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, picture);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
@@ -49,9 +66,7 @@ void run_render(const RenderOptions& o) {
     throw InputError("render: video and --frames need a build with GTR_WITH_RENDER=ON");
 #endif
   }
-  const std::size_t frames = stream_wav(o.output, *p, config, o.rate);
-  std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, "
-            << static_cast<double>(frames) / o.rate << " s at " << o.rate << " Hz)\n";
+  print_written(o, score, stream_wav(o.output, *p, config, o.rate));
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
 }
 
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf, bool with_motion) {
+                                       const PerformanceOptions& perf, bool with_motion, const ChunkSink& each, bool keep_events) {
   if (!perf.report.empty()) check_output_path(perf.report);
   auto p = std::make_unique<Pipeline>(Pipeline{{}, make_fretboard(guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
@@ -51,7 +51,7 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
     const ik::Anthropometry body = make_body(fingering);
-    perform::Rehearsal r = plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options, with_motion);
+    perform::Rehearsal r = plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options, with_motion, each, keep_events);
     p->plan = std::move(r.plan);
     p->hands = std::move(r.windows);
     p->performance = std::move(r.performance);
@@ -81,14 +81,15 @@ ik::Anthropometry make_body(const FingeringOptions& fingering) {
 
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
                                    const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion,
-                                   bool keep_motion) {
+                                   bool keep_motion, const ChunkSink& each, bool keep_events) {
   fingering::Plan plan = make_plan(score, board, fingering);
   // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::StreamOptions stream;
   stream.keep_motion = keep_motion;
+  stream.keep_events = keep_events;
   perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
-                                                   body, perform::PerformOptions{}, motion, stream);
+                                                   body, perform::PerformOptions{}, motion, stream, each);
   print_rehearsal(r, score.notes.size());
   print_warnings(source, r.plan.warnings);
   return r;
@@ -96,6 +97,7 @@ perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, c
 
 std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
                                                const PerformanceOptions& perf) {
+  if (!perf.report.empty()) check_output_path(perf.report);
   auto p = std::make_unique<StreamedPipeline>();
   p->board = make_fretboard(guitar);
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
@@ -105,9 +107,33 @@ std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const Gui
   print_warnings(source, plan.warnings);
   const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
   p->plan = plan;
+  if (!perf.report.empty())
+    p->record = std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
   p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
                                                            body, perform::PerformOptions{}, p->motion_options);
   return p;
+}
+
+StreamedBvh::StreamedBvh(const std::string& path, double fps, WindowDone window_done) : bvh_(path, fps), done_(std::move(window_done)) {}
+
+void StreamedBvh::add(const perform::StreamChunk& c) {
+  if (!c.motion) return;
+  const std::size_t before = hands_.segments().size();
+  hands_.add(c.from_s, c.motion);  // the same motion again (a window without notes) extends the last
+  if (done_ && before > 0 && hands_.segments().size() > before) done_(hands_, before - 1);
+  bvh_.write_until(hands_, c.from_s);
+  hands_.drop_before(bvh_.next_frame_s());
+}
+
+void StreamedBvh::commit() {
+  if (done_ && !hands_.empty()) done_(hands_, hands_.segments().size() - 1);
+  bvh_.commit(hands_);
+}
+
+void write_stream_report(StreamedPipeline& p, const std::string& path) {
+  perform::Rehearsal r = p.record->finish(*p.stream);
+  perform::print_summary(std::cerr, p.score, r.plan, r.performance);
+  write_file_atomically(path, perform::report_json(p.score, r.plan, r.performance));
 }
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf) {

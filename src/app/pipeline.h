@@ -2,12 +2,14 @@
 // fingering Plan -> Motion of the hands -> what sounds (Performance). Main thread only.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "gtr/core/guitar.h"
 #include "gtr/core/score.h"
 #include "gtr/fingering/plan.h"
+#include "gtr/ik/bvh.h"
 #include "gtr/ik/motion.h"
 #include "gtr/ik/motion_sequence.h"
 #include "gtr/perform/performance.h"
@@ -51,9 +53,12 @@ ik::Anthropometry make_body(const FingeringOptions& fingering);
 // global modes; the hands play a window at a time (perform::perform_streamed), keeping every
 // window's motion with `keep_motion` (Rehearsal::windows). Prints the plan's warnings and the
 // rehearsal's line.
+// With `each`, every chunk goes to it as it is done; without `keep_events` Performance::events
+// stays empty (`each` took them).
+using ChunkSink = std::function<void(const perform::StreamChunk&)>;
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
                                    const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {},
-                                   bool keep_motion = false);
+                                   bool keep_motion = false, const ChunkSink& each = {}, bool keep_events = true);
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
@@ -68,20 +73,46 @@ struct Pipeline {
 // summary on stderr; writes the JSON report when asked. Throws InputError. The hands play a
 // window at a time (perform::perform_streamed, as `play` does), so the WAV, the video and the
 // picture have the same events; without `with_motion` (a WAV, no picture) `hands` stays null and
-// memory follows the window, not the piece.
+// memory follows the window, not the piece. `each` and `keep_events` (hands mode): as
+// plan_and_stream's, so a WAV or a BVH is written as the stream goes.
 std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf, bool with_motion = true);
+                                       const PerformanceOptions& perf, bool with_motion = true, const ChunkSink& each = {},
+                                       bool keep_events = true);
+
+// `pose` and `batch --bvh`: the BVH written as the stream's windows come (ik::BvhStreamWriter),
+// keeping only the windows whose frames are still to be written. `window_done(hands, k)`: segment
+// k of `hands` now has its whole stretch (called before the windows behind are dropped).
+class StreamedBvh {
+ public:
+  using WindowDone = std::function<void(const ik::MotionSequence&, std::size_t)>;
+  StreamedBvh(const std::string& path, double fps, WindowDone window_done = {});
+  void add(const perform::StreamChunk& c);
+  void commit();  // the last window's stretch ends; the file
+  const ik::MotionSequence& hands() const { return hands_; }
+
+ private:
+  ik::MotionSequence hands_;
+  ik::BvhStreamWriter bvh_;
+  WindowDone done_;
+};
 
 // `play`'s path: the score, and the stream of its performance (nothing performed yet; hands mode).
+// With --report (checked writable here) the record to write it from once the stream is done
+// (write_stream_report).
 struct StreamedPipeline {
   ik::MotionOptions motion_options;
   Fretboard board;
   Score score;
   fingering::Plan plan;  // the first plan (a copy: the stream re-plans its own as it rehearses)
   std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
+  std::unique_ptr<perform::StreamRecord> record;       // with --report: the chunks, for the report at the end
 };
 std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
                                                const PerformanceOptions& perf);
+
+// The report of a stream run to its end, every chunk added to p.record (the same JSON as
+// `render --report`'s); prints the one-screen summary.
+void write_stream_report(StreamedPipeline& p, const std::string& path);
 
 synth::SynthConfig make_synth_config(const Fretboard& board, double rate, const PerformanceOptions& perf);
 

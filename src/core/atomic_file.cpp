@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <atomic>
+#include <utility>
 
 #include "gtr/core/error.h"
 
@@ -63,29 +64,60 @@ void check_output_path(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, std::string_view contents) {
-  check_output_path(path);
-  const std::string tmp = temporary_name_for(path);
-  register_temporary(tmp);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    unregister_temporary(tmp);
-    throw InputError(path + ": cannot write: " + std::strerror(errno));
+  AtomicFileWriter out(path);
+  out.write(contents);
+  out.commit();
+}
+
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
+  check_output_path(path_);
+  tmp_ = temporary_name_for(path_);
+  register_temporary(tmp_);
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (!file_) {
+    const int err = errno;
+    unregister_temporary(tmp_);
+    throw InputError(path_ + ": cannot write: " + std::strerror(err));
   }
-  const std::size_t written = std::fwrite(contents.data(), 1, contents.size(), f);
-  const bool flushed = std::fflush(f) == 0;
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (!file_) return;
+  std::fclose(file_);
+  std::remove(tmp_.c_str());
+  unregister_temporary(tmp_);
+}
+
+void AtomicFileWriter::fail(const char* what, int err) {
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+  std::remove(tmp_.c_str());
+  unregister_temporary(tmp_);
+  throw InputError(path_ + ": " + what + ": " + std::strerror(err ? err : EIO));
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+  if (!file_) throw InputError(path_ + ": write after commit");
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail("write failed", errno);
+}
+
+void AtomicFileWriter::commit() {
+  if (!file_) throw InputError(path_ + ": committed twice");
+  const bool flushed = std::fflush(file_) == 0;
   const int saved_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (written != contents.size() || !flushed || !closed) {
-    std::remove(tmp.c_str());
-    unregister_temporary(tmp);
-    throw InputError(path + ": write failed: " + std::strerror(saved_errno ? saved_errno : EIO));
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!flushed || !closed) {
+    std::remove(tmp_.c_str());
+    unregister_temporary(tmp_);
+    throw InputError(path_ + ": write failed: " + std::strerror(saved_errno ? saved_errno : EIO));
   }
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  unregister_temporary(tmp);
+  std::filesystem::rename(tmp_, path_, ec);
+  unregister_temporary(tmp_);
   if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write: " + ec.message());
+    std::remove(tmp_.c_str());
+    throw InputError(path_ + ": cannot write: " + ec.message());
   }
 }
 

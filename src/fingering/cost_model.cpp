@@ -368,67 +368,26 @@ void price_avoided(EventTable& t, const Score& score, double cost, const std::ve
   }
 }
 
-// EventTable::unreached and reach_price: prefix sums per reach key of the notes each event has
-// within reach there, so every (event, key) costs O(1).
-void price_phrase_reach(EventTable& t, const Score& score, const CostModel& model, bool features) {
+// EventTable::unreached and reach_price whole (the fit), from PhraseReach's counts.
+void price_phrase_reach(EventTable& t, const CostModel& model, PhraseReach& reach) {
   const HandModel& hand = model.hand();
   bool priced = false;
   for (double w : hand.phrase_reach_cost) priced = priced || w != 0.0;
-  if (!priced && !features) return;
   const std::size_t E = t.events.size();
-  const int C = t.positions;
-  const auto row = static_cast<std::size_t>(EventTable::reach_keys(C));
-  // reach[(e + 1) * row + key]: notes of events 0..e within reach of `key` (EventTable::reach_key);
-  // notes[e + 1]: all notes of 0..e.
-  std::vector<std::uint32_t> reach((E + 1) * row, 0), notes(E + 1, 0);
-  std::array<StringFret, kStrings> cands{};
-  std::vector<char> at(row);
+  const auto row = static_cast<std::size_t>(EventTable::reach_keys(t.positions));
+  t.unreached.assign(E * row * kReachScales, 0.0f);
+  if (priced) t.reach_price.assign(E * row, 0.0);
   for (std::size_t e = 0; e < E; ++e) {
-    std::copy_n(reach.begin() + static_cast<std::ptrdiff_t>(e * row), row, reach.begin() + static_cast<std::ptrdiff_t>((e + 1) * row));
-    notes[e + 1] = notes[e];
-    for (std::size_t idx : t.events[e]) {
-      const int n = model.candidates(score.notes[idx].pitch, cands);
-      if (n == 0) continue;
-      ++notes[e + 1];
-      std::fill(at.begin(), at.end(), 0);
-      for (int k = 0; k < n; ++k) {
-        const int f = cands[static_cast<std::size_t>(k)].fret;
-        if (f == 0) {
-          std::fill(at.begin(), at.end(), 1);
-          break;
-        }
-        // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
-        for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at[static_cast<std::size_t>(c)] = 1;
-        // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
-        for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
-      }
-      for (std::size_t key = 0; key < row; ++key) reach[(e + 1) * row + key] += static_cast<std::uint32_t>(at[key]);
+    if (priced) std::copy_n(reach.prices(t, e), row, t.reach_price.begin() + static_cast<std::ptrdiff_t>(e * row));
+    for (int k = 0; k < kReachScales; ++k) {
+      double around = 0.0;
+      const std::int32_t* reached = nullptr;
+      if (!reach.scale(t, e, k, around, reached)) continue;
+      const double inv = 1.0 / around;
+      for (std::size_t key = 0; key < row; ++key)
+        t.unreached[(e * row + key) * kReachScales + static_cast<std::size_t>(k)] = static_cast<float>(1.0 - reached[key] * inv);
     }
   }
-  if (features) t.unreached.assign(E * row * kReachScales, 0.0f);
-  if (priced) t.reach_price.assign(E * row, 0.0);
-  std::vector<std::int32_t> reached(row);
-  for (std::size_t e = 0; e < E; ++e)
-    for (int k = 0; k < kReachScales; ++k) {
-      const auto ks = static_cast<std::size_t>(k);
-      const std::size_t w = kReachEvents[ks];
-      const std::size_t lo = e > w ? e - w : 0, hi = std::min(E, e + w + 1);
-      const double around = notes[hi] - notes[lo] - (notes[e + 1] - notes[e]);
-      if (around <= 0) continue;
-      const std::uint32_t *r_hi = &reach[hi * row], *r_lo = &reach[lo * row], *r_after = &reach[(e + 1) * row], *r_at = &reach[e * row];
-      // The notes around reached from each key (whole-array loops: the compiler vectorises them).
-      for (std::size_t key = 0; key < row; ++key)
-        reached[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
-      const double inv = 1.0 / around;
-      if (priced) {
-        const double weight = hand.phrase_reach_cost[ks];
-        double* price = &t.reach_price[e * row];
-        for (std::size_t key = 0; key < row; ++key) price[key] += weight - weight * inv * reached[key];
-      }
-      if (features)
-        for (std::size_t key = 0; key < row; ++key)
-          t.unreached[(e * row + key) * kReachScales + ks] = static_cast<float>(1.0 - reached[key] * inv);
-    }
 }
 
 }  // namespace
@@ -511,8 +470,86 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
-  price_phrase_reach(t, score, model, phrase_features);
+  bool priced = false;
+  for (double w : model.hand().phrase_reach_cost) priced = priced || w != 0.0;
+  if (phrase_features) {
+    PhraseReach reach(score, model, C);
+    price_phrase_reach(t, model, reach);
+  } else if (priced) {
+    t.lazy_reach = std::make_shared<PhraseReach>(score, model, C);
+  }
   return t;
+}
+
+PhraseReach::PhraseReach(const Score& score, const CostModel& model, int positions)
+    : score_(&score), model_(&model), row_(static_cast<std::size_t>(EventTable::reach_keys(positions))),
+      sums_(kSums * (row_ + 1), 0), rows_(kRows * row_, 0.0), row_event_(kRows, SIZE_MAX), reached_(row_), at_(row_) {}
+
+void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
+  // Differences of sums from any common start are the same counts: restart where the ring has no
+  // continuation.
+  if (!any_ || a < lo_ || a > hi_) {
+    lo_ = hi_ = a;
+    std::fill_n(sums(a), row_ + 1, 0u);
+    any_ = true;
+  }
+  const int C = t.positions;
+  std::array<StringFret, kStrings> cands{};
+  while (hi_ < b) {
+    const std::uint32_t* prev = sums(hi_);
+    std::uint32_t* next = sums(hi_ + 1);
+    std::copy_n(prev, row_ + 1, next);
+    for (std::size_t idx : t.events[hi_]) {
+      const int n = model_->candidates(score_->notes[idx].pitch, cands);
+      if (n == 0) continue;
+      ++next[row_];
+      std::fill(at_.begin(), at_.end(), 0);
+      for (int k = 0; k < n; ++k) {
+        const int f = cands[static_cast<std::size_t>(k)].fret;
+        if (f == 0) {
+          std::fill(at_.begin(), at_.end(), 1);
+          break;
+        }
+        // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
+        for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at_[static_cast<std::size_t>(c)] = 1;
+        // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
+        for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at_[static_cast<std::size_t>(C + 1 + m)] = 1;
+      }
+      for (std::size_t key = 0; key < row_; ++key) next[key] += static_cast<std::uint32_t>(at_[key]);
+    }
+    ++hi_;
+    if (hi_ - lo_ >= kSums) ++lo_;
+  }
+}
+
+bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached) {
+  const std::size_t E = t.events.size(), w = kReachEvents[static_cast<std::size_t>(k)];
+  const std::size_t lo = e > w ? e - w : 0, hi = std::min(E, e + w + 1);
+  const std::size_t far = kReachEvents.back();
+  cover(t, e > far ? e - far : 0, std::min(E, e + far + 1));
+  const std::uint32_t *r_hi = sums(hi), *r_lo = sums(lo), *r_after = sums(e + 1), *r_at = sums(e);
+  around = r_hi[row_] - r_lo[row_] - (r_after[row_] - r_at[row_]);
+  if (around <= 0) return false;
+  // The notes around reached from each key (whole-array loops: the compiler vectorises them).
+  for (std::size_t key = 0; key < row_; ++key) reached_[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
+  reached = reached_.data();
+  return true;
+}
+
+const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
+  double* price = &rows_[(e % kRows) * row_];
+  if (row_event_[e % kRows] == e) return price;
+  std::fill_n(price, row_, 0.0);
+  for (int k = 0; k < kReachScales; ++k) {
+    double around = 0.0;
+    const std::int32_t* reached = nullptr;
+    if (!scale(t, e, k, around, reached)) continue;
+    const double inv = 1.0 / around;
+    const double weight = model_->hand().phrase_reach_cost[static_cast<std::size_t>(k)];
+    for (std::size_t key = 0; key < row_; ++key) price[key] += weight - weight * inv * reached[key];
+  }
+  row_event_[e % kRows] = e;
+  return price;
 }
 
 void commit(Plan& plan, const EventTable& table, std::size_t e, const Option& o, double extra_cost) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "gtr/core/guitar.h"
@@ -224,6 +225,42 @@ struct Option {
   FingerSpots spot{-1, -1, -1, -1};  // fingers down after this event
 };
 
+struct EventTable;
+
+// The phrase-reach prices of EventTable::reach_cost an event at a time, from the notes of the
+// events up to kReachEvents.back() either side: running per-key counts over a short ring of
+// events, and a ring of priced rows. A search reading the events in order (with its look-ahead)
+// keeps memory flat in the piece's length; any order gives the same prices (out of order costs a
+// recount). Refers to the score and the model it was made with (both outlive the table).
+class PhraseReach {
+ public:
+  PhraseReach(const Score& score, const CostModel& model, int positions);
+  // The notes of the events within kReachEvents[k] of e (not e's own): how many (`around`, false
+  // when none), and of those how many each reach key reaches (`reached`, reach_keys of them).
+  bool scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached);
+  // reach_cost of every reach key at event e (reach_keys doubles, valid until the next call).
+  const double* prices(const EventTable& t, std::size_t e);
+
+ private:
+  void cover(const EventTable& t, std::size_t a, std::size_t b);  // running sums for events a..b
+  std::uint32_t* sums(std::size_t j) { return &sums_[(j % kSums) * (row_ + 1)]; }
+
+  static constexpr std::size_t kSums = 64;   // > 2 * kReachEvents.back() + 2
+  static constexpr std::size_t kRows = 128;  // priced rows kept: more than any look-ahead reads back
+  const Score* score_;
+  const CostModel* model_;
+  std::size_t row_;
+  // Per event j in [lo_, hi_]: the notes of the events from a restart point up to j within reach
+  // of each key, and (at [row_]) all such notes: differences give any stretch's counts.
+  std::vector<std::uint32_t> sums_;
+  std::size_t lo_ = 0, hi_ = 0;
+  bool any_ = false;
+  std::vector<double> rows_;
+  std::vector<std::size_t> row_event_;
+  std::vector<std::int32_t> reached_;
+  std::vector<char> at_;
+};
+
 // The events of a score with every option of each. Built once per plan.
 struct EventTable {
   std::vector<std::vector<std::size_t>> events;  // note indices per event (score order)
@@ -240,15 +277,18 @@ struct EventTable {
   // [(e * reach_keys + key) * kReachScales + k] (built for the fit only); and what that costs (HandModel::
   // phrase_reach_cost), [e * reach_keys + key]. Within reach: of a stopped voicing, 3 frets
   // either side of its middle fret; of open strings, the hand's four frets from c and one more
-  // either side.
+  // either side. The searches' tables price a few events at a time instead (lazy_reach, flat in
+  // the piece's length); reach_price is filled whole only for the fit.
   std::vector<float> unreached;
   std::vector<double> reach_price;
+  std::shared_ptr<PhraseReach> lazy_reach;
   static int reach_keys(int positions) { return 2 * (positions + 1); }
   int reach_key(const Option& o) const {
     if (o.v.fretted == 0) return o.c;
     return positions + 1 + std::clamp((o.v.fmin + o.v.fmax + 1) / 2, 1, positions);
   }
   double reach_cost(std::size_t e, const Option& o) const {
+    if (lazy_reach) return lazy_reach->prices(*this, e)[static_cast<std::size_t>(reach_key(o))];
     return reach_price.empty() ? 0.0
                                : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) + static_cast<std::size_t>(reach_key(o))];
   }
@@ -268,8 +308,9 @@ struct EventTable {
 };
 
 // `avoid`: rehearsal feedback; an event with an avoided note gets its own copy of the options, the
-// avoided ones priced HandModel::avoid_cost more. `phrase_features`: also fill
-// EventTable::unreached (the fit's features; the searches need only reach_price).
+// avoided ones priced HandModel::avoid_cost more. `phrase_features`: fill EventTable::unreached
+// and reach_price whole (the fit's features); else the prices come a few events at a time
+// (EventTable::lazy_reach, referring to `score` and `model`).
 EventTable build_event_table(const Score& score, const CostModel& model, double chord_tolerance_s,
                              const std::vector<AvoidedFingering>& avoid = {}, bool phrase_features = false);
 

@@ -4,9 +4,11 @@
 #include <array>
 #include <utility>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 
 #include "gtr/core/atomic_file.h"
@@ -129,28 +131,43 @@ std::vector<double> bvh_channels(const Skeleton& s, const Pose& pose, const std:
 
 namespace {
 
-template <class Hands>
-std::string bvh_text_of(const Hands& motion, double fps) {
+void check_fps(double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError("write_bvh: fps must be a positive number");
-  const Skeleton& s = motion.skeleton();
+}
+
+int frame_count(double duration_s, double fps) { return static_cast<int>(std::ceil(duration_s * fps)) + 1; }
+
+// HIERARCHY and MOTION's counts.
+std::string bvh_header(const Skeleton& s, int frames, double fps) {
   std::string out = "HIERARCHY\n";
   write_joint(s, children_of(s), 0, 0, out);
-  const int frames = static_cast<int>(std::ceil(motion.duration_s() * fps)) + 1;
   out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
   append_number(out, 1.0 / fps);
   out += "\n";
+  return out;
+}
+
+// Frame k's line; `ch` holds frame k - 1's channels (unless k == 0) and then k's.
+template <class Hands>
+void append_frame(const Hands& motion, int k, double fps, std::vector<double>& ch, std::string& out) {
   MotionFrame f;
-  std::vector<double> ch;
-  for (int k = 0; k < frames; ++k) {
-    motion.pose(k / fps, f);
-    const std::vector<double> before = std::move(ch);
-    ch = bvh_channels(s, f.pose, k > 0 ? &before : nullptr);
-    for (std::size_t i = 0; i < ch.size(); ++i) {
-      if (i) out += ' ';
-      append_number(out, ch[i]);
-    }
-    out += '\n';
+  motion.pose(k / fps, f);
+  const std::vector<double> before = std::move(ch);
+  ch = bvh_channels(motion.skeleton(), f.pose, k > 0 ? &before : nullptr);
+  for (std::size_t i = 0; i < ch.size(); ++i) {
+    if (i) out += ' ';
+    append_number(out, ch[i]);
   }
+  out += '\n';
+}
+
+template <class Hands>
+std::string bvh_text_of(const Hands& motion, double fps) {
+  check_fps(fps);
+  const int frames = frame_count(motion.duration_s(), fps);
+  std::string out = bvh_header(motion.skeleton(), frames, fps);
+  std::vector<double> ch;
+  for (int k = 0; k < frames; ++k) append_frame(motion, k, fps, ch, out);
   return out;
 }
 
@@ -160,6 +177,61 @@ std::string bvh_text(const Motion& motion, double fps) { return bvh_text_of(moti
 std::string bvh_text(const MotionSequence& hands, double fps) { return bvh_text_of(hands, fps); }
 void write_bvh(const std::string& path, const Motion& motion, double fps) { write_file_atomically(path, bvh_text(motion, fps)); }
 void write_bvh(const std::string& path, const MotionSequence& hands, double fps) { write_file_atomically(path, bvh_text(hands, fps)); }
+
+BvhStreamWriter::BvhStreamWriter(std::string path, double fps) : path_(std::move(path)), fps_(fps) {
+  check_fps(fps);
+  check_output_path(path_);
+  body_path_ = temporary_name_for(path_) + ".frames";
+  register_temporary(body_path_);
+  body_ = std::fopen(body_path_.c_str(), "w+b");
+  if (!body_) {
+    const int err = errno;
+    unregister_temporary(body_path_);
+    throw InputError(path_ + ": cannot write: " + std::strerror(err));
+  }
+}
+
+BvhStreamWriter::~BvhStreamWriter() {
+  if (body_) std::fclose(body_);
+  std::remove(body_path_.c_str());
+  unregister_temporary(body_path_);
+}
+
+void BvhStreamWriter::write_frames(const MotionSequence& hands, int end) {
+  if (!body_) throw InputError(path_ + ": write after commit");
+  std::string lines;
+  for (; next_ < end; ++next_) {
+    append_frame(hands, next_, fps_, channels_, lines);
+    if (lines.size() >= (1u << 16) || next_ + 1 == end) {
+      if (std::fwrite(lines.data(), 1, lines.size(), body_) != lines.size())
+        throw InputError(path_ + ": write failed: " + std::strerror(errno ? errno : EIO));
+      lines.clear();
+    }
+  }
+}
+
+void BvhStreamWriter::write_until(const MotionSequence& hands, double t) {
+  if (hands.empty()) return;
+  // Frame k is at k / fps, as bvh_text computes it.
+  int end = next_;
+  while (end / fps_ < t) ++end;
+  write_frames(hands, end);
+}
+
+void BvhStreamWriter::commit(const MotionSequence& hands) {
+  if (hands.empty()) throw InputError(path_ + ": no motion to write (the piece has no notes)");
+  const int frames = frame_count(hands.duration_s(), fps_);
+  write_frames(hands, frames);
+  AtomicFileWriter out(path_);
+  out.write(bvh_header(hands.skeleton(), frames, fps_));
+  std::rewind(body_);
+  std::string buf(1u << 16, '\0');
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), body_)) > 0;) out.write(std::string_view(buf.data(), n));
+  if (std::ferror(body_)) throw InputError(path_ + ": cannot read back its frames: " + std::strerror(errno ? errno : EIO));
+  out.commit();
+  std::fclose(body_);
+  body_ = nullptr;
+}
 
 int BvhDocument::channel_count() const {
   int n = 0;

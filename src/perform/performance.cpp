@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "voices.h"
 
@@ -56,32 +57,48 @@ struct Sounded {
 }  // namespace
 
 Summary score_events(const Score& score, const std::vector<SoundEvent>& events, double tol) {
-  Summary s;
-  s.notes = score.notes.size();
-  std::vector<const SoundEvent*> plucks;
+  EventScorer scorer(score, tol);
+  scorer.add(events, std::numeric_limits<double>::infinity());
+  return scorer.finish();
+}
+
+EventScorer::EventScorer(const Score& score, double onset_tolerance_s) : score_(score), tol_(onset_tolerance_s) {}
+
+void EventScorer::add(std::span<const SoundEvent> events, double until_s) {
   for (const SoundEvent& e : events)
-    if (e.kind == SoundKind::kPluck || e.kind == SoundKind::kMute) plucks.push_back(&e);
-  s.sounded = plucks.size();
-  // One-to-one, per pitch in time order: with equal pitches and a symmetric window, taking the
-  // earliest unmatched candidate within the window is a maximum matching.
-  std::vector<bool> used(plucks.size(), false);
-  std::size_t matched = 0;
-  std::vector<std::size_t> order(score.notes.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::size_t lo = 0;
-  for (std::size_t i : order) {
-    const Note& n = score.notes[i];
-    while (lo < plucks.size() && plucks[lo]->time_s < n.onset_s - tol) ++lo;
-    for (std::size_t k = lo; k < plucks.size() && plucks[k]->time_s <= n.onset_s + tol; ++k) {
-      if (used[k] || plucks[k]->kind != SoundKind::kPluck || plucks[k]->pitch != n.pitch) continue;
-      used[k] = true;
-      ++matched;
+    if (e.kind == SoundKind::kPluck || e.kind == SoundKind::kMute) plucks_.push_back({e.time_s, e.pitch, e.kind == SoundKind::kMute, false}), ++sounded_;
+  match(until_s);
+}
+
+// One-to-one, per pitch in time order: with equal pitches and a symmetric window, taking the
+// earliest unmatched candidate within the window is a maximum matching.
+void EventScorer::match(double until_s) {
+  for (; next_note_ < score_.notes.size(); ++next_note_) {
+    const Note& n = score_.notes[next_note_];
+    if (!(n.onset_s + tol_ < until_s)) break;  // a pluck it may take is still to come
+    while (lo_ < plucks_.size() && plucks_[lo_].time_s < n.onset_s - tol_) ++lo_;
+    for (std::size_t k = lo_; k < plucks_.size() && plucks_[k].time_s <= n.onset_s + tol_; ++k) {
+      if (plucks_[k].used || plucks_[k].muted || plucks_[k].pitch != n.pitch) continue;
+      plucks_[k].used = true;
+      ++matched_;
       break;
     }
   }
-  s.hits = matched;
-  s.precision = s.sounded ? static_cast<double>(matched) / static_cast<double>(s.sounded) : (s.notes ? 0.0 : 1.0);
-  s.recall = s.notes ? static_cast<double>(matched) / static_cast<double>(s.notes) : 1.0;
+  // No later note looks before lo_.
+  if (lo_ > 4096 && lo_ * 2 > plucks_.size()) {
+    plucks_.erase(plucks_.begin(), plucks_.begin() + static_cast<std::ptrdiff_t>(lo_));
+    lo_ = 0;
+  }
+}
+
+Summary EventScorer::finish() {
+  match(std::numeric_limits<double>::infinity());
+  Summary s;
+  s.notes = score_.notes.size();
+  s.sounded = sounded_;
+  s.hits = matched_;
+  s.precision = s.sounded ? static_cast<double>(matched_) / static_cast<double>(s.sounded) : (s.notes ? 0.0 : 1.0);
+  s.recall = s.notes ? static_cast<double>(matched_) / static_cast<double>(s.notes) : 1.0;
   s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
   return s;
 }

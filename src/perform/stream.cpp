@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "gtr/core/error.h"
@@ -80,6 +81,10 @@ PerformanceStream::~PerformanceStream() = default;
 bool PerformanceStream::done() const { return s_->finished; }
 const fingering::Plan& PerformanceStream::plan() const { return s_->plan; }
 const Rehearsal& PerformanceStream::account() const { return s_->account; }
+fingering::Plan PerformanceStream::take_plan() {
+  if (!s_->finished) throw std::logic_error("PerformanceStream::take_plan: the stream is not done");
+  return std::move(s_->plan);
+}
 
 bool PerformanceStream::next(StreamChunk& out) {
   State& s = *s_;
@@ -159,7 +164,8 @@ bool PerformanceStream::next(StreamChunk& out) {
   out.motion = s.hands;  // a window without notes: the hands as the last one left them
   // Every stroke before to_s is known now, but for a hair: later windows' notes begin at to_s or
   // after, and a stroke crosses its string at its onset (rounding may put it a few microseconds early).
-  s.voices.take_before(last ? out.to_s : out.to_s - kSeamMarginS, out.events);
+  out.events_until_s = last ? out.to_s : out.to_s - kSeamMarginS;
+  s.voices.take_before(out.events_until_s, out.events);
   s.next_note = hi;
   s.from_s = to_s;
   ++s.window;
@@ -167,29 +173,31 @@ bool PerformanceStream::next(StreamChunk& out) {
   return true;
 }
 
-Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                           int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
-                           const ik::MotionOptions& motion_options, const StreamOptions& stream) {
+StreamRecord::StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s, const PerformOptions& perform_options,
+                           const StreamOptions& stream)
+    : score_(score), tolerance_(chord_tolerance_s), keep_events_(stream.keep_events), scorer_(score, perform_options.onset_tolerance_s) {
   // The first plan's warnings that are not about its chords stand; the chord warnings are the
   // played plan's.
-  std::vector<std::string> general = first.warnings;
-  for (const std::string& w : fingering::unplayable_warnings(score, first, options.chord_tolerance_s))
-    if (auto it = std::find(general.begin(), general.end(), w); it != general.end()) general.erase(it);
-  const double tolerance = options.chord_tolerance_s;
-  PerformanceStream st(score, board, std::move(first), std::move(options), rounds, body, perform_options, motion_options, stream);
-  Rehearsal r;
-  r.performance.notes.reserve(score.notes.size());
-  StreamChunk chunk;
-  if (stream.keep_motion) r.windows = std::make_unique<ik::MotionSequence>();
-  while (st.next(chunk)) {
-    if (r.windows && chunk.motion) r.windows->add(chunk.from_s, chunk.motion);
-    r.performance.events.insert(r.performance.events.end(), chunk.events.begin(), chunk.events.end());
-    r.performance.notes.insert(r.performance.notes.end(), chunk.outcomes.begin(), chunk.outcomes.end());
-  }
+  general_ = first.warnings;
+  for (const std::string& w : fingering::unplayable_warnings(score, first, chord_tolerance_s))
+    if (auto it = std::find(general_.begin(), general_.end(), w); it != general_.end()) general_.erase(it);
+  r_.performance.notes.reserve(score.notes.size());
+  if (stream.keep_motion) r_.windows = std::make_unique<ik::MotionSequence>();
+}
+
+void StreamRecord::add(const StreamChunk& chunk) {
+  if (r_.windows && chunk.motion) r_.windows->add(chunk.from_s, chunk.motion);
+  scorer_.add(chunk.events, chunk.events_until_s);
+  if (keep_events_) r_.performance.events.insert(r_.performance.events.end(), chunk.events.begin(), chunk.events.end());
+  r_.performance.notes.insert(r_.performance.notes.end(), chunk.outcomes.begin(), chunk.outcomes.end());
+}
+
+Rehearsal StreamRecord::finish(PerformanceStream& st) {
+  Rehearsal r = std::move(r_);
   const Rehearsal& a = st.account();
-  r.plan = st.plan();
-  std::vector<std::string> w = std::move(general);
-  for (std::string& c : fingering::unplayable_warnings(score, r.plan, tolerance)) w.push_back(std::move(c));
+  r.plan = st.take_plan();
+  std::vector<std::string> w = std::move(general_);
+  for (std::string& c : fingering::unplayable_warnings(score_, r.plan, tolerance_)) w.push_back(std::move(c));
   r.plan.warnings = std::move(w);
   r.rounds_played = a.rounds_played;
   r.kept_round = a.kept_round;
@@ -198,7 +206,7 @@ Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering
   r.passages_kept = a.passages_kept;
   r.passage_notes = a.passage_notes;
   Summary& sum = r.performance.summary;
-  sum = score_events(score, r.performance.events, perform_options.onset_tolerance_s);
+  sum = scorer_.finish();
   sum.hits = 0;
   for (const NoteOutcome& o : r.performance.notes) {
     sum.hits += o.status == NoteStatus::kHit;
@@ -207,6 +215,20 @@ Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering
     sum.late += o.status == NoteStatus::kLate;
   }
   return r;
+}
+
+Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
+                           int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
+                           const ik::MotionOptions& motion_options, const StreamOptions& stream,
+                           const std::function<void(const StreamChunk&)>& each) {
+  StreamRecord record(score, first, options.chord_tolerance_s, perform_options, stream);
+  PerformanceStream st(score, board, std::move(first), std::move(options), rounds, body, perform_options, motion_options, stream);
+  StreamChunk chunk;
+  while (st.next(chunk)) {
+    if (each) each(chunk);
+    record.add(chunk);
+  }
+  return record.finish(st);
 }
 
 }  // namespace gtr::perform

@@ -512,3 +512,43 @@ TEST(RightHand, AlternatesOnQuickNotesAndGoesHomeAfterAPause) {
   EXPECT_EQ(p.notes[3].pluck, PluckFinger::kMiddle) << "after 0.8 s the home finger";
   EXPECT_EQ(p.notes[4].pluck, PluckFinger::kMiddle);
 }
+
+// The searches' tables price the phrase's reach a few events at a time (flat in the piece's
+// length); the prices are the ones the fit's whole table holds, bit for bit, read in order (as the
+// searches read them), out of order, and far back.
+TEST(Handrix, PhraseReachPricedAFewEventsAtATimeIsTheWholeTablesPrice) {
+  const Fretboard board;
+  // Long enough that the rings wrap many times; chords and single notes, open strings and high frets.
+  Score score;
+  const int pitches[] = {40, 52, 64, 45, 59, 71, 62, 76, 50, 57, 43, 67, 69, 81, 47};
+  for (int k = 0; k < 900; ++k) {
+    const double t = 0.15 * k;
+    score.notes.push_back({t, 0.3, pitches[k % 15]});
+    if (k % 4 == 0) score.notes.push_back({t, 0.3, pitches[(k + 5) % 15] - 12 > 40 ? pitches[(k + 5) % 15] - 12 : 40});
+  }
+  sort_notes(score);
+  const HandrixOptions o;
+  const detail::CostModel model(board, o.hand);
+  const detail::EventTable whole = detail::build_event_table(score, model, o.chord_tolerance_s, {}, true);
+  const detail::EventTable lazy = detail::build_event_table(score, model, o.chord_tolerance_s);
+  ASSERT_TRUE(lazy.lazy_reach);
+  ASSERT_TRUE(lazy.reach_price.empty()) << "nothing per event and key held whole";
+  ASSERT_FALSE(whole.reach_price.empty());
+  const std::size_t E = whole.events.size();
+  ASSERT_EQ(lazy.events.size(), E);
+  std::vector<std::size_t> order(E);
+  for (std::size_t e = 0; e < E; ++e) order[e] = e;
+  std::vector<std::size_t> shuffled = order;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(7));
+  std::size_t compared = 0, nonzero = 0;
+  for (const auto* seq : {&order, &shuffled})
+    for (std::size_t e : *seq)
+      for (const detail::Option& opt : whole.options(e)) {
+        const double a = whole.reach_cost(e, opt), b = lazy.reach_cost(e, opt);
+        ASSERT_EQ(a, b) << "event " << e;
+        ++compared;
+        nonzero += a != 0.0;
+      }
+  EXPECT_GT(compared, 2 * E);
+  EXPECT_GT(nonzero, compared / 4) << "the prices are not all zero (the phrase terms are on)";
+}

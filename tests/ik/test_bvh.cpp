@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <unistd.h>
@@ -18,7 +21,9 @@
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/handrix.h"
+#include "gtr/fingering/planner.h"
 #include "gtr/ik/bvh.h"
+#include "gtr/ik/motion_sequence.h"
 #include "scratch.h"
 
 namespace gtr::ik {
@@ -70,6 +75,82 @@ TEST(Bvh, ParsesBackAndItsAnglesGiveTheFingertips) {
             << name << " frame " << frame;
       }
   }
+}
+
+// Three motions of the built-in piece (two fingerings) taking over at 4 s and 9 s, as a stream's
+// windows do.
+MotionSequence three_windows() {
+  const Score score = builtin_romance();
+  const Fretboard board;
+  const fingering::HandrixOptions o;
+  auto window = std::make_shared<const Motion>(score, fingering::plan_window(score, board, o), board);
+  auto lowest = std::make_shared<const Motion>(score, fingering::plan_with(fingering::Method::kLowest, score, board, o), board);
+  MotionSequence hands(window);
+  hands.add(4.0, lowest);
+  hands.add(9.0, window);
+  return hands;
+}
+
+// The BVH written as the windows come, dropping the windows behind the frames written, is the
+// file written from all the windows at the end, byte for byte; and no more than two windows are
+// ever held.
+TEST(Bvh, WrittenAsTheWindowsComeItIsTheWholeFile) {
+  const MotionSequence all = three_windows();
+  const std::string whole = bvh_text(all, 30.0);
+  const std::filesystem::path dir = test::removed_after_a_clean_run(std::filesystem::temp_directory_path() /
+                                                                    ("gtr_bvh_stream_" + std::to_string(::getpid())));
+  const std::string path = (dir / "streamed.bvh").string();
+  {
+    BvhStreamWriter out(path, 30.0);
+    MotionSequence held;
+    std::size_t most = 0;
+    for (const MotionSequence::Segment& seg : all.segments()) {
+      held.add(seg.from_s, seg.motion);
+      out.write_until(held, seg.from_s);
+      held.drop_before(out.next_frame_s());
+      most = std::max(most, held.segments().size());
+      EXPECT_FALSE(std::filesystem::exists(path)) << "nothing at the final name before commit";
+    }
+    EXPECT_LE(most, 2u);
+    EXPECT_EQ(held.duration_s(), all.duration_s()) << "the dropped windows still count in the piece's length";
+    EXPECT_GE(held.kept_from_s(), 9.0);
+    out.commit(held);
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string streamed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(streamed, whole);
+  // Nothing else left beside it (the frames' temporary is gone).
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 1u);
+}
+
+// A writer destroyed before its commit (an error on the way) leaves nothing behind.
+TEST(Bvh, AStreamedBvhNotCommittedLeavesNoFile) {
+  const std::filesystem::path dir = test::removed_after_a_clean_run(std::filesystem::temp_directory_path() /
+                                                                    ("gtr_bvh_abort_" + std::to_string(::getpid())));
+  const MotionSequence all = three_windows();
+  {
+    BvhStreamWriter out((dir / "x.bvh").string(), 30.0);
+    out.write_until(all, 5.0);
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  EXPECT_THROW(BvhStreamWriter((dir / "no_such_folder" / "x.bvh").string()), InputError);
+}
+
+// Dropping the windows behind a time keeps every pose from that time on, and says where it starts.
+TEST(Bvh, AMotionSequenceDroppingWhatIsBehindPosesTheSameAfter) {
+  const MotionSequence all = three_windows();
+  MotionSequence kept = three_windows();
+  EXPECT_EQ(kept.kept_from_s(), -std::numeric_limits<double>::infinity());
+  kept.drop_before(6.5);
+  EXPECT_EQ(kept.segments().size(), 2u);
+  EXPECT_EQ(kept.kept_from_s(), 4.0);
+  for (double t = 4.0; t < all.duration_s(); t += 0.37) {
+    const MotionFrame a = all.pose(t), b = kept.pose(t);
+    for (int j = 0; j < kJoints; ++j) EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)], b.pose.q[static_cast<std::size_t>(j)]) << t;
+  }
+  EXPECT_EQ(kept.duration_s(), all.duration_s());
 }
 
 TEST(Bvh, BadInputNamesTheLine) {

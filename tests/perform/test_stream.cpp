@@ -4,8 +4,10 @@
 // window's hands hand over to the next.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/hand_limits.h"
@@ -91,6 +93,77 @@ TEST(Stream, WindowsTakenOneByOneGiveTheEventsRenderWrites) {
   EXPECT_EQ(offline.performance.summary.hits, score.notes.size());
   EXPECT_GE(w.windows, 5u);
   for (std::size_t i = 1; i < w.events.size(); ++i) EXPECT_LE(w.events[i - 1].time_s, w.events[i].time_s);
+}
+
+// The stream handing its events over and forgetting them (keep_events off, as a WAV render takes
+// them): the same events reach the caller, each chunk's promise holds (nothing later comes before
+// its horizon), and the summary scored chunk by chunk is the one scored over all the events.
+TEST(Stream, ChunksHandedOverAndForgottenGiveTheSameEventsAndSummary) {
+  const Fretboard board;
+  const Score score = test::repeated_romance(2);
+  perform::StreamOptions so;
+  so.window_s = 2.5;
+  const fingering::HandrixOptions o;
+  const perform::Rehearsal kept = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
+  so.keep_events = false;
+  std::vector<SoundEvent> handed;
+  double horizon = -1e300;
+  std::size_t chunks = 0;
+  const perform::Rehearsal dropped = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so,
+                                                               [&](const perform::StreamChunk& c) {
+                                                                 ++chunks;
+                                                                 for (const SoundEvent& e : c.events) EXPECT_GE(e.time_s, horizon);
+                                                                 for (const SoundEvent& e : c.events) EXPECT_LT(e.time_s, c.events_until_s);
+                                                                 horizon = c.events_until_s;
+                                                                 handed.insert(handed.end(), c.events.begin(), c.events.end());
+                                                               });
+  EXPECT_TRUE(dropped.performance.events.empty());
+  EXPECT_GE(chunks, 8u);
+  ASSERT_EQ(handed.size(), kept.performance.events.size());
+  for (std::size_t i = 0; i < handed.size(); ++i) EXPECT_TRUE(same(handed[i], kept.performance.events[i])) << i;
+  const perform::Summary whole = perform::score_events(score, kept.performance.events, perform::PerformOptions{}.onset_tolerance_s);
+  const perform::Summary& a = dropped.performance.summary;
+  EXPECT_EQ(a.sounded, whole.sounded);
+  EXPECT_EQ(a.precision, whole.precision);
+  EXPECT_EQ(a.recall, whole.recall);
+  EXPECT_EQ(a.f1, whole.f1);
+  EXPECT_EQ(a.hits, kept.performance.summary.hits);
+  EXPECT_EQ(dropped.plan.notes.size(), score.notes.size());
+}
+
+// score_events a stretch at a time matches what it matches over the whole list, wherever the
+// stretches end (a note waits for every pluck its window may take).
+TEST(Stream, TheScoreOfEventsAStretchAtATimeIsTheWholeListsScore) {
+  Score score;
+  std::vector<SoundEvent> events;
+  for (int k = 0; k < 20000; ++k) {
+    Note n;
+    n.onset_s = 0.05 * k;
+    n.pitch = 50 + k % 7;
+    score.notes.push_back(n);
+    // Most on time, some late, some on the wrong pitch, some muted, a few missing.
+    if (k % 11 == 5) continue;
+    const double t = n.onset_s + (k % 5 == 1 ? 0.049 : k % 13 == 2 ? 0.08 : 0.003);
+    events.push_back({t, 1, k % 17 == 3 ? n.pitch + 1 : n.pitch, 0.5f, k % 19 == 4 ? SoundKind::kMute : SoundKind::kPluck});
+    events.push_back({t + 0.02, 1, n.pitch, 0.0f, SoundKind::kDamp});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  const perform::Summary whole = perform::score_events(score, events, 0.05);
+  for (double stretch : {0.01, 0.37, 50.0}) {
+    perform::EventScorer scorer(score, 0.05);
+    std::size_t next = 0;
+    for (double until = stretch; next < events.size(); until += stretch) {
+      const std::size_t begin = next;
+      while (next < events.size() && events[next].time_s < until) ++next;
+      scorer.add(std::span<const SoundEvent>(events).subspan(begin, next - begin), until);
+    }
+    const perform::Summary s = scorer.finish();
+    EXPECT_EQ(s.hits, whole.hits) << stretch;
+    EXPECT_EQ(s.sounded, whole.sounded);
+    EXPECT_EQ(s.f1, whole.f1);
+  }
+  EXPECT_GT(whole.hits, 15000u);
+  EXPECT_LT(whole.hits, 19000u);
 }
 
 // One window of the whole piece is the whole-piece performance (perform::rehearse at 0 rounds):

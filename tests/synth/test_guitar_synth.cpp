@@ -348,6 +348,47 @@ TEST(GuitarSynth, StreamedRenderIsTheInMemoryRenderBitForBit) {
   }
 }
 
+// The events handed over a stretch at a time (as the performance stream's windows come, each
+// promising nothing later before its horizon): the same samples and the same chunks as one render
+// of them all, whatever the stretches, including stretches with no events and horizons inside a block.
+TEST(GuitarSynth, EventsAddedAStretchAtATimeRenderTheSameSamplesAndChunks) {
+  synth::SynthConfig config;
+  std::vector<SoundEvent> events;
+  for (int k = 0; k < 40; ++k) {
+    events.push_back(pluck(0.05 * k * k / 4.0, 1 + k % 6, 40 + (k * 7) % 30));
+    if (k % 3 == 0) events.push_back({0.05 * k * k / 4.0 + 0.04, 1 + k % 6, 40, 0.0f, SoundKind::kDamp});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  for (std::size_t block : {std::size_t{256}, std::size_t{97}}) {
+    std::vector<std::vector<float>> whole;
+    synth::render_offline_stream(events, config, [&](std::span<const float> c) { whole.emplace_back(c.begin(), c.end()); }, 2.0, block);
+    for (double stretch : {0.013, 0.7, 5.0}) {
+      SCOPED_TRACE("block " + std::to_string(block) + " stretch " + std::to_string(stretch));
+      std::vector<std::vector<float>> parts;
+      synth::OfflineRenderer r(config, [&](std::span<const float> c) { parts.emplace_back(c.begin(), c.end()); }, 2.0, block);
+      std::size_t next = 0;
+      for (double until = stretch; next < events.size(); until += stretch) {
+        const std::size_t begin = next;
+        while (next < events.size() && events[next].time_s < until) ++next;
+        r.add(std::span<const SoundEvent>(events).subspan(begin, next - begin), until);
+      }
+      EXPECT_EQ(r.finish(), synth::offline_frames(events, config, 2.0));
+      EXPECT_EQ(parts, whole);
+    }
+  }
+}
+
+TEST(GuitarSynth, EventsAddedBeforeTheRenderersHorizonAreRefused) {
+  synth::OfflineRenderer r(synth::SynthConfig{}, [](std::span<const float>) {});
+  const std::vector<SoundEvent> first{pluck(0.0, 1, 64), pluck(0.5, 2, 59)}, late{pluck(0.9, 3, 55)};
+  r.add(first, 1.0);
+  EXPECT_THROW(r.add(late, 1.5), std::invalid_argument);  // before the last horizon
+  EXPECT_THROW(r.add({}, 0.5), std::invalid_argument);    // the horizon going back
+  const std::vector<SoundEvent> unsorted{pluck(1.6, 1, 64), pluck(1.2, 2, 59)};
+  EXPECT_THROW(r.add(unsorted, 2.0), std::invalid_argument);
+  EXPECT_GT(r.finish(), 0u);
+}
+
 TEST(GuitarSynth, AStreamedRenderStopsAtTheSinksException) {
   std::vector<SoundEvent> events{pluck(0.0, 1, 64), pluck(2.0, 6, 40)};
   int calls = 0;

@@ -16,6 +16,7 @@
 // elbow) writes its angle on that channel alone; its other two stay 0.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,33 @@ std::string bvh_text(const MotionSequence& hands, double fps = 60.0);
 // The same, written through gtr::write_file_atomically (throws InputError naming the path).
 void write_bvh(const std::string& path, const Motion& motion, double fps = 60.0);
 void write_bvh(const std::string& path, const MotionSequence& hands, double fps = 60.0);
+// write_bvh of a stream's windows as they come (`pose`): the frames go to a temporary as soon as
+// the windows that pose them are known, so the windows behind them can be dropped
+// (MotionSequence::drop_before) and neither the motion nor the text grows with the piece; commit()
+// writes the header (it counts the frames) and the frames to `path` (temporary, then renamed).
+// The same bytes as write_bvh of all the windows. Throws InputError naming the path.
+class BvhStreamWriter {
+ public:
+  BvhStreamWriter(std::string path, double fps = 60.0);
+  ~BvhStreamWriter();
+  BvhStreamWriter(const BvhStreamWriter&) = delete;
+  BvhStreamWriter& operator=(const BvhStreamWriter&) = delete;
+  // Writes the frames before t; `hands` must still hold the windows that pose them.
+  void write_until(const MotionSequence& hands, double t);
+  // The first frame not yet written (the windows before it may go).
+  double next_frame_s() const { return next_ / fps_; }
+  // The rest, to ceil(hands.duration_s() * fps), and the file.
+  void commit(const MotionSequence& hands);
+
+ private:
+  void write_frames(const MotionSequence& hands, int end);
+  std::string path_, body_path_;
+  double fps_;
+  std::FILE* body_ = nullptr;
+  int next_ = 0;
+  std::vector<double> channels_;
+};
+
 // One frame's channel values (the MOTION line) of a pose, in HIERARCHY order, in degrees.
 // `previous`: the frame before (same layout), whose values the Euler triples are chosen nearest
 // to; without it, each triple has its middle (X) angle within +-90 and the others within +-180.

@@ -28,10 +28,13 @@ class MotionSequence {
   // Appends a motion taking over at from_s (after the last one's); the same motion as the last
   // again (a window without notes) extends it. Throws std::invalid_argument out of order or null.
   void add(double from_s, std::shared_ptr<const Motion> motion);
-  // Forgets the motions that no t >= `t` needs (the one posing t stays).
+  // Forgets the motions that no t >= `t` needs (the one posing t stays): a stream's consumer
+  // keeps the windows it may still draw, not the piece's.
   void drop_before(double t);
 
   bool empty() const { return segments_.empty(); }
+  // The earliest time the sequence still poses as its motions did (-inf: from the start); not empty.
+  double kept_from_s() const { return dropped_ ? segments_.front().from_s : -std::numeric_limits<double>::infinity(); }
   const std::vector<Segment>& segments() const { return segments_; }
   // The motion posing t (before the first segment: the first). Not empty.
   const Motion& at(double t) const;
@@ -41,7 +44,7 @@ class MotionSequence {
   const Skeleton& skeleton() const { return segments_.front().motion->skeleton(); }
   const Scene& scene() const { return segments_.front().motion->scene(); }
   const MotionOptions& options() const { return segments_.front().motion->options(); }
-  double duration_s() const;  // the latest any segment's motion reaches
+  double duration_s() const { return duration_s_; }  // the latest any segment's motion reaches (dropped ones too)
 
   // Each segment's planned fretted targets with onsets in its stretch (what it played), segment by segment:
   // the segment's motion and the target's index in its Motion::fret_targets().
@@ -50,6 +53,8 @@ class MotionSequence {
     std::size_t index;
   };
   std::vector<Target> fret_targets() const;
+  // The same of segment k alone (in [its from_s, the next one's), or to +inf for the last).
+  void fret_targets(std::size_t k, std::vector<Target>& out) const;
 
   // How fast the hands move where one motion takes over from the last: between frames `dt` apart
   // from the last frame before each seam through the next motion's lead-in (Motion::lead_in_end_s),
@@ -68,6 +73,8 @@ class MotionSequence {
 
  private:
   std::vector<Segment> segments_;
+  double duration_s_ = 0.0;
+  bool dropped_ = false;
 };
 
 }  // namespace gtr::ik

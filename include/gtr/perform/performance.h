@@ -11,6 +11,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -73,5 +74,28 @@ const char* cannot_play(const fingering::NoteFingering& planned, const NoteOutco
 // Precision/recall/F1 of sounded plucks against the score (pitch equal, onset within tolerance,
 // one-to-one). Exposed for tests and for the ideal performance.
 Summary score_events(const Score& score, const std::vector<SoundEvent>& events, double onset_tolerance_s);
+
+// score_events with the events handed over a stretch at a time (the performance stream): the same
+// summary, keeping only the plucks a note still to be matched may take.
+class EventScorer {
+ public:
+  EventScorer(const Score& score, double onset_tolerance_s);
+  // Events in time order, continuing the last add's; every later one at `until_s` or after.
+  void add(std::span<const SoundEvent> events, double until_s);
+  Summary finish();  // `hits` counts the plucks matched to notes
+
+ private:
+  void match(double until_s);  // the notes every pluck they may take is known for
+  struct Pluck {
+    double time_s;
+    int pitch;
+    bool muted;
+    bool used;
+  };
+  const Score& score_;
+  double tol_;
+  std::vector<Pluck> plucks_;  // from the first a later note may take
+  std::size_t lo_ = 0, next_note_ = 0, sounded_ = 0, matched_ = 0;
+};
 
 }  // namespace gtr::perform

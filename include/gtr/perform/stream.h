@@ -22,7 +22,9 @@
 // Plain data and functions; one thread at a time.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "gtr/core/guitar.h"
@@ -44,6 +46,9 @@ struct StreamOptions {
   // perform_streamed keeps every window's hands (Rehearsal::windows) for the picture, the video
   // and the BVH; memory then grows with the piece.
   bool keep_motion = false;
+  // perform_streamed keeps the whole piece's sound events (Performance::events); without, the
+  // caller takes them chunk by chunk (a WAV rendered as the stream goes: memory stays flat).
+  bool keep_events = true;
 };
 
 struct StreamChunk {
@@ -53,6 +58,7 @@ struct StreamChunk {
   std::vector<NoteOutcome> outcomes;                // what the hands did with them
   std::vector<SoundEvent> events;                   // the synth's events from 10 ms before from_s to 10 ms
                                                     // before to_s, by time (in order across chunks)
+  double events_until_s = 0.0;                      // every later chunk's events are at this time or after
   std::shared_ptr<const ik::Motion> motion;         // the hands, for t in [from_s, to_s)
 };
 
@@ -74,17 +80,42 @@ class PerformanceStream {
   // so far, and the rehearsal's account (passages tried, kept, notes played in them).
   const fingering::Plan& plan() const;
   const Rehearsal& account() const;
+  // The plan, moved out once the stream is done (no copy of the whole piece's).
+  fingering::Plan take_plan();
 
  private:
   struct State;
   std::unique_ptr<State> s_;
 };
 
-// The stream run to its end: the plan as played, every window's events and outcomes (summary
-// over the piece), the windows' motions with stream.keep_motion. Rehearsal's fields as
-// perform::rehearse fills them (`motion` stays null).
+// What perform_streamed returns, built from the chunks as they come (perform_streamed, and `play
+// --report`, which writes it once the stream is done): the outcomes, the events (with
+// stream.keep_events), the windows' motions (stream.keep_motion) and the summary. `first`: the
+// plan the stream starts from (its warnings); the score outlives the record.
+class StreamRecord {
+ public:
+  StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s, const PerformOptions& perform_options = {},
+               const StreamOptions& stream = {});
+  void add(const StreamChunk& chunk);
+  // Once `stream` is done (it gives up its plan): Rehearsal's fields as perform_streamed fills them.
+  Rehearsal finish(PerformanceStream& stream);
+
+ private:
+  const Score& score_;
+  double tolerance_;
+  bool keep_events_;
+  std::vector<std::string> general_;  // the first plan's warnings not about its chords
+  EventScorer scorer_;
+  Rehearsal r_;
+};
+
+// The stream run to its end: the plan as played, every window's events (with
+// stream.keep_events) and outcomes (summary over the piece), the windows' motions with
+// stream.keep_motion. Rehearsal's fields as perform::rehearse fills them (`motion` stays null).
+// `each` sees every chunk as it is done (e.g. to render its events).
 Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
                            int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
-                           const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {});
+                           const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {},
+                           const std::function<void(const StreamChunk&)>& each = {});
 
 }  // namespace gtr::perform

@@ -38,6 +38,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -174,5 +175,37 @@ std::size_t render_offline_stream(const std::vector<SoundEvent>& events, const S
                                   std::size_t block_frames = 256);
 // How many frames render_offline gives for these events and tail (the length of the piece).
 std::size_t offline_frames(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s = 2.0);
+
+// render_offline_stream with the events handed over a stretch at a time, as the performance stream
+// (perform::PerformanceStream) produces them: the same samples bit for bit, the same chunks to the
+// sink, and no list of the whole piece's events. Each add() renders every block no later event can
+// reach; finish() renders the rest to offline_frames' length of all the events added.
+class OfflineRenderer {
+ public:
+  OfflineRenderer(const SynthConfig& config, std::function<void(std::span<const float>)> sink, double tail_s = 2.0,
+                  std::size_t block_frames = 256);
+  // Events sorted by time, none earlier than the last add's `until_s`; every later event will be
+  // at `until_s` or after (+inf: none will). Throws std::invalid_argument otherwise.
+  void add(std::span<const SoundEvent> events, double until_s);
+  // Renders the rest; returns the frames handed over in all. Call once.
+  std::size_t finish();
+
+ private:
+  // Whole blocks while they end by `frame` (and the last, shorter one with `last`), to the sink by
+  // chunks, the events taken from `events`; returns how many were taken.
+  std::size_t render_to(std::size_t frame, std::span<const SoundEvent> events, bool last = false);
+  std::size_t frames_for(double end_s) const;
+
+  GuitarSynth synth_;
+  std::function<void(std::span<const float>)> sink_;
+  double tail_s_, rate_;
+  std::size_t block_, chunk_;
+  std::vector<float> buf_;
+  std::size_t buffered_ = 0, rendered_ = 0;
+  std::vector<SoundEvent> pending_;  // not yet reached by the rendering
+  double until_s_ = -std::numeric_limits<double>::infinity(), last_s_ = -std::numeric_limits<double>::infinity();
+  double end_s_ = 0.0;  // the latest event (offline_frames')
+  bool finished_ = false;
+};
 
 }  // namespace gtr::synth
