@@ -133,5 +133,15 @@ inline Run run_child(const std::vector<std::string>& args, const std::string& lo
     execv(argv[0], argv.data());
     _exit(127);
   }
+  int st = 0;
+  rusage ru{};
+  wait4(pid, &st, 0, &ru);
+  Run r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  r.peak_rss_kb = ru.ru_maxrss;
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
 
 }  // namespace gtr::bench

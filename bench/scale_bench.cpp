@@ -31,17 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-  int st = 0;
-  rusage ru{};
-  wait4(pid, &st, 0, &ru);
-  Run r;
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  r.peak_rss_kb = ru.ru_maxrss;
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
-}
-
 std::vector<long> parse_list(const std::string& text) {
   std::vector<long> v;
   std::stringstream ss(text);
@@ -85,12 +74,12 @@ int main(int argc, char** argv) {
   for (long n : sizes) {
     const fs::path mid = fs::path(dir) / ("piece_" + std::to_string(n) + ".mid");
     {
-      const auto bytes = gtr::midi::write_smf(bench::chord_piece(n));
+      const auto bytes = gtr::midi::write_smf(gtr::bench::chord_piece(n));
       std::ofstream f(mid, std::ios::binary);
       f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
     const double mb = static_cast<double>(fs::file_size(mid)) / 1e6;
-    auto report = [&](const char* what, const bench::Run& r, Prev& prev) {
+    auto report = [&](const char* what, const gtr::bench::Run& r, Prev& prev) {
       char growth[16] = "";
       if (prev.n && prev.cpu > 0 && r.cpu_s > 0)
         std::snprintf(growth, sizeof growth, "%.2f", std::log(r.cpu_s / prev.cpu) / std::log(static_cast<double>(n) / static_cast<double>(prev.n)));
@@ -101,11 +90,11 @@ int main(int argc, char** argv) {
       prev = {n, r.cpu_s};
       failures += r.status != 0;
     };
-    const bench::Run tab = bench::run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
+    const gtr::bench::Run tab = gtr::bench::run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
     report("tab", tab, prev_tab);
     if (n <= render_max) {
       const fs::path wav = fs::path(dir) / "out.wav";
-      const bench::Run render = bench::run_child({bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
+      const gtr::bench::Run render = gtr::bench::run_child({bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
                                    (fs::path(dir) / "render.log").string());
       report("render", render, prev_render);
       fs::remove(wav);

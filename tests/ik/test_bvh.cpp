@@ -81,7 +81,7 @@ TEST(Bvh, ParsesBackAndItsAnglesGiveTheFingertips) {
 // windows do.
 MotionSequence three_windows() {
   const Score score = builtin_romance();
-  const Fretboard board;
+  static const Fretboard board;  // the motions point at it
   const fingering::HandrixOptions o;
   auto window = std::make_shared<const Motion>(score, fingering::plan_window(score, board, o), board);
   auto lowest = std::make_shared<const Motion>(score, fingering::plan_with(fingering::Method::kLowest, score, board, o), board);
