@@ -126,6 +126,7 @@ inline Run run_child(const std::vector<std::string>& args, const std::string& lo
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
   argv.push_back(nullptr);
+  std::fflush(stdout);  // the child would write our buffered lines again
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = fork();
   if (pid == 0) {

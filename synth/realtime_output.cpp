@@ -124,9 +124,15 @@ RealtimeOutput::RealtimeOutput(const SynthConfig& config, const AudioOutputOptio
   try {
     impl_ = std::make_unique<Impl>(config, options);
     RtAudio& audio = impl_->audio;
-    if (audio.getDeviceCount() == 0) throw std::runtime_error("audio: no output device found");
+    // Over JACK every query opens and closes a client of its own (RtAudio 5.2): counting the
+    // devices and asking for the default (which counts and probes device 0, the only one it marks
+    // default, and else falls back to 0) took 0.2 s of `play`'s start. Its default is device 0;
+    // openStream refuses a server with no device.
+    const bool jack = audio.getCurrentApi() == RtAudio::UNIX_JACK;
+    const bool named = options.device || !options.device_name.empty();
+    if (!(jack && !named) && audio.getDeviceCount() == 0) throw std::runtime_error("audio: no output device found");
     RtAudio::StreamParameters out;
-    out.deviceId = audio.getDefaultOutputDevice();
+    out.deviceId = jack && !named ? 0 : audio.getDefaultOutputDevice();
     if (options.device) {
       if (*options.device >= audio.getDeviceCount())
         throw InputError("no audio device " + std::to_string(*options.device) + " (" + std::to_string(audio.getDeviceCount()) + " devices)");

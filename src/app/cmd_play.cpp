@@ -5,6 +5,7 @@
 // as it comes (ik::MotionSequence: each takes over from the pose the last left). With --report
 // the windows are also recorded as they come and the report written once the stream is done (the
 // rest of the piece is performed for it if playing stopped early): the sound still starts at once.
+// Playing starts just before the first sound (the silence before it is skipped).
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
 #include <atomic>
 #include <chrono>
@@ -63,6 +64,8 @@ struct PlayOptions {
 #ifdef GTR_WITH_AUDIO
 // The picture keeps the streamed hands of this long behind the playhead (seeking back stops there).
 constexpr double kKeepBehindS = 20.0;
+// Playing starts this long before the first sound.
+constexpr double kBeforeFirstSoundS = 0.05;
 
 // The performance stream on a thread of its own, a few seconds ahead of the playhead; the play
 // loop collects its events (main thread). Nothing here runs on the audio thread.
@@ -228,7 +231,16 @@ void run_play(const PlayOptions& o) {
   open_picture();
 #endif
   const double lead_s = out->latency_s() + 0.010;  // schedule this far ahead of the audio clock
-  transport.start(out->time_s() + lead_s);
+  // The silence before the first sound is not played (a piece's opening rest, or hands that miss
+  // its first chord): the clock starts just before that sound, so it comes at once. (From 0, a
+  // chord at 0 whose strokes cross their strings a hair early, at -0.00005 s, was never played.)
+  double start_piece_s = 0.0;
+  for (const SoundEvent& e : events)
+    if (e.kind != SoundKind::kDamp) {
+      start_piece_s = e.time_s - kBeforeFirstSoundS;
+      break;
+    }
+  transport.start(out->time_s() + lead_s, start_piece_s);
   std::vector<SoundEvent> due;
   std::size_t dropped = 0;
   auto last_status = std::chrono::steady_clock::now();

@@ -85,6 +85,10 @@ fingering::Plan PerformanceStream::take_plan() {
   if (!s_->finished) throw std::logic_error("PerformanceStream::take_plan: the stream is not done");
   return std::move(s_->plan);
 }
+std::vector<NoteOutcome> PerformanceStream::take_outcomes() {
+  if (!s_->finished) throw std::logic_error("PerformanceStream::take_outcomes: the stream is not done");
+  return std::move(s_->judged.notes);
+}
 
 bool PerformanceStream::next(StreamChunk& out) {
   State& s = *s_;
@@ -181,7 +185,6 @@ StreamRecord::StreamRecord(const Score& score, const fingering::Plan& first, dou
   general_ = first.warnings;
   for (const std::string& w : fingering::unplayable_warnings(score, first, chord_tolerance_s))
     if (auto it = std::find(general_.begin(), general_.end(), w); it != general_.end()) general_.erase(it);
-  r_.performance.notes.reserve(score.notes.size());
   if (stream.keep_motion) r_.windows = std::make_unique<ik::MotionSequence>();
 }
 
@@ -189,13 +192,13 @@ void StreamRecord::add(const StreamChunk& chunk) {
   if (r_.windows && chunk.motion) r_.windows->add(chunk.from_s, chunk.motion);
   scorer_.add(chunk.events, chunk.events_until_s);
   if (keep_events_) r_.performance.events.insert(r_.performance.events.end(), chunk.events.begin(), chunk.events.end());
-  r_.performance.notes.insert(r_.performance.notes.end(), chunk.outcomes.begin(), chunk.outcomes.end());
 }
 
 Rehearsal StreamRecord::finish(PerformanceStream& st) {
   Rehearsal r = std::move(r_);
   const Rehearsal& a = st.account();
   r.plan = st.take_plan();
+  r.performance.notes = st.take_outcomes();  // the chunks' outcomes (no window changes one before its start)
   std::vector<std::string> w = std::move(general_);
   for (std::string& c : fingering::unplayable_warnings(score_, r.plan, tolerance_)) w.push_back(std::move(c));
   r.plan.warnings = std::move(w);

@@ -100,13 +100,17 @@ TEST(Stream, WindowsTakenOneByOneGiveTheEventsRenderWrites) {
 // its horizon), and the summary scored chunk by chunk is the one scored over all the events.
 TEST(Stream, ChunksHandedOverAndForgottenGiveTheSameEventsAndSummary) {
   const Fretboard board;
-  const Score score = test::repeated_romance(2);
+  // The built-in piece twice at 1.72 times its tempo: a too-fast shift the rehearsal mends.
+  Score score = test::repeated_romance(2);
+  for (Note& n : score.notes) n.onset_s /= 1.72, n.duration_s /= 1.72;
+  update_length(score);
   perform::StreamOptions so;
   so.window_s = 2.5;
   const fingering::HandrixOptions o;
   const perform::Rehearsal kept = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
   so.keep_events = false;
   std::vector<SoundEvent> handed;
+  std::vector<perform::NoteOutcome> outcomes;
   double horizon = -1e300;
   std::size_t chunks = 0;
   const perform::Rehearsal dropped = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so,
@@ -116,7 +120,16 @@ TEST(Stream, ChunksHandedOverAndForgottenGiveTheSameEventsAndSummary) {
                                                                  for (const SoundEvent& e : c.events) EXPECT_LT(e.time_s, c.events_until_s);
                                                                  horizon = c.events_until_s;
                                                                  handed.insert(handed.end(), c.events.begin(), c.events.end());
+                                                                 outcomes.insert(outcomes.end(), c.outcomes.begin(), c.outcomes.end());
                                                                });
+  // The outcomes the record returns (the stream's own) are those the chunks handed over.
+  ASSERT_EQ(dropped.performance.notes.size(), outcomes.size());
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    EXPECT_EQ(dropped.performance.notes[i].status, outcomes[i].status) << i;
+    EXPECT_EQ(dropped.performance.notes[i].sounded_onset_s, outcomes[i].sounded_onset_s) << i;
+    EXPECT_EQ(dropped.performance.notes[i].fingertip_error_mm, outcomes[i].fingertip_error_mm) << i;
+  }
+  EXPECT_LT(kept.first_hits, score.notes.size()) << "rehearsal had misses to mend";
   EXPECT_TRUE(dropped.performance.events.empty());
   EXPECT_GE(chunks, 8u);
   ASSERT_EQ(handed.size(), kept.performance.events.size());

@@ -80,8 +80,10 @@ class PerformanceStream {
   // so far, and the rehearsal's account (passages tried, kept, notes played in them).
   const fingering::Plan& plan() const;
   const Rehearsal& account() const;
-  // The plan, moved out once the stream is done (no copy of the whole piece's).
+  // The plan and every note's outcome (those the chunks handed over: a window never changes what
+  // was played before it), moved out once the stream is done (no copy of the whole piece's).
   fingering::Plan take_plan();
+  std::vector<NoteOutcome> take_outcomes();
 
  private:
   struct State;
