@@ -11,6 +11,7 @@
 // same run. The outputs are deleted as soon as they are measured.
 //
 //   memory_bench [--million N (0: skip)] [--commands render,pose] [--peer PATH] [--guitarist PATH] [--dir DIR]
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -89,14 +90,25 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   const fs::path p5 = fs::path(dir) / "arpeggio_5min.mid", p40 = fs::path(dir) / "arpeggio_40min.mid",
                  pm = fs::path(dir) / "chords_million.mid";
-  const Score s5 = bench::arpeggio_study(5.0), s40 = bench::arpeggio_study(40.0);
-  write_midi(s5, p5);
-  write_midi(s40, p40);
-  std::printf("pieces: arpeggio study 5 min (%zu notes), 40 min (%zu notes)", s5.notes.size(), s40.notes.size());
-  if (million > 0) {
-    write_midi(bench::chord_piece(million), pm);
-    std::printf(", chord piece %ld notes", million);
+  // The pieces are made in a child of their own: a child's peak RSS counts what it held before its
+  // exec (a copy of this process), so this one stays small.
+  std::fflush(stdout);
+  if (const pid_t maker = fork(); maker == 0) {
+    write_midi(bench::arpeggio_study(5.0), p5);
+    write_midi(bench::arpeggio_study(40.0), p40);
+    if (million > 0) write_midi(bench::chord_piece(million), pm);
+    std::_Exit(0);
+  } else {
+    int st = 0;
+    if (maker < 0 || waitpid(maker, &st, 0) != maker || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+      return std::fprintf(stderr, "memory_bench: could not write the pieces\n"), 1;
   }
+  auto arpeggio_notes = [](double minutes) {  // whole bars of bench::arpeggio_study
+    const double bar_s = bench::kStepS * static_cast<double>(bench::kPattern.size());
+    return static_cast<std::size_t>(std::ceil(minutes * 60.0 / bar_s)) * bench::kPattern.size();
+  };
+  std::printf("pieces: arpeggio study 5 min (%zu notes), 40 min (%zu notes)", arpeggio_notes(5.0), arpeggio_notes(40.0));
+  if (million > 0) std::printf(", chord piece %ld notes", million);
   std::printf("\n\n%-8s %-7s %10s %10s %9s %10s %9s\n", "binary", "command", "5 min MB", "40 min MB", "40/5", "1M MB", "1M cpu s");
   int failures = 0;
   std::vector<std::pair<std::string, std::string>> bins{{"this", bin}};

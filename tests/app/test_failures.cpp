@@ -217,7 +217,6 @@ TEST(Fail, FullDiskLeavesNothingBehind) {
       {"render", mid, "-o", (dir / "x.wav").string()},
       {"pose", mid, "--bvh", (dir / "x.bvh").string()},
       {"compare", reference_wav().string(), mid, "--report", (dir / "r.html").string()},
-      {"play", mid, "--audio-api", "dummy", "--no-window", "--quiet", "--report", (dir / "r.json").string()},
   };
   ChildOptions o;
   o.file_size_limit_bytes = 4096;
@@ -227,6 +226,13 @@ TEST(Fail, FullDiskLeavesNothingBehind) {
     expect_clean_failure(r, args.back());
     EXPECT_EQ(entries(dir), std::vector<std::string>{"scale.mid"});
   }
+  // `play --report` sounds at once and writes the report once the piece is performed: the full
+  // disk stops it there, or, with no audio output to play on, the audio's error comes first.
+  const std::string report = (dir / "r.json").string();
+  const ChildResult r = run_guitarist({"play", mid, "--audio-api", "dummy", "--no-window", "--quiet", "--report", report}, o);
+  const bool no_audio = contains(r.err, "audio API") || contains(r.err, "no audio output");
+  expect_clean_failure(r, no_audio ? "audio" : report);
+  EXPECT_EQ(entries(dir), std::vector<std::string>{"scale.mid"});
 }
 
 TEST(Fail, FullDiskDuringAVideoLeavesNothingBehind) {
