@@ -303,7 +303,8 @@ void run_play(const PlayOptions& o) {
   }
   if (feed) std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size() << " in the piece)\n";
   if (sp && sp->record) {  // the rest of the piece, for the report
-    if (!feed->done()) std::cerr << "guitarist: performing the rest of the piece for the report\n";
+    if (feed->computed_to_s() < std::numeric_limits<double>::infinity())  // stopped before the stream's end
+      std::cerr << "guitarist: performing the rest of the piece for the report\n";
     feed->set_playhead(std::numeric_limits<double>::infinity());
     while (!feed->done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     take_windows();
