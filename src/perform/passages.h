@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <memory>
+#include <limits>
 #include <set>
 #include <tuple>
 #include <vector>
@@ -106,6 +107,7 @@ class PassageRehearsal {
   // Each way is tried once: what was avoided is remembered across calls.
   Rounds run_rounds(int rounds, std::size_t lo, std::size_t hi, std::size_t min_event, fingering::Plan& plan, Performance& judged,
                     Rehearsal& account) {
+    forget_before(min_event);
     Rounds r;
     std::vector<fingering::AvoidedFingering> tried_failed;  // what the passages' new ways missed
     for (int round = 1; round <= rounds; ++round) {
@@ -247,6 +249,16 @@ class PassageRehearsal {
   Performance play(const Score& passage, const fingering::Plan& plan) const {
     const ik::Motion motion(passage, plan, board_, body_, motion_options_);
     return perform(passage, plan, motion, board_, perform_options_);
+  }
+  // Forgets the avoided ways no passage from `min_event` on can read (a passage re-plans from
+  // kPlanBefore events before its misses, and the stream's min_event only grows), so the list and
+  // its copy per re-plan follow the window, not the piece's misses so far. The same plans.
+  void forget_before(std::size_t min_event) {
+    if (min_event <= kPlanBefore) return;
+    const std::size_t first = ev_.first[min_event - kPlanBefore];
+    std::erase_if(options_.avoid, [&](const fingering::AvoidedFingering& a) { return a.note < first; });
+    known_.erase(known_.begin(), known_.lower_bound(Key(first, std::numeric_limits<int>::min(), std::numeric_limits<int>::min(),
+                                                        std::numeric_limits<int>::min())));
   }
   // The optimiser's plan of events [e0, e1) alone, with the avoided ways among its notes.
   fingering::Plan replan(std::size_t e0, std::size_t e1) const {
