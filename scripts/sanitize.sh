@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Sanitizer jobs: `scripts/sanitize.sh [asan|tsan|all]` (default all).
 #   asan: the whole suite built with AddressSanitizer + UndefinedBehaviorSanitizer (GTR_SANITIZE, any report
-#         aborts the test) and every test run, under a private Xvfb like scripts/test.sh.
+#         aborts the test) and every test run, under a private Xvfb like scripts/test.sh, except the sweeps
+#         that repeat one path over a whole corpus (below): they are half the ASan time, the plain run has them,
+#         and the fuzzers and the midi-edge corpus (kept here) are where bad bytes meet the readers.
 #   tsan: a ThreadSanitizer build (GTR_SANITIZE_THREAD, without the renderer) of the real-time paths: the live and perform suites
 #         (the JACK tests included) and the app suite's play/live tests.
 # Benchmarks are not built here (they are never run by CI). Build dirs: build-asan, build-tsan.
@@ -34,7 +36,12 @@ if [[ $job == asan || $job == all ]]; then
   export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=1"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="suppressions=$supp_dir/lsan.supp:print_suppressions=0"
-  "${run[@]}" ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200
+  # The corpus sweeps: tab + render of every classtab-midi file (one test per file), the two UTF-8
+  # checks over whole corpora, and the Dask cluster run (two ASan workers starting Python, 3 min).
+  # GTR_ASAN_ALL=1 runs them too.
+  skip='^app\.(Cli/EveryClassTabMidiFile|Corpora|BatchDask)\.'
+  [[ -z "${GTR_ASAN_ALL:-}" ]] || skip='^$'
+  "${run[@]}" ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1200 -E "$skip"
   echo "sanitize: asan build $(( built - start )) s, tests $(( $(date +%s) - built )) s"
 fi
 
