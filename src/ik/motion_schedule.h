@@ -123,4 +123,10 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
                                                 const std::vector<std::vector<std::size_t>>& events, const Fretboard& board,
                                                 const Scene& scene, const MotionOptions& options);
 
+// The palm (palm.cpp), after the presses and strokes: at each onset (`onsets`, one per event) a
+// static arm solve of each hand places the wrist (and, where the fingers still cannot reach, turns
+// the palm) so the fingers playing it reach; fills schedule.palm with minimum-jerk moves between
+// those placements, and each fret target's settled_miss_mm, arm_clamped and palm_arrival_s.
+void plan_palm(Motion& motion, const std::vector<double>& onsets);
+
 }  // namespace gtr::ik

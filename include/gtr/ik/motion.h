@@ -196,6 +196,7 @@ class Motion {
   FretboardVector palm_offset(Side side, double t) const;
 
  private:
+  friend class PalmPlanner;  // the palm planner (palm.cpp) reads the motion's queries as it plans
   void hand_at(double t, double& fret, double& blend) const;
   FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
   // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
@@ -209,7 +210,6 @@ class Motion {
   void plan_joint_moves();
   glm::dvec2 palm_turn_deg(Side side, double t) const;
   glm::dmat3 palm_turn_world(const glm::dvec2& turn_deg) const;  // world-frame rotation of a turn
-  void plan_palm(const std::vector<double>& onsets);
   FingerTarget fretting_target(int finger, double t, double hand_fret, PlanePlan* plane = nullptr) const;
   // Where the fretting hand is along the board at t (fretboard x, y of its knuckle line's middle,
   // moved by the planned palm; z 0): what hovering fingers move with.
