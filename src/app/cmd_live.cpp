@@ -89,6 +89,126 @@ void list_ports(const LiveOptions& o) {
 }
 
 
+// The audio output, opened before the MIDI input so the JACK client "guitarist" is the one with the
+// output ports (the MIDI client gets the next free name JACK gives, guitarist-01).
+std::unique_ptr<synth::RealtimeOutput> open_live_audio(const LiveOptions& o, const synth::SynthConfig& config) {
+  synth::AudioOutputOptions ao;
+  ao.api = o.audio_api;
+  ao.buffer_frames = o.buffer;
+  ao.stream_name = "guitarist";
+  set_output_device(o.device, ao);
+  try {
+    return std::make_unique<synth::RealtimeOutput>(config, ao);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(std::string("no audio output (") + e.what() + ")" +
+                     (o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : ""));
+  }
+}
+
+#if defined(GTR_WITH_RENDER)
+// The performer on its own thread, the window on this one (GLFW wants the main thread). The
+// performer is started first and waits at a gate: this thread then lowers its own priority (nice
+// 10) before it creates the GL context, so the picture, and the rasterizer threads a software GL
+// driver (llvmpipe) starts from this thread, never take the CPU from what makes the sound (the
+// JACK server, its clients, the performer), which keep theirs. Returns when the performance ends.
+template <typename SayStarted>
+void perform_with_window(LiveSession& session, std::atomic<bool>& quit, const LiveOptions& o, const Fretboard& board,
+                         const SayStarted& say_started) {
+  LiveViewQueue queue(4096);
+  std::exception_ptr failed;
+  std::atomic<bool> done{false};
+  std::atomic<int> gate{0};  // 0: wait; 1: go, with the window; 2: go, without one
+  std::thread performer([&] {
+    while (gate.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    try {
+      perform_loop(session, quit, gate.load() == 1 ? &queue : nullptr);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    done.store(true);
+  });
+  std::string performer_priority;
+  std::unique_ptr<LiveView> view;
+  std::unique_ptr<render::Window> window;
+  try {
+    session.out.start();  // before the nice: JACK's client thread starts here and inherits this thread's
+    performer_priority = make_performer_realtime(performer.native_handle());
+    lower_this_threads_priority();
+    view = std::make_unique<LiveView>(board, o.skill);
+    window = open_window(view->scene(), "guitarist: live");
+    if (window)
+      if (const auto preset = render::parse_camera_preset(o.camera)) window->set_preset(*preset);
+  } catch (...) {
+    quit.store(true);
+    gate.store(2);
+    performer.join();
+    throw;
+  }
+  say_started(performer_priority);
+  gate.store(window ? 1 : 2);
+  if (window) {
+    std::cerr << "guitarist: live: window open (keys 1-4 camera, Esc closes)" << std::endl;
+    render::FrameInput frame_in;
+    auto next_frame = std::chrono::steady_clock::now();
+    while (!stop_requested() && !done.load()) {
+      view->frame(queue, session.out.time_s(), frame_in);
+      if (!window->draw(frame_in) || window->should_close()) break;
+      // About 60 frames a second at most.
+      next_frame += std::chrono::microseconds(16667);
+      const auto now = std::chrono::steady_clock::now();
+      if (next_frame > now)
+        std::this_thread::sleep_until(next_frame);
+      else
+        next_frame = now;
+    }
+    quit.store(true);
+  }
+  performer.join();
+  window.reset();
+  if (failed) std::rethrow_exception(failed);
+}
+#endif
+
+// After the loop: the strings damped and the stream closed, the recording and the report written
+// whole, the counts printed; a lost audio stream is an error naming what was kept.
+void finish_live(LiveSession& session, const LiveOptions& o) {
+  synth::RealtimeOutput& out = session.out;
+  const double end_s = out.time_s();
+  if (!session.audio_lost) {
+    // Let the strings stop, then close the stream.
+    finish_stream(out, std::max(end_s + session.buffer_s, session.last_pushed_s), 3 * session.buffer_s + 0.05,
+                  [&](const SoundEvent& damp) {
+                    if (session.recorder) session.recorder->add(damp);
+                  });
+  }
+  set_soft_stop(false);
+  const double stop_s = out.time_s();
+  if (session.recorder) {
+    session.recorder->advance_to(static_cast<std::uint64_t>(std::llround(stop_s * session.rate)));
+    session.recorder->finish();
+  }
+  perform::LivePerformer& player = session.performer;
+  if (!o.report.empty()) player.ledger().write(o.report, stop_s);
+  const perform::Summary& counts = player.ledger().counts();
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "guitarist: live: %zu notes: %zu hit, %zu wrong, %zu late, %zu missed; MIDI %llu messages received, "
+                "%llu dropped (queue full); %llu sound events, %llu late, %llu dropped; %llu notes transposed\n",
+                counts.notes, counts.hits, counts.wrong, counts.late, counts.missed,
+                static_cast<unsigned long long>(session.in.received()), static_cast<unsigned long long>(session.in.dropped()),
+                static_cast<unsigned long long>(session.pushed), static_cast<unsigned long long>(out.late_events()),
+                static_cast<unsigned long long>(session.dropped_events), static_cast<unsigned long long>(player.transposed()));
+  std::cerr << line;
+  if (session.recorder)
+    std::cerr << "guitarist: live: recorded " << static_cast<double>(session.recorder->frames()) / session.rate << " s to "
+              << o.record << '\n';
+  if (session.audio_lost)
+    throw std::runtime_error(StreamWatch::message(out) +
+                             (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
+}
+
 void run_live(const LiveOptions& o) {
   if (o.list_ports) return list_ports(o);
   for (const std::string* out : {&o.record, &o.report})  // refuse an unwritable output before connecting
@@ -103,37 +223,18 @@ void run_live(const LiveOptions& o) {
   ho.gather_s = std::min(o.gather_ms, o.max_delay_ms) / 1000.0;
   perform::LivePerformer player(board, make_handrix_options(fo), ho, o.guitar.out_of_range == OutOfRange::kTranspose,
                                 !o.report.empty());
-
   PerformanceOptions po;
   po.strings = o.strings;
   po.attack = o.attack;
   const synth::SynthConfig config = make_synth_config(board, o.rate, po);
-  synth::AudioOutputOptions ao;
-  ao.api = o.audio_api;
-  ao.buffer_frames = o.buffer;
-  ao.stream_name = "guitarist";
-  set_output_device(o.device, ao);
-
-  // Audio first, so the JACK client "guitarist" is the one with the output ports; the MIDI
-  // client gets the next free name JACK gives (guitarist-01).
-  std::unique_ptr<synth::RealtimeOutput> out;
-  try {
-    out = std::make_unique<synth::RealtimeOutput>(config, ao);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(std::string("no audio output (") + e.what() + ")" +
-                     (o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : ""));
-  }
+  std::unique_ptr<synth::RealtimeOutput> out = open_live_audio(o, config);
   midi::LiveMidiInput in(midi_api, "guitarist", o.midi_queue);
   if (o.port.empty())
     in.open_virtual("midi_in");
   else
     in.open_port(o.port);
-
   std::unique_ptr<synth::WavRecorder> recorder;
   if (!o.record.empty()) recorder = std::make_unique<synth::WavRecorder>(o.record, config);
-
 #if !defined(GTR_WITH_RENDER)
   if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
 #endif
@@ -143,73 +244,16 @@ void run_live(const LiveOptions& o) {
   LiveSession session{o.quiet, player, *out, in, recorder.get()};
   session.rate = config.sample_rate;
   session.buffer_s = static_cast<double>(out->buffer_frames()) / session.rate;
-  const double rate = session.rate;
   std::atomic<bool> quit{false};
   auto say_started = [&](const std::string& performer_priority) {
     std::cerr << "guitarist: live: MIDI in through " << o.midi_api
               << (o.port.empty() ? " (virtual port midi_in)" : " (port " + o.port + ")") << ", audio out through "
-              << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << rate << " Hz), max delay "
+              << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << session.rate << " Hz), max delay "
               << o.max_delay_ms << " ms, performer thread " << performer_priority << "; Ctrl-C stops" << std::endl;
   };
 #if defined(GTR_WITH_RENDER)
   if (!o.no_window && has_display()) {
-    // The performer on its own thread, the window on this one (GLFW wants the main thread). The
-    // performer is started first and waits at a gate: this thread then lowers its own priority
-    // (nice 10) before it creates the GL context, so the picture, and the rasterizer threads a
-    // software GL driver (llvmpipe) starts from this thread, never take the CPU from what makes
-    // the sound (the JACK server, its clients, the performer), which keep theirs.
-    LiveViewQueue queue(4096);
-    std::exception_ptr failed;
-    std::atomic<bool> done{false};
-    std::atomic<int> gate{0};  // 0: wait; 1: go, with the window; 2: go, without one
-    std::thread performer([&] {
-      while (gate.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      try {
-        perform_loop(session, quit, gate.load() == 1 ? &queue : nullptr);
-      } catch (...) {
-        failed = std::current_exception();
-      }
-      done.store(true);
-    });
-    std::string performer_priority;
-    std::unique_ptr<LiveView> view;
-    std::unique_ptr<render::Window> window;
-    try {
-      out->start();  // before the nice: JACK's client thread starts here and inherits this thread's
-      performer_priority = make_performer_realtime(performer.native_handle());
-      lower_this_threads_priority();
-      view = std::make_unique<LiveView>(board, o.skill);
-      window = open_window(view->scene(), "guitarist: live");
-      if (window)
-        if (const auto preset = render::parse_camera_preset(o.camera)) window->set_preset(*preset);
-    } catch (...) {
-      quit.store(true);
-      gate.store(2);
-      performer.join();
-      throw;
-    }
-    say_started(performer_priority);
-    gate.store(window ? 1 : 2);
-    if (window) {
-      std::cerr << "guitarist: live: window open (keys 1-4 camera, Esc closes)" << std::endl;
-      render::FrameInput frame_in;
-      auto next_frame = std::chrono::steady_clock::now();
-      while (!stop_requested() && !done.load()) {
-        view->frame(queue, out->time_s(), frame_in);
-        if (!window->draw(frame_in) || window->should_close()) break;
-        // About 60 frames a second at most.
-        next_frame += std::chrono::microseconds(16667);
-        const auto now = std::chrono::steady_clock::now();
-        if (next_frame > now)
-          std::this_thread::sleep_until(next_frame);
-        else
-          next_frame = now;
-      }
-      quit.store(true);
-    }
-    performer.join();
-    window.reset();
-    if (failed) std::rethrow_exception(failed);
+    perform_with_window(session, quit, o, board, say_started);
   } else
 #endif
   {
@@ -218,36 +262,7 @@ void run_live(const LiveOptions& o) {
     perform_loop(session, quit, nullptr);
   }
   if (!o.quiet && ::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
-  const double end_s = out->time_s();
-  if (!session.audio_lost) {
-    // Let the strings stop, then close the stream.
-    finish_stream(*out, std::max(end_s + session.buffer_s, session.last_pushed_s), 3 * session.buffer_s + 0.05,
-                  [&](const SoundEvent& damp) {
-                    if (recorder) recorder->add(damp);
-                  });
-  }
-  set_soft_stop(false);
-  const double stop_s = out->time_s();
-  if (recorder) {
-    recorder->advance_to(static_cast<std::uint64_t>(std::llround(stop_s * rate)));
-    recorder->finish();
-  }
-  if (!o.report.empty()) player.ledger().write(o.report, stop_s);
-  const perform::Summary& counts = player.ledger().counts();
-  char line[320];
-  std::snprintf(line, sizeof line,
-                "guitarist: live: %zu notes: %zu hit, %zu wrong, %zu late, %zu missed; MIDI %llu messages received, "
-                "%llu dropped (queue full); %llu sound events, %llu late, %llu dropped; %llu notes transposed\n",
-                counts.notes, counts.hits, counts.wrong, counts.late, counts.missed,
-                static_cast<unsigned long long>(in.received()), static_cast<unsigned long long>(in.dropped()),
-                static_cast<unsigned long long>(session.pushed), static_cast<unsigned long long>(out->late_events()),
-                static_cast<unsigned long long>(session.dropped_events), static_cast<unsigned long long>(player.transposed()));
-  std::cerr << line;
-  if (recorder)
-    std::cerr << "guitarist: live: recorded " << static_cast<double>(recorder->frames()) / rate << " s to " << o.record << '\n';
-  if (session.audio_lost)
-    throw std::runtime_error(StreamWatch::message(*out) +
-                             (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
+  finish_live(session, o);
 }
 
 #else

@@ -92,31 +92,15 @@ Performance perform(const Score& score, const fingering::Plan& plan, const ik::M
   return perform_sounds(score, plan, motion, board, options, sounds);
 }
 
-Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
-                           const PerformOptions& options, std::vector<Sound>& sounds) {
-  Performance out;
-  const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
-  out.notes.resize(score.notes.size());
+namespace {
 
-  // Planned notes per string, by onset, to tell which note a stroke was meant for.
-  std::array<std::vector<std::size_t>, kStrings + 1> by_string;
-  for (std::size_t i = 0; i < n_notes; ++i) by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
+// Planned notes per string (index 1..6), by onset.
+using NotesByString = std::array<std::vector<std::size_t>, kStrings + 1>;
 
-  // The IK's planned fret target of each note (matched by string, fret and onset).
-  const auto& targets = motion.fret_targets();
-  auto target_of = [&](std::size_t i) -> const ik::Motion::FretTarget* {
-    const ik::Motion::FretTarget* best = nullptr;
-    const double onset = score.notes[i].onset_s;
-    auto it = std::lower_bound(targets.begin(), targets.end(), onset - 0.1,
-                               [](const ik::Motion::FretTarget& a, double v) { return a.onset_s < v; });
-    for (; it != targets.end() && it->onset_s <= onset + 0.1; ++it)
-      if (it->string == plan.notes[i].string && it->fret == plan.notes[i].fret &&
-          (!best || std::abs(it->onset_s - onset) < std::abs(best->onset_s - onset)))
-        best = &*it;
-    return best;
-  };
-
-  // 1. What the plucking hand crosses, and what the fretting hand does there at that instant.
+// 1. What the plucking hand crosses, and what the fretting hand does there at that instant, each
+// crossing matched to the planned note on its string nearest in time.
+std::vector<Sounded> sounded_strings(const Score& score, const ik::Motion& motion, const Fretboard& board,
+                                     const NotesByString& by_string, const PerformOptions& options) {
   std::vector<Sounded> sounded;
   const double end_s = std::max(motion.duration_s(), score.length_s) + options.late_limit_s;
   // From the window before the first note's (no stroke crosses a string before its note's onset; a
@@ -133,7 +117,6 @@ Performance perform_sounds(const Score& score, const fingering::Plan& plan, cons
       Sounded s{c.time_s, c.string, board.open_pitch(c.string), false};
       if (sc.state == ik::PressState::kPressing) s.pitch = board.pitch(c.string, sc.fret);
       else if (sc.state == ik::PressState::kTouching) s.pitch = board.pitch(c.string, sc.fret), s.muted = true;
-      // The planned note on this string nearest in time.
       // by_string is in onset order: only the notes within late_limit_s of the crossing are looked
       // at (a scan of the whole string made long pieces quadratic).
       double best = options.late_limit_s;
@@ -147,8 +130,11 @@ Performance perform_sounds(const Score& score, const fingering::Plan& plan, cons
       sounded.push_back(s);
     }
   }
+  return sounded;
+}
 
-  // 2. Events for the synth: each sound lasts as long as its note was meant to.
+// 2. Sounds for the synth: each lasts as long as its note was meant to.
+void to_sounds(const Score& score, const std::vector<Sounded>& sounded, const PerformOptions& options, std::vector<Sound>& sounds) {
   sounds.clear();
   sounds.reserve(sounded.size());
   for (const Sounded& s : sounded) {
@@ -165,73 +151,102 @@ Performance perform_sounds(const Score& score, const fingering::Plan& plan, cons
     }
     sounds.push_back({e, end, s.note});
   }
-  out.events = schedule_voices(sounds);
+}
 
-  // 3. Each input note against what sounded on its string.
+// The IK's planned fret target of note i (matched by string, fret and onset), or null.
+const ik::Motion::FretTarget* target_of(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, std::size_t i) {
+  const auto& targets = motion.fret_targets();
+  const ik::Motion::FretTarget* best = nullptr;
+  const double onset = score.notes[i].onset_s;
+  auto it = std::lower_bound(targets.begin(), targets.end(), onset - 0.1,
+                             [](const ik::Motion::FretTarget& a, double v) { return a.onset_s < v; });
+  for (; it != targets.end() && it->onset_s <= onset + 0.1; ++it)
+    if (it->string == plan.notes[i].string && it->fret == plan.notes[i].fret &&
+        (!best || std::abs(it->onset_s - onset) < std::abs(best->onset_s - onset)))
+      best = &*it;
+  return best;
+}
+
+// Why note i was not hit, as far as the hands tell: `s` what sounded for it (null: nothing), `sc`
+// what the fretting hand did on its string at its onset.
+MissCause miss_cause(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, std::size_t i,
+                     const Sounded* s, const ik::StringContact& sc) {
+  const fingering::NoteFingering& f = plan.notes[i];
+  if (!s) return MissCause::kNotPlucked;
+  if (sc.finger != 0 && sc.finger != f.finger && f.fret > 0) return MissCause::kCollision;
+  // An open string sounded something else: a fretting finger was on it.
+  if (f.fret <= 0) return sc.state != ik::PressState::kNone ? MissCause::kCollision : MissCause::kNotPlucked;
+  const ik::Motion::FretTarget* t = target_of(score, plan, motion, i);
+  if (!t) return MissCause::kOutOfReach;
+  // What the IK knew when it planned this note.
+  constexpr double kReachTolMm = 0.5;
+  const double lead = motion.options().press_lead_s;
+  if (t->settled_miss_mm > kReachTolMm) return t->arm_clamped ? MissCause::kJointLimit : MissCause::kOutOfReach;
+  if (t->pressed_at_s > t->onset_s - lead + 1e-6 || t->hand_arrival_s > t->onset_s || t->palm_arrival_s > t->onset_s - lead + 1e-6)
+    return MissCause::kTooFast;
+  if (sc.finger != 0 && sc.finger != t->finger) return MissCause::kCollision;
+  return MissCause::kOutOfReach;  // reachable once settled, yet not on the string at the pluck
+}
+
+// 3. Note i against what sounded on its string (`for_note`: the strokes matched to it).
+NoteOutcome judge_note(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const NotesByString& by_string,
+                       const std::vector<const Sounded*>& for_note, std::size_t i, const PerformOptions& options) {
+  const Note& n = score.notes[i];
+  const fingering::NoteFingering& f = plan.notes[i];
+  NoteOutcome o;
+  const Sounded* s = nullptr;
+  for (const Sounded* cand : for_note)
+    if (!s || std::abs(cand->time_s - n.onset_s) < std::abs(s->time_s - n.onset_s)) s = cand;
+  // The posed hand at the onset: what its fingertip really does, and how far it is from the target.
+  ik::MotionFrame frame;
+  motion.pose(n.onset_s, frame);
+  const ik::Contact at_onset = motion.contact(frame);
+  const ik::StringContact& sc = at_onset.strings[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings) - 1)];
+  const auto& left = frame.solve[static_cast<std::size_t>(ik::Side::kLeft)];
+  if (f.fret > 0 && f.finger >= 1 && f.finger <= 4) o.fingertip_error_mm = left.fingers[static_cast<std::size_t>(f.finger)].distance_mm;
+  if (s) {
+    o.sounded_pitch = s->pitch;
+    o.sounded_onset_s = s->time_s;
+    o.sounded_muted = s->muted;
+    const bool right_pitch = !s->muted && s->pitch == n.pitch;
+    const double dt = std::abs(s->time_s - n.onset_s);
+    o.status = right_pitch ? (dt <= options.onset_tolerance_s ? NoteStatus::kHit : NoteStatus::kLate) : NoteStatus::kWrong;
+  } else {
+    o.status = NoteStatus::kMissed;
+  }
+  if (o.status == NoteStatus::kHit) return o;
+  o.cause = miss_cause(score, plan, motion, i, s, sc);
+  // No sound of its own while another note of its chord is on its string: that note took the
+  // string's one stroke (the hands' cause stands for a note that sounded wrong).
+  if (s) return o;
+  const auto& on_string = by_string[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings))];
+  for (auto it = std::lower_bound(on_string.begin(), on_string.end(), n.onset_s - options.chord_tolerance_s,
+                                  [&](std::size_t j, double t) { return score.notes[j].onset_s < t; });
+       it != on_string.end() && score.notes[*it].onset_s <= n.onset_s + options.chord_tolerance_s; ++it)
+    if (*it != i) {
+      o.cause = score.notes[*it].pitch == n.pitch ? MissCause::kUnison : MissCause::kSharedString;
+      break;
+    }
+  return o;
+}
+
+}  // namespace
+
+Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
+                           const PerformOptions& options, std::vector<Sound>& sounds) {
+  Performance out;
+  const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
+  out.notes.resize(score.notes.size());
+  NotesByString by_string;
+  for (std::size_t i = 0; i < n_notes; ++i) by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
+
+  const std::vector<Sounded> sounded = sounded_strings(score, motion, board, by_string, options);
+  to_sounds(score, sounded, options, sounds);
+  out.events = schedule_voices(sounds);
   std::vector<std::vector<const Sounded*>> for_note(score.notes.size());
   for (const Sounded& s : sounded)
     if (s.note != SIZE_MAX) for_note[s.note].push_back(&s);
-  for (std::size_t i = 0; i < n_notes; ++i) {
-    const Note& n = score.notes[i];
-    const fingering::NoteFingering& f = plan.notes[i];
-    NoteOutcome& o = out.notes[i];
-    const Sounded* s = nullptr;
-    for (const Sounded* cand : for_note[i])
-      if (!s || std::abs(cand->time_s - n.onset_s) < std::abs(s->time_s - n.onset_s)) s = cand;
-    // The posed hand at the onset: what its fingertip really does, and how far it is from the target.
-    ik::MotionFrame frame;
-    motion.pose(n.onset_s, frame);
-    const ik::Contact at_onset = motion.contact(frame);
-    const ik::StringContact& sc = at_onset.strings[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings) - 1)];
-    const auto& left = frame.solve[static_cast<std::size_t>(ik::Side::kLeft)];
-    if (f.fret > 0 && f.finger >= 1 && f.finger <= 4)
-      o.fingertip_error_mm = left.fingers[static_cast<std::size_t>(f.finger)].distance_mm;
-    if (s) {
-      o.sounded_pitch = s->pitch;
-      o.sounded_onset_s = s->time_s;
-      o.sounded_muted = s->muted;
-      const bool right_pitch = !s->muted && s->pitch == n.pitch;
-      const double dt = std::abs(s->time_s - n.onset_s);
-      o.status = right_pitch ? (dt <= options.onset_tolerance_s ? NoteStatus::kHit : NoteStatus::kLate) : NoteStatus::kWrong;
-    } else {
-      o.status = NoteStatus::kMissed;
-    }
-    if (o.status == NoteStatus::kHit) continue;
-    // Why, as far as the hands tell.
-    if (!s) {
-      o.cause = MissCause::kNotPlucked;
-    } else if (sc.finger != 0 && sc.finger != f.finger && f.fret > 0) {
-      o.cause = MissCause::kCollision;
-    } else if (f.fret <= 0) {
-      // An open string sounded something else: a fretting finger was on it.
-      o.cause = sc.state != ik::PressState::kNone ? MissCause::kCollision : MissCause::kNotPlucked;
-    } else if (const ik::Motion::FretTarget* t = target_of(i)) {
-      // What the IK knew when it planned this note.
-      constexpr double kReachTolMm = 0.5;
-      const double lead = motion.options().press_lead_s;
-      if (t->settled_miss_mm > kReachTolMm)
-        o.cause = t->arm_clamped ? MissCause::kJointLimit : MissCause::kOutOfReach;
-      else if (t->pressed_at_s > t->onset_s - lead + 1e-6 || t->hand_arrival_s > t->onset_s || t->palm_arrival_s > t->onset_s - lead + 1e-6)
-        o.cause = MissCause::kTooFast;
-      else if (sc.finger != 0 && sc.finger != t->finger)
-        o.cause = MissCause::kCollision;
-      else
-        o.cause = MissCause::kOutOfReach;  // reachable once settled, yet not on the string at the pluck
-    } else {
-      o.cause = MissCause::kOutOfReach;
-    }
-    // No sound of its own while another note of its chord is on its string: that note took the
-    // string's one stroke (the hands' cause stands for a note that sounded wrong).
-    if (s) continue;
-    const auto& on_string = by_string[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings))];
-    for (auto it = std::lower_bound(on_string.begin(), on_string.end(), n.onset_s - options.chord_tolerance_s,
-                                    [&](std::size_t j, double t) { return score.notes[j].onset_s < t; });
-         it != on_string.end() && score.notes[*it].onset_s <= n.onset_s + options.chord_tolerance_s; ++it)
-      if (*it != i) {
-        o.cause = score.notes[*it].pitch == n.pitch ? MissCause::kUnison : MissCause::kSharedString;
-        break;
-      }
-  }
+  for (std::size_t i = 0; i < n_notes; ++i) out.notes[i] = judge_note(score, plan, motion, by_string, for_note[i], i, options);
 
   // 4. Summary over notes.
   out.summary = score_events(score, out.events, options.onset_tolerance_s);
