@@ -48,8 +48,6 @@
 #endif
 #if defined(GTR_WITH_RENDER) && defined(GTR_WITH_AUDIO) && defined(GTR_WITH_LIVE_MIDI)
 #include "app_window.h"
-#include "gtr/render/camera.h"
-#include "gtr/render/window.h"
 #endif
 
 namespace gtr::app {
@@ -106,70 +104,6 @@ std::unique_ptr<synth::RealtimeOutput> open_live_audio(const LiveOptions& o, con
                      (o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : ""));
   }
 }
-
-#if defined(GTR_WITH_RENDER)
-// The performer on its own thread, the window on this one (GLFW wants the main thread). The
-// performer is started first and waits at a gate: this thread then lowers its own priority (nice
-// 10) before it creates the GL context, so the picture, and the rasterizer threads a software GL
-// driver (llvmpipe) starts from this thread, never take the CPU from what makes the sound (the
-// JACK server, its clients, the performer), which keep theirs. Returns when the performance ends.
-template <typename SayStarted>
-void perform_with_window(LiveSession& session, std::atomic<bool>& quit, const LiveOptions& o, const Fretboard& board,
-                         const SayStarted& say_started) {
-  LiveViewQueue queue(4096);
-  std::exception_ptr failed;
-  std::atomic<bool> done{false};
-  std::atomic<int> gate{0};  // 0: wait; 1: go, with the window; 2: go, without one
-  std::thread performer([&] {
-    while (gate.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    try {
-      perform_loop(session, quit, gate.load() == 1 ? &queue : nullptr);
-    } catch (...) {
-      failed = std::current_exception();
-    }
-    done.store(true);
-  });
-  std::string performer_priority;
-  std::unique_ptr<LiveView> view;
-  std::unique_ptr<render::Window> window;
-  try {
-    session.out.start();  // before the nice: JACK's client thread starts here and inherits this thread's
-    performer_priority = make_performer_realtime(performer.native_handle());
-    lower_this_threads_priority();
-    view = std::make_unique<LiveView>(board, o.skill);
-    window = open_window(view->scene(), "guitarist: live");
-    if (window)
-      if (const auto preset = render::parse_camera_preset(o.camera)) window->set_preset(*preset);
-  } catch (...) {
-    quit.store(true);
-    gate.store(2);
-    performer.join();
-    throw;
-  }
-  say_started(performer_priority);
-  gate.store(window ? 1 : 2);
-  if (window) {
-    std::cerr << "guitarist: live: window open (keys 1-4 camera, Esc closes)" << std::endl;
-    render::FrameInput frame_in;
-    auto next_frame = std::chrono::steady_clock::now();
-    while (!stop_requested() && !done.load()) {
-      view->frame(queue, session.out.time_s(), frame_in);
-      if (!window->draw(frame_in) || window->should_close()) break;
-      // About 60 frames a second at most.
-      next_frame += std::chrono::microseconds(16667);
-      const auto now = std::chrono::steady_clock::now();
-      if (next_frame > now)
-        std::this_thread::sleep_until(next_frame);
-      else
-        next_frame = now;
-    }
-    quit.store(true);
-  }
-  performer.join();
-  window.reset();
-  if (failed) std::rethrow_exception(failed);
-}
-#endif
 
 // After the loop: the strings damped and the stream closed, the recording and the report written
 // whole, the counts printed; a lost audio stream is an error naming what was kept.
@@ -253,7 +187,7 @@ void run_live(const LiveOptions& o) {
   };
 #if defined(GTR_WITH_RENDER)
   if (!o.no_window && has_display()) {
-    perform_with_window(session, quit, o, board, say_started);
+    perform_with_window(session, quit, board, o.skill, o.camera, say_started);
   } else
 #endif
   {

@@ -14,6 +14,16 @@
 #include "realtime_common.h"
 #include "signals.h"
 
+#if defined(GTR_WITH_RENDER)
+#include <exception>
+#include <iostream>
+#include <memory>
+
+#include "app_window.h"
+#include "gtr/render/camera.h"
+#include "gtr/render/window.h"
+#endif
+
 namespace gtr::app {
 
 namespace {
@@ -117,6 +127,66 @@ void perform_loop(LiveSession& s, const std::atomic<bool>& quit, LiveViewQueue* 
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
 }
+
+#if defined(GTR_WITH_RENDER)
+
+void perform_with_window(LiveSession& session, std::atomic<bool>& quit, const Fretboard& board, const std::string& skill,
+                         const std::string& camera, const std::function<void(const std::string&)>& say_started) {
+  LiveViewQueue queue(4096);
+  std::exception_ptr failed;
+  std::atomic<bool> done{false};
+  std::atomic<int> gate{0};  // 0: wait; 1: go, with the window; 2: go, without one
+  std::thread performer([&] {
+    while (gate.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    try {
+      perform_loop(session, quit, gate.load() == 1 ? &queue : nullptr);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    done.store(true);
+  });
+  std::string performer_priority;
+  std::unique_ptr<LiveView> view;
+  std::unique_ptr<render::Window> window;
+  try {
+    session.out.start();  // before the nice: JACK's client thread starts here and inherits this thread's
+    performer_priority = make_performer_realtime(performer.native_handle());
+    lower_this_threads_priority();
+    view = std::make_unique<LiveView>(board, skill);
+    window = open_window(view->scene(), "guitarist: live");
+    if (window)
+      if (const auto preset = render::parse_camera_preset(camera)) window->set_preset(*preset);
+  } catch (...) {
+    quit.store(true);
+    gate.store(2);
+    performer.join();
+    throw;
+  }
+  say_started(performer_priority);
+  gate.store(window ? 1 : 2);
+  if (window) {
+    std::cerr << "guitarist: live: window open (keys 1-4 camera, Esc closes)" << std::endl;
+    render::FrameInput frame_in;
+    auto next_frame = std::chrono::steady_clock::now();
+    while (!stop_requested() && !done.load()) {
+      view->frame(queue, session.out.time_s(), frame_in);
+      if (!window->draw(frame_in) || window->should_close()) break;
+      // About 60 frames a second at most.
+      next_frame += std::chrono::microseconds(16667);
+      const auto now = std::chrono::steady_clock::now();
+      if (next_frame > now)
+        std::this_thread::sleep_until(next_frame);
+      else
+        next_frame = now;
+    }
+    quit.store(true);
+  }
+  performer.join();
+  window.reset();
+  if (failed) std::rethrow_exception(failed);
+}
+
+#endif
 
 }  // namespace gtr::app
 
