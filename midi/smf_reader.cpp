@@ -531,7 +531,7 @@ std::vector<bool> chosen_parts(const std::vector<Part>& parts, const std::vector
     }
     if (!any)
       throw InputError(source + ": no part " + (number ? "number " : "named ") + "'" + text::single_line(sel) +
-                       "' (the file has " + std::to_string(parts.size()) + ": " + describe_parts(parts) + "; see --list-parts)");
+                       "' (the file has " + std::to_string(parts.size()) + ": " + describe_parts(parts) + ")");
   }
   return chosen;
 }

@@ -792,8 +792,7 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
       break;
     }
   }
-  if (h.capo) score.warnings.push_back("capo at fret " + std::to_string(h.capo) + ": frets count from the capo (run with --capo " +
-                                       std::to_string(h.capo) + " to keep the tab's frets)");
+  if (h.capo) score.warnings.push_back("capo at fret " + std::to_string(h.capo) + ": frets count from the capo");
   if (info) {
     info->tuning = tuning;
     info->capo = h.capo;

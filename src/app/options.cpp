@@ -89,7 +89,7 @@ fingering::HandrixOptions make_handrix_options(const FingeringOptions& f) {
 
 Fretboard make_fretboard(const GuitarOptions& g) {
   GuitarSpec spec = g.preset == "electric" ? GuitarSpec::electric() : GuitarSpec::classical();
-  spec.tuning = Tuning::parse(g.tuning);
+  spec.tuning = Tuning::parse(g.tuning, "--tuning");
   spec.frets = g.frets;
   spec.capo = g.capo;
   // (The CLI checks each on its own; the pair here, so that the message names the flag.)
@@ -170,7 +170,10 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
     } else if (ext == ".txt" || ext == ".tab") {
       tabs::TabReadOptions to;
       if (!in.durations.empty()) to.durations_beats = tabs::read_durations_file(in.durations);
-      score = tabs::read_ascii_tab_file(in.file, to);
+      tabs::TabInfo info;
+      score = tabs::read_ascii_tab_file(in.file, to, &info);
+      if (info.capo && info.capo != board.spec().capo)
+        score.warnings.push_back("run with --capo " + std::to_string(info.capo) + " to keep the tab's frets");
     } else if (ext == ".musicxml" || ext == ".xml" || ext == ".mxl") {
       score = tabs::read_musicxml_file(in.file);
     } else {

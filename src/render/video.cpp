@@ -199,7 +199,7 @@ VideoStats render_video(const ik::Scene& scene, const VideoOptions& o, const Fra
   if (o.width < 16 || o.height < 16 || o.width % 2 || o.height % 2)
     throw InputError(what + ": resolution must be at least 16x16 and even (H.264 4:2:0), got " + std::to_string(o.width) + "x" +
                      std::to_string(o.height));
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError(what + ": --fps must be in (0, 240]");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError(what + ": the frame rate must be in (0, 240] frames a second, got " + std::to_string(o.fps));
   if (!(o.duration_s > 0.0)) throw InputError(what + ": nothing to render (duration 0)");
   if (!o.frames_dir.empty()) {
     std::error_code ec;

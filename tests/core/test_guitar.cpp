@@ -115,3 +115,18 @@ TEST(Range, TransposeSkipAndError) {
     EXPECT_NE(std::string(err.what()).find("x.mid"), std::string::npos);
   }
 }
+
+TEST(Guitar, ABadTuningNamesWhatWasParsedNotACommandLineFlag) {
+  try {
+    Tuning::parse("E2,X");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("tuning: ", 0), 0u) << e.what();
+  }
+  try {
+    Tuning::parse("E2,X", "--tuning");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--tuning: ", 0), 0u) << e.what();
+  }
+}

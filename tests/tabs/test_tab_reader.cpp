@@ -172,6 +172,10 @@ TEST(TabReader, TuningsFromTheHeaderAndTheLabels) {
   EXPECT_EQ(info.capo, 2);
   EXPECT_EQ(c.notes.front().pitch, 66);
   EXPECT_EQ(c.notes.front().fret, 0);
+  // The reader says what the tab states; which flag keeps its frets is the command's to say.
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings.front().find("capo at fret 2"), std::string::npos);
+  for (const std::string& w : c.warnings) EXPECT_EQ(w.find("--"), std::string::npos) << w;
 }
 
 TEST(TabReader, TimeSignatureFromTheHeader) {

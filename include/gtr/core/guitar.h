@@ -23,7 +23,7 @@ struct Tuning {
   static Tuning standard() { return {}; }
   // "E2,A2,D3,G3,B3,E4" or "40,45,50,55,59,64" (low to high, as guitarists say them),
   // or "DADGBE"-style letters low to high. Throws InputError naming `what` on bad text.
-  static Tuning parse(std::string_view text, std::string_view what = "--tuning");
+  static Tuning parse(std::string_view text, std::string_view what = "tuning");
   int open(int string) const { return open_pitch[static_cast<std::size_t>(string - 1)]; }
   std::string to_string() const;  // "E2,A2,D3,G3,B3,E4"
 };
