@@ -1,1 +1,1 @@
-gtr_add_stage(ik SOURCES skeleton.cpp fabrik.cpp arm_ik.cpp scene.cpp motion.cpp motion_sequence.cpp hand_shifts.cpp presses.cpp strokes.cpp palm.cpp bvh.cpp DEPS gtr::fingering gtr::core glm::glm)
+gtr_add_stage(ik SOURCES skeleton.cpp fabrik.cpp arm_ik.cpp scene.cpp motion.cpp motion_sequence.cpp hand_shifts.cpp presses.cpp strokes.cpp palm.cpp held_planes.cpp joint_moves.cpp bvh.cpp DEPS gtr::fingering gtr::core glm::glm)

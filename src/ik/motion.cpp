@@ -55,8 +55,8 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
     for (Press& p : s_->presses[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
-  plan_held_planes();
-  plan_joint_moves();
+  plan_held_planes(*this);
+  plan_joint_moves(*this);
 }
 
 Motion::~Motion() = default;
@@ -84,51 +84,6 @@ double Motion::held_plane_at(const Press& p, double t) const {
   const auto& [t1, q1] = *it;
   const auto& [t0, q0] = *(it - 1);
   return q0 + (q1 - q0) * (t - t0) / std::max(1e-9, t1 - t0);
-}
-
-void Motion::plan_held_planes() {
-  // A held finger keeps the plane it came down in (Press::plane_on) while the palm stays. When the
-  // hand or the palm moves on during the hold (for another finger's note), that plane no longer
-  // passes through the press point: the fingertip was dragged off its string (dyens, Tango en skai
-  // at 25.17 s: 17.7 mm, the palm placed for the little finger's new note). So the plane follows the
-  // one through the press point, no faster than 70 % of the abduction's top speed (the plane through
-  // a point near the knuckle's axis turns at v / rho: followed exactly, it would turn too fast).
-  constexpr double kStep = 0.005;
-  // Whether any key of a list (sorted by t0) moves within (a, b): the keys starting before b, walked
-  // back while the latest end among them (a running maximum: ends need not be sorted) is past a.
-  // A binary search and a few steps per press, not a scan of every key (linear in the piece).
-  auto overlaps = [](const auto& keys, const std::vector<double>& max_end, double a, double b) {
-    auto k = static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), b, [](const auto& key, double v) { return key.t0 < v; }) - keys.begin());
-    for (; k > 0 && max_end[k - 1] > a; --k)
-      if (keys[k - 1].t1 > a) return true;
-    return false;
-  };
-  auto running_max_end = [](const auto& keys) {
-    std::vector<double> m(keys.size());
-    double top = -1e300;
-    for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
-    return m;
-  };
-  const auto& palm_keys = s_->palm[static_cast<std::size_t>(Side::kLeft)].keys();
-  const auto& hand_keys = s_->hand.keys();
-  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
-  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
-  for (int f = 1; f < kFingers; ++f) {
-    const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
-    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) {
-      if (p.release_start <= p.pressed_at || !moves_during(p.pressed_at, p.release_start)) continue;
-      double q = p.plane_on;
-      p.plane_track.emplace_back(p.pressed_at, q);
-      for (double t = p.pressed_at + kStep;; t += kStep) {
-        const double at = std::min(t, p.release_start);
-        const double exact = plane_through_press(f, p, at);
-        const double step = max_step * (at - p.plane_track.back().first) / kStep;
-        q += std::clamp(exact - q, -step, step);
-        p.plane_track.emplace_back(at, q);
-        if (at >= p.release_start) break;
-      }
-    }
-  }
 }
 
 ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations) const {
@@ -455,155 +410,6 @@ bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) c
   if (!m || t >= m->t1) return false;
   q = m->at(t);
   return true;
-}
-
-void Motion::plan_joint_moves() {
-  // Where the fingertip-target solve turns a fretting finger's joint faster than kShare of its limit
-  // off the string (a fingertip stretched toward a point at the edge of its reach, near the straight
-  // finger where the PIP turns fastest for the least fingertip motion; a transit timed by fingertip
-  // distance whose joints turn far; a lift from a held note the palm dragged out of reach), that
-  // stretch is grown, within the time from the note's lift to the next press being down, until a
-  // minimum-jerk move in joint space between the solve's poses at its ends peaks at kPeak of every
-  // joint's limit (or the whole time is used), and the finger makes that move instead. The ends are
-  // the solve's own poses, so a press still lands exactly where and when the schedule has it; and
-  // nothing is made later: only the path between is changed.
-  constexpr double kStep = 0.005;  // the solve sampled this often (finer than any frame rate shows)
-  constexpr double kShare = 0.9;   // faster than this share of a joint's limit: replaced
-  constexpr double kPeak = 0.8;    // the joint move's peak, share of each joint's limit, where time allows
-  constexpr double kAfter = 0.05;  // sampled: a lift and this long after it,
-  constexpr double kBefore = 0.12; // and a press and this long before it (a transit's fast part)
-  // The solve's angles of every fretting finger at a time on the kStep grid (memoised: the fingers of
-  // a chord lift and press together), or at any other time.
-  MotionFrame f;
-  std::unordered_map<long long, std::array<std::array<double, 4>, kFingers>> memo;
-  auto angles = [&](int finger, double t) {
-    const double g = std::round(t / kStep);
-    const bool on_grid = std::abs(t - g * kStep) < 1e-12;
-    auto solve = [&](std::array<std::array<double, 4>, kFingers>& all) {
-      pose_impl(t, f, false, true, false);
-      for (int h = 1; h < kFingers; ++h) {
-        const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
-        all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
-                                            f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 2))][0]};
-      }
-    };
-    if (!on_grid) {
-      std::array<std::array<double, 4>, kFingers> all{};
-      solve(all);
-      return all[static_cast<std::size_t>(finger)];
-    }
-    auto [it, fresh] = memo.try_emplace(static_cast<long long>(g));
-    if (fresh) solve(it->second);
-    return it->second[static_cast<std::size_t>(finger)];
-  };
-  std::array<double, 4> limit{};
-  // Pad clearance over the strings (mm) of `finger` at t as the solve poses it, and with its angles
-  // set to q instead (the rest of the hand as the solve has it there).
-  auto pad_clearance = [&](int finger) {
-    const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(f.state.tip_world_mm[0][static_cast<std::size_t>(finger)])).mm;
-    return tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
-  };
-  auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
-    pose_impl(t, f, false, true, false);
-    solved = pad_clearance(finger);
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 2))] = {q[3], 0.0, 0.0};
-    skeleton_.forward(f.pose, f.state);
-    with_q = pad_clearance(finger);
-  };
-  constexpr double kDip = 1.0;
-  constexpr int kVias = 2;
-  // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
-  auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
-    double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
-    return r;
-  };
-  using Moves = MinJerkTrack<std::array<double, 4>>;
-  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)> split;
-  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, Moves& moves,
-              int depth) {
-    double worst = kDip, at = 0.0;
-    if (depth < kVias)
-      for (double g = std::floor(a / kStep) + 1; g * kStep < b - 1e-9; g += 1) {
-        const double t = g * kStep, u = min_jerk((t - a) / (b - a));
-        std::array<double, 4> q{};
-        for (std::size_t k = 0; k < 4; ++k) q[k] = qa[k] + (qb[k] - qa[k]) * u;
-        double solved = 0.0, on_line = 0.0;
-        clearances(finger, t, q, solved, on_line);
-        const double dip = std::min(options_.hover_mm, solved) - on_line;
-        if (dip > worst) worst = dip, at = t;
-      }
-    if (worst > kDip) {
-      const std::array<double, 4> qm = angles(finger, at);
-      if (peak(qa, qm, at - a) <= 1.0 && peak(qm, qb, b - at) <= 1.0) {
-        split(finger, a, at, qa, qm, moves, depth + 1);
-        split(finger, at, b, qm, qb, moves, depth + 1);
-        return;
-      }
-    }
-    moves.add({a, b, qa, qb});
-  };
-  auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
-                           Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
-  for (int finger = 1; finger < kFingers; ++finger) {
-    for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
-    const auto& list = s_->presses[static_cast<std::size_t>(finger)];
-    auto& moves = s_->joint_moves[static_cast<std::size_t>(finger)];
-    // The stretches between one press being lifted (lo) and the next being down (hi); the first press
-    // from kBefore before its press starts, the last one until kAfter after its lift ends.
-    for (std::size_t k = 0; k <= list.size(); ++k) {
-      if (list.empty()) break;
-      const double lo = k == 0 ? list[0].press_start - kBefore : list[k - 1].release_start;
-      // (A late press is still on its way down at its onset: the fingertip-target solve's press, which
-      // is nearest the string there, is kept from the onset on.)
-      const double hi = k == list.size() ? list[k - 1].release_end + kAfter : std::min(list[k].pressed_at, list[k].onset - 0.002);
-      if (hi - lo < 1e-4) continue;
-      // Sampled on the grid: the lift and after it, the transit's end and the press.
-      const double lift_end = k == 0 ? lo : list[k - 1].release_end + kAfter;
-      const double press_from = k == list.size() ? hi : list[k].press_start - kBefore;
-      std::vector<std::pair<double, double>> spans;
-      if (press_from <= lift_end) spans.emplace_back(lo, hi);
-      else spans = {{lo, lift_end}, {press_from, hi}};
-      for (const auto& [s0, s1] : spans) {
-        // Grid times inside (s0, s1), and the ends themselves.
-        std::vector<double> ts{s0};
-        for (double g = std::floor(s0 / kStep) + 1; g * kStep < s1 - 1e-9; g += 1) ts.push_back(g * kStep);
-        ts.push_back(s1);
-        std::vector<std::array<double, 4>> qs(ts.size());
-        for (std::size_t i = 0; i < ts.size(); ++i) qs[i] = angles(finger, ts[i]);
-        const int n = static_cast<int>(ts.size()) - 1;
-        for (int i = 1; i <= n; ++i) {
-          if (!moves.empty() && ts[static_cast<std::size_t>(i)] <= moves.back().t1) continue;
-          double r = 0.0;
-          for (std::size_t q = 0; q < 4; ++q)
-            r = std::max(r, std::abs(qs[static_cast<std::size_t>(i)][q] - qs[static_cast<std::size_t>(i) - 1][q]) / (ts[static_cast<std::size_t>(i)] - ts[static_cast<std::size_t>(i) - 1]) / limit[q]);
-          if (r <= kShare) continue;
-          // Grow [a, b] around the fast sample until the joint move is slow enough.
-          const double floor_t = moves.empty() ? lo : std::max(lo, moves.back().t1);
-          double a = std::max(floor_t, ts[static_cast<std::size_t>(i) - 1]), b = ts[static_cast<std::size_t>(i)];
-          std::array<double, 4> qa = angles(finger, a), qb = angles(finger, b);
-          // Grown a grid step at a time either way: first over the time off the string (a joint-space
-          // path during a lift or a press leaves the string aslant and may brush its neighbours),
-          // then into the lift and the press if it must.
-          const double air_lo = std::max(floor_t, std::min(a, lift_end - kAfter)), air_hi = std::min(hi, std::max(b, k == list.size() ? hi : list[k].press_start));
-          for (const auto& [from, to] : {std::pair{air_lo, air_hi}, std::pair{floor_t, hi}})
-            for (int grow = 0; grow < 200 && peak(qa, qb, b - a) > kPeak; ++grow) {
-              const bool can_a = a > from + 1e-9, can_b = b < to - 1e-9;
-              if (!can_a && !can_b) break;
-              if (can_a) a = std::max(from, (std::ceil(a / kStep - 1e-9) - 1) * kStep), qa = angles(finger, a);
-              if (can_b) b = std::min(to, (std::floor(b / kStep + 1e-9) + 1) * kStep), qb = angles(finger, b);
-            }
-          // A straight line in joint space can carry the fingertip lower over the strings than the
-          // fingertip-target solve would (which keeps it at its hover height): where it dips more than
-          // kDip below that (or below the hover height), the move passes through the solve's pose
-          // there instead (two moves, within the limits), at most kVias times.
-          add_with_vias(finger, a, b, qa, qb, moves);
-        }
-      }
-    }
-  }
 }
 
 Contact Motion::contact(double t) const { return contact(pose(t)); }

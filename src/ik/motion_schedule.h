@@ -129,4 +129,15 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
 // those placements, and each fret target's settled_miss_mm, arm_clamped and palm_arrival_s.
 void plan_palm(Motion& motion, const std::vector<double>& onsets);
 
+// The held fingers' planes (held_planes.cpp), after each press's plane_on: a held finger keeps the
+// plane it came down in while the palm stays; where the hand or the palm moves on during the hold,
+// the plane follows the one through the press point, no faster than 70 % of the abduction's top
+// speed (Press::plane_track).
+void plan_held_planes(Motion& motion);
+
+// The joint moves (joint_moves.cpp), last: where the fingertip-target solve would turn a fretting
+// finger's joint faster than it can off the string, a minimum-jerk move in joint space between the
+// solve's own poses (schedule.joint_moves), so presses stay where and when the schedule has them.
+void plan_joint_moves(Motion& motion);
+
 }  // namespace gtr::ik

@@ -196,18 +196,20 @@ class Motion {
   FretboardVector palm_offset(Side side, double t) const;
 
  private:
-  friend class PalmPlanner;  // the palm planner (palm.cpp) reads the motion's queries as it plans
+  // The planners that read the motion's own queries as they plan (motion_schedule.h): the palm
+  // (palm.cpp), the held fingers' planes (held_planes.cpp), the joint moves (joint_moves.cpp).
+  friend class PalmPlanner;
+  friend void plan_held_planes(Motion& motion);
+  friend void plan_joint_moves(Motion& motion);
   void hand_at(double t, double& fret, double& blend) const;
   FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
   // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
   double plane_through_press(int finger, const Press& p, double t) const;
   double held_plane_at(const Press& p, double t) const;  // plane_on, or plane_track at t
-  void plan_held_planes();
   // pose(t); `joint_moves` false solves every fretting finger for its fingertip target throughout
   // (what the joint moves' end poses are taken from and checked against).
   void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only, bool with_lead_in) const;
   bool joint_move_angles(int finger, double t, std::array<double, 4>& q) const;
-  void plan_joint_moves();
   glm::dvec2 palm_turn_deg(Side side, double t) const;
   glm::dmat3 palm_turn_world(const glm::dvec2& turn_deg) const;  // world-frame rotation of a turn
   FingerTarget fretting_target(int finger, double t, double hand_fret, PlanePlan* plane = nullptr) const;
