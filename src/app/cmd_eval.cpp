@@ -191,6 +191,9 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")->check(CLI::PositiveNumber);
   cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")->check(CLI::Range(1, 64));
   cmd->add_option("--finger-margin", o->fit_options.finger_margin, "With --fit: loss augmentation per finger other than the tab's (default 1)");
+  cmd->add_option("--finger-price", o->fit_options.finger_price,
+                  "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--margin", o->fit_options.margin, "With --fit: loss augmentation per note off the tab's string (default 1)");
   cmd->add_option("--write-defaults", o->write_defaults, "With --fit: write the fitted weights as a header (include/gtr/fingering/fitted_model.h)");
   cmd->callback([o] { run_eval(*o); });
