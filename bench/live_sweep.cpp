@@ -6,9 +6,14 @@
 // the ledger are the code that runs in real time. Prints hit % per file, the totals and the misses
 // by reason (the status and cause the report names).
 //   live_sweep [--max-delay MS] [--gather MS] [--spread MS] [--seconds S] [--tempo F] [--misses]
-//              [--one-by-one] [--param NAME=VALUE ...] [FILE.mid|FOLDER ...]
+//              [--notes] [--one-by-one] [--no-revoice] [--no-expect] [--param NAME=VALUE ...]
+//              [FILE.mid|FOLDER ...]
 // --one-by-one: each key decided on arrival, not the keys of one instant together
-// (LiveHandsOptions::same_instant_chords off).
+// (LiveHandsOptions::same_instant_chords off). --no-revoice: a chord is decided at its instant,
+// not kept open until its fingers press (revoice_until_pressed off). --no-expect: no key waits for
+// the rest of a chord its context led to before (expect_chords off). --misses: one line per miss;
+// --notes: one line per note. Also prints how many single notes that needed no shift sounded
+// later than asked (the price of expect_chords when the expected chord does not come).
 // --spread MS: the notes of one chord arrive spread over MS (the k-th of n at k/(n-1) of it), as a
 // keyboard player's do; default 0 (the file's own timing). --seconds S: only the notes starting in
 // the first S seconds. --gather MS: the performer's chord gathering window (default the command's).
@@ -34,10 +39,15 @@ struct Message {
   double t;
   int order;  // 0 off, 1 on: offs first at equal times
   std::uint8_t status, data1, data2;
+  bool single = false;  // a note-on alone at its onset (no chord)
 };
 
 struct Totals {
   std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
+  // Single notes (alone at their onset) that needed no shift: how many, how many sounded later
+  // than asked (an expected chord that did not come), and their added delay.
+  std::size_t singles = 0, singles_late = 0;
+  double singles_delay_s = 0.0, singles_max_delay_s = 0.0;
   std::map<std::string, std::size_t> reasons;
 };
 
@@ -48,6 +58,7 @@ struct Settings {
   double seconds = 0.0;  // 0: all
   double tempo = 1.0;
   bool misses = false;
+  bool all_notes = false;  // --notes: every note, not only the misses
 };
 
 std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
@@ -66,7 +77,7 @@ std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
       const double on = note.onset_s + (n > 1 ? st.spread_s * static_cast<double>(k - i) / static_cast<double>(n - 1) : 0.0);
       const auto ch = static_cast<std::uint8_t>(note.channel & 15);
       const auto key = static_cast<std::uint8_t>(std::clamp(note.pitch, 0, 127));
-      out.push_back({on, 1, static_cast<std::uint8_t>(0x90 | ch), key, static_cast<std::uint8_t>(std::clamp(note.velocity, 1, 127))});
+      out.push_back({on, 1, static_cast<std::uint8_t>(0x90 | ch), key, static_cast<std::uint8_t>(std::clamp(note.velocity, 1, 127)), n == 1});
       out.push_back({std::max(on, note.onset_s + note.duration_s), 0, static_cast<std::uint8_t>(0x80 | ch), key, 0});
     }
     i = j;
@@ -78,13 +89,11 @@ std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
   return out;
 }
 
-void count(const gtr::perform::LiveNote& n, std::size_t& hits, std::map<std::string, std::size_t>& reasons, bool misses) {
-  if (n.status == gtr::perform::NoteStatus::kHit) {
-    ++hits;
-    return;
-  }
-  ++reasons[std::string(gtr::perform::to_string(n.status)) + ": " + gtr::perform::to_string(n.cause)];
-  if (misses)
+void count(const gtr::perform::LiveNote& n, std::size_t& hits, std::map<std::string, std::size_t>& reasons, bool misses, bool all) {
+  const bool hit = n.status == gtr::perform::NoteStatus::kHit;
+  if (hit) ++hits;
+  else ++reasons[std::string(gtr::perform::to_string(n.status)) + ": " + gtr::perform::to_string(n.cause)];
+  if (all || (misses && !hit))
     std::printf("    %8.3f s  pitch %3d  s%d f%-2d hp %-2d: %s (%s), sounded %d at %+.3f s, tip off %.1f mm\n", n.asked_s, n.pitch,
                 n.fingering.string, n.fingering.fret, n.fingering.hand_position, gtr::perform::to_string(n.status),
                 gtr::perform::to_string(n.cause), n.sounded_pitch, n.sounded_s - n.asked_s, n.fingertip_error_mm);
@@ -98,13 +107,26 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   gtr::perform::LivePerformer::Step step;
   std::size_t notes = 0, hits = 0, copies = 0, copy_hits = 0;
   std::map<std::string, std::size_t> reasons;
+  std::map<std::pair<double, int>, bool> single;  // (onset, key) of the note-ons
+  for (const Message& m : msgs)
+    if (m.order == 1) single[{m.t, m.data1}] = m.single;
   auto take = [&](const gtr::perform::LivePerformer::Step& s) {
     for (int k = 0; k < s.note_count; ++k) {
       const gtr::perform::LiveNote& n = s.notes[static_cast<std::size_t>(k)];
       ++notes;
+      const auto it = single.find({n.asked_s, n.pitch});
+      if (it != single.end() && it->second && !n.needs_shift && n.fingering.fret >= 0) {
+        const double d = n.sounded_s - n.asked_s;
+        ++all.singles;
+        if (d > 1e-9) {
+          ++all.singles_late;
+          all.singles_delay_s += d;
+          all.singles_max_delay_s = std::max(all.singles_max_delay_s, d);
+        }
+      }
       copies += n.unison_copy;
       copy_hits += n.unison_copy && n.status == gtr::perform::NoteStatus::kHit;
-      count(n, hits, reasons, st.misses);
+      count(n, hits, reasons, st.misses, st.all_notes);
     }
   };
   for (const Message& m : msgs) {
@@ -138,7 +160,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seconds") && has_value) st.seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--tempo") && has_value) st.tempo = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--misses")) st.misses = true;
+    else if (!std::strcmp(argv[i], "--notes")) st.all_notes = true;
     else if (!std::strcmp(argv[i], "--one-by-one")) st.hands.same_instant_chords = false;
+    else if (!std::strcmp(argv[i], "--no-revoice")) st.hands.revoice_until_pressed = false;
+    else if (!std::strcmp(argv[i], "--no-expect")) st.hands.expect_chords = false;
     else if (!std::strcmp(argv[i], "--param") && has_value) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -187,6 +212,9 @@ int main(int argc, char** argv) {
   std::printf("\n");
   // The offline path (make_playable) merges such keys before it plans: the figure without them.
   const std::size_t own = all.notes - all.copies, own_hits = all.hits - all.copy_hits;
+  std::printf("single notes needing no shift: %zu, %zu of them later than asked (mean %.2f ms, max %.2f ms)\n", all.singles,
+              all.singles_late, all.singles_late ? 1000.0 * all.singles_delay_s / static_cast<double>(all.singles_late) : 0.0,
+              1000.0 * all.singles_max_delay_s);
   std::printf("unison copies (a key doubling a pitch its chord sounds, played once on its string): %zu, %zu of them hit; "
               "without them: %zu notes, %.2f %% hit\n",
               all.copies, all.copy_hits, own, own ? 100.0 * static_cast<double>(own_hits) / static_cast<double>(own) : 100.0);

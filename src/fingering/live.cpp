@@ -75,6 +75,10 @@ struct LiveFingerer::Impl {
   // sounds wrong) keeps the hand where it is while the melody runs away: 97.43 / 97.98. A chord
   // played whole with its note left out, not note by note: 98.07 -> 98.11 %.
   static constexpr double kOuterVoiceCost = 10.0;
+  // A note left out takes its unison copies with it: each costs this more, so the note with the
+  // fewest keys goes (live_sweep, all files / --spread 5: 0 98.10 / 97.70, 10 98.14 / 97.70,
+  // 100 98.20 / 97.72).
+  static constexpr double kCopyCost = 100.0;
 
   void reset() {
     hand = HandState{};
@@ -256,7 +260,9 @@ struct LiveFingerer::Impl {
         if (k < pinned) continue;
         Solved d = solve(reach, true, 1u << k);
         const bool in_time = d.pick.v.fretted == 0 || reach->delay(d.pick.c) <= reach->max_delay_s;
-        const double m = d.best + (k == hi || k == lo ? kOuterVoiceCost : 0.0);
+        int copies = 0;  // keys doubling it: left out with it
+        for (int i = k + 1; i < event_notes; ++i) copies += event_lead[static_cast<std::size_t>(i)] == k;
+        const double m = d.best + (k == hi || k == lo ? kOuterVoiceCost : 0.0) + kCopyCost * copies;
         if (d.best < options.hand.large_cost && in_time && m < best) best = m, out = k, kept = d;
       }
       if (out >= 0) {

@@ -24,13 +24,17 @@ int count_kind(const LiveEvents& ev, SoundKind kind) {
 }
 
 // One message and the clock passing its instant, as the performer loop does (on_message, then
-// on_time(now)): a key is played once no other key of its instant can come (what both played).
+// on_time(now)): a key is played once no other key of its instant can come, and (a chord whose
+// hand must move stays open until its fingers can press) once the clock reaches its press. What
+// all of these played.
 void press(LivePerformer& p, std::uint8_t status, std::uint8_t key, std::uint8_t velocity, double t, LivePerformer::Step& step) {
   p.on_message(status, key, velocity, t, step);
   LivePerformer::Step later;
-  p.on_time(t, later);
-  for (int k = 0; k < later.note_count; ++k) step.notes[static_cast<std::size_t>(step.note_count++)] = later.notes[static_cast<std::size_t>(k)];
-  for (int i = 0; i < later.events.count; ++i) step.events.add(later.events.items[static_cast<std::size_t>(i)]);
+  for (double at = t; at < std::numeric_limits<double>::infinity(); at = p.next_deadline_s()) {
+    p.on_time(at, later);
+    for (int k = 0; k < later.note_count; ++k) step.notes[static_cast<std::size_t>(step.note_count++)] = later.notes[static_cast<std::size_t>(k)];
+    for (int i = 0; i < later.events.count; ++i) step.events.add(later.events.items[static_cast<std::size_t>(i)]);
+  }
 }
 
 TEST(LivePerformer, ANoteOnIsFingeredPlayedAndCountedAndItsNoteOffDampsIt) {

@@ -60,6 +60,17 @@ struct LiveHandsOptions {
   // its notes are played as they came, each around those sounded. false: each key on arrival.
   // live_sweep (all files / first 45 s): 97.69 / 98.32 % hit one by one, 98.11 / 98.63 together.
   bool same_instant_chords = true;
+  // LivePerformer (with same_instant_chords): a chord whose hand must move is not pressed before
+  // the hand gets there, so until then it stays open: the hand sets off at once toward its shape,
+  // and a key of the same chord that comes meanwhile (a keyboard's chord arrives over a few ms) is
+  // voiced with it, the hand turning if the new shape lies elsewhere. Adds no delay: the chord
+  // sounds when its fingers can press, as it would have. false: decided at its instant.
+  bool revoice_until_pressed = true;
+  // LivePerformer (with same_instant_chords): where the same context (the last three events) led
+  // to a chord before, and this event begins with the same key, its keys wait for the rest of it
+  // (up to as long as they took then, 1 ms more, at most 15 ms) and are decided together. A key
+  // no chord is known to follow waits for nothing, so a single note has no added latency.
+  bool expect_chords = true;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;

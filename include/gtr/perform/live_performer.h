@@ -63,12 +63,16 @@ class LivePerformer {
     double t_s = 0.0;
   };
   void note_on(int key, int pitch, int velocity, double t_s, Step& out);
-  void play_waiting(Step& out);  // at the window's end, wait_until_s_
+  // At wait_until_s_ (its instant, its window's end or its press): plays the waiting keys, or
+  // (not `now`, revoice_until_pressed) sets the hand off toward a chord it cannot press at once
+  // and waits for that press (start_pressing).
+  void play_waiting(Step& out, bool now);
+  bool start_pressing(Step& out);
   // A message at `t_s` plays the chord whose window closed before it (one at its window's end
   // joins). The performer loop gives every message it pops in one pass the same time (the stream
   // clock of the pass before, live_loop.cpp), so a burst of keys is one instant.
   void play_due(double t_s, Step& out) {
-    if (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out);
+    while (waiting_ > 0 && wait_until_s_ < t_s) play_waiting(out, false);
   }
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
   // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
@@ -92,14 +96,25 @@ class LivePerformer {
     static constexpr std::size_t kSlots = 4096;
     std::array<std::uint64_t, kSlots> key{};
     std::array<std::int8_t, kSlots> position{};
+    // What the event after the same context was: its key count, its first key's pitch and how
+    // long its keys took to come (a keyboard's chord arrives over a few ms).
+    std::array<std::uint64_t, kSlots> shape_key{};
+    std::array<std::int8_t, kSlots> shape_keys{};
+    std::array<std::int8_t, kSlots> shape_first{};
+    std::array<float, kSlots> shape_span_s{};
     std::uint64_t prev2 = 0, prev = 0, cur = 0;  // pitch-set hashes of the two events before and the current one (0: none)
-  // pitch-set hashes of the events before and of the current one (0 none)
     std::uint64_t learn_key = 0;      // the context the current event's position is to be stored under
+    std::uint64_t event_key = 0;      // the current event's context (its shape is stored under it)
+    int event_keys = 0, event_first = -1;
+    double event_first_s = 0.0, event_last_s = 0.0;
     static std::uint64_t context(std::uint64_t a, std::uint64_t b) { return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull); }
-    void new_event();
-    void add_pitch(int pitch);
+    void new_event(double t_s);
+    void add_pitch(int pitch, double t_s);
     void played_at(int hand_position);  // the current event's first stopped note's hand position
     int predict() const;           // where the next event is likely played (0: no idea)
+    // The current event's keys as they came after its context the last time, when it began with
+    // the same key and had more than one: how many, over how long. False: no such chord known.
+    bool expect(int& keys, double& span_s) const;
   };
   void anticipate(double t_s, Step& out);  // the hand is free: toward Memory::predict
 
@@ -116,6 +131,11 @@ class LivePerformer {
   double wait_until_s_ = 0.0;
   double gather_s_ = 0.0;
   bool same_instant_ = true;  // LiveHandsOptions::same_instant_chords
+  bool revoice_ = true;       // LiveHandsOptions::revoice_until_pressed
+  bool gathered_ = false;     // the waiting chord waits for its gather window (gather_s)
+  bool set_off_ = false;
+  bool expect_ = true;        // LiveHandsOptions::expect_chords
+  bool pressing_ = false;     // the waiting chord's hand is on its way: it waits for the press
   fingering::LiveReach reach_;
   Memory memory_;  // the hands' state handed to the fingering at each note-on
 };
