@@ -6,12 +6,13 @@
 // the ledger are the code that runs in real time. Prints hit % per file, the totals and the misses
 // by reason (the status and cause the report names).
 //   live_sweep [--max-delay MS] [--gather MS] [--spread MS] [--seconds S] [--tempo F] [--misses]
-//              [--notes] [--one-by-one] [--no-revoice] [--no-expect] [--param NAME=VALUE ...]
+//              [--notes] [--one-by-one] [--no-revoice] [--no-expect] [--expect-loose] [--param NAME=VALUE ...]
 //              [FILE.mid|FOLDER ...]
 // --one-by-one: each key decided on arrival, not the keys of one instant together
 // (LiveHandsOptions::same_instant_chords off). --no-revoice: a chord is decided at its instant,
 // not kept open until its fingers press (revoice_until_pressed off). --no-expect: no key waits for
-// the rest of a chord its context led to before (expect_chords off). --misses: one line per miss;
+// the rest of a chord its context led to before (expect_chords off); --expect-loose: the last event
+// alone names a context too (expect_after_one_event). --misses: one line per miss;
 // --notes: one line per note. Also prints how many single notes that needed no shift sounded
 // later than asked (the price of expect_chords when the expected chord does not come).
 // --spread MS: the notes of one chord arrive spread over MS (the k-th of n at k/(n-1) of it), as a
@@ -164,6 +165,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--one-by-one")) st.hands.same_instant_chords = false;
     else if (!std::strcmp(argv[i], "--no-revoice")) st.hands.revoice_until_pressed = false;
     else if (!std::strcmp(argv[i], "--no-expect")) st.hands.expect_chords = false;
+    else if (!std::strcmp(argv[i], "--expect-loose")) st.hands.expect_after_one_event = true;
     else if (!std::strcmp(argv[i], "--param") && has_value) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');

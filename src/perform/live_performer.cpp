@@ -9,7 +9,7 @@ namespace {
 
 // An expected chord (LivePerformer::Memory::expect) waits for its keys this much past their span
 // the last time, and never longer than kExpectMax_s.
-constexpr double kExpectSlack_s = 0.001;
+constexpr double kExpectSlack_s = 0.0005;
 constexpr double kExpectMax_s = 0.015;
 // A chord kept open until its press (revoice_until_pressed) is decided this long before it: its
 // plucks reach the stream ahead of their time (the performer loop hands over what is due within a
@@ -35,21 +35,24 @@ LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOpt
   same_instant_ = hands.same_instant_chords;
   revoice_ = hands.revoice_until_pressed;
   expect_ = hands.expect_chords;
+  memory_.loose = hands.expect_after_one_event;
 }
 
 void LivePerformer::Memory::new_event(double t) {
-  if (event_key != 0 && event_keys > 0) {  // the event that ended: its shape, under its context
-    const std::size_t slot = event_key % kSlots;
-    shape_key[slot] = event_key;
+  for (const std::uint64_t k : {event_key, event_key2}) {  // the event that ended: its shape, under its contexts
+    if (k == 0 || event_keys == 0) continue;
+    const std::size_t slot = k % kSlots;
+    shape_key[slot] = k;
     shape_keys[slot] = static_cast<std::int8_t>(std::min(event_keys, 127));
     shape_first[slot] = static_cast<std::int8_t>(event_first);
     shape_span_s[slot] = static_cast<float>(event_last_s - event_first_s);
+    shape_gap_s[slot] = static_cast<float>(event_second_s - event_first_s);
   }
   learn_key = prev != 0 || cur != 0 ? context(context(prev2, prev), cur) : 0;  // the new event's position goes here
   event_key = learn_key;
   event_keys = 0;
   event_first = -1;
-  event_first_s = event_last_s = t;
+  event_first_s = event_last_s = event_second_s = t;
   prev2 = prev;
   prev = cur;
   cur = 0;
@@ -60,17 +63,26 @@ void LivePerformer::Memory::add_pitch(int pitch, double t) {
   std::uint64_t h = static_cast<std::uint64_t>(pitch + 1) * 0xBF58476D1CE4E5B9ull;
   h ^= h >> 31;
   cur += h;
-  if (event_keys++ == 0) event_first = pitch & 127;
+  if (event_keys++ == 0) {
+    event_first = pitch & 127;
+    event_key2 = loose ? context(prev + 0x632BE59BD9B4E019ull, static_cast<std::uint64_t>(event_first)) : 0;
+  }
+  if (event_keys == 2) event_second_s = t;
   event_last_s = t;
 }
 
 bool LivePerformer::Memory::expect(int& keys, double& span_s) const {
-  if (event_key == 0) return false;
-  const std::size_t slot = event_key % kSlots;
-  if (shape_key[slot] != event_key || shape_keys[slot] < 2 || shape_first[slot] != event_first) return false;
-  keys = shape_keys[slot];
-  span_s = shape_span_s[slot];
-  return true;
+  for (const std::uint64_t k : {event_key, event_key2}) {
+    if (k == 0) continue;
+    const std::size_t slot = k % kSlots;
+    if (shape_key[slot] != k) continue;  // unknown: the shorter context
+    if (shape_keys[slot] < 2 || shape_first[slot] != event_first) return false;
+    keys = shape_keys[slot];
+    // Until its second key was due while only its first has come, then until its last.
+    span_s = event_keys < 2 ? shape_gap_s[slot] : shape_span_s[slot];
+    return true;
+  }
+  return false;
 }
 
 void LivePerformer::Memory::played_at(int hand_position) {
@@ -194,6 +206,7 @@ bool LivePerformer::start_pressing(Step& out) {
   hands_.move_to(c, t, out.events);
   wait_until_s_ = std::min(t + d, waiting_notes_[0].t_s + reach_.max_delay_s) - kPressLead_s;
   pressing_ = set_off_ = true;
+  press_until_s_ = wait_until_s_;
   return true;
 }
 
@@ -202,6 +215,13 @@ void LivePerformer::play_waiting(Step& out, bool now) {
   const double t = wait_until_s_;
   // (A chord gathered over a window keeps one shape: LiveHandsOptions::gather_s.)
   if (same_instant_ && !gathered_ && waiting_ > 1 && m == waiting_ && !fingerer_.chord_fits()) {
+    if (!now && set_off_ && !pressing_ && t < press_until_s_) {
+      // A chord whose hand set off, no longer held in time with its newest key: its other keys
+      // may still come (the whole decides with them); played note by note at its press.
+      wait_until_s_ = press_until_s_;
+      pressing_ = true;
+      return;
+    }
     // The whole chord is beyond the hand (not held, or not in time): played note by note as the
     // keys came, each placed around those sounded (its first notes where the hand reaches).
     fingerer_.restart_chord();

@@ -71,6 +71,11 @@ struct LiveHandsOptions {
   // (up to as long as they took then, 1 ms more, at most 15 ms) and are decided together. A key
   // no chord is known to follow waits for nothing, so a single note has no added latency.
   bool expect_chords = true;
+  // With expect_chords: a context of the last event alone (and the chord's first key) also
+  // names an expected chord where the last three events are new. More chords gathered, more
+  // single notes kept waiting for a chord that does not come (live_sweep --spread 5: 97.97 ->
+  // 98.04 % hit; single notes needing no shift sounded later than asked 58 -> 415 of 14,720).
+  bool expect_after_one_event = false;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;

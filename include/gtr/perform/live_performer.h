@@ -102,11 +102,14 @@ class LivePerformer {
     std::array<std::int8_t, kSlots> shape_keys{};
     std::array<std::int8_t, kSlots> shape_first{};
     std::array<float, kSlots> shape_span_s{};
+    std::array<float, kSlots> shape_gap_s{};  // from its first key to its second
     std::uint64_t prev2 = 0, prev = 0, cur = 0;  // pitch-set hashes of the two events before and the current one (0: none)
     std::uint64_t learn_key = 0;      // the context the current event's position is to be stored under
     std::uint64_t event_key = 0;      // the current event's context (its shape is stored under it)
+    std::uint64_t event_key2 = 0;     // a shorter one: the event before and this one's first key
+    bool loose = false;               // LiveHandsOptions::expect_after_one_event: event_key2 too
     int event_keys = 0, event_first = -1;
-    double event_first_s = 0.0, event_last_s = 0.0;
+    double event_first_s = 0.0, event_last_s = 0.0, event_second_s = 0.0;
     static std::uint64_t context(std::uint64_t a, std::uint64_t b) { return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull); }
     void new_event(double t_s);
     void add_pitch(int pitch, double t_s);
@@ -134,6 +137,7 @@ class LivePerformer {
   bool revoice_ = true;       // LiveHandsOptions::revoice_until_pressed
   bool gathered_ = false;     // the waiting chord waits for its gather window (gather_s)
   bool set_off_ = false;
+  double press_until_s_ = 0.0;
   bool expect_ = true;        // LiveHandsOptions::expect_chords
   bool pressing_ = false;     // the waiting chord's hand is on its way: it waits for the press
   fingering::LiveReach reach_;
