@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,6 +14,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "gtr/midi/smf_reader.h"
+#include "shared_data.h"
 
 namespace gtr::perform {
 namespace {
@@ -414,6 +418,143 @@ TEST(LiveHands, ReachIsZeroWhereTheFingersAreAndPastTheMaxDelayFarAway) {
   EXPECT_LT(r.delay(4), r.max_delay_s);  // ... in time
   EXPECT_GT(r.delay(12), r.max_delay_s);
   EXPECT_GT(r.delay(12), r.delay(8));
+}
+
+struct Msg {
+  double t;
+  std::uint8_t status, key, velocity;
+};
+
+// The messages as live_sweep plays them: the clock stops at every deadline before a message, then
+// the message; at the end the clock runs out.
+Played play_all(LivePerformer& p, std::vector<Msg> msgs) {
+  std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) {
+    return a.t != b.t ? a.t < b.t : (a.status & 0xF0) == 0x80 && (b.status & 0xF0) != 0x80;  // offs first
+  });
+  Played got;
+  LivePerformer::Step step;
+  for (const Msg& m : msgs) {
+    while (p.next_deadline_s() <= m.t) p.on_time(p.next_deadline_s(), step), got.take(step);
+    p.on_message(m.status, m.key, m.velocity, m.t, step);
+    got.take(step);
+  }
+  p.on_time(std::numeric_limits<double>::infinity(), step);
+  got.take(step);
+  return got;
+}
+
+// The keys of `chord` struck from `t` over `spread_s` (the k-th of n at k/(n-1) of it), released
+// `hold_s` later.
+void strike(std::vector<Msg>& msgs, const std::vector<int>& chord, double t, double spread_s, double hold_s = 0.4) {
+  const double n = static_cast<double>(chord.size());
+  for (std::size_t k = 0; k < chord.size(); ++k)
+    msgs.push_back({t + (n > 1 ? spread_s * static_cast<double>(k) / (n - 1.0) : 0.0), 0x90, static_cast<std::uint8_t>(chord[k]), 90});
+  for (int pitch : chord) msgs.push_back({t + hold_s, 0x80, static_cast<std::uint8_t>(pitch), 0});
+}
+
+TEST(LivePerformer, AChordStruckOver5msStaysOpenUntilItsFingersPressAndGetsOneShape) {
+  const Fretboard board;
+  // B4 (the hand around the 7th fret), then D major (D3 A3 D4 F#4) from the bass up, struck over
+  // 5 ms: its stopped notes need a small shift, so they cannot sound at once, and its keys come
+  // meanwhile.
+  const std::vector<int> chord = {50, 57, 62, 66};
+  auto run = [&](bool revoice, double spread_s) {
+    LiveHandsOptions ho;
+    ho.revoice_until_pressed = revoice;
+    ho.expect_chords = false;
+    LivePerformer p(board, {}, ho, true, false);
+    std::vector<Msg> msgs;
+    strike(msgs, {71}, 0.0, 0.0);
+    strike(msgs, chord, 1.0, spread_s);
+    Played got = play_all(p, msgs);
+    got.notes.erase(got.notes.begin());
+    return got.notes;
+  };
+  const std::vector<LiveNote> at_once = run(true, 0.0), spread = run(true, 0.005), on_arrival = run(false, 0.005);
+  ASSERT_EQ(at_once.size(), chord.size());
+  ASSERT_EQ(spread.size(), chord.size());
+  ASSERT_EQ(on_arrival.size(), chord.size());
+  std::set<int> strings, positions, positions_on_arrival;
+  for (std::size_t k = 0; k < chord.size(); ++k) {
+    const LiveNote& n = spread[k];
+    EXPECT_EQ(n.status, NoteStatus::kHit) << chord[k];
+    EXPECT_TRUE(strings.insert(n.fingering.string).second) << chord[k];
+    // The shape of the chord struck at once, not of its first key.
+    EXPECT_EQ(n.fingering.string, at_once[k].fingering.string) << chord[k];
+    EXPECT_EQ(n.fingering.fret, at_once[k].fingering.fret) << chord[k];
+    EXPECT_LE(n.sounded_s, n.asked_s + 0.050 + 1e-9) << chord[k];
+    if (n.fingering.fret > 0) positions.insert(n.fingering.hand_position);
+    if (on_arrival[k].fingering.fret > 0) positions_on_arrival.insert(on_arrival[k].fingering.hand_position);
+  }
+  EXPECT_EQ(positions.size(), 1u);
+  // Decided as each key came (revoice_until_pressed off), the first key's place holds the rest.
+  EXPECT_NE(positions, positions_on_arrival);
+}
+
+TEST(LivePerformer, AChordThePieceLedToBeforeWaitsForItsKeysStruckOver5msAndIsVoicedWhole) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const std::filesystem::path file = dir / "hvlchoro.mid";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent";
+  const Score score = midi::read_smf_file(file.string());
+  const Fretboard board;
+  // The first 30 s as a keyboard plays them (live_sweep --spread): each chord's keys struck over
+  // 5 ms, in the file's order. At 4.091 s and again at 26.591 s (the phrase repeated) comes
+  // B3 A3 D#3 F#2: key by key, B3 open and A3 at s3 f2 under the fingers where they are, then the
+  // D#3 no longer fits; decided together, the hand goes a fret down and holds all four.
+  auto run = [&](bool expect) {
+    const double spread_s = 0.005;
+    std::vector<const Note*> notes;
+    for (const Note& n : score.notes)
+      if (n.onset_s < 30.0) notes.push_back(&n);
+    std::stable_sort(notes.begin(), notes.end(), [](const Note* x, const Note* y) { return x->onset_s < y->onset_s; });
+    std::vector<Msg> msgs;
+    for (std::size_t i = 0; i < notes.size();) {
+      std::size_t j = i;
+      while (j < notes.size() && notes[j]->onset_s - notes[i]->onset_s < 1e-6) ++j;
+      for (std::size_t k = i; k < j; ++k) {
+        const double on = notes[k]->onset_s + (j - i > 1 ? spread_s * static_cast<double>(k - i) / static_cast<double>(j - i - 1) : 0.0);
+        const auto key = static_cast<std::uint8_t>(notes[k]->pitch);
+        msgs.push_back({on, 0x90, key, static_cast<std::uint8_t>(std::clamp(notes[k]->velocity, 1, 127))});
+        msgs.push_back({std::max(on, notes[k]->onset_s + notes[k]->duration_s), 0x80, key, 0});
+      }
+      i = j;
+    }
+    LiveHandsOptions ho;
+    ho.expect_chords = expect;
+    LivePerformer p(board, {}, ho, true, false);
+    return play_all(p, msgs).notes;
+  };
+  auto chord_at = [](const std::vector<LiveNote>& notes, double t) {
+    std::vector<LiveNote> out;
+    for (const LiveNote& n : notes)
+      if (n.asked_s > t - 0.001 && n.asked_s < t + 0.006) out.push_back(n);  // (t to the ms)
+    return out;
+  };
+  auto hits = [](const std::vector<LiveNote>& notes) {
+    int h = 0;
+    for (const LiveNote& n : notes) h += n.status == NoteStatus::kHit;
+    return h;
+  };
+  const std::vector<LiveNote> expecting = run(true), key_by_key = run(false);
+  ASSERT_EQ(expecting.size(), key_by_key.size());
+  const std::vector<LiveNote> first = chord_at(expecting, 4.091), again = chord_at(expecting, 26.591),
+                              again_key_by_key = chord_at(key_by_key, 26.591);
+  ASSERT_EQ(first.size(), 4u);
+  ASSERT_EQ(again.size(), 4u);
+  ASSERT_EQ(again_key_by_key.size(), 4u);
+  EXPECT_LT(hits(first), 4) << "the first time nothing says a chord is coming: key by key";
+  EXPECT_LT(hits(again_key_by_key), 4) << "without expect_chords the second time is key by key too";
+  std::set<int> strings, positions;
+  for (const LiveNote& n : again) {
+    EXPECT_EQ(n.status, NoteStatus::kHit) << n.pitch;
+    EXPECT_TRUE(strings.insert(n.fingering.string).second) << n.pitch;
+    if (n.fingering.fret > 0) positions.insert(n.fingering.hand_position);
+    // Decided once its last key came, sounded within the max delay of its own key.
+    EXPECT_GE(n.sounded_s, again.back().asked_s - 1e-9) << n.pitch;
+    EXPECT_LE(n.sounded_s, n.asked_s + 0.050 + 1e-9) << n.pitch;
+  }
+  EXPECT_EQ(positions.size(), 1u) << "one shape";
+  EXPECT_GT(hits(expecting), hits(key_by_key));
 }
 
 }  // namespace
