@@ -6,9 +6,12 @@
 // the hands can press in time (LiveHands::reach); a chord is re-solved as its notes come, those that
 // sounded kept; the keys of one instant wait for on_time to pass it and are decided together
 // (LiveHandsOptions::same_instant_chords), a chord no hand holds in time then played as its keys
-// came; with LiveHandsOptions::gather_s a chord whose hand must move waits for its other notes (on_time
-// plays it); in rests the hand sets off toward where the same phrase went before. Chords are voiced
-// as a guitarist voices them (fingering::HandrixOptions::live_as_played).
+// came. A chord whose hand must move stays open until its fingers can press: its later keys (a
+// keyboard's chord comes over a few ms) are voiced with it (revoice_until_pressed). Where the same
+// three events led to a chord before, its keys wait for the rest of it, as long as they took then
+// (expect_chords). With LiveHandsOptions::gather_s a chord whose hand must move waits for its other
+// notes. on_time plays what waited. In rests the hand sets off toward where the same phrase went
+// before. Chords are voiced as a guitarist voices them (fingering::HandrixOptions::live_as_played).
 #pragma once
 
 #include <array>
