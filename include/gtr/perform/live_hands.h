@@ -60,6 +60,22 @@ struct LiveHandsOptions {
   // its notes are played as they came, each around those sounded. false: each key on arrival.
   // live_sweep (all files / first 45 s): 97.69 / 98.32 % hit one by one, 98.11 / 98.63 together.
   bool same_instant_chords = true;
+  // LivePerformer (with same_instant_chords): a chord whose hand must move is not pressed before
+  // the hand gets there, so until then it stays open: the hand sets off at once toward its shape,
+  // and a key of the same chord that comes meanwhile (a keyboard's chord arrives over a few ms) is
+  // voiced with it, the hand turning if the new shape lies elsewhere. Adds no delay: the chord
+  // sounds when its fingers can press, as it would have. false: decided at its instant.
+  bool revoice_until_pressed = true;
+  // LivePerformer (with same_instant_chords): where the same context (the last three events) led
+  // to a chord before, and this event begins with the same key, its keys wait for the rest of it
+  // (up to as long as they took then, 1 ms more, at most 15 ms) and are decided together. A key
+  // no chord is known to follow waits for nothing, so a single note has no added latency.
+  bool expect_chords = true;
+  // With expect_chords: a context of the last event alone (and the chord's first key) also
+  // names an expected chord where the last three events are new. More chords gathered, more
+  // single notes kept waiting for a chord that does not come (live_sweep --spread 5: 97.97 ->
+  // 98.04 % hit; single notes needing no shift sounded later than asked 58 -> 415 of 14,720).
+  bool expect_after_one_event = false;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;
