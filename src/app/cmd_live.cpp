@@ -87,24 +87,6 @@ void list_ports(const LiveOptions& o) {
 }
 
 
-// The audio output, opened before the MIDI input so the JACK client "guitarist" is the one with the
-// output ports (the MIDI client gets the next free name JACK gives, guitarist-01).
-std::unique_ptr<synth::RealtimeOutput> open_live_audio(const LiveOptions& o, const synth::SynthConfig& config) {
-  synth::AudioOutputOptions ao;
-  ao.api = o.audio_api;
-  ao.buffer_frames = o.buffer;
-  ao.stream_name = "guitarist";
-  set_output_device(o.device, ao);
-  try {
-    return std::make_unique<synth::RealtimeOutput>(config, ao);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(std::string("no audio output (") + e.what() + ")" +
-                     (o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : ""));
-  }
-}
-
 // After the loop: the strings damped and the stream closed, the recording and the report written
 // whole, the counts printed; a lost audio stream is an error naming what was kept.
 void finish_live(LiveSession& session, const LiveOptions& o) {
@@ -161,7 +143,11 @@ void run_live(const LiveOptions& o) {
   po.strings = o.strings;
   po.attack = o.attack;
   const synth::SynthConfig config = make_synth_config(board, o.rate, po);
-  std::unique_ptr<synth::RealtimeOutput> out = open_live_audio(o, config);
+  // Audio first, so the JACK client "guitarist" is the one with the output ports (the MIDI client
+  // gets the next free name JACK gives, guitarist-01).
+  std::unique_ptr<synth::RealtimeOutput> out =
+      open_output(config, o.audio_api, o.buffer, o.device, "guitarist", false,
+                  o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : "");
   midi::LiveMidiInput in(midi_api, "guitarist", o.midi_queue);
   if (o.port.empty())
     in.open_virtual("midi_in");

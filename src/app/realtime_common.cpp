@@ -1,5 +1,7 @@
 #include "realtime_common.h"
 
+#include "gtr/core/error.h"
+
 #ifdef GTR_WITH_AUDIO
 
 #include <sched.h>
@@ -24,6 +26,25 @@ void set_output_device(const std::string& device, synth::AudioOutputOptions& opt
     options.device = static_cast<unsigned>(std::stoul(device));
   else
     options.device_name = device;
+}
+
+std::unique_ptr<synth::RealtimeOutput> open_output(const synth::SynthConfig& config, const std::string& api, unsigned buffer_frames,
+                                                   const std::string& device, const std::string& stream_name, bool start,
+                                                   const std::string& advice) {
+  synth::AudioOutputOptions ao;
+  ao.api = api;
+  ao.buffer_frames = buffer_frames;
+  if (!stream_name.empty()) ao.stream_name = stream_name;
+  set_output_device(device, ao);
+  try {
+    auto out = std::make_unique<synth::RealtimeOutput>(config, ao);
+    if (start) out->start();
+    return out;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(std::string("no audio output (") + e.what() + ")" + advice);
+  }
 }
 
 void finish_stream(synth::RealtimeOutput& out, double damp_at_s, double tail_s,
