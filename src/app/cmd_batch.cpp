@@ -50,10 +50,7 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
 struct BatchOptions {
-  InputOptions input;  // the file is each item's
-  GuitarOptions guitar;
-  FingeringOptions fingering;
-  PerformanceOptions performance;
+  PipelineOptions pipeline;  // the input file is each item's
   std::string list;
   std::string output_dir;
   std::string shard = "0/1";
@@ -244,15 +241,15 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
 
 // Renders one item into `tmp` (a fresh folder) and returns the seconds of audio.
 double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, const std::string& fingerprint) {
-  InputOptions in = o.input;
-  in.file = it.path;
+  PipelineOptions run = o.pipeline;
+  run.input.file = it.path;
   // The BVH alone is written as the stream goes (the video needs the windows' motions whole).
   std::unique_ptr<StreamedBvh> bvh;
   if (o.bvh && !o.video) bvh = std::make_unique<StreamedBvh>((tmp / (it.name + ".bvh")).string(), o.fps);
   ChunkSink each;
   if (bvh) each = [&](const perform::StreamChunk& c) { bvh->add(c); };
-  const auto p = run_pipeline(in, o.guitar, o.fingering, o.performance, o.video, each);
-  const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
+  const auto p = run_pipeline(run, o.video, each);
+  const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   const double audio_s = static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
   Score played = p->score;
   apply_plan(played, p->plan);
@@ -260,12 +257,12 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   tabs::write_csv(csv, played);
   write_file_atomically((tmp / (it.name + ".csv")).string(), csv.str());
   write_file_atomically((tmp / (it.name + ".report.json")).string(), perform::report_json(p->score, p->plan, p->performance));
-  write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.guitar, audio_s));
+  write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.pipeline.guitar, audio_s));
   if (bvh) bvh->commit();
   else if (o.bvh) ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
   if (o.video) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path, o.fingering,
+    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path, o.pipeline.fingering,
                 *p, config);
 #endif
   }
@@ -333,7 +330,7 @@ void run_batch(const BatchOptions& o) {
 #ifndef GTR_WITH_RENDER
   if (o.video) throw InputError("batch: --video needs a build with GTR_WITH_RENDER=ON");
 #endif
-  if (o.bvh && o.performance.mode == PerformanceMode::kIdeal)
+  if (o.bvh && o.pipeline.performance.mode == PerformanceMode::kIdeal)
     throw InputError("--bvh: the ideal performance has no hands to write (use --performance hands)");
   const std::vector<Item> items = read_list(o.list);
   const fs::path dir(o.output_dir);
@@ -402,12 +399,12 @@ void run_batch(const BatchOptions& o) {
 void register_batch_command(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
   CLI::App* cmd = app.add_subcommand("batch", "Render every file of a list into a dataset: audio, tab, report, JAMS, BVH");
-  add_input_options(*cmd, o->input);
+  add_input_options(*cmd, o->pipeline.input);
   cmd->remove_option(cmd->get_option("file"));
   cmd->remove_option(cmd->get_option("--durations"));  // one file of lengths cannot serve every item
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
-  add_performance_options(*cmd, o->performance);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
+  add_performance_options(*cmd, o->pipeline.performance);
   cmd->remove_option(cmd->get_option("--report"));  // every item has its own
   cmd->add_option("list", o->list,
                   "Text file: one input per line (MIDI, ASCII tab or MusicXML), relative to the list's folder; blank lines "

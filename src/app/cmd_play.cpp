@@ -45,12 +45,9 @@ namespace gtr::app {
 namespace {
 
 struct PlayOptions {
-  InputOptions input;
-  GuitarOptions guitar;
-  FingeringOptions fingering;
-  PerformanceOptions performance = [] {
-    PerformanceOptions p;
-    p.rehearse = kPlayRehearsalRounds;
+  PipelineOptions pipeline = [] {
+    PipelineOptions p;
+    p.performance.rehearse = kPlayRehearsalRounds;
     return p;
   }();
   std::string audio_api;  // empty: the first API that works
@@ -138,11 +135,11 @@ void run_play(const PlayOptions& o) {
   const bool want_window = false;
 #endif
   // The hands' performance streams (the report too, written at the end); the ideal one is computed first.
-  const bool streamed = o.performance.mode == PerformanceMode::kHands;
+  const bool streamed = o.pipeline.performance.mode == PerformanceMode::kHands;
   std::unique_ptr<Pipeline> p;
   std::unique_ptr<StreamedPipeline> sp;
-  if (streamed) sp = start_stream(o.input, o.guitar, o.fingering, o.performance);
-  else p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, want_window);
+  if (streamed) sp = start_stream(o.pipeline);
+  else p = run_pipeline(o.pipeline, want_window);
   const Fretboard& board = streamed ? sp->board : p->board;
   const Score& score = streamed ? sp->score : p->score;
   std::unique_ptr<Feed> feed;
@@ -152,7 +149,7 @@ void run_play(const PlayOptions& o) {
   // Streamed: the windows' hands and fingering as they come (what the picture draws), main thread.
   ik::MotionSequence streamed_hands;
   std::vector<perform::StreamChunk> chunks;
-  const synth::SynthConfig config = make_synth_config(board, o.rate, o.performance);
+  const synth::SynthConfig config = make_synth_config(board, o.rate, o.pipeline.performance);
   synth::AudioOutputOptions ao;
   ao.api = o.audio_api;
   ao.buffer_frames = o.buffer;
@@ -170,7 +167,7 @@ void run_play(const PlayOptions& o) {
   set_soft_stop(true);
   TerminalKeys keys;
   // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.
-  const double end_s = streamed ? score.length_s + perform::PerformOptions{}.late_limit_s + 1.5
+  const double end_s = streamed ? score.length_s + o.pipeline.perform.late_limit_s + 1.5
                                 : std::max(score.length_s, events.empty() ? 0.0 : events.back().time_s) + 1.5;
   perform::Transport transport(events, end_s);
 #ifdef GTR_WITH_RENDER
@@ -192,9 +189,9 @@ void run_play(const PlayOptions& o) {
     std::vector<int> outcomes;
     if (!streamed)
       for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-    const fingering::HandrixOptions h = make_handrix_options(o.fingering);
-    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, o.fingering.skill,
-                        o.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.fingering.method)};
+    const fingering::HandrixOptions h = make_handrix_options(o.pipeline.fingering);
+    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, o.pipeline.fingering.skill,
+                        o.pipeline.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.pipeline.fingering.method)};
     if (streamed)
       frames = std::make_unique<render::PerformanceFrames>(score, sp->plan, board, &streamed_hands, std::vector<SoundEvent>{}, hud,
                                                            std::vector<int>{}, sp->motion_options);
@@ -309,7 +306,7 @@ void run_play(const PlayOptions& o) {
     while (!feed->done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     take_windows();
     feed.reset();
-    write_stream_report(*sp, o.performance.report);
+    write_stream_report(*sp, o.pipeline.performance.report);
   }
   std::cerr << "guitarist: played " << score.notes.size() << " notes through " << out->api_name() << " ("
             << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
@@ -326,10 +323,10 @@ void run_play(const PlayOptions&) {
 void register_play_command(CLI::App& app) {
   auto o = std::make_shared<PlayOptions>();
   CLI::App* cmd = app.add_subcommand("play", "Play the piece in real time through the audio device");
-  add_input_options(*cmd, o->input);
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
-  add_performance_options(*cmd, o->performance);
+  add_input_options(*cmd, o->pipeline.input);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
+  add_performance_options(*cmd, o->pipeline.performance);
   cmd->add_option("--audio-api", o->audio_api, "jack, pulse, alsa or dummy (default: the first that works)");
   cmd->add_option("--buffer", o->buffer, "Frames per audio buffer (default 256)")->check(CLI::Range(16u, 8192u));
   cmd->add_option("--device", o->device, "Output device: RtAudio id or a part of its name");

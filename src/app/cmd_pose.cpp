@@ -20,20 +20,17 @@ namespace gtr::app {
 namespace {
 
 struct PoseOptions {
-  InputOptions input;
-  GuitarOptions guitar;
-  FingeringOptions fingering;
+  PipelineOptions pipeline;  // its performance: the rehearsal rounds
   std::string bvh;
   double fps = 60.0;
   double hand_length_mm = 190.0;
-  int rehearse = kDefaultRehearsalRounds;
 };
 
 void run_pose(const PoseOptions& o) {
   check_output_path(o.bvh);  // refuse before the work, not after it
   set_interrupted_output(o.bvh);
-  const Fretboard board = make_fretboard(o.guitar);
-  const Score score = load_score(o.input, board, o.guitar.out_of_range);
+  const Fretboard board = make_fretboard(o.pipeline.guitar);
+  const Score score = load_score(o.pipeline.input, board, o.pipeline.guitar.out_of_range);
   ik::Anthropometry body;
   body.hand_length_mm = o.hand_length_mm;
   // The hands as render and play perform them: a window at a time, each taking over from the last.
@@ -55,7 +52,7 @@ void run_pose(const PoseOptions& o) {
       if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(target.finger)] - want) <= 1.0) ++hit;
     }
   });
-  plan_and_stream(score, board, o.fingering, o.rehearse, body, o.input.file.empty() ? "built-in piece" : o.input.file, {}, false,
+  plan_and_stream(score, board, o.pipeline, body, o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file, false,
                   [&](const perform::StreamChunk& c) { bvh.add(c); }, false);
   bvh.commit();
   const ik::MotionSequence& hands = bvh.hands();
@@ -68,10 +65,10 @@ void run_pose(const PoseOptions& o) {
 void register_pose_command(CLI::App& app) {
   auto o = std::make_shared<PoseOptions>();
   CLI::App* cmd = app.add_subcommand("pose", "Pose both arms and hands over the piece and write a BVH animation");
-  add_input_options(*cmd, o->input);
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
-  add_rehearse_option(*cmd, o->rehearse);
+  add_input_options(*cmd, o->pipeline.input);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
+  add_rehearse_option(*cmd, o->pipeline.performance.rehearse);
   cmd->add_option("--bvh", o->bvh, "Output animation (.bvh), one frame per 1/fps")->required();
   cmd->add_option("--fps", o->fps, "Frames per second (default 60)")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--hand-length", o->hand_length_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")

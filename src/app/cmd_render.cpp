@@ -20,10 +20,7 @@ namespace gtr::app {
 namespace {
 
 struct RenderOptions {
-  InputOptions input;
-  GuitarOptions guitar;
-  FingeringOptions fingering;
-  PerformanceOptions performance;
+  PipelineOptions pipeline;
   std::string output;
   double rate = 48000.0;
   std::string resolution = "1280x720";  // video: WxH
@@ -44,23 +41,23 @@ void run_render(const RenderOptions& o) {
   // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole),
   // and the synth renders each window's events into the file as they come.
   const bool picture = is_video(o.output) || !o.frames_dir.empty();
-  if (!picture && o.performance.mode == PerformanceMode::kHands) {
-    const synth::SynthConfig config = make_synth_config(make_fretboard(o.guitar), o.rate, o.performance);
+  if (!picture && o.pipeline.performance.mode == PerformanceMode::kHands) {
+    const synth::SynthConfig config = make_synth_config(make_fretboard(o.pipeline.guitar), o.rate, o.pipeline.performance);
     synth::WavWriter wav(o.output, o.rate);
     synth::OfflineRenderer synth(config, [&](std::span<const float> chunk) { wav.write(chunk); });
-    const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, false,
+    const auto p = run_pipeline(o.pipeline, false,
                                 [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
     const std::size_t frames = synth.finish();
     wav.commit();
     print_written(o, p->score, frames);
     return;
   }
-  const auto p = run_pipeline(o.input, o.guitar, o.fingering, o.performance, picture);
+  const auto p = run_pipeline(o.pipeline, picture);
   const Score& score = p->score;
-  const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.performance);
+  const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   if (is_video(o.output) || !o.frames_dir.empty()) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.input.file, o.fingering, *p, config);
+    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.pipeline.input.file, o.pipeline.fingering, *p, config);
     if (is_video(o.output) || o.output.empty()) return;
 #else
     throw InputError("render: video and --frames need a build with GTR_WITH_RENDER=ON");
@@ -74,16 +71,16 @@ void run_render(const RenderOptions& o) {
 void register_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Play the piece offline into a WAV file");
-  add_input_options(*cmd, o->input);
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
+  add_input_options(*cmd, o->pipeline.input);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
   cmd->add_option("-o,--output", o->output, "Output file: .wav (audio), .mp4/.mkv/.mov (video with the audio)");
   cmd->add_option("--resolution", o->resolution, "Video size WxH (default 1280x720)");
   cmd->add_option("--fps", o->fps, "Video frames per second (default 60)")->check(CLI::Range(1.0, 240.0));
   cmd->add_option("--frames", o->frames_dir, "Write PNG frames into this folder");
   cmd->add_option("--camera", o->camera, "Video camera: audience (default), player, closeup, side");
   cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000)")->check(CLI::Range(8000.0, 192000.0));
-  add_performance_options(*cmd, o->performance);
+  add_performance_options(*cmd, o->pipeline.performance);
   cmd->callback([o] { run_render(*o); });
 }
 

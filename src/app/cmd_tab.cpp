@@ -22,13 +22,15 @@ namespace gtr::app {
 namespace {
 
 struct TabOptions {
-  InputOptions input;
-  GuitarOptions guitar;
-  FingeringOptions fingering;
+  // The optimiser's plan as it is, unless asked (render and play rehearse by default).
+  PipelineOptions pipeline = [] {
+    PipelineOptions p;
+    p.performance.rehearse = 0;
+    return p;
+  }();
   std::string format = "ascii";
   std::string output;  // empty = stdout
   bool right_hand = false;  // ascii: p/i/m/a letters above the staff
-  int rehearse = 0;  // the optimiser's plan as it is, unless asked (render and play rehearse by default)
   bool list_parts = false;
 };
 
@@ -93,16 +95,16 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
 }
 
 void run_tab(const TabOptions& o) {
-  if (o.list_parts) return list_parts(o.input);
+  if (o.list_parts) return list_parts(o.pipeline.input);
   if (!o.output.empty()) check_output_path(o.output), set_interrupted_output(o.output);
-  const Fretboard board = make_fretboard(o.guitar);
-  Score score = load_score(o.input, board, o.guitar.out_of_range);
-  const std::string source = o.input.file.empty() ? "built-in piece" : o.input.file;
+  const Fretboard board = make_fretboard(o.pipeline.guitar);
+  Score score = load_score(o.pipeline.input, board, o.pipeline.guitar.out_of_range);
+  const std::string source = o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file;
   fingering::Plan plan;
-  if (o.rehearse > 0) {  // the fingering the hands played best, as render would play it
-    plan = std::move(plan_and_stream(score, board, o.fingering, o.rehearse, make_body(o.fingering), source).plan);
+  if (o.pipeline.performance.rehearse > 0) {  // the fingering the hands played best, as render would play it
+    plan = std::move(plan_and_stream(score, board, o.pipeline, make_body(o.pipeline.fingering), source).plan);
   } else {
-    plan = make_plan(score, board, o.fingering);
+    plan = make_plan(score, board, o.pipeline.fingering);
     print_warnings(source, plan.warnings);
   }
   apply_plan(score, plan);
@@ -132,10 +134,10 @@ void run_tab(const TabOptions& o) {
 void register_tab_command(CLI::App& app) {
   auto o = std::make_shared<TabOptions>();
   CLI::App* cmd = app.add_subcommand("tab", "Print the fingering as tablature (ascii) or one row per note (csv)");
-  add_input_options(*cmd, o->input);
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
-  add_rehearse_option(*cmd, o->rehearse);
+  add_input_options(*cmd, o->pipeline.input);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
+  add_rehearse_option(*cmd, o->pipeline.performance.rehearse);
   cmd->add_option("--format", o->format,
                   "ascii, csv (onset_s,pitch,string,fret,finger), json (everything the plan holds) or musicxml "
                   "(a tablature staff, rhythm quantised to 16ths)")

@@ -35,14 +35,15 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
   cmd.add_option("--attack", o.attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
 }
 
-std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf, bool with_motion, const ChunkSink& each, bool keep_events) {
+std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion, const ChunkSink& each, bool keep_events) {
+  const InputOptions& in = o.input;
+  const PerformanceOptions& perf = o.performance;
   if (!perf.report.empty()) check_output_path(perf.report);
-  auto p = std::make_unique<Pipeline>(Pipeline{{}, make_fretboard(guitar), {}, {}, nullptr, {}});
+  auto p = std::make_unique<Pipeline>(Pipeline{o.motion, make_fretboard(o.guitar), {}, {}, nullptr, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
-  p->score = load_score(in, p->board, guitar.out_of_range);
+  p->score = load_score(in, p->board, o.guitar.out_of_range);
   if (perf.mode == PerformanceMode::kIdeal) {
-    p->plan = make_plan(p->score, p->board, fingering);
+    p->plan = make_plan(p->score, p->board, o.fingering);
     print_warnings(source, p->plan.warnings);
     p->performance.events = perform::ideal_performance(p->score, p->plan, p->board);
     perform::NoteOutcome as_planned;
@@ -50,8 +51,7 @@ std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptio
     p->performance.notes.assign(p->score.notes.size(), as_planned);
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
-    const ik::Anthropometry body = make_body(fingering);
-    perform::Rehearsal r = plan_and_stream(p->score, p->board, fingering, perf.rehearse, body, source, p->motion_options, with_motion, each, keep_events);
+    perform::Rehearsal r = plan_and_stream(p->score, p->board, o, make_body(o.fingering), source, with_motion, each, keep_events);
     p->plan = std::move(r.plan);
     p->hands = std::move(r.windows);
     p->performance = std::move(r.performance);
@@ -79,29 +79,31 @@ ik::Anthropometry make_body(const FingeringOptions& fingering) {
   return body;
 }
 
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion,
-                                   bool keep_motion, const ChunkSink& each, bool keep_events) {
-  fingering::Plan plan = make_plan(score, board, fingering);
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o, const ik::Anthropometry& body,
+                                   const std::string& source, bool keep_motion, const ChunkSink& each, bool keep_events) {
+  fingering::Plan plan = make_plan(score, board, o.fingering);
   // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::StreamOptions stream;
   stream.keep_motion = keep_motion;
   stream.keep_events = keep_events;
-  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(fingering), rehearsable ? rounds : 0,
-                                                   body, perform::PerformOptions{}, motion, stream, each);
+  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(o.fingering),
+                                                   rehearsable ? o.performance.rehearse : 0, body, o.perform, o.motion, stream, each);
   print_rehearsal(r, score.notes.size());
   print_warnings(source, r.plan.warnings);
   return r;
 }
 
-std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                               const PerformanceOptions& perf) {
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
+  const InputOptions& in = o.input;
+  const FingeringOptions& fingering = o.fingering;
+  const PerformanceOptions& perf = o.performance;
   if (!perf.report.empty()) check_output_path(perf.report);
   auto p = std::make_unique<StreamedPipeline>();
-  p->board = make_fretboard(guitar);
+  p->motion_options = o.motion;
+  p->board = make_fretboard(o.guitar);
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
-  p->score = load_score(in, p->board, guitar.out_of_range);
+  p->score = load_score(in, p->board, o.guitar.out_of_range);
   const ik::Anthropometry body = make_body(fingering);
   fingering::Plan plan = make_plan(p->score, p->board, fingering);
   print_warnings(source, plan.warnings);
@@ -110,7 +112,7 @@ std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const Gui
   if (!perf.report.empty())
     p->record = std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
   p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
-                                                           body, perform::PerformOptions{}, p->motion_options);
+                                                           body, o.perform, p->motion_options);
   return p;
 }
 

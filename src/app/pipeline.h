@@ -42,6 +42,18 @@ struct PerformanceOptions {
   int rehearse = kDefaultRehearsalRounds;  // --rehearse N (perform::rehearse)
 };
 
+// One run's configuration, given once at the CLI boundary and handed whole to the stages: the
+// input, the guitar, the fingering, the performance (mode, report, strings, attack, rehearsal
+// rounds), the hands' timing and limits (every Motion of the run, the video's too) and the contact
+// check's tolerances.
+struct PipelineOptions {
+  InputOptions input;
+  GuitarOptions guitar;
+  FingeringOptions fingering;
+  PerformanceOptions performance;
+  ik::MotionOptions motion;
+  perform::PerformOptions perform;
+};
 void add_rehearse_option(CLI::App& cmd, int& rounds);
 void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 
@@ -49,16 +61,16 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o);
 ik::Anthropometry make_body(const FingeringOptions& fingering);
 
 // The plan, the hands and what they sounded: the file's own fingering when it states one (played
-// as given, never rehearsed), else the optimiser's, rehearsed `rounds` times in the window and
+// as given, never rehearsed), else the optimiser's, rehearsed o.performance.rehearse times in the window and
 // global modes; the hands play a window at a time (perform::perform_streamed), keeping every
 // window's motion with `keep_motion` (Rehearsal::windows). Prints the plan's warnings and the
 // rehearsal's line.
 // With `each`, every chunk goes to it as it is done; without `keep_events` Performance::events
 // stays empty (`each` took them).
 using ChunkSink = std::function<void(const perform::StreamChunk&)>;
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const FingeringOptions& fingering, int rounds,
-                                   const ik::Anthropometry& body, const std::string& source, const ik::MotionOptions& motion = {},
-                                   bool keep_motion = false, const ChunkSink& each = {}, bool keep_events = true);
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o, const ik::Anthropometry& body,
+                                   const std::string& source, bool keep_motion = false, const ChunkSink& each = {},
+                                   bool keep_events = true);
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
@@ -75,8 +87,7 @@ struct Pipeline {
 // picture have the same events; without `with_motion` (a WAV, no picture) `hands` stays null and
 // memory follows the window, not the piece. `each` and `keep_events` (hands mode): as
 // plan_and_stream's, so a WAV or a BVH is written as the stream goes.
-std::unique_ptr<Pipeline> run_pipeline(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                       const PerformanceOptions& perf, bool with_motion = true, const ChunkSink& each = {},
+std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion = true, const ChunkSink& each = {},
                                        bool keep_events = true);
 
 // `pose` and `batch --bvh`: the BVH written as the stream's windows come (ik::BvhStreamWriter),
@@ -107,8 +118,7 @@ struct StreamedPipeline {
   std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
   std::unique_ptr<perform::StreamRecord> record;       // with --report: the chunks, for the report at the end
 };
-std::unique_ptr<StreamedPipeline> start_stream(const InputOptions& in, const GuitarOptions& guitar, const FingeringOptions& fingering,
-                                               const PerformanceOptions& perf);
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o);
 
 // The report of a stream run to its end, every chunk added to p.record (the same JSON as
 // `render --report`'s); prints the one-screen summary.
