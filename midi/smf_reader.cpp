@@ -146,7 +146,7 @@ class TrackParser {
     std::uint8_t running = 0;  // last channel status; kept across meta and sysex (real files rely on it)
     bool after_meta_or_sysex = false;  // only to say so when a file relies on that
     // Open notes per (channel, pitch), oldest first: a note-off ends the oldest (FIFO).
-    std::map<int, std::deque<RawNote>> open;
+    OpenNotes open;
     bool ended = false;
 
     while (!cur.done()) {
@@ -185,86 +185,15 @@ class TrackParser {
       after_meta_or_sysex = status >= 0xF0;
       if (status < 0xF0) {
         running = status;
-        const int kind = status & 0xF0;
-        const int channel = status & 0x0F;
-        const int length = (kind == 0xC0 || kind == 0xD0) ? 1 : 2;
-        std::array<int, 2> data{0, 0};
-        bool bad = false;
-        for (int i = 0; i < length; ++i) {
-          if (cur.done() || cur.peek() >= 0x80) {
-            bad = true;
-            break;
-          }
-          data[static_cast<std::size_t>(i)] = cur.take();
-        }
-        if (bad) {
-          warn("short-message", where + std::to_string(status_at) + ": channel message " + hex_byte(status) +
-                                    " cut short; rest of track skipped");
-          break;
-        }
-        if (kind == 0xC0) track.programs.push_back({tick, channel, data[0]});
-        if (kind == 0x90 && data[1] > 0) {
-          RawNote n;
-          n.on_tick = tick;
-          n.pitch = data[0];
-          n.velocity = data[1];
-          n.channel = channel;
-          open[(channel << 7) | data[0]].push_back(n);
-        } else if (kind == 0x80 || kind == 0x90) {  // note-off, or note-on with velocity 0
-          auto it = open.find((channel << 7) | data[0]);
-          if (it == open.end() || it->second.empty()) {
-            warn("stray-off", where + std::to_string(status_at) + ": note-off without a sounding note, ignored");
-          } else {
-            RawNote n = it->second.front();
-            it->second.pop_front();
-            n.off_tick = tick;
-            track.notes.push_back(n);
-          }
-        }
+        if (!channel_message(cur, status, status_at, tick, where, open, track)) break;
         continue;
       }
-
-      if (status == 0xFF) {  // meta event: type, length, data
-        if (cur.done()) {
-          warn("truncated", where + std::to_string(status_at) + ": data ends inside a meta event");
-          break;
-        }
-        const std::uint8_t type = cur.take();
-        const auto length = cur.vlq(too_long);
-        if (!length || too_long) {
-          // Typically a file cut in its final End of Track (FF 2F without the 00).
-          warn("truncated", where + std::to_string(status_at) + ": meta event " + hex_byte(type) +
-                                " has no complete length; track ends here");
-          if (type == 0x2F) ended = true;
-          break;
-        }
-        const std::size_t data_at = cur.pos;
-        std::size_t n = *length;
-        if (n > cur.left()) {
-          warn("truncated", where + std::to_string(status_at) + ": meta event runs past the end of the track");
-          n = cur.left();
-        }
-        cur.pos += n;
-        if (type == 0x2F) {
-          ended = true;
-          break;
-        }
-        meta(type, data_at, n, tick, track, where + std::to_string(status_at));
+      if (status == 0xFF) {
+        if (!meta_event(cur, status_at, tick, where, track, ended)) break;
         continue;
       }
-
-      if (status == 0xF0 || status == 0xF7) {  // sysex, or an escape (F7): length, then raw bytes
-        const auto length = cur.vlq(too_long);
-        if (!length || too_long) {
-          warn("truncated", where + std::to_string(status_at) + ": sysex length incomplete; track ends here");
-          break;
-        }
-        if (*length > cur.left()) {
-          warn("truncated", where + std::to_string(status_at) + ": sysex runs past the end of the track");
-          cur.pos = cur.end;
-          break;
-        }
-        cur.pos += *length;
+      if (status == 0xF0 || status == 0xF7) {
+        if (!sysex(cur, status_at, where)) break;
         continue;
       }
 
@@ -288,6 +217,96 @@ class TrackParser {
     if (std::any_of(open.begin(), open.end(), [](const auto& kv) { return !kv.second.empty(); }))
       warn("open-at-end", source_ + ": track " + std::to_string(index) + ": notes still on at the end of the track end there");
     return track;
+  }
+
+  // A channel message after its status byte: a note opens or ends (note-off or velocity 0: the
+  // oldest open note of its pitch and channel, FIFO), a program change is kept. False: the track
+  // ends here (the message was cut short).
+  using OpenNotes = std::map<int, std::deque<RawNote>>;
+  bool channel_message(Cursor& cur, std::uint8_t status, std::size_t status_at, std::int64_t tick, const std::string& where,
+                       OpenNotes& open, Track& track) {
+    const int kind = status & 0xF0;
+    const int channel = status & 0x0F;
+    const int length = (kind == 0xC0 || kind == 0xD0) ? 1 : 2;
+    std::array<int, 2> data{0, 0};
+    for (int i = 0; i < length; ++i) {
+      if (cur.done() || cur.peek() >= 0x80) {
+        warn("short-message", where + std::to_string(status_at) + ": channel message " + hex_byte(status) +
+                                  " cut short; rest of track skipped");
+        return false;
+      }
+      data[static_cast<std::size_t>(i)] = cur.take();
+    }
+    if (kind == 0xC0) track.programs.push_back({tick, channel, data[0]});
+    if (kind == 0x90 && data[1] > 0) {
+      RawNote n;
+      n.on_tick = tick;
+      n.pitch = data[0];
+      n.velocity = data[1];
+      n.channel = channel;
+      open[(channel << 7) | data[0]].push_back(n);
+    } else if (kind == 0x80 || kind == 0x90) {  // note-off, or note-on with velocity 0
+      auto it = open.find((channel << 7) | data[0]);
+      if (it == open.end() || it->second.empty()) {
+        warn("stray-off", where + std::to_string(status_at) + ": note-off without a sounding note, ignored");
+      } else {
+        RawNote n = it->second.front();
+        it->second.pop_front();
+        n.off_tick = tick;
+        track.notes.push_back(n);
+      }
+    }
+    return true;
+  }
+
+  // A meta event after its FF: type, length, data. False: the track ends here (End of Track, or a
+  // length cut off; `ended` says whether it was the End of Track).
+  bool meta_event(Cursor& cur, std::size_t status_at, std::int64_t tick, const std::string& where, Track& track, bool& ended) {
+    if (cur.done()) {
+      warn("truncated", where + std::to_string(status_at) + ": data ends inside a meta event");
+      return false;
+    }
+    const std::uint8_t type = cur.take();
+    bool too_long = false;
+    const auto length = cur.vlq(too_long);
+    if (!length || too_long) {
+      // Typically a file cut in its final End of Track (FF 2F without the 00).
+      warn("truncated", where + std::to_string(status_at) + ": meta event " + hex_byte(type) +
+                            " has no complete length; track ends here");
+      if (type == 0x2F) ended = true;
+      return false;
+    }
+    const std::size_t data_at = cur.pos;
+    std::size_t n = *length;
+    if (n > cur.left()) {
+      warn("truncated", where + std::to_string(status_at) + ": meta event runs past the end of the track");
+      n = cur.left();
+    }
+    cur.pos += n;
+    if (type == 0x2F) {
+      ended = true;
+      return false;
+    }
+    meta(type, data_at, n, tick, track, where + std::to_string(status_at));
+    return true;
+  }
+
+  // A sysex (F0) or an escape (F7) after its status: length, then raw bytes, skipped. False: the
+  // track ends here.
+  bool sysex(Cursor& cur, std::size_t status_at, const std::string& where) {
+    bool too_long = false;
+    const auto length = cur.vlq(too_long);
+    if (!length || too_long) {
+      warn("truncated", where + std::to_string(status_at) + ": sysex length incomplete; track ends here");
+      return false;
+    }
+    if (*length > cur.left()) {
+      warn("truncated", where + std::to_string(status_at) + ": sysex runs past the end of the track");
+      cur.pos = cur.end;
+      return false;
+    }
+    cur.pos += *length;
+    return true;
   }
 
  private:

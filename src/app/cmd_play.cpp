@@ -128,121 +128,174 @@ class Feed {
   std::thread thread_;  // last: started once the rest is in place
 };
 
+// What `play` plays: the stream's windows as they come (the hands' performance), or a performance
+// computed whole first (the ideal one). Main thread; the stream itself runs on Feed's thread.
+class PlaySource {
+ public:
+  PlaySource(const PlayOptions& o, bool want_window) : want_window_(want_window) {
+    if (o.pipeline.performance.mode == PerformanceMode::kHands) {
+      sp_ = start_stream(o.pipeline);
+      feed_ = std::make_unique<Feed>(*sp_->stream);  // planning while the device opens
+    } else {
+      p_ = run_pipeline(o.pipeline, want_window);
+    }
+  }
+  bool streamed() const { return feed_ != nullptr; }
+  Feed* feed() { return feed_.get(); }
+  StreamedPipeline* stream() { return sp_.get(); }
+  const Pipeline* whole() const { return p_.get(); }
+  const Fretboard& board() const { return sp_ ? sp_->board : p_->board; }
+  const Score& score() const { return sp_ ? sp_->score : p_->score; }
+  const std::vector<SoundEvent>& events() const { return sp_ ? events_ : p_->performance.events; }
+  // Streamed: the windows' hands as they come (what the picture draws).
+  ik::MotionSequence& hands() { return hands_; }
+
+  // Streamed: waits for the first window (before the clock starts), unless stopped.
+  void wait_for_first_window() {
+    if (!feed_) return;
+    while (!feed_->done() && feed_->computed_to_s() <= 0.0 && !stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // Streamed: the windows performed since the last call; their events join the transport's list,
+  // their fingering the plan, their hands the picture's (with a window); each goes to `seen`.
+  template <typename Seen>
+  void take_windows(const Seen& seen) {
+    if (!feed_) return;
+    chunks_.clear();
+    feed_->collect(chunks_);
+    for (perform::StreamChunk& c : chunks_) {
+      if (sp_->record) sp_->record->add(c);
+      events_.insert(events_.end(), c.events.begin(), c.events.end());
+      std::copy(c.fingering.begin(), c.fingering.end(), sp_->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
+      if (c.motion && want_window_) hands_.add(c.from_s, c.motion);
+      seen(c);
+    }
+  }
+  // Streamed with --report: the rest of the piece performed (it stopped early) and the report written.
+  void finish_report(const std::string& path) {
+    if (!sp_ || !sp_->record) return;
+    if (feed_->computed_to_s() < std::numeric_limits<double>::infinity())  // stopped before the stream's end
+      std::cerr << "guitarist: performing the rest of the piece for the report\n";
+    feed_->set_playhead(std::numeric_limits<double>::infinity());
+    while (!feed_->done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    take_windows([](const perform::StreamChunk&) {});
+    feed_.reset();
+    write_stream_report(*sp_, path);
+  }
+
+ private:
+  bool want_window_;
+  std::unique_ptr<Pipeline> p_;
+  std::unique_ptr<StreamedPipeline> sp_;
+  std::unique_ptr<Feed> feed_;
+  std::vector<SoundEvent> events_;
+  ik::MotionSequence hands_;
+  std::vector<perform::StreamChunk> chunks_;
+};
+
+#ifdef GTR_WITH_RENDER
+// The window, when there is a display: drawn on the main thread from the same poses. Streamed, it
+// opens with the first window's hands, and each window's verdicts and strings join it as they come.
+class PlayPicture {
+ public:
+  PlayPicture(const PlayOptions& o, PlaySource& source, bool want_window) : o_(o), source_(source), want_(want_window) {}
+  render::Window* window() { return window_.get(); }
+  void add(perform::StreamChunk& c) {
+    if (frames_) show(c);
+    else if (want_) unseen_.push_back(std::move(c));
+  }
+  // Opens the window once there is something to draw (streamed: the first window's hands).
+  void open_when_ready() {
+    if (!want_ || frames_ || (source_.streamed() && source_.hands().empty())) return;
+    const Score& score = source_.score();
+    const FingeringOptions& f = o_.pipeline.fingering;
+    const fingering::HandrixOptions h = make_handrix_options(f);
+    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, f.skill, f.method == fingering::Method::kWindow ? h.lookahead : 0,
+                        fingering::to_string(f.method)};
+    if (source_.streamed()) {
+      StreamedPipeline& sp = *source_.stream();
+      frames_ = std::make_unique<render::PerformanceFrames>(score, sp.plan, source_.board(), &source_.hands(), std::vector<SoundEvent>{}, hud,
+                                                            std::vector<int>{}, sp.motion_options);
+    } else {
+      const Pipeline& p = *source_.whole();
+      std::vector<int> outcomes;
+      for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+      frames_ = std::make_unique<render::PerformanceFrames>(score, p.plan, source_.board(), p.hands.get(), p.performance.events, hud, outcomes,
+                                                            p.motion_options);
+    }
+    for (const perform::StreamChunk& c : unseen_) show(c);
+    unseen_.clear();
+    window_ = open_window(frames_->scene(), "guitarist: " + hud.piece);
+  }
+  void draw(double piece_s) {
+    frames_->frame(piece_s, frame_in_);
+    window_->draw(frame_in_);
+  }
+
+ private:
+  void show(const perform::StreamChunk& c) {
+    std::vector<int> verdicts;
+    for (const auto& n : c.outcomes) verdicts.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
+    frames_->view().add_sounded(c.events);
+    frames_->view().set_outcomes(c.first_note, verdicts);
+  }
+  const PlayOptions& o_;
+  PlaySource& source_;
+  bool want_;
+  std::unique_ptr<render::PerformanceFrames> frames_;
+  std::unique_ptr<render::Window> window_;
+  render::FrameInput frame_in_;
+  std::vector<perform::StreamChunk> unseen_;  // windows performed before the picture opened
+};
+#endif
+
+// The piece time the clock starts from: just before the first sound (the silence before it, a
+// piece's opening rest or hands that miss its first chord, is not played; from 0, a chord at 0
+// whose strokes cross their strings a hair early, at -0.00005 s, was never played).
+double first_sound_s(const std::vector<SoundEvent>& events) {
+  for (const SoundEvent& e : events)
+    if (e.kind != SoundKind::kDamp) return e.time_s - kBeforeFirstSoundS;
+  return 0.0;
+}
+
 void run_play(const PlayOptions& o) {
 #ifdef GTR_WITH_RENDER
   const bool want_window = !o.no_window && has_display();
 #else
   const bool want_window = false;
+  if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
 #endif
   // The hands' performance streams (the report too, written at the end); the ideal one is computed first.
-  const bool streamed = o.pipeline.performance.mode == PerformanceMode::kHands;
-  std::unique_ptr<Pipeline> p;
-  std::unique_ptr<StreamedPipeline> sp;
-  if (streamed) sp = start_stream(o.pipeline);
-  else p = run_pipeline(o.pipeline, want_window);
-  const Fretboard& board = streamed ? sp->board : p->board;
-  const Score& score = streamed ? sp->score : p->score;
-  std::unique_ptr<Feed> feed;
-  if (streamed) feed = std::make_unique<Feed>(*sp->stream);  // planning while the device opens
-  std::vector<SoundEvent> streamed_events;
-  const std::vector<SoundEvent>& events = streamed ? streamed_events : p->performance.events;
-  // Streamed: the windows' hands and fingering as they come (what the picture draws), main thread.
-  ik::MotionSequence streamed_hands;
-  std::vector<perform::StreamChunk> chunks;
-  const synth::SynthConfig config = make_synth_config(board, o.rate, o.pipeline.performance);
-  synth::AudioOutputOptions ao;
-  ao.api = o.audio_api;
-  ao.buffer_frames = o.buffer;
-  set_output_device(o.device, ao);
-  std::unique_ptr<synth::RealtimeOutput> out;
-  try {
-    out = std::make_unique<synth::RealtimeOutput>(config, ao);
-    out->start();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(std::string("no audio output (") + e.what() +
-                     "); use `guitarist render FILE -o out.wav` to get a file");
-  }
+  PlaySource source(o, want_window);
+  const Score& score = source.score();
+  const synth::SynthConfig config = make_synth_config(source.board(), o.rate, o.pipeline.performance);
+  const std::unique_ptr<synth::RealtimeOutput> out =
+      open_output(config, o.audio_api, o.buffer, o.device, "", true, "; use `guitarist render FILE -o out.wav` to get a file");
   set_soft_stop(true);
   TerminalKeys keys;
   // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.
-  const double end_s = streamed ? score.length_s + o.pipeline.perform.late_limit_s + 1.5
-                                : std::max(score.length_s, events.empty() ? 0.0 : events.back().time_s) + 1.5;
+  const std::vector<SoundEvent>& events = source.events();
+  const double end_s = source.streamed() ? score.length_s + o.pipeline.perform.late_limit_s + 1.5
+                                         : std::max(score.length_s, events.empty() ? 0.0 : events.back().time_s) + 1.5;
   perform::Transport transport(events, end_s);
 #ifdef GTR_WITH_RENDER
-  // The window, when there is a display: drawn on this (main) thread from the same poses. Streamed,
-  // it opens with the first window's hands, and each window's verdicts and strings join it as they
-  // come.
-  std::unique_ptr<render::PerformanceFrames> frames;
-  std::unique_ptr<render::Window> window;
-  render::FrameInput frame_in;
-  std::vector<perform::StreamChunk> unseen;  // windows performed before the picture opened
-  auto show = [&](const perform::StreamChunk& c) {
-    std::vector<int> verdicts;
-    for (const auto& n : c.outcomes) verdicts.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-    frames->view().add_sounded(c.events);
-    frames->view().set_outcomes(c.first_note, verdicts);
-  };
-  auto open_picture = [&] {
-    if (!want_window || frames || (streamed && streamed_hands.empty())) return;
-    std::vector<int> outcomes;
-    if (!streamed)
-      for (const auto& n : p->performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-    const fingering::HandrixOptions h = make_handrix_options(o.pipeline.fingering);
-    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, o.pipeline.fingering.skill,
-                        o.pipeline.fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(o.pipeline.fingering.method)};
-    if (streamed)
-      frames = std::make_unique<render::PerformanceFrames>(score, sp->plan, board, &streamed_hands, std::vector<SoundEvent>{}, hud,
-                                                           std::vector<int>{}, sp->motion_options);
-    else
-      frames = std::make_unique<render::PerformanceFrames>(score, p->plan, board, p->hands.get(), p->performance.events, hud, outcomes,
-                                                           p->motion_options);
-    for (const perform::StreamChunk& c : unseen) show(c);
-    unseen.clear();
-    window = open_window(frames->scene(), "guitarist: " + hud.piece);
-  };
+  PlayPicture picture(o, source, want_window);
+  auto take_windows = [&] { source.take_windows([&](perform::StreamChunk& c) { picture.add(c); }); };
 #else
-  if (!o.no_window) std::cerr << "guitarist: no window in this build; playing without one (--no-window)\n";
+  auto take_windows = [&] { source.take_windows([](const perform::StreamChunk&) {}); };
 #endif
-  // Streamed: a window's events go to the transport, its fingering and hands to the picture.
-  auto take_windows = [&] {
-    chunks.clear();
-    feed->collect(chunks);
-    for (perform::StreamChunk& c : chunks) {
-      if (sp->record) sp->record->add(c);
-      streamed_events.insert(streamed_events.end(), c.events.begin(), c.events.end());
-      std::copy(c.fingering.begin(), c.fingering.end(), sp->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
-      if (c.motion && want_window) streamed_hands.add(c.from_s, c.motion);
+  source.wait_for_first_window();
+  take_windows();
 #ifdef GTR_WITH_RENDER
-      if (frames) show(c);
-      else if (want_window) unseen.push_back(std::move(c));
-#endif
-    }
-  };
-  if (feed) {  // the first window, before the clock starts
-    while (!feed->done() && feed->computed_to_s() <= 0.0 && !stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    take_windows();
-  }
-#ifdef GTR_WITH_RENDER
-  open_picture();
+  picture.open_when_ready();
 #endif
   const double lead_s = out->latency_s() + 0.010;  // schedule this far ahead of the audio clock
-  // The silence before the first sound is not played (a piece's opening rest, or hands that miss
-  // its first chord): the clock starts just before that sound, so it comes at once. (From 0, a
-  // chord at 0 whose strokes cross their strings a hair early, at -0.00005 s, was never played.)
-  double start_piece_s = 0.0;
-  for (const SoundEvent& e : events)
-    if (e.kind != SoundKind::kDamp) {
-      start_piece_s = e.time_s - kBeforeFirstSoundS;
-      break;
-    }
-  transport.start(out->time_s() + lead_s, start_piece_s);
+  transport.start(out->time_s() + lead_s, first_sound_s(events));
   std::vector<SoundEvent> due;
   std::size_t dropped = 0;
   auto last_status = std::chrono::steady_clock::now();
   StreamWatch watch(*out);
   bool lost = false;
+  Feed* feed = source.feed();
   while (!stop_requested() && !transport.finished(out->time_s())) {
     const double now = out->time_s();
     if ((lost = watch.lost())) break;
@@ -250,15 +303,16 @@ void run_play(const PlayOptions& o) {
       take_windows();
       feed->set_playhead(transport.piece_time(now));
 #ifdef GTR_WITH_RENDER
-      open_picture();
+      picture.open_when_ready();
 #endif
     }
     // Seeking ahead goes no further than the stream has performed; back, no further than the
     // picture keeps the hands (kKeepBehindS behind the playhead: memory follows the window, not
     // the piece).
+    ik::MotionSequence& hands = source.hands();
     auto seek_to = [&](double piece_s) { return feed ? std::min(piece_s, feed->computed_to_s()) : piece_s; };
-    auto seek_back_to = [&](double piece_s) { return streamed_hands.empty() ? piece_s : std::max(piece_s, streamed_hands.kept_from_s()); };
-    if (feed) streamed_hands.drop_before(transport.piece_time(now) - kKeepBehindS);
+    auto seek_back_to = [&](double piece_s) { return hands.empty() ? piece_s : std::max(piece_s, hands.kept_from_s()); };
+    if (feed) hands.drop_before(transport.piece_time(now) - kKeepBehindS);
     switch (keys.poll()) {
       case Key::kSpace: transport.toggle_pause(now + lead_s, due); break;
       case Key::kLeft: transport.seek(now + lead_s, seek_back_to(transport.piece_time(now) - 5.0), due); break;
@@ -269,11 +323,11 @@ void run_play(const PlayOptions& o) {
       case Key::kNone: break;
     }
 #ifdef GTR_WITH_RENDER
+    render::Window* window = picture.window();
     if (window) {
       if (window->paused() != transport.paused()) transport.toggle_pause(now + lead_s, due);
       if (window->should_close()) break;
-      frames->frame(transport.piece_time(now), frame_in);
-      window->draw(frame_in);
+      picture.draw(transport.piece_time(now));
     }
     // A software-rendered frame can take longer than the audio lead: schedule further ahead then.
     const double horizon_s = window ? 0.500 : 0.030;
@@ -299,15 +353,7 @@ void run_play(const PlayOptions& o) {
     throw std::runtime_error(StreamWatch::message(*out) + at);
   }
   if (feed) std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size() << " in the piece)\n";
-  if (sp && sp->record) {  // the rest of the piece, for the report
-    if (feed->computed_to_s() < std::numeric_limits<double>::infinity())  // stopped before the stream's end
-      std::cerr << "guitarist: performing the rest of the piece for the report\n";
-    feed->set_playhead(std::numeric_limits<double>::infinity());
-    while (!feed->done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    take_windows();
-    feed.reset();
-    write_stream_report(*sp, o.pipeline.performance.report);
-  }
+  source.finish_report(o.pipeline.performance.report);
   std::cerr << "guitarist: played " << score.notes.size() << " notes through " << out->api_name() << " ("
             << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
             << (stop_requested() ? "; stopped" : "") << '\n';
