@@ -82,12 +82,12 @@ inline Score loop_romance(double minutes) {
   return s;
 }
 
-
 // Chord shapes (MIDI pitches, standard tuning) a guitarist plays: E, A, D, G, C, Am, Em, B7, F.
 inline const std::vector<std::vector<int>> kShapes = {
-    {40, 47, 52, 56, 59, 64}, {45, 52, 57, 61, 64}, {50, 57, 62, 66}, {43, 47, 50, 55, 59, 67},
-    {48, 52, 55, 60, 64},     {45, 52, 57, 60, 64}, {40, 47, 52, 55, 59, 64}, {47, 51, 57, 59, 66},
-    {41, 48, 53, 57, 60, 65}, {50, 57, 62, 65}, {40, 52, 55}, {45, 57, 60}};
+    {40, 47, 52, 56, 59, 64}, {45, 52, 57, 61, 64}, {50, 57, 62, 66},
+    {43, 47, 50, 55, 59, 67}, {48, 52, 55, 60, 64}, {45, 52, 57, 60, 64},
+    {40, 47, 52, 55, 59, 64}, {47, 51, 57, 59, 66}, {41, 48, 53, 57, 60, 65},
+    {50, 57, 62, 65},         {40, 52, 55},         {45, 57, 60}};
 
 inline gtr::Score chord_piece(long notes) {
   gtr::Score s;
@@ -112,7 +112,6 @@ inline gtr::Score chord_piece(long notes) {
   gtr::update_length(s);
   return s;
 }
-
 
 // Runs args (stdout to /dev/null, stderr to `log`); its wall and CPU time, peak RSS and exit status.
 struct Run {
@@ -139,7 +138,8 @@ inline Run run_child(const std::vector<std::string>& args, const std::string& lo
   wait4(pid, &st, 0, &ru);
   Run r;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   r.peak_rss_kb = ru.ru_maxrss;
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   return r;

@@ -15,13 +15,15 @@ namespace {
 
 gtr::Score three_minute_piece() {
   gtr::Score s;
-  const std::vector<std::vector<int>> chords{{45, 52, 57, 60, 64}, {48, 55, 60, 64}, {43, 50, 55, 59, 67}, {40, 47, 52, 56, 59, 64}};
+  const std::vector<std::vector<int>> chords{
+      {45, 52, 57, 60, 64}, {48, 55, 60, 64}, {43, 50, 55, 59, 67}, {40, 47, 52, 56, 59, 64}};
   const std::vector<std::vector<int>> tunes{{69, 67, 64}, {62, 60, 59}, {71, 74, 72}, {68, 71, 76}};
   for (double bar = 0; bar * 1.6 < 180.0; ++bar) {
     const auto k = static_cast<std::size_t>(bar) % chords.size();
     const double t = bar * 1.6;
     for (int p : chords[k]) s.notes.push_back({t, 1.2, p, 90, 0, 0});
-    for (std::size_t i = 0; i < 3; ++i) s.notes.push_back({t + 0.4 * static_cast<double>(i + 1), 0.4, tunes[k][i], 90, 0, 0});
+    for (std::size_t i = 0; i < 3; ++i)
+      s.notes.push_back({t + 0.4 * static_cast<double>(i + 1), 0.4, tunes[k][i], 90, 0, 0});
   }
   gtr::sort_notes(s);
   gtr::update_length(s);
@@ -85,7 +87,11 @@ void BM_BasicPitchTranscribe_3min(benchmark::State& state) {
   for (auto _ : state) notes = gtr::compare::transcribe_basic_pitch(a, *model()).size();
   state.counters["notes"] = static_cast<double>(notes);
 }
-BENCHMARK(BM_BasicPitchTranscribe_3min)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_BasicPitchTranscribe_3min)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // `guitarist compare render.wav recording.wav --audio-notes piece.mid`: the reference transcribed,
 // our side's notes known (what the program played).
@@ -93,7 +99,8 @@ void BM_CompareToAudioLearned_3min(benchmark::State& state) {
   if (!model()) return state.SkipWithError("no Basic Pitch model (configure with -DGTR_FETCH_BASIC_PITCH=ON)");
   const auto& a = audio();
   std::vector<gtr::compare::TimedPitch> played;
-  for (const gtr::Note& n : piece().notes) played.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+  for (const gtr::Note& n : piece().notes)
+    played.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
   double f1 = 0.0;
   for (auto _ : state) {
     auto c = gtr::compare::compare_to_audio_learned(a, a, *model(), state.range(0) ? &played : nullptr);
@@ -102,7 +109,13 @@ void BM_CompareToAudioLearned_3min(benchmark::State& state) {
   }
   state.SetLabel((state.range(0) ? "our notes known, f1 " : "both transcribed, f1 ") + std::to_string(f1));
 }
-BENCHMARK(BM_CompareToAudioLearned_3min)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CompareToAudioLearned_3min)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 

@@ -3,19 +3,20 @@
 // as written, no simulated hands) and FluidSynth through its documented command line.
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 #include "gtr/compare/compare.h"
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/ik/motion.h"
-#include "gtr/perform/performance.h"
 #include "gtr/perform/ideal_performance.h"
+#include "gtr/perform/performance.h"
 #include "gtr/synth/guitar_synth.h"
 
 namespace gtr::bench {
@@ -37,7 +38,8 @@ inline Score sounded_notes(const std::vector<SoundEvent>& events) {
         break;
       }
     if (end - e.time_s < kUnheard_s) continue;
-    sounded.notes.push_back({e.time_s, std::max(0.02, end - e.time_s), e.pitch, static_cast<int>(e.velocity * 127.0f), 0, 0});
+    sounded.notes.push_back(
+        {e.time_s, std::max(0.02, end - e.time_s), e.pitch, static_cast<int>(e.velocity * 127.0f), 0, 0});
   }
   sort_notes(sounded);
   update_length(sounded);
@@ -48,7 +50,8 @@ inline Score sounded_notes(const std::vector<SoundEvent>& events) {
 // plan cannot hold (more than six at once) are not among them. `tail_s`: rendered past the last
 // event (`guitarist render` keeps 2 s), then the silent end trimmed as load_audio trims it.
 inline compare::MonoAudio render_with_our_synth(Score score, Score* sounded = nullptr,
-                                                synth::StringSet strings = synth::StringSet::kNylon, double tail_s = 1.5) {
+                                                synth::StringSet strings = synth::StringSet::kNylon,
+                                                double tail_s = 1.5) {
   const Fretboard board;
   sort_notes(score);
   fit_to_range(score, board, OutOfRange::kTranspose, "bench");
@@ -84,8 +87,8 @@ inline compare::MonoAudio render_with_hands(Score score, Score& sounded, double&
 // fluidsynth -ni -F ref.wav -r 48000 -R 0 -C 0 /usr/share/sounds/sf2/FluidR3_GM.sf2 file.mid
 // (with `effects`, FluidSynth's default reverb and chorus stay on: no -R 0 -C 0).
 // With `cache_dir`, the WAV is kept there as <stem>.fluid.wav (<stem>.fluidfx.wav) and reused.
-inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::MonoAudio& out, const std::string& cache_dir = {},
-                                   bool effects = false) {
+inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::MonoAudio& out,
+                                   const std::string& cache_dir = {}, bool effects = false) {
   std::filesystem::path wav;
   if (!cache_dir.empty()) {
     std::filesystem::create_directories(cache_dir);
@@ -97,8 +100,8 @@ inline bool render_with_fluidsynth(const std::filesystem::path& midi, compare::M
   } else {
     wav = std::filesystem::temp_directory_path() / ("gtr_sweep_" + std::to_string(::getpid()) + ".wav");
   }
-  const std::string cmd = "fluidsynth -ni -F '" + wav.string() +
-                          "' -r 48000 " + (effects ? "" : "-R 0 -C 0 ") + "/usr/share/sounds/sf2/FluidR3_GM.sf2 '" + midi.string() + "' >/dev/null 2>&1";
+  const std::string cmd = "fluidsynth -ni -F '" + wav.string() + "' -r 48000 " + (effects ? "" : "-R 0 -C 0 ") +
+                          "/usr/share/sounds/sf2/FluidR3_GM.sf2 '" + midi.string() + "' >/dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) return false;
   out = compare::load_audio(wav.string());
   if (cache_dir.empty()) std::filesystem::remove(wav);

@@ -37,7 +37,9 @@ struct Column {
   const char* name;
   double target;
   std::vector<double> f1;
-  int under() const { return static_cast<int>(std::count_if(f1.begin(), f1.end(), [&](double v) { return v < target; })); }
+  int under() const {
+    return static_cast<int>(std::count_if(f1.begin(), f1.end(), [&](double v) { return v < target; }));
+  }
   void summary() const {
     if (f1.empty()) {
       std::printf("%-8s (not run)\n", name);
@@ -53,8 +55,8 @@ struct Column {
   }
 };
 
-void write_report(const std::string& dir, const std::string& name, const gtr::compare::Comparison& c, const std::string& a,
-                  const std::string& r) {
+void write_report(const std::string& dir, const std::string& name, const gtr::compare::Comparison& c,
+                  const std::string& a, const std::string& r) {
   if (dir.empty()) return;
   std::filesystem::create_directories(dir);
   std::ofstream(std::filesystem::path(dir) / (name + ".html")) << gtr::compare::html_report(c, a, r);
@@ -80,11 +82,16 @@ int main(int argc, char** argv) {
   std::string only, cache, reports;
   bool hands = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
-    else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc) cache = argv[++i];
-    else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc) reports = argv[++i];
-    else if (!std::strcmp(argv[i], "--hands")) hands = true;
-    else dir = argv[i];
+    if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
+    else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc)
+      cache = argv[++i];
+    else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc)
+      reports = argv[++i];
+    else if (!std::strcmp(argv[i], "--hands"))
+      hands = true;
+    else
+      dir = argv[i];
   }
   if (!std::filesystem::is_directory(dir)) {
     std::fprintf(stderr, "compare_sweep: %s: no such folder\n", dir.c_str());
@@ -92,7 +99,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".mid" && e.path().filename().string().find(only) != std::string::npos) files.push_back(e.path());
+    if (e.path().extension() == ".mid" && e.path().filename().string().find(only) != std::string::npos)
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   const bool fluid = std::system("command -v fluidsynth >/dev/null 2>&1") == 0 &&
                      std::filesystem::exists("/usr/share/sounds/sf2/FluidR3_GM.sf2");
@@ -116,10 +124,12 @@ int main(int argc, char** argv) {
     const auto rev = gtr::compare::compare_to_score(audio, played);
     const double f1_events = rev.scores.f1;
     events.f1.push_back(f1_events);
-    if (r.scores.f1 < render.target) write_report(reports, stem + ".events", rev, "our render (ideal)", "what its events play");
+    if (r.scores.f1 < render.target)
+      write_report(reports, stem + ".events", rev, "our render (ideal)", "what its events play");
     const double f1_ceiling = ceiling_f1(score, played);
     ceiling.f1.push_back(f1_ceiling);
-    if (r.scores.f1 < render.target) write_report(reports, stem + ".render", r, "our render (ideal)", file.filename().string());
+    if (r.scores.f1 < render.target)
+      write_report(reports, stem + ".render", r, "our render (ideal)", file.filename().string());
     double f1_fluid = -1, f1_cross = -1;
     gtr::compare::MonoAudio fa;
     if (fluid && gtr::bench::render_with_fluidsynth(file, fa, cache)) {
@@ -143,7 +153,8 @@ int main(int argc, char** argv) {
       handsc.f1.push_back(h.scores.f1);
       perfc.f1.push_back(perf_f1);
       analysis.f1.push_back(hs.scores.f1);
-      if (hs.scores.f1 < analysis.target) write_report(reports, stem + ".hands", hs, "our render (hands)", "what sounded");
+      if (hs.scores.f1 < analysis.target)
+        write_report(reports, stem + ".hands", hs, "our render (hands)", "what sounded");
       std::printf(" %7.3f %7.3f %7.3f", h.scores.f1, perf_f1, hs.scores.f1);
     }
     std::printf("\n");

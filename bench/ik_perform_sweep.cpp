@@ -32,11 +32,11 @@
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/handrix.h"
+#include "gtr/fingering/planner.h"
 #include "gtr/ik/motion.h"
 #include "gtr/ik/motion_sequence.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/perform/performance.h"
-#include "gtr/fingering/planner.h"
 #include "gtr/perform/rehearse.h"
 #include "gtr/perform/stream.h"
 
@@ -54,8 +54,9 @@ struct Totals {
 };
 bool g_why = false;
 int g_rehearse = 0;
-bool g_stream = false;  // --stream: the performance a window at a time (perform::PerformanceStream), as play and render do
-bool g_seams = false;   // --seams: and how fast the joints move across its seams
+bool g_stream =
+    false;  // --stream: the performance a window at a time (perform::PerformanceStream), as play and render do
+bool g_seams = false;  // --seams: and how fast the joints move across its seams
 
 gtr::fingering::HandrixOptions g_options = gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
 
@@ -71,8 +72,8 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
   gtr::perform::StreamOptions stream;
   stream.keep_motion = g_seams;
   const gtr::perform::Rehearsal rehearsal =
-      g_stream ? gtr::perform::perform_streamed(score, board, gtr::fingering::plan_with(m, score, board, g_options), g_options, g_rehearse,
-                                                {}, {}, {}, stream)
+      g_stream ? gtr::perform::perform_streamed(score, board, gtr::fingering::plan_with(m, score, board, g_options),
+                                                g_options, g_rehearse, {}, {}, {}, stream)
                : gtr::perform::rehearse(score, board, m, g_options, g_rehearse);
   const gtr::fingering::Plan& plan = rehearsal.plan;
   const gtr::perform::Performance& perf = rehearsal.performance;
@@ -92,33 +93,38 @@ void run(const std::string& name, gtr::Score score, const std::string& method, d
     if (why) ++by_fingering[why];
     if (misses && i < plan.notes.size()) {
       const auto& f = plan.notes[i];
-      std::printf("    %8.3f s  pitch %3d  s%d f%-2d finger %d hp %-2d pluck %c: %s, sounded %d, tip off %.1f mm\n", score.notes[i].onset_s,
-                  score.notes[i].pitch, f.string, f.fret, f.finger, f.hand_position, static_cast<char>(f.pluck), key.c_str(),
-                  o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
+      std::printf("    %8.3f s  pitch %3d  s%d f%-2d finger %d hp %-2d pluck %c: %s, sounded %d, tip off %.1f mm\n",
+                  score.notes[i].onset_s, score.notes[i].pitch, f.string, f.fret, f.finger, f.hand_position,
+                  static_cast<char>(f.pluck), key.c_str(), o.sounded_pitch.value_or(-1), o.fingertip_error_mm);
       if (why) std::printf("              cannot play as written: %s\n", why);
       // What the IK planned for it: press, hand and palm arrival relative to the onset, settled miss.
       if (rehearsal.motion)  // (a stream keeps no motion)
         for (const auto& t : rehearsal.motion->fret_targets())
           if (t.string == f.string && t.fret == f.fret && std::abs(t.onset_s - score.notes[i].onset_s) < 1e-3)
-            std::printf("              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f mm%s\n",
-                        t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s, t.released_s - t.onset_s,
-                        t.settled_miss_mm, t.arm_clamped ? ", arm clamped" : "");
+            std::printf(
+                "              plan: pressed %+.3f s, hand %+.3f s, palm %+.3f s, released %+.3f s, settled miss %.1f "
+                "mm%s\n",
+                t.pressed_at_s - t.onset_s, t.hand_arrival_s - t.onset_s, t.palm_arrival_s - t.onset_s,
+                t.released_s - t.onset_s, t.settled_miss_mm, t.arm_clamped ? ", arm clamped" : "");
     }
   }
   const std::size_t n = perf.notes.size();
-  std::printf("%-58s %6zu notes %6.2f %% hit  (%.1f s)", name.c_str(), n, n ? 100.0 * static_cast<double>(hits) / static_cast<double>(n) : 100.0, secs);
+  std::printf("%-58s %6zu notes %6.2f %% hit  (%.1f s)", name.c_str(), n,
+              n ? 100.0 * static_cast<double>(hits) / static_cast<double>(n) : 100.0, secs);
   if (g_rehearse > 0)
-    std::printf("  [rehearsal: first plan %zu hit, kept round %d of %d; %zu of %zu passages kept, %zu notes played in them]",
-                rehearsal.first_hits, rehearsal.kept_round, rehearsal.rounds_played, rehearsal.passages_kept,
-                rehearsal.passages_tried, rehearsal.passage_notes);
+    std::printf(
+        "  [rehearsal: first plan %zu hit, kept round %d of %d; %zu of %zu passages kept, %zu notes played in them]",
+        rehearsal.first_hits, rehearsal.kept_round, rehearsal.rounds_played, rehearsal.passages_kept,
+        rehearsal.passages_tried, rehearsal.passage_notes);
   for (const auto& [k, v] : causes) std::printf("  [%s %zu]", k.c_str(), v);
   if (rehearsal.windows) {
     const gtr::ik::MotionSequence::SeamSpeed sp = rehearsal.windows->seam_speed();
     char where[160] = "";
     if (sp.joint >= 0)
-      std::snprintf(where, sizeof where, "%s dof %d at %.3f s", rehearsal.windows->skeleton().joint(sp.joint).name.c_str(), sp.dof, sp.time_s);
-    std::printf("  [seams %zu: fastest joint %.0f %% of its limit%s%s; the seam adds at most %.0f %%]", sp.seams, 100.0 * sp.ratio,
-                where[0] ? ", " : "", where, 100.0 * sp.added_ratio);
+      std::snprintf(where, sizeof where, "%s dof %d at %.3f s",
+                    rehearsal.windows->skeleton().joint(sp.joint).name.c_str(), sp.dof, sp.time_s);
+    std::printf("  [seams %zu: fastest joint %.0f %% of its limit%s%s; the seam adds at most %.0f %%]", sp.seams,
+                100.0 * sp.ratio, where[0] ? ", " : "", where, 100.0 * sp.added_ratio);
     all.seams += sp.seams;
     all.seam_added = std::max(all.seam_added, sp.added_ratio);
     if (sp.ratio > all.seam_ratio) all.seam_ratio = sp.ratio, all.seam_where = name + " " + where;
@@ -147,21 +153,29 @@ int main(int argc, char** argv) {
   double tempo = 1.0;
   std::vector<std::filesystem::path> inputs;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--fingering") && i + 1 < argc) method = argv[++i];
-    else if (!std::strcmp(argv[i], "--tempo") && i + 1 < argc) tempo = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--misses")) misses = true;
-    else if (!std::strcmp(argv[i], "--builtin")) builtin_only = true;
-    else if (!std::strcmp(argv[i], "--why")) g_why = true;
-    else if (!std::strcmp(argv[i], "--rehearse") && i + 1 < argc) g_rehearse = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--stream")) g_stream = true;
-    else if (!std::strcmp(argv[i], "--seams")) g_seams = true;
+    if (!std::strcmp(argv[i], "--fingering") && i + 1 < argc)
+      method = argv[++i];
+    else if (!std::strcmp(argv[i], "--tempo") && i + 1 < argc)
+      tempo = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--misses"))
+      misses = true;
+    else if (!std::strcmp(argv[i], "--builtin"))
+      builtin_only = true;
+    else if (!std::strcmp(argv[i], "--why"))
+      g_why = true;
+    else if (!std::strcmp(argv[i], "--rehearse") && i + 1 < argc)
+      g_rehearse = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stream"))
+      g_stream = true;
+    else if (!std::strcmp(argv[i], "--seams"))
+      g_seams = true;
     else if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
       if (eq == std::string::npos) return std::fprintf(stderr, "--param NAME=VALUE\n"), 2;
       gtr::fingering::set_parameter(g_options, kv.substr(0, eq), std::atof(kv.c_str() + eq + 1));
-    }
-    else inputs.emplace_back(argv[i]);
+    } else
+      inputs.emplace_back(argv[i]);
   }
   if (inputs.empty() && !builtin_only) inputs.emplace_back(GTR_SHARED_CLASSTAB_MIDI);
   std::vector<std::filesystem::path> files;
@@ -187,13 +201,17 @@ int main(int argc, char** argv) {
   }
   if (!files.empty()) {
     std::printf("classtab-midi: %zu files, %zu notes, %.2f %% hit", files.size(), files_only.notes,
-                files_only.notes ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(files_only.notes) : 100.0);
+                files_only.notes ? 100.0 * static_cast<double>(files_only.hits) / static_cast<double>(files_only.notes)
+                                 : 100.0);
     for (const auto& [k, v] : files_only.causes) std::printf("  [%s %zu]", k.c_str(), v);
     std::printf("\n");
     if (g_seams && g_stream)
-      std::printf("  seams: %zu; the fastest joint across one %.0f %% of its limit (%s); a seam adds at most %.0f %% of a limit to what "
-                  "the windows' own motions do there\n",
-                  files_only.seams, 100.0 * files_only.seam_ratio, files_only.seam_where.c_str(), 100.0 * files_only.seam_added);
+      std::printf(
+          "  seams: %zu; the fastest joint across one %.0f %% of its limit (%s); a seam adds at most %.0f %% of a "
+          "limit to what "
+          "the windows' own motions do there\n",
+          files_only.seams, 100.0 * files_only.seam_ratio, files_only.seam_where.c_str(),
+          100.0 * files_only.seam_added);
     // The misses split: notes the model cannot play as written, and the hands' own.
     const std::size_t playable = files_only.notes - files_only.cannot_play;
     std::printf("  of %zu notes, %zu the model cannot play as written; of the other %zu, %.2f %% hit (%zu misses)\n",

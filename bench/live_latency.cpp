@@ -10,8 +10,8 @@
 //
 // Flood: 5,000 MIDI events a second (note-on/note-off pairs over the guitar's range, spread over
 // each cycle) for 10 s: xruns seen by the JACK server's clients during the flood against the same
-// time idle and against FluidSynth idle and flooded the same way, the command's resident memory before and after, and its own count of MIDI messages
-// received and dropped against the count sent.
+// time idle and against FluidSynth idle and flooded the same way, the command's resident memory before and after, and
+// its own count of MIDI messages received and dropped against the count sent.
 //
 //   live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth] [--realtime]
 #include <jack/jack.h>
@@ -35,9 +35,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr double kLoud = 0.01;       // first sample above -40 dBFS: "sound out"
-constexpr double kQuiet = 0.001;     // silent below -60 dBFS
-constexpr int kQuietFrames = 2400;   // 50 ms of silence between notes at 48 kHz
+constexpr double kLoud = 0.01;      // first sample above -40 dBFS: "sound out"
+constexpr double kQuiet = 0.001;    // silent below -60 dBFS
+constexpr int kQuietFrames = 2400;  // 50 ms of silence between notes at 48 kHz
 
 // The measuring client. All state touched by the process callback is plain atomics.
 class Probe {
@@ -100,7 +100,8 @@ class Probe {
   void wait_quiet() {
     const auto until = std::chrono::steady_clock::now() + 3s;
     quiet_run_.store(0);
-    while (quiet_run_.load() < kQuietFrames && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(2ms);
+    while (quiet_run_.load() < kQuietFrames && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(2ms);
   }
   long xruns() const { return xruns_.load(); }
 
@@ -135,7 +136,8 @@ class Probe {
           self->result_.store(static_cast<long>(cycle + i) - self->sent_at_.load());
           break;
         }
-      const bool timed_out = static_cast<long>(cycle) - self->sent_at_.load() > static_cast<long>(jack_get_sample_rate(self->client_));
+      const bool timed_out =
+          static_cast<long>(cycle) - self->sent_at_.load() > static_cast<long>(jack_get_sample_rate(self->client_));
       if (self->result_.load() != -2 || timed_out) {
         unsigned char* ev = jack_midi_event_reserve(out, 0, 3);
         if (ev) ev[0] = 0x80, ev[1] = static_cast<unsigned char>(self->pitch_.load()), ev[2] = 0;
@@ -212,7 +214,8 @@ class BenchJack {
     ::setenv("JACK_DEFAULT_SERVER", name_.c_str(), 1);
     ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
     const std::string p = std::to_string(period);
-    const char* argv[] = {"jackd", "-R", "-P", "70", "-n", name_.c_str(), "-d", "dummy", "-r", "48000", "-p", p.c_str(), nullptr};
+    const char* argv[] = {"jackd", "-R", "-P",    "70", "-n",      name_.c_str(), "-d",
+                          "dummy", "-r", "48000", "-p", p.c_str(), nullptr};
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
@@ -249,7 +252,8 @@ Stats stats(std::vector<long> frames, std::size_t lost, double rate) {
   std::sort(frames.begin(), frames.end());
   auto ms = [&](long f) { return 1000.0 * static_cast<double>(f) / rate; };
   s.median_ms = ms(frames[frames.size() / 2]);
-  s.p99_ms = ms(frames[std::min(frames.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(frames.size())))]);
+  s.p99_ms =
+      ms(frames[std::min(frames.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(frames.size())))]);
   s.min_ms = ms(frames.front());
   s.max_ms = ms(frames.back());
   return s;
@@ -283,8 +287,8 @@ long rss_kb(pid_t pid) {
 }
 
 void print(const char* who, unsigned period, const Stats& s) {
-  std::printf("%-11s %6u  %5zu  %4zu   %7.3f  %7.3f  %7.3f  %7.3f\n", who, period, s.measured, s.lost, s.median_ms, s.p99_ms,
-              s.min_ms, s.max_ms);
+  std::printf("%-11s %6u  %5zu  %4zu   %7.3f  %7.3f  %7.3f  %7.3f\n", who, period, s.measured, s.lost, s.median_ms,
+              s.p99_ms, s.min_ms, s.max_ms);
   std::fflush(stdout);
 }
 
@@ -297,11 +301,16 @@ int main(int argc, char** argv) {
   bool fluid = true, realtime = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--notes" && i + 1 < argc) notes = std::atoi(argv[++i]);
-    else if (a == "--flood-seconds" && i + 1 < argc) flood_s = std::atof(argv[++i]);
-    else if (a == "--flood-rate" && i + 1 < argc) flood_rate = std::atof(argv[++i]);
-    else if (a == "--no-fluidsynth") fluid = false;
-    else if (a == "--realtime") realtime = true;
+    if (a == "--notes" && i + 1 < argc)
+      notes = std::atoi(argv[++i]);
+    else if (a == "--flood-seconds" && i + 1 < argc)
+      flood_s = std::atof(argv[++i]);
+    else if (a == "--flood-rate" && i + 1 < argc)
+      flood_rate = std::atof(argv[++i]);
+    else if (a == "--no-fluidsynth")
+      fluid = false;
+    else if (a == "--realtime")
+      realtime = true;
     else if (a == "--periods" && i + 1 < argc) {
       periods.clear();
       std::string list = argv[++i];
@@ -312,20 +321,25 @@ int main(int argc, char** argv) {
         ++p;
       }
     } else {
-      std::fprintf(stderr, "usage: live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] [--no-fluidsynth] [--realtime]\n");
+      std::fprintf(stderr,
+                   "usage: live_latency [--notes N] [--periods 64,128] [--flood-seconds S] [--flood-rate R] "
+                   "[--no-fluidsynth] [--realtime]\n");
       return 2;
     }
   }
   const char* sf2 = "/usr/share/sounds/sf2/FluidR3_GM.sf2";
   const std::string log_dir = std::filesystem::temp_directory_path().string();
-  std::printf("MIDI note-on to first sample above %.0f dBFS, dummy JACK driver at 48 kHz (%s), %d notes each, offsets uniform over the period\n",
-              20.0 * std::log10(kLoud), realtime ? "jackd -R, SCHED_FIFO 70" : "jackd --no-realtime", notes);
-  std::printf("%-11s %6s  %5s  %4s   %7s  %7s  %7s  %7s\n", "system", "period", "notes", "lost", "median", "p99", "min", "max");
+  std::printf(
+      "MIDI note-on to first sample above %.0f dBFS, dummy JACK driver at 48 kHz (%s), %d notes each, offsets uniform "
+      "over the period\n",
+      20.0 * std::log10(kLoud), realtime ? "jackd -R, SCHED_FIFO 70" : "jackd --no-realtime", notes);
+  std::printf("%-11s %6s  %5s  %4s   %7s  %7s  %7s  %7s\n", "system", "period", "notes", "lost", "median", "p99", "min",
+              "max");
   // FluidSynth as a JACK client with its own MIDI input, the peer (its shell on a port of its own).
   auto start_fluidsynth = [&](int tag) {
     const std::string shell_port = std::to_string(20000 + (::getpid() + tag) % 20000);
-    return gtr::test::Child({"/usr/bin/fluidsynth", "-a", "jack", "-m", "jack", "-i", "-s", "-R", "0", "-C", "0", "-r", "48000",
-                             "-o", "shell.port=" + shell_port, sf2},
+    return gtr::test::Child({"/usr/bin/fluidsynth", "-a", "jack", "-m", "jack", "-i", "-s", "-R", "0", "-C", "0", "-r",
+                             "48000", "-o", "shell.port=" + shell_port, sf2},
                             log_dir + "/live_latency_fluidsynth.txt");
   };
   for (unsigned period : periods) {
@@ -337,8 +351,8 @@ int main(int argc, char** argv) {
     Probe probe;
     if (!probe.ok()) return 1;
     {
-      gtr::test::Child live({gtr::test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window",
-                             "--buffer", std::to_string(period)},
+      gtr::test::Child live({gtr::test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack",
+                             "--no-window", "--buffer", std::to_string(period)},
                             log_dir + "/live_latency_guitarist.txt");
       std::string midi_in, audio_out;
       if (!wait_ports(probe.client(), "guitarist", midi_in, audio_out) || !probe.connect(midi_in, audio_out)) {
@@ -354,7 +368,8 @@ int main(int argc, char** argv) {
       // Its own account: every note should be a hit sounded at once.
       const std::string err = live.stderr_text();
       std::smatch m;
-      if (std::regex_search(err, m, std::regex(R"(live: (\d+ notes: [^;]*);)"))) std::printf("            (guitarist: %s)\n", m[1].str().c_str());
+      if (std::regex_search(err, m, std::regex(R"(live: (\d+ notes: [^;]*);)")))
+        std::printf("            (guitarist: %s)\n", m[1].str().c_str());
     }
     if (fluid) {
       gtr::test::Child fs = start_fluidsynth(static_cast<int>(period));
@@ -402,8 +417,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(500ms);
     }
     const std::string log = log_dir + "/live_latency_flood.txt";
-    gtr::test::Child live({gtr::test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window",
-                           "--buffer", "64"},
+    gtr::test::Child live({gtr::test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack",
+                           "--no-window", "--buffer", "64"},
                           log);
     std::string midi_in, audio_out;
     if (!wait_ports(probe.client(), "guitarist", midi_in, audio_out) || !probe.connect(midi_in, audio_out)) return 1;
@@ -428,10 +443,11 @@ int main(int argc, char** argv) {
     if (std::regex_search(err, m, std::regex(R"((\d+) sound events, (\d+) late, (\d+) dropped)")))
       late = std::atol(m[2].str().c_str()), dropped_events = std::atol(m[3].str().c_str());
     std::printf("\nflood: %.0f MIDI events/s for %.0f s into guitarist live (64-frame period)\n", flood_rate, flood_s);
-    std::printf("  sent %ld, received %ld, dropped (queue full) %ld; sound events late %ld, dropped %ld\n", sent, received, dropped,
-                late, dropped_events);
-    std::printf("  xruns: %ld during the flood; %ld in the same time with guitarist live idle, %ld with no guitarist at all\n",
-                flood_xruns, idle_xruns, base_xruns);
+    std::printf("  sent %ld, received %ld, dropped (queue full) %ld; sound events late %ld, dropped %ld\n", sent,
+                received, dropped, late, dropped_events);
+    std::printf(
+        "  xruns: %ld during the flood; %ld in the same time with guitarist live idle, %ld with no guitarist at all\n",
+        flood_xruns, idle_xruns, base_xruns);
     if (fluid)
       std::printf("  peer, fluidsynth: %ld xruns during the same flood, %ld in the same time idle\n", fluid_flood_xruns,
                   fluid_idle_xruns);

@@ -53,7 +53,8 @@ struct Totals {
 };
 
 struct Settings {
-  gtr::fingering::HandrixOptions fingering = gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
+  gtr::fingering::HandrixOptions fingering =
+      gtr::fingering::HandrixOptions::preset(gtr::fingering::Skill::kIntermediate);
   gtr::perform::LiveHandsOptions hands;
   double spread_s = 0.0;
   double seconds = 0.0;  // 0: all
@@ -66,7 +67,8 @@ std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
   std::vector<const gtr::Note*> notes;
   for (const gtr::Note& n : score.notes)
     if (st.seconds <= 0.0 || n.onset_s < st.seconds) notes.push_back(&n);
-  std::stable_sort(notes.begin(), notes.end(), [](const gtr::Note* a, const gtr::Note* b) { return a->onset_s < b->onset_s; });
+  std::stable_sort(notes.begin(), notes.end(),
+                   [](const gtr::Note* a, const gtr::Note* b) { return a->onset_s < b->onset_s; });
   std::vector<Message> out;
   out.reserve(2 * notes.size());
   for (std::size_t i = 0; i < notes.size();) {
@@ -75,10 +77,12 @@ std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
     const std::size_t n = j - i;
     for (std::size_t k = i; k < j; ++k) {
       const gtr::Note& note = *notes[k];
-      const double on = note.onset_s + (n > 1 ? st.spread_s * static_cast<double>(k - i) / static_cast<double>(n - 1) : 0.0);
+      const double on =
+          note.onset_s + (n > 1 ? st.spread_s * static_cast<double>(k - i) / static_cast<double>(n - 1) : 0.0);
       const auto ch = static_cast<std::uint8_t>(note.channel & 15);
       const auto key = static_cast<std::uint8_t>(std::clamp(note.pitch, 0, 127));
-      out.push_back({on, 1, static_cast<std::uint8_t>(0x90 | ch), key, static_cast<std::uint8_t>(std::clamp(note.velocity, 1, 127)), n == 1});
+      out.push_back({on, 1, static_cast<std::uint8_t>(0x90 | ch), key,
+                     static_cast<std::uint8_t>(std::clamp(note.velocity, 1, 127)), n == 1});
       out.push_back({std::max(on, note.onset_s + note.duration_s), 0, static_cast<std::uint8_t>(0x80 | ch), key, 0});
     }
     i = j;
@@ -90,14 +94,18 @@ std::vector<Message> messages_of(const gtr::Score& score, const Settings& st) {
   return out;
 }
 
-void count(const gtr::perform::LiveNote& n, std::size_t& hits, std::map<std::string, std::size_t>& reasons, bool misses, bool all) {
+void count(const gtr::perform::LiveNote& n, std::size_t& hits, std::map<std::string, std::size_t>& reasons, bool misses,
+           bool all) {
   const bool hit = n.status == gtr::perform::NoteStatus::kHit;
-  if (hit) ++hits;
-  else ++reasons[std::string(gtr::perform::to_string(n.status)) + ": " + gtr::perform::to_string(n.cause)];
+  if (hit)
+    ++hits;
+  else
+    ++reasons[std::string(gtr::perform::to_string(n.status)) + ": " + gtr::perform::to_string(n.cause)];
   if (all || (misses && !hit))
-    std::printf("    %8.3f s  pitch %3d  s%d f%-2d hp %-2d: %s (%s), sounded %d at %+.3f s, tip off %.1f mm\n", n.asked_s, n.pitch,
-                n.fingering.string, n.fingering.fret, n.fingering.hand_position, gtr::perform::to_string(n.status),
-                gtr::perform::to_string(n.cause), n.sounded_pitch, n.sounded_s - n.asked_s, n.fingertip_error_mm);
+    std::printf("    %8.3f s  pitch %3d  s%d f%-2d hp %-2d: %s (%s), sounded %d at %+.3f s, tip off %.1f mm\n",
+                n.asked_s, n.pitch, n.fingering.string, n.fingering.fret, n.fingering.hand_position,
+                gtr::perform::to_string(n.status), gtr::perform::to_string(n.cause), n.sounded_pitch,
+                n.sounded_s - n.asked_s, n.fingertip_error_mm);
 }
 
 void run(const std::string& name, gtr::Score score, const Settings& st, Totals& all) {
@@ -137,7 +145,8 @@ void run(const std::string& name, gtr::Score score, const Settings& st, Totals& 
   }
   performer.on_time(1e300, step);
   take(step);
-  std::printf("%-58s %6zu notes %6.2f %% hit", name.c_str(), notes, notes ? 100.0 * static_cast<double>(hits) / static_cast<double>(notes) : 100.0);
+  std::printf("%-58s %6zu notes %6.2f %% hit", name.c_str(), notes,
+              notes ? 100.0 * static_cast<double>(hits) / static_cast<double>(notes) : 100.0);
   for (const auto& [k, v] : reasons) std::printf("  [%s %zu]", k.c_str(), v);
   std::printf("\n");
   std::fflush(stdout);
@@ -155,17 +164,28 @@ int main(int argc, char** argv) {
   std::vector<std::filesystem::path> inputs;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--max-delay") && has_value) st.hands.max_delay_s = std::atof(argv[++i]) / 1000.0;
-    else if (!std::strcmp(argv[i], "--gather") && has_value) st.hands.gather_s = std::atof(argv[++i]) / 1000.0;
-    else if (!std::strcmp(argv[i], "--spread") && has_value) st.spread_s = std::atof(argv[++i]) / 1000.0;
-    else if (!std::strcmp(argv[i], "--seconds") && has_value) st.seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--tempo") && has_value) st.tempo = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--misses")) st.misses = true;
-    else if (!std::strcmp(argv[i], "--notes")) st.all_notes = true;
-    else if (!std::strcmp(argv[i], "--one-by-one")) st.hands.same_instant_chords = false;
-    else if (!std::strcmp(argv[i], "--no-revoice")) st.hands.revoice_until_pressed = false;
-    else if (!std::strcmp(argv[i], "--no-expect")) st.hands.expect_chords = false;
-    else if (!std::strcmp(argv[i], "--expect-loose")) st.hands.expect_after_one_event = true;
+    if (!std::strcmp(argv[i], "--max-delay") && has_value)
+      st.hands.max_delay_s = std::atof(argv[++i]) / 1000.0;
+    else if (!std::strcmp(argv[i], "--gather") && has_value)
+      st.hands.gather_s = std::atof(argv[++i]) / 1000.0;
+    else if (!std::strcmp(argv[i], "--spread") && has_value)
+      st.spread_s = std::atof(argv[++i]) / 1000.0;
+    else if (!std::strcmp(argv[i], "--seconds") && has_value)
+      st.seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--tempo") && has_value)
+      st.tempo = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--misses"))
+      st.misses = true;
+    else if (!std::strcmp(argv[i], "--notes"))
+      st.all_notes = true;
+    else if (!std::strcmp(argv[i], "--one-by-one"))
+      st.hands.same_instant_chords = false;
+    else if (!std::strcmp(argv[i], "--no-revoice"))
+      st.hands.revoice_until_pressed = false;
+    else if (!std::strcmp(argv[i], "--no-expect"))
+      st.hands.expect_chords = false;
+    else if (!std::strcmp(argv[i], "--expect-loose"))
+      st.hands.expect_after_one_event = true;
     else if (!std::strcmp(argv[i], "--param") && has_value) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -214,11 +234,13 @@ int main(int argc, char** argv) {
   std::printf("\n");
   // The offline path (make_playable) merges such keys before it plans: the figure without them.
   const std::size_t own = all.notes - all.copies, own_hits = all.hits - all.copy_hits;
-  std::printf("single notes needing no shift: %zu, %zu of them later than asked (mean %.2f ms, max %.2f ms)\n", all.singles,
-              all.singles_late, all.singles_late ? 1000.0 * all.singles_delay_s / static_cast<double>(all.singles_late) : 0.0,
+  std::printf("single notes needing no shift: %zu, %zu of them later than asked (mean %.2f ms, max %.2f ms)\n",
+              all.singles, all.singles_late,
+              all.singles_late ? 1000.0 * all.singles_delay_s / static_cast<double>(all.singles_late) : 0.0,
               1000.0 * all.singles_max_delay_s);
-  std::printf("unison copies (a key doubling a pitch its chord sounds, played once on its string): %zu, %zu of them hit; "
-              "without them: %zu notes, %.2f %% hit\n",
-              all.copies, all.copy_hits, own, own ? 100.0 * static_cast<double>(own_hits) / static_cast<double>(own) : 100.0);
+  std::printf(
+      "unison copies (a key doubling a pitch its chord sounds, played once on its string): %zu, %zu of them hit; "
+      "without them: %zu notes, %.2f %% hit\n",
+      all.copies, all.copy_hits, own, own ? 100.0 * static_cast<double>(own_hits) / static_cast<double>(own) : 100.0);
   return 0;
 }

@@ -40,7 +40,8 @@ struct Measured {
 };
 
 // `command` on `midi` with `bin`: render (a WAV at `rate`) or pose (a BVH).
-Measured measure(const std::string& bin, const std::string& command, const fs::path& midi, const std::string& rate, const fs::path& dir) {
+Measured measure(const std::string& bin, const std::string& command, const fs::path& midi, const std::string& rate,
+                 const fs::path& dir) {
   const fs::path out = dir / (command == "pose" ? "out.bvh" : "out.wav");
   std::vector<std::string> args{bin, command, midi.string()};
   if (command == "pose") {
@@ -55,8 +56,9 @@ Measured measure(const std::string& bin, const std::string& command, const fs::p
   m.mb = static_cast<double>(r.peak_rss_kb) / 1024.0;
   m.cpu_s = r.cpu_s;
   m.ok = r.status == 0;
-  if (!m.ok) std::fprintf(stderr, "memory_bench: %s %s failed (status %d), see %s\n", bin.c_str(), command.c_str(), r.status,
-                          (dir / (command + ".log")).string().c_str());
+  if (!m.ok)
+    std::fprintf(stderr, "memory_bench: %s %s failed (status %d), see %s\n", bin.c_str(), command.c_str(), r.status,
+                 (dir / (command + ".log")).string().c_str());
   return m;
 }
 
@@ -73,17 +75,25 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) {
   long million = 1000000;
   std::vector<std::string> commands{"render", "pose"};
-  std::string bin = GTR_GUITARIST, peer, dir = (fs::temp_directory_path() / ("gtr-memory-" + std::to_string(getpid()))).string();
+  std::string bin = GTR_GUITARIST, peer,
+              dir = (fs::temp_directory_path() / ("gtr-memory-" + std::to_string(getpid()))).string();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (a == "--million") million = std::atol(next().c_str());
-    else if (a == "--commands") commands = split(next());
-    else if (a == "--peer") peer = next();
-    else if (a == "--guitarist") bin = next();
-    else if (a == "--dir") dir = next();
+    if (a == "--million")
+      million = std::atol(next().c_str());
+    else if (a == "--commands")
+      commands = split(next());
+    else if (a == "--peer")
+      peer = next();
+    else if (a == "--guitarist")
+      bin = next();
+    else if (a == "--dir")
+      dir = next();
     else {
-      std::fprintf(stderr, "usage: %s [--million N] [--commands render,pose] [--peer PATH] [--guitarist PATH] [--dir DIR]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--million N] [--commands render,pose] [--peer PATH] [--guitarist PATH] [--dir DIR]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -107,9 +117,11 @@ int main(int argc, char** argv) {
     const double bar_s = bench::kStepS * static_cast<double>(bench::kPattern.size());
     return static_cast<std::size_t>(std::ceil(minutes * 60.0 / bar_s)) * bench::kPattern.size();
   };
-  std::printf("pieces: arpeggio study 5 min (%zu notes), 40 min (%zu notes)", arpeggio_notes(5.0), arpeggio_notes(40.0));
+  std::printf("pieces: arpeggio study 5 min (%zu notes), 40 min (%zu notes)", arpeggio_notes(5.0),
+              arpeggio_notes(40.0));
   if (million > 0) std::printf(", chord piece %ld notes", million);
-  std::printf("\n\n%-8s %-7s %10s %10s %9s %10s %9s\n", "binary", "command", "5 min MB", "40 min MB", "40/5", "1M MB", "1M cpu s");
+  std::printf("\n\n%-8s %-7s %10s %10s %9s %10s %9s\n", "binary", "command", "5 min MB", "40 min MB", "40/5", "1M MB",
+              "1M cpu s");
   int failures = 0;
   std::vector<std::pair<std::string, std::string>> bins{{"this", bin}};
   if (!peer.empty()) bins.push_back({"peer", peer});

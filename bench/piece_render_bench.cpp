@@ -20,11 +20,10 @@
 // Run: build-dir/bench/piece_render_bench [--runs N] [--minutes M] [--piece arpeggio|romance] [--keep DIR]
 #include <Plucked.h>
 #include <Stk.h>
-
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -63,7 +62,7 @@ using namespace gtr;
 
 namespace {
 
-constexpr double kRate = 48000.0;  // guitarist render's default
+constexpr double kRate = 48000.0;    // guitarist render's default
 constexpr int kRehearsalRounds = 6;  // and its rehearsal (app::kDefaultRehearsalRounds)
 
 // ---- the piece ----------------------------------------------------------------------------------
@@ -121,9 +120,12 @@ std::vector<char> file_bytes(const std::string& path) {
 // ---- our stages, in process, with `guitarist render`'s defaults ----------------------------------
 
 enum Stage { kRead, kFit, kPlan, kHands, kSynth, kWav, kStageCount };
-constexpr const char* kStageNames[kStageCount] = {"read MIDI (midi)", "fit to range (core)", "fingering window W (fingering)",
+constexpr const char* kStageNames[kStageCount] = {"read MIDI (midi)",
+                                                  "fit to range (core)",
+                                                  "fingering window W (fingering)",
                                                   "hands by window: motion, contact, rehearsal (ik, perform)",
-                                                  "synth render_offline (synth)", "WAV write (synth)"};
+                                                  "synth render_offline (synth)",
+                                                  "WAV write (synth)"};
 
 struct OurRun {
   std::vector<SoundEvent> events;
@@ -148,7 +150,8 @@ OurRun run_ours_in_process(const std::string& midi_path, const std::string& wav_
   fingering::Plan plan = fingering::plan_with(fingering::Method::kWindow, score, board, options);
   lap(kPlan);
   // As render does: the stream run as fast as it goes, with the default rehearsal.
-  perform::Performance performance = perform::perform_streamed(score, board, std::move(plan), options, kRehearsalRounds).performance;
+  perform::Performance performance =
+      perform::perform_streamed(score, board, std::move(plan), options, kRehearsalRounds).performance;
   lap(kHands);
   synth::SynthConfig config;  // as app::make_synth_config with the defaults
   config.sample_rate = kRate;
@@ -176,7 +179,8 @@ void run_stk(const std::vector<SoundEvent>& events, std::size_t frames, const st
   std::vector<float> out(frames);
   std::size_t next = 0;
   for (std::size_t i = 0; i < frames; ++i) {
-    while (next < events.size() && static_cast<std::size_t>(std::llround(std::max(0.0, events[next].time_s) * kRate)) <= i) {
+    while (next < events.size() &&
+           static_cast<std::size_t>(std::llround(std::max(0.0, events[next].time_s) * kRate)) <= i) {
       const SoundEvent& e = events[next++];
       stk::Plucked& p = *strings[static_cast<std::size_t>(e.string - 1)];
       if (e.kind == SoundKind::kDamp)
@@ -209,7 +213,8 @@ int main(int argc, char** argv) {
       runs = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--minutes" && i + 1 < argc) {
       minutes = std::atof(argv[++i]);
-    } else if (a == "--piece" && i + 1 < argc && (std::string(argv[i + 1]) == "arpeggio" || std::string(argv[i + 1]) == "romance")) {
+    } else if (a == "--piece" && i + 1 < argc &&
+               (std::string(argv[i + 1]) == "arpeggio" || std::string(argv[i + 1]) == "romance")) {
       piece_name = argv[++i];
     } else if (a == "--keep" && i + 1 < argc) {
       keep = argv[++i];
@@ -220,7 +225,8 @@ int main(int argc, char** argv) {
   }
   try {
     namespace fs = std::filesystem;
-    const fs::path dir = keep.empty() ? fs::temp_directory_path() / ("gtr_piece_bench_" + std::to_string(getpid())) : fs::path(keep);
+    const fs::path dir =
+        keep.empty() ? fs::temp_directory_path() / ("gtr_piece_bench_" + std::to_string(getpid())) : fs::path(keep);
     fs::create_directories(dir);
     const std::string midi = (dir / "piece.mid").string(), ours_wav = (dir / "ours.wav").string(),
                       check_wav = (dir / "check.wav").string(), stk_wav = (dir / "stk.wav").string(),
@@ -231,7 +237,8 @@ int main(int argc, char** argv) {
       std::ofstream out(midi, std::ios::binary);
       out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
-    std::printf("piece: %s, %zu notes, %.1f s (%s)\n", piece.title.c_str(), piece.notes.size(), piece.length_s, midi.c_str());
+    std::printf("piece: %s, %zu notes, %.1f s (%s)\n", piece.title.c_str(), piece.notes.size(), piece.length_s,
+                midi.c_str());
 
     const std::string guitarist = GTR_GUITARIST;
     Times ours, stk, in_process;
@@ -247,7 +254,8 @@ int main(int argc, char** argv) {
       if (r == 0) {
         ref = std::move(o);
         if (file_bytes(ours_wav) != file_bytes(check_wav))
-          throw std::runtime_error("the command's WAV differs from this program's render of the events: not the same notes");
+          throw std::runtime_error(
+              "the command's WAV differs from this program's render of the events: not the same notes");
       }
       const std::size_t frames = synth::read_audio(check_wav).samples.size();
       const double s0 = cpu_now_s(), sw0 = wall_now_s();
@@ -259,9 +267,10 @@ int main(int argc, char** argv) {
     for (const SoundEvent& e : ref.events)
       (e.kind == SoundKind::kPluck ? plucks : e.kind == SoundKind::kMute ? mutes : damps)++;
     const auto audio = synth::read_audio(ours_wav);
-    std::printf("sounded: %zu plucks, %zu mutes, %zu damps; %.1f s of audio at %.0f Hz; "
-                "the command's WAV equals this program's render of these events byte for byte\n",
-                plucks, mutes, damps, static_cast<double>(audio.samples.size()) / audio.sample_rate, audio.sample_rate);
+    std::printf(
+        "sounded: %zu plucks, %zu mutes, %zu damps; %.1f s of audio at %.0f Hz; "
+        "the command's WAV equals this program's render of these events byte for byte\n",
+        plucks, mutes, damps, static_cast<double>(audio.samples.size()) / audio.sample_rate, audio.sample_rate);
     std::printf("%d runs each, interleaved\n", runs);
     print_times("guitarist render (child process, whole job)", ours);
     print_times("stk::Plucked x6, same events + WAV", stk);

@@ -63,7 +63,8 @@ std::vector<SoundEvent> six_voices(double seconds, bool strums, int strum_every_
           ev.push_back({next_strum + 0.0001 * (kStrings - s), s, tuning.open(s) + 2, 0.7f, SoundKind::kPluck});
     }
     const int s = 1 + step % kStrings;
-    ev.push_back({t, s, tuning.open(s) + (step * 5) % 13, 0.4f + 0.06f * static_cast<float>(step % 10), SoundKind::kPluck});
+    ev.push_back(
+        {t, s, tuning.open(s) + (step * 5) % 13, 0.4f + 0.06f * static_cast<float>(step % 10), SoundKind::kPluck});
   }
   std::stable_sort(ev.begin(), ev.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   return ev;
@@ -93,7 +94,8 @@ void run_blocks(benchmark::State& state, const std::vector<SoundEvent>& events, 
   }
   const double blocks = static_cast<double>(state.iterations());
   state.counters["block_time_over_work"] = benchmark::Counter(blocks * kBlockS, benchmark::Counter::kIsRate);
-  state.counters["us_per_block"] = benchmark::Counter(blocks * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_block"] =
+      benchmark::Counter(blocks * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["events_per_block"] = static_cast<double>(events_out) / blocks;
   state.counters["late_events"] = static_cast<double>(engine.late_events());
 }

@@ -9,7 +9,8 @@
 // opening the stream). Then the command is stopped (SIGINT). The real `play` path end to end.
 // `--window`: with the picture (no --no-window; needs a display, e.g. under xvfb-run).
 //
-//   play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...   (default: the built-in piece)
+//   play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...   (default: the built-in
+//   piece)
 #include <jack/jack.h>
 
 #include <algorithm>
@@ -71,7 +72,8 @@ class Listener {
     for (jack_nframes_t i = 0; i < n; ++i)
       if (std::abs(in[i]) > kLoud) {
         // The cycle's own clock would be sharper by a period (1.3 ms at 64 frames): not needed here.
-        self->heard_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
+        self->heard_ns_.store(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
         break;
       }
     return 0;
@@ -99,13 +101,21 @@ int main(int argc, char** argv) {
   bool window = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--timeout" && i + 1 < argc) timeout_s = std::atof(argv[++i]);
-    else if (a == "--guitarist" && i + 1 < argc) guitarist = argv[++i];
-    else if (a == "--window") window = true;
+    if (a == "--runs" && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--timeout" && i + 1 < argc)
+      timeout_s = std::atof(argv[++i]);
+    else if (a == "--guitarist" && i + 1 < argc)
+      guitarist = argv[++i];
+    else if (a == "--window")
+      window = true;
     else if (!a.empty() && a[0] == '-')
-      return std::fprintf(stderr, "usage: play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...\n"), 2;
-    else files.push_back(a);
+      return std::fprintf(
+                 stderr,
+                 "usage: play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...\n"),
+             2;
+    else
+      files.push_back(a);
   }
   if (files.empty()) files.push_back("");  // the built-in piece
   gtr::test::JackServer jack(256);
@@ -113,8 +123,9 @@ int main(int argc, char** argv) {
   Listener listener;
   if (!listener.ok()) return std::fprintf(stderr, "play_first_sound: no JACK client\n"), 1;
   const std::string log = (std::filesystem::temp_directory_path() / "play_first_sound_guitarist.txt").string();
-  std::printf("guitarist play%s to the first sample above -40 dBFS (dummy JACK driver, 256-frame period), median of %d runs\n",
-              window ? " with its window" : "", runs);
+  std::printf(
+      "guitarist play%s to the first sample above -40 dBFS (dummy JACK driver, 256-frame period), median of %d runs\n",
+      window ? " with its window" : "", runs);
   std::printf("%-56s %9s %9s %9s %9s\n", "piece", "first s", "median s", "min s", "max s");
   int failures = 0;
   for (const std::string& file : files) {
@@ -148,17 +159,22 @@ int main(int argc, char** argv) {
       if (!play.wait(5000ms, status)) play.signal(SIGKILL), play.wait(2000ms, status);
       listener.disconnect();
       if (heard == 0) {
-        std::fprintf(stderr, "%s: nothing heard within %.0f s: %s\n", file.c_str(), timeout_s, play.stderr_text().c_str());
+        std::fprintf(stderr, "%s: nothing heard within %.0f s: %s\n", file.c_str(), timeout_s,
+                     play.stderr_text().c_str());
         ++failures;
         break;
       }
-      took.push_back(static_cast<double>(heard - std::chrono::duration_cast<std::chrono::nanoseconds>(launched.time_since_epoch()).count()) * 1e-9);
+      took.push_back(
+          static_cast<double>(
+              heard - std::chrono::duration_cast<std::chrono::nanoseconds>(launched.time_since_epoch()).count()) *
+          1e-9);
       std::this_thread::sleep_for(200ms);
     }
     if (took.empty()) continue;
     std::sort(took.begin(), took.end());
     const std::string name = file.empty() ? "built-in piece" : std::filesystem::path(file).filename().string();
-    std::printf("%-56s %9.3f %9.3f %9.3f %9.3f\n", name.c_str(), onset, took[took.size() / 2], took.front(), took.back());
+    std::printf("%-56s %9.3f %9.3f %9.3f %9.3f\n", name.c_str(), onset, took[took.size() / 2], took.front(),
+                took.back());
     std::fflush(stdout);
   }
   return failures ? 1 : 0;

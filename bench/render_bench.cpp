@@ -4,7 +4,6 @@
 //                                                  built-in piece (synth, WAV, frames, ffmpeg H.264)
 // Run: xvfb-run -a -s "-screen 0 1920x1080x24" build/bench/render_bench
 #include <benchmark/benchmark.h>
-
 #include <sys/resource.h>
 
 #include <chrono>
@@ -27,7 +26,8 @@ namespace {
 double cpu_s(int who) {
   rusage u{};
   getrusage(who, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 struct Piece {
@@ -45,7 +45,8 @@ Piece& piece() {
 // Pose + FrameInput of one frame (CPU only: IK of both arms, adapter).
 void BM_FrameInput(benchmark::State& state) {
   Piece& p = piece();
-  gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events, {"Romance", "intermediate", 6, "window"});
+  gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events,
+                                        {"Romance", "intermediate", 6, "window"});
   gtr::render::FrameInput in;
   double t = 0.0;
   for (auto _ : state) {
@@ -65,11 +66,13 @@ void BM_Frame720p(benchmark::State& state) {
     return;
   }
   Piece& p = piece();
-  gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events, {"Romance", "intermediate", 6, "window"});
+  gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events,
+                                        {"Romance", "intermediate", 6, "window"});
   gtr::render::OffscreenRenderer gl(frames.scene(), 1280, 720, static_cast<int>(state.range(0)));
   gtr::render::FrameInput in;
   frames.frame(10.0, in);
-  const gtr::render::Camera cam = gtr::render::camera_preset(gtr::render::CameraPreset::kAudience, frames.scene(), in.fretting_hand_world_mm);
+  const gtr::render::Camera cam =
+      gtr::render::camera_preset(gtr::render::CameraPreset::kAudience, frames.scene(), in.fretting_hand_world_mm);
   gtr::render::RgbImage img;
   const double c0 = cpu_s(RUSAGE_SELF);
   for (auto _ : state) {
@@ -99,7 +102,8 @@ void BM_VideoRealTime(benchmark::State& state) {
     gtr::synth::SynthConfig sc;
     const auto samples = gtr::synth::render_offline(p.events, sc);
     gtr::synth::write_wav(wav, samples, sc.sample_rate);
-    gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events, {"Romance", "intermediate", 6, "window"});
+    gtr::render::PerformanceFrames frames(p.score, p.plan, p.board, nullptr, p.events,
+                                          {"Romance", "intermediate", 6, "window"});
     gtr::render::VideoOptions o;
     o.output_path = mp4;
     o.audio_wav = wav;

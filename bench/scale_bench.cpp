@@ -50,13 +50,20 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (a == "--sizes") sizes = parse_list(next());
-    else if (a == "--render-max") render_max = std::stol(next());
-    else if (a == "--rate") rate = next();
-    else if (a == "--dir") dir = next();
-    else if (a == "--mode") mode = next();
-    else if (a == "--keep") keep = true;
-    else if (a == "--guitarist") bin = next();
+    if (a == "--sizes")
+      sizes = parse_list(next());
+    else if (a == "--render-max")
+      render_max = std::stol(next());
+    else if (a == "--rate")
+      rate = next();
+    else if (a == "--dir")
+      dir = next();
+    else if (a == "--mode")
+      mode = next();
+    else if (a == "--keep")
+      keep = true;
+    else if (a == "--guitarist")
+      bin = next();
     else {
       std::fprintf(stderr, "scale_bench: unknown argument %s\n", a.c_str());
       return 2;
@@ -82,7 +89,8 @@ int main(int argc, char** argv) {
     auto report = [&](const char* what, const gtr::bench::Run& r, Prev& prev) {
       char growth[16] = "";
       if (prev.n && prev.cpu > 0 && r.cpu_s > 0)
-        std::snprintf(growth, sizeof growth, "%.2f", std::log(r.cpu_s / prev.cpu) / std::log(static_cast<double>(n) / static_cast<double>(prev.n)));
+        std::snprintf(growth, sizeof growth, "%.2f",
+                      std::log(r.cpu_s / prev.cpu) / std::log(static_cast<double>(n) / static_cast<double>(prev.n)));
       std::printf("%9ld %10.2f %8s %9.2f %9.2f %9.1f %12.2f %7s%s\n", n, mb, what, r.wall_s, r.cpu_s,
                   static_cast<double>(r.peak_rss_kb) / 1024.0, 1e6 * r.cpu_s / static_cast<double>(n), growth,
                   r.status ? ("  FAILED (status " + std::to_string(r.status) + ")").c_str() : "");
@@ -90,12 +98,14 @@ int main(int argc, char** argv) {
       prev = {n, r.cpu_s};
       failures += r.status != 0;
     };
-    const gtr::bench::Run tab = gtr::bench::run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
+    const gtr::bench::Run tab =
+        gtr::bench::run_child({bin, "tab", "--format", "csv", mid.string()}, (fs::path(dir) / "tab.log").string());
     report("tab", tab, prev_tab);
     if (n <= render_max) {
       const fs::path wav = fs::path(dir) / "out.wav";
-      const gtr::bench::Run render = gtr::bench::run_child({bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
-                                   (fs::path(dir) / "render.log").string());
+      const gtr::bench::Run render = gtr::bench::run_child(
+          {bin, "render", mid.string(), "-o", wav.string(), "--rate", rate, "--performance", mode},
+          (fs::path(dir) / "render.log").string());
       report("render", render, prev_render);
       fs::remove(wav);
     }

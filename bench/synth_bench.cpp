@@ -6,10 +6,9 @@
 //   - the tuning error of each over every string and fret 0..20 at 48 kHz, measured by the tests'
 //     estimator (YIN refined to the spectral peak of the fundamental).
 // Run: build-dir/bench/synth_bench [--benchmark_repetitions=5]
-#include <benchmark/benchmark.h>
-
 #include <Plucked.h>
 #include <Stk.h>
+#include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
@@ -92,10 +91,10 @@ void BM_VoiceSamples(benchmark::State& state) {
   }
   const double voice_samples = static_cast<double>(frames) * kVoices * static_cast<double>(state.iterations());
   state.counters["voice_samples"] = benchmark::Counter(voice_samples, benchmark::Counter::kIsRate);
-  state.counters["ns_per_voice_sample"] = benchmark::Counter(voice_samples * 1e-9, benchmark::Counter::kIsRate |
-                                                                                       benchmark::Counter::kInvert);
-  state.counters["x_realtime"] = benchmark::Counter(seconds * static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  state.counters["ns_per_voice_sample"] =
+      benchmark::Counter(voice_samples * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["x_realtime"] =
+      benchmark::Counter(seconds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_Ours(benchmark::State& state) { BM_VoiceSamples<render_ours>(state); }
@@ -155,8 +154,9 @@ void print_tuning() {
           worst_f = fret;
         }
       }
-    std::printf("tuning at 48 kHz, strings 1-6, frets 0-20: %-12s worst %+8.3f cents (string %d fret %d), mean %+8.3f\n",
-                ours ? "gtr::synth" : "stk::Plucked", worst, worst_s, worst_f, sum / n);
+    std::printf(
+        "tuning at 48 kHz, strings 1-6, frets 0-20: %-12s worst %+8.3f cents (string %d fret %d), mean %+8.3f\n",
+        ours ? "gtr::synth" : "stk::Plucked", worst, worst_s, worst_f, sum / n);
   }
 }
 

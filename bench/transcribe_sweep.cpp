@@ -50,8 +50,8 @@ struct Column {
     for (double x : v) sum += x;
     const double median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
     const auto under = std::count_if(v.begin(), v.end(), [&](double x) { return x < target; });
-    std::printf("%-9s files %zu  min %.3f  median %.3f  mean %.3f  under %.2f: %ld\n", name, v.size(), v.front(), median,
-                sum / static_cast<double>(v.size()), target, static_cast<long>(under));
+    std::printf("%-9s files %zu  min %.3f  median %.3f  mean %.3f  under %.2f: %ld\n", name, v.size(), v.front(),
+                median, sum / static_cast<double>(v.size()), target, static_cast<long>(under));
   }
 };
 
@@ -83,13 +83,20 @@ int main(int argc, char** argv) {
   double tail_s = 1.5;
   bool cross_only = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
-    else if (!std::strcmp(argv[i], "--files") && i + 1 < argc && std::sscanf(argv[i + 1], "%zu:%zu", &first, &end) == 2) ++i;
-    else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc) cache = argv[++i];
-    else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc) reports = argv[++i];
-    else if (!std::strcmp(argv[i], "--tail") && i + 1 < argc) tail_s = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--cross-only")) cross_only = true;
-    else dir = argv[i];
+    if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
+    else if (!std::strcmp(argv[i], "--files") && i + 1 < argc && std::sscanf(argv[i + 1], "%zu:%zu", &first, &end) == 2)
+      ++i;
+    else if (!std::strcmp(argv[i], "--cache") && i + 1 < argc)
+      cache = argv[++i];
+    else if (!std::strcmp(argv[i], "--reports") && i + 1 < argc)
+      reports = argv[++i];
+    else if (!std::strcmp(argv[i], "--tail") && i + 1 < argc)
+      tail_s = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cross-only"))
+      cross_only = true;
+    else
+      dir = argv[i];
   }
   if (!std::filesystem::is_directory(dir)) {
     std::fprintf(stderr, "transcribe_sweep: %s: no such folder\n", dir.c_str());
@@ -98,14 +105,15 @@ int main(int argc, char** argv) {
   const cmp::BasicPitch model;
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".mid" && e.path().filename().string().find(only) != std::string::npos) files.push_back(e.path());
+    if (e.path().extension() == ".mid" && e.path().filename().string().find(only) != std::string::npos)
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   files.erase(files.begin(), files.begin() + static_cast<long>(std::min(first, files.size())));
   if (end >= first && end - first < files.size()) files.resize(end - first);
   Column fluid{"bp-fluid", 0.0, {}}, steel{"bp-steel", 0.0, {}}, cross{"r-vs-f", 0.90, {}}, cross2{"r-vs-f2", 0.0, {}};
   double audio_s = 0.0, transcribe_cpu = 0.0;
-  std::printf("%-52s %8s %8s %8s %8s %6s %7s %7s\n", "file", "bp-fluid", "bp-steel", "r-vs-f", "r-vs-f2", "notes", "ours_s",
-              "fluid_s");
+  std::printf("%-52s %8s %8s %8s %8s %6s %7s %7s\n", "file", "bp-fluid", "bp-steel", "r-vs-f", "r-vs-f2", "notes",
+              "ours_s", "fluid_s");
   for (const auto& file : files) {
     const gtr::Score score = gtr::midi::read_smf_file(file.string());
     gtr::Score played;
@@ -127,7 +135,8 @@ int main(int argc, char** argv) {
       const auto fluid_post = model.posteriorgrams(cmp::resample(fa, cmp::kBasicPitchRate));
       std::vector<cmp::TimedPitch> fluid_notes;
       for (const auto& n : cmp::notes_from_posteriorgrams(fluid_post))
-        fluid_notes.push_back({cmp::model_frame_time(n.start_frame), cmp::model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
+        fluid_notes.push_back(
+            {cmp::model_frame_time(n.start_frame), cmp::model_frame_time(n.end_frame), static_cast<double>(n.pitch)});
       transcribe_cpu += cpu_s() - t0;
       f_fluid = f1_of(fluid_notes, notes_of(score));
       audio_s += fa.duration_s();
@@ -145,8 +154,8 @@ int main(int argc, char** argv) {
         cross2.f1.push_back(f_cross2);
       }
     }
-    std::printf("%-52.52s %8.3f %8.3f %8.3f %8.3f %6zu %7.2f %7.2f\n", file.filename().c_str(), f_fluid, f_steel, f_cross,
-                f_cross2, score.notes.size(), ours.duration_s(), fa.duration_s());
+    std::printf("%-52.52s %8.3f %8.3f %8.3f %8.3f %6zu %7.2f %7.2f\n", file.filename().c_str(), f_fluid, f_steel,
+                f_cross, f_cross2, score.notes.size(), ours.duration_s(), fa.duration_s());
     std::fflush(stdout);
   }
   fluid.summary();

@@ -23,7 +23,7 @@ namespace gtr::midi {
 namespace {
 
 constexpr std::int64_t kDefaultUsPerQuarter = 500000;  // 120 bpm, the SMF default
-constexpr int kDrumChannel = 9;                         // channel 10 as users count
+constexpr int kDrumChannel = 9;                        // channel 10 as users count
 
 // Bounds-checked reader over [pos, end) of the whole file buffer; offsets stay file offsets so
 // that errors and warnings can name them.
@@ -121,7 +121,7 @@ struct ProgramEvent {
 };
 
 struct Track {
-  int index = 0;  // 0-based among the MTrk chunks
+  int index = 0;     // 0-based among the MTrk chunks
   std::string name;  // first non-empty Track Name, decoded to UTF-8
   std::vector<RawNote> notes;
   std::vector<TempoEvent> tempo;
@@ -143,7 +143,7 @@ class TrackParser {
     track.index = index;
     const std::string where = source_ + ": track " + std::to_string(index) + ": byte ";
     std::int64_t tick = 0;
-    std::uint8_t running = 0;  // last channel status; kept across meta and sysex (real files rely on it)
+    std::uint8_t running = 0;          // last channel status; kept across meta and sysex (real files rely on it)
     bool after_meta_or_sysex = false;  // only to say so when a file relies on that
     // Open notes per (channel, pitch), oldest first: a note-off ends the oldest (FIFO).
     OpenNotes open;
@@ -174,11 +174,12 @@ class TrackParser {
       } else if (running != 0) {
         status = running;  // running status: this byte is the first data byte
         if (after_meta_or_sysex)
-          warn("running-after-meta", where + std::to_string(status_at) +
-                                         ": running status after a meta or sysex event (the spec cancels it there); kept");
+          warn("running-after-meta",
+               where + std::to_string(status_at) +
+                   ": running status after a meta or sysex event (the spec cancels it there); kept");
       } else {
-        warn("no-status",
-             where + std::to_string(status_at) + ": data byte " + hex_byte(status) + " without a status; rest of track skipped");
+        warn("no-status", where + std::to_string(status_at) + ": data byte " + hex_byte(status) +
+                              " without a status; rest of track skipped");
         break;
       }
 
@@ -201,8 +202,8 @@ class TrackParser {
       // them by their MIDI 1.0 data length; running status is kept, as a player would.
       const int data_length = status == 0xF2 ? 2 : (status == 0xF1 || status == 0xF3) ? 1 : 0;
       for (int i = 0; i < data_length && !cur.done() && cur.peek() < 0x80; ++i) cur.take();
-      warn("illegal-" + std::to_string(status),
-           where + std::to_string(status_at) + ": system message " + hex_byte(status) + " is not allowed in a file, skipped");
+      warn("illegal-" + std::to_string(status), where + std::to_string(status_at) + ": system message " +
+                                                    hex_byte(status) + " is not allowed in a file, skipped");
     }
 
     if (!ended) warn("no-eot", source_ + ": track " + std::to_string(index) + ": no End of Track event");
@@ -215,7 +216,8 @@ class TrackParser {
       }
     }
     if (std::any_of(open.begin(), open.end(), [](const auto& kv) { return !kv.second.empty(); }))
-      warn("open-at-end", source_ + ": track " + std::to_string(index) + ": notes still on at the end of the track end there");
+      warn("open-at-end",
+           source_ + ": track " + std::to_string(index) + ": notes still on at the end of the track end there");
     return track;
   }
 
@@ -223,8 +225,8 @@ class TrackParser {
   // oldest open note of its pitch and channel, FIFO), a program change is kept. False: the track
   // ends here (the message was cut short).
   using OpenNotes = std::map<int, std::deque<RawNote>>;
-  bool channel_message(Cursor& cur, std::uint8_t status, std::size_t status_at, std::int64_t tick, const std::string& where,
-                       OpenNotes& open, Track& track) {
+  bool channel_message(Cursor& cur, std::uint8_t status, std::size_t status_at, std::int64_t tick,
+                       const std::string& where, OpenNotes& open, Track& track) {
     const int kind = status & 0xF0;
     const int channel = status & 0x0F;
     const int length = (kind == 0xC0 || kind == 0xD0) ? 1 : 2;
@@ -261,7 +263,8 @@ class TrackParser {
 
   // A meta event after its FF: type, length, data. False: the track ends here (End of Track, or a
   // length cut off; `ended` says whether it was the End of Track).
-  bool meta_event(Cursor& cur, std::size_t status_at, std::int64_t tick, const std::string& where, Track& track, bool& ended) {
+  bool meta_event(Cursor& cur, std::size_t status_at, std::int64_t tick, const std::string& where, Track& track,
+                  bool& ended) {
     if (cur.done()) {
       warn("truncated", where + std::to_string(status_at) + ": data ends inside a meta event");
       return false;
@@ -332,8 +335,7 @@ class TrackParser {
       track.tempo.push_back({tick, us});
     } else if (type == 0x03) {  // Sequence/Track Name: the first one names the piece
       // Decoded here, once: the SMF leaves the encoding open; Latin-1 and Shift-JIS are common.
-      const std::string name = text::single_line(
-          {reinterpret_cast<const char*>(bytes.data()) + data_at, n});
+      const std::string name = text::single_line({reinterpret_cast<const char*>(bytes.data()) + data_at, n});
       if (!name.empty() && track.name.empty()) track.name = name;
       if (!name.empty() && !title_) title_ = name;
     } else if (type == 0x54) {
@@ -357,7 +359,8 @@ class TempoMap {
            std::int64_t initial_us = kDefaultUsPerQuarter)
       : tpq_(ticks_per_quarter) {
     // Stable: several tempo events at one tick -> the last in file order wins.
-    std::stable_sort(events.begin(), events.end(), [](const TempoEvent& a, const TempoEvent& b) { return a.tick < b.tick; });
+    std::stable_sort(events.begin(), events.end(),
+                     [](const TempoEvent& a, const TempoEvent& b) { return a.tick < b.tick; });
     segments_.push_back({0, start_s, initial_us});
     for (const TempoEvent& e : events) {
       Segment& last = segments_.back();
@@ -436,9 +439,9 @@ Header read_header(std::span<const std::uint8_t> b, const std::string& source, W
     throw InputError::at_byte(source, at, "not a Standard MIDI File (no MThd header)");
   if (h.smf_end - at < 8) throw InputError::at_byte(source, at + 4, "header too short: no chunk length");
   const std::uint32_t length = be32(b, at + 4);
-  if (length < 6) throw InputError::at_byte(source, at + 4, "header too short: length " + std::to_string(length) + ", need 6");
-  if (h.smf_end - at - 8 < 6)
-    throw InputError::at_byte(source, h.smf_end, "header too short: file ends inside MThd");
+  if (length < 6)
+    throw InputError::at_byte(source, at + 4, "header too short: length " + std::to_string(length) + ", need 6");
+  if (h.smf_end - at - 8 < 6) throw InputError::at_byte(source, h.smf_end, "header too short: file ends inside MThd");
   h.format = be16(b, at + 8);
   h.declared_tracks = be16(b, at + 10);
   h.division = be16(b, at + 12);
@@ -459,15 +462,18 @@ Header read_header(std::span<const std::uint8_t> b, const std::string& source, W
     const int fps = -static_cast<int>(static_cast<std::int8_t>(h.division >> 8));
     const int ticks_per_frame = h.division & 0xFF;
     if (!(fps == 24 || fps == 25 || fps == 29 || fps == 30) || ticks_per_frame == 0)
-      throw InputError::at_byte(source, at + 12, "bad SMPTE time division " + std::to_string(fps) + " frames/s x " +
-                                                     std::to_string(ticks_per_frame) + " ticks/frame");
+      throw InputError::at_byte(source, at + 12,
+                                "bad SMPTE time division " + std::to_string(fps) + " frames/s x " +
+                                    std::to_string(ticks_per_frame) + " ticks/frame");
   } else if (h.division == 0) {
     throw InputError::at_byte(source, at + 12, "time division of 0 ticks per quarter note");
   }
   return h;
 }
 
-std::string stem_of(const std::string& source) { return text::single_line(std::filesystem::path(source).stem().string()); }
+std::string stem_of(const std::string& source) {
+  return text::single_line(std::filesystem::path(source).stem().string());
+}
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -481,7 +487,8 @@ std::vector<Part> find_parts(const std::vector<Track>& tracks, int format) {
   // each sequence has its own.
   std::map<std::pair<int, int>, std::vector<std::pair<std::int64_t, int>>> programs;  // (track or -1, channel)
   for (const Track& tr : tracks)
-    for (const ProgramEvent& e : tr.programs) programs[{format == 2 ? tr.index : -1, e.channel}].push_back({e.tick, e.program});
+    for (const ProgramEvent& e : tr.programs)
+      programs[{format == 2 ? tr.index : -1, e.channel}].push_back({e.tick, e.program});
   for (auto& [key, list] : programs)
     std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Part> parts;
@@ -526,7 +533,8 @@ std::string describe_parts(const std::vector<Part>& parts) {
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     if (i) out += ", ";
-    out += std::to_string(i + 1) + " " + (parts[i].name.empty() ? gm_program_name(parts[i].program) : "'" + parts[i].name + "'");
+    out += std::to_string(i + 1) + " " +
+           (parts[i].name.empty() ? gm_program_name(parts[i].program) : "'" + parts[i].name + "'");
   }
   return out;
 }
@@ -537,7 +545,8 @@ std::vector<bool> chosen_parts(const std::vector<Part>& parts, const std::vector
   std::vector<bool> chosen(parts.size(), false);
   for (const std::string& sel : selectors) {
     bool any = false;
-    const bool number = !sel.empty() && sel.size() < 6 && std::all_of(sel.begin(), sel.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool number = !sel.empty() && sel.size() < 6 &&
+                        std::all_of(sel.begin(), sel.end(), [](char c) { return c >= '0' && c <= '9'; });
     if (number) {
       const std::size_t k = std::stoul(sel);
       if (k >= 1 && k <= parts.size()) chosen[k - 1] = any = true;
@@ -567,27 +576,134 @@ bool is_guitar_part(const Part& part) {
 }
 
 std::string gm_program_name(int program) {
-  static constexpr const char* kNames[128] = {
-      "Acoustic Grand Piano", "Bright Acoustic Piano", "Electric Grand Piano", "Honky-tonk Piano", "Electric Piano 1",
-      "Electric Piano 2", "Harpsichord", "Clavinet", "Celesta", "Glockenspiel", "Music Box", "Vibraphone", "Marimba",
-      "Xylophone", "Tubular Bells", "Dulcimer", "Drawbar Organ", "Percussive Organ", "Rock Organ", "Church Organ",
-      "Reed Organ", "Accordion", "Harmonica", "Tango Accordion", "Acoustic Guitar (nylon)", "Acoustic Guitar (steel)",
-      "Electric Guitar (jazz)", "Electric Guitar (clean)", "Electric Guitar (muted)", "Overdriven Guitar",
-      "Distortion Guitar", "Guitar Harmonics", "Acoustic Bass", "Electric Bass (finger)", "Electric Bass (pick)",
-      "Fretless Bass", "Slap Bass 1", "Slap Bass 2", "Synth Bass 1", "Synth Bass 2", "Violin", "Viola", "Cello",
-      "Contrabass", "Tremolo Strings", "Pizzicato Strings", "Orchestral Harp", "Timpani", "String Ensemble 1",
-      "String Ensemble 2", "Synth Strings 1", "Synth Strings 2", "Choir Aahs", "Voice Oohs", "Synth Voice",
-      "Orchestra Hit", "Trumpet", "Trombone", "Tuba", "Muted Trumpet", "French Horn", "Brass Section", "Synth Brass 1",
-      "Synth Brass 2", "Soprano Sax", "Alto Sax", "Tenor Sax", "Baritone Sax", "Oboe", "English Horn", "Bassoon",
-      "Clarinet", "Piccolo", "Flute", "Recorder", "Pan Flute", "Blown Bottle", "Shakuhachi", "Whistle", "Ocarina",
-      "Lead 1 (square)", "Lead 2 (sawtooth)", "Lead 3 (calliope)", "Lead 4 (chiff)", "Lead 5 (charang)",
-      "Lead 6 (voice)", "Lead 7 (fifths)", "Lead 8 (bass + lead)", "Pad 1 (new age)", "Pad 2 (warm)",
-      "Pad 3 (polysynth)", "Pad 4 (choir)", "Pad 5 (bowed)", "Pad 6 (metallic)", "Pad 7 (halo)", "Pad 8 (sweep)",
-      "FX 1 (rain)", "FX 2 (soundtrack)", "FX 3 (crystal)", "FX 4 (atmosphere)", "FX 5 (brightness)",
-      "FX 6 (goblins)", "FX 7 (echoes)", "FX 8 (sci-fi)", "Sitar", "Banjo", "Shamisen", "Koto", "Kalimba", "Bagpipe",
-      "Fiddle", "Shanai", "Tinkle Bell", "Agogo", "Steel Drums", "Woodblock", "Taiko Drum", "Melodic Tom",
-      "Synth Drum", "Reverse Cymbal", "Guitar Fret Noise", "Breath Noise", "Seashore", "Bird Tweet",
-      "Telephone Ring", "Helicopter", "Applause", "Gunshot"};
+  static constexpr const char* kNames[128] = {"Acoustic Grand Piano",
+                                              "Bright Acoustic Piano",
+                                              "Electric Grand Piano",
+                                              "Honky-tonk Piano",
+                                              "Electric Piano 1",
+                                              "Electric Piano 2",
+                                              "Harpsichord",
+                                              "Clavinet",
+                                              "Celesta",
+                                              "Glockenspiel",
+                                              "Music Box",
+                                              "Vibraphone",
+                                              "Marimba",
+                                              "Xylophone",
+                                              "Tubular Bells",
+                                              "Dulcimer",
+                                              "Drawbar Organ",
+                                              "Percussive Organ",
+                                              "Rock Organ",
+                                              "Church Organ",
+                                              "Reed Organ",
+                                              "Accordion",
+                                              "Harmonica",
+                                              "Tango Accordion",
+                                              "Acoustic Guitar (nylon)",
+                                              "Acoustic Guitar (steel)",
+                                              "Electric Guitar (jazz)",
+                                              "Electric Guitar (clean)",
+                                              "Electric Guitar (muted)",
+                                              "Overdriven Guitar",
+                                              "Distortion Guitar",
+                                              "Guitar Harmonics",
+                                              "Acoustic Bass",
+                                              "Electric Bass (finger)",
+                                              "Electric Bass (pick)",
+                                              "Fretless Bass",
+                                              "Slap Bass 1",
+                                              "Slap Bass 2",
+                                              "Synth Bass 1",
+                                              "Synth Bass 2",
+                                              "Violin",
+                                              "Viola",
+                                              "Cello",
+                                              "Contrabass",
+                                              "Tremolo Strings",
+                                              "Pizzicato Strings",
+                                              "Orchestral Harp",
+                                              "Timpani",
+                                              "String Ensemble 1",
+                                              "String Ensemble 2",
+                                              "Synth Strings 1",
+                                              "Synth Strings 2",
+                                              "Choir Aahs",
+                                              "Voice Oohs",
+                                              "Synth Voice",
+                                              "Orchestra Hit",
+                                              "Trumpet",
+                                              "Trombone",
+                                              "Tuba",
+                                              "Muted Trumpet",
+                                              "French Horn",
+                                              "Brass Section",
+                                              "Synth Brass 1",
+                                              "Synth Brass 2",
+                                              "Soprano Sax",
+                                              "Alto Sax",
+                                              "Tenor Sax",
+                                              "Baritone Sax",
+                                              "Oboe",
+                                              "English Horn",
+                                              "Bassoon",
+                                              "Clarinet",
+                                              "Piccolo",
+                                              "Flute",
+                                              "Recorder",
+                                              "Pan Flute",
+                                              "Blown Bottle",
+                                              "Shakuhachi",
+                                              "Whistle",
+                                              "Ocarina",
+                                              "Lead 1 (square)",
+                                              "Lead 2 (sawtooth)",
+                                              "Lead 3 (calliope)",
+                                              "Lead 4 (chiff)",
+                                              "Lead 5 (charang)",
+                                              "Lead 6 (voice)",
+                                              "Lead 7 (fifths)",
+                                              "Lead 8 (bass + lead)",
+                                              "Pad 1 (new age)",
+                                              "Pad 2 (warm)",
+                                              "Pad 3 (polysynth)",
+                                              "Pad 4 (choir)",
+                                              "Pad 5 (bowed)",
+                                              "Pad 6 (metallic)",
+                                              "Pad 7 (halo)",
+                                              "Pad 8 (sweep)",
+                                              "FX 1 (rain)",
+                                              "FX 2 (soundtrack)",
+                                              "FX 3 (crystal)",
+                                              "FX 4 (atmosphere)",
+                                              "FX 5 (brightness)",
+                                              "FX 6 (goblins)",
+                                              "FX 7 (echoes)",
+                                              "FX 8 (sci-fi)",
+                                              "Sitar",
+                                              "Banjo",
+                                              "Shamisen",
+                                              "Koto",
+                                              "Kalimba",
+                                              "Bagpipe",
+                                              "Fiddle",
+                                              "Shanai",
+                                              "Tinkle Bell",
+                                              "Agogo",
+                                              "Steel Drums",
+                                              "Woodblock",
+                                              "Taiko Drum",
+                                              "Melodic Tom",
+                                              "Synth Drum",
+                                              "Reverse Cymbal",
+                                              "Guitar Fret Noise",
+                                              "Breath Noise",
+                                              "Seashore",
+                                              "Bird Tweet",
+                                              "Telephone Ring",
+                                              "Helicopter",
+                                              "Applause",
+                                              "Gunshot"};
   if (program < 0 || program > 127) return "(no program)";
   return kNames[program];
 }
@@ -611,18 +727,20 @@ std::vector<Track> read_tracks(std::span<const std::uint8_t> bytes, const std::s
     const std::size_t body = at + 8;
     std::size_t body_end = body + std::min<std::size_t>(length, left - 8);
     if (length > left - 8)
-      warnings.add("chunk-length-" + std::to_string(at), source + ": byte " + std::to_string(at + 4) + ": chunk length " +
-                                                             std::to_string(length) + " runs past the end of the file; read to the end");
+      warnings.add("chunk-length-" + std::to_string(at), source + ": byte " + std::to_string(at + 4) +
+                                                             ": chunk length " + std::to_string(length) +
+                                                             " runs past the end of the file; read to the end");
     if (id_is(bytes, at, "MTrk")) {
       const int index = static_cast<int>(tracks.size());
       tracks.push_back(parser.parse(Cursor{bytes, body, body_end}, index));
-    } else if (!std::all_of(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + 4),
+    } else if (!std::all_of(bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(at + 4),
                             [](std::uint8_t c) { return c >= 0x20 && c < 0x7F; })) {
       // The spec asks readers to skip unknown chunks quietly; an id that is not text is worth a word.
       std::string id;
       for (std::size_t k = 0; k < 4; ++k) id += (k ? " " : "") + hex_byte(bytes[at + k]);
-      warnings.add("unknown-chunk", source + ": byte " + std::to_string(at) + ": chunk id " + id +
-                                        " (not a chunk name) skipped");
+      warnings.add("unknown-chunk",
+                   source + ": byte " + std::to_string(at) + ": chunk id " + id + " (not a chunk name) skipped");
     }
     at = body_end;
   }
@@ -642,7 +760,8 @@ struct TrackTimes {
 };
 
 // The tracks' times, and the tempo map into score.tempo.
-TrackTimes track_times(const std::vector<Track>& tracks, const Header& header, const ReadOptions& options, Score& score) {
+TrackTimes track_times(const std::vector<Track>& tracks, const Header& header, const ReadOptions& options,
+                       Score& score) {
   TrackTimes tt;
   tt.span.resize(tracks.size());
   tt.onset_s.resize(tracks.size());
@@ -665,7 +784,8 @@ TrackTimes track_times(const std::vector<Track>& tracks, const Header& header, c
       const double base = (header.format == 2 && !options.track) ? start : 0.0;
       convert(t, [&](std::int64_t tick) { return base + static_cast<double>(tick) / ticks_per_s; });
       for (const TempoEvent& e : tracks[t].tempo)
-        score.tempo.push_back({base + static_cast<double>(e.tick) / ticks_per_s, 60e6 / static_cast<double>(e.us_per_quarter)});
+        score.tempo.push_back(
+            {base + static_cast<double>(e.tick) / ticks_per_s, 60e6 / static_cast<double>(e.us_per_quarter)});
       start = tt.span[t].second;
     }
     std::stable_sort(score.tempo.begin(), score.tempo.end(),
@@ -713,8 +833,8 @@ void select_parts(Score& score, const ReadOptions& options, const std::string& s
     return (!options.track || p.track == *options.track) && (!options.channel || p.channel == *options.channel - 1) &&
            (p.channel != kDrumChannel || options.include_drums || options.channel);
   };
-  const bool any_guitar = std::any_of(score.parts.begin(), score.parts.end(),
-                                      [](const Part& p) { return is_guitar_part(p); });
+  const bool any_guitar =
+      std::any_of(score.parts.begin(), score.parts.end(), [](const Part& p) { return is_guitar_part(p); });
   if (!options.parts.empty()) {
     const std::vector<bool> chosen = chosen_parts(score.parts, options.parts, source);
     for (std::size_t i = 0; i < score.parts.size(); ++i)
@@ -723,8 +843,8 @@ void select_parts(Score& score, const ReadOptions& options, const std::string& s
     score.part_selection = PartSelection::kChosen;
   } else if (options.guitar_parts && !options.track && !options.channel && any_guitar) {
     for (Part& p : score.parts) p.played = is_guitar_part(p);
-    const bool all = std::all_of(score.parts.begin(), score.parts.end(),
-                                 [&](const Part& p) { return p.played || !by_options(p); });
+    const bool all =
+        std::all_of(score.parts.begin(), score.parts.end(), [&](const Part& p) { return p.played || !by_options(p); });
     score.part_selection = all ? PartSelection::kAll : PartSelection::kGuitarParts;
   } else {
     for (Part& p : score.parts) p.played = by_options(p);

@@ -13,8 +13,8 @@ packages=(
   libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libstk-dev
-  # the fuzzers (scripts/fuzz.sh): clang with libFuzzer
-  clang libclang-rt-14-dev
+  # the fuzzers (scripts/fuzz.sh): clang with libFuzzer; scripts/format.sh: clang-format
+  clang libclang-rt-14-dev clang-format
   # headless devices and tools the tests use: JACK's dummy driver, Xvfb with Mesa, ffmpeg, FluidSynth
   jackd2 libjack-jackd2-dev xvfb xauth ffmpeg fluidsynth fluid-soundfont-gm
   # MuseScore 3 opens our MusicXML in a test (headless, QT_QPA_PLATFORM=offscreen); xmllint checks it is well-formed

@@ -55,20 +55,20 @@ struct BodyMode {
 };
 // Main low modes of a classical guitar body (Helmholtz air mode, the top's first modes) and of a
 // steel-string flat-top, which sits a little lower and rings a little less.
-constexpr std::array<BodyMode, 4> kNylonBody{{{100.0, 8.0, 0.6}, {204.0, 14.0, 0.5}, {400.0, 12.0, 0.35},
-                                               {560.0, 14.0, 0.25}}};
-constexpr std::array<BodyMode, 4> kSteelBody{{{98.0, 8.0, 0.5}, {190.0, 13.0, 0.45}, {380.0, 12.0, 0.3},
-                                               {520.0, 14.0, 0.25}}};
+constexpr std::array<BodyMode, 4> kNylonBody{
+    {{100.0, 8.0, 0.6}, {204.0, 14.0, 0.5}, {400.0, 12.0, 0.35}, {560.0, 14.0, 0.25}}};
+constexpr std::array<BodyMode, 4> kSteelBody{
+    {{98.0, 8.0, 0.5}, {190.0, 13.0, 0.45}, {380.0, 12.0, 0.3}, {520.0, 14.0, 0.25}}};
 
 // Decay times: nylon strings ring a few seconds and lose their highs fast; steel rings longer and
 // brighter. Index 0 = string 1 (high E).
 constexpr StringSetDecay kNylonDecay{{3.0, 3.6, 4.2, 5.0, 6.0, 7.0}, {0.40, 0.38, 0.35, 0.30, 0.28, 0.25}};
 constexpr StringSetDecay kSteelDecay{{5.0, 6.0, 7.0, 8.0, 10.0, 12.0}, {1.2, 1.1, 1.0, 0.9, 0.8, 0.7}};
 
-constexpr double kFadeSeconds = 0.006;     // crossfade of a note ended by a new pluck
-constexpr double kDampEnvT60 = 0.08;       // output decay after kDamp
+constexpr double kFadeSeconds = 0.006;  // crossfade of a note ended by a new pluck
+constexpr double kDampEnvT60 = 0.08;    // output decay after kDamp
 constexpr double kMuteT60 = 0.06, kMuteHighT60 = 0.015;
-constexpr float kSilence = 3e-6f;          // -110 dBFS after the master gain
+constexpr float kSilence = 3e-6f;  // -110 dBFS after the master gain
 
 }  // namespace
 
@@ -98,7 +98,8 @@ GuitarSynth::GuitarSynth(SynthConfig config)
   fades_.assign(kStrings * fade_frames_, 0.0f);
   fade_ramp_.resize(fade_frames_);
   for (std::size_t i = 0; i < fade_frames_; ++i)  // raised cosine, 1 -> 0
-    fade_ramp_[i] = static_cast<float>(0.5 * (1.0 + std::cos(kPi * static_cast<double>(i) / static_cast<double>(fade_frames_))));
+    fade_ramp_[i] =
+        static_cast<float>(0.5 * (1.0 + std::cos(kPi * static_cast<double>(i) / static_cast<double>(fade_frames_))));
   env_mul_.fill(1.0f);
 
   const auto& modes = config_.strings == StringSet::kSteel ? kSteelBody : kNylonBody;
@@ -112,9 +113,7 @@ GuitarSynth::GuitarSynth(SynthConfig config)
   dry_ = 0.8f;
 }
 
-int GuitarSynth::active_voices() const {
-  return static_cast<int>(std::count(active_.begin(), active_.end(), true));
-}
+int GuitarSynth::active_voices() const { return static_cast<int>(std::count(active_.begin(), active_.end(), true)); }
 
 GuitarSynth::LoopDesign GuitarSynth::design_loop(double f0, double t60_f0, double t60_high) const {
   const double fs = rate_;
@@ -272,9 +271,15 @@ void GuitarSynth::damp(int string) {
 void GuitarSynth::handle(const SoundEvent& e) {
   if (e.string < 1 || e.string > kStrings) return;
   switch (e.kind) {
-    case SoundKind::kPluck: start_note(e.string, e.pitch, e.velocity, false); break;
-    case SoundKind::kMute: start_note(e.string, e.pitch, e.velocity, true); break;
-    case SoundKind::kDamp: damp(e.string); break;
+    case SoundKind::kPluck:
+      start_note(e.string, e.pitch, e.velocity, false);
+      break;
+    case SoundKind::kMute:
+      start_note(e.string, e.pitch, e.velocity, true);
+      break;
+    case SoundKind::kDamp:
+      damp(e.string);
+      break;
   }
 }
 
@@ -474,8 +479,8 @@ std::size_t render_offline_stream(const std::vector<SoundEvent>& events, const S
   return r.finish();
 }
 
-OfflineRenderer::OfflineRenderer(const SynthConfig& config, std::function<void(std::span<const float>)> sink, double tail_s,
-                                 std::size_t block_frames)
+OfflineRenderer::OfflineRenderer(const SynthConfig& config, std::function<void(std::span<const float>)> sink,
+                                 double tail_s, std::size_t block_frames)
     : synth_(config),
       sink_(std::move(sink)),
       tail_s_(tail_s),
@@ -517,7 +522,8 @@ void OfflineRenderer::add(std::span<const SoundEvent> events, double until_s) {
   // No later event sounds before frame floor(until * rate) (an event starts at its nearest frame),
   // and the piece lasts at least as long as the events so far say.
   std::size_t frame = frames_for(end_s_);
-  if (until_s < std::numeric_limits<double>::infinity()) frame = std::min(frame, static_cast<std::size_t>(std::max(0.0, std::floor(until_s * rate_))));
+  if (until_s < std::numeric_limits<double>::infinity())
+    frame = std::min(frame, static_cast<std::size_t>(std::max(0.0, std::floor(until_s * rate_))));
   if (pending_.empty()) {  // straight from the caller's events; keep what the rendering did not reach
     const std::size_t taken = render_to(frame, events);
     pending_.assign(events.begin() + static_cast<std::ptrdiff_t>(taken), events.end());

@@ -69,7 +69,7 @@ void name_jack_ports(jack_client_t* client, unsigned channels) {
   for (unsigned c = 0; c < channels; ++c) {
     jack_port_t* port = jack_port_by_name(client, (prefix + std::to_string(c)).c_str());
     if (!port || !jack_port_is_mine(client, port)) continue;
-    const std::string name = channels == 1 ? "out"
+    const std::string name = channels == 1   ? "out"
                              : channels == 2 ? (c == 0 ? "out_left" : "out_right")
                                              : "out_" + std::to_string(c + 1);
     jack_port_rename(client, port, name.c_str());
@@ -135,7 +135,8 @@ RealtimeOutput::RealtimeOutput(const SynthConfig& config, const AudioOutputOptio
     out.deviceId = jack && !named ? 0 : audio.getDefaultOutputDevice();
     if (options.device) {
       if (*options.device >= audio.getDeviceCount())
-        throw InputError("no audio device " + std::to_string(*options.device) + " (" + std::to_string(audio.getDeviceCount()) + " devices)");
+        throw InputError("no audio device " + std::to_string(*options.device) + " (" +
+                         std::to_string(audio.getDeviceCount()) + " devices)");
       out.deviceId = *options.device;
     } else if (!options.device_name.empty()) {
       bool found = false;

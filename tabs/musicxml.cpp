@@ -21,12 +21,18 @@ std::string escape(const std::string& raw) {
   const std::string s = text::valid_utf8(raw);  // text the readers did not decode (callers' strings)
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else if (static_cast<unsigned char>(c) < 0x20 && c != '\t') continue;
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+      continue;
+    else
+      o += c;
   }
   return o;
 }
@@ -55,13 +61,14 @@ std::vector<Value> values(int q) {
     const char* type;
     int dots;
   };
-  static const V all[] = {{4, "whole", 0},     {3, "half", 1},        {2, "half", 0},      {1.5, "quarter", 1},
-                          {1, "quarter", 0},   {0.75, "eighth", 1},   {0.5, "eighth", 0},  {0.375, "16th", 1},
-                          {0.25, "16th", 0},   {0.1875, "32nd", 1},   {0.125, "32nd", 0},  {0.0625, "64th", 0}};
+  static const V all[] = {{4, "whole", 0},   {3, "half", 1},      {2, "half", 0},     {1.5, "quarter", 1},
+                          {1, "quarter", 0}, {0.75, "eighth", 1}, {0.5, "eighth", 0}, {0.375, "16th", 1},
+                          {0.25, "16th", 0}, {0.1875, "32nd", 1}, {0.125, "32nd", 0}, {0.0625, "64th", 0}};
   std::vector<Value> out;
   for (const V& v : all) {
     double len = v.quarters * q;
-    if (len >= 1 && std::abs(len - std::round(len)) < 1e-9) out.push_back({static_cast<int>(std::lround(len)), v.type, v.dots});
+    if (len >= 1 && std::abs(len - std::round(len)) < 1e-9)
+      out.push_back({static_cast<int>(std::lround(len)), v.type, v.dots});
   }
   return out;
 }
@@ -150,18 +157,20 @@ void write_musicxml(std::ostream& out, const Score& score, const Tuning& tuning,
     out << "    <measure number=\"" << measure_no << "\">\n";
     if (measure_no == 1) {
       out << "      <attributes>\n        <divisions>" << q << "</divisions>\n"
-          << "        <key><fifths>0</fifths></key>\n        <time><beats>" << beats << "</beats><beat-type>" << beat_type
-          << "</beat-type></time>\n        <clef><sign>TAB</sign><line>5</line></clef>\n"
+          << "        <key><fifths>0</fifths></key>\n        <time><beats>" << beats << "</beats><beat-type>"
+          << beat_type << "</beat-type></time>\n        <clef><sign>TAB</sign><line>5</line></clef>\n"
           << "        <staff-details>\n          <staff-lines>6</staff-lines>\n";
       for (int s = kStrings; s >= 1; --s) {  // line 1 is the lowest string
         Spelling sp = spell(tuning.open(s));
-        out << "          <staff-tuning line=\"" << kStrings + 1 - s << "\"><tuning-step>" << sp.step << "</tuning-step>";
+        out << "          <staff-tuning line=\"" << kStrings + 1 - s << "\"><tuning-step>" << sp.step
+            << "</tuning-step>";
         if (sp.alter) out << "<tuning-alter>" << sp.alter << "</tuning-alter>";
         out << "<tuning-octave>" << sp.octave << "</tuning-octave></staff-tuning>\n";
       }
       if (o.capo > 0) out << "          <capo>" << o.capo << "</capo>\n";
       out << "        </staff-details>\n      </attributes>\n";
-      out << "      <direction placement=\"above\"><direction-type><metronome><beat-unit>quarter</beat-unit><per-minute>"
+      out << "      <direction "
+             "placement=\"above\"><direction-type><metronome><beat-unit>quarter</beat-unit><per-minute>"
           << bpm << "</per-minute></metronome></direction-type><sound tempo=\"" << bpm << "\"/></direction>\n";
     }
   };
@@ -290,14 +299,17 @@ std::string document_as_utf8(std::string_view text, const std::string& source, s
   if (!declared.empty() && upper != "UTF-8" && upper != "UTF8") {
     auto s = text::convert_from(text, declared);
     // Line 1: the declaration's (MusicXML errors name a line, as xml::parse does).
-    if (!s) throw InputError::at_line(source, 1, "the XML declaration's encoding '" + text::single_line(declared) +
-                                                     "' is unknown, or the file is not valid in it");
+    if (!s)
+      throw InputError::at_line(source, 1,
+                                "the XML declaration's encoding '" + text::single_line(declared) +
+                                    "' is unknown, or the file is not valid in it");
     return *s;
   }
   const std::size_t bad = text::valid_utf8_prefix(text);
   if (bad == text.size()) return std::string(text);
   const text::Decoded d = text::decode(text);
-  warnings.push_back("byte " + std::to_string(bad) + ": not valid UTF-8 (as the file declares or XML assumes); read as " +
+  warnings.push_back("byte " + std::to_string(bad) +
+                     ": not valid UTF-8 (as the file declares or XML assumes); read as " +
                      text::encoding_name(d.encoding));
   return d.utf8;
 }
@@ -314,12 +326,14 @@ void read_time_signature(const xml::Node& attributes, Score& score) {
   auto whole = [](const std::string& v) {
     return !v.empty() && v.size() <= 2 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
-  if (whole(b) && whole(bt) && std::stoi(b) > 0 && std::stoi(bt) > 0) score.time_signature = {std::stoi(b), std::stoi(bt)};
+  if (whole(b) && whole(bt) && std::stoi(b) > 0 && std::stoi(bt) > 0)
+    score.time_signature = {std::stoi(b), std::stoi(bt)};
 }
 
 // A pitched <note> at `onset` (quarters) lasting `len`: its pitch, staff, ties and the string,
 // fret and finger of its <technical>; none for a rest or an unpitched note.
-std::optional<RawNote> read_pitched_note(const xml::Node& e, double onset, double len, int part_index, const std::string& source) {
+std::optional<RawNote> read_pitched_note(const xml::Node& e, double onset, double len, int part_index,
+                                         const std::string& source) {
   const xml::Node* p = e.child("pitch");
   if (!p) return std::nullopt;  // rest or unpitched
   std::string step = trimmed(p->child_text("step"));
@@ -366,14 +380,17 @@ std::vector<RawNote> merge_ties_and_staves(const std::vector<RawNote>& notes) {
   for (const RawNote& r : notes) {
     auto key = std::pair(r.part, r.pitch);
     auto it = open.find(key);
-    if (r.tie_stop && it != open.end() && std::abs(merged[it->second].onset_q + merged[it->second].length_q - r.onset_q) < 1e-6) {
+    if (r.tie_stop && it != open.end() &&
+        std::abs(merged[it->second].onset_q + merged[it->second].length_q - r.onset_q) < 1e-6) {
       merged[it->second].length_q += r.length_q;
       if (!r.tie_start) open.erase(it);
       continue;
     }
     merged.push_back(r);
-    if (r.tie_start) open[key] = merged.size() - 1;
-    else if (it != open.end()) open.erase(it);
+    if (r.tie_start)
+      open[key] = merged.size() - 1;
+    else if (it != open.end())
+      open.erase(it);
   }
   // One part, two staves with the same notes (notation + tablature): keep each note once.
   std::vector<RawNote> kept;
@@ -399,8 +416,10 @@ Score read_musicxml(std::string_view raw, const std::string& source) {
   const std::string text = document_as_utf8(raw, source, encoding_warnings);
   const xml::Node root = xml::parse(text, source);
   if (root.name == "score-timewise")
-    throw InputError::at_line(source, root.line, "score-timewise MusicXML is not supported (convert it to score-partwise)");
-  if (root.name != "score-partwise") throw InputError::at_line(source, root.line, "not a MusicXML score (root <" + root.name + ">)");
+    throw InputError::at_line(source, root.line,
+                              "score-timewise MusicXML is not supported (convert it to score-partwise)");
+  if (root.name != "score-partwise")
+    throw InputError::at_line(source, root.line, "not a MusicXML score (root <" + root.name + ">)");
   Score score;
   if (const xml::Node* w = root.child("work")) score.title = trimmed(w->child_text("work-title"));
   if (score.title.empty()) score.title = trimmed(root.child_text("movement-title"));
@@ -425,7 +444,8 @@ Score read_musicxml(std::string_view raw, const std::string& source) {
           double d = child_number(e, "duration", source) / divisions;
           if (d < 0) throw InputError::at_line(source, e.line, "negative duration");
           pos += e.name == "backup" ? -d : d;
-          if (pos < measure_start - 1e-9) throw InputError::at_line(source, e.line, "<backup> before the start of the measure");
+          if (pos < measure_start - 1e-9)
+            throw InputError::at_line(source, e.line, "<backup> before the start of the measure");
         } else if (e.name == "direction" || e.name == "sound") {
           const xml::Node* s = e.name == "sound" ? &e : e.child("sound");
           std::string t = s ? s->attribute("tempo") : std::string();
@@ -503,9 +523,12 @@ Score read_mxl(std::string_view bytes, const std::string& source) {
       for (const xml::Node& f : files->children) {
         if (f.name != "rootfile") continue;
         const std::string type = f.attribute("media-type");
-        if (!type.empty() && type != "application/vnd.recordare.musicxml+xml" && type != "application/vnd.recordare.musicxml") continue;
+        if (!type.empty() && type != "application/vnd.recordare.musicxml+xml" &&
+            type != "application/vnd.recordare.musicxml")
+          continue;
         score_path = f.attribute("full-path");
-        if (score_path.empty()) throw InputError::at_line(source + ": " + c->name, f.line, "<rootfile> without full-path");
+        if (score_path.empty())
+          throw InputError::at_line(source + ": " + c->name, f.line, "<rootfile> without full-path");
         break;
       }
     if (score_path.empty())
@@ -519,7 +542,8 @@ Score read_mxl(std::string_view bytes, const std::string& source) {
         throw InputError::at_byte(source, e.directory_offset, "no META-INF/container.xml and more than one .xml file");
       score_path = e.name;
     }
-    if (score_path.empty()) throw InputError::at_byte(source, 0, "no META-INF/container.xml and no .xml file in the archive");
+    if (score_path.empty())
+      throw InputError::at_byte(source, 0, "no META-INF/container.xml and no .xml file in the archive");
   }
   const zip::Entry* s = archive.find(score_path);
   if (!s) throw InputError(source + ": META-INF/container.xml names '" + score_path + "', which is not in the archive");

@@ -102,8 +102,8 @@ std::optional<StaffLine> classify(const std::string& s) {
     st.origin = q;
     st.begin = b;
   } else if (p == b && s.find_first_not_of(' ') < b &&
-             s.substr(s.find_first_not_of(' '), b - s.find_first_not_of(' ')).find_first_not_of("0123456789()<>*o.:hpbx/\\~") ==
-                 std::string::npos) {
+             s.substr(s.find_first_not_of(' '), b - s.find_first_not_of(' '))
+                     .find_first_not_of("0123456789()<>*o.:hpbx/\\~") == std::string::npos) {
     st.origin = 0;  // an unlabelled line that starts with a fret: "3---", "(2)---"
     st.begin = s.find_first_not_of(' ');
   } else {
@@ -121,13 +121,17 @@ std::optional<StaffLine> classify(const std::string& s) {
   for (std::size_t i = st.begin; i < e; ++i) {
     char c = s[i];
     // "1ac2": an acciaccatura (grace note) mark between frets, not words.
-    if (c == 'a' && i + 1 < e && s[i + 1] == 'c' && ((i > st.begin && is_digit(s[i - 1])) || (i + 2 < e && is_digit(s[i + 2])))) {
+    if (c == 'a' && i + 1 < e && s[i + 1] == 'c' &&
+        ((i > st.begin && is_digit(s[i - 1])) || (i + 2 < e && is_digit(s[i + 2])))) {
       ++i;
       continue;
     }
-    if (c == '-' || c == '=' || c == '~') ++dashes;
-    else if (is_digit(c)) ++digits;
-    else if (is_alpha(c) && !std::strchr("hpbsrvtgxXHPo", c)) ++letters;
+    if (c == '-' || c == '=' || c == '~')
+      ++dashes;
+    else if (is_digit(c))
+      ++digits;
+    else if (is_alpha(c) && !std::strchr("hpbsrvtgxXHPo", c))
+      ++letters;
   }
   if (dashes < (st.labelled ? 2u : 3u) || dashes * 5 < len) return std::nullopt;
   if (letters * 4 > len) return std::nullopt;
@@ -250,13 +254,26 @@ double rhythm_letter_beats(std::string_view tok) {
   if (tok.empty()) return -1;
   double b = -1;
   switch (tok[0]) {
-    case 'W': b = 4; break;
-    case 'H': b = 2; break;
-    case 'Q': b = 1; break;
-    case 'E': b = 0.5; break;
-    case 'S': b = 0.25; break;
-    case 'T': b = 0.125; break;
-    default: return -1;
+    case 'W':
+      b = 4;
+      break;
+    case 'H':
+      b = 2;
+      break;
+    case 'Q':
+      b = 1;
+      break;
+    case 'E':
+      b = 0.5;
+      break;
+    case 'S':
+      b = 0.25;
+      break;
+    case 'T':
+      b = 0.125;
+      break;
+    default:
+      return -1;
   }
   double add = b / 2;
   for (std::size_t i = 1; i < tok.size(); ++i) {
@@ -280,8 +297,10 @@ std::optional<std::vector<std::pair<long, double>>> rhythm_line(const std::strin
     while (j < s.size() && s[j] != ' ') ++j;
     std::string_view tok(s.data() + i, j - i);
     double b = rhythm_letter_beats(tok);
-    if (b > 0) out.push_back({static_cast<long>(i) - static_cast<long>(origin), b});
-    else if (!(std::all_of(tok.begin(), tok.end(), is_digit) || tok == "|")) return std::nullopt;
+    if (b > 0)
+      out.push_back({static_cast<long>(i) - static_cast<long>(origin), b});
+    else if (!(std::all_of(tok.begin(), tok.end(), is_digit) || tok == "|"))
+      return std::nullopt;
     i = j;
   }
   if (out.empty()) return std::nullopt;
@@ -361,9 +380,12 @@ void read_header_line(const std::string& raw, Header& h) {
   if (!h.quarter_bpm && (l.find("bpm") != std::string::npos || l.find("tempo") != std::string::npos) &&
       std::regex_search(raw, m, bpm_re)) {
     double v = std::stod(m[1].matched ? m[1].str() : m[2].str());
-    if (l.find("eighth") != std::string::npos || l.find("quaver") != std::string::npos) v /= 2;
-    else if (l.find("dotted") != std::string::npos) v *= 1.5;
-    else if (l.find("half") != std::string::npos) v *= 2;
+    if (l.find("eighth") != std::string::npos || l.find("quaver") != std::string::npos)
+      v /= 2;
+    else if (l.find("dotted") != std::string::npos)
+      v *= 1.5;
+    else if (l.find("half") != std::string::npos)
+      v *= 2;
     if (v >= 20 && v <= 400) h.quarter_bpm = v;
   }
   if (!h.tuning) {
@@ -379,14 +401,17 @@ void read_header_line(const std::string& raw, Header& h) {
         // Leading note-name tokens: "E A D G B E", "DADGBE", "D-A-D-G-B-E".
         std::vector<std::string> toks;
         std::size_t i = 0;
-        while (i < rest.size() && (rest[i] == ':' || rest[i] == ' ' || rest[i] == '-' || rest[i] == '=' || rest[i] == '(')) ++i;
+        while (i < rest.size() &&
+               (rest[i] == ':' || rest[i] == ' ' || rest[i] == '-' || rest[i] == '=' || rest[i] == '('))
+          ++i;
         while (i < rest.size()) {
           char c = static_cast<char>(std::toupper(static_cast<unsigned char>(rest[i])));
           if (c >= 'A' && c <= 'H') {
             std::string tok(1, rest[i]);
             ++i;
-            if (i < rest.size() && (rest[i] == '#' || (rest[i] == 'b' && (i + 1 >= rest.size() || !is_alpha(rest[i + 1]) ||
-                                                                          toks.size() < 5)))) {
+            if (i < rest.size() &&
+                (rest[i] == '#' ||
+                 (rest[i] == 'b' && (i + 1 >= rest.size() || !is_alpha(rest[i + 1]) || toks.size() < 5)))) {
               // 'b' after a letter is a flat only when six letters are still to come; keep it simple:
               if (rest[i] == '#') tok += rest[i++];
             }
@@ -410,9 +435,11 @@ void read_header_line(const std::string& raw, Header& h) {
     h.tuning = tu;
   }
   // "6=D", "(6) = D", "6th string to D", "6th = D".
-  static const std::regex string_re(R"(\(?([1-6])\)?(?:st|nd|rd|th)?(?:\s*string)?\s*(?:=|to|tuned to)\s*([A-Ga-g][#b]?)(?![a-z]))",
-                                    std::regex::icase);
-  if (std::regex_search(raw, m, string_re) && (l.find("string") != std::string::npos || l.find('=') != std::string::npos)) {
+  static const std::regex string_re(
+      R"(\(?([1-6])\)?(?:st|nd|rd|th)?(?:\s*string)?\s*(?:=|to|tuned to)\s*([A-Ga-g][#b]?)(?![a-z]))",
+      std::regex::icase);
+  if (std::regex_search(raw, m, string_re) &&
+      (l.find("string") != std::string::npos || l.find('=') != std::string::npos)) {
     int s = std::stoi(m[1]);
     auto pitch = parse_note_name(m[2].str() + "4");
     if (pitch) {
@@ -513,7 +540,8 @@ Systems find_systems(const std::vector<Line>& lines, const std::string& source) 
   });
   if (out.systems.empty()) {
     if (!out.chord_charts.empty())
-      throw InputError::at_line(source, out.chord_charts.front(), "only chord diagrams, no six-line tab system to play");
+      throw InputError::at_line(source, out.chord_charts.front(),
+                                "only chord diagrams, no six-line tab system to play");
     if (short_run)
       throw InputError::at_line(source, short_run->first,
                                 std::to_string(short_run->second) + " tab lines where a system needs six strings");
@@ -530,7 +558,8 @@ std::optional<Tuning> tuning_from_labels(const System& s0) {
     if (s.labelled) labels.push_back(s.label);
   if (labels.size() != kStrings) return std::nullopt;
   std::string up;
-  for (auto& l : labels) up += static_cast<char>(std::toupper(static_cast<unsigned char>(l[0] == 'h' || l[0] == 'H' ? 'B' : l[0])));
+  for (auto& l : labels)
+    up += static_cast<char>(std::toupper(static_cast<unsigned char>(l[0] == 'h' || l[0] == 'H' ? 'B' : l[0])));
   if (up == "EBGDAE") return std::nullopt;
   std::reverse(labels.begin(), labels.end());
   for (auto& l : labels)
@@ -540,7 +569,8 @@ std::optional<Tuning> tuning_from_labels(const System& s0) {
 
 // The events of one system: its notes (digit runs split into frets) grouped by column, appended.
 void system_events(const std::vector<Line>& lines, const System& sys, std::size_t si,
-                   const std::array<std::vector<Run>, kStrings>& runs, bool two_digit_piece, std::vector<Event>& events) {
+                   const std::array<std::vector<Run>, kStrings>& runs, bool two_digit_piece,
+                   std::vector<Event>& events) {
   std::vector<RawNote> notes;
   for (std::size_t k = 0; k < kStrings; ++k)
     for (auto& r : runs[k])
@@ -590,8 +620,10 @@ void apply_finger_rows(const std::vector<Line>& lines, const System& sys, const 
   for (std::size_t li = sys.line[kStrings - 1] + 1; li < lines.size() && !in_system[li]; ++li) {
     const std::string& t = lines[li].text;
     if (trim(t).empty()) break;
-    if (finger_row(t)) rows.push_back(li);
-    else if (!rows.empty() || ++skipped > 2) break;
+    if (finger_row(t))
+      rows.push_back(li);
+    else if (!rows.empty() || ++skipped > 2)
+      break;
   }
   const std::size_t origin = sys.staff[kStrings - 1].origin;
   for (std::size_t e = first; e < events.size(); ++e) {
@@ -620,8 +652,8 @@ void apply_finger_rows(const std::vector<Line>& lines, const System& sys, const 
 
 // Every system's events, with their rhythm-line beats and finger-row fingers. `all_rhythm` (in:
 // wanted) stays true only when every system with notes has a rhythm line.
-std::vector<Event> read_events(const std::vector<Line>& lines, const Systems& s, const Header& h, const TabReadOptions& options,
-                               bool& all_rhythm) {
+std::vector<Event> read_events(const std::vector<Line>& lines, const Systems& s, const Header& h,
+                               const TabReadOptions& options, bool& all_rhythm) {
   // Digit runs per system line; whether the piece uses two-digit frets decides how "108" splits.
   std::vector<std::array<std::vector<Run>, kStrings>> runs(s.systems.size());
   bool two_digit_piece = false;
@@ -766,7 +798,8 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
   for (std::size_t i = 0; i < lines.size(); ++i)
     if (!s.in_system[i]) read_header_line(lines[i].text, h);
   Score score;
-  for (std::size_t n : s.chord_charts) score.warnings.push_back("line " + std::to_string(n) + ": a row of chord diagrams, skipped");
+  for (std::size_t n : s.chord_charts)
+    score.warnings.push_back("line " + std::to_string(n) + ": a row of chord diagrams, skipped");
   if (options.tuning) {
     h.tuning = options.tuning;
   } else if (!h.tuning) {
@@ -778,7 +811,8 @@ Score read_ascii_tab(std::string_view text, const std::string& source, const Tab
   const Tuning tuning = h.tuning.value_or(Tuning::standard());
   bool all_rhythm = options.use_rhythm_line;
   const std::vector<Event> events = read_events(lines, s, h, options, all_rhythm);
-  if (events.empty()) throw InputError::at_line(source, lines[s.systems.front().line[0]].number, "the tab systems hold no frets");
+  if (events.empty())
+    throw InputError::at_line(source, lines[s.systems.front().line[0]].number, "the tab systems hold no frets");
   const Timing timing = event_timing(events, h, options, all_rhythm, source);
   score.notes = place_notes(events, timing, tuning, h.capo, options);
   sort_notes(score);
@@ -859,7 +893,8 @@ std::vector<double> parse_durations(std::string_view text, const std::string& so
     }
   }
   flush();
-  if (out.empty()) throw InputError::at_line(source, 1, "no lengths found (expected numbers in beats, such as 1 0.5 0.5)");
+  if (out.empty())
+    throw InputError::at_line(source, 1, "no lengths found (expected numbers in beats, such as 1 0.5 0.5)");
   return out;
 }
 

@@ -105,11 +105,14 @@ void write_ascii_tab(std::ostream& out, const Score& score, const Tuning& tuning
     for (int s = 0; s < kStrings; ++s) {
       int f = finger_of[static_cast<std::size_t>(s)];
       if (f == -2 || f == -1) continue;
-      if (f >= 1 && f <= 4) fingers.push_back(f);
-      else all_fingered = false;
+      if (f >= 1 && f <= 4)
+        fingers.push_back(f);
+      else
+        all_fingered = false;
     }
     for (int s = 0; s < kStrings; ++s)
-      if (finger_of[static_cast<std::size_t>(s)] == -1 && !cell[static_cast<std::size_t>(s)].empty()) all_fingered = false;
+      if (finger_of[static_cast<std::size_t>(s)] == -1 && !cell[static_cast<std::size_t>(s)].empty())
+        all_fingered = false;
     if (!all_fingered) fingers.clear();
     width = std::max(width, picks.size());
     // Columns before this event: its time since the previous one at 0.06 s per column.

@@ -48,16 +48,21 @@ class Parser {
   void skip_misc() {
     for (;;) {
       skip_space();
-      if (starts("<?")) skip_until("?>", "processing instruction");
-      else if (starts("<!--")) skip_until("-->", "comment");
+      if (starts("<?"))
+        skip_until("?>", "processing instruction");
+      else if (starts("<!--"))
+        skip_until("-->", "comment");
       else if (starts("<!DOCTYPE")) {
         int depth = 0;
         while (!at_end()) {
           char c = t_[i_];
           advance();
-          if (c == '[') ++depth;
-          else if (c == ']') --depth;
-          else if (c == '>' && depth <= 0) break;
+          if (c == '[')
+            ++depth;
+          else if (c == ']')
+            --depth;
+          else if (c == '>' && depth <= 0)
+            break;
         }
       } else if (!at_end() && t_[i_] == '\0') {
         fail("binary data (a NUL byte)");
@@ -77,8 +82,10 @@ class Parser {
     return std::string(t_.substr(b, i_ - b));
   }
   void append_utf8(std::string& out, std::uint32_t cp) {
-    if (cp < 0x80) out += static_cast<char>(cp);
-    else if (cp < 0x800) out += static_cast<char>(0xC0 | (cp >> 6)), out += static_cast<char>(0x80 | (cp & 0x3F));
+    if (cp < 0x80)
+      out += static_cast<char>(cp);
+    else if (cp < 0x800)
+      out += static_cast<char>(0xC0 | (cp >> 6)), out += static_cast<char>(0x80 | (cp & 0x3F));
     else if (cp < 0x10000)
       out += static_cast<char>(0xE0 | (cp >> 12)), out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
           out += static_cast<char>(0x80 | (cp & 0x3F));
@@ -90,11 +97,16 @@ class Parser {
     std::size_t semi = t_.find(';', i_);
     if (semi == std::string_view::npos || semi - i_ > 12) fail("bad entity reference");
     std::string_view e = t_.substr(i_ + 1, semi - i_ - 1);
-    if (e == "lt") out += '<';
-    else if (e == "gt") out += '>';
-    else if (e == "amp") out += '&';
-    else if (e == "quot") out += '"';
-    else if (e == "apos") out += '\'';
+    if (e == "lt")
+      out += '<';
+    else if (e == "gt")
+      out += '>';
+    else if (e == "amp")
+      out += '&';
+    else if (e == "quot")
+      out += '"';
+    else if (e == "apos")
+      out += '\'';
     else if (e.size() >= 2 && e[0] == '#') {
       std::uint32_t cp = 0;
       bool hex = e[1] == 'x' || e[1] == 'X';
@@ -102,7 +114,7 @@ class Parser {
       if (k >= e.size()) fail("bad character reference");
       for (; k < e.size(); ++k) {
         char c = e[k];
-        int d = std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
+        int d = std::isdigit(static_cast<unsigned char>(c))           ? c - '0'
                 : hex && std::isxdigit(static_cast<unsigned char>(c)) ? std::tolower(c) - 'a' + 10
                                                                       : -1;
         if (d < 0) fail("bad character reference");
@@ -146,9 +158,12 @@ class Parser {
       advance();
       std::string value;
       while (!at_end() && t_[i_] != q) {
-        if (t_[i_] == '&') entity(value);
-        else if (t_[i_] == '<') fail("'<' inside attribute " + key);
-        else value += t_[i_], advance();
+        if (t_[i_] == '&')
+          entity(value);
+        else if (t_[i_] == '<')
+          fail("'<' inside attribute " + key);
+        else
+          value += t_[i_], advance();
       }
       if (at_end()) fail("unterminated attribute " + key);
       advance();
@@ -169,8 +184,10 @@ class Parser {
           advance();
           return n;
         }
-        if (starts("<!--")) skip_until("-->", "comment");
-        else if (starts("<?")) skip_until("?>", "processing instruction");
+        if (starts("<!--"))
+          skip_until("-->", "comment");
+        else if (starts("<?"))
+          skip_until("?>", "processing instruction");
         else if (starts("<![CDATA[")) {
           std::size_t p = t_.find("]]>", i_);
           if (p == std::string_view::npos) fail("unterminated CDATA");

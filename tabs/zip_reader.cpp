@@ -33,14 +33,16 @@ Archive::Archive(std::string_view bytes, std::string source) : bytes_(bytes), so
       end = at;
       break;
     }
-  if (end == std::string_view::npos) throw InputError::at_byte(source_, 0, "not a zip archive (no end of central directory record)");
+  if (end == std::string_view::npos)
+    throw InputError::at_byte(source_, 0, "not a zip archive (no end of central directory record)");
   if (u16(bytes_, end + 4) != 0 || u16(bytes_, end + 6) != 0)
     throw InputError::at_byte(source_, end, "multi-disk zip archives are not supported");
   const std::uint16_t count = u16(bytes_, end + 10);
   const std::uint32_t dir_size = u32(bytes_, end + 12), dir_at = u32(bytes_, end + 16);
   if (count == 0xFFFF || dir_size == 0xFFFFFFFFu || dir_at == 0xFFFFFFFFu)
     throw InputError::at_byte(source_, end, "ZIP64 archives are not supported");
-  if (count > kMaxEntries) throw InputError::at_byte(source_, end + 10, "more than " + std::to_string(kMaxEntries) + " entries");
+  if (count > kMaxEntries)
+    throw InputError::at_byte(source_, end + 10, "more than " + std::to_string(kMaxEntries) + " entries");
   if (!fits(bytes_, dir_at, dir_size) || dir_at + static_cast<std::size_t>(dir_size) > end)
     throw InputError::at_byte(source_, end + 16, "central directory lies outside the file");
   std::size_t at = dir_at;
@@ -55,12 +57,14 @@ Archive::Archive(std::string_view bytes, std::string source) : bytes_(bytes), so
     e.crc32 = u32(bytes_, at + 16);
     e.packed_size = u32(bytes_, at + 20);
     e.unpacked_size = u32(bytes_, at + 24);
-    const std::size_t name_len = u16(bytes_, at + 28), extra_len = u16(bytes_, at + 30), comment_len = u16(bytes_, at + 32);
+    const std::size_t name_len = u16(bytes_, at + 28), extra_len = u16(bytes_, at + 30),
+                      comment_len = u16(bytes_, at + 32);
     e.local_header_offset = u32(bytes_, at + 42);
     e.directory_offset = at;
     const std::size_t record = kCentralSize + name_len + extra_len + comment_len;
     if (!fits(bytes_, at, record) || at + record > end)
-      throw InputError::at_byte(source_, at, "central directory entry " + std::to_string(i) + " runs past the directory");
+      throw InputError::at_byte(source_, at,
+                                "central directory entry " + std::to_string(i) + " runs past the directory");
     e.name.assign(bytes_.substr(at + kCentralSize, name_len));
     entries_.push_back(std::move(e));
     at += record;
@@ -81,7 +85,8 @@ std::string Archive::extract(const Entry& e) const {
   if (e.flags & 1u) throw InputError::at_byte(where, lh, "encrypted entries are not supported");
   const std::size_t data_at = lh + kLocalSize + u16(bytes_, lh + 26) + u16(bytes_, lh + 28);
   if (!fits(bytes_, data_at, e.packed_size))
-    throw InputError::at_byte(where, lh, "data (" + std::to_string(e.packed_size) + " bytes) runs past the end of the file");
+    throw InputError::at_byte(where, lh,
+                              "data (" + std::to_string(e.packed_size) + " bytes) runs past the end of the file");
   if (e.unpacked_size > kMaxUnpackedBytes)
     throw InputError::at_byte(where, e.directory_offset,
                               "unpacked size " + std::to_string(e.unpacked_size) + " bytes is over the limit of " +
@@ -107,20 +112,22 @@ std::string Archive::extract(const Entry& e) const {
     inflateEnd(&z);
     if (rc != Z_STREAM_END) {
       if (produced > e.unpacked_size)
-        throw InputError::at_byte(where, data_at + consumed, "deflate data longer than the stated " +
-                                                                  std::to_string(e.unpacked_size) + " bytes");
-      throw InputError::at_byte(where, data_at + consumed,
-                                "corrupt or truncated deflate data" + zmsg);
+        throw InputError::at_byte(where, data_at + consumed,
+                                  "deflate data longer than the stated " + std::to_string(e.unpacked_size) + " bytes");
+      throw InputError::at_byte(where, data_at + consumed, "corrupt or truncated deflate data" + zmsg);
     }
     if (produced != e.unpacked_size)
-      throw InputError::at_byte(where, e.directory_offset, "inflated to " + std::to_string(produced) + " bytes, the directory says " +
-                                                               std::to_string(e.unpacked_size));
+      throw InputError::at_byte(
+          where, e.directory_offset,
+          "inflated to " + std::to_string(produced) + " bytes, the directory says " + std::to_string(e.unpacked_size));
     out.assign(room, 0, produced);
   } else {
-    throw InputError::at_byte(where, e.directory_offset, "compression method " + std::to_string(e.method) +
-                                                             " is not supported (only stored and deflate)");
+    throw InputError::at_byte(
+        where, e.directory_offset,
+        "compression method " + std::to_string(e.method) + " is not supported (only stored and deflate)");
   }
-  const uLong crc = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(out.data()), static_cast<uInt>(out.size()));
+  const uLong crc =
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(out.data()), static_cast<uInt>(out.size()));
   if (crc != e.crc32) throw InputError::at_byte(where, data_at, "CRC-32 mismatch (corrupt data)");
   return out;
 }

@@ -25,12 +25,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "gtr/core/atomic_file.h"
@@ -149,7 +148,8 @@ std::string status_text(const Item& it, const std::string& fingerprint, const Ba
 }
 
 // Done already: the status names the same input bytes and options and every file is there.
-std::optional<double> completed(const fs::path& folder, const Item& it, const std::string& fingerprint, const BatchOptions& o) {
+std::optional<double> completed(const fs::path& folder, const Item& it, const std::string& fingerprint,
+                                const BatchOptions& o) {
   std::ifstream f(folder / ".done");
   if (!f) return std::nullopt;
   const ordered_json j = ordered_json::parse(f, nullptr, false);
@@ -187,14 +187,18 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
     if (!o.sounded_pitch || !o.sounded_onset_s || o.sounded_muted || f.string < 1 || f.string > kStrings) continue;
     const double t = *o.sounded_onset_s;
     double end = duration_s;  // rings to the end unless something stops or replucks the string
-    auto e = std::upper_bound(events.begin(), events.end(), t + 1e-9, [](double v, const SoundEvent& x) { return v < x.time_s; });
+    auto e = std::upper_bound(events.begin(), events.end(), t + 1e-9,
+                              [](double v, const SoundEvent& x) { return v < x.time_s; });
     for (; e != events.end(); ++e)
       if (e->string == f.string) {
         end = e->time_s;
         break;
       }
     by_string[static_cast<std::size_t>(kStrings - f.string)].push_back(
-        {{"time", round_to(t, 1e-6)}, {"duration", round_to(std::max(0.0, end - t), 1e-6)}, {"value", *o.sounded_pitch}, {"confidence", nullptr}});
+        {{"time", round_to(t, 1e-6)},
+         {"duration", round_to(std::max(0.0, end - t), 1e-6)},
+         {"value", *o.sounded_pitch},
+         {"confidence", nullptr}});
   }
   ordered_json annotations = ordered_json::array();
   for (int s = 0; s < kStrings; ++s)
@@ -214,8 +218,12 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
                            {"duration", round_to(duration_s, 1e-6)}});
   ordered_json parts = ordered_json::array();
   for (const Part& part : score.parts)
-    parts.push_back({{"track", part.track}, {"channel", part.channel + 1}, {"program", part.program}, {"name", part.name},
-                     {"notes", part.notes}, {"played", part.played}});
+    parts.push_back({{"track", part.track},
+                     {"channel", part.channel + 1},
+                     {"program", part.program},
+                     {"name", part.name},
+                     {"notes", part.notes},
+                     {"played", part.played}});
   ordered_json meta = {{"source", it.text},
                        {"title", score.title},
                        {"length_s", round_to(score.length_s, 1e-6)},
@@ -225,7 +233,8 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
                        {"fingering_method", fingering::to_string(p.plan.method)},
                        {"parts", parts}};
   if (score.time_signature.known())
-    meta["time_signature"] = std::to_string(score.time_signature.beats) + "/" + std::to_string(score.time_signature.beat_type);
+    meta["time_signature"] =
+        std::to_string(score.time_signature.beats) + "/" + std::to_string(score.time_signature.beat_type);
   if (!score.tempo.empty()) meta["bpm"] = score.tempo.front().bpm;
   ordered_json root;
   root["annotations"] = std::move(annotations);
@@ -250,20 +259,24 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   if (bvh) each = [&](const perform::StreamChunk& c) { bvh->add(c); };
   const auto p = run_pipeline(run, o.video, each);
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
-  const double audio_s = static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
+  const double audio_s =
+      static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
   Score played = p->score;
   apply_plan(played, p->plan);
   std::ostringstream csv;
   tabs::write_csv(csv, played);
   write_file_atomically((tmp / (it.name + ".csv")).string(), csv.str());
-  write_file_atomically((tmp / (it.name + ".report.json")).string(), perform::report_json(p->score, p->plan, p->performance));
+  write_file_atomically((tmp / (it.name + ".report.json")).string(),
+                        perform::report_json(p->score, p->plan, p->performance));
   write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.pipeline.guitar, audio_s));
-  if (bvh) bvh->commit();
-  else if (o.bvh) ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
+  if (bvh)
+    bvh->commit();
+  else if (o.bvh)
+    ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
   if (o.video) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path, o.pipeline.fingering,
-                *p, config);
+    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path,
+                o.pipeline.fingering, *p, config);
 #endif
   }
   write_file_atomically((tmp / ".done").string(), status_text(it, fingerprint, o, audio_s));  // last
@@ -382,7 +395,10 @@ void run_batch(const BatchOptions& o) {
       audio_s += item_audio_s;
     }
     // One line per item for drivers (scripts/batch_dask.py): outcome, name, seconds of audio.
-    std::printf("%s\t%s\t%.6f\n", outcome == Outcome::kDone ? "done" : outcome == Outcome::kSkipped ? "skipped" : "failed",
+    std::printf("%s\t%s\t%.6f\n",
+                outcome == Outcome::kDone      ? "done"
+                : outcome == Outcome::kSkipped ? "skipped"
+                                               : "failed",
                 it.name.c_str(), item_audio_s);
     std::fflush(stdout);
   }
@@ -391,14 +407,16 @@ void run_batch(const BatchOptions& o) {
             << " of " << items.size() << "): " << done << " done, " << skipped << " skipped, " << failed << " failed; "
             << audio_s << " s of audio; failures in " << (dir / "failures.csv").string() << '\n';
   // Failing items are recorded and the run goes on; only a run where every item failed says so in its status.
-  if (mine > 0 && failed == mine) throw InputError("batch: every item failed (see " + (dir / "failures.csv").string() + ")");
+  if (mine > 0 && failed == mine)
+    throw InputError("batch: every item failed (see " + (dir / "failures.csv").string() + ")");
 }
 
 }  // namespace
 
 void register_batch_command(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
-  CLI::App* cmd = app.add_subcommand("batch", "Render every file of a list into a dataset: audio, tab, report, JAMS, BVH");
+  CLI::App* cmd =
+      app.add_subcommand("batch", "Render every file of a list into a dataset: audio, tab, report, JAMS, BVH");
   add_input_options(*cmd, o->pipeline.input);
   cmd->remove_option(cmd->get_option("file"));
   cmd->remove_option(cmd->get_option("--durations"));  // one file of lengths cannot serve every item
@@ -406,9 +424,10 @@ void register_batch_command(CLI::App& app) {
   add_fingering_options(*cmd, o->pipeline.fingering);
   add_performance_options(*cmd, o->pipeline.performance);
   cmd->remove_option(cmd->get_option("--report"));  // every item has its own
-  cmd->add_option("list", o->list,
-                  "Text file: one input per line (MIDI, ASCII tab or MusicXML), relative to the list's folder; blank lines "
-                  "and # comments skipped")
+  cmd->add_option(
+         "list", o->list,
+         "Text file: one input per line (MIDI, ASCII tab or MusicXML), relative to the list's folder; blank lines "
+         "and # comments skipped")
       ->required();
   cmd->add_option("-o,--output-dir", o->output_dir, "Folder of the dataset: one subfolder per item")->required();
   cmd->add_option("--shard", o->shard, "K/N: only the items i with i % N == K (0-based), for a job array (default 0/1)")
@@ -424,7 +443,8 @@ void register_batch_command(CLI::App& app) {
           "K/N"));  // a usage error (status 2), before any work
   cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000)")->check(CLI::Range(8000.0, 192000.0));
   cmd->add_flag("--bvh", o->bvh, "Also write the hands' motion as NAME.bvh");
-  cmd->add_flag("--video", o->video, "Also write the animated guitarist with the audio as NAME.mp4 (needs a display or xvfb-run)");
+  cmd->add_flag("--video", o->video,
+                "Also write the animated guitarist with the audio as NAME.mp4 (needs a display or xvfb-run)");
   cmd->add_option("--resolution", o->resolution, "Video size WxH (default 1280x720)");
   cmd->add_option("--camera", o->camera, "Video camera: audience (default), player, closeup, side");
   cmd->add_option("--fps", o->fps, "BVH and video frames per second (default 60)")->check(CLI::Range(1.0, 240.0));
@@ -433,7 +453,8 @@ void register_batch_command(CLI::App& app) {
     // folder and the shard are where the work goes, not what it is).
     std::string text;
     for (const CLI::Option* opt : cmd->get_options()) {
-      if (!opt->count() || opt->get_name() == "list" || opt->get_name() == "--output-dir" || opt->get_name() == "--shard")
+      if (!opt->count() || opt->get_name() == "list" || opt->get_name() == "--output-dir" ||
+          opt->get_name() == "--shard")
         continue;
       text += opt->get_name();
       for (const std::string& r : opt->results()) text += " " + r;

@@ -29,7 +29,8 @@ struct CompareCommandOptions {
 
 bool is_midi(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".mid" || ext == ".midi" || ext == ".smf" || ext == ".kar";
 }
 
@@ -64,8 +65,9 @@ void run_compare(const CompareCommandOptions& o) {
     std::printf("precision %.3f  recall %.3f  f1 %.3f  (%zu of %zu reference notes matched, %zu heard)\n",
                 c.scores.precision, c.scores.recall, c.scores.f1, c.scores.matched, c.scores.reference_notes,
                 c.scores.estimated_notes);
-    if (c.with_offsets) std::printf("with offsets: precision %.3f  recall %.3f  f1 %.3f\n", c.with_offsets->precision,
-                                    c.with_offsets->recall, c.with_offsets->f1);
+    if (c.with_offsets)
+      std::printf("with offsets: precision %.3f  recall %.3f  f1 %.3f\n", c.with_offsets->precision,
+                  c.with_offsets->recall, c.with_offsets->f1);
     const std::size_t shown = std::min<std::size_t>(c.errors.size(), 40);
     for (std::size_t i = 0; i < shown; ++i) {
       const auto& e = c.errors[i];
@@ -90,7 +92,8 @@ void register_compare_command(CLI::App& app) {
   cmd->add_flag("--offsets", o->offsets, "Also score note offsets (mir_eval: 20% of the duration, at least 50 ms)");
   cmd->add_option("--onset-tolerance", o->onset_tolerance_s, "Onset tolerance in seconds (default 0.05)")
       ->check(CLI::Range(0.005, 1.0));
-  cmd->add_option("--track", o->track, "MIDI reference: only this track (0-based chunk index)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--track", o->track, "MIDI reference: only this track (0-based chunk index)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--channel", o->channel, "MIDI reference: only this channel (1-16)")->check(CLI::Range(1, 16));
   cmd->add_option("--transcriber", o->transcriber,
                   "Audio reference: transcribe it with basic-pitch (Spotify's learned model, fetched at build time; "

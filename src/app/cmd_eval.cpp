@@ -36,9 +36,9 @@ void print_rows(std::ostream& out, const char* split, const std::vector<fingerin
                 const std::vector<fingering::Tally>& t, const fingering::Tally& truth) {
   char buf[200];
   for (std::size_t m = 0; m < methods.size(); ++m) {
-    std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8.2f %10.2f %8.2f %6ld %10.3f\n", split, fingering::to_string(methods[m]),
-                  t[m].pieces, t[m].matched, t[m].string_pct(), t[m].string_fret_pct(), t[m].finger_pct(), t[m].fingered,
-                  t[m].difficulty.mean());
+    std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8.2f %10.2f %8.2f %6ld %10.3f\n", split,
+                  fingering::to_string(methods[m]), t[m].pieces, t[m].matched, t[m].string_pct(),
+                  t[m].string_fret_pct(), t[m].finger_pct(), t[m].fingered, t[m].difficulty.mean());
     out << buf;
   }
   std::snprintf(buf, sizeof buf, "%-9s %-7s %6ld %7ld %8s %10s %8s %6ld %10.3f\n", split, "truth", truth.pieces,
@@ -49,7 +49,8 @@ void print_rows(std::ostream& out, const char* split, const std::vector<fingerin
 // The same methods by kind of note lengths: DIR's pieces with real lengths (index.csv), DIR/gap and
 // DIR/legato where they exist; beside them the cross-validated figures the defaults were fitted
 // with (fitted_model.h: held-out folds at fit time; the figures above are on pieces the fit saw).
-void print_by_lengths(std::ostream& out, const std::string& dir, const fingering::EvalOptions& eo, const fingering::EvalResult& main) {
+void print_by_lengths(std::ostream& out, const std::string& dir, const fingering::EvalOptions& eo,
+                      const fingering::EvalResult& main) {
   namespace fs = std::filesystem;
   struct Row {
     std::string kind;
@@ -67,12 +68,14 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     for (std::size_t m = 0; m < real.size(); ++m) real[m] += p.per_method[m];
   }
   if (real_pieces > 0) rows.push_back({"real", real, fingering::fitted::cv_real});
-  for (const auto& [kind, cv] : {std::pair{"gap", fingering::fitted::cv_gap}, std::pair{"legato", fingering::fitted::cv_legato}}) {
+  for (const auto& [kind, cv] :
+       {std::pair{"gap", fingering::fitted::cv_gap}, std::pair{"legato", fingering::fitted::cv_legato}}) {
     if (!fs::is_directory(fs::path(dir) / kind)) continue;
     rows.push_back({kind, fingering::evaluate_folder(fs::path(dir) / kind, eo).pooled_all(), cv});
   }
   if (rows.empty()) return;
-  out << "\nstring% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: lowest window global)\n";
+  out << "\nstring% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: lowest window "
+         "global)\n";
   out << "lengths  pieces   notes";
   for (const auto& m : main.methods) {
     char buf[32];
@@ -82,7 +85,8 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
   out << "    cv-lowest cv-window cv-global\n";
   for (const Row& row : rows) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%-8s %6ld %7ld", row.kind.c_str(), row.t.empty() ? 0L : row.t[0].pieces, row.t.empty() ? 0L : row.t[0].matched);
+    std::snprintf(buf, sizeof buf, "%-8s %6ld %7ld", row.kind.c_str(), row.t.empty() ? 0L : row.t[0].pieces,
+                  row.t.empty() ? 0L : row.t[0].matched);
     out << buf;
     for (const auto& t : row.t) {
       std::snprintf(buf, sizeof buf, " %7.2f", t.string_pct());
@@ -101,15 +105,19 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
   const fingering::FitReport r = fingering::cross_validate(pieces, start, o.fit_options);
   std::ostringstream out;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "fit: %zu pieces (all kinds of lengths), %d folds by piece, %d epochs; string%% on the held-out fold\n",
+  std::snprintf(buf, sizeof buf,
+                "fit: %zu pieces (all kinds of lengths), %d folds by piece, %d epochs; string%% on the held-out fold\n",
                 pieces.size(), o.fit_options.folds, o.fit_options.epochs);
   out << buf;
-  out << "lengths   notes  lowest  window  global  window-fit  global-fit  (fit - lowest)  finger% window-fit global-fit\n";
+  out << "lengths   notes  lowest  window  global  window-fit  global-fit  (fit - lowest)  finger% window-fit "
+         "global-fit\n";
   for (const auto& row : r.rows) {
-    std::snprintf(buf, sizeof buf, "%-7s %7ld %7.2f %7.2f %7.2f %11.2f %11.2f %+8.2f %+6.2f %13.2f %10.2f\n", row.lengths.c_str(),
-                  row.lowest.matched, row.lowest.string_pct(), row.window_start.string_pct(), row.global_start.string_pct(),
-                  row.window_fit.string_pct(), row.global_fit.string_pct(), row.window_fit.string_pct() - row.lowest.string_pct(),
-                  row.global_fit.string_pct() - row.lowest.string_pct(), row.window_fit.finger_pct(), row.global_fit.finger_pct());
+    std::snprintf(buf, sizeof buf, "%-7s %7ld %7.2f %7.2f %7.2f %11.2f %11.2f %+8.2f %+6.2f %13.2f %10.2f\n",
+                  row.lengths.c_str(), row.lowest.matched, row.lowest.string_pct(), row.window_start.string_pct(),
+                  row.global_start.string_pct(), row.window_fit.string_pct(), row.global_fit.string_pct(),
+                  row.window_fit.string_pct() - row.lowest.string_pct(),
+                  row.global_fit.string_pct() - row.lowest.string_pct(), row.window_fit.finger_pct(),
+                  row.global_fit.finger_pct());
     out << buf;
   }
   out << "fitted on every piece:";
@@ -161,10 +169,11 @@ void run_eval(const EvalCmdOptions& o) {
     }
     out << '\n';
   }
-  out << "skill " << o.fingering.skill << ", lookahead W=" << eo.handrix.lookahead << ", hand " << eo.handrix.hand.hand_size_mm
-      << " mm; split: FNV-1a(name) even = tune, odd = held-out\n";
+  out << "skill " << o.fingering.skill << ", lookahead W=" << eo.handrix.lookahead << ", hand "
+      << eo.handrix.hand.hand_size_mm << " mm; split: FNV-1a(name) even = tune, odd = held-out\n";
   out << "split     method  pieces   notes  string%  str+fret%  finger%  (of n) difficulty\n";
-  if (eo.include_tune) print_rows(out, "tune", r.methods, r.pooled(fingering::Split::kTune), r.truth(fingering::Split::kTune));
+  if (eo.include_tune)
+    print_rows(out, "tune", r.methods, r.pooled(fingering::Split::kTune), r.truth(fingering::Split::kTune));
   if (eo.include_held_out)
     print_rows(out, "held-out", r.methods, r.pooled(fingering::Split::kHeldOut), r.truth(fingering::Split::kHeldOut));
   print_by_lengths(out, o.dir, eo, r);
@@ -182,20 +191,30 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--methods", o->methods, "Methods to compare (default: lowest window global live)")
       ->check(CLI::IsMember({"window", "global", "live", "lowest"}))
       ->delimiter(',');
-  cmd->add_option("--split", o->split, "tune, held-out or both (default)")->check(CLI::IsMember({"tune", "held-out", "both"}));
+  cmd->add_option("--split", o->split, "tune, held-out or both (default)")
+      ->check(CLI::IsMember({"tune", "held-out", "both"}));
   cmd->add_option("--param", o->params, "Override a model parameter, name=value (repeatable; see handrix.h)");
   cmd->add_flag("--per-piece", o->per_piece, "Also one line per piece");
-  cmd->add_flag("--fit", o->fit, "Fit the model's weights to the tabs (cross-validated by piece over DIR, DIR/gap, DIR/legato)");
-  cmd->add_option("--folds", o->fit_options.folds, "With --fit: folds of the cross-validation (default 5)")->check(CLI::Range(2, 50));
-  cmd->add_option("--epochs", o->fit_options.epochs, "With --fit: passes over the training pieces (default 6)")->check(CLI::Range(1, 100));
-  cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")->check(CLI::PositiveNumber);
-  cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")->check(CLI::Range(1, 64));
-  cmd->add_option("--finger-margin", o->fit_options.finger_margin, "With --fit: loss augmentation per finger other than the tab's (default 1)");
-  cmd->add_option("--finger-price", o->fit_options.finger_price,
-                  "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")
+  cmd->add_flag("--fit", o->fit,
+                "Fit the model's weights to the tabs (cross-validated by piece over DIR, DIR/gap, DIR/legato)");
+  cmd->add_option("--folds", o->fit_options.folds, "With --fit: folds of the cross-validation (default 5)")
+      ->check(CLI::Range(2, 50));
+  cmd->add_option("--epochs", o->fit_options.epochs, "With --fit: passes over the training pieces (default 6)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--finger-margin", o->fit_options.finger_margin,
+                  "With --fit: loss augmentation per finger other than the tab's (default 1)");
+  cmd->add_option(
+         "--finger-price", o->fit_options.finger_price,
+         "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--margin", o->fit_options.margin, "With --fit: loss augmentation per note off the tab's string (default 1)");
-  cmd->add_option("--write-defaults", o->write_defaults, "With --fit: write the fitted weights as a header (include/gtr/fingering/fitted_model.h)");
+  cmd->add_option("--margin", o->fit_options.margin,
+                  "With --fit: loss augmentation per note off the tab's string (default 1)");
+  cmd->add_option("--write-defaults", o->write_defaults,
+                  "With --fit: write the fitted weights as a header (include/gtr/fingering/fitted_model.h)");
   cmd->callback([o] { run_eval(*o); });
 }
 

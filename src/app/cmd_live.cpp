@@ -7,9 +7,9 @@
 //     messages, hands each to perform::LivePerformer (it fingers the note, asks the live hands when
 //     and what it sounds, keeps the ledger for --report), keeps the resulting SoundEvents in time
 //     order and pushes each onto RealtimeOutput's queue shortly before it is due. It also renders
-//     the recording (a second synth fed the same events, synth::WavRecorder) and watches the audio clock: a clock that stops (the
-//     JACK server died) ends the performance. It runs SCHED_FIFO 10, below JACK's threads, when those
-//     are real-time themselves (see make_performer_realtime);
+//     the recording (a second synth fed the same events, synth::WavRecorder) and watches the audio clock: a clock that
+//     stops (the JACK server died) ends the performance. It runs SCHED_FIFO 10, below JACK's threads, when those are
+//     real-time themselves (see make_performer_realtime);
 //   - with a window, the main thread (GLFW's) draws it: the performer sends each note and each
 //     sound event through a lock-free queue (LiveViewQueue) and never waits for the picture;
 //   - RtAudio's callback only renders (stream_engine.h): no allocation, locks, prints or throws.
@@ -86,7 +86,6 @@ void list_ports(const LiveOptions& o) {
   for (std::size_t i = 0; i < names.size(); ++i) std::cout << "  " << i << ": " << names[i] << '\n';
 }
 
-
 // After the loop: the strings damped and the stream closed, the recording and the report written
 // whole, the counts printed; a lost audio stream is an error naming what was kept.
 void finish_live(LiveSession& session, const LiveOptions& o) {
@@ -109,17 +108,18 @@ void finish_live(LiveSession& session, const LiveOptions& o) {
   if (!o.report.empty()) player.ledger().write(o.report, stop_s);
   const perform::Summary& counts = player.ledger().counts();
   char line[320];
-  std::snprintf(line, sizeof line,
-                "guitarist: live: %zu notes: %zu hit, %zu wrong, %zu late, %zu missed; MIDI %llu messages received, "
-                "%llu dropped (queue full); %llu sound events, %llu late, %llu dropped; %llu notes transposed\n",
-                counts.notes, counts.hits, counts.wrong, counts.late, counts.missed,
-                static_cast<unsigned long long>(session.in.received()), static_cast<unsigned long long>(session.in.dropped()),
-                static_cast<unsigned long long>(session.pushed), static_cast<unsigned long long>(out.late_events()),
-                static_cast<unsigned long long>(session.dropped_events), static_cast<unsigned long long>(player.transposed()));
+  std::snprintf(
+      line, sizeof line,
+      "guitarist: live: %zu notes: %zu hit, %zu wrong, %zu late, %zu missed; MIDI %llu messages received, "
+      "%llu dropped (queue full); %llu sound events, %llu late, %llu dropped; %llu notes transposed\n",
+      counts.notes, counts.hits, counts.wrong, counts.late, counts.missed,
+      static_cast<unsigned long long>(session.in.received()), static_cast<unsigned long long>(session.in.dropped()),
+      static_cast<unsigned long long>(session.pushed), static_cast<unsigned long long>(out.late_events()),
+      static_cast<unsigned long long>(session.dropped_events), static_cast<unsigned long long>(player.transposed()));
   std::cerr << line;
   if (session.recorder)
-    std::cerr << "guitarist: live: recorded " << static_cast<double>(session.recorder->frames()) / session.rate << " s to "
-              << o.record << '\n';
+    std::cerr << "guitarist: live: recorded " << static_cast<double>(session.recorder->frames()) / session.rate
+              << " s to " << o.record << '\n';
   if (session.audio_lost)
     throw std::runtime_error(StreamWatch::message(out) +
                              (o.record.empty() ? std::string() : "; the recording so far is kept in " + o.record));
@@ -168,8 +168,9 @@ void run_live(const LiveOptions& o) {
   auto say_started = [&](const std::string& performer_priority) {
     std::cerr << "guitarist: live: MIDI in through " << o.midi_api
               << (o.port.empty() ? " (virtual port midi_in)" : " (port " + o.port + ")") << ", audio out through "
-              << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << session.rate << " Hz), max delay "
-              << o.max_delay_ms << " ms, performer thread " << performer_priority << "; Ctrl-C stops" << std::endl;
+              << out->api_name() << " (" << out->buffer_frames() << "-frame buffer, " << session.rate
+              << " Hz), max delay " << o.max_delay_ms << " ms, performer thread " << performer_priority
+              << "; Ctrl-C stops" << std::endl;
   };
 #if defined(GTR_WITH_RENDER)
   if (!o.no_window && has_display()) {
@@ -197,32 +198,45 @@ void run_live(const LiveOptions&) {
 
 void register_live_command(CLI::App& app) {
   auto o = std::make_shared<LiveOptions>();
-  CLI::App* cmd = app.add_subcommand("live", "Play from a MIDI keyboard in real time: the live fingering, the hands, the synth");
-  cmd->add_option("--midi-api", o->midi_api, "MIDI input through jack (default) or alsa")->check(CLI::IsMember({"jack", "alsa"}));
+  CLI::App* cmd =
+      app.add_subcommand("live", "Play from a MIDI keyboard in real time: the live fingering, the hands, the synth");
+  cmd->add_option("--midi-api", o->midi_api, "MIDI input through jack (default) or alsa")
+      ->check(CLI::IsMember({"jack", "alsa"}));
   cmd->add_flag("--list-ports", o->list_ports, "List the MIDI ports a keyboard can be connected from, and exit");
-  cmd->add_option("--port", o->port, "Connect to this MIDI output port (index or a part of its name); default: a virtual input port");
+  cmd->add_option("--port", o->port,
+                  "Connect to this MIDI output port (index or a part of its name); default: a virtual input port");
   cmd->add_option("--audio-api", o->audio_api, "jack (default), pulse, alsa or dummy");
-  cmd->add_option("--buffer", o->buffer, "Frames per audio buffer (default 128; JACK uses its own period)")->check(CLI::Range(16u, 8192u));
+  cmd->add_option("--buffer", o->buffer, "Frames per audio buffer (default 128; JACK uses its own period)")
+      ->check(CLI::Range(16u, 8192u));
   cmd->add_option("--device", o->device, "Output device: RtAudio id or a part of its name");
-  cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000; must match the JACK server's)")->check(CLI::Range(8000.0, 192000.0));
+  cmd->add_option("--rate", o->rate, "Sample rate in Hz (default 48000; must match the JACK server's)")
+      ->check(CLI::Range(8000.0, 192000.0));
   cmd->add_flag("--no-window", o->no_window, "Sound only, no window");
-  cmd->add_option("--camera", o->camera, "The window's first camera: closeup (default), audience, player or side (keys 1-4 change it)")
+  cmd->add_option("--camera", o->camera,
+                  "The window's first camera: closeup (default), audience, player or side (keys 1-4 change it)")
       ->check(CLI::IsMember({"closeup", "audience", "player", "side"}));
-  cmd->add_option("--record", o->record, "Write what was played to this WAV file (kept whole however the performance ends)");
+  cmd->add_option("--record", o->record,
+                  "Write what was played to this WAV file (kept whole however the performance ends)");
   cmd->add_option("--report", o->report, "Write asked against sounded, note by note, as JSON (the perform report)");
-  cmd->add_option("--max-delay", o->max_delay_ms, "Latest a note sounds after its key, in ms (default 50): a hand shift "
-                                                 "that arrives later sounds what the finger is over then")
+  cmd->add_option("--max-delay", o->max_delay_ms,
+                  "Latest a note sounds after its key, in ms (default 50): a hand shift "
+                  "that arrives later sounds what the finger is over then")
       ->check(CLI::Range(0.0, 10000.0));
-  cmd->add_option("--gather", o->gather_ms, "A key whose hand must move waits up to this many ms for the rest of its chord, "
-                                             "so the chord gets one shape (default 0; part of its delay, at most --max-delay)")
+  cmd->add_option("--gather", o->gather_ms,
+                  "A key whose hand must move waits up to this many ms for the rest of its chord, "
+                  "so the chord gets one shape (default 0; part of its delay, at most --max-delay)")
       ->check(CLI::Range(0.0, 25.0));
-  cmd->add_option("--midi-queue", o->midi_queue, "Capacity of the MIDI queue, in messages (default 4096)")->check(CLI::Range(16, 1 << 20));
+  cmd->add_option("--midi-queue", o->midi_queue, "Capacity of the MIDI queue, in messages (default 4096)")
+      ->check(CLI::Range(16, 1 << 20));
   add_guitar_options(*cmd, o->guitar);
   cmd->add_option("--skill", o->skill, "novice, intermediate (default) or expert")
       ->check(CLI::IsMember({"novice", "intermediate", "expert"}));
-  cmd->add_option("--hand-size", o->hand_size_mm, "Hand length in mm, wrist crease to middle fingertip")->check(CLI::Range(120.0, 260.0));
-  cmd->add_option("--strings", o->strings, "String set: nylon (default) or steel")->check(CLI::IsMember({"nylon", "steel"}));
-  cmd->add_option("--attack", o->attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
+  cmd->add_option("--hand-size", o->hand_size_mm, "Hand length in mm, wrist crease to middle fingertip")
+      ->check(CLI::Range(120.0, 260.0));
+  cmd->add_option("--strings", o->strings, "String set: nylon (default) or steel")
+      ->check(CLI::IsMember({"nylon", "steel"}));
+  cmd->add_option("--attack", o->attack, "Right hand: finger (default) or nail")
+      ->check(CLI::IsMember({"finger", "nail"}));
   cmd->add_flag("--quiet", o->quiet, "No status line");
   cmd->callback([o] { run_live(*o); });
 }

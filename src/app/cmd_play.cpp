@@ -7,20 +7,21 @@
 // rest of the piece is performed for it if playing stopped early): the sound still starts at once.
 // Playing starts just before the first sound (the silence before it is skipped).
 // Keys: space pauses, left/right seek 5 s, + and - change the tempo, q quits; Ctrl-C stops cleanly.
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <exception>
-#include <mutex>
-#include <cstdlib>
-#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 #include "commands.h"
 #include "gtr/core/error.h"
@@ -153,7 +154,8 @@ class PlaySource {
   // Streamed: waits for the first window (before the clock starts), unless stopped.
   void wait_for_first_window() {
     if (!feed_) return;
-    while (!feed_->done() && feed_->computed_to_s() <= 0.0 && !stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (!feed_->done() && feed_->computed_to_s() <= 0.0 && !stop_requested())
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   // Streamed: the windows performed since the last call; their events join the transport's list,
   // their fingering the plan, their hands the picture's (with a window); each goes to `seen`.
@@ -165,7 +167,8 @@ class PlaySource {
     for (perform::StreamChunk& c : chunks_) {
       if (sp_->record) sp_->record->add(c);
       events_.insert(events_.end(), c.events.begin(), c.events.end());
-      std::copy(c.fingering.begin(), c.fingering.end(), sp_->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
+      std::copy(c.fingering.begin(), c.fingering.end(),
+                sp_->plan.notes.begin() + static_cast<std::ptrdiff_t>(c.first_note));
       if (c.motion && want_window_) hands_.add(c.from_s, c.motion);
       seen(c);
     }
@@ -197,11 +200,14 @@ class PlaySource {
 // opens with the first window's hands, and each window's verdicts and strings join it as they come.
 class PlayPicture {
  public:
-  PlayPicture(const PlayOptions& o, PlaySource& source, bool want_window) : o_(o), source_(source), want_(want_window) {}
+  PlayPicture(const PlayOptions& o, PlaySource& source, bool want_window)
+      : o_(o), source_(source), want_(want_window) {}
   render::Window* window() { return window_.get(); }
   void add(perform::StreamChunk& c) {
-    if (frames_) show(c);
-    else if (want_) unseen_.push_back(std::move(c));
+    if (frames_)
+      show(c);
+    else if (want_)
+      unseen_.push_back(std::move(c));
   }
   // Opens the window once there is something to draw (streamed: the first window's hands).
   void open_when_ready() {
@@ -209,18 +215,19 @@ class PlayPicture {
     const Score& score = source_.score();
     const FingeringOptions& f = o_.pipeline.fingering;
     const fingering::HandrixOptions h = make_handrix_options(f);
-    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, f.skill, f.method == fingering::Method::kWindow ? h.lookahead : 0,
-                        fingering::to_string(f.method)};
+    render::HudInfo hud{score.title.empty() ? "built-in piece" : score.title, f.skill,
+                        f.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(f.method)};
     if (source_.streamed()) {
       StreamedPipeline& sp = *source_.stream();
-      frames_ = std::make_unique<render::PerformanceFrames>(score, sp.plan, source_.board(), &source_.hands(), std::vector<SoundEvent>{}, hud,
-                                                            std::vector<int>{}, sp.motion_options);
+      frames_ = std::make_unique<render::PerformanceFrames>(score, sp.plan, source_.board(), &source_.hands(),
+                                                            std::vector<SoundEvent>{}, hud, std::vector<int>{},
+                                                            sp.motion_options);
     } else {
       const Pipeline& p = *source_.whole();
       std::vector<int> outcomes;
       for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-      frames_ = std::make_unique<render::PerformanceFrames>(score, p.plan, source_.board(), p.hands.get(), p.performance.events, hud, outcomes,
-                                                            p.motion_options);
+      frames_ = std::make_unique<render::PerformanceFrames>(score, p.plan, source_.board(), p.hands.get(),
+                                                            p.performance.events, hud, outcomes, p.motion_options);
     }
     for (const perform::StreamChunk& c : unseen_) show(c);
     unseen_.clear();
@@ -268,8 +275,8 @@ void run_play(const PlayOptions& o) {
   PlaySource source(o, want_window);
   const Score& score = source.score();
   const synth::SynthConfig config = make_synth_config(source.board(), o.rate, o.pipeline.performance);
-  const std::unique_ptr<synth::RealtimeOutput> out =
-      open_output(config, o.audio_api, o.buffer, o.device, "", true, "; use `guitarist render FILE -o out.wav` to get a file");
+  const std::unique_ptr<synth::RealtimeOutput> out = open_output(
+      config, o.audio_api, o.buffer, o.device, "", true, "; use `guitarist render FILE -o out.wav` to get a file");
   set_soft_stop(true);
   TerminalKeys keys;
   // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.
@@ -311,16 +318,31 @@ void run_play(const PlayOptions& o) {
     // the piece).
     ik::MotionSequence& hands = source.hands();
     auto seek_to = [&](double piece_s) { return feed ? std::min(piece_s, feed->computed_to_s()) : piece_s; };
-    auto seek_back_to = [&](double piece_s) { return hands.empty() ? piece_s : std::max(piece_s, hands.kept_from_s()); };
+    auto seek_back_to = [&](double piece_s) {
+      return hands.empty() ? piece_s : std::max(piece_s, hands.kept_from_s());
+    };
     if (feed) hands.drop_before(transport.piece_time(now) - kKeepBehindS);
     switch (keys.poll()) {
-      case Key::kSpace: transport.toggle_pause(now + lead_s, due); break;
-      case Key::kLeft: transport.seek(now + lead_s, seek_back_to(transport.piece_time(now) - 5.0), due); break;
-      case Key::kRight: transport.seek(now + lead_s, seek_to(transport.piece_time(now) + 5.0), due); break;
-      case Key::kPlus: transport.set_tempo(now, transport.tempo() * 1.1); break;
-      case Key::kMinus: transport.set_tempo(now, transport.tempo() / 1.1); break;
-      case Key::kQuit: set_soft_stop(false), ::raise(SIGINT); break;
-      case Key::kNone: break;
+      case Key::kSpace:
+        transport.toggle_pause(now + lead_s, due);
+        break;
+      case Key::kLeft:
+        transport.seek(now + lead_s, seek_back_to(transport.piece_time(now) - 5.0), due);
+        break;
+      case Key::kRight:
+        transport.seek(now + lead_s, seek_to(transport.piece_time(now) + 5.0), due);
+        break;
+      case Key::kPlus:
+        transport.set_tempo(now, transport.tempo() * 1.1);
+        break;
+      case Key::kMinus:
+        transport.set_tempo(now, transport.tempo() / 1.1);
+        break;
+      case Key::kQuit:
+        set_soft_stop(false), ::raise(SIGINT);
+        break;
+      case Key::kNone:
+        break;
     }
 #ifdef GTR_WITH_RENDER
     render::Window* window = picture.window();
@@ -337,7 +359,8 @@ void run_play(const PlayOptions& o) {
     transport.take_due(now + lead_s + horizon_s, due);
     for (const SoundEvent& e : due) dropped += !out->push(e);
     due.clear();
-    if (!o.quiet && ::isatty(STDERR_FILENO) && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
+    if (!o.quiet && ::isatty(STDERR_FILENO) &&
+        std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
       last_status = std::chrono::steady_clock::now();
       std::fprintf(stderr, "\r%7.2f / %.2f s  tempo x%.2f %s   ", transport.piece_time(now), end_s, transport.tempo(),
                    transport.paused() ? "(paused)" : "        ");
@@ -352,11 +375,13 @@ void run_play(const PlayOptions& o) {
     std::snprintf(at, sizeof at, " at %.2f s of the piece", transport.piece_time(out->time_s()));
     throw std::runtime_error(StreamWatch::message(*out) + at);
   }
-  if (feed) std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size() << " in the piece)\n";
+  if (feed)
+    std::cerr << "guitarist: the hands hit " << feed->hits() << " of the notes performed (" << score.notes.size()
+              << " in the piece)\n";
   source.finish_report(o.pipeline.performance.report);
   std::cerr << "guitarist: played " << score.notes.size() << " notes through " << out->api_name() << " ("
-            << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped << " dropped"
-            << (stop_requested() ? "; stopped" : "") << '\n';
+            << out->buffer_frames() << "-frame buffer); " << out->late_events() << " late events, " << dropped
+            << " dropped" << (stop_requested() ? "; stopped" : "") << '\n';
 }
 #else
 void run_play(const PlayOptions&) {

@@ -9,11 +9,11 @@
 
 #include "commands.h"
 #include "gtr/core/atomic_file.h"
-#include "signals.h"
 #include "gtr/ik/bvh.h"
 #include "gtr/ik/motion.h"
 #include "options.h"
 #include "pipeline.h"
+#include "signals.h"
 
 namespace gtr::app {
 
@@ -52,12 +52,14 @@ void run_pose(const PoseOptions& o) {
       if (glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(target.finger)] - want) <= 1.0) ++hit;
     }
   });
-  plan_and_stream(score, board, o.pipeline, body, o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file, false,
-                  [&](const perform::StreamChunk& c) { bvh.add(c); }, false);
+  plan_and_stream(
+      score, board, o.pipeline, body, o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file, false,
+      [&](const perform::StreamChunk& c) { bvh.add(c); }, false);
   bvh.commit();
   const ik::MotionSequence& hands = bvh.hands();
-  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(hands.duration_s() * o.fps)) + 1 << " frames at " << o.fps
-            << " fps; fretted targets reached at their onset: " << hit << " / " << targets << ")\n";
+  std::cerr << "guitarist: wrote " << o.bvh << " (" << static_cast<int>(std::ceil(hands.duration_s() * o.fps)) + 1
+            << " frames at " << o.fps << " fps; fretted targets reached at their onset: " << hit << " / " << targets
+            << ")\n";
 }
 
 }  // namespace
@@ -71,7 +73,8 @@ void register_pose_command(CLI::App& app) {
   add_rehearse_option(*cmd, o->pipeline.performance.rehearse);
   cmd->add_option("--bvh", o->bvh, "Output animation (.bvh), one frame per 1/fps")->required();
   cmd->add_option("--fps", o->fps, "Frames per second (default 60)")->check(CLI::Range(1.0, 1000.0));
-  cmd->add_option("--hand-length", o->hand_length_mm, "Hand length in mm, wrist crease to middle fingertip (default 190)")
+  cmd->add_option("--hand-length", o->hand_length_mm,
+                  "Hand length in mm, wrist crease to middle fingertip (default 190)")
       ->check(CLI::Range(120.0, 260.0));
   cmd->callback([o] { run_pose(*o); });
 }

@@ -7,13 +7,13 @@
 #include <span>
 
 #include "commands.h"
-#include "signals.h"
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
 #include "gtr/synth/guitar_synth.h"
 #include "gtr/synth/wav_file.h"
 #include "options.h"
 #include "pipeline.h"
+#include "signals.h"
 
 namespace gtr::app {
 
@@ -25,28 +25,30 @@ struct RenderOptions {
   double rate = 48000.0;
   std::string resolution = "1280x720";  // video: WxH
   double fps = 60.0;
-  std::string frames_dir;               // --frames DIR: PNG frames
+  std::string frames_dir;  // --frames DIR: PNG frames
   std::string camera = "audience";
 };
 
 void print_written(const RenderOptions& o, const Score& score, std::size_t frames) {
-  std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, " << static_cast<double>(frames) / o.rate
-            << " s at " << o.rate << " Hz)\n";
+  std::cerr << "guitarist: wrote " << o.output << " (" << score.notes.size() << " notes, "
+            << static_cast<double>(frames) / o.rate << " s at " << o.rate << " Hz)\n";
 }
 
 void run_render(const RenderOptions& o) {
-  if (o.output.empty() && o.frames_dir.empty()) throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
+  if (o.output.empty() && o.frames_dir.empty())
+    throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
   if (!o.output.empty()) check_output_path(o.output);  // refuse before the work, not after it
   set_interrupted_output(o.output.empty() ? o.frames_dir : o.output);
   // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole),
   // and the synth renders each window's events into the file as they come.
   const bool picture = is_video(o.output) || !o.frames_dir.empty();
   if (!picture && o.pipeline.performance.mode == PerformanceMode::kHands) {
-    const synth::SynthConfig config = make_synth_config(make_fretboard(o.pipeline.guitar), o.rate, o.pipeline.performance);
+    const synth::SynthConfig config =
+        make_synth_config(make_fretboard(o.pipeline.guitar), o.rate, o.pipeline.performance);
     synth::WavWriter wav(o.output, o.rate);
     synth::OfflineRenderer synth(config, [&](std::span<const float> chunk) { wav.write(chunk); });
-    const auto p = run_pipeline(o.pipeline, false,
-                                [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
+    const auto p = run_pipeline(
+        o.pipeline, false, [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
     const std::size_t frames = synth.finish();
     wav.commit();
     print_written(o, p->score, frames);
@@ -57,7 +59,8 @@ void run_render(const RenderOptions& o) {
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   if (is_video(o.output) || !o.frames_dir.empty()) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.pipeline.input.file, o.pipeline.fingering, *p, config);
+    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.pipeline.input.file,
+                o.pipeline.fingering, *p, config);
     if (is_video(o.output) || o.output.empty()) return;
 #else
     throw InputError("render: video and --frames need a build with GTR_WITH_RENDER=ON");

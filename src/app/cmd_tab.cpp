@@ -2,12 +2,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.h"
-#include "signals.h"
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
 #include "gtr/core/text.h"
@@ -16,6 +14,7 @@
 #include "gtr/tabs/tab_writer.h"
 #include "options.h"
 #include "pipeline.h"
+#include "signals.h"
 
 namespace gtr::app {
 
@@ -29,7 +28,7 @@ struct TabOptions {
     return p;
   }();
   std::string format = "ascii";
-  std::string output;  // empty = stdout
+  std::string output;       // empty = stdout
   bool right_hand = false;  // ascii: p/i/m/a letters above the staff
   bool list_parts = false;
 };
@@ -38,14 +37,17 @@ struct TabOptions {
 void list_parts(const InputOptions& in) {
   if (in.file.empty()) throw InputError("--list-parts needs a MIDI file");
   if (!is_midi_file(in.file))
-    throw InputError(in.file + ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
+    throw InputError(
+        in.file +
+        ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
   const Score score = midi::read_smf_file(in.file, midi_read_options(in));
   std::ostringstream out;
   out << "part  track  channel  program                          notes  range        plays  name\n";
   char row[160];
   for (std::size_t i = 0; i < score.parts.size(); ++i) {
     const Part& p = score.parts[i];
-    const std::string program = p.channel == 9 ? program_name(p) : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + program_name(p);
+    const std::string program =
+        p.channel == 9 ? program_name(p) : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + program_name(p);
     const std::string range = note_name(p.lowest) + "-" + note_name(p.highest);
     std::snprintf(row, sizeof row, "%-4zu  %-5d  %-7d  %-31s  %5d  %-11s  %-5s  ", i + 1, p.track, p.channel + 1,
                   program.c_str(), p.notes, range.c_str(), p.played ? "yes" : "no");
@@ -53,7 +55,8 @@ void list_parts(const InputOptions& in) {
   }
   if (score.parts.empty()) out << "(no notes)\n";
   std::cout << out.str() << std::flush;
-  if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
+  if (const std::string line = part_selection_line(score); !line.empty())
+    std::cerr << "guitarist: parts: " << line << '\n';
 }
 
 // Everything the plan knows, one object per note (for tools and the viewer).
@@ -125,8 +128,10 @@ void run_tab(const TabOptions& o) {
     if (o.right_hand) ao.right_fingers = picks.c_str();
     tabs::write_ascii_tab(text, score, board.spec().tuning, ao);
   }
-  if (o.output.empty()) std::cout << text.str() << std::flush;
-  else write_file_atomically(o.output, text.str());
+  if (o.output.empty())
+    std::cout << text.str() << std::flush;
+  else
+    write_file_atomically(o.output, text.str());
 }
 
 }  // namespace

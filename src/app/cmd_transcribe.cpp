@@ -42,7 +42,8 @@ void run_transcribe(const TranscribeCommandOptions& o) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& n : notes) {
     const double on = compare::model_frame_time(n.start_frame), off = compare::model_frame_time(n.end_frame);
-    score.notes.push_back({on, off - on, n.pitch, std::clamp(static_cast<int>(n.amplitude * 127.0f + 0.5f), 1, 127), 0, 0});
+    score.notes.push_back(
+        {on, off - on, n.pitch, std::clamp(static_cast<int>(n.amplitude * 127.0f + 0.5f), 1, 127), 0, 0});
     j.push_back({{"onset_s", on}, {"offset_s", off}, {"pitch", n.pitch}, {"amplitude", n.amplitude}});
   }
   sort_notes(score);
@@ -64,7 +65,8 @@ void run_transcribe(const TranscribeCommandOptions& o) {
 void register_transcribe_command(CLI::App& app) {
   auto o = std::make_shared<TranscribeCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "transcribe", "The notes of a recording, blind (Basic Pitch, the learned transcriber compare uses for audio references)");
+      "transcribe",
+      "The notes of a recording, blind (Basic Pitch, the learned transcriber compare uses for audio references)");
   cmd->add_option("audio", o->audio, "The recording (WAV or anything libsndfile reads)")->required();
   cmd->add_option("-o,--output", o->midi_out, "Write the notes as a MIDI file");
   cmd->add_flag("--json", o->json, "Print the notes as JSON: onset_s, offset_s, pitch, amplitude");

@@ -28,9 +28,7 @@ namespace gtr::app {
 
 namespace {
 
-double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double steady_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 }  // namespace
 
@@ -114,7 +112,8 @@ void perform_loop(LiveSession& s, const std::atomic<bool>& quit, LiveViewQueue* 
     }
     pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
     if (s.recorder) s.recorder->advance_to(static_cast<std::uint64_t>(std::llround(out.time_s() * s.rate)));
-    if (!s.quiet && ::isatty(STDERR_FILENO) && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
+    if (!s.quiet && ::isatty(STDERR_FILENO) &&
+        std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(250)) {
       last_status = std::chrono::steady_clock::now();
       const perform::Summary& counts = s.performer.ledger().counts();
       const perform::LiveHands& hands = s.performer.hands();
@@ -130,8 +129,9 @@ void perform_loop(LiveSession& s, const std::atomic<bool>& quit, LiveViewQueue* 
 
 #if defined(GTR_WITH_RENDER)
 
-void perform_with_window(LiveSession& session, std::atomic<bool>& quit, const Fretboard& board, const std::string& skill,
-                         const std::string& camera, const std::function<void(const std::string&)>& say_started) {
+void perform_with_window(LiveSession& session, std::atomic<bool>& quit, const Fretboard& board,
+                         const std::string& skill, const std::string& camera,
+                         const std::function<void(const std::string&)>& say_started) {
   LiveViewQueue queue(4096);
   std::exception_ptr failed;
   std::atomic<bool> done{false};

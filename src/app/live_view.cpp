@@ -85,7 +85,8 @@ void LiveView::rebuild(double t_s) {
   plan_.method = fingering::Method::kLive;
   update_length(score_);
   std::vector<SoundEvent> sounds = sounds_;
-  std::stable_sort(sounds.begin(), sounds.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  std::stable_sort(sounds.begin(), sounds.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   frames_ = std::make_unique<render::PerformanceFrames>(score_, plan_, *board_, nullptr, std::move(sounds),
                                                         render::HudInfo{"live", skill_, 0, "live"}, outcomes_);
   dirty_ = false;

@@ -65,8 +65,8 @@ class LiveView {
   std::unique_ptr<ik::Motion> base_;  // no notes: the window's scene
   Score score_;
   fingering::Plan plan_;
-  std::vector<int> outcomes_;      // +1 hit, -1 not, per score note
-  std::vector<bool> open_;         // per score note: still sounding (no damp seen yet)
+  std::vector<int> outcomes_;  // +1 hit, -1 not, per score note
+  std::vector<bool> open_;     // per score note: still sounding (no damp seen yet)
   std::vector<SoundEvent> sounds_;
   std::unique_ptr<render::PerformanceFrames> frames_;
   bool dirty_ = true;

@@ -1,7 +1,6 @@
 // The `guitarist` command: parses the command line and runs one subcommand. Errors in input end
 // the program with a one-line message naming the file and a non-zero exit.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <string>
 #include <vector>
@@ -32,7 +31,8 @@ int main(int argc, char** argv) {
   for (CLI::App* cmd : app.get_subcommands([](CLI::App*) { return true; })) {
     std::vector<CLI::Option*> outputs;
     for (const char* name : {"--output", "--report", "--record", "--bvh"})
-      if (CLI::Option* opt = cmd->get_option_no_throw(name); opt && opt->get_expected_min() > 0) outputs.push_back(opt);  // not batch's --bvh flag
+      if (CLI::Option* opt = cmd->get_option_no_throw(name); opt && opt->get_expected_min() > 0)
+        outputs.push_back(opt);  // not batch's --bvh flag
     if (outputs.empty()) continue;
     cmd->parse_complete_callback([outputs] {
       for (const CLI::Option* opt : outputs)

@@ -1,5 +1,4 @@
 #include "options.h"
-#include "score_checks.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,11 +7,12 @@
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/evaluate.h"
-#include "gtr/fingering/planner.h"
 #include "gtr/fingering/lowest_fret.h"
+#include "gtr/fingering/planner.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_reader.h"
+#include "score_checks.h"
 
 namespace gtr::app {
 
@@ -20,7 +20,8 @@ namespace {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -40,10 +41,11 @@ OutOfRange parse_out_of_range(std::string_view text) {
 }
 
 void add_input_options(CLI::App& cmd, InputOptions& o) {
-  cmd.add_option("file", o.file,
-                 "MIDI file (.mid), ASCII tab (.txt, .tab) or MusicXML (.musicxml, .xml, compressed .mxl); without it, the "
-                 "built-in "
-                 "piece (Romance, bars 1-16)");
+  cmd.add_option(
+      "file", o.file,
+      "MIDI file (.mid), ASCII tab (.txt, .tab) or MusicXML (.musicxml, .xml, compressed .mxl); without it, the "
+      "built-in "
+      "piece (Romance, bars 1-16)");
   cmd.add_option("--durations", o.durations,
                  "For a tab: file of note lengths in beats, one per note event (else a rhythm line or the spacing)");
   cmd.add_option("--track", o.track, "Only this MIDI track (0-based chunk index)")->check(CLI::NonNegativeNumber);
@@ -93,7 +95,8 @@ Fretboard make_fretboard(const GuitarOptions& g) {
   spec.frets = g.frets;
   spec.capo = g.capo;
   // (The CLI checks each on its own; the pair here, so that the message names the flag.)
-  if (spec.capo >= spec.frets) throw InputError("--capo: " + std::to_string(spec.capo) + " must be below the highest fret");
+  if (spec.capo >= spec.frets)
+    throw InputError("--capo: " + std::to_string(spec.capo) + " must be below the highest fret");
   return Fretboard(spec);
 }
 
@@ -112,13 +115,15 @@ midi::ReadOptions midi_read_options(const InputOptions& in) {
   return ro;
 }
 
-std::string program_name(const Part& part) { return part.channel == 9 ? std::string("drums") : midi::gm_program_name(part.program); }
+std::string program_name(const Part& part) {
+  return part.channel == 9 ? std::string("drums") : midi::gm_program_name(part.program);
+}
 
 std::string describe_part(std::size_t index, const Part& part) {
   std::string s = std::to_string(index + 1);
   if (!part.name.empty()) s += " '" + part.name + "'";
-  s += " (" + program_name(part) + ", track " +
-       std::to_string(part.track) + ", channel " + std::to_string(part.channel + 1) + ")";
+  s += " (" + program_name(part) + ", track " + std::to_string(part.track) + ", channel " +
+       std::to_string(part.channel + 1) + ")";
   return s;
 }
 
@@ -131,8 +136,8 @@ std::string part_selection_line(const Score& score) {
     n_played += score.parts[i].played;
     list += (list.empty() ? "" : ", ") + describe_part(i, score.parts[i]);
   }
-  const bool any_guitar = std::any_of(score.parts.begin(), score.parts.end(),
-                                      [](const Part& p) { return midi::is_guitar_part(p); });
+  const bool any_guitar =
+      std::any_of(score.parts.begin(), score.parts.end(), [](const Part& p) { return midi::is_guitar_part(p); });
   switch (score.part_selection) {
     case PartSelection::kGuitarParts:
       return "playing the guitar part" + std::string(n_played > 1 ? "s " : " ") + played + "; left out " + left +
@@ -143,7 +148,8 @@ std::string part_selection_line(const Score& score) {
     case PartSelection::kAll:
       if (any_guitar) return {};  // every part is a guitar part: nothing to say
       return "no guitar part (GM programs 24-31, or a track named guitar): playing " +
-             (score.parts.size() == 1 ? std::string("the file's one part") : "all " + std::to_string(n_played) + " parts") +
+             (score.parts.size() == 1 ? std::string("the file's one part")
+                                      : "all " + std::to_string(n_played) + " parts") +
              (left.empty() ? "" : " (left out " + left + ")");
   }
   return {};
@@ -164,7 +170,8 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
     const std::string ext = lower_extension(in.file);
     if (is_midi_file(in.file)) {
       score = midi::read_smf_file(in.file, midi_read_options(in));
-      if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
+      if (const std::string line = part_selection_line(score); !line.empty())
+        std::cerr << "guitarist: parts: " << line << '\n';
     } else if (!in.parts.empty()) {
       throw InputError(in.file + ": --part applies to MIDI files (their tracks and channels) only");
     } else if (ext == ".txt" || ext == ".tab") {
@@ -177,7 +184,8 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
     } else if (ext == ".musicxml" || ext == ".xml" || ext == ".mxl") {
       score = tabs::read_musicxml_file(in.file);
     } else {
-      throw InputError(in.file + ": unknown file type '" + ext + "' (expected .mid, .txt, .tab, .musicxml, .xml or .mxl)");
+      throw InputError(in.file + ": unknown file type '" + ext +
+                       "' (expected .mid, .txt, .tab, .musicxml, .xml or .mxl)");
     }
   }
   if (!in.durations.empty() && lower_extension(in.file) != ".txt" && lower_extension(in.file) != ".tab")
@@ -238,8 +246,11 @@ std::optional<fingering::Plan> plan_from_score(const Score& score, const Fretboa
       f.fret = n.fret;
       f.hand_position = low > 0 ? low : 1;
       f.finger = n.finger >= 0 ? n.finger : n.fret == 0 ? 0 : std::clamp(n.fret - f.hand_position + 1, 1, 4);
-      if (n.string >= 4) f.pluck = fingering::PluckFinger::kThumb;
-      else f.pluck = index_next ? fingering::PluckFinger::kIndex : fingering::PluckFinger::kMiddle, index_next = !index_next;
+      if (n.string >= 4)
+        f.pluck = fingering::PluckFinger::kThumb;
+      else
+        f.pluck = index_next ? fingering::PluckFinger::kIndex : fingering::PluckFinger::kMiddle,
+        index_next = !index_next;
     }
   }
   return plan;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,15 +19,17 @@ namespace gtr::app {
 
 // The option strings of the commands, typed here once (the stages below take the enums): each
 // throws InputError naming the flag for a name it does not know.
-fingering::Method parse_method(std::string_view text);            // --fingering, --methods
-OutOfRange parse_out_of_range(std::string_view text);             // --out-of-range
+fingering::Method parse_method(std::string_view text);  // --fingering, --methods
+OutOfRange parse_out_of_range(std::string_view text);   // --out-of-range
 
 // An option taking one of `names` (in the order the help lists them), stored typed in `field`: the
 // CLI checks the name (and names the flag when it is none of them), then parses it.
 template <class E, class Parse>
 CLI::Option* add_choice(CLI::App& cmd, const std::string& flag, E& field, std::vector<std::string> names, Parse parse,
                         const std::string& help) {
-  return cmd.add_option_function<std::string>(flag, [&field, parse](const std::string& s) { field = parse(s); }, help)
+  return cmd
+      .add_option_function<std::string>(
+          flag, [&field, parse](const std::string& s) { field = parse(s); }, help)
       ->check(CLI::IsMember(std::move(names)));
 }
 
@@ -38,7 +39,7 @@ struct InputOptions {
   std::optional<int> channel;
   std::vector<std::string> parts;  // --part N|NAME (MIDI): empty = the guitar parts if any, else all
   bool drums = false;
-  double tempo = 1.0;  // tempo factor: 2 = twice as fast
+  double tempo = 1.0;     // tempo factor: 2 = twice as fast
   std::string durations;  // --durations FILE: one length per note event of a tab, in beats
 };
 
@@ -52,10 +53,10 @@ struct GuitarOptions {
 
 struct FingeringOptions {
   fingering::Method method = fingering::Method::kWindow;  // window | global | live | lowest
-  std::string skill = "intermediate";  // novice | intermediate | expert
-  std::optional<double> hand_size_mm;  // overrides the skill preset's hand length
-  std::optional<int> lookahead;        // W, overrides the skill preset's
-  bool refinger = false;               // --refinger: optimise even where the file gives string/fret
+  std::string skill = "intermediate";                     // novice | intermediate | expert
+  std::optional<double> hand_size_mm;                     // overrides the skill preset's hand length
+  std::optional<int> lookahead;                           // W, overrides the skill preset's
+  bool refinger = false;                                  // --refinger: optimise even where the file gives string/fret
 };
 // The optimiser's settings from the options (skill preset, then --hand-size and --lookahead).
 fingering::HandrixOptions make_handrix_options(const FingeringOptions& f);

@@ -31,11 +31,14 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
   add_choice(cmd, "--performance", o.mode, {"hands", "ideal"}, parse_performance_mode,
              "hands (default): a note sounds only if the posed fingertips reach it; ideal: every planned note sounds");
   cmd.add_option("--report", o.report, "Write the note-by-note report (planned vs sounded) as JSON");
-  cmd.add_option("--strings", o.strings, "String set: nylon (default) or steel")->check(CLI::IsMember({"nylon", "steel"}));
-  cmd.add_option("--attack", o.attack, "Right hand: finger (default) or nail")->check(CLI::IsMember({"finger", "nail"}));
+  cmd.add_option("--strings", o.strings, "String set: nylon (default) or steel")
+      ->check(CLI::IsMember({"nylon", "steel"}));
+  cmd.add_option("--attack", o.attack, "Right hand: finger (default) or nail")
+      ->check(CLI::IsMember({"finger", "nail"}));
 }
 
-std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion, const ChunkSink& each, bool keep_events) {
+std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion, const ChunkSink& each,
+                                       bool keep_events) {
   const InputOptions& in = o.input;
   const PerformanceOptions& perf = o.performance;
   if (!perf.report.empty()) check_output_path(perf.report);
@@ -51,14 +54,14 @@ std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motio
     p->performance.notes.assign(p->score.notes.size(), as_planned);
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
-    perform::Rehearsal r = plan_and_stream(p->score, p->board, o, make_body(o.fingering), source, with_motion, each, keep_events);
+    perform::Rehearsal r =
+        plan_and_stream(p->score, p->board, o, make_body(o.fingering), source, with_motion, each, keep_events);
     p->plan = std::move(r.plan);
     p->hands = std::move(r.windows);
     p->performance = std::move(r.performance);
     perform::print_summary(std::cerr, p->score, p->plan, p->performance);
   }
-  if (!perf.report.empty())
-    write_file_atomically(perf.report, perform::report_json(p->score, p->plan, p->performance));
+  if (!perf.report.empty()) write_file_atomically(perf.report, perform::report_json(p->score, p->plan, p->performance));
   return p;
 }
 
@@ -79,16 +82,18 @@ ik::Anthropometry make_body(const FingeringOptions& fingering) {
   return body;
 }
 
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o, const ik::Anthropometry& body,
-                                   const std::string& source, bool keep_motion, const ChunkSink& each, bool keep_events) {
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o,
+                                   const ik::Anthropometry& body, const std::string& source, bool keep_motion,
+                                   const ChunkSink& each, bool keep_events) {
   fingering::Plan plan = make_plan(score, board, o.fingering);
   // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::StreamOptions stream;
   stream.keep_motion = keep_motion;
   stream.keep_events = keep_events;
-  perform::Rehearsal r = perform::perform_streamed(score, board, std::move(plan), make_handrix_options(o.fingering),
-                                                   rehearsable ? o.performance.rehearse : 0, body, o.perform, o.motion, stream, each);
+  perform::Rehearsal r =
+      perform::perform_streamed(score, board, std::move(plan), make_handrix_options(o.fingering),
+                                rehearsable ? o.performance.rehearse : 0, body, o.perform, o.motion, stream, each);
   print_rehearsal(r, score.notes.size());
   print_warnings(source, r.plan.warnings);
   return r;
@@ -110,13 +115,15 @@ std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
   const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
   p->plan = plan;
   if (!perf.report.empty())
-    p->record = std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
-  p->stream = std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds,
-                                                           body, o.perform, p->motion_options);
+    p->record =
+        std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
+  p->stream = std::make_unique<perform::PerformanceStream>(
+      p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds, body, o.perform, p->motion_options);
   return p;
 }
 
-StreamedBvh::StreamedBvh(const std::string& path, double fps, WindowDone window_done) : bvh_(path, fps), done_(std::move(window_done)) {}
+StreamedBvh::StreamedBvh(const std::string& path, double fps, WindowDone window_done)
+    : bvh_(path, fps), done_(std::move(window_done)) {}
 
 void StreamedBvh::add(const perform::StreamChunk& c) {
   if (!c.motion) return;
@@ -158,8 +165,8 @@ bool is_video(const std::string& path) {
 
 std::size_t stream_wav(const std::string& path, const Pipeline& p, const synth::SynthConfig& config, double rate) {
   synth::WavWriter wav(path, rate);
-  const std::size_t frames =
-      synth::render_offline_stream(p.performance.events, config, [&](std::span<const float> chunk) { wav.write(chunk); });
+  const std::size_t frames = synth::render_offline_stream(p.performance.events, config,
+                                                          [&](std::span<const float> chunk) { wav.write(chunk); });
   wav.commit();
   return frames;
 }

@@ -36,7 +36,7 @@ PerformanceMode parse_performance_mode(std::string_view text);  // --performance
 
 struct PerformanceOptions {
   PerformanceMode mode = PerformanceMode::kHands;
-  std::string report;          // --report FILE.json
+  std::string report;  // --report FILE.json
   std::string strings = "nylon";
   std::string attack = "finger";
   int rehearse = kDefaultRehearsalRounds;  // --rehearse N (perform::rehearse)
@@ -68,9 +68,9 @@ ik::Anthropometry make_body(const FingeringOptions& fingering);
 // With `each`, every chunk goes to it as it is done; without `keep_events` Performance::events
 // stays empty (`each` took them).
 using ChunkSink = std::function<void(const perform::StreamChunk&)>;
-perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o, const ik::Anthropometry& body,
-                                   const std::string& source, bool keep_motion = false, const ChunkSink& each = {},
-                                   bool keep_events = true);
+perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o,
+                                   const ik::Anthropometry& body, const std::string& source, bool keep_motion = false,
+                                   const ChunkSink& each = {}, bool keep_events = true);
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
@@ -78,7 +78,7 @@ struct Pipeline {
   Score score;
   fingering::Plan plan;
   std::unique_ptr<ik::MotionSequence> hands;  // every window's motion (with_motion in hands mode), else null
-  perform::Performance performance;    // events for the synth, and per-note outcomes
+  perform::Performance performance;           // events for the synth, and per-note outcomes
 };
 
 // Runs every stage up to the synth's input; prints warnings and, in hands mode, the one-screen

@@ -28,8 +28,9 @@ void set_output_device(const std::string& device, synth::AudioOutputOptions& opt
     options.device_name = device;
 }
 
-std::unique_ptr<synth::RealtimeOutput> open_output(const synth::SynthConfig& config, const std::string& api, unsigned buffer_frames,
-                                                   const std::string& device, const std::string& stream_name, bool start,
+std::unique_ptr<synth::RealtimeOutput> open_output(const synth::SynthConfig& config, const std::string& api,
+                                                   unsigned buffer_frames, const std::string& device,
+                                                   const std::string& stream_name, bool start,
                                                    const std::string& advice) {
   synth::AudioOutputOptions ao;
   ao.api = api;
@@ -130,9 +131,7 @@ std::string make_performer_realtime(pthread_t thread) {
 
 // Linux: nice applies per thread (setpriority on a thread id), and threads started from this one
 // inherit it. Best effort: a refusal leaves the priority as it was.
-void lower_this_threads_priority() {
-  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10);
-}
+void lower_this_threads_priority() { ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10); }
 
 }  // namespace gtr::app
 

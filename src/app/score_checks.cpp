@@ -66,8 +66,10 @@ std::vector<int> holdable_subset(const std::vector<int>& pitches, const Fretboar
     std::vector<int> still;
     for (int p : positions)
       if (stopped_needed(kept, board, p) <= 4) still.push_back(p);
-    if (still.empty()) kept.pop_back();
-    else positions.swap(still);
+    if (still.empty())
+      kept.pop_back();
+    else
+      positions.swap(still);
   }
   return kept;
 }
@@ -81,8 +83,8 @@ void make_playable(Score& score, const Fretboard& board, const ScoreLimits& limi
   if (score.tempo.size() > 1) {
     const double span = std::max(score.tempo.back().time_s - score.tempo.front().time_s, 1e-3);
     if (static_cast<double>(score.tempo.size()) / span > limits.tempo_changes_per_s)
-      warn.push_back(std::to_string(score.tempo.size()) + " tempo changes in " + seconds(span) +
-                     " (more than " + std::to_string(static_cast<int>(limits.tempo_changes_per_s)) +
+      warn.push_back(std::to_string(score.tempo.size()) + " tempo changes in " + seconds(span) + " (more than " +
+                     std::to_string(static_cast<int>(limits.tempo_changes_per_s)) +
                      " a second): every one is applied to the note times; MusicXML export shows the first");
   }
 
@@ -94,12 +96,14 @@ void make_playable(Score& score, const Fretboard& board, const ScoreLimits& limi
   for (std::size_t i = 0; i < notes.size();) {
     std::size_t j = i + 1;
     while (j < notes.size() && notes[j].onset_s - notes[i].onset_s < limits.simultaneous_s) ++j;
-    std::vector<Note> chord(notes.begin() + static_cast<std::ptrdiff_t>(i), notes.begin() + static_cast<std::ptrdiff_t>(j));
+    std::vector<Note> chord(notes.begin() + static_cast<std::ptrdiff_t>(i),
+                            notes.begin() + static_cast<std::ptrdiff_t>(j));
     std::stable_sort(chord.begin(), chord.end(), [](const Note& a, const Note& b) { return a.pitch > b.pitch; });
     std::vector<Note> distinct;
     for (const Note& n : chord) {
       // A tab's unison on two named strings is deliberate (campanella): kept.
-      const bool two_strings = !distinct.empty() && distinct.back().string >= 1 && n.string >= 1 && distinct.back().string != n.string;
+      const bool two_strings =
+          !distinct.empty() && distinct.back().string >= 1 && n.string >= 1 && distinct.back().string != n.string;
       if (!distinct.empty() && distinct.back().pitch == n.pitch && !two_strings) {
         Note& d = distinct.back();  // one string: the longest and loudest of the copies
         d.duration_s = std::max(d.duration_s, n.duration_s);
@@ -114,7 +118,8 @@ void make_playable(Score& score, const Fretboard& board, const ScoreLimits& limi
       // The melody (the highest notes) and the bass (the lowest) carry the piece.
       if (dropped == 0) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%zu different notes at once at %.3f s", distinct.size(), distinct.front().onset_s);
+        std::snprintf(buf, sizeof buf, "%zu different notes at once at %.3f s", distinct.size(),
+                      distinct.front().onset_s);
         first_crowd = buf;
       }
       std::vector<int> pitches;
@@ -134,8 +139,10 @@ void make_playable(Score& score, const Fretboard& board, const ScoreLimits& limi
     warn.push_back(std::to_string(unisons) + " notes doubled the same pitch at the same time (first " + first_unison +
                    "): each such unison is played once");
   if (dropped)
-    warn.push_back(first_crowd + " and " + std::to_string(dropped) + " notes left out in all: a guitar has six strings; each such chord keeps its highest and lowest notes "
-                   "and, from the top down, what one hand holds with them (a string each, within four frets)");
+    warn.push_back(
+        first_crowd + " and " + std::to_string(dropped) +
+        " notes left out in all: a guitar has six strings; each such chord keeps its highest and lowest notes "
+        "and, from the top down, what one hand holds with them (a string each, within four frets)");
   notes = std::move(kept);
   sort_notes(score);
 
@@ -153,12 +160,13 @@ void make_playable(Score& score, const Fretboard& board, const ScoreLimits& limi
     }
   }
   if (short_notes)
-    warn.push_back(std::to_string(short_notes) + " notes of zero length (first " + first_short + "): each is played as a " +
-                   std::to_string(static_cast<int>(limits.min_duration_s * 1000 + 0.5)) + " ms pluck");
+    warn.push_back(std::to_string(short_notes) + " notes of zero length (first " + first_short +
+                   "): each is played as a " + std::to_string(static_cast<int>(limits.min_duration_s * 1000 + 0.5)) +
+                   " ms pluck");
   if (long_notes) {
-    warn.push_back(std::to_string(long_notes) + " notes held longer than " + seconds(limits.max_duration_s) + " (first " +
-                   first_long + ", the longest " + seconds(longest) + "): a plucked string is silent long before; each is cut to " +
-                   seconds(limits.max_duration_s));
+    warn.push_back(std::to_string(long_notes) + " notes held longer than " + seconds(limits.max_duration_s) +
+                   " (first " + first_long + ", the longest " + seconds(longest) +
+                   "): a plucked string is silent long before; each is cut to " + seconds(limits.max_duration_s));
   }
   // The piece ends with its last sound, not with a note that was cut (or a track running on past it).
   double end = 0.0;

@@ -9,10 +9,10 @@
 namespace gtr::app {
 
 struct ScoreLimits {
-  double min_duration_s = 0.05;  // a zero-length note becomes a pluck this long
-  double max_duration_s = 30.0;  // a nylon string is inaudible long before this
-  double simultaneous_s = 1e-3;  // onsets closer than this are one chord
-  int max_notes_at_once = 6;     // one per string
+  double min_duration_s = 0.05;        // a zero-length note becomes a pluck this long
+  double max_duration_s = 30.0;        // a nylon string is inaudible long before this
+  double simultaneous_s = 1e-3;        // onsets closer than this are one chord
+  int max_notes_at_once = 6;           // one per string
   double tempo_changes_per_s = 100.0;  // above this the tempo map is called pathological
 };
 

@@ -40,14 +40,15 @@ void write_video(const VideoOutput& o, const std::string& source, const Fingerin
   for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
   const fingering::HandrixOptions h = make_handrix_options(fingering);
   render::HudInfo hud{p.score.title.empty() ? (source.empty() ? "built-in piece" : source) : p.score.title,
-                      fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0, fingering::to_string(fingering.method)};
+                      fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0,
+                      fingering::to_string(fingering.method)};
   try {
     const render::PerformanceFrames frames(p.score, p.plan, p.board, p.hands.get(), p.performance.events, hud, outcomes,
                                            p.motion_options);
     const render::VideoStats st = render::render_performance_video(frames, v);
-    std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames << " frames "
-              << v.width << "x" << v.height << " at " << v.fps << " fps, " << v.duration_s << " s, rendered in " << st.wall_s
-              << " s: " << v.duration_s / st.wall_s << "x real time)\n";
+    std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames
+              << " frames " << v.width << "x" << v.height << " at " << v.fps << " fps, " << v.duration_s
+              << " s, rendered in " << st.wall_s << " s: " << v.duration_s / st.wall_s << "x real time)\n";
   } catch (...) {
     if (!wav.empty()) std::remove(wav.c_str()), unregister_temporary(wav);
     throw;

@@ -74,7 +74,8 @@ std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio,
   // Outside, map_time carries the path on at slope 1.
   const auto [a0, a1] = active_frames(audio, group);
   const auto [r0, r1] = active_frames(reference, group);
-  const std::vector<std::array<float, 12>> ca(ca_all.begin() + static_cast<long>(a0), ca_all.begin() + static_cast<long>(a1)),
+  const std::vector<std::array<float, 12>> ca(ca_all.begin() + static_cast<long>(a0),
+                                              ca_all.begin() + static_cast<long>(a1)),
       cr(cr_all.begin() + static_cast<long>(r0), cr_all.begin() + static_cast<long>(r1));
   const std::size_t n = ca.size(), m = cr.size();
   // Accumulated cost, two rows at a time; the steps taken, one byte per cell (0 diag, 1 from
@@ -118,9 +119,12 @@ std::vector<std::pair<double, double>> align_by_chroma(const Spectrogram& audio,
                     (static_cast<double>(j + r0) + centre / static_cast<double>(group)) * hr});
     if (i == 0 && j == 0) break;
     const std::uint8_t s = step[i * m + j];
-    if (s == 0) --i, --j;
-    else if (s == 1) --i;
-    else --j;
+    if (s == 0)
+      --i, --j;
+    else if (s == 1)
+      --i;
+    else
+      --j;
   }
   std::reverse(path.begin(), path.end());
   return path;
@@ -195,9 +199,10 @@ std::vector<std::pair<double, double>> refine_alignment(const std::vector<std::p
 
 std::vector<std::pair<double, double>> refine_alignment_by_notes(const std::vector<std::pair<double, double>>& path,
                                                                  const std::vector<TimedPitch>& audio_notes,
-                                                                 std::vector<TimedPitch> reference_notes, double search_s) {
+                                                                 std::vector<TimedPitch> reference_notes,
+                                                                 double search_s) {
   if (path.empty() || audio_notes.empty() || reference_notes.empty()) return path;
-  constexpr double kAgree_s = 0.025;   // offsets this close count as one
+  constexpr double kAgree_s = 0.025;     // offsets this close count as one
   constexpr double kNeighbours_s = 1.5;  // the stretch of reference notes that votes on an offset
   std::sort(reference_notes.begin(), reference_notes.end(),
             [](const TimedPitch& x, const TimedPitch& y) { return x.onset_s < y.onset_s; });
@@ -241,7 +246,8 @@ std::vector<std::pair<double, double>> refine_alignment_by_notes(const std::vect
     double nearest = search_s + 1.0;
     for (double c : cands[k])
       if (std::abs(c - best) < std::abs(nearest - best)) nearest = c;
-    if (std::abs(nearest - best) <= kAgree_s && (anchors.empty() || anchors.back().first != r)) anchors.push_back({r, nearest});
+    if (std::abs(nearest - best) <= kAgree_s && (anchors.empty() || anchors.back().first != r))
+      anchors.push_back({r, nearest});
   }
   return move_onto_anchors(path, inverse, anchors);
 }

@@ -25,7 +25,7 @@ std::size_t power_of_two_near(double samples) {
 // the band (max), or, when the band is narrower than a bin (low pitches), the magnitude
 // interpolated at its centre.
 struct BandMap {
-  std::vector<int> lo, hi;   // inclusive bin range; lo > hi when empty
+  std::vector<int> lo, hi;  // inclusive bin range; lo > hi when empty
   std::vector<double> centre_bin;
   BandMap(std::size_t n, double rate) : lo(kBands), hi(kBands), centre_bin(kBands) {
     const double bin_hz = rate / static_cast<double>(n);
@@ -68,7 +68,8 @@ MonoAudio mix_to_mono(const std::vector<float>& interleaved, int channels, doubl
   out.samples.resize(frames);
   for (std::size_t i = 0; i < frames; ++i) {
     float s = 0.0f;
-    for (int c = 0; c < channels; ++c) s += interleaved[i * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)];
+    for (int c = 0; c < channels; ++c)
+      s += interleaved[i * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)];
     out.samples[i] = s / static_cast<float>(channels);
   }
   return out;
@@ -212,7 +213,8 @@ struct Analyser::Impl {
       : pitch_n(power_of_two_near(o.pitch_window_s * audio.sample_rate)),
         onset_n(power_of_two_near(o.onset_window_s * audio.sample_rate)),
         onset_hop(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(o.onset_hop_s * audio.sample_rate)))),
-        display_hop(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(o.display_hop_s * audio.sample_rate)))),
+        display_hop(
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(o.display_hop_s * audio.sample_rate)))),
         pitch_bands(pitch_n, audio.sample_rate),
         pitch_frame(pitch_n) {
     const auto& w = template_weights();
@@ -250,7 +252,8 @@ std::vector<double> Analyser::detect_onsets() const {
   const int k_hi = std::min(static_cast<int>(n / 2) - 1, static_cast<int>(10000.0 / bin_hz));
   // Superflux-style: log magnitude, compared with the max over neighbouring bins of the frame
   // `lag` hops earlier, so vibrato and slow swells do not count as onsets.
-  const std::size_t lag = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(0.01 * rate / static_cast<double>(hop))));
+  const std::size_t lag =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(0.01 * rate / static_cast<double>(hop))));
   std::vector<std::vector<float>> history(lag + 1);
   std::vector<float> mag, logmag;
   std::vector<double> flux(frames, 0.0);
@@ -283,7 +286,8 @@ std::vector<double> Analyser::detect_onsets() const {
   const double delta = options_.onset_threshold * scale;
   const double hop_s = static_cast<double>(hop) / rate;
   const auto pre_max = static_cast<long>(std::lround(0.03 / hop_s)), post_max = pre_max;
-  const auto pre_avg = static_cast<long>(std::lround(0.1 / hop_s)), post_avg = static_cast<long>(std::lround(0.03 / hop_s));
+  const auto pre_avg = static_cast<long>(std::lround(0.1 / hop_s)),
+             post_avg = static_cast<long>(std::lround(0.03 / hop_s));
   std::vector<double> out;
   const auto nf = static_cast<long>(frames);
   for (long t = 0; t < nf; ++t) {

@@ -23,7 +23,7 @@ const char* const kOnsetNode = "Identity_2";
 const char* const kContourNode = "Identity";
 
 constexpr int kOverlapSamples = kBasicPitchOverlapFrames * kBasicPitchHop;  // 7,680
-constexpr int kWindowHop = kBasicPitchWindow - kOverlapSamples;            // 36,164
+constexpr int kWindowHop = kBasicPitchWindow - kOverlapSamples;             // 36,164
 constexpr int kAnnotationsFps = 86;  // floor(22050 / 256), as Basic Pitch counts output frames
 
 }  // namespace
@@ -35,8 +35,9 @@ struct BasicPitch::Impl {
 
 BasicPitch::BasicPitch(const std::string& model_dir) : impl_(std::make_unique<Impl>()) {
   if (model_dir.empty())
-    throw InputError("the Basic Pitch model was not fetched at build time (configure with -DGTR_FETCH_BASIC_PITCH=ON, "
-                     "or set GTR_BASIC_PITCH_MODEL to a folder holding model.json)");
+    throw InputError(
+        "the Basic Pitch model was not fetched at build time (configure with -DGTR_FETCH_BASIC_PITCH=ON, "
+        "or set GTR_BASIC_PITCH_MODEL to a folder holding model.json)");
   impl_->graph = detail::Graph::load(model_dir);
   impl_->dir = model_dir;
   // The graph must be Basic Pitch's: one window in, the three posteriorgrams out.
@@ -63,8 +64,8 @@ Posteriorgrams BasicPitch::posteriorgrams(const std::vector<float>& samples) con
   Posteriorgrams p;
   const std::size_t padded = samples.size() + kOverlapSamples / 2;
   const std::size_t windows = (padded + kWindowHop - 1) / kWindowHop;
-  const std::size_t wanted = static_cast<std::size_t>(
-      std::floor(static_cast<double>(samples.size()) * (kAnnotationsFps / kBasicPitchRate)));
+  const std::size_t wanted =
+      static_cast<std::size_t>(std::floor(static_cast<double>(samples.size()) * (kAnnotationsFps / kBasicPitchRate)));
   constexpr int kKeep = kBasicPitchWindowFrames - kBasicPitchOverlapFrames;
   constexpr int kSkip = kBasicPitchOverlapFrames / 2;
   p.note.reserve(wanted * kBasicPitchNotes);
@@ -78,7 +79,8 @@ Posteriorgrams BasicPitch::posteriorgrams(const std::vector<float>& samples) con
     const long start = static_cast<long>(w) * kWindowHop - kOverlapSamples / 2;
     for (long k = 0; k < kBasicPitchWindow; ++k) {
       const long s = start + k;
-      if (s >= 0 && s < static_cast<long>(samples.size())) window.f[static_cast<std::size_t>(k)] = samples[static_cast<std::size_t>(s)];
+      if (s >= 0 && s < static_cast<long>(samples.size()))
+        window.f[static_cast<std::size_t>(k)] = samples[static_cast<std::size_t>(s)];
     }
     const auto out = impl_->graph.run(window, {kNoteNode, kOnsetNode, kContourNode});
     const std::size_t take = std::min<std::size_t>(kKeep, wanted - p.frames);
@@ -95,11 +97,11 @@ Posteriorgrams BasicPitch::posteriorgrams(const std::vector<float>& samples) con
 }
 
 double model_frame_time(int frame) {
-  const double window_offset =
-      (static_cast<double>(kBasicPitchHop) / kBasicPitchRate) *
-          (kBasicPitchWindowFrames - static_cast<double>(kBasicPitchWindow) / kBasicPitchHop) +
-      0.0018;
-  return frame * kBasicPitchHop / kBasicPitchRate - window_offset * std::floor(frame / static_cast<double>(kBasicPitchWindowFrames));
+  const double window_offset = (static_cast<double>(kBasicPitchHop) / kBasicPitchRate) *
+                                   (kBasicPitchWindowFrames - static_cast<double>(kBasicPitchWindow) / kBasicPitchHop) +
+                               0.0018;
+  return frame * kBasicPitchHop / kBasicPitchRate -
+         window_offset * std::floor(frame / static_cast<double>(kBasicPitchWindowFrames));
 }
 
 std::vector<ModelNote> notes_from_posteriorgrams(const Posteriorgrams& p, const NoteCreationOptions& o) {

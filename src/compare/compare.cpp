@@ -1,13 +1,13 @@
 #include "gtr/compare/compare.h"
 
-#include "gtr/compare/basic_pitch.h"
-
 #include <algorithm>
 #include <cmath>
 #include <future>
 #include <iterator>
 #include <limits>
 #include <utility>
+
+#include "gtr/compare/basic_pitch.h"
 
 namespace gtr::compare {
 
@@ -107,7 +107,8 @@ Spectrogram score_spectrogram(const Score& score, double hop_s, double length_s)
   const auto& off = template_offsets();
   for (const Note& n : score.notes) {
     const auto first = static_cast<std::size_t>(std::max(0.0, n.onset_s / hop_s));
-    const auto last = std::min(s.frames - 1, static_cast<std::size_t>((n.onset_s + std::max(n.duration_s, hop_s)) / hop_s));
+    const auto last =
+        std::min(s.frames - 1, static_cast<std::size_t>((n.onset_s + std::max(n.duration_s, hop_s)) / hop_s));
     const float amp = 0.3f * static_cast<float>(n.velocity) / 127.0f;
     for (std::size_t f = first; f <= last; ++f) {
       const float decay = std::exp(-static_cast<float>(static_cast<double>(f - first) * hop_s) * 1.5f);
@@ -314,16 +315,20 @@ void drop_doubles(std::vector<FoundNote>& notes, double gap_s) {
 
 const char* to_string(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kWrong: return "wrong";
-    case ErrorKind::kMissing: return "missing";
-    case ErrorKind::kExtra: return "extra";
+    case ErrorKind::kWrong:
+      return "wrong";
+    case ErrorKind::kMissing:
+      return "missing";
+    case ErrorKind::kExtra:
+      return "extra";
   }
   return "?";
 }
 
 namespace {
 
-std::vector<FoundNote> transcribe_with(const Analyser& analyser, const Spectrogram& spectrogram, const CompareOptions& o) {
+std::vector<FoundNote> transcribe_with(const Analyser& analyser, const Spectrogram& spectrogram,
+                                       const CompareOptions& o) {
   std::vector<Event> events;
   for (double t : analyser.onsets()) events.push_back({t, true, {}, 0.0f, analyser.rise_at(t), {}, {}});
   const float typical = typical_salience(events);
@@ -395,7 +400,7 @@ class NoteCheck {
     std::vector<std::vector<int>> pitches(expected_onsets_.size());
     for (const Note& n : reference_.notes)
       pitches[static_cast<std::size_t>(std::lower_bound(expected_onsets_.begin(), expected_onsets_.end(), n.onset_s) -
-                                        expected_onsets_.begin())]
+                                       expected_onsets_.begin())]
           .push_back(n.pitch);
     std::vector<std::vector<double>> candidates(expected_onsets_.size());
     for (std::size_t i = 0; i < expected_onsets_.size(); ++i) {
@@ -485,7 +490,8 @@ class NoteCheck {
       constexpr int kMaxExtras = 8;
       for (const PitchSalience& ps : find_pitches(e.rise, known, o_.extra_threshold * typical_sal_, analyser_.bin_hz(),
                                                   kMaxExtras + static_cast<int>(ringing.size())))
-        if (!sounding_before(e, ringing, audio_spectrogram, ps.pitch)) extras.push_back({ref_time, 0.0, ps.pitch, ps.salience / typical_sal_});
+        if (!sounding_before(e, ringing, audio_spectrogram, ps.pitch))
+          extras.push_back({ref_time, 0.0, ps.pitch, ps.salience / typical_sal_});
     }
     drop_doubles(extras, 0.1);
     return extras;
@@ -529,8 +535,9 @@ class NoteCheck {
     // ringing one, so what sounds after the (detected) onset is the evidence instead.
     bool repeated = false;
     for (std::size_t j : index_.near(n.onset_s, 2.0))
-      repeated = repeated || (j != i && reference_.notes[j].pitch == n.pitch && reference_.notes[j].onset_s < n.onset_s - tol_ &&
-                              reference_.notes[j].onset_s + reference_.notes[j].duration_s > n.onset_s - tol_);
+      repeated = repeated ||
+                 (j != i && reference_.notes[j].pitch == n.pitch && reference_.notes[j].onset_s < n.onset_s - tol_ &&
+                  reference_.notes[j].onset_s + reference_.notes[j].duration_s > n.onset_s - tol_);
     // The ringing note was to stop here; if nothing plucked the pitch again it fades across
     // the onset, a re-pluck holds it up.
     if (repeated && ev.detected) {
@@ -549,8 +556,10 @@ class NoteCheck {
     // with the decomposition giving the note half of one, is its own evidence.
     const float fundamental_rise = ev.rise[static_cast<std::size_t>(n.pitch - kLowestBand)];
     if (own >= 0.0f && own < floor && fundamental_rise >= typical_ && best_a >= 0.5f * typical_) own = fundamental_rise;
-    if (own >= 0.0f ? own < floor : any < 2.0f * floor) best_a = 0.0f;
-    else if (own < 0.0f) best_a = std::max(best_a, o_.expected_threshold * typical_);
+    if (own >= 0.0f ? own < floor : any < 2.0f * floor)
+      best_a = 0.0f;
+    else if (own < 0.0f)
+      best_a = std::max(best_a, o_.expected_threshold * typical_);
     return best_a;
   }
 
@@ -583,7 +592,8 @@ class NoteCheck {
   // 2 to 4, that had this level already: in the frame just before the onset, or in the last
   // kRecent_s of the note's sustain (from kAttack_s after its own onset, so that a note's
   // attack does not vouch for a re-pluck of its pitch just after it).
-  bool sounding_before(const Event& e, const std::vector<Sounding>& ringing, const Spectrogram& audio_spectrogram, int pitch) const {
+  bool sounding_before(const Event& e, const std::vector<Sounding>& ringing, const Spectrogram& audio_spectrogram,
+                       int pitch) const {
     if (pitch > kHighestBand) return false;
     // The band's loudest spectrogram frame among those centred in [from_s, to_s] (audio time).
     auto loudest = [&](int band, double from_s, double to_s) {
@@ -652,7 +662,8 @@ Comparison check_notes(const Analyser& analyser, Spectrogram audio_spectrogram, 
   Comparison c;
   c.audio_duration_s = audio.duration_s();
   c.reference_duration_s = reference.length_s;
-  for (const Note& n : reference.notes) c.reference.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
+  for (const Note& n : reference.notes)
+    c.reference.push_back({n.onset_s, n.onset_s + n.duration_s, static_cast<double>(n.pitch)});
 
   NoteCheck check(analyser, reference, o);
   if (estimate_delay) check.estimate_delay();
@@ -796,7 +807,8 @@ std::vector<TimedPitch> timed_notes(const Posteriorgrams& p) {
 
 // Both lists of notes, ours mapped to the reference's time by the chroma path refined with both
 // sides' notes (refine_alignment_by_notes); not yet scored.
-Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference,
+                              const std::vector<TimedPitch>& audio_notes,
                               const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
   const Analyser a(audio, o.analysis), r(reference, o.analysis);
   Comparison c;
@@ -805,7 +817,8 @@ Comparison aligned_note_lists(const MonoAudio& audio, const MonoAudio& reference
   c.audio_duration_s = audio.duration_s();
   c.reference_duration_s = reference.duration_s();
   std::vector<FoundNote> found, ref_notes;
-  for (const auto& n : audio_notes) found.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
+  for (const auto& n : audio_notes)
+    found.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
   for (const auto& n : reference_notes)
     ref_notes.push_back({n.onset_s, n.offset_s, static_cast<int>(std::lround(n.pitch)), 1.0f});
   c.audio_spectrogram = a.spectrogram();
@@ -856,7 +869,8 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
   for (const FoundNote& n : c.found) {  // our notes, reference time
     const int bin = n.pitch - kBasicPitchLowestMidi;
     if (bin < 0 || bin >= kBasicPitchNotes) continue;
-    const auto lo = static_cast<std::size_t>(std::lower_bound(frame_s.begin(), frame_s.end(), n.onset_s - tol) - frame_s.begin());
+    const auto lo =
+        static_cast<std::size_t>(std::lower_bound(frame_s.begin(), frame_s.end(), n.onset_s - tol) - frame_s.begin());
     float best = 0.0f;
     std::size_t at = lo;
     for (std::size_t f = lo; f < post.frames && frame_s[f] <= n.onset_s + tol; ++f) {
@@ -879,7 +893,8 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
       const bool ringing = b.onset_s >= x.onset_s - tol && b.onset_s < x.offset_s + kRelease_s;
       if (!ringing) return false;
       const double d = b.pitch - x.pitch;
-      return d == 0.0 || std::any_of(std::begin(kPartialOffsets), std::end(kPartialOffsets), [&](int k) { return d == k; });
+      return d == 0.0 ||
+             std::any_of(std::begin(kPartialOffsets), std::end(kPartialOffsets), [&](int k) { return d == k; });
     });
     if (!explained) reference_notes.push_back(b);
   }
@@ -891,7 +906,8 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
   return c;
 }
 
-Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference,
+                              const std::vector<TimedPitch>& audio_notes,
                               const std::vector<TimedPitch>& reference_notes, const CompareOptions& o) {
   Comparison c = aligned_note_lists(audio, reference, audio_notes, reference_notes, o);
   score_and_collect(c, o);

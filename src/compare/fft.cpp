@@ -55,7 +55,8 @@ void Fft::transform(std::complex<double>* a) const {
 
 FrameAnalyser::FrameAnalyser(std::size_t size)
     : n_(size), half_(size >= 4 ? size / 2 : 2), window_(size), split_(size / 2), buffer_(size / 2) {
-  if (size < 4 || (size & (size - 1)) != 0) throw std::invalid_argument("FrameAnalyser: size must be a power of two >= 4");
+  if (size < 4 || (size & (size - 1)) != 0)
+    throw std::invalid_argument("FrameAnalyser: size must be a power of two >= 4");
   double sum = 0.0;
   for (std::size_t i = 0; i < size; ++i) {
     window_[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(size));

@@ -17,7 +17,8 @@ std::uint32_t crc32(const std::string& data, std::size_t from) {
     return t;
   }();
   std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = from; i < data.size(); ++i) c = table[(c ^ static_cast<std::uint8_t>(data[i])) & 0xff] ^ (c >> 8);
+  for (std::size_t i = from; i < data.size(); ++i)
+    c = table[(c ^ static_cast<std::uint8_t>(data[i])) & 0xff] ^ (c >> 8);
   return c ^ 0xffffffffu;
 }
 

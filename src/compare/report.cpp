@@ -22,11 +22,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char ch : s) {
     switch (ch) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -57,14 +66,15 @@ Layout layout_of(const Comparison& c) {
 
 void pitch_span(const Comparison& c, int& low, int& high) {
   low = 127, high = 0;
-  for (const auto& n : c.reference) low = std::min(low, static_cast<int>(n.pitch)), high = std::max(high, static_cast<int>(n.pitch));
+  for (const auto& n : c.reference)
+    low = std::min(low, static_cast<int>(n.pitch)), high = std::max(high, static_cast<int>(n.pitch));
   for (const auto& n : c.found) low = std::min(low, n.pitch), high = std::max(high, n.pitch);
   if (low > high) low = 40, high = 84;
   low = std::max(0, low - 2);
   high = std::min(127, high + 2);
 }
 
-const char* kMatchedFill = "#9dbbd6", *kMissingFill = "#e0302b", *kWrongFill = "#8e44ad", *kExtraFill = "#f39c12",
+const char *kMatchedFill = "#9dbbd6", *kMissingFill = "#e0302b", *kWrongFill = "#8e44ad", *kExtraFill = "#f39c12",
            *kFoundOk = "#1e6b30";
 
 }  // namespace
@@ -80,9 +90,8 @@ std::string to_json(const Comparison& c) {
   j["reference_notes"] = c.scores.reference_notes;
   j["found_notes"] = c.scores.estimated_notes;
   if (c.with_offsets) {
-    j["with_offsets"] = {{"precision", c.with_offsets->precision},
-                         {"recall", c.with_offsets->recall},
-                         {"f1", c.with_offsets->f1}};
+    j["with_offsets"] = {
+        {"precision", c.with_offsets->precision}, {"recall", c.with_offsets->recall}, {"f1", c.with_offsets->f1}};
   }
   if (c.reference_kind == "midi") j["lag_s"] = c.lag_s;
   nlohmann::json errors = nlohmann::json::array();
@@ -113,13 +122,16 @@ std::string piano_roll_svg(const Comparison& c) {
   for (int p = low; p <= high; ++p) {
     const int pc = p % 12;
     const bool black = pc == 1 || pc == 3 || pc == 6 || pc == 8 || pc == 10;
-    if (black) s << "<rect x='" << l.left << "' y='" << y_of(p) << "' width='" << l.width() - l.left << "' height='" << row << "' fill='#f0f0f0'/>\n";
+    if (black)
+      s << "<rect x='" << l.left << "' y='" << y_of(p) << "' width='" << l.width() - l.left << "' height='" << row
+        << "' fill='#f0f0f0'/>\n";
     if (pc == 0 || p == low) s << "<text x='4' y='" << y_of(p) + row - 1 << "'>" << pitch_name(p) << "</text>\n";
   }
   // Seconds.
   const double tick = l.px_per_s >= 40 ? 1.0 : (l.px_per_s >= 15 ? 5.0 : 10.0);
   for (double t = 0; t <= l.duration_s; t += tick) {
-    s << "<line x1='" << x_of(t) << "' y1='" << top << "' x2='" << x_of(t) << "' y2='" << height - 25 << "' stroke='#ddd'/>\n";
+    s << "<line x1='" << x_of(t) << "' y1='" << top << "' x2='" << x_of(t) << "' y2='" << height - 25
+      << "' stroke='#ddd'/>\n";
     s << "<text x='" << x_of(t) - 3 << "' y='" << height - 12 << "'>" << t << "</text>\n";
   }
   // Reference notes: filled bars.
@@ -128,9 +140,10 @@ std::string piano_roll_svg(const Comparison& c) {
     const NoteStatus st = i < c.reference_status.size() ? c.reference_status[i] : NoteStatus::kMatched;
     const char* fill = st == NoteStatus::kMissing ? kMissingFill : st == NoteStatus::kWrong ? kWrongFill : kMatchedFill;
     const int p = static_cast<int>(std::lround(n.pitch));
-    s << "<rect x='" << x_of(n.onset_s) << "' y='" << y_of(p) + 1 << "' width='" << std::max(2.0, (n.offset_s - n.onset_s) * l.px_per_s)
-      << "' height='" << row - 2 << "' fill='" << fill << "' fill-opacity='0.8'><title>expected " << pitch_name(p) << " at "
-      << fmt("%.3f", n.onset_s) << " s</title></rect>\n";
+    s << "<rect x='" << x_of(n.onset_s) << "' y='" << y_of(p) + 1 << "' width='"
+      << std::max(2.0, (n.offset_s - n.onset_s) * l.px_per_s) << "' height='" << row - 2 << "' fill='" << fill
+      << "' fill-opacity='0.8'><title>expected " << pitch_name(p) << " at " << fmt("%.3f", n.onset_s)
+      << " s</title></rect>\n";
   }
   // Found notes: an outlined thin bar over the row, with a tick at the onset.
   for (std::size_t i = 0; i < c.found.size(); ++i) {
@@ -138,9 +151,11 @@ std::string piano_roll_svg(const Comparison& c) {
     const NoteStatus st = i < c.found_status.size() ? c.found_status[i] : NoteStatus::kMatched;
     const char* col = st == NoteStatus::kExtra ? kExtraFill : st == NoteStatus::kWrong ? kWrongFill : kFoundOk;
     const double x = x_of(n.onset_s), w = std::max(3.0, (n.offset_s - n.onset_s) * l.px_per_s);
-    s << "<rect x='" << x << "' y='" << y_of(n.pitch) + 2.5 << "' width='" << w << "' height='" << row - 5 << "' fill='none' stroke='" << col
-      << "' stroke-width='1.2'><title>heard " << pitch_name(n.pitch) << " at " << fmt("%.3f", n.onset_s) << " s</title></rect>\n";
-    s << "<rect x='" << x - 1 << "' y='" << y_of(n.pitch) << "' width='2.5' height='" << row << "' fill='" << col << "'/>\n";
+    s << "<rect x='" << x << "' y='" << y_of(n.pitch) + 2.5 << "' width='" << w << "' height='" << row - 5
+      << "' fill='none' stroke='" << col << "' stroke-width='1.2'><title>heard " << pitch_name(n.pitch) << " at "
+      << fmt("%.3f", n.onset_s) << " s</title></rect>\n";
+    s << "<rect x='" << x - 1 << "' y='" << y_of(n.pitch) << "' width='2.5' height='" << row << "' fill='" << col
+      << "'/>\n";
   }
   s << "</svg>\n";
   return s.str();
@@ -172,7 +187,8 @@ std::string spectrogram_png(const Spectrogram& sp, double px_per_s, int low, int
       const auto b = static_cast<std::uint8_t>(255.0f * std::clamp(0.35f + 1.2f * u - 1.6f * u * u, 0.0f, 1.0f));
       for (int k = 0; k < rows_per_band; ++k) {
         const int y = (high - band) * rows_per_band + k;
-        std::uint8_t* px = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+        std::uint8_t* px =
+            &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
         px[0] = r, px[1] = g, px[2] = b;
       }
     }
@@ -189,22 +205,24 @@ std::string html_report(const Comparison& c, const std::string& audio_name, cons
        ".k{display:inline-block;width:1em;height:0.8em;margin:0 4px 0 12px}</style></head><body>\n";
   h << "<h1>" << escape(audio_name) << " against " << escape(reference_name) << "</h1>\n";
   h << "<p>Reference: "
-    << (c.reference_kind == "midi"          ? "MIDI score"
-        : c.transcriber == "basic-pitch" ? "audio (transcribed by Basic Pitch, our notes checked in its onset posteriorgram; "
-                                           "aligned by chroma DTW and onsets)"
-                                         : "audio (transcribed with harmonic templates, aligned by chroma DTW)")
+    << (c.reference_kind == "midi" ? "MIDI score"
+        : c.transcriber == "basic-pitch"
+            ? "audio (transcribed by Basic Pitch, our notes checked in its onset posteriorgram; "
+              "aligned by chroma DTW and onsets)"
+            : "audio (transcribed with harmonic templates, aligned by chroma DTW)")
     << ". Precision <b>" << fmt("%.3f", c.scores.precision) << "</b>, recall <b>" << fmt("%.3f", c.scores.recall)
     << "</b>, F1 <b>" << fmt("%.3f", c.scores.f1) << "</b> (" << c.scores.matched << " of " << c.scores.reference_notes
-    << " reference notes matched, " << c.scores.estimated_notes << " notes heard; onset within 50 ms, pitch within 50 cents).";
-  if (c.with_offsets)
-    h << " With offsets: F1 " << fmt("%.3f", c.with_offsets->f1) << ".";
+    << " reference notes matched, " << c.scores.estimated_notes
+    << " notes heard; onset within 50 ms, pitch within 50 cents).";
+  if (c.with_offsets) h << " With offsets: F1 " << fmt("%.3f", c.with_offsets->f1) << ".";
   if (c.reference_kind == "midi") h << " Audio delay found: " << fmt("%.3f", c.lag_s) << " s.";
   h << "</p>\n<p><span class='k' style='background:" << kMatchedFill << "'></span>expected, heard"
     << "<span class='k' style='background:" << kMissingFill << "'></span>missing"
     << "<span class='k' style='background:" << kWrongFill << "'></span>wrong (outline: what was heard)"
     << "<span class='k' style='background:" << kExtraFill << "'></span>extra"
     << "<span class='k' style='background:" << kFoundOk << "'></span>heard, matching</p>\n";
-  h << "<h2>Piano roll: reference (filled) and audio (outlined)</h2>\n<div class='scroll'>\n" << piano_roll_svg(c) << "</div>\n";
+  h << "<h2>Piano roll: reference (filled) and audio (outlined)</h2>\n<div class='scroll'>\n"
+    << piano_roll_svg(c) << "</div>\n";
   const int low = 36, high = 108;
   auto image = [&](const Spectrogram& s, const std::string& title) {
     h << "<h2>" << escape(title) << "</h2>\n<div class='scroll'><div style='white-space:nowrap'>"
@@ -213,12 +231,14 @@ std::string html_report(const Comparison& c, const std::string& audio_name, cons
       << detail::base64(spectrogram_png(s, l.px_per_s, low, high)) << "'></div></div>\n";
   };
   image(c.audio_spectrogram, "Spectrogram of the audio (semitone bands C2 to C8, audio time)");
-  image(c.reference_spectrogram, c.reference_kind == "midi" ? "What the score should sound like (template partials of its notes)"
-                                                             : "Spectrogram of the reference (reference time)");
-  h << "<h2>Errors (" << c.errors.size() << ")</h2>\n<table><tr><th>time (s)</th><th>kind</th><th>expected</th><th>heard</th></tr>\n";
+  image(c.reference_spectrogram, c.reference_kind == "midi"
+                                     ? "What the score should sound like (template partials of its notes)"
+                                     : "Spectrogram of the reference (reference time)");
+  h << "<h2>Errors (" << c.errors.size()
+    << ")</h2>\n<table><tr><th>time (s)</th><th>kind</th><th>expected</th><th>heard</th></tr>\n";
   for (const NoteError& e : c.errors)
-    h << "<tr><td>" << fmt("%.3f", e.time_s) << "</td><td>" << to_string(e.kind) << "</td><td>" << pitch_name(e.expected_pitch)
-      << "</td><td>" << pitch_name(e.found_pitch) << "</td></tr>\n";
+    h << "<tr><td>" << fmt("%.3f", e.time_s) << "</td><td>" << to_string(e.kind) << "</td><td>"
+      << pitch_name(e.expected_pitch) << "</td><td>" << pitch_name(e.found_pitch) << "</td></tr>\n";
   h << "</table>\n</body></html>\n";
   return h.str();
 }

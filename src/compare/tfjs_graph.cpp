@@ -30,9 +30,7 @@ namespace {
 
 using Shape = std::vector<long>;
 
-[[noreturn]] void fail(const std::string& file, const std::string& what) {
-  throw InputError(file + ": " + what);
-}
+[[noreturn]] void fail(const std::string& file, const std::string& what) { throw InputError(file + ": " + what); }
 
 std::vector<long> strides_of(const Shape& s) {
   std::vector<long> st(s.size(), 1);
@@ -49,7 +47,8 @@ std::size_t checked_size(const Shape& shape) {
   std::size_t n = 1;
   for (long d : shape) {
     if (d < 0) throw std::runtime_error("a negative dimension");
-    if (d != 0 && n > kMaxElements / static_cast<std::size_t>(d)) throw std::runtime_error("a tensor of more than 2^26 elements");
+    if (d != 0 && n > kMaxElements / static_cast<std::size_t>(d))
+      throw std::runtime_error("a tensor of more than 2^26 elements");
     n *= static_cast<std::size_t>(d);
   }
   return n;
@@ -89,8 +88,8 @@ const Tensor& floats(const Tensor& t) {
 // Copies a strided view of x (per output axis: the input offset of index 0 and the step) into
 // a new tensor, a row (the last axis) at a time: the copy behind slicing and transposing.
 template <typename T>
-void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& full_shape, const std::vector<long>& start,
-                 const std::vector<long>& full_step) {
+void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& full_shape,
+                 const std::vector<long>& start, const std::vector<long>& full_step) {
   if (dst.empty()) return;
   // Axes of size 1 dropped and neighbours that walk the input as one merged, so rows are long.
   Shape out_shape;
@@ -121,7 +120,8 @@ void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& fu
     if (inner == 1) {
       std::copy_n(src.begin() + in, row, dst.begin() + static_cast<long>(o));
     } else {
-      for (long k = 0; k < row; ++k) dst[o + static_cast<std::size_t>(k)] = src[static_cast<std::size_t>(in + k * inner)];
+      for (long k = 0; k < row; ++k)
+        dst[o + static_cast<std::size_t>(k)] = src[static_cast<std::size_t>(in + k * inner)];
     }
     for (std::size_t a = rank - 1; a-- > 0;) {
       if (++idx[a] < out_shape[a]) {
@@ -134,10 +134,13 @@ void gather_rows(const std::vector<T>& src, std::vector<T>& dst, const Shape& fu
   }
 }
 
-Tensor copy_layout(const Tensor& x, const Shape& out_shape, const std::vector<long>& start, const std::vector<long>& step) {
+Tensor copy_layout(const Tensor& x, const Shape& out_shape, const std::vector<long>& start,
+                   const std::vector<long>& step) {
   Tensor out = x.is_int ? make_int(out_shape) : make_float(out_shape);
-  if (x.is_int) gather_rows(x.i, out.i, out_shape, start, step);
-  else gather_rows(x.f, out.f, out_shape, start, step);
+  if (x.is_int)
+    gather_rows(x.i, out.i, out_shape, start, step);
+  else
+    gather_rows(x.f, out.f, out_shape, start, step);
   return out;
 }
 
@@ -152,7 +155,8 @@ Tensor transpose(const Tensor& x, const std::vector<long>& perm) {
   require(perm.size() == x.shape.size(), "Transpose: the permutation's length is not the rank");
   std::vector<bool> seen(perm.size(), false);
   for (long p : perm) {
-    require(p >= 0 && p < static_cast<long>(perm.size()) && !seen[static_cast<std::size_t>(p)], "Transpose: not a permutation");
+    require(p >= 0 && p < static_cast<long>(perm.size()) && !seen[static_cast<std::size_t>(p)],
+            "Transpose: not a permutation");
     seen[static_cast<std::size_t>(p)] = true;
   }
   const auto st = strides_of(x.shape);
@@ -167,7 +171,8 @@ Tensor transpose(const Tensor& x, const std::vector<long>& perm) {
 
 Tensor strided_slice(const Tensor& x, std::vector<long> begin, std::vector<long> end, std::vector<long> stride,
                      long begin_mask, long end_mask, long shrink_mask, long new_axis_mask) {
-  require(begin.size() == end.size() && begin.size() == stride.size(), "StridedSlice: begin, end and strides differ in length");
+  require(begin.size() == end.size() && begin.size() == stride.size(),
+          "StridedSlice: begin, end and strides differ in length");
   require(std::none_of(stride.begin(), stride.end(), [](long v) { return v == 0; }), "StridedSlice: a stride of 0");
   require(begin.size() <= 62, "StridedSlice: more than 62 axes");
   // new_axis_mask inserts axes of size 1: expand the input at those spec positions first.
@@ -266,8 +271,7 @@ Tensor pad(const Tensor& x, const std::vector<long>& pads, bool reflect) {
     if (inside)
       for (long k = 0; k < row; ++k) {
         const long p = source(k - lpad, in_row);
-        if (p >= 0)
-          std::copy_n(x.f.begin() + in + p * block, block, out.f.begin() + static_cast<long>(o) + k * block);
+        if (p >= 0) std::copy_n(x.f.begin() + in + p * block, block, out.f.begin() + static_cast<long>(o) + k * block);
       }
     for (std::size_t a = last; a-- > 0;) {
       if (++idx[a] < out_shape[a]) break;
@@ -357,7 +361,8 @@ Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
   const auto a = axis_in(axis, rank);
   for (const Tensor* t : xs) {
     require(t->is_int == xs[0]->is_int && t->shape.size() == rank, "Concat: inputs of another type or rank");
-    for (std::size_t k = 0; k < rank; ++k) require(k == a || t->shape[k] == xs[0]->shape[k], "Concat: inputs' shapes differ");
+    for (std::size_t k = 0; k < rank; ++k)
+      require(k == a || t->shape[k] == xs[0]->shape[k], "Concat: inputs' shapes differ");
   }
   Shape os = xs[0]->shape;
   os[a] = 0;
@@ -371,7 +376,8 @@ Tensor concat(const std::vector<const Tensor*>& xs, long axis) {
   for (const Tensor* t : xs) {
     const long chunk = t->shape[a] * inner;
     if (chunk == 1 && !t->is_int) {  // one value per row (stacking channels)
-      for (long o = 0; o < outer; ++o) out.f[static_cast<std::size_t>(o * os[a] * inner + off)] = t->f[static_cast<std::size_t>(o)];
+      for (long o = 0; o < outer; ++o)
+        out.f[static_cast<std::size_t>(o * os[a] * inner + off)] = t->f[static_cast<std::size_t>(o)];
       off += chunk;
       continue;
     }
@@ -480,13 +486,17 @@ GTR_INLINE void conv_dots(const ConvGeometry& g, const float* in, const float* w
       }
 }
 
-void conv_blocked_plain(const ConvGeometry& g, const float* in, const float* w, float* out) { conv_blocked(g, in, w, out); }
-void conv_dots_plain(const ConvGeometry& g, const float* in, const float* w, float* out) { conv_dots(g, in, w, out); }
-#if GTR_HAVE_AVX2_CLONE
-__attribute__((target("avx2,fma"))) void conv_blocked_avx2(const ConvGeometry& g, const float* in, const float* w, float* out) {
+void conv_blocked_plain(const ConvGeometry& g, const float* in, const float* w, float* out) {
   conv_blocked(g, in, w, out);
 }
-__attribute__((target("avx2,fma"))) void conv_dots_avx2(const ConvGeometry& g, const float* in, const float* w, float* out) {
+void conv_dots_plain(const ConvGeometry& g, const float* in, const float* w, float* out) { conv_dots(g, in, w, out); }
+#if GTR_HAVE_AVX2_CLONE
+__attribute__((target("avx2,fma"))) void conv_blocked_avx2(const ConvGeometry& g, const float* in, const float* w,
+                                                           float* out) {
+  conv_blocked(g, in, w, out);
+}
+__attribute__((target("avx2,fma"))) void conv_dots_avx2(const ConvGeometry& g, const float* in, const float* w,
+                                                        float* out) {
   conv_dots(g, in, w, out);
 }
 bool cpu_has_avx2_fma() {
@@ -504,17 +514,19 @@ void run_conv(bool blocked, const ConvGeometry& g, const float* in, const float*
 
 // Conv2D, NHWC input and HWIO filter, TF's VALID or SAME padding (SAME pads a copy of the input
 // with zeros, so the loops above never test bounds).
-Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides, const std::vector<long>& dil, bool same) {
+Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides, const std::vector<long>& dil,
+              bool same) {
   floats(x);
   floats(w);
   require(x.shape.size() == 4 && w.shape.size() == 4, "Conv2D: input or filter not of rank 4");
   require(strides.size() == 4 && dil.size() == 4, "Conv2D: strides or dilations not of length 4");
   for (std::size_t k = 1; k < 3; ++k)
-    require(strides[k] >= 1 && dil[k] >= 1 && strides[k] <= 1 << 16 && dil[k] <= 1 << 16, "Conv2D: a stride or dilation out of range");
+    require(strides[k] >= 1 && dil[k] >= 1 && strides[k] <= 1 << 16 && dil[k] <= 1 << 16,
+            "Conv2D: a stride or dilation out of range");
   require(w.shape[0] >= 1 && w.shape[1] >= 1 && w.shape[3] >= 1, "Conv2D: an empty filter");
   const long n_b = x.shape[0];
-  ConvGeometry g{x.shape[1], x.shape[2], x.shape[3], w.shape[0], w.shape[1], w.shape[3], strides[1], strides[2],
-                 dil[1], dil[2], 0, 0};
+  ConvGeometry g{x.shape[1], x.shape[2], x.shape[3], w.shape[0], w.shape[1], w.shape[3],
+                 strides[1], strides[2], dil[1],     dil[2],     0,          0};
   if (w.shape[2] != g.ci_n) throw std::runtime_error("Conv2D: filter channels differ from the input's");
   const long eff_h = (g.kh_n - 1) * g.dh + 1, eff_w = (g.kw_n - 1) * g.dw + 1;
   const Tensor* src = &x;
@@ -539,12 +551,14 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const std::vector<long>& strides
     wt.resize(w.f.size());
     const long taps = g.kh_n * g.kw_n * g.ci_n;
     for (long t = 0; t < taps; ++t)
-      for (long co = 0; co < g.co_n; ++co) wt[static_cast<std::size_t>(co * taps + t)] = w.f[static_cast<std::size_t>(t * g.co_n + co)];
+      for (long co = 0; co < g.co_n; ++co)
+        wt[static_cast<std::size_t>(co * taps + t)] = w.f[static_cast<std::size_t>(t * g.co_n + co)];
   }
   for (long n = 0; n < n_b; ++n) {
     const float* in = src->f.data() + n * g.in_h * g.in_w * g.ci_n;
     float* o = out.f.data() + n * g.out_h * g.out_w * g.co_n;
-    if (!blocked && g.dw != 1) throw std::runtime_error("Conv2D: width dilation with an output channel count not a multiple of 8");
+    if (!blocked && g.dw != 1)
+      throw std::runtime_error("Conv2D: width dilation with an output channel count not a multiple of 8");
     run_conv(blocked, g, in, blocked ? w.f.data() : wt.data(), o);
   }
   return out;
@@ -573,7 +587,8 @@ long attr_int(const nlohmann::json& v, const std::string& file, const std::strin
   const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
   long x = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
-  if (ec != std::errc() || end != text.data() + text.size()) fail(file, "node " + node + ": attribute " + text + " is not an integer");
+  if (ec != std::errc() || end != text.data() + text.size())
+    fail(file, "node " + node + ": attribute " + text + " is not an integer");
   return x;
 }
 
@@ -598,9 +613,10 @@ float half_to_float(std::uint16_t h) {
 }
 
 const std::vector<std::string> kKnownOps{
-    "Const", "Placeholder", "Identity", "Shape", "StridedSlice", "Pack", "Reshape", "Pad", "MirrorPad", "Transpose",
-    "ExpandDims", "Squeeze", "Conv2D", "_FusedConv2D", "Neg", "Square", "Sqrt", "Log", "Sigmoid", "Relu", "Mul",
-    "Add", "AddV2", "Sub", "RealDiv", "DivNoNan", "Pow", "Sum", "Min", "Max", "ConcatV2"};
+    "Const",     "Placeholder", "Identity",   "Shape",   "StridedSlice", "Pack",         "Reshape", "Pad",
+    "MirrorPad", "Transpose",   "ExpandDims", "Squeeze", "Conv2D",       "_FusedConv2D", "Neg",     "Square",
+    "Sqrt",      "Log",         "Sigmoid",    "Relu",    "Mul",          "Add",          "AddV2",   "Sub",
+    "RealDiv",   "DivNoNan",    "Pow",        "Sum",     "Min",          "Max",          "ConcatV2"};
 
 // One entry of a weights manifest, read from its group's concatenated shards at `offset`
 // (advanced past it).
@@ -661,7 +677,8 @@ Tensor read_weight(const nlohmann::json& w, const std::string& bytes, std::size_
         t.f[k] = half_to_float(h);
       } else {
         unsigned v = 0;
-        if (width == 1) v = static_cast<unsigned char>(p[k]);
+        if (width == 1)
+          v = static_cast<unsigned char>(p[k]);
         else {
           std::uint16_t h = 0;
           std::memcpy(&h, p + 2 * k, 2);
@@ -677,7 +694,8 @@ Tensor read_weight(const nlohmann::json& w, const std::string& bytes, std::size_
 
 // Every weight of the manifest by name: entries in order across the concatenated shards of each
 // manifest group.
-std::map<std::string, Tensor> read_weights(const nlohmann::json& model, const std::string& json_path, const std::string& dir,
+std::map<std::string, Tensor> read_weights(const nlohmann::json& model, const std::string& json_path,
+                                           const std::string& dir,
                                            const std::function<std::string(const std::string&)>& read_shard) {
   std::map<std::string, Tensor> weights;
   for (const auto& group : model.at("weightsManifest")) {
@@ -717,12 +735,16 @@ std::vector<std::string> read_inputs(const nlohmann::json& jn, const std::string
 
 // A node's attributes: integers and booleans into `ints`, strings into `strings` (lists too).
 void read_attributes(const nlohmann::json& jn, const std::string& json_path, const std::string& node,
-                     std::map<std::string, std::vector<long>>& ints, std::map<std::string, std::vector<std::string>>& strings) {
+                     std::map<std::string, std::vector<long>>& ints,
+                     std::map<std::string, std::vector<std::string>>& strings) {
   if (!jn.contains("attr")) return;
   for (const auto& [key, v] : jn.at("attr").items()) {
-    if (v.contains("i")) ints[key] = {attr_int(v.at("i"), json_path, node)};
-    else if (v.contains("b")) ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
-    else if (v.contains("s")) strings[key] = {attr_string(v.at("s"))};
+    if (v.contains("i"))
+      ints[key] = {attr_int(v.at("i"), json_path, node)};
+    else if (v.contains("b"))
+      ints[key] = {v.at("b").get<bool>() ? 1L : 0L};
+    else if (v.contains("s"))
+      strings[key] = {attr_string(v.at("s"))};
     else if (v.contains("list")) {
       const auto& l = v.at("list");
       if (l.contains("i")) {
@@ -741,8 +763,9 @@ void read_attributes(const nlohmann::json& jn, const std::string& json_path, con
 
 // The nodes (by name, with their inputs by name) in an order where every input comes before its
 // reader: depth first from every node. `index` gets each name's position in `names`.
-std::vector<int> topological_order(const std::vector<std::string>& names, const std::vector<std::vector<std::string>>& inputs,
-                                   const std::string& json_path, std::map<std::string, int>& index) {
+std::vector<int> topological_order(const std::vector<std::string>& names,
+                                   const std::vector<std::vector<std::string>>& inputs, const std::string& json_path,
+                                   std::map<std::string, int>& index) {
   for (std::size_t k = 0; k < names.size(); ++k)
     if (!index.emplace(names[k], static_cast<int>(k)).second) fail(json_path, "two nodes are named " + names[k]);
   std::vector<int> state(names.size(), 0), order;
@@ -823,8 +846,10 @@ bool layout_op(const std::string& op, const OpInputs& ins, const OpAttributes& a
     long known = 1, unknown = -1;
     for (std::size_t j = 0; j < s.size(); ++j) {
       require(s[j] >= -1 && (s[j] != -1 || unknown < 0), "Reshape: a dimension under -1, or two -1");
-      if (s[j] == -1) unknown = static_cast<long>(j);
-      else known = static_cast<long>(checked_size({known, s[j]}));
+      if (s[j] == -1)
+        unknown = static_cast<long>(j);
+      else
+        known = static_cast<long>(checked_size({known, s[j]}));
     }
     if (unknown >= 0) s[static_cast<std::size_t>(unknown)] = known ? static_cast<long>(out.size()) / known : 0;
     Shape old = out.shape;
@@ -943,7 +968,8 @@ Graph Graph::load(const std::string& dir) {
   std::ifstream in(json_path, std::ios::binary);
   if (!in)
     fail(json_path,
-         "cannot be read (the Basic Pitch model is fetched at build time: see the README, \"Comparing against a recording\")");
+         "cannot be read (the Basic Pitch model is fetched at build time: see the README, \"Comparing against a "
+         "recording\")");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return parse(text, json_path, [&](const std::string& name) {
     const std::string shard = dir + "/" + name;
@@ -957,7 +983,8 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
                    const std::function<std::string(const std::string&)>& read_shard) {
   Graph g;
   g.file_ = json_path;
-  const std::string dir = json_path.substr(0, json_path.find_last_of('/') == std::string::npos ? 0 : json_path.find_last_of('/'));
+  const std::string dir =
+      json_path.substr(0, json_path.find_last_of('/') == std::string::npos ? 0 : json_path.find_last_of('/'));
   nlohmann::json model;
   try {
     model = nlohmann::json::parse(json_text);
@@ -965,7 +992,8 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
     fail(json_path, std::string("not valid JSON: ") + e.what());
   }
   try {
-    if (model.value("format", "") != "graph-model") fail(json_path, "not a TF.js graph model (format is not \"graph-model\")");
+    if (model.value("format", "") != "graph-model")
+      fail(json_path, "not a TF.js graph model (format is not \"graph-model\")");
     const auto& nodes = model.at("modelTopology").at("node");
     std::map<std::string, Tensor> weights = read_weights(model, json_path, dir, read_shard);
     // Nodes, in file order.
@@ -997,7 +1025,8 @@ Graph Graph::parse(const std::string& json_text, const std::string& json_path,
     for (std::size_t k = 0; k < order.size(); ++k) new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
     for (int k : order) {
       Node n = raw[static_cast<std::size_t>(k)];
-      for (const auto& in_name : raw_inputs[static_cast<std::size_t>(k)]) n.inputs.push_back(new_index[static_cast<std::size_t>(raw_index[in_name])]);
+      for (const auto& in_name : raw_inputs[static_cast<std::size_t>(k)])
+        n.inputs.push_back(new_index[static_cast<std::size_t>(raw_index[in_name])]);
       g.by_name_[n.name] = static_cast<int>(g.nodes_.size());
       if (n.op == "Placeholder") {
         if (g.placeholder_ >= 0) fail(json_path, "the graph has more than one input");

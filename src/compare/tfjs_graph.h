@@ -74,12 +74,12 @@ class Graph {
  private:
   struct Node {
     std::string name, op;
-    std::vector<int> inputs;  // node indices
-    std::map<std::string, std::vector<long>> ints;      // integer and integer-list attributes
+    std::vector<int> inputs;                                  // node indices
+    std::map<std::string, std::vector<long>> ints;            // integer and integer-list attributes
     std::map<std::string, std::vector<std::string>> strings;  // string and string-list attributes
-    int constant = -1;        // index into constants_
+    int constant = -1;                                        // index into constants_
   };
-  std::vector<Node> nodes_;   // in an order where inputs come first
+  std::vector<Node> nodes_;  // in an order where inputs come first
   std::vector<Tensor> constants_;
   std::map<std::string, int> by_name_;
   int placeholder_ = -1;

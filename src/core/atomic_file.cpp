@@ -2,11 +2,11 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <atomic>
 #include <utility>
 
 #include "gtr/core/error.h"
@@ -60,7 +60,8 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": cannot write: folder '" + parent.string() + "' does not exist");
   if (std::filesystem::is_directory(path)) throw InputError(path + ": cannot write: it is a directory");
   if (::access(parent.empty() ? "." : parent.c_str(), W_OK) != 0)
-    throw InputError(path + ": cannot write: folder '" + (parent.empty() ? std::string(".") : parent.string()) + "' is not writable");
+    throw InputError(path + ": cannot write: folder '" + (parent.empty() ? std::string(".") : parent.string()) +
+                     "' is not writable");
 }
 
 void write_file_atomically(const std::string& path, std::string_view contents) {

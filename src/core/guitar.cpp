@@ -21,14 +21,22 @@ std::string trim(std::string_view s) {
 
 int letter_semitone(char c) {
   switch (std::toupper(static_cast<unsigned char>(c))) {
-    case 'C': return 0;
-    case 'D': return 2;
-    case 'E': return 4;
-    case 'F': return 5;
-    case 'G': return 7;
-    case 'A': return 9;
-    case 'B': return 11;
-    default: return -1;
+    case 'C':
+      return 0;
+    case 'D':
+      return 2;
+    case 'E':
+      return 4;
+    case 'F':
+      return 5;
+    case 'G':
+      return 7;
+    case 'A':
+      return 9;
+    case 'B':
+      return 11;
+    default:
+      return -1;
   }
 }
 
@@ -64,16 +72,15 @@ std::string note_name(int pitch) {
 
 Tuning Tuning::parse(std::string_view text, std::string_view what) {
   std::string t = trim(text);
-  auto fail = [&](const std::string& why) {
-    return InputError(std::string(what) + ": '" + t + "': " + why);
-  };
+  auto fail = [&](const std::string& why) { return InputError(std::string(what) + ": '" + t + "': " + why); };
   std::vector<int> low_to_high;
   if (t.find(',') != std::string::npos) {
     std::stringstream ss(t);
     std::string item;
     while (std::getline(ss, item, ',')) {
       std::string v = trim(item);
-      if (!v.empty() && std::all_of(v.begin(), v.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+      if (!v.empty() &&
+          std::all_of(v.begin(), v.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
         if (v.size() > 3) throw fail("'" + v + "' is not a MIDI number");
         int p = std::stoi(v);
         if (p > 127) throw fail("'" + v + "' is not a MIDI number");
@@ -122,8 +129,10 @@ std::string Tuning::to_string() const {
 }
 
 Fretboard::Fretboard(GuitarSpec spec) : spec_(spec) {
-  if (spec_.frets < 1 || spec_.frets > 36) throw InputError("GuitarSpec::frets: " + std::to_string(spec_.frets) + " is not between 1 and 36");
-  if (spec_.capo < 0 || spec_.capo >= spec_.frets) throw InputError("GuitarSpec::capo: " + std::to_string(spec_.capo) + " must be below the highest fret");
+  if (spec_.frets < 1 || spec_.frets > 36)
+    throw InputError("GuitarSpec::frets: " + std::to_string(spec_.frets) + " is not between 1 and 36");
+  if (spec_.capo < 0 || spec_.capo >= spec_.frets)
+    throw InputError("GuitarSpec::capo: " + std::to_string(spec_.capo) + " must be below the highest fret");
   if (!(spec_.scale_length_mm > 100.0 && spec_.scale_length_mm < 2000.0)) throw InputError("scale length out of range");
 }
 
@@ -171,7 +180,6 @@ int Fretboard::highest_pitch() const {
   for (int s = 1; s <= kStrings; ++s) hi = std::max(hi, pitch(s, max_fret()));
   return hi;
 }
-
 
 void fit_to_range(Score& score, const Fretboard& board, OutOfRange policy, const std::string& source) {
   const int lo = board.lowest_pitch(), hi = board.highest_pitch();

@@ -19,7 +19,8 @@ double min_jerk_duration_s(double distance, double max_speed, double max_accel, 
 }
 
 double HandLimits::finger_travel_s(double distance_mm) const {
-  return std::clamp(kMinJerkPeakSpeed * std::abs(distance_mm) / finger_speed_mm_s, finger_travel_min_s, finger_travel_max_s);
+  return std::clamp(kMinJerkPeakSpeed * std::abs(distance_mm) / finger_speed_mm_s, finger_travel_min_s,
+                    finger_travel_max_s);
 }
 
 }  // namespace gtr

@@ -17,14 +17,22 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   if (c < 0x80) return 1;
   std::size_t n = 0;
   unsigned lo = 0x80, hi = 0xBF;  // range of the second byte
-  if (c >= 0xC2 && c <= 0xDF) n = 2;
-  else if (c == 0xE0) n = 3, lo = 0xA0;
-  else if (c == 0xED) n = 3, hi = 0x9F;
-  else if (c >= 0xE1 && c <= 0xEF) n = 3;
-  else if (c == 0xF0) n = 4, lo = 0x90;
-  else if (c == 0xF4) n = 4, hi = 0x8F;
-  else if (c >= 0xF1 && c <= 0xF3) n = 4;
-  else return 0;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2;
+  else if (c == 0xE0)
+    n = 3, lo = 0xA0;
+  else if (c == 0xED)
+    n = 3, hi = 0x9F;
+  else if (c >= 0xE1 && c <= 0xEF)
+    n = 3;
+  else if (c == 0xF0)
+    n = 4, lo = 0x90;
+  else if (c == 0xF4)
+    n = 4, hi = 0x8F;
+  else if (c >= 0xF1 && c <= 0xF3)
+    n = 4;
+  else
+    return 0;
   if (i + n > s.size()) return 0;
   if (b(i + 1) < lo || b(i + 1) > hi) return 0;
   for (std::size_t k = 2; k < n; ++k)
@@ -48,17 +56,21 @@ void append_utf8(std::string& out, std::uint32_t cp) {
 constexpr std::uint32_t kReplacement = 0xFFFD;
 
 // Windows-1252's 0x80..0x9F; 0 where the code page leaves the byte unused.
-constexpr std::array<std::uint16_t, 32> kCp1252High = {
-    0x20AC, 0,      0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021, 0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0, 0x017D, 0,
-    0,      0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014, 0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0, 0x017E, 0x0178};
+constexpr std::array<std::uint16_t, 32> kCp1252High = {0x20AC, 0,      0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+                                                       0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0,      0x017D, 0,
+                                                       0,      0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+                                                       0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0,      0x017E, 0x0178};
 
 std::string from_cp1252(std::string_view s) {
   std::string out;
   for (char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x80) out += ch;
-    else if (c < 0xA0) append_utf8(out, kCp1252High[c - 0x80] ? kCp1252High[c - 0x80] : kReplacement);
-    else append_utf8(out, c);  // Latin-1
+    if (c < 0x80)
+      out += ch;
+    else if (c < 0xA0)
+      append_utf8(out, kCp1252High[c - 0x80] ? kCp1252High[c - 0x80] : kReplacement);
+    else
+      append_utf8(out, c);  // Latin-1
   }
   return out;
 }
@@ -69,8 +81,23 @@ std::string from_cp1252(std::string_view s) {
 bool latin1_plausible_byte(unsigned c) {
   if (c >= 0xA0) return true;
   switch (c) {
-    case 0x80: case 0x85: case 0x8A: case 0x8C: case 0x8E: case 0x91: case 0x92: case 0x93: case 0x94:
-    case 0x95: case 0x96: case 0x97: case 0x99: case 0x9A: case 0x9C: case 0x9E: case 0x9F:
+    case 0x80:
+    case 0x85:
+    case 0x8A:
+    case 0x8C:
+    case 0x8E:
+    case 0x91:
+    case 0x92:
+    case 0x93:
+    case 0x94:
+    case 0x95:
+    case 0x96:
+    case 0x97:
+    case 0x99:
+    case 0x9A:
+    case 0x9C:
+    case 0x9E:
+    case 0x9F:
       return true;
     default:
       return false;
@@ -164,11 +191,16 @@ std::string clean(std::string_view utf8) {
 
 const char* encoding_name(Encoding e) {
   switch (e) {
-    case Encoding::kUtf8: return "UTF-8";
-    case Encoding::kWindows1252: return "Windows-1252";
-    case Encoding::kShiftJis: return "Shift-JIS";
-    case Encoding::kWindows1251: return "Windows-1251";
-    case Encoding::kBig5: return "Big5";
+    case Encoding::kUtf8:
+      return "UTF-8";
+    case Encoding::kWindows1252:
+      return "Windows-1252";
+    case Encoding::kShiftJis:
+      return "Shift-JIS";
+    case Encoding::kWindows1251:
+      return "Windows-1251";
+    case Encoding::kBig5:
+      return "Big5";
   }
   return "?";
 }
@@ -210,9 +242,12 @@ std::optional<std::string> convert_from(std::string_view bytes, const std::strin
     return clean(from_cp1252(bytes));
   if (name == "UTF-16" && bytes.size() >= 2) {
     const auto b0 = static_cast<unsigned char>(bytes[0]), b1 = static_cast<unsigned char>(bytes[1]);
-    if (b0 == 0xFF && b1 == 0xFE) name = "UTF-16LE", bytes.remove_prefix(2);
-    else if (b0 == 0xFE && b1 == 0xFF) name = "UTF-16BE", bytes.remove_prefix(2);
-    else name = "UTF-16BE";
+    if (b0 == 0xFF && b1 == 0xFE)
+      name = "UTF-16LE", bytes.remove_prefix(2);
+    else if (b0 == 0xFE && b1 == 0xFF)
+      name = "UTF-16BE", bytes.remove_prefix(2);
+    else
+      name = "UTF-16BE";
   }
   auto s = iconv_to_utf8(bytes, name.c_str());
   if (!s) return std::nullopt;

@@ -39,13 +39,15 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   position_cost_.assign(static_cast<std::size_t>(positions_ + 1), 0.0);
   for (int c = 1; c <= positions_; ++c) {
     rest_y_[static_cast<std::size_t>(c)] = y_any[static_cast<std::size_t>(c)];
-    position_cost_[static_cast<std::size_t>(c)] = hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0) +
-                                                  hand_.position_band_cost[static_cast<std::size_t>(position_band(c))];
+    position_cost_[static_cast<std::size_t>(c)] =
+        hand_.height_cost_per_cm * (y_any[static_cast<std::size_t>(c)] / 10.0) +
+        hand_.position_band_cost[static_cast<std::size_t>(position_band(c))];
   }
   press_x_.assign(static_cast<std::size_t>(spot_code(kStrings, 31)) + 1, 0.0);
   for (int s = 1; s <= kStrings; ++s)
     for (int f = 0; f <= std::min(max_fret_, 31); ++f)
-      press_x_[static_cast<std::size_t>(spot_code(s, f))] = board_.string_x_mm(s, stopped_y_[static_cast<std::size_t>(f)]);
+      press_x_[static_cast<std::size_t>(spot_code(s, f))] =
+          board_.string_x_mm(s, stopped_y_[static_cast<std::size_t>(f)]);
   // The searches ask for the same few hundred spots' travel times millions of times.
   finger_travel_s_.assign(kSpotCodes * kSpotCodes, 0.0);
   for (int s = 1; s <= kStrings; ++s)
@@ -56,8 +58,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
           const double dx = press_x_[from] - press_x_[to];
           const double dy = stopped_y_[static_cast<std::size_t>(f)] - stopped_y_[static_cast<std::size_t>(f2)];
           finger_travel_s_[from * kSpotCodes + to] =
-              std::clamp(kMinJerkPeakSpeed * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s, hand_.finger_travel_min_s,
-                         finger_travel_max_s_);
+              std::clamp(kMinJerkPeakSpeed * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s,
+                         hand_.finger_travel_min_s, finger_travel_max_s_);
         }
   const auto row = static_cast<std::size_t>(positions_ + 1);
   shift_cost_.assign(row * row, 0.0);
@@ -65,7 +67,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
     for (int b = 1; b <= positions_; ++b) {
       const double cm = std::abs(rest_y_[static_cast<std::size_t>(b)] - rest_y_[static_cast<std::size_t>(a)]) / 10.0;
       shift_cost_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] =
-          hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm + hand_.shift_distance_cost[static_cast<std::size_t>(shift_band(std::abs(b - a)))];
+          hand_.shift_cost_fixed + hand_.shift_cost_per_cm * cm +
+          hand_.shift_distance_cost[static_cast<std::size_t>(shift_band(std::abs(b - a)))];
     }
   // Minimum-jerk shift times between the hand's frets (the motion measures a shift between fret
   // wires), under the hand's limits (HandLimits, the motion's).
@@ -73,8 +76,7 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   for (int a = 1; a <= positions_; ++a)
     for (int b = 1; b <= positions_; ++b) {
       const double d = std::abs(board_.fret_y_mm(b + capo) - board_.fret_y_mm(a + capo));
-      shift_time_s_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] =
-          hand_.limits.shift_duration_s(d);
+      shift_time_s_[static_cast<std::size_t>(a) * row + static_cast<std::size_t>(b)] = hand_.limits.shift_duration_s(d);
     }
   finger_cost_.assign(static_cast<std::size_t>(kFingers) * static_cast<std::size_t>(positions_ + 1) * (kStrings + 1) *
                           static_cast<std::size_t>(max_fret_ + 1),
@@ -102,7 +104,8 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
           const std::size_t at_i = index(fi, c, s, f);
           stretch_[at_i] = p.lambda * std::pow(d, p.m);
           forward_[at_i] = dy >= 0.0;
-          finger_cost_[at_i] = w * stretch_[at_i] + hand_.finger_offset_cost[static_cast<std::size_t>(fi * 5 + offset(fi + 1, c, f) + 2)];
+          finger_cost_[at_i] = w * stretch_[at_i] +
+                               hand_.finger_offset_cost[static_cast<std::size_t>(fi * 5 + offset(fi + 1, c, f) + 2)];
         }
       }
     }
@@ -147,8 +150,10 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
   for (int k = 0; k < n; ++k) {
     if (v.unison_copies & (1u << k)) continue;  // sounds with the note it copies
     opens += string_band_cost(v.string[static_cast<std::size_t>(k)], c);
-    if (v.fret[static_cast<std::size_t>(k)] == 0) opens += open;
-    else stopped[static_cast<std::size_t>(ns++)] = k;
+    if (v.fret[static_cast<std::size_t>(k)] == 0)
+      opens += open;
+    else
+      stopped[static_cast<std::size_t>(ns++)] = k;
   }
   // A unison copy takes the finger of the first note on its string (that note's press sounds both).
   auto copy_fingers = [&](Fingered& fg) {
@@ -171,9 +176,10 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
     std::array<int, kMaxChord> todo{};
     int m = 0;
     for (int j = 0; j < ns; ++j)
-      if (!(skip & (1u << stopped[static_cast<std::size_t>(j)]))) todo[static_cast<std::size_t>(m++)] = stopped[static_cast<std::size_t>(j)];
+      if (!(skip & (1u << stopped[static_cast<std::size_t>(j)])))
+        todo[static_cast<std::size_t>(m++)] = stopped[static_cast<std::size_t>(j)];
     if (m == 0) return 0.0;
-    std::array<double, kMaxChord * (kFingers + 1)> g{};  // g[j * 5 + i]
+    std::array<double, kMaxChord*(kFingers + 1)> g{};  // g[j * 5 + i]
     for (int j = 0; j < m; ++j) {
       const auto k = static_cast<std::size_t>(todo[static_cast<std::size_t>(j)]);
       for (int i = 1; i <= kFingers; ++i)
@@ -202,7 +208,8 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
     };
     dfs(dfs, 0, free, 0.0);
     for (int j = 0; j < m; ++j)
-      finger[static_cast<std::size_t>(todo[static_cast<std::size_t>(j)])] = static_cast<std::int8_t>(arg[static_cast<std::size_t>(j)]);
+      finger[static_cast<std::size_t>(todo[static_cast<std::size_t>(j)])] =
+          static_cast<std::int8_t>(arg[static_cast<std::size_t>(j)]);
     return best + hand_.press_cost * m;
   };
 
@@ -231,7 +238,8 @@ Fingered CostModel::resolve(int c, const Voicing& v) const {
       for (int k = 0; k < n; ++k)
         if (under & (1u << k)) b.finger[static_cast<std::size_t>(k)] = 1;
       b.cost = position_cost(c) + opens + hand_.barre_cost + hand_.barre_per_string * (bottom - top + 1) +
-               finger_cost(1, c, bottom, v.fmin) + hand_.finger[0].use + hand_.press_cost + assign(0x1Cu, under, b.finger);
+               finger_cost(1, c, bottom, v.fmin) + hand_.finger[0].use + hand_.press_cost +
+               assign(0x1Cu, under, b.finger);
       if (b.cost < plain.cost) {
         copy_fingers(b);
         return b;
@@ -247,7 +255,8 @@ void CostModel::voicings(const int* pitches, int n, std::vector<Voicing>& out) c
   const int m = std::min(n, kMaxChord);
   std::array<std::array<StringFret, kStrings>, kMaxChord> cands{};
   std::array<int, kMaxChord> count{};
-  for (int k = 0; k < m; ++k) count[static_cast<std::size_t>(k)] = candidates(pitches[k], cands[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < m; ++k)
+    count[static_cast<std::size_t>(k)] = candidates(pitches[k], cands[static_cast<std::size_t>(k)]);
 
   Voicing cur;
   cur.n = m;
@@ -356,7 +365,8 @@ void price_avoided(EventTable& t, const Score& score, double cost, const std::ve
       for (const AvoidedFingering* a : per_event[e])
         for (int k = 0; k < o.v.n; ++k) {
           const auto ks = static_cast<std::size_t>(k);
-          if (ev[ks] == a->note && o.v.string[ks] == a->string && o.v.fret[ks] == a->fret && o.fing.finger[ks] == a->finger)
+          if (ev[ks] == a->note && o.v.string[ks] == a->string && o.v.fret[ks] == a->fret &&
+              o.fing.finger[ks] == a->finger)
             o.cost += cost;
         }
     t.proto[e] = static_cast<std::uint32_t>(t.protos.size());
@@ -385,7 +395,8 @@ void price_phrase_reach(EventTable& t, const CostModel& model, PhraseReach& reac
       if (!reach.scale(t, e, k, around, reached)) continue;
       const double inv = 1.0 / around;
       for (std::size_t key = 0; key < row; ++key)
-        t.unreached[(e * row + key) * kReachScales + static_cast<std::size_t>(k)] = static_cast<float>(1.0 - reached[key] * inv);
+        t.unreached[(e * row + key) * kReachScales + static_cast<std::size_t>(k)] =
+            static_cast<float>(1.0 - reached[key] * inv);
     }
   }
 }
@@ -441,7 +452,9 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
           o.cost = o.fing.cost + model.voicing_extra(v);
           for (int k = 0; k < v.n; ++k) {
             const int fi = o.fing.finger[static_cast<std::size_t>(k)];
-            if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+            if (fi > 0)
+              o.spot[static_cast<std::size_t>(fi - 1)] =
+                  spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
           }
           opts.push_back(o);
         }
@@ -451,7 +464,8 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
       double cheapest = std::numeric_limits<double>::infinity();
       for (const Option& o : opts) cheapest = std::min(cheapest, o.cost);
       const double keep_below = cheapest + model.hand().prune_margin;
-      opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }), opts.end());
+      opts.erase(std::remove_if(opts.begin(), opts.end(), [&](const Option& o) { return o.cost > keep_below; }),
+                 opts.end());
       std::stable_sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) { return a.c < b.c; });
       std::size_t j = 0;
       for (int c = 0; c <= C + 1; ++c) {
@@ -482,8 +496,14 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
 }
 
 PhraseReach::PhraseReach(const Score& score, const CostModel& model, int positions)
-    : score_(&score), model_(&model), row_(static_cast<std::size_t>(EventTable::reach_keys(positions))),
-      sums_(kSums * (row_ + 1), 0), rows_(kRows * row_, 0.0), row_event_(kRows, SIZE_MAX), reached_(row_), at_(row_) {}
+    : score_(&score),
+      model_(&model),
+      row_(static_cast<std::size_t>(EventTable::reach_keys(positions))),
+      sums_(kSums * (row_ + 1), 0),
+      rows_(kRows * row_, 0.0),
+      row_event_(kRows, SIZE_MAX),
+      reached_(row_),
+      at_(row_) {}
 
 void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
   // Differences of sums from any common start are the same counts: restart where the ring has no
@@ -531,7 +551,8 @@ bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& aroun
   around = r_hi[row_] - r_lo[row_] - (r_after[row_] - r_at[row_]);
   if (around <= 0) return false;
   // The notes around reached from each key (whole-array loops: the compiler vectorises them).
-  for (std::size_t key = 0; key < row_; ++key) reached_[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
+  for (std::size_t key = 0; key < row_; ++key)
+    reached_[key] = static_cast<std::int32_t>(r_hi[key] - r_lo[key] - (r_after[key] - r_at[key]));
   reached = reached_.data();
   return true;
 }

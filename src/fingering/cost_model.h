@@ -20,8 +20,9 @@ inline constexpr int kFingers = 4;
 
 // Bits set in a 6-bit string mask (no popcount instruction is assumed of the target).
 inline int strings_in(unsigned mask6) {
-  static constexpr std::int8_t kCount[64] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5,
-                                             1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
+  static constexpr std::int8_t kCount[64] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3,
+                                             3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4,
+                                             3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
   return kCount[mask6 & 63u];
 }
 
@@ -69,7 +70,7 @@ struct HandState {
   std::array<double, kFingers> last_press_s{-1e300, -1e300, -1e300, -1e300};
   FingerSpots spot{-1, -1, -1, -1};
   std::array<double, kStrings + 1> ringing_until_s{};  // per string (1..6): when its note stops
-  int top_string = 0;  // the last event's highest string, 0 = none yet
+  int top_string = 0;                                  // the last event's highest string, 0 = none yet
 };
 
 class CostModel {
@@ -86,7 +87,9 @@ class CostModel {
   }
   // The same cost's parts: finger_cost = (forward ? alpha : beta) * stretch (lambda * |d|^m).
   double stretch(int finger, int c, int string, int fret) const { return stretch_[index(finger - 1, c, string, fret)]; }
-  bool forward(int finger, int c, int string, int fret) const { return forward_[index(finger - 1, c, string, fret)] != 0; }
+  bool forward(int finger, int c, int string, int fret) const {
+    return forward_[index(finger - 1, c, string, fret)] != 0;
+  }
   // ... plus finger_offset_cost at this offset of the fret from the finger's rest (c + finger - 1), -2..2.
   static int offset(int finger, int c, int fret) { return std::clamp(fret - (c + finger - 1), -2, 2); }
   // Where a note on `string` is played with the hand at c: HandModel::string_band_cost's index, and its price.
@@ -100,7 +103,8 @@ class CostModel {
   // f_wrist: moving the hand from `from` to `to` (0 = not yet placed: free).
   double shift_cost(int from, int to) const {
     if (from <= 0 || from == to) return 0.0;
-    return shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) + static_cast<std::size_t>(to)];
+    return shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) +
+                       static_cast<std::size_t>(to)];
   }
 
   // Every transition_cost is >= 0 (true of the fitted and the hand-set weights; a --param may
@@ -108,8 +112,9 @@ class CostModel {
   bool transitions_non_negative() const {
     const HandModel& h = hand_;
     return h.shift_cost_fixed >= 0 && h.shift_cost_per_cm >= 0 &&
-           *std::min_element(h.shift_distance_cost.begin(), h.shift_distance_cost.end()) >= 0 && h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 &&
-           h.too_fast_cost >= 0 && h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
+           *std::min_element(h.shift_distance_cost.begin(), h.shift_distance_cost.end()) >= 0 &&
+           h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 && h.too_fast_cost >= 0 &&
+           h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
            h.finger_slide_cost >= 0 && h.finger_cross_cost >= 0;
   }
   // A finger that was down at spot `from` (-1: none) pressing `to` instead.
@@ -123,7 +128,8 @@ class CostModel {
 
   // The fastest shift of the hand from position `from` to `to` (s), as the motion makes it.
   double shift_time_s(int from, int to) const {
-    return shift_time_s_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) + static_cast<std::size_t>(to)];
+    return shift_time_s_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) +
+                         static_cast<std::size_t>(to)];
   }
   // What a shift from `from` (wrist blend `from_blend`) to option position `to` (blend `to_blend`)
   // costs for lack of time, when `available_s` lie between the previous onset and this one.
@@ -133,7 +139,8 @@ class CostModel {
   // ... the time it lacks (<= 0: none).
   double shift_lacking_s(int from, float from_blend, int to, float to_blend, double available_s) const {
     if (from <= 0 || from == to) return 0.0;
-    const double need = std::max(shift_time_s(from, to), hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
+    const double need =
+        std::max(shift_time_s(from, to), hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
     return need - (available_s - hand_.shift_lost_s);
   }
   double too_fast_price(double lacking_s) const {
@@ -153,7 +160,8 @@ class CostModel {
   double finger_lacking_s(std::int16_t from, std::int16_t to, double gap) const {
     if (from < 0 || from == to) return 0.0;
     if (gap >= hand_.finger_reuse_s + finger_travel_max_s_) return 0.0;
-    return hand_.finger_reuse_s + finger_travel_s_[static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to)] - gap;
+    return hand_.finger_reuse_s +
+           finger_travel_s_[static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to)] - gap;
   }
 
   // The learned phrase terms between events: a shift from `from_c` into option `o` sooner than
@@ -183,7 +191,8 @@ class CostModel {
   double voicing_extra(const Voicing& v) const {
     double cost = (v.holdable ? 0.0 : hand_.large_cost) + hand_.unison_cost * strings_in(v.unison_copies);
     for (int k = 0; k < v.n; ++k)
-      if (!(v.unison_copies & (1u << k))) cost += hand_.string_cost[static_cast<std::size_t>(v.string[static_cast<std::size_t>(k)] - 1)];
+      if (!(v.unison_copies & (1u << k)))
+        cost += hand_.string_cost[static_cast<std::size_t>(v.string[static_cast<std::size_t>(k)] - 1)];
     if (v.fretted >= 2) cost += hand_.span_cost_per_fret * (v.fmax - v.fmin);
     return cost;
   }
@@ -221,7 +230,7 @@ struct Option {
   Voicing v;
   Fingered fing;
   int c = 1;
-  double cost = 0.0;  // static: resolveFingers + position; + L if not holdable
+  double cost = 0.0;                 // static: resolveFingers + position; + L if not holdable
   FingerSpots spot{-1, -1, -1, -1};  // fingers down after this event
 };
 
@@ -264,7 +273,7 @@ class PhraseReach {
 // The events of a score with every option of each. Built once per plan.
 struct EventTable {
   std::vector<std::vector<std::size_t>> events;  // note indices per event (score order)
-  std::vector<double> onset_s;                    // per event
+  std::vector<double> onset_s;                   // per event
   // Events with the same pitches (in order) share their options: protos[proto[e]], sorted by
   // hand position c; proto_c_start[proto * (C + 2) + c] is the first with position >= c.
   std::vector<std::vector<Option>> protos;
@@ -290,11 +299,13 @@ struct EventTable {
   double reach_cost(std::size_t e, const Option& o) const {
     if (lazy_reach) return lazy_reach->prices(*this, e)[static_cast<std::size_t>(reach_key(o))];
     return reach_price.empty() ? 0.0
-                               : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) + static_cast<std::size_t>(reach_key(o))];
+                               : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) +
+                                             static_cast<std::size_t>(reach_key(o))];
   }
   const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
   std::uint32_t c_begin(std::size_t e, int c) const {
-    return proto_c_start[static_cast<std::size_t>(proto[e]) * static_cast<std::size_t>(positions + 2) + static_cast<std::size_t>(c)];
+    return proto_c_start[static_cast<std::size_t>(proto[e]) * static_cast<std::size_t>(positions + 2) +
+                         static_cast<std::size_t>(c)];
   }
   // Strings (bit s-1) whose note, played as `o` at event e, still sounds at the next event.
   unsigned rings_mask(std::size_t e, const Option& o) const {
@@ -317,7 +328,6 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
 // A new note cuts a sounding one only when that one still had this long to ring.
 inline constexpr double kCutToleranceS = 0.03;
 
-
 // Strings (bit s-1) whose note in hand state `h` would still ring at `onset_s`.
 inline unsigned ringing_mask(const HandState& h, double onset_s) {
   unsigned m = 0;
@@ -330,7 +340,8 @@ inline unsigned ringing_mask(const HandState& h, double onset_s) {
 // onset are `ringing`, from ringing_mask): f_wrist (shift), a shift that cannot be made in the time
 // since the previous event, fingers that must move, and notes still sounding that a new note on
 // their string would cut. Inline: the hot loop of every mode.
-inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o, double onset_s) {
+inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o,
+                           double onset_s) {
   const HandModel& hand = model.hand();
   double cost = model.shift_cost(h.c, o.c) + model.phrase_cost(h.c, h.top_string, o, onset_s - h.last_onset_s);
   if (o.v.fretted > 0) cost += model.too_fast(h.fretted_c, h.fretted_blend, o.c, o.v.blend, onset_s - h.last_onset_s);
@@ -380,7 +391,8 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
 // change of position, also into an event of open strings (the motion would make it later, before
 // the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
-inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b, double gap_s) {
+inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b,
+                              double gap_s) {
   const HandModel& hm = model.hand();
   double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
   cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);

@@ -31,7 +31,8 @@ bool parse_double(const std::string& s, double& out) {
 std::vector<std::string> split_commas(const std::string& line) {
   std::vector<std::string> cols;
   std::size_t start = 0;
-  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) cols.push_back(line.substr(start, comma - start));
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+    cols.push_back(line.substr(start, comma - start));
   cols.push_back(line.substr(start));
   return cols;
 }
@@ -53,7 +54,8 @@ std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path) {
       return InputError(path.string() + ":" + std::to_string(line_no) + ": " + why + ": '" + line + "'");
     };
     if (line_no == 1) {
-      if (line != "onset_s,pitch,string,fret,finger") throw fail("expected the header onset_s,pitch,string,fret,finger");
+      if (line != "onset_s,pitch,string,fret,finger")
+        throw fail("expected the header onset_s,pitch,string,fret,finger");
       continue;
     }
     if (line.empty()) continue;
@@ -64,8 +66,10 @@ std::vector<TruthNote> read_truth_csv(const std::filesystem::path& path) {
     if (!parse_int(cols[1], t.pitch) || t.pitch < 0 || t.pitch > 127) throw fail("bad pitch");
     if (!parse_int(cols[2], t.string) || t.string < 1 || t.string > kStrings) throw fail("bad string");
     if (!parse_int(cols[3], t.fret) || t.fret < 0 || t.fret > 36) throw fail("bad fret");
-    if (cols[4].empty()) t.finger = -1;
-    else if (!parse_int(cols[4], t.finger) || t.finger < 0 || t.finger > 4) throw fail("bad finger");
+    if (cols[4].empty())
+      t.finger = -1;
+    else if (!parse_int(cols[4], t.finger) || t.finger < 0 || t.finger > 4)
+      throw fail("bad finger");
     out.push_back(t);
   }
   if (line_no == 0) throw InputError(path.string() + ":1: empty file");
@@ -116,7 +120,8 @@ Tally score_plan(const Score& score, const Plan& plan, const std::vector<TruthNo
   t.pieces = 1;
   t.notes = static_cast<long>(truth.size());
   std::map<std::pair<std::int64_t, int>, std::size_t> by_key;
-  for (std::size_t i = 0; i < score.notes.size(); ++i) by_key.emplace(std::make_pair(onset_key(score.notes[i].onset_s), score.notes[i].pitch), i);
+  for (std::size_t i = 0; i < score.notes.size(); ++i)
+    by_key.emplace(std::make_pair(onset_key(score.notes[i].onset_s), score.notes[i].pitch), i);
   for (const TruthNote& tn : truth) {
     auto it = by_key.find({onset_key(tn.onset_s), tn.pitch});
     if (it == by_key.end()) continue;
@@ -213,7 +218,8 @@ EvalResult evaluate_folder(const std::filesystem::path& dir, const EvalOptions& 
   const Fretboard board;  // the data is in standard tuning, no capo (frets count from the capo)
   for (const std::string& name : names) {
     const Split split = split_of(name);
-    if ((split == Split::kTune && !options.include_tune) || (split == Split::kHeldOut && !options.include_held_out)) continue;
+    if ((split == Split::kTune && !options.include_tune) || (split == Split::kHeldOut && !options.include_held_out))
+      continue;
     PieceResult pr;
     pr.name = name;
     pr.split = split;

@@ -50,20 +50,24 @@ Agreement agreement(const Option& o, const std::vector<std::size_t>& ev, const s
   for (int k = 0; k < o.v.n; ++k) {
     const NoteTruth& t = truth[ev[static_cast<std::size_t>(k)]];
     if (t.string == 0) continue;
-    if (o.v.string[static_cast<std::size_t>(k)] != t.string || o.v.fret[static_cast<std::size_t>(k)] != t.fret) ++a.wrong_place;
-    else if (t.finger >= 0 && o.fing.finger[static_cast<std::size_t>(k)] != t.finger) ++a.wrong_finger;
+    if (o.v.string[static_cast<std::size_t>(k)] != t.string || o.v.fret[static_cast<std::size_t>(k)] != t.fret)
+      ++a.wrong_place;
+    else if (t.finger >= 0 && o.fing.finger[static_cast<std::size_t>(k)] != t.finger)
+      ++a.wrong_finger;
   }
   return a;
 }
 
-void add_path_features(const CostModel& model, const EventTable& table, const std::vector<int>& path, std::vector<double>& phi) {
+void add_path_features(const CostModel& model, const EventTable& table, const std::vector<int>& path,
+                       std::vector<double>& phi) {
   for (std::size_t e = 0; e < path.size(); ++e) {
     const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
     detail::add_option_features(model, o, phi.data());
     detail::add_event_features(table, e, o, phi.data());
     if (e == 0) continue;
     const Option& a = table.options(e - 1)[static_cast<std::size_t>(path[e - 1])];
-    detail::add_transition_features(model, a, table.rings_mask(e - 1, a), o, table.onset_s[e] - table.onset_s[e - 1], phi.data());
+    detail::add_transition_features(model, a, table.rings_mask(e - 1, a), o, table.onset_s[e] - table.onset_s[e - 1],
+                                    phi.data());
   }
 }
 
@@ -156,7 +160,8 @@ FitRow& FitRow::operator+=(const FitRow& o) {
   return *this;
 }
 
-HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& fo) {
+HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start,
+                           const FitOptions& fo) {
   HandrixOptions o = start;
   const Fretboard board;
   std::vector<detail::Weight> w = detail::model_weights(o.hand);
@@ -176,7 +181,8 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
     }
     // A rare feature (under one event in ten) moves as if it were that common: its few events
     // must not swing its weight far.
-    for (std::size_t k = 0; k < K; ++k) scale[k] = sum[k] > 0.0 ? 1.0 / std::max(sum[k] / static_cast<double>(events), 0.1) : 0.0;
+    for (std::size_t k = 0; k < K; ++k)
+      scale[k] = sum[k] > 0.0 ? 1.0 / std::max(sum[k] / static_cast<double>(events), 0.1) : 0.0;
   }
   std::vector<double> g2(K, 1e-12), avg(K, 0.0);
   std::size_t updates = 0;
@@ -185,7 +191,8 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return name_hash(train[a]->name + train[a]->lengths + std::to_string(epoch)) < name_hash(train[b]->name + train[b]->lengths + std::to_string(epoch));
+      return name_hash(train[a]->name + train[a]->lengths + std::to_string(epoch)) <
+             name_hash(train[b]->name + train[b]->lengths + std::to_string(epoch));
     });
     for (std::size_t i : order) {
       const Example ex = example(*train[i], truths[i], o, board, fo);
@@ -214,7 +221,8 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
   // One fold: fitted on the others, scored on its own pieces. Folds share nothing: run side by side.
   auto run_fold = [&](int fold) {
     std::vector<const FitPiece*> train, test;
-    for (const FitPiece& p : pieces) (static_cast<int>(name_hash(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
+    for (const FitPiece& p : pieces)
+      (static_cast<int>(name_hash(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
     const HandrixOptions fitted = fit_weights(train, start, fo);
     std::map<std::string, FitRow> rows;
     for (const FitPiece* p : test) {
@@ -232,7 +240,8 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
   const int jobs = std::max(1, fo.jobs);
   for (int first = 0; first < fo.folds; first += jobs) {
     std::vector<std::future<std::map<std::string, FitRow>>> running;
-    for (int fold = first; fold < std::min(fo.folds, first + jobs); ++fold) running.push_back(std::async(std::launch::async, run_fold, fold));
+    for (int fold = first; fold < std::min(fo.folds, first + jobs); ++fold)
+      running.push_back(std::async(std::launch::async, run_fold, fold));
     for (auto& f : running)
       for (const auto& [kind, r] : f.get()) pool(rows, r);
   }
@@ -283,7 +292,8 @@ std::string fitted_model_header(const FitReport& report, const std::string& prov
     std::array<double, 3> cv{};
     for (const FitRow& r : report.rows)
       if (r.lengths == kind) cv = {r.lowest.string_pct(), r.window_fit.string_pct(), r.global_fit.string_pct()};
-    out << "inline constexpr std::array<double, 3> cv_" << kind << "{" << cv[0] << ", " << cv[1] << ", " << cv[2] << "};\n";
+    out << "inline constexpr std::array<double, 3> cv_" << kind << "{" << cv[0] << ", " << cv[1] << ", " << cv[2]
+        << "};\n";
   }
   out << "\n}  // namespace gtr::fingering::fitted\n";
   return out.str();

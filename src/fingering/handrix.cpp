@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "cost_model.h"
+#include "gtr/core/error.h"
 #include "linear_model.h"
 #include "viterbi.h"
-#include "gtr/core/error.h"
 
 namespace gtr::fingering {
 
@@ -24,9 +24,12 @@ Skill parse_skill(std::string_view text) {
 
 const char* to_string(Skill skill) {
   switch (skill) {
-    case Skill::kNovice: return "novice";
-    case Skill::kIntermediate: return "intermediate";
-    case Skill::kExpert: return "expert";
+    case Skill::kNovice:
+      return "novice";
+    case Skill::kIntermediate:
+      return "intermediate";
+    case Skill::kExpert:
+      return "expert";
   }
   return "?";
 }
@@ -44,7 +47,8 @@ HandrixOptions HandrixOptions::preset(Skill skill, std::optional<double> hand_si
       h.barre_cost *= 2.5;
       h.open_in_position_cost = 0.0;
       break;
-    case Skill::kIntermediate: break;
+    case Skill::kIntermediate:
+      break;
     case Skill::kExpert:
       o.lookahead = 12;
       h.span_fraction = 0.68;
@@ -125,15 +129,17 @@ void check(const HandrixOptions& o) {
 namespace {
 
 // The plan that plays option path[e] at every event e of the table.
-Plan plan_of_path(Method method, const Score& score, const EventTable& table, const CostModel& model, const std::vector<int>& path,
-                  const HandrixOptions& options) {
+Plan plan_of_path(Method method, const Score& score, const EventTable& table, const CostModel& model,
+                  const std::vector<int>& path, const HandrixOptions& options) {
   Plan plan;
   plan.method = method;
   plan.notes.resize(score.notes.size());
   for (std::size_t e = 0; e < path.size(); ++e) {
     const Option& o = table.options(e)[static_cast<std::size_t>(path[e])];
     const Option* a = e > 0 ? &table.options(e - 1)[static_cast<std::size_t>(path[e - 1])] : nullptr;
-    const double trans = a ? detail::transition_cost(model, *a, table.rings_mask(e - 1, *a), o, table.onset_s[e] - table.onset_s[e - 1]) : 0.0;
+    const double trans =
+        a ? detail::transition_cost(model, *a, table.rings_mask(e - 1, *a), o, table.onset_s[e] - table.onset_s[e - 1])
+          : 0.0;
     detail::commit(plan, table, e, o, trans);
     detail::warn_if_impossible(plan, score, table, e, o, options.hand);
   }

@@ -10,27 +10,27 @@ namespace {
 
 // Feature indices, in model_weights() order.
 enum : int {
-  kAlpha = 0,                         // finger i's stretch toward the body (4)
-  kBeta = kAlpha + kFingers,          // ... toward the nut (4)
-  kUse = kBeta + kFingers,            // a note pressed by finger i (4)
+  kAlpha = 0,                 // finger i's stretch toward the body (4)
+  kBeta = kAlpha + kFingers,  // ... toward the nut (4)
+  kUse = kBeta + kFingers,    // a note pressed by finger i (4)
   kPress = kUse + kFingers,
   kBarre,
   kBarrePerString,
   kHeight,
   kOpenInPosition,
   kOpen,
-  kString,                            // per string (6)
-  kBand = kString + kStrings,         // per position band
-  kStringBand = kBand + kPositionBands,  // per string and position band
+  kString,                                            // per string (6)
+  kBand = kString + kStrings,                         // per position band
+  kStringBand = kBand + kPositionBands,               // per string and position band
   kOffset = kStringBand + kStrings * kPositionBands,  // per finger and offset from its rest (5 each)
   kSpan = kOffset + kFingers * 5,
   kUnison,
   kShiftFixed,
   kShiftPerCm,
-  kShiftBand,                         // per band of the shift's length
+  kShiftBand,  // per band of the shift's length
   kQuickShift = kShiftBand + kShiftBands,
   kTopStringChange,
-  kPhraseReach,                       // per kReachEvents scale
+  kPhraseReach,  // per kReachEvents scale
   kTooFast = kPhraseReach + kReachScales,
   kTooFastPerS,
   kCutSustain,
@@ -79,22 +79,26 @@ std::vector<Weight> model_weights(HandModel& h) {
   static const char* bands[kPositionBands] = {"1", "2_3", "4_5", "6_7", "8_9", "10_12", "13_up"};
   for (int s = 0; s < kStrings; ++s) {
     const std::string name = "string" + std::to_string(s + 1);
-    w[static_cast<std::size_t>(kString + s)] = weight(name + "_cost", &h.string_cost[static_cast<std::size_t>(s)], false, true, "string_cost");
+    w[static_cast<std::size_t>(kString + s)] =
+        weight(name + "_cost", &h.string_cost[static_cast<std::size_t>(s)], false, true, "string_cost");
     for (int b = 0; b < kPositionBands; ++b) {
       const auto i = static_cast<std::size_t>(s * kPositionBands + b);
-      w[kStringBand + i] = weight(name + "_position" + bands[b] + "_cost", &h.string_band_cost[i], false, true, "string_band_cost");
+      w[kStringBand + i] =
+          weight(name + "_position" + bands[b] + "_cost", &h.string_band_cost[i], false, true, "string_band_cost");
     }
   }
   for (int b = 0; b < kPositionBands; ++b)
-    w[static_cast<std::size_t>(kBand + b)] = weight(std::string("position") + bands[b] + "_cost", &h.position_band_cost[static_cast<std::size_t>(b)],
-                                              false, true, "position_band_cost");
+    w[static_cast<std::size_t>(kBand + b)] =
+        weight(std::string("position") + bands[b] + "_cost", &h.position_band_cost[static_cast<std::size_t>(b)], false,
+               true, "position_band_cost");
   static const char* offsets[5] = {"back2", "back1", "rest", "forward1", "forward2"};
   for (int i = 0; i < kFingers; ++i)
     for (int d = 0; d < 5; ++d) {
       const auto at = static_cast<std::size_t>(i * 5 + d);
       // Off its rest never cheaper than at rest: the hand's position is the motion's too, and a fit
       // free here moves the hand where its fingers cannot reach (the tabs give no hand position).
-      w[kOffset + at] = weight("finger" + std::to_string(i + 1) + "." + offsets[d], &h.finger_offset_cost[at], true, d != 2, "finger_offset_cost");
+      w[kOffset + at] = weight("finger" + std::to_string(i + 1) + "." + offsets[d], &h.finger_offset_cost[at], true,
+                               d != 2, "finger_offset_cost");
     }
   w[kSpan] = weight("span_cost_per_fret", &h.span_cost_per_fret);
   w[kUnison] = weight("unison_cost", &h.unison_cost);
@@ -103,12 +107,14 @@ std::vector<Weight> model_weights(HandModel& h) {
   static const char* shifts[kShiftBands] = {"1", "2", "3_4", "5_7", "8_up"};
   for (int b = 0; b < kShiftBands; ++b)
     w[static_cast<std::size_t>(kShiftBand + b)] =
-        weight(std::string("shift") + shifts[b] + "_cost", &h.shift_distance_cost[static_cast<std::size_t>(b)], true, true, "shift_distance_cost");
+        weight(std::string("shift") + shifts[b] + "_cost", &h.shift_distance_cost[static_cast<std::size_t>(b)], true,
+               true, "shift_distance_cost");
   w[kQuickShift] = weight("quick_shift_cost", &h.quick_shift_cost);
   w[kTopStringChange] = weight("top_string_change_cost", &h.top_string_change_cost);
   for (int k = 0; k < kReachScales; ++k)
-    w[static_cast<std::size_t>(kPhraseReach + k)] = weight("phrase" + std::to_string(kReachEvents[static_cast<std::size_t>(k)]) + "_stretch_reach_cost",
-                                                     &h.phrase_reach_cost[static_cast<std::size_t>(k)], true, true, "phrase_reach_cost");
+    w[static_cast<std::size_t>(kPhraseReach + k)] =
+        weight("phrase" + std::to_string(kReachEvents[static_cast<std::size_t>(k)]) + "_stretch_reach_cost",
+               &h.phrase_reach_cost[static_cast<std::size_t>(k)], true, true, "phrase_reach_cost");
   w[kTooFast] = weight("too_fast_cost", &h.too_fast_cost, true, false);
   w[kTooFastPerS] = weight("too_fast_cost_per_s", &h.too_fast_cost_per_s, true, false);
   w[kCutSustain] = weight("cut_sustain_cost", &h.cut_sustain_cost);
@@ -170,7 +176,8 @@ void add_option_features(const CostModel& m, const Option& o, double* phi) {
 
 void add_event_features(const EventTable& t, std::size_t e, const Option& o, double* phi) {
   const std::size_t at =
-      (e * static_cast<std::size_t>(EventTable::reach_keys(t.positions)) + static_cast<std::size_t>(t.reach_key(o))) * kReachScales;
+      (e * static_cast<std::size_t>(EventTable::reach_keys(t.positions)) + static_cast<std::size_t>(t.reach_key(o))) *
+      kReachScales;
   for (int k = 0; k < kReachScales; ++k) phi[kPhraseReach + k] += t.unreached[at + static_cast<std::size_t>(k)];
 }
 

@@ -41,7 +41,7 @@ struct LiveFingerer::Impl {
   unsigned event_fingers = 0;  // bit i
   int event_barre_fret = 0;    // fret of the index in this event (for a barre), 0 = none
   int event_notes = 0;
-  int event_stopped = 0;                    // stopped notes in this event
+  int event_stopped = 0;                      // stopped notes in this event
   double event_ymin = 0.0, event_ymax = 0.0;  // their press points along the neck (mm)
   std::array<int, kStrings> event_string_list{};
   std::array<std::int8_t, 128> string_of_pitch{};  // sounding string per pitch, 0 = silent
@@ -58,8 +58,8 @@ struct LiveFingerer::Impl {
   bool fits = true;  // chord_fits()
   int max_keys() const { return options.live_revise_chord && options.live_as_played ? kKeys : kStrings; }
   std::vector<detail::Voicing> voicings;  // capacity reserved once: never reallocates
-  std::array<char, 160> warning{};                 // last_warning(), fixed storage
-  int pinned = 0;  // the current chord's first notes that have sounded (pin_chord)
+  std::array<char, 160> warning{};        // last_warning(), fixed storage
+  int pinned = 0;                         // the current chord's first notes that have sounded (pin_chord)
   // LiveReach prices (see reach_cost).
   // LiveReach prices (reach_cost). live_sweep over the 60 classtab-midi files at --max-delay 50
   // (hit %, all files / without avrv356p): no prices 95.54 / 97.54 (the note-by-note mode before them);
@@ -114,8 +114,9 @@ struct LiveFingerer::Impl {
     for (int k = 0; k < n; ++k) {
       const int s = cands[static_cast<std::size_t>(k)].string, f = cands[static_cast<std::size_t>(k)].fret;
       const bool taken = in_chord && (event_strings & (1u << s));
-      const double base = (taken ? hm.large_cost : 0.0) + cut_cost(s, t) + hm.string_cost[static_cast<std::size_t>(s - 1)] +
-                          (in_chord || hand.top_string == 0 ? 0.0 : hm.top_string_change_cost * std::abs(hand.top_string - s));
+      const double base =
+          (taken ? hm.large_cost : 0.0) + cut_cost(s, t) + hm.string_cost[static_cast<std::size_t>(s - 1)] +
+          (in_chord || hand.top_string == 0 ? 0.0 : hm.top_string_change_cost * std::abs(hand.top_string - s));
       int lo = 1, hi = model.positions();
       if (in_chord) {
         lo = hi = event_c;
@@ -125,7 +126,8 @@ struct LiveFingerer::Impl {
       }
       for (int c = lo; c <= hi; ++c) {
         double shift = in_chord ? 0.0 : model.shift_cost(hand.c, c);
-        if (!in_chord && hand.c > 0 && hand.c != c && t - event_onset_s < hm.quick_shift_gap_s) shift += hm.quick_shift_cost;
+        if (!in_chord && hand.c > 0 && hand.c != c && t - event_onset_s < hm.quick_shift_gap_s)
+          shift += hm.quick_shift_cost;
         double cost = base + shift + (in_chord ? 0.0 : model.position_cost(c)) + model.string_band_cost(s, c);
         int finger = 0;
         bool barre = false;
@@ -275,10 +277,12 @@ struct LiveFingerer::Impl {
     }
     // Nothing keeps the sounded notes where they are (no position of theirs places the new one):
     // re-solved as a whole, moving them, unless no string is left for it at all.
-    if (played && kn > 0 && s.best == std::numeric_limits<double>::infinity() && s.na > 0 && has_free_string(pitch, s)) s = solve(reach, false);
+    if (played && kn > 0 && s.best == std::numeric_limits<double>::infinity() && s.na > 0 && has_free_string(pitch, s))
+      s = solve(reach, false);
     if (played && kn > 0 && s.best >= options.hand.large_cost) {
       // No hand holds the new note with the chord as it sounds: a guitarist leaves it out.
-      const Unplayable why = s.best == std::numeric_limits<double>::infinity() ? Unplayable::kStrings : detail::unplayable_reason(s.pick.v);
+      const Unplayable why = s.best == std::numeric_limits<double>::infinity() ? Unplayable::kStrings
+                                                                               : detail::unplayable_reason(s.pick.v);
       event_fing[kns].fret = -1;
       event_fing[kns].unplayable = why;
       s = solve(reach, false);
@@ -287,17 +291,21 @@ struct LiveFingerer::Impl {
       event_fing[kns].fret = -1;
       event_fing[kns].unplayable = why;
       fits = false;
-      std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)", kPitchNames[pitch % 12], pitch / 12 - 1,
-                    event_onset_s, why == Unplayable::kStrings ? "no string left" : why == Unplayable::kSpan ? "beyond the hand's span" : "no finger left");
+      std::snprintf(warning.data(), warning.size(), "%s%d at %.3f s: left out of its chord (%s)",
+                    kPitchNames[pitch % 12], pitch / 12 - 1, event_onset_s,
+                    why == Unplayable::kStrings ? "no string left"
+                    : why == Unplayable::kSpan  ? "beyond the hand's span"
+                                                : "no finger left");
       return event_fing[kns];
     }
     apply(s, reach);
-    bool whole = s.best < options.hand.large_cost && (!reach || s.pick.v.fretted == 0 || reach->delay(s.pick.c) <= reach->max_delay_s);
+    bool whole = s.best < options.hand.large_cost &&
+                 (!reach || s.pick.v.fretted == 0 || reach->delay(s.pick.c) <= reach->max_delay_s);
     fits = whole;
     if (s.best >= options.hand.large_cost) {
       std::snprintf(warning.data(), warning.size(),
-                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering", kPitchNames[pitch % 12],
-                    pitch / 12 - 1, event_onset_s);
+                    "%s%d at %.3f s: no hand can play its chord as it stands; least bad fingering",
+                    kPitchNames[pitch % 12], pitch / 12 - 1, event_onset_s);
     }
     return event_fing[kns];
   }
@@ -339,7 +347,8 @@ struct LiveFingerer::Impl {
     int pinned_c = 0;
     for (int j = 0; j < s.na; ++j) {
       const int k = s.idx[static_cast<std::size_t>(j)];
-      if (k < pinned && event_fing[static_cast<std::size_t>(k)].fret > 0) pinned_c = event_fing[static_cast<std::size_t>(k)].hand_position;
+      if (k < pinned && event_fing[static_cast<std::size_t>(k)].fret > 0)
+        pinned_c = event_fing[static_cast<std::size_t>(k)].hand_position;
     }
     if (s.na == 0) {  // every note sounded late or is left out: the hand heads where it was sent
       s.best = 0.0;
@@ -356,55 +365,62 @@ struct LiveFingerer::Impl {
     detail::Option pick;
     detail::Option o;
     for (int pass = 0; pass < (strict ? 1 : 2) && best == std::numeric_limits<double>::infinity(); ++pass)
-    for (const detail::Voicing& v : voicings) {
-      if (pass == 0 && !keeps_pinned(v, s)) continue;  // pass 1: nothing kept them (least bad)
-      int lo = 1, hi = model.positions();
-      model.position_range(v, lo, hi);
-      if (pass == 0 && pinned_c > 0) {
-        lo = std::max(lo, pinned_c);
-        hi = std::min(hi, pinned_c);
-      } else if (reach && v.fretted == 0 && reach->hand_position > 0) {
-        lo = hi = reach->hand_position;  // open strings only: the hand stays
-      }
-      o.v = v;
-      const unsigned cuts = ringing & v.string_mask;
-      const double cut = cuts ? options.hand.cut_sustain_cost * detail::strings_in(cuts) : 0.0;
-      for (int c = lo; c <= hi; ++c) {
-        // A lower bound of what this voicing costs here (each stopped note its cheapest finger,
-        // the notes a barre could take at least one press), so most are never resolved.
-        const double rc = reach_cost(reach, c, v);
-        double bound = model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + model.voicing_extra(v) + rc;
-        double at_min = 0.0;
-        int n_at_min = 0;
-        for (int k = 0; k < v.n; ++k) {
-          const int vs = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
-          if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
-          bound += model.string_band_cost(vs, c);
-          if (f == 0) {
-            bound += model.open_cost(c);
-            continue;
+      for (const detail::Voicing& v : voicings) {
+        if (pass == 0 && !keeps_pinned(v, s)) continue;  // pass 1: nothing kept them (least bad)
+        int lo = 1, hi = model.positions();
+        model.position_range(v, lo, hi);
+        if (pass == 0 && pinned_c > 0) {
+          lo = std::max(lo, pinned_c);
+          hi = std::min(hi, pinned_c);
+        } else if (reach && v.fretted == 0 && reach->hand_position > 0) {
+          lo = hi = reach->hand_position;  // open strings only: the hand stays
+        }
+        o.v = v;
+        const unsigned cuts = ringing & v.string_mask;
+        const double cut = cuts ? options.hand.cut_sustain_cost * detail::strings_in(cuts) : 0.0;
+        for (int c = lo; c <= hi; ++c) {
+          // A lower bound of what this voicing costs here (each stopped note its cheapest finger,
+          // the notes a barre could take at least one press), so most are never resolved.
+          const double rc = reach_cost(reach, c, v);
+          double bound =
+              model.position_cost(c) + model.shift_cost(before_event.c, c) + cut + model.voicing_extra(v) + rc;
+          double at_min = 0.0;
+          int n_at_min = 0;
+          for (int k = 0; k < v.n; ++k) {
+            const int vs = v.string[static_cast<std::size_t>(k)], f = v.fret[static_cast<std::size_t>(k)];
+            if (v.unison_copies & (1u << k)) continue;  // sounds with its first note
+            bound += model.string_band_cost(vs, c);
+            if (f == 0) {
+              bound += model.open_cost(c);
+              continue;
+            }
+            double g = model.finger_cost(1, c, vs, f) + options.hand.finger[0].use;
+            for (int i = 2; i <= detail::kFingers; ++i)
+              g = std::min(g,
+                           model.finger_cost(i, c, vs, f) + options.hand.finger[static_cast<std::size_t>(i - 1)].use);
+            g += options.hand.press_cost;
+            if (f == v.fmin)
+              at_min += g, ++n_at_min;
+            else
+              bound += g;
           }
-          double g = model.finger_cost(1, c, vs, f) + options.hand.finger[0].use;
-          for (int i = 2; i <= detail::kFingers; ++i)
-            g = std::min(g, model.finger_cost(i, c, vs, f) + options.hand.finger[static_cast<std::size_t>(i - 1)].use);
-          g += options.hand.press_cost;
-          if (f == v.fmin) at_min += g, ++n_at_min;
-          else bound += g;
+          bound += n_at_min >= 2 ? std::min(at_min, options.hand.press_cost + std::min(0.0, options.hand.finger[0].use))
+                                 : at_min;
+          if (bound >= best) continue;
+          o.c = c;
+          o.fing = model.resolve(c, v);
+          o.spot = {-1, -1, -1, -1};
+          for (int k = 0; k < v.n; ++k) {
+            const int fi = o.fing.finger[static_cast<std::size_t>(k)];
+            if (fi > 0)
+              o.spot[static_cast<std::size_t>(fi - 1)] =
+                  detail::spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
+          }
+          o.cost = o.fing.cost + model.voicing_extra(v);
+          const double total = o.cost + rc + detail::context_cost(model, before_event, ringing, o, event_onset_s);
+          if (total < best) best = total, pick = o;
         }
-        bound += n_at_min >= 2 ? std::min(at_min, options.hand.press_cost + std::min(0.0, options.hand.finger[0].use)) : at_min;
-        if (bound >= best) continue;
-        o.c = c;
-        o.fing = model.resolve(c, v);
-        o.spot = {-1, -1, -1, -1};
-        for (int k = 0; k < v.n; ++k) {
-          const int fi = o.fing.finger[static_cast<std::size_t>(k)];
-          if (fi > 0) o.spot[static_cast<std::size_t>(fi - 1)] = detail::spot_code(v.string[static_cast<std::size_t>(k)], v.fret[static_cast<std::size_t>(k)]);
-        }
-        o.cost = o.fing.cost + model.voicing_extra(v);
-        const double total = o.cost + rc + detail::context_cost(model, before_event, ringing, o, event_onset_s);
-        if (total < best) best = total, pick = o;
       }
-    }
     s.best = best;
     s.pick = pick;
     return s;
@@ -444,10 +460,12 @@ struct LiveFingerer::Impl {
         auto& sp = hand.spot[static_cast<std::size_t>(i)];
         if (sp >= 0 && (sp >> 5) == st && sp != pick.spot[static_cast<std::size_t>(i)]) sp = -1;
       }
-      string_of_pitch[static_cast<std::size_t>(event_pitch[static_cast<std::size_t>(s.idx[js])])] = static_cast<std::int8_t>(st);
+      string_of_pitch[static_cast<std::size_t>(event_pitch[static_cast<std::size_t>(s.idx[js])])] =
+          static_cast<std::int8_t>(st);
     }
     for (int i = 0; i < detail::kFingers; ++i)
-      if (pick.spot[static_cast<std::size_t>(i)] >= 0) hand.spot[static_cast<std::size_t>(i)] = pick.spot[static_cast<std::size_t>(i)];
+      if (pick.spot[static_cast<std::size_t>(i)] >= 0)
+        hand.spot[static_cast<std::size_t>(i)] = pick.spot[static_cast<std::size_t>(i)];
     for (int j = 0; j < s.na; ++j) {
       const auto js = static_cast<std::size_t>(j);
       const int k = s.idx[js];
@@ -460,7 +478,8 @@ struct LiveFingerer::Impl {
       f.unplayable = Unplayable::kNone;
       f.cost = s.best / std::max(1, s.na);
       // Pressed too late for the hands where they are (they reach it past the max delay).
-      if (k >= pinned) event_late[static_cast<std::size_t>(k)] = reach && f.fret > 0 && reach->delay(pick.c) > reach->max_delay_s;
+      if (k >= pinned)
+        event_late[static_cast<std::size_t>(k)] = reach && f.fret > 0 && reach->delay(pick.c) > reach->max_delay_s;
     }
     for (int k = 0; k < n; ++k) {
       const auto ks = static_cast<std::size_t>(k);
@@ -479,9 +498,13 @@ struct LiveFingerer::Impl {
       detail::RightHand probe;
       probe.chord(strings.data(), ns, pl.data());
     }
-    for (int m = 0; m < ns; ++m) event_fing[static_cast<std::size_t>(string_note[static_cast<std::size_t>(m)])].pluck = pl[static_cast<std::size_t>(m)];
+    for (int m = 0; m < ns; ++m)
+      event_fing[static_cast<std::size_t>(string_note[static_cast<std::size_t>(m)])].pluck =
+          pl[static_cast<std::size_t>(m)];
     for (int k = 0; k < n; ++k)
-      if (event_lead[static_cast<std::size_t>(k)] != k) event_fing[static_cast<std::size_t>(k)].pluck = event_fing[static_cast<std::size_t>(event_lead[static_cast<std::size_t>(k)])].pluck;
+      if (event_lead[static_cast<std::size_t>(k)] != k)
+        event_fing[static_cast<std::size_t>(k)].pluck =
+            event_fing[static_cast<std::size_t>(event_lead[static_cast<std::size_t>(k)])].pluck;
   }
 
   // Whether a string other than those the chord's other notes sound could play `pitch`.
@@ -504,7 +527,9 @@ struct LiveFingerer::Impl {
     for (int j = 0; j < s.na; ++j) {
       const auto k = static_cast<std::size_t>(s.idx[static_cast<std::size_t>(j)]);
       if (static_cast<int>(k) >= pinned) continue;
-      if (v.string[static_cast<std::size_t>(j)] != event_fing[k].string || v.fret[static_cast<std::size_t>(j)] != event_fing[k].fret) return false;
+      if (v.string[static_cast<std::size_t>(j)] != event_fing[k].string ||
+          v.fret[static_cast<std::size_t>(j)] != event_fing[k].fret)
+        return false;
     }
     return true;
   }
@@ -535,7 +560,8 @@ struct LiveFingerer::Impl {
 
 LiveFingerer::LiveFingerer(const Fretboard& board, const HandrixOptions& options) : impl_(new Impl(board, options)) {}
 LiveFingerer::~LiveFingerer() { delete impl_; }
-NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: not used by the costs*/, const LiveReach* reach) {
+NoteFingering LiveFingerer::on_note(int pitch, double time_s, int /*velocity: not used by the costs*/,
+                                    const LiveReach* reach) {
   return impl_->on_note(pitch, time_s, reach);
 }
 bool LiveFingerer::joins_chord(double time_s) const {
@@ -590,7 +616,8 @@ Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions&
   chord.reserve(kStrings);
   for (const Ev& e : evs) {
     const Note& n = score.notes[e.note];
-    if (e.off == 0) live.on_note_off(n.pitch, e.t);
+    if (e.off == 0)
+      live.on_note_off(n.pitch, e.t);
     else {
       plan.notes[e.note] = live.on_note(n.pitch, n.onset_s, n.velocity);
       if (live.last_warning()[0] != '\0') plan.warnings.emplace_back(live.last_warning());

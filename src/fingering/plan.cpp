@@ -8,22 +8,32 @@ namespace gtr::fingering {
 
 const char* to_string(Unplayable u) {
   switch (u) {
-    case Unplayable::kNone: return "";
-    case Unplayable::kSpan: return "no hand can hold this chord (span too wide); least bad fingering";
-    case Unplayable::kFingers: return "more stopped notes than fingers; least bad fingering";
-    case Unplayable::kStrings: return "more notes than free strings; doubled a string";
+    case Unplayable::kNone:
+      return "";
+    case Unplayable::kSpan:
+      return "no hand can hold this chord (span too wide); least bad fingering";
+    case Unplayable::kFingers:
+      return "more stopped notes than fingers; least bad fingering";
+    case Unplayable::kStrings:
+      return "more notes than free strings; doubled a string";
   }
   return "?";
 }
 
 const char* to_string(Method m) {
   switch (m) {
-    case Method::kNone: return "";
-    case Method::kLowest: return "lowest";
-    case Method::kWindow: return "window";
-    case Method::kGlobal: return "global";
-    case Method::kLive: return "live";
-    case Method::kGiven: return "given";
+    case Method::kNone:
+      return "";
+    case Method::kLowest:
+      return "lowest";
+    case Method::kWindow:
+      return "window";
+    case Method::kGlobal:
+      return "global";
+    case Method::kLive:
+      return "live";
+    case Method::kGiven:
+      return "given";
   }
   return "?";
 }

@@ -2,9 +2,9 @@
 // treble strings 3, 2, 1 (their home strings in an arpeggio), alternating so that no finger
 // plucks two quick notes in a row where another can (RightHand::kAlternateWithinS); a chord gets
 // one finger per string, p on its bass.
-#include <algorithm>
-
 #include "right_hand.h"
+
+#include <algorithm>
 
 #include "gtr/fingering/handrix.h"
 
@@ -27,8 +27,9 @@ PluckFinger RightHand::single(int string, std::optional<double> onset_s) {
   if (onset_s) last_s_ = *onset_s;
   if (f == last_ && soon) {
     // Alternate: i <-> m, and a gives way to m (the a-m pair on the first string).
-    f = last_ == PluckFinger::kIndex ? PluckFinger::kMiddle : last_ == PluckFinger::kMiddle ? PluckFinger::kIndex
-                                                                                          : PluckFinger::kMiddle;
+    f = last_ == PluckFinger::kIndex    ? PluckFinger::kMiddle
+        : last_ == PluckFinger::kMiddle ? PluckFinger::kIndex
+                                        : PluckFinger::kMiddle;
   }
   last_ = f;
   return f;
@@ -73,7 +74,8 @@ void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s)
   std::array<PluckFinger, 16> fingers{};
   for (const auto& ev : group_events(score, chord_tolerance_s)) {
     const int n = static_cast<int>(std::min<std::size_t>(ev.size(), strings.size()));
-    for (int k = 0; k < n; ++k) strings[static_cast<std::size_t>(k)] = plan.notes[ev[static_cast<std::size_t>(k)]].string;
+    for (int k = 0; k < n; ++k)
+      strings[static_cast<std::size_t>(k)] = plan.notes[ev[static_cast<std::size_t>(k)]].string;
     rh.chord(strings.data(), n, fingers.data(), score.notes[ev.front()].onset_s);
     for (std::size_t k = 0; k < ev.size(); ++k)
       plan.notes[ev[k]].pluck = k < strings.size() ? fingers[k] : PluckFinger::kThumb;

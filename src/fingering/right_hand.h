@@ -24,7 +24,7 @@ class RightHand {
 
  private:
   PluckFinger last_ = PluckFinger::kThumb;  // the treble finger that plucked last (p = none yet)
-  double last_s_ = -1e300;                   // ... and when
+  double last_s_ = -1e300;                  // ... and when
 };
 
 }  // namespace gtr::fingering::detail

@@ -35,7 +35,9 @@ class ForwardStep {
       if (acc_prev[i] < inf) order_.push_back(static_cast<std::uint32_t>(i));
     }
     const bool prune = model.transitions_non_negative();
-    auto cheaper = [&](std::uint32_t x, std::uint32_t y) { return acc_prev[x] < acc_prev[y] || (acc_prev[x] == acc_prev[y] && x < y); };
+    auto cheaper = [&](std::uint32_t x, std::uint32_t y) {
+      return acc_prev[x] < acc_prev[y] || (acc_prev[x] == acc_prev[y] && x < y);
+    };
     if (beam_ < order_.size()) {
       std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(beam_), order_.end(), cheaper);
       order_.resize(beam_);
@@ -79,10 +81,12 @@ std::vector<int> cheapest_path(const EventTable& table, const CostModel& model, 
   std::vector<std::vector<int>> from(E);
   acc[0].resize(table.options(0).size());
   from[0].assign(table.options(0).size(), -1);
-  for (std::size_t j = 0; j < table.options(0).size(); ++j) acc[0][j] = table.options(0)[j].cost + table.reach_cost(0, table.options(0)[j]) + adjust(std::size_t{0}, j);
+  for (std::size_t j = 0; j < table.options(0).size(); ++j)
+    acc[0][j] = table.options(0)[j].cost + table.reach_cost(0, table.options(0)[j]) + adjust(std::size_t{0}, j);
   ForwardStep step;
   for (std::size_t e = 1; e < E; ++e)
-    step(table, model, e, acc[e - 1], [&](std::size_t j) { return adjust(e, j); }, acc[e], from[e]);
+    step(
+        table, model, e, acc[e - 1], [&](std::size_t j) { return adjust(e, j); }, acc[e], from[e]);
   int j = static_cast<int>(std::min_element(acc[E - 1].begin(), acc[E - 1].end()) - acc[E - 1].begin());
   for (std::size_t e = E; e-- > 0;) {
     path[e] = j;
@@ -96,7 +100,8 @@ std::vector<int> cheapest_path(const EventTable& table, const CostModel& model, 
 // cheapest path to there that continues the choice already made at T - 1 (so the plan is a path
 // whose every step was priced). Forward rows are kept for the last lag + 2 events only: memory
 // stays flat in the piece's length. `beam`: ForwardStep's.
-inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel& model, std::size_t lag, std::size_t beam) {
+inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel& model, std::size_t lag,
+                                       std::size_t beam) {
   const std::size_t E = table.events.size();
   std::vector<int> path(E, -1);
   if (E == 0) return path;
@@ -127,7 +132,9 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
     ahead.assign(opts.size(), inf);
     for (std::size_t k = 0; k < last.size(); ++k) {
       const int t = last[k] == inf ? -1 : trace(k, T, end);
-      if (t >= 0) ahead[static_cast<std::size_t>(t)] = std::min(ahead[static_cast<std::size_t>(t)], last[k] - at[static_cast<std::size_t>(t)]);
+      if (t >= 0)
+        ahead[static_cast<std::size_t>(t)] =
+            std::min(ahead[static_cast<std::size_t>(t)], last[k] - at[static_cast<std::size_t>(t)]);
     }
     const Option& p = table.options(T - 1)[static_cast<std::size_t>(path[T - 1])];
     const unsigned rings = table.rings_mask(T - 1, p);
@@ -136,7 +143,8 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
     int pick = 0;
     for (std::size_t j = 0; j < opts.size(); ++j) {
       if (ahead[j] == inf) continue;
-      const double v = transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + table.reach_cost(T, opts[j]) + ahead[j];
+      const double v =
+          transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + table.reach_cost(T, opts[j]) + ahead[j];
       if (v < cheapest) cheapest = v, pick = static_cast<int>(j);
     }
     path[T] = pick;
@@ -149,7 +157,8 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
       from[0].assign(cur.size(), -1);
       for (std::size_t j = 0; j < cur.size(); ++j) acc[0][j] = cur[j].cost + table.reach_cost(0, cur[j]);
     } else {
-      step(table, model, e, acc[(e - 1) % R], [](std::size_t) { return 0.0; }, acc[e % R], from[e % R]);
+      step(
+          table, model, e, acc[(e - 1) % R], [](std::size_t) { return 0.0; }, acc[e % R], from[e % R]);
     }
     if (e >= lag) commit(e - lag, e);
   }

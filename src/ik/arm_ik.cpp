@@ -123,7 +123,8 @@ class FingerChainConstraint final : public FabrikConstraint {
     // The finger's plane holds the base, the abduction axis and (within the abduction range) the target.
     const glm::dvec3 v = glm::transpose(g_) * (target - base_);
     if (glm::length(v - glm::dot(v, a0_) * a0_) < 1e-9) return;
-    const double abd = plane_angle(glm::dot(v, d_), glm::dot(v, e3_), j_[0]->dof[0].min_rad, j_[0]->dof[0].max_rad, false);
+    const double abd =
+        plane_angle(glm::dot(v, d_), glm::dot(v, e3_), j_[0]->dof[0].min_rad, j_[0]->dof[0].max_rad, false);
     plane_ = abd;
     forward_normal_ = g_ * (axis_angle(a0_, abd) * a1_);
     have_forward_normal_ = true;
@@ -279,8 +280,8 @@ struct FingerOutcome {
   glm::dvec3 tip{0.0};
   glm::dvec3 base_proposal{0.0};  // the forward pass's base, for the palm centroid
   double distance = 0.0;
-  double line_miss = 0.0;         // a flat finger with a line: its base from where the line wants it
-  double plane = 0.0;             // abduction of the plane it was solved in
+  double line_miss = 0.0;  // a flat finger with a line: its base from where the line wants it
+  double plane = 0.0;      // abduction of the plane it was solved in
   int iterations = 0;
 };
 
@@ -293,7 +294,8 @@ struct PlanarChain {
   double theta3(double t2) const { return clampd(k * t2, lo3, hi3); }
   double r2(double t2) const {
     const double t3 = theta3(t2);
-    return l1 * l1 + l2 * l2 + l3 * l3 + 2 * l1 * l2 * std::cos(t2) + 2 * l1 * l3 * std::cos(t2 + t3) + 2 * l2 * l3 * std::cos(t3);
+    return l1 * l1 + l2 * l2 + l3 * l3 + 2 * l1 * l2 * std::cos(t2) + 2 * l1 * l3 * std::cos(t2 + t3) +
+           2 * l2 * l3 * std::cos(t3);
   }
   double dr2(double t2) const {
     const double t3 = theta3(t2);
@@ -333,21 +335,22 @@ struct PlanarChain {
 // within that much of its full length from the target (it points at the target and may fall short by
 // up to that much) and bends only for what is left beyond: a continuous rule that keeps a barre's
 // phalanges level instead of arching them to close the last fraction of a millimetre.
-std::array<double, 4> closed_form_angles(const Skeleton& s, Side side, int f, const glm::dmat3& g, const glm::dvec3& base,
-                                         const glm::dvec3& target, bool flat, double straight_within_mm, const double* fixed_plane_rad,
-                                         double& plane_rad) {
+std::array<double, 4> closed_form_angles(const Skeleton& s, Side side, int f, const glm::dmat3& g,
+                                         const glm::dvec3& base, const glm::dvec3& target, bool flat,
+                                         double straight_within_mm, const double* fixed_plane_rad, double& plane_rad) {
   const JointDef& j0 = s.joint(finger_joint(side, f, 0));
   const JointDef& j1 = s.joint(finger_joint(side, f, 1));
   const JointDef& j2 = s.joint(finger_joint(side, f, 2));
   const glm::dvec3 d = j0.bone_dir, a0 = j0.dof[0].axis, a1 = j0.dof[1].axis;
-  const glm::dvec3 e = glm::cross(a0, d);   // abduction turns d toward e
-  const glm::dvec3 q0 = glm::cross(a1, d);  // flexion turns the bone toward q0 (parallel to a0)
+  const glm::dvec3 e = glm::cross(a0, d);                    // abduction turns d toward e
+  const glm::dvec3 q0 = glm::cross(a1, d);                   // flexion turns the bone toward q0 (parallel to a0)
   const glm::dvec3 v = glm::transpose(g) * (target - base);  // palm (wrist-local) frame
   const double vd = glm::dot(v, d), ve = glm::dot(v, e);
   const Dof& abd = j0.dof[0];
   const Dof& flex = j0.dof[1];
   // The plane through the target (plane_angle), or the one asked for.
-  double phi = fixed_plane_rad ? clampd(*fixed_plane_rad, abd.min_rad, abd.max_rad) : plane_angle(vd, ve, abd.min_rad, abd.max_rad, false);
+  double phi = fixed_plane_rad ? clampd(*fixed_plane_rad, abd.min_rad, abd.max_rad)
+                               : plane_angle(vd, ve, abd.min_rad, abd.max_rad, false);
   plane_rad = phi;
   const glm::dvec3 D = std::cos(phi) * d + std::sin(phi) * e;
   const double tx = glm::dot(v, D), ty = glm::dot(v, q0);
@@ -451,10 +454,10 @@ FingerOutcome solve_finger(const ArmIkJob& job, int f, const glm::dmat3& g, cons
     std::array<glm::dvec3, 4> p{};
     const bool on_line = t.flat && glm::length(t.line_dir_world) > 1e-9;
     double plane = 0.0;
-    const std::array<double, 4> q = t.goal == FingerGoal::kRelaxed
-                                        ? relaxed_finger(s, job.side, f)
-                                        : closed_form_angles(s, job.side, f, g, base, t.tip_world.mm, t.flat, on_line ? job.reach_tolerance_mm : 0.0,
-                                                             fixed_plane, plane);
+    const std::array<double, 4> q =
+        t.goal == FingerGoal::kRelaxed ? relaxed_finger(s, job.side, f)
+                                       : closed_form_angles(s, job.side, f, g, base, t.tip_world.mm, t.flat,
+                                                            on_line ? job.reach_tolerance_mm : 0.0, fixed_plane, plane);
     c.place(q, p);
     write_finger(job.side, f, q, *job.pose);
     FingerOutcome out;
@@ -491,7 +494,8 @@ FingerOutcome solve_finger(const ArmIkJob& job, int f, const glm::dmat3& g, cons
     FingerChainConstraint shape(s, job.side, f, g, base, t.flat);
     std::array<double, 4> q = c.q();
     const std::array<double, 4> relaxed = relaxed_finger(s, job.side, f);
-    for (int k = 1; k < 4; ++k) q[static_cast<std::size_t>(k)] = std::max(q[static_cast<std::size_t>(k)], relaxed[static_cast<std::size_t>(k)]);
+    for (int k = 1; k < 4; ++k)
+      q[static_cast<std::size_t>(k)] = std::max(q[static_cast<std::size_t>(k)], relaxed[static_cast<std::size_t>(k)]);
     if (t.flat) q = c.q();
     shape.place(q, fwd);
     out.base_proposal = base + (t.tip_world.mm - fwd[3]);
@@ -551,7 +555,9 @@ WorldPoint solve_arm(const Skeleton& s, Side side, const glm::dmat3& hand_rotati
   const glm::dmat3 g_sh = world * glm::transpose(rest);
   glm::dvec3 qs = decompose_three_axes(g_sh, sh.dof[0].axis, sh.dof[1].axis, sh.dof[2].axis);
   auto& Qs = pose.q[static_cast<std::size_t>(js)];
-  for (int k = 0; k < 3; ++k) Qs[static_cast<std::size_t>(k)] = clampd(qs[k], sh.dof[static_cast<std::size_t>(k)].min_rad, sh.dof[static_cast<std::size_t>(k)].max_rad);
+  for (int k = 0; k < 3; ++k)
+    Qs[static_cast<std::size_t>(k)] =
+        clampd(qs[k], sh.dof[static_cast<std::size_t>(k)].min_rad, sh.dof[static_cast<std::size_t>(k)].max_rad);
   const double qe = clampd(signed_angle(u, f, n), el.dof[0].min_rad, el.dof[0].max_rad);
   pose.q[static_cast<std::size_t>(je)] = {qe, 0.0, 0.0};
 
@@ -560,7 +566,9 @@ WorldPoint solve_arm(const Skeleton& s, Side side, const glm::dmat3& hand_rotati
   const glm::dmat3 rem = glm::transpose(g_forearm) * hand_rotation;
   const glm::dvec3 qw = decompose_three_axes(rem, wr.dof[0].axis, wr.dof[1].axis, wr.dof[2].axis);
   auto& Qw = pose.q[static_cast<std::size_t>(jw)];
-  for (int k = 0; k < 3; ++k) Qw[static_cast<std::size_t>(k)] = clampd(qw[k], wr.dof[static_cast<std::size_t>(k)].min_rad, wr.dof[static_cast<std::size_t>(k)].max_rad);
+  for (int k = 0; k < 3; ++k)
+    Qw[static_cast<std::size_t>(k)] =
+        clampd(qw[k], wr.dof[static_cast<std::size_t>(k)].min_rad, wr.dof[static_cast<std::size_t>(k)].max_rad);
   return WorldPoint(arm_fk(s, side, pose).wrist_mm);
 }
 
@@ -570,8 +578,8 @@ void wrist_frame(const Skeleton& s, Side side, const Pose& pose, glm::dmat3& rot
   wrist_world = f.wrist_mm;
 }
 
-double finger_plane_rad(const Skeleton& s, Side side, int f, const glm::dmat3& g, const glm::dvec3& w, const glm::dvec3& target,
-                        double behind_mm) {
+double finger_plane_rad(const Skeleton& s, Side side, int f, const glm::dmat3& g, const glm::dvec3& w,
+                        const glm::dvec3& target, double behind_mm) {
   const JointDef& j0 = s.joint(finger_joint(side, f, 0));
   const glm::dvec3 d = j0.bone_dir, e = glm::cross(j0.dof[0].axis, d);
   const glm::dvec3 v = glm::transpose(g) * (target - (w + g * j0.offset_mm));
@@ -598,8 +606,10 @@ bool ArmIkJob::Run() const {
     bool all = true;
     for (int f = 0; f < kFingers; ++f) {
       o[static_cast<std::size_t>(f)] = solve_finger(*this, f, fr.wrist_rotation, fr.wrist_mm);
-      if (fingers[static_cast<std::size_t>(f)].goal == FingerGoal::kPress && fingers[static_cast<std::size_t>(f)].weight > 0.0 &&
-          std::max(o[static_cast<std::size_t>(f)].distance, o[static_cast<std::size_t>(f)].line_miss) > reach_tolerance_mm)
+      if (fingers[static_cast<std::size_t>(f)].goal == FingerGoal::kPress &&
+          fingers[static_cast<std::size_t>(f)].weight > 0.0 &&
+          std::max(o[static_cast<std::size_t>(f)].distance, o[static_cast<std::size_t>(f)].line_miss) >
+              reach_tolerance_mm)
         all = false;
     }
     return all;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <utility>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -10,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+#include <utility>
 
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
@@ -175,8 +175,12 @@ std::string bvh_text_of(const Hands& motion, double fps) {
 
 std::string bvh_text(const Motion& motion, double fps) { return bvh_text_of(motion, fps); }
 std::string bvh_text(const MotionSequence& hands, double fps) { return bvh_text_of(hands, fps); }
-void write_bvh(const std::string& path, const Motion& motion, double fps) { write_file_atomically(path, bvh_text(motion, fps)); }
-void write_bvh(const std::string& path, const MotionSequence& hands, double fps) { write_file_atomically(path, bvh_text(hands, fps)); }
+void write_bvh(const std::string& path, const Motion& motion, double fps) {
+  write_file_atomically(path, bvh_text(motion, fps));
+}
+void write_bvh(const std::string& path, const MotionSequence& hands, double fps) {
+  write_file_atomically(path, bvh_text(hands, fps));
+}
 
 BvhStreamWriter::BvhStreamWriter(std::string path, double fps) : path_(std::move(path)), fps_(fps) {
   check_fps(fps);
@@ -226,8 +230,10 @@ void BvhStreamWriter::commit(const MotionSequence& hands) {
   out.write(bvh_header(hands.skeleton(), frames, fps_));
   std::rewind(body_);
   std::string buf(1u << 16, '\0');
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), body_)) > 0;) out.write(std::string_view(buf.data(), n));
-  if (std::ferror(body_)) throw InputError(path_ + ": cannot read back its frames: " + std::strerror(errno ? errno : EIO));
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), body_)) > 0;)
+    out.write(std::string_view(buf.data(), n));
+  if (std::ferror(body_))
+    throw InputError(path_ + ": cannot read back its frames: " + std::strerror(errno ? errno : EIO));
   out.commit();
   std::fclose(body_);
   body_ = nullptr;
@@ -263,7 +269,8 @@ BvhDocument parse_bvh(std::string_view text, const std::string& source) {
     const auto t = token();
     double v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size()) throw fail("expected a number, found '" + std::string(t) + "'");
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
+      throw fail("expected a number, found '" + std::string(t) + "'");
     return v;
   };
   expect("HIERARCHY");
@@ -292,7 +299,8 @@ BvhDocument parse_bvh(std::string_view text, const std::string& source) {
       for (int k = 0; k < static_cast<int>(n); ++k) {
         const std::string c(token());
         static const char* kKnown[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
-        if (std::none_of(std::begin(kKnown), std::end(kKnown), [&](const char* k2) { return c == k2; })) throw fail("unknown channel '" + c + "'");
+        if (std::none_of(std::begin(kKnown), std::end(kKnown), [&](const char* k2) { return c == k2; }))
+          throw fail("unknown channel '" + c + "'");
         j.channels.push_back(c);
       }
     }
@@ -343,11 +351,16 @@ std::vector<glm::dvec3> bvh_forward_kinematics(const BvhDocument& doc, int frame
     glm::dmat3 local(1.0);
     for (const auto& name : J.channels) {
       const double v = row[c++];
-      if (name == "Xposition") translate.x = v;
-      else if (name == "Yposition") translate.y = v;
-      else if (name == "Zposition") translate.z = v;
+      if (name == "Xposition")
+        translate.x = v;
+      else if (name == "Yposition")
+        translate.y = v;
+      else if (name == "Zposition")
+        translate.z = v;
       else {
-        const glm::dvec3 axis = name == "Xrotation" ? glm::dvec3(1, 0, 0) : name == "Yrotation" ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+        const glm::dvec3 axis = name == "Xrotation"   ? glm::dvec3(1, 0, 0)
+                                : name == "Yrotation" ? glm::dvec3(0, 1, 0)
+                                                      : glm::dvec3(0, 0, 1);
         local = local * axis_angle(axis, v / kRadToDeg);
       }
     }

@@ -6,8 +6,9 @@
 
 namespace gtr::ik {
 
-HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                            const Scene& scene, const Skeleton& skeleton, const MotionOptions& o) {
+HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan,
+                            const std::vector<std::vector<std::size_t>>& events, const Scene& scene,
+                            const Skeleton& skeleton, const MotionOptions& o) {
   HandShifts out;
   MinJerkTrack<glm::dvec2>& hand = out.hand;
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
@@ -51,7 +52,8 @@ HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, con
       continue;
     }
     group_hp = 0;
-    for (std::size_t e2 = e + 1; e2 < events.size() && score.notes[events[e2][0]].onset_s <= onset + o.palm_group_s + 1e-9; ++e2) {
+    for (std::size_t e2 = e + 1;
+         e2 < events.size() && score.notes[events[e2][0]].onset_s <= onset + o.palm_group_s + 1e-9; ++e2) {
       int hp2, hi2, lo2;
       event_hand(e2, hp2, hi2, lo2);
       if (hp2 == 0) continue;
@@ -77,7 +79,8 @@ HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, con
       const double d = std::abs(scene.fret_y_mm(hp) - scene.fret_y_mm(f0));
       // The wrist's flexion follows the blend: keep it under ~70 % of the wrist's top speed too.
       const HandPlacement& hpl = scene.hands();
-      const double flex_rad = std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
+      const double flex_rad =
+          std::abs(blend - b0) * std::abs(hpl.low_strings_deg - hpl.high_strings_deg) * std::numbers::pi / 180.0;
       const double wrist_speed = skeleton.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
       const double T = std::max(o.limits.shift_duration_s(d), kMinJerkPeakSpeed * flex_rad / (0.7 * wrist_speed));
       start = std::max(arrive - T, earliest);

@@ -19,7 +19,9 @@ void plan_held_planes(Motion& m) {
   // back while the latest end among them (a running maximum: ends need not be sorted) is past a.
   // A binary search and a few steps per press, not a scan of every key (linear in the piece).
   auto overlaps = [](const auto& keys, const std::vector<double>& max_end, double a, double b) {
-    auto k = static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), b, [](const auto& key, double v) { return key.t0 < v; }) - keys.begin());
+    auto k = static_cast<std::size_t>(
+        std::lower_bound(keys.begin(), keys.end(), b, [](const auto& key, double v) { return key.t0 < v; }) -
+        keys.begin());
     for (; k > 0 && max_end[k - 1] > a; --k)
       if (keys[k - 1].t1 > a) return true;
     return false;
@@ -33,7 +35,9 @@ void plan_held_planes(Motion& m) {
   const auto& palm_keys = m.s_->palm[static_cast<std::size_t>(Side::kLeft)].keys();
   const auto& hand_keys = m.s_->hand.keys();
   const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
-  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
+  auto moves_during = [&](double a, double b) {
+    return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b);
+  };
   for (int f = 1; f < kFingers; ++f) {
     const double max_step = 0.7 * m.skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
     for (Press& p : m.s_->presses[static_cast<std::size_t>(f)]) {

@@ -21,11 +21,11 @@ void plan_joint_moves(Motion& m) {
   // joint's limit (or the whole time is used), and the finger makes that move instead. The ends are
   // the solve's own poses, so a press still lands exactly where and when the schedule has it; and
   // nothing is made later: only the path between is changed.
-  constexpr double kStep = 0.005;  // the solve sampled this often (finer than any frame rate shows)
-  constexpr double kShare = 0.9;   // faster than this share of a joint's limit: replaced
-  constexpr double kPeak = 0.8;    // the joint move's peak, share of each joint's limit, where time allows
-  constexpr double kAfter = 0.05;  // sampled: a lift and this long after it,
-  constexpr double kBefore = 0.12; // and a press and this long before it (a transit's fast part)
+  constexpr double kStep = 0.005;   // the solve sampled this often (finer than any frame rate shows)
+  constexpr double kShare = 0.9;    // faster than this share of a joint's limit: replaced
+  constexpr double kPeak = 0.8;     // the joint move's peak, share of each joint's limit, where time allows
+  constexpr double kAfter = 0.05;   // sampled: a lift and this long after it,
+  constexpr double kBefore = 0.12;  // and a press and this long before it (a transit's fast part)
   // The solve's angles of every fretting finger at a time on the kStep grid (memoised: the fingers of
   // a chord lift and press together), or at any other time.
   MotionFrame f;
@@ -37,7 +37,8 @@ void plan_joint_moves(Motion& m) {
       m.pose_impl(t, f, false, true, false);
       for (int h = 1; h < kFingers; ++h) {
         const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
-        all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
+        all[static_cast<std::size_t>(h)] = {q0[0], q0[1],
+                                            f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
                                             f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 2))][0]};
       }
     };
@@ -54,7 +55,8 @@ void plan_joint_moves(Motion& m) {
   // Pad clearance over the strings (mm) of `finger` at t as the solve poses it, and with its angles
   // set to q instead (the rest of the hand as the solve has it there).
   auto pad_clearance = [&](int finger) {
-    const glm::dvec3 tip = m.scene_.to_fretboard(WorldPoint(f.state.tip_world_mm[0][static_cast<std::size_t>(finger)])).mm;
+    const glm::dvec3 tip =
+        m.scene_.to_fretboard(WorldPoint(f.state.tip_world_mm[0][static_cast<std::size_t>(finger)])).mm;
     return tip.z - m.options_.fingertip_radius_mm - m.scene_.string_height_mm(tip.y);
   };
   auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
@@ -71,13 +73,15 @@ void plan_joint_moves(Motion& m) {
   // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
   auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
     double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
+    for (std::size_t k = 0; k < 4; ++k)
+      r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
     return r;
   };
   using Moves = MinJerkTrack<std::array<double, 4>>;
-  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)> split;
-  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, Moves& moves,
-              int depth) {
+  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)>
+      split;
+  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
+              Moves& moves, int depth) {
     double worst = kDip, at = 0.0;
     if (depth < kVias)
       for (double g = std::floor(a / kStep) + 1; g * kStep < b - 1e-9; g += 1) {
@@ -99,10 +103,12 @@ void plan_joint_moves(Motion& m) {
     }
     moves.add({a, b, qa, qb});
   };
-  auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
-                           Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
+  auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa,
+                           const std::array<double, 4>& qb, Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
   for (int finger = 1; finger < kFingers; ++finger) {
-    for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = m.skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
+    for (int j = 0; j < 4; ++j)
+      limit[static_cast<std::size_t>(j)] =
+          m.skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
     const auto& list = m.s_->presses[static_cast<std::size_t>(finger)];
     auto& moves = m.s_->joint_moves[static_cast<std::size_t>(finger)];
     // The stretches between one press being lifted (lo) and the next being down (hi); the first press
@@ -112,14 +118,17 @@ void plan_joint_moves(Motion& m) {
       const double lo = k == 0 ? list[0].press_start - kBefore : list[k - 1].release_start;
       // (A late press is still on its way down at its onset: the fingertip-target solve's press, which
       // is nearest the string there, is kept from the onset on.)
-      const double hi = k == list.size() ? list[k - 1].release_end + kAfter : std::min(list[k].pressed_at, list[k].onset - 0.002);
+      const double hi =
+          k == list.size() ? list[k - 1].release_end + kAfter : std::min(list[k].pressed_at, list[k].onset - 0.002);
       if (hi - lo < 1e-4) continue;
       // Sampled on the grid: the lift and after it, the transit's end and the press.
       const double lift_end = k == 0 ? lo : list[k - 1].release_end + kAfter;
       const double press_from = k == list.size() ? hi : list[k].press_start - kBefore;
       std::vector<std::pair<double, double>> spans;
-      if (press_from <= lift_end) spans.emplace_back(lo, hi);
-      else spans = {{lo, lift_end}, {press_from, hi}};
+      if (press_from <= lift_end)
+        spans.emplace_back(lo, hi);
+      else
+        spans = {{lo, lift_end}, {press_from, hi}};
       for (const auto& [s0, s1] : spans) {
         // Grid times inside (s0, s1), and the ends themselves.
         std::vector<double> ts{s0};
@@ -132,7 +141,8 @@ void plan_joint_moves(Motion& m) {
           if (!moves.empty() && ts[static_cast<std::size_t>(i)] <= moves.back().t1) continue;
           double r = 0.0;
           for (std::size_t q = 0; q < 4; ++q)
-            r = std::max(r, std::abs(qs[static_cast<std::size_t>(i)][q] - qs[static_cast<std::size_t>(i) - 1][q]) / (ts[static_cast<std::size_t>(i)] - ts[static_cast<std::size_t>(i) - 1]) / limit[q]);
+            r = std::max(r, std::abs(qs[static_cast<std::size_t>(i)][q] - qs[static_cast<std::size_t>(i) - 1][q]) /
+                                (ts[static_cast<std::size_t>(i)] - ts[static_cast<std::size_t>(i) - 1]) / limit[q]);
           if (r <= kShare) continue;
           // Grow [a, b] around the fast sample until the joint move is slow enough.
           const double floor_t = moves.empty() ? lo : std::max(lo, moves.back().t1);
@@ -141,7 +151,8 @@ void plan_joint_moves(Motion& m) {
           // Grown a grid step at a time either way: first over the time off the string (a joint-space
           // path during a lift or a press leaves the string aslant and may brush its neighbours),
           // then into the lift and the press if it must.
-          const double air_lo = std::max(floor_t, std::min(a, lift_end - kAfter)), air_hi = std::min(hi, std::max(b, k == list.size() ? hi : list[k].press_start));
+          const double air_lo = std::max(floor_t, std::min(a, lift_end - kAfter)),
+                       air_hi = std::min(hi, std::max(b, k == list.size() ? hi : list[k].press_start));
           for (const auto& [from, to] : {std::pair{air_lo, air_hi}, std::pair{floor_t, hi}})
             for (int grow = 0; grow < 200 && peak(qa, qb, b - a) > kPeak; ++grow) {
               const bool can_a = a > from + 1e-9, can_b = b < to - 1e-9;

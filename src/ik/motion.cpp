@@ -1,12 +1,12 @@
 #include "gtr/ik/motion.h"
 
-#include "motion_schedule.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <unordered_map>
+
+#include "motion_schedule.h"
 
 namespace gtr::ik {
 
@@ -18,7 +18,11 @@ glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a +
 
 Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
                const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
-    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options), s_(std::make_unique<MotionSchedule>()) {
+    : skeleton_(body),
+      board_(&board),
+      scene_(skeleton_, board, guitar, hands),
+      options_(options),
+      s_(std::make_unique<MotionSchedule>()) {
   const MotionOptions& o = options_;
   const auto events = fingering::group_events(score);
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
@@ -40,12 +44,14 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   // The plucking hand stays put; its relaxed fingertips are where strokes start from and end at.
   s_->plucking_hand = scene_.plucking_hand();
   Pose rest;
-  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, scene_.elbow_hint(Side::kRight), rest);
+  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist,
+            scene_.elbow_hint(Side::kRight), rest);
   skeleton_.relax_fingers(rest, Side::kRight);
   PoseState st;
   skeleton_.forward(rest, st);
   for (int f = 0; f < kFingers; ++f)
-    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] =
+        scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
 
   std::vector<double> onsets;
   onsets.reserve(events.size());
@@ -80,13 +86,15 @@ double Motion::held_plane_at(const Press& p, double t) const {
   if (k.empty()) return p.plane_on;
   if (t <= k.front().first) return k.front().second;
   if (t >= k.back().first) return k.back().second;
-  auto it = std::upper_bound(k.begin(), k.end(), t, [](double v, const std::pair<double, double>& s) { return v < s.first; });
+  auto it =
+      std::upper_bound(k.begin(), k.end(), t, [](double v, const std::pair<double, double>& s) { return v < s.first; });
   const auto& [t1, q1] = *it;
   const auto& [t0, q0] = *(it - 1);
   return q0 + (q1 - q0) * (t - t0) / std::max(1e-9, t1 - t0);
 }
 
-ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations) const {
+ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world,
+                         int palm_iterations) const {
   ArmIkJob job;
   job.skeleton = &skeleton_;
   job.side = side;
@@ -111,11 +119,14 @@ FretboardVector Motion::palm_offset(Side side, double t) const {
   return FretboardVector(s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
 }
 
-glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const {
+  return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn;
+}
 
 glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
   const glm::dmat3& m = scene_.world_from_fretboard().linear;
-  return axis_angle(m[2], turn_deg.x * std::numbers::pi / 180.0) * axis_angle(m[1], turn_deg.y * std::numbers::pi / 180.0);
+  return axis_angle(m[2], turn_deg.x * std::numbers::pi / 180.0) *
+         axis_angle(m[1], turn_deg.y * std::numbers::pi / 180.0);
 }
 
 glm::dvec3 Motion::hand_ref(double t) const {
@@ -174,7 +185,8 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     out.weight = 1.0 - min_jerk((t - (cur->release_start - kLetGo)) / kLetGo);
     if (t < cur->pressed_at) {
       // With the hand (a press may begin before the hand's shift or the palm's move ends).
-      at = lerp(H, P, min_jerk((t - cur->press_start) / (cur->pressed_at - cur->press_start))) + hand_ref(t) - hand_ref(cur->pressed_at);
+      at = lerp(H, P, min_jerk((t - cur->press_start) / (cur->pressed_at - cur->press_start))) + hand_ref(t) -
+           hand_ref(cur->pressed_at);
     } else if (t < cur->release_start) {
       at = P;
     } else {
@@ -188,7 +200,8 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     glm::dvec3 from = home();
     // The drift home takes as long as a fingertip transit of that distance (after a hand shift home
     // can be far from the last press).
-    const double drift_s = cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
+    const double drift_s =
+        cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
     // Points on the board off the press being held are taken along with the hand as it moves on
     // (a finger travels with its hand during a shift: aiming at the board instead, the fingertip
     // would sweep past its knuckle at the hand's speed).
@@ -292,7 +305,9 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
     std::array<PlanePlan, kFingers> planes{};
     for (int f = 0; f < kFingers; ++f)
       targets[static_cast<std::size_t>(f)] =
-          side == Side::kLeft ? (f == 0 ? FingerTarget{} : fretting_target(f, t, fret, &planes[static_cast<std::size_t>(f)])) : plucking_target(f, t);
+          side == Side::kLeft
+              ? (f == 0 ? FingerTarget{} : fretting_target(f, t, fret, &planes[static_cast<std::size_t>(f)]))
+              : plucking_target(f, t);
     ArmIkJob job;
     if (side == Side::kLeft) {
       job = fretting_job(t);
@@ -318,7 +333,8 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       }
     } else {
       // The palm correction is planned (plan_palm), not searched per query.
-      job = arm_job(side, s_->plucking_hand.rotation, WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
+      job = arm_job(side, s_->plucking_hand.rotation,
+                    WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
     }
     job.fingers = targets;
     job.pose = &out.pose;
@@ -334,17 +350,22 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       for (int f = 1; f < kFingers; ++f) {
         const double d = res.fingers[static_cast<std::size_t>(f)].distance_mm;
         if (targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed || d <= 2.5) continue;
-        job.fingers[static_cast<std::size_t>(f)].tip_world.mm += up * std::min(options_.hover_mm + 4.0, 1.5 * (d - 2.5));
+        job.fingers[static_cast<std::size_t>(f)].tip_world.mm +=
+            up * std::min(options_.hover_mm + 4.0, 1.5 * (d - 2.5));
         // In the plane it was aiming in: the raised target must not turn the plane.
         job.fingers[static_cast<std::size_t>(f)].fixed_plane = true;
-        job.fingers[static_cast<std::size_t>(f)].plane_abduction_rad = res.fingers[static_cast<std::size_t>(f)].plane_abduction_rad;
+        job.fingers[static_cast<std::size_t>(f)].plane_abduction_rad =
+            res.fingers[static_cast<std::size_t>(f)].plane_abduction_rad;
         lifted = true;
       }
       if (lifted) {
         job.Run();
         for (int f = 1; f < kFingers; ++f)
           res.fingers[static_cast<std::size_t>(f)].distance_mm =
-              targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed ? 0.0 : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm - targets[static_cast<std::size_t>(f)].tip_world.mm);
+              targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed
+                  ? 0.0
+                  : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm -
+                                targets[static_cast<std::size_t>(f)].tip_world.mm);
       }
       // Where the fingertip-target solve would turn a finger too fast, it moves in joint space.
       if (joint_moves)
@@ -358,7 +379,8 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
         }
     }
   }
-  const bool lead_in = with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
+  const bool lead_in =
+      with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
   if (lead_in) add_lead_in(t, out.pose);
   skeleton_.forward(out.pose, out.state);
   // Where the finger is not where the solve put it (a joint move, the lead-in), the solve's report
@@ -385,7 +407,8 @@ void Motion::take_over_from(const Pose& from, double seam_s) {
       const auto J = static_cast<std::size_t>(j), K = static_cast<std::size_t>(k);
       lead_in_delta_.q[J][K] = from.q[J][K] - own.pose.q[J][K];
       if (d.max_speed_rad_s > 0.0)
-        longest = std::max(longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
+        longest = std::max(
+            longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
     }
   }
   lead_in_from_s_ = seam_s;
@@ -399,8 +422,8 @@ void Motion::add_lead_in(double t, Pose& pose) const {
     for (int k = 0; k < d.dof_count; ++k) {
       double& q = pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
       // Both poses are within the joint's range; the sum may not be where this one nears a limit.
-      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)], d.dof[static_cast<std::size_t>(k)].min_rad,
-                     d.dof[static_cast<std::size_t>(k)].max_rad);
+      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)],
+                     d.dof[static_cast<std::size_t>(k)].min_rad, d.dof[static_cast<std::size_t>(k)].max_rad);
     }
   }
 }
@@ -433,7 +456,8 @@ Contact Motion::contact(const MotionFrame& frame) const {
   };
   for (int f = 1; f < kFingers; ++f) {
     const auto& list = s_->presses[static_cast<std::size_t>(f)];
-    auto it = std::upper_bound(list.begin(), list.end(), frame.time_s, [](double v, const Press& p) { return v < p.press_start; });
+    auto it = std::upper_bound(list.begin(), list.end(), frame.time_s,
+                               [](double v, const Press& p) { return v < p.press_start; });
     const Press* cur = (it != list.begin() && frame.time_s < (it - 1)->release_end) ? &*(it - 1) : nullptr;
     auto check_point = [&](const glm::dvec3& p, bool tip) {
       int best = 1;
@@ -446,8 +470,10 @@ Contact Motion::contact(const MotionFrame& frame) const {
       if (best_d > half_spacing) return;
       const double bottom = p.z - pad;
       PressState state = PressState::kNone;
-      if (bottom <= o.fret_height_mm + o.press_tolerance_mm) state = PressState::kPressing;
-      else if (bottom <= scene_.string_height_mm(p.y)) state = PressState::kTouching;
+      if (bottom <= o.fret_height_mm + o.press_tolerance_mm)
+        state = PressState::kPressing;
+      else if (bottom <= scene_.string_height_mm(p.y))
+        state = PressState::kTouching;
       if (state == PressState::kNone) return;
       double dist = -1.0;
       if (tip && cur && cur->string == best)
@@ -459,7 +485,10 @@ Contact Motion::contact(const MotionFrame& frame) const {
     if (cur && cur->barre) {
       // The flat index presses every string its phalanges lie on (string 1 lies under the proximal one).
       auto joint_at = [&](int k) {
-        return scene_.to_fretboard(WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, k))])).mm;
+        return scene_
+            .to_fretboard(
+                WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, k))]))
+            .mm;
       };
       const glm::dvec3 m = joint_at(0), a = joint_at(1), b = joint_at(2);
       for (int s = 1; s < cur->string; ++s)
@@ -480,7 +509,8 @@ Crossings Motion::crossings(double t0, double t1) const {
   MotionFrame a, b;
   for (int f = 0; f < 4; ++f) {
     const auto& list = s_->strokes[static_cast<std::size_t>(f)];
-    auto it = std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
+    auto it =
+        std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
     for (; it != list.end() && it->start < t1; ++it) {
       for (int j = 0; j < it->string_count; ++j) {
         const double tc = it->cross_time[static_cast<std::size_t>(j)];
@@ -506,8 +536,10 @@ Crossings Motion::crossings(double t0, double t1) const {
             const double tm = 0.5 * (ta + tb);
             const glm::dvec3 pm = tip_at(tm, a);
             const double dm = side_of(pm);
-            if (da * dm <= 0 && da != dm) tb = tm, pb = pm, db = dm;
-            else ta = tm, pa = pm, da = dm;
+            if (da * dm <= 0 && da != dm)
+              tb = tm, pb = pm, db = dm;
+            else
+              ta = tm, pa = pm, da = dm;
           }
         }
         if (da * db > 0 || da == db) continue;
@@ -520,7 +552,8 @@ Crossings Motion::crossings(double t0, double t1) const {
       }
     }
   }
-  std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
+  std::sort(out.items.begin(), out.items.begin() + out.count,
+            [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
   return out;
 }
 

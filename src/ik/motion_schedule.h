@@ -35,7 +35,7 @@ struct Press {
   // (time, plane) from pressed_at to release_start. Empty when nothing moves: plane_on throughout.
   std::vector<std::pair<double, double>> plane_track{};
   std::vector<std::size_t> targets{};  // the fret targets it plays (Motion::fret_targets(): a barre's
-                                      // strings, a note held on through its repeats)
+                                       // strings, a note held on through its repeats)
 };
 // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
 // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm
@@ -62,14 +62,13 @@ struct PalmPose {
 };
 struct Stroke {
   double onset;  // the note event's onset
-  int finger;  // 0 thumb, 1 i, 2 m, 3 a
+  int finger;    // 0 thumb, 1 i, 2 m, 3 a
   std::array<int, kStrings> strings{};
   int string_count = 0;
-  double start, end;          // the stroke's own motion
-  double x0, x1, y, z;        // fretboard: across x0 -> x1 at (y, z)
+  double start, end;    // the stroke's own motion
+  double x0, x1, y, z;  // fretboard: across x0 -> x1 at (y, z)
   std::array<double, kStrings> cross_time{};
 };
-
 
 // A stretch of a fretting finger's motion off the string (a lift, a transit, a press) that the
 // fingertip-target solve would turn faster than the finger can (see plan_joint_moves): the finger
@@ -77,13 +76,13 @@ struct Stroke {
 using JointMove = MinJerkKey<std::array<double, 4>>;  // MCP abduction, MCP flexion, PIP, DIP (rad)
 
 struct MotionSchedule {
-  MinJerkTrack<glm::dvec2> hand;                                      // the fretting hand's shifts (HandKey)
-  std::array<MinJerkTrack<PalmPose>, 2> palm;                         // [Side]
-  std::array<std::vector<Press>, kFingers> presses;                   // per left finger, by time
+  MinJerkTrack<glm::dvec2> hand;                                          // the fretting hand's shifts (HandKey)
+  std::array<MinJerkTrack<PalmPose>, 2> palm;                             // [Side]
+  std::array<std::vector<Press>, kFingers> presses;                       // per left finger, by time
   std::array<MinJerkTrack<std::array<double, 4>>, kFingers> joint_moves;  // per left finger, disjoint (JointMove)
-  std::array<std::vector<Stroke>, 4> strokes;                         // per right finger, by time
-  std::vector<std::pair<int, std::size_t>> fret_target_press;         // per fret target: (finger, index in presses)
-  std::array<glm::dvec3, kFingers> pluck_rest_fretboard{};            // relaxed right fingertips
+  std::array<std::vector<Stroke>, 4> strokes;                             // per right finger, by time
+  std::vector<std::pair<int, std::size_t>> fret_target_press;             // per fret target: (finger, index in presses)
+  std::array<glm::dvec3, kFingers> pluck_rest_fretboard{};                // relaxed right fingertips
   HandFrame plucking_hand;
 };
 
@@ -100,8 +99,9 @@ struct HandShifts {
   MinJerkTrack<glm::dvec2> hand;  // HandKey: x the position, y the blend; never empty
   std::vector<double> event_arrival;
 };
-HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                            const Scene& scene, const Skeleton& skeleton, const MotionOptions& options);
+HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan,
+                            const std::vector<std::vector<std::size_t>>& events, const Scene& scene,
+                            const Skeleton& skeleton, const MotionOptions& options);
 
 // Fretting presses (presses.cpp), on the hand's shifts (schedule.hand, with plan_hand_shifts' arrivals):
 // one press per fretted note (a barre: one for its strings), down press_lead_s before its onset or
@@ -111,8 +111,9 @@ HandShifts plan_hand_shifts(const Score& score, const fingering::Plan& plan, con
 // in time), lifted in lift_s. Fills schedule.presses, schedule.fret_target_press and `fret_targets` (one per
 // fretted note, with the times the schedule knows).
 void plan_presses(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                  const std::vector<double>& event_arrival, const Fretboard& board, const Scene& scene, const MotionOptions& options,
-                  MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets);
+                  const std::vector<double>& event_arrival, const Fretboard& board, const Scene& scene,
+                  const MotionOptions& options, MotionSchedule& schedule,
+                  std::vector<Motion::FretTarget>& fret_targets);
 
 // Plucking strokes (strokes.cpp): per right finger (0 thumb, 1 i, 2 m, 3 a), sorted by start. The
 // thumb takes the strings the plan gives it, i m a the others (one treble finger given two strings of
@@ -120,8 +121,9 @@ void plan_presses(const Score& score, const fingering::Plan& plan, const std::ve
 // strings whose first crossing is at the onset; one finger with several strings of a chord sweeps
 // them in order, about strum_spread_s apart. `events`: fingering::group_events(score).
 std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const fingering::Plan& plan,
-                                                const std::vector<std::vector<std::size_t>>& events, const Fretboard& board,
-                                                const Scene& scene, const MotionOptions& options);
+                                                const std::vector<std::vector<std::size_t>>& events,
+                                                const Fretboard& board, const Scene& scene,
+                                                const MotionOptions& options);
 
 // The palm (palm.cpp), after the presses and strokes: at each onset (`onsets`, one per event) a
 // static arm solve of each hand places the wrist (and, where the fingers still cannot reach, turns

@@ -138,24 +138,30 @@ class PalmPlanner {
     for (int f = 1; f < kFingers; ++f) {
       FingerTarget ft = m_.fretting_target(f, t, fret);
       const auto& list = s_.presses[u(f)];
-      auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
+      auto it =
+          std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
       const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
       ft.weight = 0.0;
       if (ft.goal == FingerGoal::kPress && cur && t < cur->release_start) {
         // A barre holds several strings: when not every finger can be had, it keeps the palm.
-        if (sounds_now[u(f)]) ft.weight = cur->barre ? o_.barre_weight : 1.0, nf.is_new[u(f)] = nf.any = true;
-        else if (cur->onset < t) ft.weight = o_.held_weight;
+        if (sounds_now[u(f)])
+          ft.weight = cur->barre ? o_.barre_weight : 1.0, nf.is_new[u(f)] = nf.any = true;
+        else if (cur->onset < t)
+          ft.weight = o_.held_weight;
       }
       if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
       const Press* next = it == list.end() ? nullptr : &*it;
       const Press* soon = nullptr;
-      if (cur && cur->onset > t + 1e-6 && cur->onset <= t + o_.palm_group_s) soon = cur;
-      else if (next && (!cur || t >= cur->release_start) && next->onset <= t + o_.palm_group_s) soon = next;
+      if (cur && cur->onset > t + 1e-6 && cur->onset <= t + o_.palm_group_s)
+        soon = cur;
+      else if (next && (!cur || t >= cur->release_start) && next->onset <= t + o_.palm_group_s)
+        soon = next;
       if (!nf.is_new[u(f)] && soon) {
         ft.goal = FingerGoal::kPress;
         ft.tip_world = m_.scene_.to_world(m_.pad_point(*soon));
         ft.flat = soon->barre;
-        ft.line_dir_world = soon->barre ? m_.scene_.world_from_fretboard().linear * glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0);
+        ft.line_dir_world =
+            soon->barre ? m_.scene_.world_from_fretboard().linear * glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0);
         ft.weight = soon->barre ? o_.barre_weight : 1.0;
         nf.is_new[u(f)] = nf.soon_included[u(f)] = true;
       }
@@ -167,11 +173,13 @@ class PalmPlanner {
 
   // Solves the placement into `r`; returns the palm turn it needs (0 when the fingers reach
   // without one). The new notes come first: held fingers lift if they must.
-  glm::dvec2 solve_fretting(ArmIkJob& job, const HandFrame& h, const std::array<bool, kFingers>& is_new, ArmSolve& r) const {
+  glm::dvec2 solve_fretting(ArmIkJob& job, const HandFrame& h, const std::array<bool, kFingers>& is_new,
+                            ArmSolve& r) const {
     job.result = &r;
     job.Run();
     bool new_missed = false;
-    for (int f = 1; f < kFingers; ++f) new_missed |= is_new[u(f)] && r.fingers[u(f)].distance_mm > job.reach_tolerance_mm;
+    for (int f = 1; f < kFingers; ++f)
+      new_missed |= is_new[u(f)] && r.fingers[u(f)].distance_mm > job.reach_tolerance_mm;
     if (new_missed) {
       for (int f = 1; f < kFingers; ++f) {
         FingerTarget& ft = job.fingers[u(f)];
@@ -187,8 +195,11 @@ class PalmPlanner {
   // pronation/supination and the wrist's deviation), within the limits solve_arm clamps to; keep
   // the turn that brings the farthest new finger closest. A turn's score: first how many of the
   // new fingers miss, then by how much in all (a barre's line counts).
-  glm::dvec2 search_palm_turn(ArmIkJob& job, const HandFrame& h, const std::array<bool, kFingers>& is_new, ArmSolve& r) const {
-    auto miss_of = [&](const ArmSolve& a, int f) { return std::max(a.fingers[u(f)].distance_mm, a.fingers[u(f)].line_miss_mm); };
+  glm::dvec2 search_palm_turn(ArmIkJob& job, const HandFrame& h, const std::array<bool, kFingers>& is_new,
+                              ArmSolve& r) const {
+    auto miss_of = [&](const ArmSolve& a, int f) {
+      return std::max(a.fingers[u(f)].distance_mm, a.fingers[u(f)].line_miss_mm);
+    };
     auto worst_new = [&](const ArmSolve& a) {
       double w = 0.0;
       for (int f = 1; f < kFingers; ++f)
@@ -217,8 +228,9 @@ class PalmPlanner {
       for (int i = -3; i <= 3; ++i)
         for (int k = -3; k <= 3; ++k) cands[n_cands++] = glm::dvec2(a * i / 3.0, a * k / 3.0);
     } else {
-      for (const glm::dvec2 c : {glm::dvec2(a, 0), glm::dvec2(-a, 0), glm::dvec2(0, a), glm::dvec2(0, -a),
-                                 glm::dvec2(0.5 * a, 0), glm::dvec2(-0.5 * a, 0), glm::dvec2(0, 0.5 * a), glm::dvec2(0, -0.5 * a)})
+      for (const glm::dvec2 c :
+           {glm::dvec2(a, 0), glm::dvec2(-a, 0), glm::dvec2(0, a), glm::dvec2(0, -a), glm::dvec2(0.5 * a, 0),
+            glm::dvec2(-0.5 * a, 0), glm::dvec2(0, 0.5 * a), glm::dvec2(0, -0.5 * a)})
         cands[n_cands++] = c;
     }
     for (std::size_t c = 0; c < n_cands; ++c) {
@@ -234,11 +246,12 @@ class PalmPlanner {
   }
 
   // This plucking finger's strokes of onsets in [from, to], as a range of strokes_by_onset_[f].
-  std::pair<std::vector<std::size_t>::const_iterator, std::vector<std::size_t>::const_iterator> strokes_in(int f, double from,
-                                                                                                           double to) const {
+  std::pair<std::vector<std::size_t>::const_iterator, std::vector<std::size_t>::const_iterator> strokes_in(
+      int f, double from, double to) const {
     const auto& list = s_.strokes[u(f)];
     const auto& idx = strokes_by_onset_[u(f)];
-    auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
+    auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6,
+                               [&](std::size_t a, double v) { return list[a].onset < v; });
     auto k1 = k0;
     while (k1 != idx.end() && list[*k1].onset < to + 1e-6) ++k1;
     return {k0, k1};
@@ -289,7 +302,8 @@ class PalmPlanner {
     ArmSolve r;
     job.result = &r;
     job.Run();
-    wants_[1].push_back({t, first_start - 0.005, to_board() * (r.wrist_target_world.mm - hand.wrist.mm), glm::dvec2(0.0)});
+    wants_[1].push_back(
+        {t, first_start - 0.005, to_board() * (r.wrist_target_world.mm - hand.wrist.mm), glm::dvec2(0.0)});
   }
 
   // Minimum-jerk moves between one hand's planned placements, as fast as needed but no faster than
@@ -303,7 +317,8 @@ class PalmPlanner {
     // The turn is bounded by the wrist's speed as the blend is (70 % of its top speed).
     const double wrist_speed = m_.skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
     auto duration = [&](double d, const glm::dvec2& dturn) {
-      return std::max(o_.limits.palm_move_s(d), kMinJerkPeakSpeed * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed));
+      return std::max(o_.limits.palm_move_s(d),
+                      kMinJerkPeakSpeed * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed));
     };
     for (const PalmWant& w : wants_[s]) {
       if (glm::length(w.offset - prev) > 1e-6 || glm::length(w.turn - prev_turn) > 1e-6) {
@@ -324,7 +339,8 @@ class PalmPlanner {
         where(start);
         start = std::max(w.arrive_by - unhurried(glm::length(w.offset - from), w.turn - from_turn), earliest);
         where(start);
-        const double arrive = std::max(w.arrive_by, start + duration(glm::length(w.offset - from), w.turn - from_turn));  // late when held back
+        const double arrive = std::max(
+            w.arrive_by, start + duration(glm::length(w.offset - from), w.turn - from_turn));  // late when held back
         keys.add({start, arrive, {from, from_turn}, {w.offset, w.turn}});
         prev = w.offset;
         prev_turn = w.turn;

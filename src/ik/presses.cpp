@@ -19,7 +19,8 @@ using StringOnsets = std::array<std::vector<std::pair<double, int>>, kStrings + 
 // lowest-pitched string, for all its strings); `hand_fret`, `hand_blend`: the hand once arrived.
 EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, const std::vector<std::size_t>& event,
                                double arrival, double hand_fret, double hand_blend, const Fretboard& board,
-                               const MotionOptions& o, MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets) {
+                               const MotionOptions& o, MotionSchedule& schedule,
+                               std::vector<Motion::FretTarget>& fret_targets) {
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   const double onset = score.notes[event[0]].onset_s;
   EventPresses in_event;
@@ -40,12 +41,11 @@ EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, 
     if (finger < 1 || finger > 4) finger = std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
     const bool barre = f.barre && f.fret == barre_fret && finger == 1;
     const Note& note = score.notes[idx];
-    fret_targets.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, hand_fret, hand_blend,
-                             0.0, 0.0, arrival, -1e9, 0.0, false});
+    fret_targets.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, hand_fret,
+                            hand_blend, 0.0, 0.0, arrival, -1e9, 0.0, false});
     if (barre) {
-      auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
-        return p.first == 1 && schedule.presses[1][p.second].barre;
-      });
+      auto it = std::find_if(in_event.begin(), in_event.end(),
+                             [&](auto& p) { return p.first == 1 && schedule.presses[1][p.second].barre; });
       if (it != in_event.end()) {
         Press& b = schedule.presses[1][it->second];
         b.end = std::max(b.end, note.onset_s + note.duration_s);
@@ -99,8 +99,9 @@ bool hand_stays(const MinJerkTrack<glm::dvec2>& hand, double from, double to) {
 // string again, as a player's finger stays down; lifting and pressing again could only make the
 // second note late. (With time to spare the finger lifts after the note, which damps it, and comes
 // down again.) `list`: one finger's presses, sorted by press_start.
-void hold_repeated_notes(std::vector<Press>& list, const StringOnsets& string_onsets, const std::vector<double>& all_onsets,
-                         const MinJerkTrack<glm::dvec2>& hand, const MotionOptions& o) {
+void hold_repeated_notes(std::vector<Press>& list, const StringOnsets& string_onsets,
+                         const std::vector<double>& all_onsets, const MinJerkTrack<glm::dvec2>& hand,
+                         const MotionOptions& o) {
   std::size_t n = 0;
   double chain_onset = 0.0;  // the last note list[n - 1] holds on through
   const double repress_s = 0.017 + o.lift_s + o.limits.finger_travel_s(0.0) + o.press_s + o.press_lead_s;
@@ -114,13 +115,14 @@ void hold_repeated_notes(std::vector<Press>& list, const StringOnsets& string_on
       // (Alone on its string at that onset: two notes planned on one string at once are not a repeat.)
       const bool next_on_string = nx != on.end() && std::abs(nx->first - p.onset) < 1e-6 &&
                                   (nx + 1 == on.end() || std::abs((nx + 1)->first - p.onset) >= 1e-6) &&
-                                  (nx == on.begin() || std::abs((nx - 1)->first - chain_onset) >= 1e-6 || nx - 1 == on.begin() ||
-                                   std::abs((nx - 2)->first - chain_onset) >= 1e-6);
+                                  (nx == on.begin() || std::abs((nx - 1)->first - chain_onset) >= 1e-6 ||
+                                   nx - 1 == on.begin() || std::abs((nx - 2)->first - chain_onset) >= 1e-6);
       // And no other note at all in between (a repeated note or chord): with others between, the
       // palm moves for them and would drag the held finger.
       const auto na = std::upper_bound(all_onsets.begin(), all_onsets.end(), chain_onset + 1e-6);
       const bool next_at_all = na != all_onsets.end() && std::abs(*na - p.onset) < 1e-6;
-      const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string && next_at_all;
+      const bool same =
+          p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string && next_at_all;
       // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
       const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
       if (same && no_time && hand_stays(hand, chain_onset, p.onset)) {
@@ -183,34 +185,39 @@ void time_releases(std::vector<Press>& list, const StringOnsets& string_onsets, 
 }  // namespace
 
 void plan_presses(const Score& score, const fingering::Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                  const std::vector<double>& event_arrival, const Fretboard& board, const Scene& scene, const MotionOptions& o,
-                  MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets) {
+                  const std::vector<double>& event_arrival, const Fretboard& board, const Scene& scene,
+                  const MotionOptions& o, MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets) {
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   for (std::size_t e = 0; e < events.size(); ++e) {
     const double onset = score.notes[events[e][0]].onset_s;
-    const glm::dvec2 h = schedule.hand.at(std::max(onset, event_arrival[e]), schedule.hand.front().from);  // once arrived
-    EventPresses in_event = add_event_presses(score, plan, events[e], event_arrival[e], h.x, h.y, board, o, schedule, fret_targets);
+    const glm::dvec2 h =
+        schedule.hand.at(std::max(onset, event_arrival[e]), schedule.hand.front().from);  // once arrived
+    EventPresses in_event =
+        add_event_presses(score, plan, events[e], event_arrival[e], h.x, h.y, board, o, schedule, fret_targets);
     keep_pads_apart(in_event, board, scene, o, schedule);
   }
   // Onsets per string: a finger still on a string when it is plucked again would change the note.
   // (A finger may stay when the next note on its string is higher: the higher fret sounds.)
   StringOnsets string_onsets;
   for (std::size_t i = 0; i < n_notes; ++i)
-    string_onsets[u(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s, plan.notes[i].fret);
+    string_onsets[u(std::clamp(plan.notes[i].string, 1, kStrings))].emplace_back(score.notes[i].onset_s,
+                                                                                 plan.notes[i].fret);
   for (auto& v : string_onsets) std::sort(v.begin(), v.end());
   std::vector<double> all_onsets;
   all_onsets.reserve(n_notes);
   for (std::size_t i = 0; i < n_notes; ++i) all_onsets.push_back(score.notes[i].onset_s);
   std::sort(all_onsets.begin(), all_onsets.end());
   for (auto& list : schedule.presses) {
-    std::stable_sort(list.begin(), list.end(), [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
+    std::stable_sort(list.begin(), list.end(),
+                     [](const Press& a, const Press& b) { return a.press_start < b.press_start; });
     hold_repeated_notes(list, string_onsets, all_onsets, schedule.hand, o);
   }
   // Each fret target's press, from the targets the presses carry.
   schedule.fret_target_press.assign(fret_targets.size(), {0, 0});
   for (std::size_t f = 0; f < kFingers; ++f)
     for (std::size_t k = 0; k < schedule.presses[f].size(); ++k)
-      for (const std::size_t t : schedule.presses[f][k].targets) schedule.fret_target_press[t] = {static_cast<int>(f), k};
+      for (const std::size_t t : schedule.presses[f][k].targets)
+        schedule.fret_target_press[t] = {static_cast<int>(f), k};
   for (auto& list : schedule.presses) time_releases(list, string_onsets, schedule.hand, o);
   for (std::size_t i = 0; i < fret_targets.size(); ++i) {
     const auto [finger, k] = schedule.fret_target_press[i];

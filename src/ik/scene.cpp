@@ -1,7 +1,6 @@
 #include "gtr/ik/scene.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <numbers>
 
@@ -28,7 +27,7 @@ Scene::Scene(const Skeleton& skeleton, const Fretboard& board, const GuitarPlace
     : skeleton_(&skeleton), board_(&board), hands_(hands) {
   const double e = deg(g.neck_elevation_deg), a = deg(g.neck_yaw_deg), tilt = deg(g.board_tilt_deg);
   const glm::dvec3 toward_nut(std::cos(e) * std::cos(a), std::sin(e), std::cos(e) * std::sin(a));
-  const glm::dvec3 y = -toward_nut;  // fretboard y: toward the body
+  const glm::dvec3 y = -toward_nut;                                             // fretboard y: toward the body
   glm::dvec3 x = glm::dvec3(0, -1, 0) - glm::dot(glm::dvec3(0, -1, 0), y) * y;  // toward string 1: the floor side
   x = glm::normalize(x);
   glm::dvec3 z = glm::cross(y, x);  // out of the board, toward the audience (x * y = -z: left-handed)
@@ -62,7 +61,8 @@ HandFrame Scene::fretting_hand(double hand_fret, double blend) const {
   const glm::dvec3 xw = m[0], yw = m[1], zw = m[2];
   // The knuckle line's middle over the middle of the four frets under the fingers.
   const double yc = knuckle_y_mm(hand_fret);
-  const WorldPoint k = to_world(FretboardPoint(board_->string_x_mm(1, yc) + hands_.knuckle_outside_mm, yc, hands_.knuckle_height_mm));
+  const WorldPoint k =
+      to_world(FretboardPoint(board_->string_x_mm(1, yc) + hands_.knuckle_outside_mm, yc, hands_.knuckle_height_mm));
   const glm::dvec3 ref = knuckle_reference(*skeleton_, Side::kLeft);
   const JointDef& wrist = skeleton_->joint(joint_index(Side::kLeft, kWrist));
   const double flex = deg(hands_.high_strings_deg + (hands_.low_strings_deg - hands_.high_strings_deg) * blend);
@@ -93,7 +93,8 @@ HandFrame Scene::plucking_hand() const {
   const glm::dmat3& m = world_from_fretboard_.linear;
   const glm::dvec3 xw = m[0], yw = m[1], zw = m[2];
   const glm::dvec3 p = -zw;  // the palm faces the strings
-  const WorldPoint k = to_world(FretboardPoint(hands_.pluck_knuckle_x_mm, pluck_y_mm() - 5.0, hands_.pluck_knuckle_height_mm));
+  const WorldPoint k =
+      to_world(FretboardPoint(hands_.pluck_knuckle_x_mm, pluck_y_mm() - 5.0, hands_.pluck_knuckle_height_mm));
   const glm::dvec3 ref = knuckle_reference(*skeleton_, Side::kRight);
   auto frame = [&](glm::dvec3 distal) {
     distal = glm::normalize(distal - glm::dot(distal, p) * p);
@@ -117,7 +118,8 @@ HandFrame Scene::plucking_hand() const {
 
 glm::dvec3 Scene::elbow_hint(Side side) const {
   // The fretting elbow hangs down and a little out; the plucking forearm lies over the lower bout.
-  return side == Side::kLeft ? glm::normalize(glm::dvec3(0.35, -1.0, -0.15)) : glm::normalize(glm::dvec3(-0.7, -0.6, -0.25));
+  return side == Side::kLeft ? glm::normalize(glm::dvec3(0.35, -1.0, -0.15))
+                             : glm::normalize(glm::dvec3(-0.7, -0.6, -0.25));
 }
 
 }  // namespace gtr::ik

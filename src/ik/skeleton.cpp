@@ -11,9 +11,9 @@ namespace {
 constexpr double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 // Rest-frame anatomical directions of the LEFT arm in the anatomical position (world axes).
-const glm::dvec3 kDistal{0, -1, 0};   // down the arm, toward the fingertips
-const glm::dvec3 kRadial{1, 0, 0};    // toward the thumb (lateral for the left arm)
-const glm::dvec3 kPalmar{0, 0, 1};    // out of the palm (palms forward)
+const glm::dvec3 kDistal{0, -1, 0};  // down the arm, toward the fingertips
+const glm::dvec3 kRadial{1, 0, 0};   // toward the thumb (lateral for the left arm)
+const glm::dvec3 kPalmar{0, 0, 1};   // out of the palm (palms forward)
 
 // Buchholz et al. (1992), segment lengths / hand length: metacarpal, proximal, middle, distal.
 // The thumb has no middle phalanx: metacarpal, proximal, distal.
@@ -113,7 +113,9 @@ Skeleton::Skeleton(const Anthropometry& body) : body_(body) {
     const std::string prefix = right ? "Right" : "Left";
     auto P = [&](glm::dvec3 p) { return right ? mirror_point(p) : p; };
     auto A = [&](glm::dvec3 a) { return right ? mirror_axis(a) : a; };
-    auto at = [&](int arm_joint) -> JointDef& { return joints_[static_cast<std::size_t>(joint_index(side, arm_joint))]; };
+    auto at = [&](int arm_joint) -> JointDef& {
+      return joints_[static_cast<std::size_t>(joint_index(side, arm_joint))];
+    };
 
     JointDef& sh = at(kShoulder);
     sh.name = prefix + "Shoulder";
@@ -238,7 +240,8 @@ WorldPoint Skeleton::shoulder_world(Side side) const {
 glm::dmat3 Skeleton::local_rotation(int j, const std::array<double, 3>& q) const {
   const JointDef& d = joint(j);
   glm::dmat3 r(1.0);
-  for (int k = 0; k < d.dof_count; ++k) r = r * axis_angle(d.dof[static_cast<std::size_t>(k)].axis, q[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < d.dof_count; ++k)
+    r = r * axis_angle(d.dof[static_cast<std::size_t>(k)].axis, q[static_cast<std::size_t>(k)]);
   return r;
 }
 

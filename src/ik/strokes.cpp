@@ -6,8 +6,8 @@
 namespace gtr::ik {
 
 std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const fingering::Plan& plan,
-                                                const std::vector<std::vector<std::size_t>>& events, const Fretboard& board,
-                                                const Scene& scene, const MotionOptions& o) {
+                                                const std::vector<std::vector<std::size_t>>& events,
+                                                const Fretboard& board, const Scene& scene, const MotionOptions& o) {
   std::array<std::vector<Stroke>, 4> strokes;
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   const double py = scene.pluck_y_mm();
@@ -22,7 +22,9 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
         thumb.push_back(f.string);
       } else {
         treble.push_back(f.string);
-        const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
+        const int k = f.pluck == fingering::PluckFinger::kIndex    ? 1
+                      : f.pluck == fingering::PluckFinger::kMiddle ? 2
+                                                                   : 3;
         ++treble_finger_count[static_cast<std::size_t>(k)];
       }
     }
@@ -38,15 +40,19 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
           if (idx >= n_notes) continue;
           const auto& f = plan.notes[idx];
           if (f.pluck == fingering::PluckFinger::kThumb) continue;
-          const int k = f.pluck == fingering::PluckFinger::kIndex ? 1 : f.pluck == fingering::PluckFinger::kMiddle ? 2 : 3;
+          const int k = f.pluck == fingering::PluckFinger::kIndex    ? 1
+                        : f.pluck == fingering::PluckFinger::kMiddle ? 2
+                                                                     : 3;
           groups.push_back({k, {f.string}});
         }
       } else {
         std::sort(treble.begin(), treble.end(), std::greater<>());  // i on the lowest treble string
         for (std::size_t k = 0; k < treble.size(); ++k) {
           const int finger = static_cast<int>(std::min<std::size_t>(k, 2)) + 1;
-          if (k < 3) groups.push_back({finger, {treble[k]}});
-          else groups.back().second.insert(groups.back().second.begin(), treble[k]);
+          if (k < 3)
+            groups.push_back({finger, {treble[k]}});
+          else
+            groups.back().second.insert(groups.back().second.begin(), treble[k]);
         }
         for (auto& g : groups)
           if (g.first > 0) std::sort(g.second.begin(), g.second.end());  // i m a move toward string 6
@@ -76,7 +82,8 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
       }
       s.start = onset - tau[0] * T;  // the first string is crossed at the onset
       s.end = s.start + T;
-      for (int j = 0; j < s.string_count; ++j) s.cross_time[static_cast<std::size_t>(j)] = s.start + tau[static_cast<std::size_t>(j)] * T;
+      for (int j = 0; j < s.string_count; ++j)
+        s.cross_time[static_cast<std::size_t>(j)] = s.start + tau[static_cast<std::size_t>(j)] * T;
       strokes[static_cast<std::size_t>(finger)].push_back(s);
     }
   }

@@ -26,13 +26,16 @@ void LiveLedger::add(const LiveNote& n) {
     o.sounded_onset_s = n.sounded_s;
   }
   performance_.notes.push_back(o);
-  if (n.pitch >= 0 && n.pitch < 128) open_note_[static_cast<std::size_t>(n.pitch)] = static_cast<int>(score_.notes.size());
+  if (n.pitch >= 0 && n.pitch < 128)
+    open_note_[static_cast<std::size_t>(n.pitch)] = static_cast<int>(score_.notes.size());
 }
 
 void LiveLedger::note_off(int pitch, double t_s) {
   if (!keep_ || pitch < 0 || pitch >= 128) return;
   int& k = open_note_[static_cast<std::size_t>(pitch)];
-  if (k > 0) score_.notes[static_cast<std::size_t>(k - 1)].duration_s = std::max(0.0, t_s - score_.notes[static_cast<std::size_t>(k - 1)].onset_s);
+  if (k > 0)
+    score_.notes[static_cast<std::size_t>(k - 1)].duration_s =
+        std::max(0.0, t_s - score_.notes[static_cast<std::size_t>(k - 1)].onset_s);
   k = 0;
 }
 

@@ -26,9 +26,13 @@ fingering::HandrixOptions revising(fingering::HandrixOptions o) {
 
 }  // namespace
 
-LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands,
-                             bool transpose, bool keep_report)
-    : board_(&board), fingerer_(board, revising(fingering)), hands_(board, hands), ledger_(keep_report), transpose_(transpose) {
+LivePerformer::LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering,
+                             const LiveHandsOptions& hands, bool transpose, bool keep_report)
+    : board_(&board),
+      fingerer_(board, revising(fingering)),
+      hands_(board, hands),
+      ledger_(keep_report),
+      transpose_(transpose) {
   sounding_pitch_.fill(-1);
   // The window stays inside the max delay and inside the fingering's chord (one event).
   gather_s_ = std::clamp(hands.gather_s, 0.0, std::min(hands.max_delay_s, fingering.chord_tolerance_s));
@@ -174,8 +178,8 @@ void LivePerformer::note_on(int key, int pitch, int velocity, double t, Step& ou
   anticipate(t, out);  // open strings only: the hand is free at once
 }
 
-void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out,
-                         double start_s) {
+void LivePerformer::play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note,
+                         Step& out, double start_s) {
   const int lead = fingerer_.chord_lead(k);
   if (lead >= 0 && lead != k) {
     // A unison copy: the string its first note sounds is the sound of both keys (no second stroke).

@@ -81,10 +81,17 @@ inline fingering::Plan passage_plan(const fingering::Plan& plan, const Events& e
 // its misses need, whatever the piece's length.
 class PassageRehearsal {
  public:
-  PassageRehearsal(const Score& score, const Fretboard& board, fingering::Method method, const fingering::HandrixOptions& options,
-                   const ik::Anthropometry& body, const PerformOptions& perform_options, const ik::MotionOptions& motion_options)
-      : score_(score), board_(board), method_(method), options_(options), body_(body), perform_options_(perform_options),
-        motion_options_(motion_options), ev_(events_of(score, options.chord_tolerance_s)) {
+  PassageRehearsal(const Score& score, const Fretboard& board, fingering::Method method,
+                   const fingering::HandrixOptions& options, const ik::Anthropometry& body,
+                   const PerformOptions& perform_options, const ik::MotionOptions& motion_options)
+      : score_(score),
+        board_(board),
+        method_(method),
+        options_(options),
+        body_(body),
+        perform_options_(perform_options),
+        motion_options_(motion_options),
+        ev_(events_of(score, options.chord_tolerance_s)) {
     for (const fingering::AvoidedFingering& a : options_.avoid) known_.insert(key(a));
   }
 
@@ -104,12 +111,13 @@ class PassageRehearsal {
   // Up to `rounds` rounds over the misses among notes [lo, hi) of `judged` (and the misses of the ways
   // tried for them): the misses close together one passage, spliced from event `min_event` on.
   // Each way is tried once: what was avoided is remembered across calls.
-  Rounds run_rounds(int rounds, std::size_t lo, std::size_t hi, std::size_t min_event, fingering::Plan& plan, Performance& judged,
-                    Rehearsal& account) {
+  Rounds run_rounds(int rounds, std::size_t lo, std::size_t hi, std::size_t min_event, fingering::Plan& plan,
+                    Performance& judged, Rehearsal& account) {
     Rounds r;
     std::vector<fingering::AvoidedFingering> tried_failed;  // what the passages' new ways missed
     for (int round = 1; round <= rounds; ++round) {
-      std::vector<fingering::AvoidedFingering> candidates = failed_fingerings_in(score_, plan, judged, options_.chord_tolerance_s, lo, hi);
+      std::vector<fingering::AvoidedFingering> candidates =
+          failed_fingerings_in(score_, plan, judged, options_.chord_tolerance_s, lo, hi);
       candidates.insert(candidates.end(), tried_failed.begin(), tried_failed.end());
       tried_failed.clear();
       std::vector<std::size_t> new_events;
@@ -138,8 +146,9 @@ class PassageRehearsal {
   // them where they agree again, and played by the hands both ways from the same warm-up. Kept when
   // the hands miss fewer of its notes (and of the few after it) than with `plan`; `outcomes`
   // (parallel to the score's notes) then takes what they did. True when kept.
-  bool try_passage(std::size_t m0, std::size_t m1, std::size_t min_event, fingering::Plan& plan, std::vector<NoteOutcome>& outcomes,
-                   Rehearsal& account, std::vector<fingering::AvoidedFingering>& tried_failed) const {
+  bool try_passage(std::size_t m0, std::size_t m1, std::size_t min_event, fingering::Plan& plan,
+                   std::vector<NoteOutcome>& outcomes, Rehearsal& account,
+                   std::vector<fingering::AvoidedFingering>& tried_failed) const {
     const std::size_t E = ev_.size();
     const std::size_t p0 = m0 > kPlanBefore ? m0 - kPlanBefore : 0;
     fingering::Plan replanned;
@@ -175,7 +184,8 @@ class PassageRehearsal {
     if (!differs) return false;  // the re-plan plays the passage as before
 
     std::size_t q0 = a;
-    while (q0 > 0 && (a - q0 < kWarmUpEvents || score_.notes[ev_.first[a]].onset_s - score_.notes[ev_.first[q0]].onset_s < kWarmUpS))
+    while (q0 > 0 && (a - q0 < kWarmUpEvents ||
+                      score_.notes[ev_.first[a]].onset_s - score_.notes[ev_.first[q0]].onset_s < kWarmUpS))
       --q0;
     const std::size_t judge_end = std::min(E, b + kJudgeAfter);
     const std::size_t q1 = std::min(E, judge_end + kJudgeAfter);
@@ -184,7 +194,8 @@ class PassageRehearsal {
     fingering::assign_right_hand(passage, before, options_.chord_tolerance_s);  // both from the same standing start
     fingering::Plan after = before;
     const std::size_t base = ev_.first[q0];
-    for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i) after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
+    for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i)
+      after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
     fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
     const Performance old_take = play(passage, before), new_take = play(passage, after);
     ++account.passages_tried;
@@ -272,6 +283,5 @@ class PassageRehearsal {
   static Key key(const fingering::AvoidedFingering& a) { return Key(a.note, a.string, a.fret, a.finger); }
   std::set<Key> known_;
 };
-
 
 }  // namespace gtr::perform::detail

@@ -10,34 +10,48 @@ namespace gtr::perform {
 
 const char* to_string(NoteStatus s) {
   switch (s) {
-    case NoteStatus::kHit: return "hit";
-    case NoteStatus::kWrong: return "wrong";
-    case NoteStatus::kMissed: return "missed";
-    case NoteStatus::kLate: return "late";
+    case NoteStatus::kHit:
+      return "hit";
+    case NoteStatus::kWrong:
+      return "wrong";
+    case NoteStatus::kMissed:
+      return "missed";
+    case NoteStatus::kLate:
+      return "late";
   }
   return "?";
 }
 
 const char* to_string(MissCause c) {
   switch (c) {
-    case MissCause::kNone: return "none";
-    case MissCause::kOutOfReach: return "out of reach";
-    case MissCause::kTooFast: return "too fast";
-    case MissCause::kJointLimit: return "joint limit";
-    case MissCause::kCollision: return "collision";
-    case MissCause::kNotPlucked: return "not plucked";
-    case MissCause::kUnison: return "unison on one string";
-    case MissCause::kSharedString: return "string shared in the chord";
-    case MissCause::kSpan: return "beyond the hand's span in its chord";
-    case MissCause::kNoFinger: return "no finger left in its chord";
+    case MissCause::kNone:
+      return "none";
+    case MissCause::kOutOfReach:
+      return "out of reach";
+    case MissCause::kTooFast:
+      return "too fast";
+    case MissCause::kJointLimit:
+      return "joint limit";
+    case MissCause::kCollision:
+      return "collision";
+    case MissCause::kNotPlucked:
+      return "not plucked";
+    case MissCause::kUnison:
+      return "unison on one string";
+    case MissCause::kSharedString:
+      return "string shared in the chord";
+    case MissCause::kSpan:
+      return "beyond the hand's span in its chord";
+    case MissCause::kNoFinger:
+      return "no finger left in its chord";
   }
   return "?";
 }
 
 const char* cannot_play(const fingering::NoteFingering& planned, const NoteOutcome& outcome) {
   if (outcome.status == NoteStatus::kHit) return nullptr;
-  if (outcome.cause == MissCause::kUnison || outcome.cause == MissCause::kSharedString || outcome.cause == MissCause::kSpan ||
-      outcome.cause == MissCause::kNoFinger)
+  if (outcome.cause == MissCause::kUnison || outcome.cause == MissCause::kSharedString ||
+      outcome.cause == MissCause::kSpan || outcome.cause == MissCause::kNoFinger)
     return to_string(outcome.cause);
   if (planned.unplayable != fingering::Unplayable::kNone) return fingering::to_string(planned.unplayable);
   return nullptr;
@@ -66,7 +80,8 @@ EventScorer::EventScorer(const Score& score, double onset_tolerance_s) : score_(
 
 void EventScorer::add(std::span<const SoundEvent> events, double until_s) {
   for (const SoundEvent& e : events)
-    if (e.kind == SoundKind::kPluck || e.kind == SoundKind::kMute) plucks_.push_back({e.time_s, e.pitch, e.kind == SoundKind::kMute, false}), ++sounded_;
+    if (e.kind == SoundKind::kPluck || e.kind == SoundKind::kMute)
+      plucks_.push_back({e.time_s, e.pitch, e.kind == SoundKind::kMute, false}), ++sounded_;
   match(until_s);
 }
 
@@ -132,15 +147,18 @@ std::vector<Sounded> sounded_strings(const Score& score, const ik::Motion& motio
       if (c.depth_mm < 0.0 || c.string < 1 || c.string > kStrings) continue;  // passed over it
       const ik::StringContact sc = motion.contact(c.time_s).strings[static_cast<std::size_t>(c.string - 1)];
       Sounded s{c.time_s, c.string, board.open_pitch(c.string), false};
-      if (sc.state == ik::PressState::kPressing) s.pitch = board.pitch(c.string, sc.fret);
-      else if (sc.state == ik::PressState::kTouching) s.pitch = board.pitch(c.string, sc.fret), s.muted = true;
+      if (sc.state == ik::PressState::kPressing)
+        s.pitch = board.pitch(c.string, sc.fret);
+      else if (sc.state == ik::PressState::kTouching)
+        s.pitch = board.pitch(c.string, sc.fret), s.muted = true;
       // by_string is in onset order: only the notes within late_limit_s of the crossing are looked
       // at (a scan of the whole string made long pieces quadratic).
       double best = options.late_limit_s;
       const auto& on_string = by_string[static_cast<std::size_t>(c.string)];
       auto first = std::lower_bound(on_string.begin(), on_string.end(), c.time_s - best,
                                     [&](std::size_t i, double t) { return score.notes[i].onset_s < t; });
-      for (auto it = first; it != on_string.end() && score.notes[*it].onset_s <= c.time_s + options.late_limit_s; ++it) {
+      for (auto it = first; it != on_string.end() && score.notes[*it].onset_s <= c.time_s + options.late_limit_s;
+           ++it) {
         const double d = std::abs(score.notes[*it].onset_s - c.time_s);
         if (d <= best) best = d, s.note = *it;
       }
@@ -151,7 +169,8 @@ std::vector<Sounded> sounded_strings(const Score& score, const ik::Motion& motio
 }
 
 // 2. Sounds for the synth: each lasts as long as its note was meant to.
-void to_sounds(const Score& score, const std::vector<Sounded>& sounded, const PerformOptions& options, std::vector<Sound>& sounds) {
+void to_sounds(const Score& score, const std::vector<Sounded>& sounded, const PerformOptions& options,
+               std::vector<Sound>& sounds) {
   sounds.clear();
   sounds.reserve(sounded.size());
   for (const Sounded& s : sounded) {
@@ -171,7 +190,8 @@ void to_sounds(const Score& score, const std::vector<Sounded>& sounded, const Pe
 }
 
 // The IK's planned fret target of note i (matched by string, fret and onset), or null.
-const ik::Motion::FretTarget* target_of(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, std::size_t i) {
+const ik::Motion::FretTarget* target_of(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
+                                        std::size_t i) {
   const auto& targets = motion.fret_targets();
   const ik::Motion::FretTarget* best = nullptr;
   const double onset = score.notes[i].onset_s;
@@ -199,15 +219,17 @@ MissCause miss_cause(const Score& score, const fingering::Plan& plan, const ik::
   constexpr double kReachTolMm = 0.5;
   const double lead = motion.options().press_lead_s;
   if (t->settled_miss_mm > kReachTolMm) return t->arm_clamped ? MissCause::kJointLimit : MissCause::kOutOfReach;
-  if (t->pressed_at_s > t->onset_s - lead + 1e-6 || t->hand_arrival_s > t->onset_s || t->palm_arrival_s > t->onset_s - lead + 1e-6)
+  if (t->pressed_at_s > t->onset_s - lead + 1e-6 || t->hand_arrival_s > t->onset_s ||
+      t->palm_arrival_s > t->onset_s - lead + 1e-6)
     return MissCause::kTooFast;
   if (sc.finger != 0 && sc.finger != t->finger) return MissCause::kCollision;
   return MissCause::kOutOfReach;  // reachable once settled, yet not on the string at the pluck
 }
 
 // 3. Note i against what sounded on its string (`for_note`: the strokes matched to it).
-NoteOutcome judge_note(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const NotesByString& by_string,
-                       const std::vector<const Sounded*>& for_note, std::size_t i, const PerformOptions& options) {
+NoteOutcome judge_note(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
+                       const NotesByString& by_string, const std::vector<const Sounded*>& for_note, std::size_t i,
+                       const PerformOptions& options) {
   const Note& n = score.notes[i];
   const fingering::NoteFingering& f = plan.notes[i];
   NoteOutcome o;
@@ -220,14 +242,16 @@ NoteOutcome judge_note(const Score& score, const fingering::Plan& plan, const ik
   const ik::Contact at_onset = motion.contact(frame);
   const ik::StringContact& sc = at_onset.strings[static_cast<std::size_t>(std::clamp(f.string, 1, kStrings) - 1)];
   const auto& left = frame.solve[static_cast<std::size_t>(ik::Side::kLeft)];
-  if (f.fret > 0 && f.finger >= 1 && f.finger <= 4) o.fingertip_error_mm = left.fingers[static_cast<std::size_t>(f.finger)].distance_mm;
+  if (f.fret > 0 && f.finger >= 1 && f.finger <= 4)
+    o.fingertip_error_mm = left.fingers[static_cast<std::size_t>(f.finger)].distance_mm;
   if (s) {
     o.sounded_pitch = s->pitch;
     o.sounded_onset_s = s->time_s;
     o.sounded_muted = s->muted;
     const bool right_pitch = !s->muted && s->pitch == n.pitch;
     const double dt = std::abs(s->time_s - n.onset_s);
-    o.status = right_pitch ? (dt <= options.onset_tolerance_s ? NoteStatus::kHit : NoteStatus::kLate) : NoteStatus::kWrong;
+    o.status =
+        right_pitch ? (dt <= options.onset_tolerance_s ? NoteStatus::kHit : NoteStatus::kLate) : NoteStatus::kWrong;
   } else {
     o.status = NoteStatus::kMissed;
   }
@@ -249,13 +273,14 @@ NoteOutcome judge_note(const Score& score, const fingering::Plan& plan, const ik
 
 }  // namespace
 
-Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
-                           const PerformOptions& options, std::vector<Sound>& sounds) {
+Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
+                           const Fretboard& board, const PerformOptions& options, std::vector<Sound>& sounds) {
   Performance out;
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   out.notes.resize(score.notes.size());
   NotesByString by_string;
-  for (std::size_t i = 0; i < n_notes; ++i) by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
+  for (std::size_t i = 0; i < n_notes; ++i)
+    by_string[static_cast<std::size_t>(std::clamp(plan.notes[i].string, 1, kStrings))].push_back(i);
 
   const std::vector<Sounded> sounded = sounded_strings(score, motion, board, by_string, options);
   to_sounds(score, sounded, options, sounds);
@@ -263,7 +288,8 @@ Performance perform_sounds(const Score& score, const fingering::Plan& plan, cons
   std::vector<std::vector<const Sounded*>> for_note(score.notes.size());
   for (const Sounded& s : sounded)
     if (s.note != SIZE_MAX) for_note[s.note].push_back(&s);
-  for (std::size_t i = 0; i < n_notes; ++i) out.notes[i] = judge_note(score, plan, motion, by_string, for_note[i], i, options);
+  for (std::size_t i = 0; i < n_notes; ++i)
+    out.notes[i] = judge_note(score, plan, motion, by_string, for_note[i], i, options);
 
   // 4. Summary over notes.
   out.summary = score_events(score, out.events, options.onset_tolerance_s);

@@ -16,8 +16,9 @@ std::vector<fingering::AvoidedFingering> failed_fingerings(const Score& score, c
 }
 
 std::vector<fingering::AvoidedFingering> detail::failed_fingerings_in(const Score& score, const fingering::Plan& plan,
-                                                                      const Performance& performance, double chord_tolerance_s,
-                                                                      std::size_t from, std::size_t to) {
+                                                                      const Performance& performance,
+                                                                      double chord_tolerance_s, std::size_t from,
+                                                                      std::size_t to) {
   std::vector<fingering::AvoidedFingering> out;
   const std::size_t n = std::min({performance.notes.size(), plan.notes.size(), score.notes.size()});
   for (std::size_t i = from; i < std::min(n, to); ++i) {
@@ -59,10 +60,11 @@ std::vector<fingering::AvoidedFingering> detail::failed_fingerings_in(const Scor
   return out;
 }
 
-
 using namespace detail;
 
-bool rehearsable(fingering::Method method) { return method == fingering::Method::kWindow || method == fingering::Method::kGlobal; }
+bool rehearsable(fingering::Method method) {
+  return method == fingering::Method::kWindow || method == fingering::Method::kGlobal;
+}
 
 Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
                    int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
@@ -70,7 +72,8 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   const fingering::Method method = first.method;
   if (rounds < 0 || rounds > 16) throw InputError("rehearse: rounds " + std::to_string(rounds) + " (0..16)");
   if (rounds > 0 && !rehearsable(method))
-    throw InputError(std::string("rehearse: the ") + fingering::to_string(method) + " fingering takes no rehearsal (window or global do)");
+    throw InputError(std::string("rehearse: the ") + fingering::to_string(method) +
+                     " fingering takes no rehearsal (window or global do)");
   auto play_whole = [&](fingering::Plan plan, int round) {
     Rehearsal r;
     r.plan = std::move(plan);
@@ -108,7 +111,8 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   // the plan they played, kept when it hits more than the first take.
   fingering::assign_right_hand(score, plan, options.chord_tolerance_s);
   std::vector<std::string> w = general;
-  for (std::string& c : fingering::unplayable_warnings(score, plan, options.chord_tolerance_s)) w.push_back(std::move(c));
+  for (std::string& c : fingering::unplayable_warnings(score, plan, options.chord_tolerance_s))
+    w.push_back(std::move(c));
   plan.warnings = std::move(w);
   Rehearsal last = play_whole(std::move(plan), last_kept);
   if (last.performance.summary.hits <= best.performance.summary.hits) return best;
@@ -120,9 +124,9 @@ Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan f
   return last;
 }
 
-Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Method method, fingering::HandrixOptions options,
-                   int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
-                   const ik::MotionOptions& motion_options) {
+Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Method method,
+                   fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body,
+                   const PerformOptions& perform_options, const ik::MotionOptions& motion_options) {
   fingering::Plan first = fingering::plan_with(method, score, board, options);
   return rehearse(score, board, std::move(first), std::move(options), rounds, body, perform_options, motion_options);
 }

@@ -20,7 +20,14 @@ constexpr double kSeamMarginS = 0.010;  // events this close before a window's e
 struct PerformanceStream::State {
   State(const Score& sc, const Fretboard& b, fingering::Plan first, const fingering::HandrixOptions& o, int r,
         const ik::Anthropometry& bd, const PerformOptions& po, const ik::MotionOptions& mo, const StreamOptions& so)
-      : score(sc), board(b), body(bd), perform_options(po), motion_options(mo), stream(so), rounds(r), plan(std::move(first)),
+      : score(sc),
+        board(b),
+        body(bd),
+        perform_options(po),
+        motion_options(mo),
+        stream(so),
+        rounds(r),
+        plan(std::move(first)),
         passages(sc, b, plan.method, o, body, perform_options, motion_options) {
     judged.notes.resize(score.notes.size());
   }
@@ -64,15 +71,18 @@ struct PerformanceStream::State {
   }
 };
 
-PerformanceStream::PerformanceStream(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                                     int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
-                                     const ik::MotionOptions& motion_options, const StreamOptions& stream) {
+PerformanceStream::PerformanceStream(const Score& score, const Fretboard& board, fingering::Plan first,
+                                     fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body,
+                                     const PerformOptions& perform_options, const ik::MotionOptions& motion_options,
+                                     const StreamOptions& stream) {
   if (rounds < 0 || rounds > 16) throw InputError("rehearse: rounds " + std::to_string(rounds) + " (0..16)");
   if (rounds > 0 && !rehearsable(first.method))
-    throw InputError(std::string("rehearse: the ") + fingering::to_string(first.method) + " fingering takes no rehearsal (window or global do)");
+    throw InputError(std::string("rehearse: the ") + fingering::to_string(first.method) +
+                     " fingering takes no rehearsal (window or global do)");
   if (!(stream.first_window_s > 0.0) || !(stream.window_s > 0.0) || stream.context_s < 0.0 || stream.ahead_s < 0.0)
     throw InputError("stream: windows must be longer than 0 s, context and look-ahead at least 0 s");
-  s_ = std::make_unique<State>(score, board, std::move(first), options, rounds, body, perform_options, motion_options, stream);
+  s_ = std::make_unique<State>(score, board, std::move(first), options, rounds, body, perform_options, motion_options,
+                               stream);
   s_->account.plan.method = s_->plan.method;
 }
 
@@ -99,10 +109,10 @@ bool PerformanceStream::next(StreamChunk& out) {
   const std::size_t lo = s.next_note;
   const double to_s = s.from_s + (s.window == 0 ? s.stream.first_window_s : s.stream.window_s);
   // The window's notes: those whose event begins before to_s.
-  std::size_t hi = static_cast<std::size_t>(
-      std::lower_bound(score.notes.begin() + static_cast<std::ptrdiff_t>(lo), score.notes.end(), to_s,
-                       [](const Note& a, double t) { return a.onset_s < t; }) -
-      score.notes.begin());
+  std::size_t hi = static_cast<std::size_t>(std::lower_bound(score.notes.begin() + static_cast<std::ptrdiff_t>(lo),
+                                                             score.notes.end(), to_s,
+                                                             [](const Note& a, double t) { return a.onset_s < t; }) -
+                                            score.notes.begin());
   if (hi > lo) hi = ev.first[ev.of_note[hi - 1] + 1];
   const bool last = hi == n;
   out = StreamChunk{};
@@ -117,7 +127,9 @@ bool PerformanceStream::next(StreamChunk& out) {
     // At least a few events either side, however far apart: the hands' state at the seam comes from
     // the notes they last played (after a rest too), and they prepare for the next ones.
     constexpr std::size_t kMinEvents = 3;
-    while (q0 > 0 && (e_lo - q0 < kMinEvents || score.notes[ev.first[q0 - 1]].onset_s >= first_onset - s.stream.context_s)) --q0;
+    while (q0 > 0 &&
+           (e_lo - q0 < kMinEvents || score.notes[ev.first[q0 - 1]].onset_s >= first_onset - s.stream.context_s))
+      --q0;
     while (q1 < E && (q1 - e_hi < kMinEvents || score.notes[ev.first[q1]].onset_s < to_s + s.stream.ahead_s)) ++q1;
     State::Take take = s.play(q0, q1);
     std::size_t first_hits = 0;
@@ -143,13 +155,15 @@ bool PerformanceStream::next(StreamChunk& out) {
       if (r.last_kept > 0) {
         State::Take again = s.play(q0, q1);
         std::size_t hits = 0;
-        for (std::size_t i = lo; i < hi; ++i) hits += again.performance.notes[i - again.base].status == NoteStatus::kHit;
+        for (std::size_t i = lo; i < hi; ++i)
+          hits += again.performance.notes[i - again.base].status == NoteStatus::kHit;
         if (hits > first_hits) {
           take = std::move(again);
           s.account.kept_round = std::max(s.account.kept_round, r.last_kept);
         } else {
           std::copy(saved.begin(), saved.end(), s.plan.notes.begin() + static_cast<std::ptrdiff_t>(lo));
-          std::copy(saved_outcomes.begin(), saved_outcomes.end(), s.judged.notes.begin() + static_cast<std::ptrdiff_t>(lo));
+          std::copy(saved_outcomes.begin(), saved_outcomes.end(),
+                    s.judged.notes.begin() + static_cast<std::ptrdiff_t>(lo));
         }
       }
     }
@@ -161,8 +175,10 @@ bool PerformanceStream::next(StreamChunk& out) {
                                              : snd.start.time_s >= out.from_s && snd.start.time_s < out.to_s;
       if (mine) s.voices.add(snd);
     }
-    out.fingering.assign(s.plan.notes.begin() + static_cast<std::ptrdiff_t>(lo), s.plan.notes.begin() + static_cast<std::ptrdiff_t>(hi));
-    out.outcomes.assign(s.judged.notes.begin() + static_cast<std::ptrdiff_t>(lo), s.judged.notes.begin() + static_cast<std::ptrdiff_t>(hi));
+    out.fingering.assign(s.plan.notes.begin() + static_cast<std::ptrdiff_t>(lo),
+                         s.plan.notes.begin() + static_cast<std::ptrdiff_t>(hi));
+    out.outcomes.assign(s.judged.notes.begin() + static_cast<std::ptrdiff_t>(lo),
+                        s.judged.notes.begin() + static_cast<std::ptrdiff_t>(hi));
     s.hands = take.motion;
   }
   out.motion = s.hands;  // a window without notes: the hands as the last one left them
@@ -177,9 +193,12 @@ bool PerformanceStream::next(StreamChunk& out) {
   return true;
 }
 
-StreamRecord::StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s, const PerformOptions& perform_options,
-                           const StreamOptions& stream)
-    : score_(score), tolerance_(chord_tolerance_s), keep_events_(stream.keep_events), scorer_(score, perform_options.onset_tolerance_s) {
+StreamRecord::StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s,
+                           const PerformOptions& perform_options, const StreamOptions& stream)
+    : score_(score),
+      tolerance_(chord_tolerance_s),
+      keep_events_(stream.keep_events),
+      scorer_(score, perform_options.onset_tolerance_s) {
   // The first plan's warnings that are not about its chords stand; the chord warnings are the
   // played plan's.
   general_ = first.warnings;
@@ -220,12 +239,13 @@ Rehearsal StreamRecord::finish(PerformanceStream& st) {
   return r;
 }
 
-Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                           int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
-                           const ik::MotionOptions& motion_options, const StreamOptions& stream,
-                           const std::function<void(const StreamChunk&)>& each) {
+Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first,
+                           fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body,
+                           const PerformOptions& perform_options, const ik::MotionOptions& motion_options,
+                           const StreamOptions& stream, const std::function<void(const StreamChunk&)>& each) {
   StreamRecord record(score, first, options.chord_tolerance_s, perform_options, stream);
-  PerformanceStream st(score, board, std::move(first), std::move(options), rounds, body, perform_options, motion_options, stream);
+  PerformanceStream st(score, board, std::move(first), std::move(options), rounds, body, perform_options,
+                       motion_options, stream);
   StreamChunk chunk;
   while (st.next(chunk)) {
     if (each) each(chunk);

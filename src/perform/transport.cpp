@@ -59,8 +59,10 @@ void Transport::resume(double stream_s) {
 }
 
 void Transport::toggle_pause(double stream_s, std::vector<SoundEvent>& out) {
-  if (paused_) resume(stream_s);
-  else pause(stream_s, out);
+  if (paused_)
+    resume(stream_s);
+  else
+    pause(stream_s, out);
 }
 
 void Transport::seek(double stream_s, double piece_s, std::vector<SoundEvent>& out) {

@@ -12,8 +12,8 @@
 namespace gtr::perform {
 
 struct Sound {
-  SoundEvent start;  // kPluck or kMute
-  double end_s;      // when it is damped, if nothing plucks the string first
+  SoundEvent start;             // kPluck or kMute
+  double end_s;                 // when it is damped, if nothing plucks the string first
   std::size_t note = SIZE_MAX;  // the score note the stroke was for (SIZE_MAX: none)
 };
 
@@ -41,7 +41,7 @@ class VoiceStream {
 
 // perform(), also handing over what sounded before the voices were scheduled (Performance::events
 // is filled as perform() fills it).
-Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
-                           const PerformOptions& options, std::vector<Sound>& sounds);
+Performance perform_sounds(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
+                           const Fretboard& board, const PerformOptions& options, std::vector<Sound>& sounds);
 
 }  // namespace gtr::perform

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace gtr::render {
 
 glm::vec3 Camera::eye_world_mm() const {
-  const glm::vec3 dir(std::cos(pitch_rad) * std::sin(yaw_rad), std::sin(pitch_rad), std::cos(pitch_rad) * std::cos(yaw_rad));
+  const glm::vec3 dir(std::cos(pitch_rad) * std::sin(yaw_rad), std::sin(pitch_rad),
+                      std::cos(pitch_rad) * std::cos(yaw_rad));
   return target_world_mm + distance_mm * dir;
 }
 
@@ -20,7 +20,8 @@ glm::vec3 Camera::project_px(const glm::vec3& world_mm, int width, int height) c
   const glm::vec4 eye = view() * glm::vec4(world_mm, 1.0f);
   const glm::vec4 clip = projection(static_cast<float>(width) / static_cast<float>(height)) * eye;
   const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-  return {(ndc.x * 0.5f + 0.5f) * static_cast<float>(width), (0.5f - ndc.y * 0.5f) * static_cast<float>(height), -eye.z};
+  return {(ndc.x * 0.5f + 0.5f) * static_cast<float>(width), (0.5f - ndc.y * 0.5f) * static_cast<float>(height),
+          -eye.z};
 }
 
 Camera Camera::looking(const glm::vec3& eye, const glm::vec3& target, float fov_y_rad) {
@@ -44,7 +45,9 @@ std::optional<CameraPreset> parse_camera_preset(std::string_view n) {
 }
 
 Camera camera_preset(CameraPreset preset, const ik::Scene& scene, const glm::vec3& hand) {
-  const auto fb = [&](double x, double y, double z) { return glm::vec3(scene.to_world(ik::FretboardPoint(x, y, z)).mm); };
+  const auto fb = [&](double x, double y, double z) {
+    return glm::vec3(scene.to_world(ik::FretboardPoint(x, y, z)).mm);
+  };
   const auto& board = scene.board();
   const glm::vec3 chest(scene.skeleton().chest_world_mm());
   const glm::vec3 fret7 = fb(0, board.fret_y_mm(7), 0);
@@ -52,7 +55,8 @@ Camera camera_preset(CameraPreset preset, const ik::Scene& scene, const glm::vec
   switch (preset) {
     case CameraPreset::kAudience: {
       // The whole seated player, from the front and a little to his left (the neck's side).
-      const glm::vec3 target = glm::vec3(0.0f, 0.0f, 0.0f) + glm::vec3(chest.x + 60.0f, chest.y - 230.0f, chest.z + 120.0f);
+      const glm::vec3 target =
+          glm::vec3(0.0f, 0.0f, 0.0f) + glm::vec3(chest.x + 60.0f, chest.y - 230.0f, chest.z + 120.0f);
       return Camera::looking(target + glm::vec3(900.0f, 420.0f, 2300.0f), target, 0.62f);
     }
     case CameraPreset::kPlayer: {

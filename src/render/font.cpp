@@ -119,9 +119,12 @@ std::string to_glyphs(std::string_view s) {
     }
     std::uint32_t cp = n == 1 ? c : c & (0x7Fu >> n);
     for (std::size_t k = 1; k < n; ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3Fu);
-    if (cp < 0x80) out += static_cast<char>(cp);
-    else if (cp >= 0xC0 && cp <= 0xFF) out += kLatin1[cp - 0xC0];
-    else out += '?';
+    if (cp < 0x80)
+      out += static_cast<char>(cp);
+    else if (cp >= 0xC0 && cp <= 0xFF)
+      out += kLatin1[cp - 0xC0];
+    else
+      out += '?';
     i += n;
   }
   return out;

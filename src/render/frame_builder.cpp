@@ -18,11 +18,14 @@ glm::dvec3 keep_above_board(const ik::Scene& scene, const glm::dvec3& p, double 
   ik::FretboardPoint q = scene.to_fretboard(ik::WorldPoint(p));
   const double y = q.mm.y;
   // Fingerboard footprint (and a little beyond its edges, where a pad still touches the wood).
-  const bool over_board = y > -8.0 && y < d.board_end_y + r && std::abs(q.mm.x) < d.half_width(scene.board(), std::max(0.0, y)) + 0.5 * r;
+  const bool over_board =
+      y > -8.0 && y < d.board_end_y + r && std::abs(q.mm.x) < d.half_width(scene.board(), std::max(0.0, y)) + 0.5 * r;
   const bool over_body = detail::body_half_width(d, y) > std::abs(q.mm.x);
   // Behind the neck (the thumb) is below z = -12: it is the neck's back that stops it, not the board.
-  if (over_board && q.mm.z > -12.0 && q.mm.z < r) q.mm.z = r;
-  else if (!over_board && over_body && q.mm.z > d.top_z - 30.0 && q.mm.z < d.top_z + r) q.mm.z = d.top_z + r;
+  if (over_board && q.mm.z > -12.0 && q.mm.z < r)
+    q.mm.z = r;
+  else if (!over_board && over_body && q.mm.z > d.top_z - 30.0 && q.mm.z < d.top_z + r)
+    q.mm.z = d.top_z + r;
   return scene.to_world(q).mm;
 }
 
@@ -32,13 +35,16 @@ void add_guitarist(const ik::Scene& scene, const ik::PoseState& st, double tip_r
   const glm::vec3 chest = f3(sk.chest_world_mm());
   const auto P = [&](int j) { return st.world_position_mm[static_cast<std::size_t>(j)]; };
   auto cap = [&](const glm::vec3& a, const glm::vec3& b, float r, Material m) { out.capsules.push_back({a, b, r, m}); };
-  auto sph = [&](const glm::vec3& c, float r, Material m, glm::vec3 s = glm::vec3(1.0f)) { out.spheres.push_back({c, r, m, s}); };
+  auto sph = [&](const glm::vec3& c, float r, Material m, glm::vec3 s = glm::vec3(1.0f)) {
+    out.spheres.push_back({c, r, m, s});
+  };
   const float seat = static_cast<float>(sk.body().seat_height_mm);
   const float H = static_cast<float>(sk.body().stature_mm()) / 1759.0f;  // 1 for the default body
 
   // Torso, shoulders, neck, head (the face turned toward the fretboard), hair.
   const glm::vec3 hips(0.0f, seat + 95.0f * H, -45.0f);
-  sph({0.0f, 0.5f * (chest.y + hips.y) - 15.0f * H, -48.0f}, 1.0f, Material::kShirt, glm::vec3(150.0f, 250.0f, 100.0f) * H);
+  sph({0.0f, 0.5f * (chest.y + hips.y) - 15.0f * H, -48.0f}, 1.0f, Material::kShirt,
+      glm::vec3(150.0f, 250.0f, 100.0f) * H);
   sph(hips, 1.0f, Material::kTrousers, glm::vec3(165.0f, 95.0f, 120.0f) * H);
   const glm::vec3 ls = f3(sk.shoulder_world(ik::Side::kLeft).mm), rs = f3(sk.shoulder_world(ik::Side::kRight).mm);
   cap(ls + glm::vec3(-20, -10, -30), rs + glm::vec3(20, -10, -30), 58.0f * H, Material::kShirt);
@@ -60,7 +66,8 @@ void add_guitarist(const ik::Scene& scene, const ik::PoseState& st, double tip_r
   sph(on_head(face) - glm::vec3(0, 4, 0) * H, 15.0f * H, Material::kSkin, glm::vec3(0.8f, 1.2f, 1.0f));
   for (float side : {-1.0f, 1.0f}) {
     sph(on_head(face + right_of_face * (side * 0.38f) + glm::vec3(0, 0.22f, 0)), 8.0f * H, Material::kHair);
-    sph(head - right_of_face * (side * 80.0f * H) + glm::vec3(0, 5, -8) * H, 14.0f * H, Material::kSkin, glm::vec3(0.7f, 1.3f, 0.9f));
+    sph(head - right_of_face * (side * 80.0f * H) + glm::vec3(0, 5, -8) * H, 14.0f * H, Material::kSkin,
+        glm::vec3(0.7f, 1.3f, 0.9f));
   }
 
   // Legs: the left foot on a footstool (the classical posture), the right one on the floor.
@@ -130,7 +137,8 @@ void add_guitarist(const ik::Scene& scene, const ik::PoseState& st, double tip_r
 PerformanceView::PerformanceView(const Score& score, const fingering::Plan& plan, const Fretboard& board,
                                  std::vector<SoundEvent> sounded, HudInfo hud, double hit_window_s)
     : score_(&score), plan_(&plan), board_(&board), sounded_(std::move(sounded)), hud_(std::move(hud)) {
-  std::stable_sort(sounded_.begin(), sounded_.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  std::stable_sort(sounded_.begin(), sounded_.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   for (std::size_t i = 0; i < sounded_.size(); ++i) {
     const int s = sounded_[i].string;
     if (s >= 1 && s <= kStrings) by_string_[static_cast<std::size_t>(s - 1)].push_back(i);
@@ -153,20 +161,25 @@ PerformanceView::PerformanceView(const Score& score, const fingering::Plan& plan
 void PerformanceView::add_sounded(const std::vector<SoundEvent>& events) {
   const bool in_order = events.empty() || sounded_.empty() || sounded_.back().time_s <= events.front().time_s;
   for (const SoundEvent& e : events) {
-    if (e.string >= 1 && e.string <= kStrings) by_string_[static_cast<std::size_t>(e.string - 1)].push_back(sounded_.size());
+    if (e.string >= 1 && e.string <= kStrings)
+      by_string_[static_cast<std::size_t>(e.string - 1)].push_back(sounded_.size());
     sounded_.push_back(e);
   }
-  if (in_order && std::is_sorted(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; }))
+  if (in_order && std::is_sorted(events.begin(), events.end(),
+                                 [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; }))
     return;
   // Out of order (never from the stream): sort and index again.
-  std::stable_sort(sounded_.begin(), sounded_.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  std::stable_sort(sounded_.begin(), sounded_.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   for (auto& list : by_string_) list.clear();
   for (std::size_t i = 0; i < sounded_.size(); ++i)
-    if (sounded_[i].string >= 1 && sounded_[i].string <= kStrings) by_string_[static_cast<std::size_t>(sounded_[i].string - 1)].push_back(i);
+    if (sounded_[i].string >= 1 && sounded_[i].string <= kStrings)
+      by_string_[static_cast<std::size_t>(sounded_[i].string - 1)].push_back(i);
 }
 
 void PerformanceView::set_outcomes(std::size_t first_note, const std::vector<int>& outcomes) {
-  for (std::size_t i = 0; i < outcomes.size() && first_note + i < outcome_.size(); ++i) outcome_[first_note + i] = outcomes[i];
+  for (std::size_t i = 0; i < outcomes.size() && first_note + i < outcome_.size(); ++i)
+    outcome_[first_note + i] = outcomes[i];
 }
 
 int PerformanceView::hits_until(double t) const {
@@ -235,14 +248,18 @@ void PerformanceView::build(double t, FrameInput& out, double lead_s) const {
   for (const TempoChange& c : score_->tempo)
     if (c.time_s <= t + 1e-9) bpm = c.bpm;
   if (bpm <= 0.0 && !score_->tempo.empty()) bpm = score_->tempo.front().bpm;
-  if (bpm > 0.0) std::snprintf(line, sizeof line, "Tempo %.0f BPM", bpm);
-  else std::snprintf(line, sizeof line, "Tempo -");
+  if (bpm > 0.0)
+    std::snprintf(line, sizeof line, "Tempo %.0f BPM", bpm);
+  else
+    std::snprintf(line, sizeof line, "Tempo -");
   out.hud.emplace_back(line);
   std::snprintf(line, sizeof line, "Notes hit %d  missed %d  of %zu", hits_until(t), misses_until(t), notes.size());
   out.hud.emplace_back(line);
   if (!hud_.skill.empty()) {
-    if (hud_.lookahead > 0) std::snprintf(line, sizeof line, "Skill %s  lookahead %d", hud_.skill.c_str(), hud_.lookahead);
-    else std::snprintf(line, sizeof line, "Skill %s", hud_.skill.c_str());
+    if (hud_.lookahead > 0)
+      std::snprintf(line, sizeof line, "Skill %s  lookahead %d", hud_.skill.c_str(), hud_.lookahead);
+    else
+      std::snprintf(line, sizeof line, "Skill %s", hud_.skill.c_str());
     out.hud.emplace_back(line);
   }
   const double len = score_->length_s;

@@ -25,13 +25,14 @@ const glm::vec3 kTuner{0.70f, 0.62f, 0.35f};
 // A mesh under construction in the fretboard frame; finished by mapping to the world.
 struct Builder {
   std::vector<Vertex> v;
-  void tri(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& n, const glm::vec3& col, float sh) {
+  void tri(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& n, const glm::vec3& col,
+           float sh) {
     v.push_back({a, n, col, sh});
     v.push_back({b, n, col, sh});
     v.push_back({c, n, col, sh});
   }
-  void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d, const glm::vec3& n, const glm::vec3& col,
-            float sh) {
+  void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d, const glm::vec3& n,
+            const glm::vec3& col, float sh) {
     tri(a, b, c, n, col, sh);
     tri(a, c, d, n, col, sh);
   }
@@ -51,8 +52,10 @@ struct Builder {
     for (int i = 0; i < slices; ++i) {
       const float a0 = 2 * kPi * static_cast<float>(i) / static_cast<float>(slices);
       const float a1 = 2 * kPi * static_cast<float>(i + 1) / static_cast<float>(slices);
-      const glm::vec3 o0(c.x + r1 * std::cos(a0), c.y + r1 * std::sin(a0), z), o1(c.x + r1 * std::cos(a1), c.y + r1 * std::sin(a1), z);
-      const glm::vec3 i0(c.x + r0 * std::cos(a0), c.y + r0 * std::sin(a0), z), i1(c.x + r0 * std::cos(a1), c.y + r0 * std::sin(a1), z);
+      const glm::vec3 o0(c.x + r1 * std::cos(a0), c.y + r1 * std::sin(a0), z),
+          o1(c.x + r1 * std::cos(a1), c.y + r1 * std::sin(a1), z);
+      const glm::vec3 i0(c.x + r0 * std::cos(a0), c.y + r0 * std::sin(a0), z),
+          i1(c.x + r0 * std::cos(a1), c.y + r0 * std::sin(a1), z);
       quad(i0, o0, o1, i1, {0, 0, 1}, col, sh);
     }
   }
@@ -65,17 +68,19 @@ double catmull(const std::vector<glm::dvec2>& pts, double y) {
   std::size_t i = 0;
   while (pts[i + 1].x < y) ++i;
   const auto at = [&](std::ptrdiff_t k) {
-    return pts[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, static_cast<std::ptrdiff_t>(pts.size()) - 1))].y;
+    return pts[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, static_cast<std::ptrdiff_t>(pts.size()) - 1))]
+        .y;
   };
   const auto k = static_cast<std::ptrdiff_t>(i);
   const double t = (y - pts[i].x) / (pts[i + 1].x - pts[i].x);
   const double p0 = at(k - 1), p1 = at(k), p2 = at(k + 1), p3 = at(k + 2);
-  return 0.5 * ((2 * p1) + (-p0 + p2) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t * t + (-p0 + 3 * p1 - 3 * p2 + p3) * t * t * t);
+  return 0.5 * ((2 * p1) + (-p0 + p2) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t * t +
+                (-p0 + 3 * p1 - 3 * p2 + p3) * t * t * t);
 }
 
 // A classical body outline: (distance from the neck joint, half width), mm.
 const std::vector<glm::dvec2>& outline() {
-  static const std::vector<glm::dvec2> pts = {{-8, 0},    {-4, 55},   {4, 88},    {20, 110},  {50, 127}, {100, 138},
+  static const std::vector<glm::dvec2> pts = {{-8, 0},    {-4, 55},   {4, 88},    {20, 110},  {50, 127},  {100, 138},
                                               {150, 131}, {195, 119}, {240, 131}, {290, 161}, {340, 180}, {385, 182},
                                               {425, 170}, {452, 146}, {470, 110}, {480, 62},  {484, 0}};
   return pts;
@@ -137,7 +142,8 @@ void add_body(Builder& b, const ik::Scene& scene, const GuitarDims& d) {
     for (float s : {-1.0f, 1.0f}) {
       const float ia = std::max(0.0f, wa - 3.0f), ib = std::max(0.0f, wb - 3.0f);
       b.quad({s * ia, static_cast<float>(ya), top + 0.05f}, {s * wa, static_cast<float>(ya), top + 0.05f},
-             {s * wb, static_cast<float>(yb), top + 0.05f}, {s * ib, static_cast<float>(yb), top + 0.05f}, {0, 0, 1}, kBone, 8.0f);
+             {s * wb, static_cast<float>(yb), top + 0.05f}, {s * ib, static_cast<float>(yb), top + 0.05f}, {0, 0, 1},
+             kBone, 8.0f);
     }
   }
   const glm::vec2 hole(0.0f, static_cast<float>(d.sound_hole_y));
@@ -149,7 +155,8 @@ void add_body(Builder& b, const ik::Scene& scene, const GuitarDims& d) {
   const float sy = static_cast<float>(d.saddle_y);
   b.box({-92.0f, sy - 12.0f, top}, {92.0f, sy + 26.0f, top + 3.0f}, kRosewood, 30.0f);
   b.box({-40.0f, sy - 8.0f, top}, {40.0f, sy + 26.0f, top + 9.0f}, kRosewood, 30.0f);
-  b.box({-40.0f, sy - 1.5f, top}, {40.0f, sy + 1.5f, static_cast<float>(scene.string_height_mm(d.saddle_y)) - 0.6f}, kBone, 20.0f);
+  b.box({-40.0f, sy - 1.5f, top}, {40.0f, sy + 1.5f, static_cast<float>(scene.string_height_mm(d.saddle_y)) - 0.6f},
+        kBone, 20.0f);
 }
 
 // Neck under the fingerboard, from the headstock to the body: a rounded back.
@@ -159,12 +166,15 @@ void add_neck(Builder& b, const Fretboard& board, const GuitarDims& d) {
   for (int i = 0; i < steps; ++i) {
     const float ya = -6.0f + (y_end + 6.0f) * static_cast<float>(i) / steps;
     const float yb = -6.0f + (y_end + 6.0f) * static_cast<float>(i + 1) / steps;
-    const float ha = static_cast<float>(d.half_width(board, std::max(0.0f, ya))), hb = static_cast<float>(d.half_width(board, yb));
+    const float ha = static_cast<float>(d.half_width(board, std::max(0.0f, ya))),
+                hb = static_cast<float>(d.half_width(board, yb));
     const float da = 19.0f + 4.0f * ya / y_end, db = 19.0f + 4.0f * yb / y_end;
     const float z0 = static_cast<float>(-d.board_thickness);
     for (int k = 0; k < slices; ++k) {
       const float a0 = kPi * static_cast<float>(k) / slices, a1 = kPi * static_cast<float>(k + 1) / slices;
-      auto pt = [&](float h, float dd, float a, float y) { return glm::vec3(h * std::cos(a), y, z0 - dd * std::sin(a)); };
+      auto pt = [&](float h, float dd, float a, float y) {
+        return glm::vec3(h * std::cos(a), y, z0 - dd * std::sin(a));
+      };
       const glm::vec3 n0 = glm::normalize(glm::vec3(std::cos(a0) / ha, 0, -std::sin(a0) / da));
       b.quad(pt(ha, da, a0, ya), pt(hb, db, a0, yb), pt(hb, db, a1, yb), pt(ha, da, a1, ya), n0, kCedarNeck, 16.0f);
     }

@@ -2,9 +2,8 @@
 // the world), a unit sphere and a unit cylinder for the capsules, the floor. Private to src/render.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "gtr/ik/scene.h"
 
@@ -40,7 +39,7 @@ std::vector<Vertex> unit_sphere(int stacks, int slices);
 std::vector<Vertex> unit_cylinder(int slices);
 
 // Appends a tube of radius r along the polyline (world mm) with per-point frames; for strings.
-void append_tube(std::vector<Vertex>& out, const std::vector<glm::vec3>& points, const glm::vec3& side_axis, float radius_mm,
-                 const glm::vec3& color, float shininess, int sides = 6);
+void append_tube(std::vector<Vertex>& out, const std::vector<glm::vec3>& points, const glm::vec3& side_axis,
+                 float radius_mm, const glm::vec3& color, float shininess, int sides = 6);
 
 }  // namespace gtr::render::detail

@@ -14,8 +14,8 @@ namespace gtr::render::detail {
 
 void load_gl_functions() {
   // The names are stringised before the macros above rename them (#name of the X argument).
-#define GTR_GL_LOAD(type, name)                                                        \
-  gtr_##name = reinterpret_cast<type>(glfwGetProcAddress(#name));                      \
+#define GTR_GL_LOAD(type, name)                                   \
+  gtr_##name = reinterpret_cast<type>(glfwGetProcAddress(#name)); \
   if (gtr_##name == nullptr) throw std::runtime_error(std::string("OpenGL function missing: ") + #name);
   GTR_GL_FUNCTIONS(GTR_GL_LOAD)
 #undef GTR_GL_LOAD

@@ -5,9 +5,9 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <thread>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "gl_loader.h"
 #include "glfw_context.h"
@@ -27,7 +27,8 @@ void glfw_acquire() {
     glfwSetErrorCallback(on_error);
     // A display that is still starting (xvfb-run under load) gets a few chances.
     bool ok = false;
-    for (int attempt = 0; attempt < 4 && !(ok = glfwInit()); ++attempt) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    for (int attempt = 0; attempt < 4 && !(ok = glfwInit()); ++attempt)
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
     if (!ok) throw std::runtime_error("cannot start GLFW (no display? run under xvfb-run): " + g_last_error);
   }
   ++g_users;
@@ -123,12 +124,14 @@ struct OffscreenRenderer::Impl {
       glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("multisampled framebuffer incomplete");
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("multisampled framebuffer incomplete");
       glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
       glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
       glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("resolve framebuffer incomplete");
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("resolve framebuffer incomplete");
       renderer = std::make_unique<Renderer>(scene);
     } catch (...) {
       release();

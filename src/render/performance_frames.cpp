@@ -6,7 +6,8 @@ PerformanceFrames::PerformanceFrames(const Score& score, const fingering::Plan& 
                                      const ik::MotionSequence* hands, std::vector<SoundEvent> sounded, HudInfo hud,
                                      std::vector<int> outcomes, const ik::MotionOptions& motion_options)
     : owned_(hands ? nullptr
-                   : std::make_unique<ik::MotionSequence>(std::make_shared<const ik::Motion>(score, plan, board, ik::Anthropometry{}, motion_options))),
+                   : std::make_unique<ik::MotionSequence>(
+                         std::make_shared<const ik::Motion>(score, plan, board, ik::Anthropometry{}, motion_options))),
       motion_(hands ? hands : owned_.get()),
       view_(score, plan, board, std::move(sounded), std::move(hud)) {
   if (!outcomes.empty()) view_.set_outcomes(std::move(outcomes));

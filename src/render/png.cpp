@@ -22,7 +22,8 @@ void put_chunk(std::string& out, const char type[4], const std::string& data) {
   const std::size_t start = out.size();
   out.append(type, 4);
   out += data;
-  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + start), static_cast<uInt>(out.size() - start));
+  const uLong crc =
+      crc32(0L, reinterpret_cast<const Bytef*>(out.data() + start), static_cast<uInt>(out.size() - start));
   put_u32(out, static_cast<std::uint32_t>(crc));
 }
 }  // namespace

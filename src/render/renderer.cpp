@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <numbers>
 #include <stdexcept>
 #include <string>
-
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/type_ptr.hpp>
 
 #include "font.h"
 #include "geometry.h"
@@ -224,7 +223,8 @@ struct Buffer {
   template <class T>
   void upload(const std::vector<T>& data, GLenum usage) {
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.empty() ? nullptr : data.data(), usage);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)),
+                 data.empty() ? nullptr : data.data(), usage);
     count = static_cast<GLsizei>(data.size());
   }
   void draw() const {
@@ -257,12 +257,18 @@ struct MaterialLook {
 };
 MaterialLook look(Material m) {
   switch (m) {
-    case Material::kSkin: return {{0.58f, 0.34f, 0.23f}, 9.0f, 0.45f};
-    case Material::kShirt: return {{0.040f, 0.045f, 0.065f}, 4.0f, 0.15f};
-    case Material::kTrousers: return {{0.035f, 0.033f, 0.038f}, 3.0f, 0.1f};
-    case Material::kHair: return {{0.045f, 0.028f, 0.018f}, 18.0f, 0.2f};
-    case Material::kShoe: return {{0.015f, 0.011f, 0.008f}, 40.0f, 0.0f};
-    case Material::kWood: return {{0.16f, 0.08f, 0.04f}, 14.0f, 0.0f};
+    case Material::kSkin:
+      return {{0.58f, 0.34f, 0.23f}, 9.0f, 0.45f};
+    case Material::kShirt:
+      return {{0.040f, 0.045f, 0.065f}, 4.0f, 0.15f};
+    case Material::kTrousers:
+      return {{0.035f, 0.033f, 0.038f}, 3.0f, 0.1f};
+    case Material::kHair:
+      return {{0.045f, 0.028f, 0.018f}, 18.0f, 0.2f};
+    case Material::kShoe:
+      return {{0.015f, 0.011f, 0.008f}, 40.0f, 0.0f};
+    case Material::kWood:
+      return {{0.16f, 0.08f, 0.04f}, 14.0f, 0.0f};
   }
   return {{0.5f, 0.5f, 0.5f}, 0.0f, 0.0f};
 }
@@ -469,7 +475,8 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
   ui_verts.clear();
   const float k = static_cast<float>(h) / 720.0f;
   auto rect = [&](float x0, float y0, float x1, float y1, const glm::vec4& c0, const glm::vec4& c1) {
-    const UiVertex a{{x0, y0}, {-1, -1}, c0}, b{{x1, y0}, {-1, -1}, c0}, c{{x1, y1}, {-1, -1}, c1}, d{{x0, y1}, {-1, -1}, c1};
+    const UiVertex a{{x0, y0}, {-1, -1}, c0}, b{{x1, y0}, {-1, -1}, c0}, c{{x1, y1}, {-1, -1}, c1},
+        d{{x0, y1}, {-1, -1}, c1};
     for (const UiVertex& q : {a, b, c, a, c, d}) ui_verts.push_back(q);
   };
   const float atlas_w = static_cast<float>(detail::kGlyphCount * 6);
@@ -480,7 +487,8 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
       const float u0 = static_cast<float>(i * 6) / atlas_w, u1 = static_cast<float>(i * 6 + 5) / atlas_w;
       const float v1 = 7.0f / 8.0f;
       const float x1 = x + 5 * scale, y1 = y + 7 * scale;
-      const UiVertex a{{x, y}, {u0, 0}, col}, b{{x1, y}, {u1, 0}, col}, c{{x1, y1}, {u1, v1}, col}, d{{x, y1}, {u0, v1}, col};
+      const UiVertex a{{x, y}, {u0, 0}, col}, b{{x1, y}, {u1, 0}, col}, c{{x1, y1}, {u1, v1}, col},
+          d{{x, y1}, {u0, v1}, col};
       for (const UiVertex& q : {a, b, c, a, c, d}) ui_verts.push_back(q);
       x += 6 * scale;
     }
@@ -492,10 +500,12 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
     std::size_t longest = 0;
     for (const auto& line : f.hud) longest = std::max(longest, detail::to_glyphs(line).size());
     const float lh = 10.0f * ts;
-    const float pw = static_cast<float>(longest) * 6.0f * ts + 24.0f * k, ph = static_cast<float>(f.hud.size()) * lh + 16.0f * k;
+    const float pw = static_cast<float>(longest) * 6.0f * ts + 24.0f * k,
+                ph = static_cast<float>(f.hud.size()) * lh + 16.0f * k;
     rect(14 * k, 14 * k, 14 * k + pw, 14 * k + ph, {0, 0, 0, 0.5f}, {0, 0, 0, 0.5f});
     for (std::size_t i = 0; i < f.hud.size(); ++i)
-      text(26 * k, 22 * k + static_cast<float>(i) * lh, ts, f.hud[i], i == 0 ? glm::vec4(1.0f, 0.85f, 0.5f, 1.0f) : glm::vec4(0.92f, 0.92f, 0.92f, 1.0f));
+      text(26 * k, 22 * k + static_cast<float>(i) * lh, ts, f.hud[i],
+           i == 0 ? glm::vec4(1.0f, 0.85f, 0.5f, 1.0f) : glm::vec4(0.92f, 0.92f, 0.92f, 1.0f));
   }
 
   // Tab strip along the bottom: six lines, string 1 on top, the playhead a fifth of the way in.
@@ -519,11 +529,15 @@ void Renderer::Impl::build_overlay(const FrameInput& f, int w, int h) {
     const std::string label = std::to_string(n.fret);
     const float tw = static_cast<float>(label.size()) * 6.0f * ts * 0.75f;
     const float ly = y0 + margin + (static_cast<float>(n.string - 1) + 0.5f) * line_gap;
-    const glm::vec4 col = n.state > 0 ? glm::vec4(0.4f, 1.0f, 0.5f, 1.0f) : n.state < 0 ? glm::vec4(1.0f, 0.3f, 0.25f, 1.0f) : glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
-    rect(x - tw * 0.5f - 2.0f * k, ly - 6.0f * k, x + tw * 0.5f + 1.0f * k, ly + 6.0f * k, {0.02f, 0.02f, 0.03f, 0.95f}, {0.02f, 0.02f, 0.03f, 0.95f});
+    const glm::vec4 col = n.state > 0   ? glm::vec4(0.4f, 1.0f, 0.5f, 1.0f)
+                          : n.state < 0 ? glm::vec4(1.0f, 0.3f, 0.25f, 1.0f)
+                                        : glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
+    rect(x - tw * 0.5f - 2.0f * k, ly - 6.0f * k, x + tw * 0.5f + 1.0f * k, ly + 6.0f * k, {0.02f, 0.02f, 0.03f, 0.95f},
+         {0.02f, 0.02f, 0.03f, 0.95f});
     text(x - tw * 0.5f, ly - 3.5f * ts * 0.75f, ts * 0.75f, label, col);
   }
-  rect(playhead - 1.0f * k, y0 + 3.0f * k, playhead + 1.0f * k, y1 - 3.0f * k, {1.0f, 0.6f, 0.15f, 0.9f}, {1.0f, 0.6f, 0.15f, 0.9f});
+  rect(playhead - 1.0f * k, y0 + 3.0f * k, playhead + 1.0f * k, y1 - 3.0f * k, {1.0f, 0.6f, 0.15f, 0.9f},
+       {1.0f, 0.6f, 0.15f, 0.9f});
   if (f.progress >= 0.0f) {
     const float p = std::clamp(f.progress, 0.0f, 1.0f);
     rect(x0, y1 + 5.0f * k, x1, y1 + 8.0f * k, {0.2f, 0.2f, 0.22f, 0.8f}, {0.2f, 0.2f, 0.22f, 0.8f});

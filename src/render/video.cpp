@@ -46,16 +46,20 @@ std::string container_for(const std::string& path) {
 
 std::string fps_text(double fps) {
   char b[32];
-  if (std::abs(fps - std::round(fps)) < 1e-9) std::snprintf(b, sizeof b, "%.0f", fps);
-  else std::snprintf(b, sizeof b, "%.6f", fps);
+  if (std::abs(fps - std::round(fps)) < 1e-9)
+    std::snprintf(b, sizeof b, "%.0f", fps);
+  else
+    std::snprintf(b, sizeof b, "%.6f", fps);
   return b;
 }
 
 std::string clock_text(double s) {
   const long t = std::lround(std::max(0.0, s));
   char b[32];
-  if (t >= 3600) std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
   return b;
 }
 
@@ -74,14 +78,14 @@ class Encoder {
  public:
   Encoder(const VideoOptions& o, const std::string& tmp_path, const std::string& log_path) : log_(log_path) {
     const std::string size = std::to_string(o.width) + "x" + std::to_string(o.height);
-    std::vector<std::string> args = {o.ffmpeg, "-hide_banner", "-loglevel", "error", "-y",
-                                     "-f", "rawvideo", "-pix_fmt", "rgb24", "-video_size", size,
-                                     "-framerate", fps_text(o.fps), "-i", "pipe:0"};
+    std::vector<std::string> args = {o.ffmpeg, "-hide_banner", "-loglevel",     "error", "-y",
+                                     "-f",     "rawvideo",     "-pix_fmt",      "rgb24", "-video_size",
+                                     size,     "-framerate",   fps_text(o.fps), "-i",    "pipe:0"};
     if (!o.audio_wav.empty()) args.insert(args.end(), {"-i", o.audio_wav});
     args.insert(args.end(), {"-map", "0:v:0"});
     if (!o.audio_wav.empty()) args.insert(args.end(), {"-map", "1:a:0", "-c:a", "aac", "-b:a", "192k"});
-    args.insert(args.end(), {"-c:v", "libx264", "-preset", o.x264_preset, "-crf", std::to_string(o.crf), "-pix_fmt", "yuv420p",
-                             "-r", fps_text(o.fps)});
+    args.insert(args.end(), {"-c:v", "libx264", "-preset", o.x264_preset, "-crf", std::to_string(o.crf), "-pix_fmt",
+                             "yuv420p", "-r", fps_text(o.fps)});
     if (container_for(o.output_path) != "matroska") args.insert(args.end(), {"-movflags", "+faststart"});
     args.insert(args.end(), {"-f", container_for(o.output_path), tmp_path});
 
@@ -102,7 +106,8 @@ class Encoder {
     close(fds[0]);
     if (rc != 0) {
       close(fds[1]);
-      throw InputError(o.output_path + ": cannot start '" + o.ffmpeg + "': " + std::strerror(rc) + " (install Debian's ffmpeg package)");
+      throw InputError(o.output_path + ": cannot start '" + o.ffmpeg + "': " + std::strerror(rc) +
+                       " (install Debian's ffmpeg package)");
     }
     fd_ = fds[1];
   }
@@ -172,9 +177,9 @@ class Progress {
     const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
     std::fprintf(stderr, "%srender [%s%s] %3.0f%%  %ld/%ld frames  %.1f fps  %s %s%s", tty_ ? "\r" : "",
-                 std::string(static_cast<std::size_t>(fill), '#').c_str(), std::string(static_cast<std::size_t>(width - fill), '-').c_str(),
-                 frac * 100.0, done, total_, rate, final ? "took" : "ETA", clock_text(final ? el : eta).c_str(),
-                 tty_ && !final ? "   " : "\n");
+                 std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - fill), '-').c_str(), frac * 100.0, done, total_, rate,
+                 final ? "took" : "ETA", clock_text(final ? el : eta).c_str(), tty_ && !final ? "   " : "\n");
     std::fflush(stderr);
   }
 
@@ -197,9 +202,10 @@ VideoStats render_video(const ik::Scene& scene, const VideoOptions& o, const Fra
   const std::string what = o.output_path.empty() ? o.frames_dir : o.output_path;
   if (o.output_path.empty() && o.frames_dir.empty()) throw InputError("render: no video output or frames folder given");
   if (o.width < 16 || o.height < 16 || o.width % 2 || o.height % 2)
-    throw InputError(what + ": resolution must be at least 16x16 and even (H.264 4:2:0), got " + std::to_string(o.width) + "x" +
-                     std::to_string(o.height));
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw InputError(what + ": the frame rate must be in (0, 240] frames a second, got " + std::to_string(o.fps));
+    throw InputError(what + ": resolution must be at least 16x16 and even (H.264 4:2:0), got " +
+                     std::to_string(o.width) + "x" + std::to_string(o.height));
+  if (!(o.fps > 0.0 && o.fps <= 240.0))
+    throw InputError(what + ": the frame rate must be in (0, 240] frames a second, got " + std::to_string(o.fps));
   if (!(o.duration_s > 0.0)) throw InputError(what + ": nothing to render (duration 0)");
   if (!o.frames_dir.empty()) {
     std::error_code ec;
@@ -272,7 +278,8 @@ VideoStats render_video(const ik::Scene& scene, const VideoOptions& o, const Fra
       const auto w0 = Clock::now();
       const int rc = enc->finish();
       stats.output_s += seconds_since(w0);
-      if (rc != 0) throw InputError(o.output_path + ": ffmpeg failed (status " + std::to_string(rc) + "): " + tail_of(log));
+      if (rc != 0)
+        throw InputError(o.output_path + ": ffmpeg failed (status " + std::to_string(rc) + "): " + tail_of(log));
       if (std::rename(tmp.c_str(), o.output_path.c_str()) != 0)
         throw InputError(o.output_path + ": cannot rename the finished video into place: " + std::strerror(errno));
       std::remove(log.c_str());

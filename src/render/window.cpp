@@ -41,15 +41,31 @@ struct Window::Impl {
     if (action != GLFW_PRESS) return;
     Impl* me = self(w);
     switch (key) {
-      case GLFW_KEY_1: me->preset = CameraPreset::kAudience, me->reset_orbit(); break;
-      case GLFW_KEY_2: me->preset = CameraPreset::kPlayer, me->reset_orbit(); break;
-      case GLFW_KEY_3: me->preset = CameraPreset::kCloseUp, me->reset_orbit(); break;
-      case GLFW_KEY_4: me->preset = CameraPreset::kSide, me->reset_orbit(); break;
-      case GLFW_KEY_R: me->reset_orbit(); break;
-      case GLFW_KEY_SPACE: me->paused = !me->paused; break;
+      case GLFW_KEY_1:
+        me->preset = CameraPreset::kAudience, me->reset_orbit();
+        break;
+      case GLFW_KEY_2:
+        me->preset = CameraPreset::kPlayer, me->reset_orbit();
+        break;
+      case GLFW_KEY_3:
+        me->preset = CameraPreset::kCloseUp, me->reset_orbit();
+        break;
+      case GLFW_KEY_4:
+        me->preset = CameraPreset::kSide, me->reset_orbit();
+        break;
+      case GLFW_KEY_R:
+        me->reset_orbit();
+        break;
+      case GLFW_KEY_SPACE:
+        me->paused = !me->paused;
+        break;
       case GLFW_KEY_ESCAPE:
-      case GLFW_KEY_Q: me->closing = true; glfwSetWindowShouldClose(w, GLFW_TRUE); break;
-      default: break;
+      case GLFW_KEY_Q:
+        me->closing = true;
+        glfwSetWindowShouldClose(w, GLFW_TRUE);
+        break;
+      default:
+        break;
     }
   }
   static void on_button(GLFWwindow* w, int button, int action, int) {

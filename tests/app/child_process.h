@@ -150,14 +150,17 @@ struct SmfEvent {
 };
 
 inline SmfEvent note_on(std::uint32_t tick, int pitch, int velocity = 80, int channel = 0) {
-  return {tick, {static_cast<std::uint8_t>(0x90 | channel), static_cast<std::uint8_t>(pitch), static_cast<std::uint8_t>(velocity)}};
+  return {tick,
+          {static_cast<std::uint8_t>(0x90 | channel), static_cast<std::uint8_t>(pitch),
+           static_cast<std::uint8_t>(velocity)}};
 }
 inline SmfEvent note_off(std::uint32_t tick, int pitch, int channel = 0) {
   return {tick, {static_cast<std::uint8_t>(0x80 | channel), static_cast<std::uint8_t>(pitch), 0}};
 }
 inline SmfEvent tempo(std::uint32_t tick, std::uint32_t us_per_quarter) {
-  return {tick, {0xFF, 0x51, 0x03, static_cast<std::uint8_t>(us_per_quarter >> 16), static_cast<std::uint8_t>(us_per_quarter >> 8),
-                 static_cast<std::uint8_t>(us_per_quarter)}};
+  return {tick,
+          {0xFF, 0x51, 0x03, static_cast<std::uint8_t>(us_per_quarter >> 16),
+           static_cast<std::uint8_t>(us_per_quarter >> 8), static_cast<std::uint8_t>(us_per_quarter)}};
 }
 
 // One track chunk; events must be sorted by tick.
@@ -178,8 +181,20 @@ inline std::vector<std::uint8_t> smf_bytes(const std::vector<SmfEvent>& events, 
     track.insert(track.end(), e.bytes.begin(), e.bytes.end());
   }
   track.insert(track.end(), {0x00, 0xFF, 0x2F, 0x00});
-  std::vector<std::uint8_t> f{'M', 'T', 'h', 'd', 0, 0, 0, 6, 0, 0, 0, 1,
-                              static_cast<std::uint8_t>(ticks_per_quarter >> 8), static_cast<std::uint8_t>(ticks_per_quarter)};
+  std::vector<std::uint8_t> f{'M',
+                              'T',
+                              'h',
+                              'd',
+                              0,
+                              0,
+                              0,
+                              6,
+                              0,
+                              0,
+                              0,
+                              1,
+                              static_cast<std::uint8_t>(ticks_per_quarter >> 8),
+                              static_cast<std::uint8_t>(ticks_per_quarter)};
   f.insert(f.end(), {'M', 'T', 'r', 'k'});
   be32(f, static_cast<std::uint32_t>(track.size()));
   f.insert(f.end(), track.begin(), track.end());

@@ -36,8 +36,7 @@ std::vector<std::uint8_t> small_midi(int seed, int notes = 12) {
     ev.push_back(gtr::test::note_off(t + 200, pitch));
     if (i % 4 == 0) ev.push_back(gtr::test::note_off(t + 200, pitch - 12));
   }
-  std::stable_sort(ev.begin(), ev.end(),
-                   [](const auto& a, const auto& b) { return a.tick < b.tick; });
+  std::stable_sort(ev.begin(), ev.end(), [](const auto& a, const auto& b) { return a.tick < b.tick; });
   return gtr::test::smf_bytes(ev);
 }
 
@@ -58,8 +57,7 @@ fs::path make_inputs(const std::string& name, std::vector<std::string> extra_lin
   gtr::test::write_bytes(d / "in" / "waltz.mid", small_midi(3));
   std::ofstream(d / "in" / "arpeggio.txt") << kTab;
   std::ofstream list(d / "in" / "list.txt");
-  list << "# the test's corpus\nsong.mid\n\nsub/song.mid\nwaltz.mid\n"
-       << (d / "in" / "arpeggio.txt").string() << "\n";
+  list << "# the test's corpus\nsong.mid\n\nsub/song.mid\nwaltz.mid\n" << (d / "in" / "arpeggio.txt").string() << "\n";
   for (const auto& l : extra_lines) list << l << "\n";
   return d;
 }
@@ -84,8 +82,7 @@ std::vector<std::string> lines_starting(const std::string& out, const std::strin
   std::istringstream in(out);
   for (std::string line; std::getline(in, line);)
     if (line.rfind(word + "\t", 0) == 0)
-      names.push_back(
-          line.substr(word.size() + 1, line.find('\t', word.size() + 1) - word.size() - 1));
+      names.push_back(line.substr(word.size() + 1, line.find('\t', word.size() + 1) - word.size() - 1));
   return names;
 }
 
@@ -105,9 +102,7 @@ TEST(Batch, WritesEveryFileOfEveryItemAndASecondRunSkipsThemAll) {
       EXPECT_GT(fs::file_size(f), 100u) << f;
     }
     EXPECT_TRUE(fs::is_regular_file(d / "out" / n / ".done"));
-    EXPECT_EQ(
-        gtr::test::slurp(d / "out" / n / (n + ".csv")).rfind("onset_s,pitch,string,fret,finger", 0),
-        0u);
+    EXPECT_EQ(gtr::test::slurp(d / "out" / n / (n + ".csv")).rfind("onset_s,pitch,string,fret,finger", 0), 0u);
   }
   EXPECT_EQ(gtr::test::slurp(d / "out" / "failures.csv"), "item,error\n");
   // No partial folders are left once the items are renamed into place.
@@ -122,8 +117,7 @@ TEST(Batch, WritesEveryFileOfEveryItemAndASecondRunSkipsThemAll) {
   EXPECT_EQ(lines_starting(again.out, "skipped"), kNames) << again.out;
   EXPECT_TRUE(lines_starting(again.out, "done").empty());
   EXPECT_EQ(tree(d / "out"), before);
-  for (const std::string& n : kNames)
-    EXPECT_EQ(fs::last_write_time(d / "out" / n / (n + ".wav")), mtimes[n]) << n;
+  for (const std::string& n : kNames) EXPECT_EQ(fs::last_write_time(d / "out" / n / (n + ".wav")), mtimes[n]) << n;
 
   // Other options are other outputs: nothing is skipped, and a changed input is redone alone.
   gtr::test::write_bytes(d / "in" / "waltz.mid", small_midi(7));
@@ -150,8 +144,7 @@ TEST(Batch, ABrokenInputLandsInFailuresCsvAndTheOthersComplete) {
   EXPECT_NE(rows[1].find("MThd"), std::string::npos) << rows[1];  // the reader's own one line
   EXPECT_EQ(rows[2].rfind("missing.mid,", 0), 0u) << rows[2];
   EXPECT_FALSE(fs::exists(d / "out" / "broken"));
-  for (const std::string& n : kNames)
-    EXPECT_TRUE(fs::is_regular_file(d / "out" / n / ".done")) << n;
+  for (const std::string& n : kNames) EXPECT_TRUE(fs::is_regular_file(d / "out" / n / ".done")) << n;
 
   // Fixed, the item is done on the next run and leaves failures.csv.
   gtr::test::write_bytes(d / "in" / "broken.mid", small_midi(5));
@@ -191,14 +184,13 @@ TEST(Batch, TheJamsNotesAreTheReportsSoundedNotes) {
   ASSERT_EQ(batch(d / "in" / "list.txt", d / "out").exit_code, 0);
   for (const std::string& n : kNames) {
     const auto jams = nlohmann::json::parse(gtr::test::slurp(d / "out" / n / (n + ".jams")));
-    const auto report =
-        nlohmann::json::parse(gtr::test::slurp(d / "out" / n / (n + ".report.json")));
+    const auto report = nlohmann::json::parse(gtr::test::slurp(d / "out" / n / (n + ".report.json")));
     using Sounded = std::tuple<int, double, int>;  // data_source, time, pitch
     std::multiset<Sounded> from_report, from_jams;
     for (const auto& e : report["notes"])
       if (!e["sounded_pitch"].is_null())
-        from_report.insert({6 - e["string"].get<int>(), e["sounded_onset_s"].get<double>(),
-                            e["sounded_pitch"].get<int>()});
+        from_report.insert(
+            {6 - e["string"].get<int>(), e["sounded_onset_s"].get<double>(), e["sounded_pitch"].get<int>()});
     ASSERT_EQ(jams["annotations"].size(), 6u);
     for (std::size_t s = 0; s < 6; ++s) {
       const auto& a = jams["annotations"][s];
@@ -224,8 +216,7 @@ TEST(Batch, TheJamsNotesAreTheReportsSoundedNotes) {
 
 TEST(Batch, AnInterruptedRunLeavesNoHalfItemAndTheRerunCompletesIt) {
   const fs::path d = make_inputs("batch_interrupted");
-  gtr::test::write_bytes(d / "in" / "song.mid",
-                         small_midi(1, 400));  // long enough to be caught rendering
+  gtr::test::write_bytes(d / "in" / "song.mid", small_midi(1, 400));  // long enough to be caught rendering
   ChildOptions o;
   o.signal = SIGTERM;
   o.when = [&] {
@@ -234,18 +225,15 @@ TEST(Batch, AnInterruptedRunLeavesNoHalfItemAndTheRerunCompletesIt) {
       if (e.path().filename().string().find(".partial") != std::string::npos) return true;
     return false;
   };
-  const ChildResult killed = run_guitarist(
-      {"batch", (d / "in" / "list.txt").string(), "-o", (d / "out").string(), "--rehearse", "1"},
-      o);
+  const ChildResult killed =
+      run_guitarist({"batch", (d / "in" / "list.txt").string(), "-o", (d / "out").string(), "--rehearse", "1"}, o);
   EXPECT_NE(killed.exit_code, 0) << killed.err;
   for (const std::string& n : kNames)  // an item's folder is there whole or not at all
     EXPECT_TRUE(!fs::exists(d / "out" / n) || fs::is_regular_file(d / "out" / n / ".done")) << n;
   const ChildResult rerun = batch(d / "in" / "list.txt", d / "out");
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
-  for (const std::string& n : kNames)
-    EXPECT_TRUE(fs::is_regular_file(d / "out" / n / ".done")) << n;
-  for (const auto& e :
-       fs::directory_iterator(d / "out"))  // the dead run's partial folder is cleared
+  for (const std::string& n : kNames) EXPECT_TRUE(fs::is_regular_file(d / "out" / n / ".done")) << n;
+  for (const auto& e : fs::directory_iterator(d / "out"))  // the dead run's partial folder is cleared
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   ASSERT_EQ(batch(d / "in" / "list.txt", d / "clean").exit_code, 0);
   EXPECT_EQ(tree(d / "out"), tree(d / "clean"));

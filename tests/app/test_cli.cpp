@@ -5,11 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "band_midi.h"
 #include "gtr/ik/bvh.h"
@@ -28,7 +27,8 @@ struct Result {
 
 // Runs the guitarist binary with `args` (shell words), capturing stdout and stderr.
 Result run(const std::string& args) {
-  const fs::path dir = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_cli_" + std::to_string(::getpid())));
+  const fs::path dir =
+      gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_cli_" + std::to_string(::getpid())));
   const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
   const std::string cmd = gtr::test::guitarist_binary().string() + " " + args + " >" + out + " 2>" + err;
   const int raw = std::system(cmd.c_str());
@@ -41,9 +41,7 @@ Result run(const std::string& args) {
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
 }
 
-std::string golden_path(const std::string& name) {
-  return std::string(GTR_SOURCE_DIR) + "/tests/app/golden/" + name;
-}
+std::string golden_path(const std::string& name) { return std::string(GTR_SOURCE_DIR) + "/tests/app/golden/" + name; }
 
 }  // namespace
 
@@ -173,7 +171,8 @@ TEST(Cli, TabRehearsedPrintsTheFingeringTheHandsPlayedBest) {
   ASSERT_EQ(rehearsed.status, 0) << rehearsed.err;
   EXPECT_EQ(plain.err.find("rehearsal:"), std::string::npos) << plain.err;
   EXPECT_NE(rehearsed.err.find("rehearsal: the first fingering hit"), std::string::npos) << rehearsed.err;
-  EXPECT_EQ(std::count(plain.out.begin(), plain.out.end(), '\n'), std::count(rehearsed.out.begin(), rehearsed.out.end(), '\n'));
+  EXPECT_EQ(std::count(plain.out.begin(), plain.out.end(), '\n'),
+            std::count(rehearsed.out.begin(), rehearsed.out.end(), '\n'));
   EXPECT_NE(plain.out, rehearsed.out);
 }
 
@@ -183,11 +182,13 @@ TEST(Cli, TabRehearsedPrintsTheFingeringTheHandsPlayedBest) {
 namespace {
 
 std::string write_band_midi() {
-  const fs::path dir = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_band_" + std::to_string(::getpid())));
+  const fs::path dir =
+      gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_band_" + std::to_string(::getpid())));
   fs::create_directories(dir);
   const fs::path file = dir / "band.mid";
   const auto bytes = gtr::test::band_midi();
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   return file.string();
 }
 
@@ -208,9 +209,10 @@ TEST(CliParts, TheGuitarPartOfABandsFilePlaysByDefault) {
   const Result r = run("tab --format csv " + band);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(csv_pitches(r.out), (std::vector<int>{64, 67, 71})) << r.out;
-  EXPECT_NE(r.err.find("guitarist: parts: playing the guitar part 3 'Lead' (Electric Guitar (clean), track 3, channel 3); "
-                       "left out 1 'Piano'"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("guitarist: parts: playing the guitar part 3 'Lead' (Electric Guitar (clean), track 3, channel 3); "
+                 "left out 1 'Piano'"),
+      std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("(drums) left out"), std::string::npos) << "no drum warning beside the part line: " << r.err;
 }
@@ -270,7 +272,8 @@ TEST(CliParts, AFileWithoutAGuitarPartPlaysWholeAndSaysSo) {
 // flips, 5808 steps over 30 degrees in hvlchoro). The built-in piece: tests/ik/test_bvh.cpp.
 TEST(Cli, PoseBvhChannelsAreContinuousOnARealPiece) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
-  const fs::path out = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_bvh_" + std::to_string(::getpid())));
+  const fs::path out =
+      gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_bvh_" + std::to_string(::getpid())));
   const fs::path bvh = out / "ticotico.bvh";
   const Result r = run("pose '" + (dir / "abreu_ticotico.mid").string() + "' --bvh " + bvh.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -287,7 +290,8 @@ TEST(Cli, PoseBvhChannelsAreContinuousOnARealPiece) {
       if (ch.find("rotation") != std::string::npos)
         for (std::size_t k = 1; k < doc.frames.size(); ++k)
           if (std::abs(doc.frames[k][c] - doc.frames[k - 1][c]) > worst)
-            worst = std::abs(doc.frames[k][c] - doc.frames[k - 1][c]), where = j.name + " " + ch + " frame " + std::to_string(k);
+            worst = std::abs(doc.frames[k][c] - doc.frames[k - 1][c]),
+            where = j.name + " " + ch + " frame " + std::to_string(k);
       ++c;
     }
   std::printf("abreu_ticotico: largest channel step %.2f deg (%s)\n", worst, where.c_str());
@@ -298,7 +302,8 @@ TEST(Cli, PoseBvhChannelsAreContinuousOnARealPiece) {
 // JSON a strict UTF-8 parser reads, with the title decoded (it ended with "invalid UTF-8 byte").
 TEST(Cli, RenderReportOfALatin1TitleIsUtf8) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
-  const fs::path out = gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_l1_" + std::to_string(::getpid())));
+  const fs::path out =
+      gtr::test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_l1_" + std::to_string(::getpid())));
   const fs::path report = out / "r.json";
   const Result r = run("render '" + (dir / "aguado_nuevo_metodo_para_guitarra_p2_s1_c1_l23.mid").string() + "' -o " +
                        (out / "r.wav").string() + " --rate 8000 --rehearse 0 --report " + report.string());

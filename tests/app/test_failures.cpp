@@ -112,7 +112,8 @@ TEST_P(UnknownOption, IsOneLineNamingItWithExit2) {
   EXPECT_EQ(r.lines_of_err(), 1) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(Fail, UnknownOption, testing::Values("tab", "render", "play", "live", "compare", "eval", "pose"));
+INSTANTIATE_TEST_SUITE_P(Fail, UnknownOption,
+                         testing::Values("tab", "render", "play", "live", "compare", "eval", "pose"));
 
 TEST(Fail, UnknownCommandIsOneLine) {
   const ChildResult r = run_guitarist({"strum"});
@@ -229,7 +230,8 @@ TEST(Fail, FullDiskLeavesNothingBehind) {
   // `play --report` sounds at once and writes the report once the piece is performed: the full
   // disk stops it there, or, with no audio output to play on, the audio's error comes first.
   const std::string report = (dir / "r.json").string();
-  const ChildResult r = run_guitarist({"play", mid, "--audio-api", "dummy", "--no-window", "--quiet", "--report", report}, o);
+  const ChildResult r =
+      run_guitarist({"play", mid, "--audio-api", "dummy", "--no-window", "--quiet", "--report", report}, o);
   const bool no_audio = contains(r.err, "audio API") || contains(r.err, "no audio output");
   expect_clean_failure(r, no_audio ? "audio" : report);
   EXPECT_EQ(entries(dir), std::vector<std::string>{"scale.mid"});
@@ -280,7 +282,8 @@ bool any_temporary(const fs::path& dir) {
 void expect_interrupted(const ChildResult& r, int sig, const fs::path& dir, const std::string& out) {
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.exit_code, 128 + sig) << r.err;
-  std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) == std::string::npos ? 0 : r.err.rfind('\n', r.err.size() - 2) + 1);
+  std::string last = r.err.substr(
+      r.err.rfind('\n', r.err.size() - 2) == std::string::npos ? 0 : r.err.rfind('\n', r.err.size() - 2) + 1);
   EXPECT_TRUE(contains(last, "interrupted")) << r.err;
   EXPECT_TRUE(contains(last, out)) << r.err;
   EXPECT_EQ(entries(dir), std::vector<std::string>{"long.mid"}) << "left behind after the signal";
@@ -333,7 +336,8 @@ void interrupt_video(int sig) {
     }
     return false;
   };
-  const ChildResult r = run_guitarist({"render", mid, "-o", out, "--resolution", "160x90", "--fps", "10", "--performance", "ideal"}, o);
+  const ChildResult r =
+      run_guitarist({"render", mid, "-o", out, "--resolution", "160x90", "--fps", "10", "--performance", "ideal"}, o);
   expect_interrupted(r, sig, dir, out);
   // ffmpeg, in the same process group, may outlive us by a moment: it must not recreate anything.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));

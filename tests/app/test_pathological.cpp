@@ -3,10 +3,9 @@
 // at once, and one pitch six times at once.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -22,9 +21,9 @@ namespace {
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 struct Outcome {
-  ChildResult tab;           // tab --format json
-  nlohmann::json notes;      // its notes
-  ChildResult render;        // render -o x.wav
+  ChildResult tab;       // tab --format json
+  nlohmann::json notes;  // its notes
+  ChildResult render;    // render -o x.wav
   std::uintmax_t wav_bytes = 0;
 };
 
@@ -74,8 +73,8 @@ TEST(Pathological, TempoChangeAtEveryTickIsAppliedExactlyAndReported) {
 }
 
 TEST(Pathological, ZeroLengthNoteIsPluckedBrieflyAndReported) {
-  const std::vector<SmfEvent> ev = {note_on(0, 60), note_off(400, 60), note_on(480, 64), note_off(480, 64),
-                                    note_on(960, 67), note_off(1400, 67)};
+  const std::vector<SmfEvent> ev = {note_on(0, 60),    note_off(400, 60), note_on(480, 64),
+                                    note_off(480, 64), note_on(960, 67),  note_off(1400, 67)};
   const Outcome o = run_both("zero_length", ev);
   ASSERT_EQ(o.notes.size(), 3u);
   EXPECT_EQ(o.notes[1]["pitch"], 64);
@@ -121,7 +120,8 @@ TEST(Pathological, OnePitchSixTimesAtOnceIsPlayedOnce) {
   ASSERT_EQ(o.notes.size(), 1u) << o.tab.out;
   EXPECT_EQ(o.notes[0]["pitch"], 64);
   EXPECT_EQ(o.notes[0]["velocity"], 110);  // the loudest copy
-  EXPECT_TRUE(contains(o.tab.err, "5 notes doubled the same pitch at the same time (first E4 at 0.000 s)")) << o.tab.err;
+  EXPECT_TRUE(contains(o.tab.err, "5 notes doubled the same pitch at the same time (first E4 at 0.000 s)"))
+      << o.tab.err;
   EXPECT_TRUE(contains(o.render.err, "1 notes: 1 hit")) << o.render.err;
 }
 
@@ -135,7 +135,8 @@ TEST(Pathological, RenderMemoryDoesNotGrowWithTheLength) {
     const auto end = static_cast<std::uint32_t>(minutes * 120 * 480);  // 120 bpm
     write_bytes(mid, smf_bytes({note_on(0, 45), note_off(480, 45), note_on(end, 64), note_off(end + 480, 64)}));
     const fs::path wav = dir / "x.wav";
-    const ChildResult r = run_guitarist({"render", mid.string(), "-o", wav.string(), "--rate", "8000", "--performance", "ideal"});
+    const ChildResult r =
+        run_guitarist({"render", mid.string(), "-o", wav.string(), "--rate", "8000", "--performance", "ideal"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::error_code ec;
     EXPECT_NEAR(static_cast<double>(fs::file_size(wav, ec) - 44) / (2 * 8000.0), minutes * 60.0 + 2.0, 2.0);

@@ -57,7 +57,8 @@ TEST(PlayJack, WithItsWindowPlaysTheStreamToTheEnd) {
   o.timeout_s = 120;
   const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--quiet"}, o);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("guitarist: the hands hit 8 of the notes performed (8 in the piece)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("guitarist: the hands hit 8 of the notes performed (8 in the piece)"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("guitarist: played 8 notes through"), std::string::npos) << r.err;
 }
 
@@ -121,7 +122,8 @@ TEST(PlayJack, KillingTheJackServerEndsItWithAClearMessage) {
 TEST(PlayJack, AudioPortsAreNamedOutLeftAndOutRight) {
   JackServer jack{256};
   ASSERT_TRUE(jack.ok()) << "jackd -d dummy did not start (Debian: jackd2)";
-  if (std::system("command -v jack_lsp >/dev/null 2>&1") != 0) GTEST_SKIP() << "jack_lsp not installed (Debian: jackd2)";
+  if (std::system("command -v jack_lsp >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "jack_lsp not installed (Debian: jackd2)";
   const fs::path dir = fresh_dir("play_ports");
   const std::string mid = short_piece(dir, 400).string();  // 100 s: stopped once the ports are seen
   const fs::path listing = dir / "ports.txt";
@@ -139,7 +141,8 @@ TEST(PlayJack, AudioPortsAreNamedOutLeftAndOutRight) {
     if (ports.find("guitarist:") == std::string::npos) return false;
     if (!first_seen) first_seen = std::chrono::steady_clock::now();
     const bool renamed = ports.find("guitarist:out_left\n") != std::string::npos &&
-                         ports.find("guitarist:out_right\n") != std::string::npos && ports.find("outport") == std::string::npos;
+                         ports.find("guitarist:out_right\n") != std::string::npos &&
+                         ports.find("outport") == std::string::npos;
     return renamed || std::chrono::steady_clock::now() - *first_seen > std::chrono::seconds(5);
   };
   const ChildResult r = run_guitarist({"play", mid, "--audio-api", "jack", "--no-window", "--quiet"}, o);

@@ -12,7 +12,8 @@ inline std::string describe(const compare::Comparison& c) {
   std::ostringstream o;
   o << "F1 " << c.scores.f1 << ", errors:";
   for (const auto& e : c.errors)
-    o << " [" << e.time_s << " " << compare::to_string(e.kind) << " " << e.expected_pitch << "->" << e.found_pitch << "]";
+    o << " [" << e.time_s << " " << compare::to_string(e.kind) << " " << e.expected_pitch << "->" << e.found_pitch
+      << "]";
   return o.str();
 }
 

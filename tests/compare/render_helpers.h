@@ -3,20 +3,20 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "gtr/compare/compare.h"
-#include "scratch.h"
 #include "gtr/core/guitar.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_writer.h"
 #include "gtr/perform/ideal_performance.h"
 #include "gtr/synth/guitar_synth.h"
+#include "scratch.h"
 
 namespace gtr::test {
 
@@ -40,7 +40,7 @@ inline bool have_fluidsynth() {
 
 inline std::filesystem::path scratch_dir() {
   return gtr::test::removed_after_a_clean_run(std::filesystem::temp_directory_path() /
-                                             ("gtr_compare_test_" + std::to_string(::getpid())));
+                                              ("gtr_compare_test_" + std::to_string(::getpid())));
 }
 
 // The documented reference rendering: fluidsynth -ni -F ref.wav -r 48000 -R 0 -C 0 FluidR3_GM.sf2 file.mid
@@ -57,7 +57,8 @@ inline compare::MonoAudio render_with_fluidsynth(const std::filesystem::path& mi
 inline compare::MonoAudio render_with_fluidsynth(const Score& score, const std::string& name) {
   const auto mid = scratch_dir() / (name + ".mid");
   const auto bytes = midi::write_smf(score);
-  std::ofstream(mid, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(mid, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   compare::MonoAudio audio = render_with_fluidsynth(mid);
   std::filesystem::remove(mid);
   return audio;

@@ -2,14 +2,14 @@
 // model's loader on missing and damaged files, and, with the model the build fetched, blind
 // transcription of our synth and the audio-against-audio comparison through it.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
-#include <unistd.h>
 
 #include "gtr/compare/basic_pitch.h"
 #include "gtr/compare/compare.h"
@@ -30,9 +30,9 @@ std::string model_dir() {
   return !dir.empty() && fs::exists(fs::path(dir) / "model.json") ? dir : std::string{};
 }
 
-#define REQUIRE_MODEL()                                                                                    \
-  if (model_dir().empty())                                                                                 \
-  GTEST_SKIP() << "the Basic Pitch model was not fetched (configure with -DGTR_FETCH_BASIC_PITCH=ON): "   \
+#define REQUIRE_MODEL()                                                                                 \
+  if (model_dir().empty())                                                                              \
+  GTEST_SKIP() << "the Basic Pitch model was not fetched (configure with -DGTR_FETCH_BASIC_PITCH=ON): " \
                   "expected it under <build>/models/basic-pitch"
 
 const compare::BasicPitch& model() {
@@ -125,15 +125,20 @@ TEST(BasicPitchNotes, FrameTimesFollowBasicPitch) {
 TEST(BasicPitchResample, KeepsASineAndItsPitch) {
   compare::MonoAudio a;
   a.sample_rate = 48000.0;
-  for (int i = 0; i < 48000; ++i) a.samples.push_back(0.5f * static_cast<float>(std::sin(2 * std::numbers::pi * 440.0 * i / 48000.0)));
+  for (int i = 0; i < 48000; ++i)
+    a.samples.push_back(0.5f * static_cast<float>(std::sin(2 * std::numbers::pi * 440.0 * i / 48000.0)));
   const auto r = compare::resample(a, compare::kBasicPitchRate);
   ASSERT_EQ(r.size(), 22050u);
   double err = 0.0;
-  for (std::size_t i = 1000; i < 21000; ++i) err = std::max(err, std::abs(r[i] - 0.5 * std::sin(2 * std::numbers::pi * 440.0 * static_cast<double>(i) / 22050.0)));
+  for (std::size_t i = 1000; i < 21000; ++i)
+    err =
+        std::max(err, std::abs(r[i] - 0.5 * std::sin(2 * std::numbers::pi * 440.0 * static_cast<double>(i) / 22050.0)));
   EXPECT_LT(err, 2e-3);
   // 15 kHz is above the new Nyquist: it must be gone, not folded down to 7 kHz (away from the
   // ends, where the signal starts and stops abruptly).
-  for (int i = 0; i < 48000; ++i) a.samples[static_cast<std::size_t>(i)] = 0.5f * static_cast<float>(std::sin(2 * std::numbers::pi * 15000.0 * i / 48000.0));
+  for (int i = 0; i < 48000; ++i)
+    a.samples[static_cast<std::size_t>(i)] =
+        0.5f * static_cast<float>(std::sin(2 * std::numbers::pi * 15000.0 * i / 48000.0));
   double peak = 0.0;
   const auto high = compare::resample(a, compare::kBasicPitchRate);
   for (std::size_t i = 1000; i < 21000; ++i) peak = std::max(peak, static_cast<double>(std::abs(high[i])));
@@ -156,7 +161,8 @@ TEST(BasicPitchModel, DamagedFilesAreNamed) {
   {
     std::ifstream in(src / "group1-shard1of1.bin", std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream(cut / "group1-shard1of1.bin", std::ios::binary).write(bytes.data(), static_cast<long>(bytes.size() / 2));
+    std::ofstream(cut / "group1-shard1of1.bin", std::ios::binary)
+        .write(bytes.data(), static_cast<long>(bytes.size() / 2));
   }
   std::string msg = message_of(cut.string());
   EXPECT_NE(msg.find((cut / "group1-shard1of1.bin").string()), std::string::npos) << msg;
@@ -222,14 +228,22 @@ TEST(BasicPitchCommand, CompareAgainstARecordingAndAMissingModel) {
   const auto mid = dir / "passage.mid", wav = dir / "ours.wav", ref = dir / "ref.wav", out = dir / "out.json",
              html = dir / "out.html", err = dir / "err.txt";
   const auto bytes = midi::write_smf(passage());
-  std::ofstream(mid, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(mid, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   const std::string bin = test::guitarist_binary().string();
-  ASSERT_EQ(std::system((bin + " render '" + mid.string() + "' --performance ideal -o '" + wav.string() + "' 2>/dev/null").c_str()), 0);
-  ASSERT_EQ(std::system((bin + " render '" + mid.string() + "' --performance ideal --strings steel -o '" + ref.string() +
-                         "' 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(
+      std::system(
+          (bin + " render '" + mid.string() + "' --performance ideal -o '" + wav.string() + "' 2>/dev/null").c_str()),
+      0);
+  ASSERT_EQ(std::system((bin + " render '" + mid.string() + "' --performance ideal --strings steel -o '" +
+                         ref.string() + "' 2>/dev/null")
+                            .c_str()),
+            0);
   // Our render (with what it plays) against the steel-string one, through Basic Pitch.
   ASSERT_EQ(std::system((bin + " compare '" + wav.string() + "' '" + ref.string() + "' --audio-notes '" + mid.string() +
-                         "' --json --report '" + html.string() + "' > '" + out.string() + "' 2>/dev/null").c_str()), 0);
+                         "' --json --report '" + html.string() + "' > '" + out.string() + "' 2>/dev/null")
+                            .c_str()),
+            0);
   std::ifstream jf(out);
   const auto j = nlohmann::json::parse(jf);
   EXPECT_GE(j["f1"].get<double>(), 0.9) << j.dump();
@@ -240,18 +254,22 @@ TEST(BasicPitchCommand, CompareAgainstARecordingAndAMissingModel) {
   EXPECT_NE(page.find("<svg"), std::string::npos);
   // `transcribe`: the notes as JSON and as MIDI, the scale's first note among them.
   const auto notes_json = dir / "notes.json", notes_mid = dir / "notes.mid";
-  ASSERT_EQ(std::system((bin + " transcribe '" + wav.string() + "' --json > '" + notes_json.string() + "'").c_str()), 0);
+  ASSERT_EQ(std::system((bin + " transcribe '" + wav.string() + "' --json > '" + notes_json.string() + "'").c_str()),
+            0);
   std::ifstream nf(notes_json);
   const auto notes = nlohmann::json::parse(nf);
   EXPECT_GE(notes.size(), 20u);
   bool first = false;
   for (const auto& n : notes) first = first || (n["pitch"] == 52 && std::abs(n["onset_s"].get<double>() - 0.2) < 0.05);
   EXPECT_TRUE(first) << notes.dump();
-  ASSERT_EQ(std::system((bin + " transcribe '" + wav.string() + "' -o '" + notes_mid.string() + "' 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(
+      std::system((bin + " transcribe '" + wav.string() + "' -o '" + notes_mid.string() + "' 2>/dev/null").c_str()), 0);
   EXPECT_EQ(midi::read_smf_file(notes_mid.string()).notes.size(), notes.size());
   // Without the model: exit 1, and the message says which file is missing.
-  EXPECT_NE(std::system(("GTR_BASIC_PITCH_MODEL=/nonexistent " + bin + " compare '" + wav.string() + "' '" + ref.string() +
-                         "' 2> '" + err.string() + "'").c_str()), 0);
+  EXPECT_NE(std::system(("GTR_BASIC_PITCH_MODEL=/nonexistent " + bin + " compare '" + wav.string() + "' '" +
+                         ref.string() + "' 2> '" + err.string() + "'")
+                            .c_str()),
+            0);
   std::ifstream ef(err);
   const std::string text((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("/nonexistent/model.json"), std::string::npos) << text;

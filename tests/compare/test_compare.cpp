@@ -4,23 +4,22 @@
 // and the command end to end.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "describe_comparison.h"
 #include "gtr/compare/compare.h"
 #include "gtr/compare/report.h"
-#include "describe_comparison.h"
 #include "render_helpers.h"
 #include "shared_data.h"
 
 using namespace gtr;
-using test::describe;
 using compare::ErrorKind;
+using test::describe;
 
 namespace {
 
@@ -33,15 +32,15 @@ Score test_piece() {
   Score s;
   s.title = "planted";
   s.tempo = {{0.0, 150.0}};
-  add(s, 0.0, 1.2, {45, 52, 57, 60, 64});      // Am
+  add(s, 0.0, 1.2, {45, 52, 57, 60, 64});  // Am
   add(s, 0.4, 0.4, {69});
   add(s, 0.8, 0.4, {67});
   add(s, 1.2, 0.4, {64});
-  add(s, 1.6, 1.2, {48, 55, 60, 64});          // C
+  add(s, 1.6, 1.2, {48, 55, 60, 64});  // C
   add(s, 2.0, 0.4, {62});
   add(s, 2.4, 0.4, {60});
   add(s, 2.8, 0.4, {59});
-  add(s, 3.2, 1.2, {43, 50, 55, 59, 67});      // G
+  add(s, 3.2, 1.2, {43, 50, 55, 59, 67});  // G
   add(s, 3.6, 0.4, {71});
   add(s, 4.0, 0.4, {74});
   add(s, 4.4, 0.4, {72});
@@ -49,11 +48,11 @@ Score test_piece() {
   add(s, 5.2, 0.4, {68});
   add(s, 5.6, 0.4, {71});
   add(s, 6.0, 0.4, {76});
-  add(s, 6.4, 1.2, {50, 57, 62, 65});          // Dm
+  add(s, 6.4, 1.2, {50, 57, 62, 65});  // Dm
   add(s, 6.8, 0.4, {69});
   add(s, 7.2, 0.4, {65});
   add(s, 7.6, 0.4, {62});
-  add(s, 8.0, 1.5, {45, 52, 57, 60, 64});      // Am
+  add(s, 8.0, 1.5, {45, 52, 57, 60, 64});  // Am
   sort_notes(s);
   update_length(s);
   return s;
@@ -108,8 +107,8 @@ std::vector<Planted> planted_cases() {
 // own partials when a planted change moves the other strings); the correct renders allow none.
 // `half`: known limitation, see the report: half of a two-sided error (the missing note of a wrong
 // pair, or the extra note of a move in time) is enough, still at its time with its pitch.
-void expect_errors(const compare::Comparison& c, const std::vector<compare::NoteError>& expected, const std::string& what,
-                   bool half = false, std::size_t spurious = 1) {
+void expect_errors(const compare::Comparison& c, const std::vector<compare::NoteError>& expected,
+                   const std::string& what, bool half = false, std::size_t spurious = 1) {
   std::size_t hits = 0, partial = 0;
   for (const auto& want : expected) {
     const double tol = want.kind == ErrorKind::kExtra ? 0.03 : 1e-6;
@@ -179,7 +178,8 @@ TEST(CompareToScore, FluidSynthRenderAndPlantedErrors) {
   EXPECT_TRUE(c.errors.empty()) << describe(c);
   int k = 0;
   for (const Planted& p : planted_cases()) {
-    const auto cp = compare::compare_to_score(test::render_with_fluidsynth(p.played, "planted_" + std::to_string(k++)), ref);
+    const auto cp =
+        compare::compare_to_score(test::render_with_fluidsynth(p.played, "planted_" + std::to_string(k++)), ref);
     // Known limitation: FluidSynth's Dm chord leaves enough at F4 for the F4 moved away from it
     // to pass; the moved note is still reported where it sounded, as an extra.
     expect_errors(cp, p.expected, "fluidsynth: " + p.name, p.name == "chord tone moved in time");
@@ -291,7 +291,8 @@ TEST(Align, SilenceAroundOneRecordingDoesNotBendThePath) {
       const auto path = compare::align_by_chroma(c.audio_spectrogram, c.reference_spectrogram);
       ASSERT_FALSE(path.empty());
       for (double t = 0.2; t < audio.duration_s() - 0.3; t += 0.1)
-        EXPECT_NEAR(compare::map_time(path, t), t + before, 0.05) << "t " << t << " before " << before << " level " << level;
+        EXPECT_NEAR(compare::map_time(path, t), t + before, 0.05)
+            << "t " << t << " before " << before << " level " << level;
     }
 }
 
@@ -325,7 +326,8 @@ TEST(Report, JsonAndHtmlSayWhatWentWrong) {
   EXPECT_EQ(html.find("<script"), std::string::npos);  // readable without the program, or any script
   // Two spectrograms.
   std::size_t images = 0;
-  for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1))
+  for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos;
+       at = html.find("data:image/png;base64,", at + 1))
     ++images;
   EXPECT_EQ(images, 2u);
   // The wrong note is drawn in the wrong-note colour.
@@ -337,14 +339,19 @@ TEST(CompareCommand, RenderThenCompareWithJsonAndReport) {
   const auto mid = dir / "cli.mid", wav = dir / "cli.wav", html = dir / "cli.html", out = dir / "cli.json";
   Score played = planted_cases()[0].played;
   const auto bytes = midi::write_smf(test_piece());
-  std::ofstream(mid, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(mid, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   const auto played_mid = dir / "played.mid";
   const auto pbytes = midi::write_smf(played);
-  std::ofstream(played_mid, std::ios::binary).write(reinterpret_cast<const char*>(pbytes.data()), static_cast<std::streamsize>(pbytes.size()));
+  std::ofstream(played_mid, std::ios::binary)
+      .write(reinterpret_cast<const char*>(pbytes.data()), static_cast<std::streamsize>(pbytes.size()));
   const std::string bin = test::guitarist_binary().string();
-  ASSERT_EQ(std::system((bin + " render '" + played_mid.string() + "' -o '" + wav.string() + "' 2>/dev/null").c_str()), 0);
-  ASSERT_EQ(std::system((bin + " compare '" + wav.string() + "' '" + mid.string() + "' --json --report '" + html.string() +
-                         "' > '" + out.string() + "' 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((bin + " render '" + played_mid.string() + "' -o '" + wav.string() + "' 2>/dev/null").c_str()),
+            0);
+  ASSERT_EQ(std::system((bin + " compare '" + wav.string() + "' '" + mid.string() + "' --json --report '" +
+                         html.string() + "' > '" + out.string() + "' 2>/dev/null")
+                            .c_str()),
+            0);
   std::ifstream jf(out);
   const auto j = nlohmann::json::parse(jf);
   // The command renders through whatever performance stage is current, so only the planted
@@ -358,6 +365,8 @@ TEST(CompareCommand, RenderThenCompareWithJsonAndReport) {
   EXPECT_TRUE(std::filesystem::exists(html));
   EXPECT_GT(std::filesystem::file_size(html), 1000u);
   // A reference that is not there: exit 1 and a message naming it.
-  EXPECT_NE(std::system((bin + " compare '" + wav.string() + "' '" + (dir / "nope.mid").string() + "' 2>/dev/null").c_str()), 0);
+  EXPECT_NE(
+      std::system((bin + " compare '" + wav.string() + "' '" + (dir / "nope.mid").string() + "' 2>/dev/null").c_str()),
+      0);
   std::filesystem::remove_all(dir);
 }

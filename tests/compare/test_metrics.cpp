@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "fft.h"
-#include "png.h"
 #include "gtr/compare/metrics.h"
+#include "png.h"
 
 using namespace gtr::compare;
 
@@ -80,11 +80,13 @@ TEST(Fft, FrameMagnitudesMatchNaiveDftOfTheWindowedFrame) {
   const std::size_t n = 256;
   std::vector<float> sig(1000);
   for (std::size_t i = 0; i < sig.size(); ++i)
-    sig[i] = static_cast<float>(0.4 * std::sin(0.37 * static_cast<double>(i)) + 0.2 * std::cos(0.05 * static_cast<double>(i * i % 997)));
+    sig[i] = static_cast<float>(0.4 * std::sin(0.37 * static_cast<double>(i)) +
+                                0.2 * std::cos(0.05 * static_cast<double>(i * i % 997)));
   detail::FrameAnalyser frame(n);
   double sum = 0.0;
   std::vector<double> w(n);
-  for (std::size_t i = 0; i < n; ++i) sum += w[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / n);
+  for (std::size_t i = 0; i < n; ++i)
+    sum += w[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / n);
   for (long long start : {-100LL, 0LL, 301LL, 900LL}) {
     std::vector<float> mag;
     frame.magnitudes(sig, start, mag);
@@ -94,7 +96,8 @@ TEST(Fft, FrameMagnitudesMatchNaiveDftOfTheWindowedFrame) {
       for (std::size_t i = 0; i < n; ++i) {
         const long long s = start + static_cast<long long>(i);
         const double x = (s >= 0 && s < static_cast<long long>(sig.size())) ? sig[static_cast<std::size_t>(s)] : 0.0;
-        acc += x * w[i] * std::polar(1.0, -2.0 * std::numbers::pi * static_cast<double>(k * i) / static_cast<double>(n));
+        acc +=
+            x * w[i] * std::polar(1.0, -2.0 * std::numbers::pi * static_cast<double>(k * i) / static_cast<double>(n));
       }
       EXPECT_NEAR(mag[k], std::abs(acc) * 2.0 / sum, 1e-5) << "start " << start << " bin " << k;
     }

@@ -2,11 +2,11 @@
 // hand-written model (fuzz/seeds/tfjs_graph/tiny_graph) and on damaged variants of it: each
 // refused with an InputError naming the file, nothing allocated beyond the input.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "gtr/core/error.h"

@@ -8,12 +8,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "describe_comparison.h"
 #include "gtr/compare/compare.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/ik/motion.h"
 #include "gtr/perform/performance.h"
 #include "gtr/synth/guitar_synth.h"
-#include "describe_comparison.h"
 #include "trap_passage.h"
 
 using namespace gtr;
@@ -49,8 +49,8 @@ TEST(CompareTrap, TheWrongNotesThePerformanceReportsAreTheOnesComparedWrong) {
       continue;
     }
     ++reported;
-    if (o.status == perform::NoteStatus::kWrong && o.sounded_pitch && !o.sounded_muted &&
-        o.sounded_onset_s && std::abs(*o.sounded_onset_s - n.onset_s) <= 0.04) {
+    if (o.status == perform::NoteStatus::kWrong && o.sounded_pitch && !o.sounded_muted && o.sounded_onset_s &&
+        std::abs(*o.sounded_onset_s - n.onset_s) <= 0.04) {
       // The sounded pitch, named as what was found instead.
       const bool named = std::any_of(c.errors.begin(), c.errors.end(), [&](const compare::NoteError& e) {
         return e.kind == ErrorKind::kWrong && e.expected_pitch == n.pitch && e.found_pitch == *o.sounded_pitch &&

@@ -51,7 +51,10 @@ TEST(AtomicFile, AWriterInPiecesAppearsWholeAtItsCommitOrNotAtAll) {
   std::ifstream f(path);
   std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   EXPECT_EQ(all, "one two\n");
-  { gtr::AtomicFileWriter w((dir / "abandoned.txt").string()); w.write("half"); }
+  {
+    gtr::AtomicFileWriter w((dir / "abandoned.txt").string());
+    w.write("half");
+  }
   std::size_t files = 0;
   for (auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1u);

@@ -46,9 +46,9 @@ TEST(Guitar, CandidatesOfAPitch) {
   EXPECT_EQ(c[0], (StringFret{1, 0}));
   EXPECT_EQ(c[1], (StringFret{2, 5}));
   EXPECT_EQ(c[4], (StringFret{5, 19}));
-  EXPECT_EQ(board.candidates(40).size(), 1u);   // low E: only string 6 open
-  EXPECT_TRUE(board.candidates(39).empty());    // below the guitar
-  EXPECT_EQ(board.highest_pitch(), 84);         // string 1 fret 20
+  EXPECT_EQ(board.candidates(40).size(), 1u);  // low E: only string 6 open
+  EXPECT_TRUE(board.candidates(39).empty());   // below the guitar
+  EXPECT_EQ(board.highest_pitch(), 84);        // string 1 fret 20
   EXPECT_TRUE(board.candidates(85).empty());
 }
 

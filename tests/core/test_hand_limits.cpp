@@ -1,10 +1,10 @@
 // The minimum-jerk law and the hand's limits (gtr/core/hand_limits.h): what the fingering's
 // optimiser, the offline motion and the live hands all time a move by.
-#include "gtr/core/hand_limits.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "gtr/core/hand_limits.h"
 
 namespace gtr {
 namespace {
@@ -12,7 +12,7 @@ namespace {
 TEST(MinJerk, StartsAndEndsAtRestAndCrossesHalfwayAtTheMidpoint) {
   EXPECT_EQ(min_jerk(0.0), 0.0);
   EXPECT_EQ(min_jerk(1.0), 1.0);
-  EXPECT_EQ(min_jerk(0.5), 0.5);  // exactly: a stroke crosses its string at its midpoint
+  EXPECT_EQ(min_jerk(0.5), 0.5);   // exactly: a stroke crosses its string at its midpoint
   EXPECT_EQ(min_jerk(-1.0), 0.0);  // clamped
   EXPECT_EQ(min_jerk(2.0), 1.0);
   // Zero velocity at both ends, monotone between.
@@ -65,7 +65,8 @@ TEST(HandLimits, AFingerTravelIsClampedAndAPalmMoveHasItsOwnLimits) {
   EXPECT_DOUBLE_EQ(o.finger_travel_s(1e4), o.finger_travel_max_s);
   EXPECT_NEAR(o.finger_travel_s(-80.0), 1.875 * 80.0 / o.finger_speed_mm_s, 1e-12);
   EXPECT_DOUBLE_EQ(o.palm_move_s(0.0), o.min_palm_move_s);
-  EXPECT_NEAR(o.palm_move_s(100.0), std::max(1.875 * 100.0 / o.palm_speed_mm_s, std::sqrt(5.774 * 100.0 / o.palm_accel_mm_s2)), 1e-12);
+  EXPECT_NEAR(o.palm_move_s(100.0),
+              std::max(1.875 * 100.0 / o.palm_speed_mm_s, std::sqrt(5.774 * 100.0 / o.palm_accel_mm_s2)), 1e-12);
 }
 
 }  // namespace

@@ -31,7 +31,11 @@ TEST(Text, Latin1TitleBecomesUtf8) {
   EXPECT_EQ(d.encoding, Encoding::kWindows1252);
   EXPECT_EQ(d.utf8, "Nuevo M\xC3\xA9todo para Guitarra");
   EXPECT_EQ(decode("Copyright \xa9 1998 by Ren\xe9").utf8, "Copyright \xC2\xA9 1998 by Ren\xC3\xA9");
-  EXPECT_EQ(decode("Gr\xfc\xdf" "e").utf8, "Gr\xC3\xBC\xC3\x9F" "e");  // two accented letters in a row
+  EXPECT_EQ(decode("Gr\xfc\xdf"
+                   "e")
+                .utf8,
+            "Gr\xC3\xBC\xC3\x9F"
+            "e");  // two accented letters in a row
 }
 
 TEST(Text, Windows1252PunctuationAndUnusedBytes) {
@@ -48,14 +52,16 @@ TEST(Text, ShiftJisTitleBecomesUtf8) {
   // "禁じられた遊び" (Jeux interdits), kanji and hiragana, after ASCII.
   const Decoded title = decode("Romance: \x8B\xD6\x82\xB6\x82\xE7\x82\xEA\x82\xBD\x97\x56\x82\xD1");
   EXPECT_EQ(title.encoding, Encoding::kShiftJis);
-  EXPECT_EQ(title.utf8, "Romance: \xE7\xA6\x81\xE3\x81\x98\xE3\x82\x89\xE3\x82\x8C\xE3\x81\x9F\xE9\x81\x8A\xE3\x81\xB3");
+  EXPECT_EQ(title.utf8,
+            "Romance: \xE7\xA6\x81\xE3\x81\x98\xE3\x82\x89\xE3\x82\x8C\xE3\x81\x9F\xE9\x81\x8A\xE3\x81\xB3");
 }
 
 TEST(Text, CyrillicAndBig5TitlesFoundInClassTab) {
   // amik_ace.mid's track name, Windows-1251: "Акустическая"
   const Decoded cyrillic = decode("\xC0\xEA\xF3\xF1\xF2\xE8\xF7\xE5\xF1\xEA\xE0\xFF");
   EXPECT_EQ(cyrillic.encoding, Encoding::kWindows1251);
-  EXPECT_EQ(cyrillic.utf8, "\xD0\x90\xD0\xBA\xD1\x83\xD1\x81\xD1\x82\xD0\xB8\xD1\x87\xD0\xB5\xD1\x81\xD0\xBA\xD0\xB0\xD1\x8F");
+  EXPECT_EQ(cyrillic.utf8,
+            "\xD0\x90\xD0\xBA\xD1\x83\xD1\x81\xD1\x82\xD0\xB8\xD1\x87\xD0\xB5\xD1\x81\xD0\xBA\xD0\xB0\xD1\x8F");
   // cheung_bat_orchid.mid's, Big5: "蘭花草"
   const Decoded big5 = decode("Orchid \xC4\xF5\xAA\xE1\xAF\xF3");
   EXPECT_EQ(big5.encoding, Encoding::kBig5);
@@ -63,9 +69,13 @@ TEST(Text, CyrillicAndBig5TitlesFoundInClassTab) {
 }
 
 TEST(Text, ControlsBecomeSpacesAndSingleLineFoldsThem) {
-  EXPECT_EQ(decode(std::string("a\0b\x1b" "c\td\n", 8)).utf8, "a b c\td\n");
-  EXPECT_EQ(decode("\xEF\xBB\xBFtitle").utf8, "title");            // byte-order mark dropped
-  EXPECT_EQ(decode("x\xEF\xBF\xBEy").utf8, "x\xEF\xBF\xBDy");       // U+FFFE, not a character
+  EXPECT_EQ(decode(std::string("a\0b\x1b"
+                               "c\td\n",
+                               8))
+                .utf8,
+            "a b c\td\n");
+  EXPECT_EQ(decode("\xEF\xBB\xBFtitle").utf8, "title");        // byte-order mark dropped
+  EXPECT_EQ(decode("x\xEF\xBF\xBEy").utf8, "x\xEF\xBF\xBDy");  // U+FFFE, not a character
   EXPECT_EQ(single_line(std::string("  Oraci\xf3n por Todos\r(Prayer)\0\0", 30)), "Oraci\xC3\xB3n por Todos (Prayer)");
 }
 

@@ -20,9 +20,8 @@ struct Pinned {
   const char* lengths;
   double lowest, window, global, live;
 };
-constexpr Pinned kPinned[] = {{"real", 82.60, 86.19, 86.26, 85.01},
-                              {"gap", 79.36, 83.01, 82.97, 81.60},
-                              {"legato", 79.36, 83.08, 83.02, 81.61}};
+constexpr Pinned kPinned[] = {
+    {"real", 82.60, 86.19, 86.26, 85.01}, {"gap", 79.36, 83.01, 82.97, 81.60}, {"legato", 79.36, 83.08, 83.02, 81.61}};
 constexpr double kPinnedWindowFinger = 58.90;  // window, fingered notes, real + gap pieces of the folder
 
 fs::path write_temp(const std::string& name, const std::string& text) {

@@ -67,7 +67,8 @@ TEST(LinearModel, EveryOptionAndTransitionCostIsTheDotProductOfWeightsAndFeature
         ASSERT_NEAR(dot(phi), o.cost, 1e-9) << "event " << e << " position " << o.c;
         std::vector<double> reach(K, 0.0);
         detail::add_event_features(table, e, o, reach.data());
-        ASSERT_NEAR(dot(reach), table.reach_cost(e, o), 1e-6) << "event " << e << " position " << o.c;  // features are floats
+        ASSERT_NEAR(dot(reach), table.reach_cost(e, o), 1e-6)
+            << "event " << e << " position " << o.c;  // features are floats
         if (table.reach_cost(e, o) > 0.0) ++reached;
         ++checked;
       }
@@ -80,7 +81,8 @@ TEST(LinearModel, EveryOptionAndTransitionCostIsTheDotProductOfWeightsAndFeature
       const double gap = table.onset_s[e] - table.onset_s[e - 1];
       std::vector<double> phi(K, 0.0);
       detail::add_transition_features(model, a, table.rings_mask(e - 1, a), b, gap, phi.data());
-      ASSERT_NEAR(dot(phi), detail::transition_cost(model, a, table.rings_mask(e - 1, a), b, gap), 1e-9) << "event " << e;
+      ASSERT_NEAR(dot(phi), detail::transition_cost(model, a, table.rings_mask(e - 1, a), b, gap), 1e-9)
+          << "event " << e;
     }
   }
 }

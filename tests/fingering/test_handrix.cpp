@@ -181,8 +181,8 @@ TEST(Handrix, SpanNeverExceedsTheHandUnlessWarned) {
         std::snprintf(when, sizeof when, "%.3f s", s.notes[ev.front()].onset_s);
         const bool warned = std::any_of(p.warnings.begin(), p.warnings.end(),
                                         [&](const std::string& w) { return w.find(when) != std::string::npos; });
-        EXPECT_TRUE(warned) << to_string(p.method) << " " << to_string(skill) << ": span " << hi - lo << " mm > " << span
-                            << " at " << when;
+        EXPECT_TRUE(warned) << to_string(p.method) << " " << to_string(skill) << ": span " << hi - lo << " mm > "
+                            << span << " at " << when;
       }
     }
   }
@@ -312,7 +312,9 @@ TEST(Handrix, ASmallHandIsWarnedOfAStretchALargeOneCanMake) {
   auto span = [&](const Plan& p) {
     double lo = 1e9, hi = -1e9;
     for (const auto& n : p.notes)
-      if (n.fret > 0) lo = std::min(lo, board.press_point(n.string, n.fret).y), hi = std::max(hi, board.press_point(n.string, n.fret).y);
+      if (n.fret > 0)
+        lo = std::min(lo, board.press_point(n.string, n.fret).y),
+        hi = std::max(hi, board.press_point(n.string, n.fret).y);
     return hi > lo ? hi - lo : 0.0;
   };
   const Plan ps = plan_window(s, board, small), pl = plan_window(s, board, large);
@@ -410,9 +412,9 @@ TEST(Live, ANoteStillSoundingIsNotCutWhenAnotherStringCanPlay) {
 TEST(RightHand, ThumbOnTheBassAlternationOnTheTrebleOneFingerPerStringInChords) {
   Fretboard board;
   Score s;
-  for (int i = 0; i < 6; ++i) s.notes.push_back({0.2 * i, 0.2, 76});  // E5 repeated on string 1
+  for (int i = 0; i < 6; ++i) s.notes.push_back({0.2 * i, 0.2, 76});        // E5 repeated on string 1
   for (int i = 0; i < 3; ++i) s.notes.push_back({1.2 + 0.2 * i, 0.2, 43});  // G2 bass
-  for (int p : {43, 59, 62, 67}) s.notes.push_back({2.0, 1.0, p});  // a chord
+  for (int p : {43, 59, 62, 67}) s.notes.push_back({2.0, 1.0, p});          // a chord
   sort_notes(s);
   Plan p = plan_window(s, board);
   for (std::size_t i = 1; i < 6; ++i) EXPECT_NE(p.notes[i].pluck, p.notes[i - 1].pluck) << i;

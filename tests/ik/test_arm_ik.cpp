@@ -11,9 +11,7 @@
 #include "gtr/ik/scene.h"
 
 namespace gtr::ik {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 }  // namespace gtr::ik
 
 namespace gtr::ik {
@@ -35,9 +33,12 @@ TEST(ArmIk, ReachesTargetsMadeByForwardKinematics) {
           const JointDef& d = s.joint(j);
           for (int q = 0; q < d.dof_count; ++q) {
             const Dof& x = d.dof[static_cast<std::size_t>(q)];
-            truth.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)] = std::uniform_real_distribution<double>(0.8 * x.min_rad, 0.8 * x.max_rad)(rng);
+            truth.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)] =
+                std::uniform_real_distribution<double>(0.8 * x.min_rad, 0.8 * x.max_rad)(rng);
           }
-          if (d.kind == JointKind::kCoupledHinge) truth.q[static_cast<std::size_t>(j)][0] = d.coupling_ratio * truth.q[static_cast<std::size_t>(d.coupled_to)][0];
+          if (d.kind == JointKind::kCoupledHinge)
+            truth.q[static_cast<std::size_t>(j)][0] =
+                d.coupling_ratio * truth.q[static_cast<std::size_t>(d.coupled_to)][0];
         }
       // MCP inside its elliptic cone
       for (int f = 1; f < kFingers; ++f) {
@@ -48,9 +49,9 @@ TEST(ArmIk, ReachesTargetsMadeByForwardKinematics) {
     // A bent arm (a straight one leaves the swivel undefined), the wrist somewhere in its range.
     truth.q[static_cast<std::size_t>(joint_index(Side::kLeft, kShoulder))] = {0.5, 0.35, 0.2};
     truth.q[static_cast<std::size_t>(joint_index(Side::kLeft, kElbow))] = {1.5, 0, 0};
-    truth.q[static_cast<std::size_t>(joint_index(Side::kLeft, kWrist))] = {std::uniform_real_distribution<double>(-1, 1)(rng),
-                                                                          std::uniform_real_distribution<double>(-0.8, 0.8)(rng),
-                                                                          std::uniform_real_distribution<double>(-0.3, 0.2)(rng)};
+    truth.q[static_cast<std::size_t>(joint_index(Side::kLeft, kWrist))] = {
+        std::uniform_real_distribution<double>(-1, 1)(rng), std::uniform_real_distribution<double>(-0.8, 0.8)(rng),
+        std::uniform_real_distribution<double>(-0.3, 0.2)(rng)};
     PoseState st;
     s.forward(truth, st);
     Pose pose;
@@ -61,7 +62,8 @@ TEST(ArmIk, ReachesTargetsMadeByForwardKinematics) {
     const auto wr = static_cast<std::size_t>(joint_index(Side::kLeft, kWrist));
     job.hand_rotation_world = st.world_rotation[wr];
     job.wrist_world = WorldPoint(st.world_position_mm[wr]);
-    job.elbow_hint_world = st.world_position_mm[static_cast<std::size_t>(joint_index(Side::kLeft, kElbow))] - s.shoulder_world(Side::kLeft).mm;
+    job.elbow_hint_world = st.world_position_mm[static_cast<std::size_t>(joint_index(Side::kLeft, kElbow))] -
+                           s.shoulder_world(Side::kLeft).mm;
     for (int f = 0; f < kFingers; ++f) {
       job.fingers[static_cast<std::size_t>(f)].goal = FingerGoal::kHover;
       job.fingers[static_cast<std::size_t>(f)].tip_world = WorldPoint(st.tip_world_mm[0][static_cast<std::size_t>(f)]);
@@ -74,7 +76,9 @@ TEST(ArmIk, ReachesTargetsMadeByForwardKinematics) {
     PoseState solved;
     s.forward(pose, solved);
     for (int f = 0; f < kFingers; ++f)
-      ASSERT_LT(glm::length(solved.tip_world_mm[0][static_cast<std::size_t>(f)] - res.fingers[static_cast<std::size_t>(f)].tip_world.mm), 1e-9);
+      ASSERT_LT(glm::length(solved.tip_world_mm[0][static_cast<std::size_t>(f)] -
+                            res.fingers[static_cast<std::size_t>(f)].tip_world.mm),
+                1e-9);
     ASSERT_LE(s.max_limit_violation(pose), 1e-12);
     ASSERT_LE(s.max_coupling_error(pose), 1e-12);
     for (int f = 0; f < kFingers; ++f) {
@@ -89,7 +93,8 @@ TEST(ArmIk, ReachesTargetsMadeByForwardKinematics) {
       if (d < 0.1) ++reached;
     }
   }
-  std::printf("fingers reached %d / %d (worst %.4f mm), thumb %d / %d\n", reached, total, worst, thumb_reached, thumb_total);
+  std::printf("fingers reached %d / %d (worst %.4f mm), thumb %d / %d\n", reached, total, worst, thumb_reached,
+              thumb_total);
   EXPECT_EQ(reached, total);
   EXPECT_LT(worst, 0.1);
   // The thumb (CMC swing + two free hinges) can stall on a hinge limit: known, bounded.

@@ -33,8 +33,9 @@ void chord(const std::vector<Held>& notes, Score& score, fingering::Plan& plan) 
     f.hand_position = 1;
     f.barre = h.barre;
     f.pluck = h.string >= 4 ? fingering::PluckFinger::kThumb
-                            : (treble[k++ % 4] == 1 ? fingering::PluckFinger::kIndex
-                                                    : treble[(k - 1) % 4] == 2 ? fingering::PluckFinger::kMiddle : fingering::PluckFinger::kRing);
+                            : (treble[k++ % 4] == 1       ? fingering::PluckFinger::kIndex
+                               : treble[(k - 1) % 4] == 2 ? fingering::PluckFinger::kMiddle
+                                                          : fingering::PluckFinger::kRing);
     plan.notes.push_back(f);
   }
   score.length_s = 2.0;
@@ -47,7 +48,8 @@ TEST(Barre, TheFlatIndexPressesEveryStringItCovers) {
   // F major, first-fret barre: index across 1, 2 and 6; ring 5 and little 4 at fret 3; middle 3 at 2.
   Score score;
   fingering::Plan plan;
-  chord({{6, 1, 1, true}, {5, 3, 3, false}, {4, 3, 4, false}, {3, 2, 2, false}, {2, 1, 1, true}, {1, 1, 1, true}}, score, plan);
+  chord({{6, 1, 1, true}, {5, 3, 3, false}, {4, 3, 4, false}, {3, 2, 2, false}, {2, 1, 1, true}, {1, 1, 1, true}},
+        score, plan);
   const Fretboard board;
   const Motion m(score, plan, board);
   const Contact c = m.contact(1.0);
@@ -83,7 +85,8 @@ TEST(Collision, NeighbouringFingertipsAtOneFretMoveApartInsideTheirFret) {
       if (std::abs(targets[a].string - targets[b].string) != 1) continue;
       const FretboardPoint pb = m.press_point(b);
       // 0.05 mm: the strings fan out along the neck, so moving a pad along its string changes dx a little.
-      EXPECT_GE(std::hypot(pa.mm.x - pb.mm.x, pa.mm.y - pb.mm.y), 2 * r - 0.05) << targets[a].string << "/" << targets[b].string;
+      EXPECT_GE(std::hypot(pa.mm.x - pb.mm.x, pa.mm.y - pb.mm.y), 2 * r - 0.05)
+          << targets[a].string << "/" << targets[b].string;
     }
   }
   // The pads as posed at the onset: each of the three strings pressed at fret 2 by its own finger.

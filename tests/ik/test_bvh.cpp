@@ -1,6 +1,7 @@
 // BVH export: the file parses back with every joint, frame and channel, and forward kinematics of
 // its angles reproduces the solver's fingertips.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,6 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
@@ -71,7 +71,9 @@ TEST(Bvh, ParsesBackAndItsAnglesGiveTheFingertips) {
         std::size_t k = 0;
         while (k < doc.joints.size() && doc.joints[k].name != name) ++k;
         ASSERT_LT(k, doc.joints.size()) << name;
-        EXPECT_LT(glm::length(pos[k] - f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]), 1e-3)
+        EXPECT_LT(glm::length(pos[k] -
+                              f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]),
+                  1e-3)
             << name << " frame " << frame;
       }
   }
@@ -84,7 +86,8 @@ MotionSequence three_windows() {
   static const Fretboard board;  // the motions point at it
   const fingering::HandrixOptions o;
   auto window = std::make_shared<const Motion>(score, fingering::plan_window(score, board, o), board);
-  auto lowest = std::make_shared<const Motion>(score, fingering::plan_with(fingering::Method::kLowest, score, board, o), board);
+  auto lowest =
+      std::make_shared<const Motion>(score, fingering::plan_with(fingering::Method::kLowest, score, board, o), board);
   MotionSequence hands(window);
   hands.add(4.0, lowest);
   hands.add(9.0, window);
@@ -148,7 +151,8 @@ TEST(Bvh, AMotionSequenceDroppingWhatIsBehindPosesTheSameAfter) {
   EXPECT_EQ(kept.kept_from_s(), 4.0);
   for (double t = 4.0; t < all.duration_s(); t += 0.37) {
     const MotionFrame a = all.pose(t), b = kept.pose(t);
-    for (int j = 0; j < kJoints; ++j) EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)], b.pose.q[static_cast<std::size_t>(j)]) << t;
+    for (int j = 0; j < kJoints; ++j)
+      EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)], b.pose.q[static_cast<std::size_t>(j)]) << t;
   }
   EXPECT_EQ(kept.duration_s(), all.duration_s());
 }
@@ -192,7 +196,10 @@ Step biggest_rotation_step(const BvhDocument& doc) {
 
 // The optimiser's own plan (window mode, intermediate player).
 Motion motion_of(const Score& score, const Fretboard& board) {
-  return Motion(score, fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate)), board);
+  return Motion(score,
+                fingering::plan_with(fingering::Method::kWindow, score, board,
+                                     fingering::HandrixOptions::preset(fingering::Skill::kIntermediate)),
+                board);
 }
 
 // The built-in piece: no channel steps more than 30 degrees from one frame to the next (540
@@ -209,8 +216,9 @@ TEST(Bvh, ChannelsAreContinuousAndHingesStayOnTheirAxis) {
   std::size_t c = 0;
   int hinge_channels_checked = 0;
   for (const auto& j : doc.joints) {
-    const bool hinge = !j.end_site && (j.name.find("PIP") != std::string::npos || j.name.find("DIP") != std::string::npos ||
-                                       j.name.find("Elbow") != std::string::npos);
+    const bool hinge =
+        !j.end_site && (j.name.find("PIP") != std::string::npos || j.name.find("DIP") != std::string::npos ||
+                        j.name.find("Elbow") != std::string::npos);
     if (hinge) {
       ASSERT_EQ(j.channels.size(), 3u);
       for (std::size_t k = 0; k < 3; ++k) {
@@ -230,8 +238,10 @@ TEST(Bvh, ChannelsAreContinuousAndHingesStayOnTheirAxis) {
       for (int side = 0; side < 2; ++side)
         for (int finger = 0; finger < kFingers; ++finger)
           if (doc.joints[k].name == s.joint(finger_joint(static_cast<Side>(side), finger, 2)).name + "_End") {
-            EXPECT_LT(glm::length(pos[k] - f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]),
-                      1e-3)
+            EXPECT_LT(
+                glm::length(pos[k] -
+                            f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]),
+                1e-3)
                 << doc.joints[k].name << " frame " << frame;
           }
   }
@@ -279,7 +289,8 @@ TEST(Bvh, BlenderImportsItWithTheFingertipsWhereOurForwardKinematicsPutsThem) {
   const Fretboard board;
   const Motion m = motion_of(score, board);
   namespace fs = std::filesystem;
-  const fs::path dir = test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_blender_" + std::to_string(::getpid())));
+  const fs::path dir =
+      test::removed_after_a_clean_run(fs::temp_directory_path() / ("gtr_blender_" + std::to_string(::getpid())));
   fs::create_directories(dir);
   const fs::path bvh = dir / "romance.bvh", out = dir / "tips.txt";
   write_bvh(bvh.string(), m, 60.0);
@@ -310,9 +321,10 @@ TEST(Bvh, BlenderImportsItWithTheFingertipsWhereOurForwardKinematicsPutsThem) {
       for (int finger = 0; finger < kFingers; ++finger) {
         const std::string bone = s.joint(finger_joint(static_cast<Side>(side), finger, 2)).name;
         const auto it = blender.find({bone, frame});
-        ASSERT_NE(it, blender.end()) << bone << " frame " << frame << " missing from Blender's output:\n" << read_text(out);
-        const double d =
-            glm::length(it->second - f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]);
+        ASSERT_NE(it, blender.end()) << bone << " frame " << frame << " missing from Blender's output:\n"
+                                     << read_text(out);
+        const double d = glm::length(
+            it->second - f.state.tip_world_mm[static_cast<std::size_t>(side)][static_cast<std::size_t>(finger)]);
         worst = std::max(worst, d);
         EXPECT_LE(d, 1.0) << bone << " frame " << frame;
         ++checked;

@@ -22,7 +22,8 @@ TEST(Fabrik, ReachesReachableTargetAndKeepsLengths) {
   auto p = straight_chain(10, 10.0);
   for (int i = 1; i < 10; ++i) p[static_cast<std::size_t>(i)].y = 0.5 * i * i;  // bent start
   std::vector<double> len;
-  for (int i = 0; i < 9; ++i) len.push_back(glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]));
+  for (int i = 0; i < 9; ++i)
+    len.push_back(glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]));
   FabrikResult r;
   FabrikChainJob job;
   job.joints_mm = p;
@@ -36,7 +37,9 @@ TEST(Fabrik, ReachesReachableTargetAndKeepsLengths) {
   EXPECT_TRUE(r.converged);
   EXPECT_LE(glm::length(p.back() - job.target_mm), 1e-3);
   EXPECT_EQ(p[0], glm::dvec3(0.0));
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]), len[static_cast<std::size_t>(i)], 1e-9);
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]),
+                len[static_cast<std::size_t>(i)], 1e-9);
 }
 
 TEST(Fabrik, UnreachableTargetStretchesTheChainStraightAtIt) {
@@ -139,7 +142,8 @@ TEST(Ccd, TakesMoreIterationsThanFabrikOnThePapersSetup) {
     ASSERT_TRUE(c.Run());
     ASSERT_TRUE(rf.converged) << trial;
     ASSERT_TRUE(rc.converged) << trial;
-    for (int i = 0; i < 9; ++i) ASSERT_NEAR(glm::length(pc[static_cast<std::size_t>(i + 1)] - pc[static_cast<std::size_t>(i)]), 10.0, 1e-6);
+    for (int i = 0; i < 9; ++i)
+      ASSERT_NEAR(glm::length(pc[static_cast<std::size_t>(i + 1)] - pc[static_cast<std::size_t>(i)]), 10.0, 1e-6);
     fabrik_iterations += rf.iterations;
     ccd_iterations += rc.iterations;
     ++solved;

@@ -23,11 +23,14 @@ void expect_near(const glm::dvec3& a, const glm::dvec3& b, double tol) {
 
 // A wrong frame must not compile: a transform only accepts points of its source frame.
 template <class T, class P>
-concept Accepts = requires(const T& t, const P& p) { t(p); };
+concept Accepts = requires(const T& t, const P& p) {
+  t(p);
+};
 static_assert(Accepts<WorldFromFretboard, FretboardPoint>);
 static_assert(!Accepts<WorldFromFretboard, WorldPoint>);
 static_assert(!Accepts<WorldFromLocal, FretboardPoint>);
-static_assert(std::is_same_v<decltype(std::declval<WorldFromFretboard>().inverse()), Transform<FretboardFrame, WorldFrame>>);
+static_assert(
+    std::is_same_v<decltype(std::declval<WorldFromFretboard>().inverse()), Transform<FretboardFrame, WorldFrame>>);
 
 TEST(Frames, RoundTripWorldFretboardLocal) {
   // A transform with a reflection (det -1), like the guitar's left-handed fretboard frame.
@@ -78,7 +81,8 @@ TEST(Skeleton, SegmentLengthsFollowHandLength) {
   // Wrist to the middle fingertip at rest is about the hand length.
   PoseState st;
   s.forward(s.rest_pose(), st);
-  const double hand = glm::length(st.tip_world_mm[0][2] - st.world_position_mm[static_cast<std::size_t>(joint_index(Side::kLeft, kWrist))]);
+  const double hand = glm::length(st.tip_world_mm[0][2] -
+                                  st.world_position_mm[static_cast<std::size_t>(joint_index(Side::kLeft, kWrist))]);
   EXPECT_NEAR(hand, 190.0, 0.1 * 190.0);
 }
 
@@ -93,17 +97,21 @@ TEST(Skeleton, AnatomicalSignsAreMirroredBetweenArms) {
     const auto wr = static_cast<std::size_t>(joint_index(side, kWrist));
     p.q[sh][0] = 90 * kDeg;  // flexion: arm forward
     s.forward(p, st);
-    EXPECT_GT(st.world_position_mm[el].z - st.world_position_mm[sh].z, 0.9 * glm::length(s.joint(static_cast<int>(el)).offset_mm));
+    EXPECT_GT(st.world_position_mm[el].z - st.world_position_mm[sh].z,
+              0.9 * glm::length(s.joint(static_cast<int>(el)).offset_mm));
     p = {};
     p.q[sh][1] = 90 * kDeg;  // abduction: arm out sideways
     s.forward(p, st);
-    EXPECT_GT(lateral * (st.world_position_mm[el].x - st.world_position_mm[sh].x), 0.9 * glm::length(s.joint(static_cast<int>(el)).offset_mm));
+    EXPECT_GT(lateral * (st.world_position_mm[el].x - st.world_position_mm[sh].x),
+              0.9 * glm::length(s.joint(static_cast<int>(el)).offset_mm));
     p = {};
     p.q[el][0] = 90 * kDeg;  // elbow flexion: forearm forward
     p.q[sh][2] = 45 * kDeg;  // internal rotation: the bent forearm turns toward the belly
     s.forward(p, st);
-    EXPECT_GT(st.world_position_mm[wr].z - st.world_position_mm[el].z, 0.5 * glm::length(s.joint(static_cast<int>(wr)).offset_mm));
-    EXPECT_LT(lateral * (st.world_position_mm[wr].x - st.world_position_mm[el].x), -0.5 * glm::length(s.joint(static_cast<int>(wr)).offset_mm));
+    EXPECT_GT(st.world_position_mm[wr].z - st.world_position_mm[el].z,
+              0.5 * glm::length(s.joint(static_cast<int>(wr)).offset_mm));
+    EXPECT_LT(lateral * (st.world_position_mm[wr].x - st.world_position_mm[el].x),
+              -0.5 * glm::length(s.joint(static_cast<int>(wr)).offset_mm));
     p = {};
     const auto mcp = static_cast<std::size_t>(finger_joint(side, 1, 0));
     p.q[mcp][1] = 90 * kDeg;  // index MCP flexion: toward the palm (forward at rest)
@@ -120,7 +128,8 @@ TEST(Skeleton, PosedChainWorldLocalRoundTrip) {
   for (int j = 1; j < kJoints; ++j)
     for (int k = 0; k < s.joint(j).dof_count; ++k) {
       const Dof& d = s.joint(j).dof[static_cast<std::size_t>(k)];
-      p.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] = std::uniform_real_distribution<double>(d.min_rad, d.max_rad)(rng);
+      p.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] =
+          std::uniform_real_distribution<double>(d.min_rad, d.max_rad)(rng);
     }
   PoseState st;
   s.forward(p, st);

@@ -48,7 +48,8 @@ TEST(PlanHandShifts, AShiftWithTimeArrivesBeforeItsNoteAsFastAsTheLimitsAllow) {
   for (std::size_t k : {1u, 2u}) {
     const double onset = k == 1 ? 0.5 : 2.0;
     EXPECT_NEAR(keys[k].t1, onset - lead, 1e-12) << k;
-    EXPECT_NEAR(keys[k].t1 - keys[k].t0, o.limits.shift_duration_s(scene.fret_y_mm(keys[k].to.x) - scene.fret_y_mm(keys[k].from.x)), 1e-12)
+    EXPECT_NEAR(keys[k].t1 - keys[k].t0,
+                o.limits.shift_duration_s(scene.fret_y_mm(keys[k].to.x) - scene.fret_y_mm(keys[k].from.x)), 1e-12)
         << k;
     EXPECT_NEAR(s.event_arrival[k], keys[k].t1, 1e-12) << k;
   }

@@ -1,9 +1,9 @@
 // ik::MinJerkTrack: the one keyed-track lookup of the motion's schedules.
-#include "gtr/ik/min_jerk_track.h"
-
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
+
+#include "gtr/ik/min_jerk_track.h"
 
 namespace gtr::ik {
 namespace {
@@ -13,7 +13,7 @@ TEST(MinJerkTrack, HoldsBeforeFollowsTheKeyInForceAndStaysAtItsEnd) {
   EXPECT_EQ(track.key_at(0.0), nullptr);
   EXPECT_EQ(track.at(0.0, 7.0), 7.0);
   track.add({1.0, 2.0, 0.0, 10.0});
-  track.add({3.0, 3.0, 10.0, 4.0});  // no duration: at its end at once
+  track.add({3.0, 3.0, 10.0, 4.0});      // no duration: at its end at once
   EXPECT_EQ(track.at(0.5, -1.0), -1.0);  // before the first key
   EXPECT_EQ(track.at(1.0, -1.0), 0.0);
   EXPECT_EQ(track.at(1.5, -1.0), 5.0);   // min_jerk(1/2) = 1/2 exactly

@@ -4,9 +4,9 @@
 
 #include <array>
 #include <cmath>
-#include <string>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "gtr/core/builtin_piece.h"
 #include "gtr/fingering/evaluate.h"
@@ -41,7 +41,8 @@ void scale(int hp, double bpm, Score& score, fingering::Plan& plan) {
     f.fret = hp + off;
     f.finger = off + 1;
     f.hand_position = hp;
-    f.pluck = s >= 4 ? fingering::PluckFinger::kThumb : (score.notes.size() % 2 ? fingering::PluckFinger::kIndex : fingering::PluckFinger::kMiddle);
+    f.pluck = s >= 4 ? fingering::PluckFinger::kThumb
+                     : (score.notes.size() % 2 ? fingering::PluckFinger::kIndex : fingering::PluckFinger::kMiddle);
     plan.notes.push_back(f);
     t += beat;
   }
@@ -73,8 +74,8 @@ Figures check_onsets(const Motion& m, bool strict, bool only_on_time = false) {
     job.elbow_hint_world = m.scene().elbow_hint(Side::kLeft);
     // Every fretted note sounding at this onset holds the hand too (a held bass, a chord).
     for (std::size_t k = 0; k < targets.size(); ++k)
-      if (targets[k].onset_s == t.onset_s || (targets[k].onset_s < t.onset_s && t.onset_s < targets[k].end_s &&
-                                               targets[k].finger != t.finger)) {
+      if (targets[k].onset_s == t.onset_s ||
+          (targets[k].onset_s < t.onset_s && t.onset_s < targets[k].end_s && targets[k].finger != t.finger)) {
         auto& ft = job.fingers[static_cast<std::size_t>(targets[k].finger)];
         ft.goal = FingerGoal::kPress;
         ft.flat = targets[k].barre;
@@ -85,10 +86,12 @@ Figures check_onsets(const Motion& m, bool strict, bool only_on_time = false) {
     EXPECT_TRUE(job.Run());
     const bool reachable = res.fingers[static_cast<std::size_t>(t.finger)].distance_mm <= 1.0;
     if (std::getenv("GTR_IK_VERBOSE"))
-      std::printf("target %zu s%d f%d finger %d: static %.2f mm (palm %d it, shift %.1f mm)\n", i, t.string, t.fret, t.finger,
-                  res.fingers[static_cast<std::size_t>(t.finger)].distance_mm, res.palm_iterations, res.palm_shift_mm);
+      std::printf("target %zu s%d f%d finger %d: static %.2f mm (palm %d it, shift %.1f mm)\n", i, t.string, t.fret,
+                  t.finger, res.fingers[static_cast<std::size_t>(t.finger)].distance_mm, res.palm_iterations,
+                  res.palm_shift_mm);
     const MotionFrame f = m.pose(t.onset_s);
-    const double d = glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(t.finger)] - m.scene().to_world(m.press_point(i)).mm);
+    const double d = glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(t.finger)] -
+                                 m.scene().to_world(m.press_point(i)).mm);
     const Contact c = m.contact(f);
     const StringContact& sc = c.strings[static_cast<std::size_t>(t.string - 1)];
     if (sc.state == PressState::kPressing && sc.finger == t.finger && sc.fret == t.fret) ++fig.pressing_at_onset;
@@ -99,7 +102,8 @@ Figures check_onsets(const Motion& m, bool strict, bool only_on_time = false) {
       ++fig.statically_reachable;
       fig.worst_reachable_mm = std::max(fig.worst_reachable_mm, d);
       if (strict) {
-        EXPECT_LE(d, 1.0) << "target " << i << " finger " << t.finger << " string " << t.string << " fret " << t.fret << " at " << t.onset_s;
+        EXPECT_LE(d, 1.0) << "target " << i << " finger " << t.finger << " string " << t.string << " fret " << t.fret
+                          << " at " << t.onset_s;
       }
     }
   }
@@ -108,7 +112,7 @@ Figures check_onsets(const Motion& m, bool strict, bool only_on_time = false) {
 
 struct FrameFigures {
   double worst_limit = 0, worst_coupling = 0;
-  std::array<int, 2> violations{};  // [side]: joint DoFs turning faster than their limit between two frames
+  std::array<int, 2> violations{};            // [side]: joint DoFs turning faster than their limit between two frames
   std::array<double, 2> worst_speed_ratio{};  // [side]: fastest joint change per frame / its limit
   std::array<std::string, 2> worst_joint;
 };
@@ -124,22 +128,28 @@ FrameFigures check_frames(const Motion& m, double fps, double t_end) {
     fig.worst_coupling = std::max(fig.worst_coupling, s.max_coupling_error(cur.pose));
     for (int j = 1; j < kJoints; ++j)
       for (int q = 0; q < s.joint(j).dof_count; ++q) {
-        const double dq = std::abs(cur.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)] - prev.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)]);
+        const double dq = std::abs(cur.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)] -
+                                   prev.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)]);
         const double ratio = dq * fps / s.joint(j).max_speed_rad_s;
         const std::size_t side = j > kArmJoints ? 1 : 0;
         if (ratio > 1.0) {
           ++fig.violations[side];
           if (std::getenv("GTR_IK_VERBOSE"))
             std::printf("  over: %s %s at %.4f s: %.1f deg/frame, %.0f%% of its limit\n", s.joint(j).name.c_str(),
-                        s.joint(j).dof[static_cast<std::size_t>(q)].name, k / fps, dq * 180.0 / 3.14159265358979, 100 * ratio);
+                        s.joint(j).dof[static_cast<std::size_t>(q)].name, k / fps, dq * 180.0 / 3.14159265358979,
+                        100 * ratio);
         }
-        if (ratio > fig.worst_speed_ratio[side]) fig.worst_speed_ratio[side] = ratio, fig.worst_joint[side] = s.joint(j).name + " at " + std::to_string(k / fps);
+        if (ratio > fig.worst_speed_ratio[side])
+          fig.worst_speed_ratio[side] = ratio,
+          fig.worst_joint[side] = s.joint(j).name + " at " + std::to_string(k / fps);
       }
     std::swap(prev, cur);
   }
-  std::printf("frames: worst limit violation %.3g rad, coupling error %.3g rad; fastest joint per frame: fretting arm %.0f%% of its limit (%s, %d over), plucking arm %.0f%% (%s, %d over)\n",
-              fig.worst_limit, fig.worst_coupling, 100 * fig.worst_speed_ratio[0], fig.worst_joint[0].c_str(), fig.violations[0],
-              100 * fig.worst_speed_ratio[1], fig.worst_joint[1].c_str(), fig.violations[1]);
+  std::printf(
+      "frames: worst limit violation %.3g rad, coupling error %.3g rad; fastest joint per frame: fretting arm %.0f%% "
+      "of its limit (%s, %d over), plucking arm %.0f%% (%s, %d over)\n",
+      fig.worst_limit, fig.worst_coupling, 100 * fig.worst_speed_ratio[0], fig.worst_joint[0].c_str(),
+      fig.violations[0], 100 * fig.worst_speed_ratio[1], fig.worst_joint[1].c_str(), fig.violations[1]);
   EXPECT_LE(fig.worst_limit, 1e-9);
   EXPECT_LE(fig.worst_coupling, 1e-12);
   return fig;
@@ -152,8 +162,10 @@ TEST(Motion, ScaleInFifthPositionHitsEveryTargetOnTime) {
   const Fretboard board;
   const Motion m(score, plan, board);
   const Figures f = check_onsets(m, true);
-  std::printf("scale, 5th position: %d targets, %d statically reachable, %d hit within 1 mm at onset (worst reachable %.3f mm), %d pressing\n",
-              f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
+  std::printf(
+      "scale, 5th position: %d targets, %d statically reachable, %d hit within 1 mm at onset (worst reachable %.3f "
+      "mm), %d pressing\n",
+      f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
   EXPECT_EQ(f.statically_reachable, f.targets);
   EXPECT_EQ(f.hit_at_onset, f.targets);
   const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
@@ -204,7 +216,8 @@ TEST(Motion, TheHandShiftsDuringOpenStringsNotAfterThem) {
   EXPECT_LE(high.pressed_at_s, high.onset_s + 1e-9) << "the C5 was pressed late";
   const Figures f = check_onsets(m, true);
   EXPECT_EQ(f.hit_at_onset, f.targets);
-  for (double t : {0.25, 0.5, 0.75}) EXPECT_EQ(m.contact(t).strings[0].state, PressState::kNone) << "string 1 touched at " << t;
+  for (double t : {0.25, 0.5, 0.75})
+    EXPECT_EQ(m.contact(t).strings[0].state, PressState::kNone) << "string 1 touched at " << t;
 }
 
 // A note pressed 33 ms after a chord (horetzky op. 18 no. 12: D4 + C3 with fingers 3 and 2 at fret 3,
@@ -260,14 +273,17 @@ TEST(Motion, RomanceWithLowestFretPlan) {
   const fingering::Plan plan = fingering::plan_lowest_fret(score, board);
   const Motion m(score, plan, board);
   const Figures f = check_onsets(m, false);
-  std::printf("romance (lowest-fret plan): %d targets, %d statically reachable, %d hit within 1 mm at onset (worst reachable %.3f mm), %d pressing\n",
-              f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
+  std::printf(
+      "romance (lowest-fret plan): %d targets, %d statically reachable, %d hit within 1 mm at onset (worst reachable "
+      "%.3f mm), %d pressing\n",
+      f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
   EXPECT_GT(f.statically_reachable, f.targets * 9 / 10);
   check_frames(m, 60.0, std::min(m.duration_s(), 12.0));
 }
 
 fingering::Plan window_plan(const Score& score, const Fretboard& board) {
-  return fingering::plan_with(fingering::Method::kWindow, score, board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
+  return fingering::plan_with(fingering::Method::kWindow, score, board,
+                              fingering::HandrixOptions::preset(fingering::Skill::kIntermediate));
 }
 
 // A strummed passage: four-string chords every half beat at 120 bpm, alternating two shapes, p i m a.
@@ -320,8 +336,10 @@ TEST(Motion, BuiltInPieceEveryReachableTargetWithinAMillimetre) {
   const Fretboard board;
   const Motion m(score, window_plan(score, board), board);
   const Figures f = check_onsets(m, true, true);
-  std::printf("romance (window plan): %d targets, %d reachable in time, %d hit within 1 mm at onset (worst reachable %.3f mm), %d pressing\n",
-              f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
+  std::printf(
+      "romance (window plan): %d targets, %d reachable in time, %d hit within 1 mm at onset (worst reachable %.3f mm), "
+      "%d pressing\n",
+      f.targets, f.statically_reachable, f.hit_at_onset, f.worst_reachable_mm, f.pressing_at_onset);
   EXPECT_LE(f.worst_reachable_mm, 1.0);
   // And nearly all targets, reachable or not by that static test, are hit (80 of 80 on 2026-12-13).
   EXPECT_GE(f.hit_at_onset, f.targets * 95 / 100);
@@ -355,7 +373,9 @@ TEST(Motion, SameTimeGivesTheSamePose) {
   const Motion m(score, fingering::plan_lowest_fret(score, board), board);
   const MotionFrame a = m.pose(3.3), b = m.pose(1.0), c = m.pose(3.3);
   for (int j = 0; j < kJoints; ++j)
-    for (int q = 0; q < 3; ++q) EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)], c.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)]);
+    for (int q = 0; q < 3; ++q)
+      EXPECT_EQ(a.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)],
+                c.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(q)]);
   (void)b;
 }
 
@@ -417,19 +437,23 @@ TEST(Motion, HeldFingersStayOnTheirStringsWhileThePalmMovesForANewOne) {
   for (std::size_t k = 0; k < onsets.size(); ++k)
     for (const N& n : onsets[k])
       add_fingered(score, plan, board, 1.0 + 0.0862 * static_cast<double>(k), 0.09, n.string, n.fret, n.finger, 16,
-                   n.string >= 4 ? fingering::PluckFinger::kThumb : n.string == 3 ? fingering::PluckFinger::kIndex
-                                                                                   : fingering::PluckFinger::kMiddle);
+                   n.string >= 4   ? fingering::PluckFinger::kThumb
+                   : n.string == 3 ? fingering::PluckFinger::kIndex
+                                   : fingering::PluckFinger::kMiddle);
   score.length_s = 2.0;
   const Motion m(score, plan, board);
   const auto& targets = m.fret_targets();
   double worst = 0.0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const MotionFrame f = m.pose(targets[i].onset_s);
-    const double d = glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] - m.scene().to_world(m.press_point(i)).mm);
+    const double d = glm::length(f.state.tip_world_mm[0][static_cast<std::size_t>(targets[i].finger)] -
+                                 m.scene().to_world(m.press_point(i)).mm);
     worst = std::max(worst, d);
-    EXPECT_LE(d, 1.0) << "finger " << targets[i].finger << " on string " << targets[i].string << " at " << targets[i].onset_s << " s";
+    EXPECT_LE(d, 1.0) << "finger " << targets[i].finger << " on string " << targets[i].string << " at "
+                      << targets[i].onset_s << " s";
   }
-  std::printf("built-up chord: %zu targets, worst fingertip %.2f mm from its press point at an onset\n", targets.size(), worst);
+  std::printf("built-up chord: %zu targets, worst fingertip %.2f mm from its press point at an onset\n", targets.size(),
+              worst);
   const FrameFigures fr = check_frames(m, 60.0, m.duration_s());
   EXPECT_EQ(fr.violations[0], 0);
   EXPECT_EQ(fr.violations[1], 0);
@@ -442,7 +466,8 @@ namespace gtr::ik {
 namespace {
 
 // The notes of `score` (and their fingering) with onsets in [from_s, to_s): one window's motion.
-void notes_between(const Score& score, const fingering::Plan& plan, double from_s, double to_s, Score& out, fingering::Plan& out_plan) {
+void notes_between(const Score& score, const fingering::Plan& plan, double from_s, double to_s, Score& out,
+                   fingering::Plan& out_plan) {
   out = Score{};
   out_plan = fingering::Plan{};
   out_plan.method = plan.method;
@@ -453,11 +478,10 @@ void notes_between(const Score& score, const fingering::Plan& plan, double from_
 }
 
 // A seam as perform::PerformanceStream makes one: the built-in piece twice (a second's rest between)
-// cut every 2 s, each window's motion planned from its notes and 1.5 s either side. A fretting fingertip planned afresh lands
-// somewhere else than the last window left it (an idle finger hovers over a next target the last
-// window never saw); taking over from the last window's pose (Motion::take_over_from), it starts
-// exactly where that left it, moves no faster than a hand and a finger together may through the
-// lead-in, and is this window's own motion after it.
+// cut every 2 s, each window's motion planned from its notes and 1.5 s either side. A fretting fingertip planned afresh
+// lands somewhere else than the last window left it (an idle finger hovers over a next target the last window never
+// saw); taking over from the last window's pose (Motion::take_over_from), it starts exactly where that left it, moves
+// no faster than a hand and a finger together may through the lead-in, and is this window's own motion after it.
 TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
   const Fretboard board;
   const Score score = test::repeated_romance(2);
@@ -482,25 +506,31 @@ TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
     const MotionFrame own = fresh.pose(seam);
     MotionFrame before = last;
     for (std::size_t f = 1; f < kFingers; ++f) {
-      worst_fresh_mm = std::max(worst_fresh_mm, glm::length(own.state.tip_world_mm[0][f] - last.state.tip_world_mm[0][f]));
+      worst_fresh_mm =
+          std::max(worst_fresh_mm, glm::length(own.state.tip_world_mm[0][f] - last.state.tip_world_mm[0][f]));
     }
     for (double t = seam; t < b.lead_in_end_s() + kDt; t += kDt) {
       const MotionFrame now = b.pose(t);
       for (std::size_t f = 1; f < kFingers; ++f) {
         const double step = glm::length(now.state.tip_world_mm[0][f] - before.state.tip_world_mm[0][f]);
-        if (t == seam) worst_taken_mm = std::max(worst_taken_mm, step);
-        else worst_speed = std::max(worst_speed, step / kDt);
+        if (t == seam)
+          worst_taken_mm = std::max(worst_taken_mm, step);
+        else
+          worst_speed = std::max(worst_speed, step / kDt);
       }
       before = now;
     }
     // After the lead-in, the window's own motion, exactly.
     const double after = b.lead_in_end_s() + 0.01;
     const MotionFrame mine = b.pose(after), theirs = fresh.pose(after);
-    for (std::size_t f = 1; f < kFingers; ++f) EXPECT_EQ(mine.state.tip_world_mm[0][f], theirs.state.tip_world_mm[0][f]) << seam;
+    for (std::size_t f = 1; f < kFingers; ++f)
+      EXPECT_EQ(mine.state.tip_world_mm[0][f], theirs.state.tip_world_mm[0][f]) << seam;
   }
-  std::printf("%d seams: a fretting fingertip planned afresh lands up to %.1f mm from where the last window left it; taken over %.4f mm, "
-              "then at most %.0f mm/s through the lead-in\n",
-              seams, worst_fresh_mm, worst_taken_mm, worst_speed);
+  std::printf(
+      "%d seams: a fretting fingertip planned afresh lands up to %.1f mm from where the last window left it; taken "
+      "over %.4f mm, "
+      "then at most %.0f mm/s through the lead-in\n",
+      seams, worst_fresh_mm, worst_taken_mm, worst_speed);
   EXPECT_GE(seams, 5);
   EXPECT_GT(worst_fresh_mm, 5.0) << "the seams should jump without the take-over (else this test shows nothing)";
   EXPECT_LT(worst_taken_mm, 1e-6);

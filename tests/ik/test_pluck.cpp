@@ -21,7 +21,8 @@ struct PluckFigures {
   std::size_t notes = 0, crossed = 0, right_pitch = 0;
 };
 
-PluckFigures check_plucks(const Score& score, const fingering::Plan& plan, const Fretboard& board, const std::string& name) {
+PluckFigures check_plucks(const Score& score, const fingering::Plan& plan, const Fretboard& board,
+                          const std::string& name) {
   const Motion m(score, plan, board);
   PluckFigures fig;
   for (std::size_t i = 0; i < score.notes.size() && i < plan.notes.size(); ++i) {
@@ -33,8 +34,8 @@ PluckFigures check_plucks(const Score& score, const fingering::Plan& plan, const
       const Crossing& x = c.items[static_cast<std::size_t>(k)];
       if (x.string == plan.notes[i].string && x.depth_mm >= 0.0 && std::abs(x.time_s - t) <= 0.002) hit = &x;
     }
-    EXPECT_NE(hit, nullptr) << name << ": note " << i << " at " << t << " s, string " << plan.notes[i].string << " finger "
-                            << static_cast<char>(plan.notes[i].pluck) << " not crossed at its onset";
+    EXPECT_NE(hit, nullptr) << name << ": note " << i << " at " << t << " s, string " << plan.notes[i].string
+                            << " finger " << static_cast<char>(plan.notes[i].pluck) << " not crossed at its onset";
     if (!hit) continue;
     ++fig.crossed;
     const StringContact sc = m.contact(hit->time_s).strings[static_cast<std::size_t>(hit->string - 1)];
@@ -42,8 +43,9 @@ PluckFigures check_plucks(const Score& score, const fingering::Plan& plan, const
     if (sc.state == PressState::kPressing) pitch = board.pitch(hit->string, sc.fret);
     fig.right_pitch += sc.state != PressState::kTouching && pitch == score.notes[i].pitch;
   }
-  std::printf("%s: %zu notes, %zu crossed at their onset, %zu with the planned pitch (%.1f %%)\n", name.c_str(), fig.notes, fig.crossed,
-              fig.right_pitch, 100.0 * static_cast<double>(fig.right_pitch) / static_cast<double>(std::max<std::size_t>(1, fig.notes)));
+  std::printf("%s: %zu notes, %zu crossed at their onset, %zu with the planned pitch (%.1f %%)\n", name.c_str(),
+              fig.notes, fig.crossed, fig.right_pitch,
+              100.0 * static_cast<double>(fig.right_pitch) / static_cast<double>(std::max<std::size_t>(1, fig.notes)));
   return fig;
 }
 
@@ -72,8 +74,10 @@ TEST(Pluck, ChordOfThumbAndFingerCrossesBothStrings) {
 TEST(Pluck, EveryStrokeOfTheBuiltInPieceCrossesItsString) {
   const Score score = builtin_romance();
   const Fretboard board;
-  for (const fingering::Method method : {fingering::Method::kWindow, fingering::Method::kGlobal, fingering::Method::kLowest}) {
-    const PluckFigures f = check_plucks(score, plan(method, score, board), board, std::string("romance/") + fingering::to_string(method));
+  for (const fingering::Method method :
+       {fingering::Method::kWindow, fingering::Method::kGlobal, fingering::Method::kLowest}) {
+    const PluckFigures f =
+        check_plucks(score, plan(method, score, board), board, std::string("romance/") + fingering::to_string(method));
     EXPECT_EQ(f.crossed, f.notes);
     // The few notes left are the plan's own: shifts too fast for the hand at this tempo (see the
     // ik_perform_sweep program for the list and causes).

@@ -106,7 +106,8 @@ class JackRecorder {
     const auto until = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < until) {
       // The port exists before its client is active, and connecting fails until then: retry.
-      if (jack_port_by_name(client_, source.c_str()) && jack_connect(client_, source.c_str(), jack_port_name(port_)) == 0) {
+      if (jack_port_by_name(client_, source.c_str()) &&
+          jack_connect(client_, source.c_str(), jack_port_name(port_)) == 0) {
         connected_at_ = frames();
         return true;
       }
@@ -198,7 +199,8 @@ class JackProbe {
     sent_at_.store(-2);
     armed_.store(true, std::memory_order_release);
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-    while (sent_at_.load() == -2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    while (sent_at_.load() == -2 && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
     return sent_at_.load() == -2 ? -1 : sent_at_.load();
   }
   std::size_t frames() const { return count_.load(std::memory_order_acquire); }
@@ -218,7 +220,8 @@ class JackProbe {
     return false;
   }
   // The first frame at or after `from` whose sample exceeds `level`, waiting up to `limit` for it.
-  long first_loud(std::size_t from, float level, std::chrono::milliseconds limit = std::chrono::milliseconds(2000)) const {
+  long first_loud(std::size_t from, float level,
+                  std::chrono::milliseconds limit = std::chrono::milliseconds(2000)) const {
     const auto until = std::chrono::steady_clock::now() + limit;
     std::size_t i = from;
     while (true) {
@@ -286,8 +289,8 @@ inline double rms(const std::vector<float>& x, std::size_t from, std::size_t n) 
 
 // The fundamental of x[from, from + n) by YIN (de Cheveigné & Kawahara 2002): the first dip of the
 // cumulative-mean-normalised difference function below 0.15, refined by a parabola. 0 if none.
-inline double yin_hz(const std::vector<float>& x, std::size_t from, std::size_t n, double rate,
-                     double fmin = 60.0, double fmax = 1200.0) {
+inline double yin_hz(const std::vector<float>& x, std::size_t from, std::size_t n, double rate, double fmin = 60.0,
+                     double fmax = 1200.0) {
   const std::size_t max_lag = static_cast<std::size_t>(rate / fmin), min_lag = static_cast<std::size_t>(rate / fmax);
   if (from + n + max_lag > x.size() || n <= max_lag) return 0.0;
   const std::size_t w = n - max_lag;

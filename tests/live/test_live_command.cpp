@@ -87,7 +87,8 @@ double heard_midi(const test::JackRecorder& rec, std::size_t frame, double* leve
   const std::vector<float>& x = rec.samples();
   // Everything read below (the onset search, the window, YIN's lags) lies within 0.4 s of `frame`.
   EXPECT_TRUE(rec.wait_for(frame + static_cast<std::size_t>(0.4 * rec.rate()))) << "the JACK clock stood still";
-  const std::size_t from = (find_onset ? note_onset(x, frame, rec.frames()) : frame) + static_cast<std::size_t>(0.025 * rec.rate());
+  const std::size_t from =
+      (find_onset ? note_onset(x, frame, rec.frames()) : frame) + static_cast<std::size_t>(0.025 * rec.rate());
   const std::size_t n = static_cast<std::size_t>(0.085 * rec.rate());
   if (level) *level = test::rms(x, from, n);
   const double hz = test::yin_hz(x, from, n, rec.rate());
@@ -119,9 +120,11 @@ struct LiveRun {
     // Ready when it says so (with a window, once the window is open: opening it under llvmpipe can
     // take a while on a loaded machine, and notes played before are handled only after).
     const std::string ready = window ? "window open" : "Ctrl-C stops";
-    for (int i = 0; i < 2000 && live->stderr_text().find(ready) == std::string::npos; ++i) std::this_thread::sleep_for(10ms);
+    for (int i = 0; i < 2000 && live->stderr_text().find(ready) == std::string::npos; ++i)
+      std::this_thread::sleep_for(10ms);
     if (live->stderr_text().find(ready) == std::string::npos)
-      return ::testing::AssertionFailure() << "guitarist live never said '" << ready << "'; stderr: " << live->stderr_text();
+      return ::testing::AssertionFailure()
+             << "guitarist live never said '" << ready << "'; stderr: " << live->stderr_text();
     std::this_thread::sleep_for(200ms);  // let JACK settle the connections
     return ::testing::AssertionSuccess();
   }
@@ -245,7 +248,7 @@ TEST(LiveCommand, AHandShiftPastMaxDelayIsHeardAsTheWrongNote) {
       << "level " << level;
   // Until the deadline the string is quiet (the first note was released and damped), then loud.
   ASSERT_TRUE(run.rec->wait_for(sent[1].frame + 6000)) << "the JACK clock stood still";
-  const double gap = test::rms(run.rec->samples(), sent[1].frame + 720, 1200);  // +15..+40 ms
+  const double gap = test::rms(run.rec->samples(), sent[1].frame + 720, 1200);     // +15..+40 ms
   const double after = test::rms(run.rec->samples(), sent[1].frame + 3600, 2400);  // +75..+125 ms
   EXPECT_LT(gap, 0.1 * after) << "gap " << gap << ", after " << after;
 }
@@ -266,13 +269,16 @@ TEST(LiveCommand, ARealPieceAtItsWrittenTempoIsPlayedAsTheSimulatedClockPlaysIt)
   std::vector<Msg> msgs;
   for (const Note& n : score.notes)
     if (n.onset_s < 20.0) {
-      msgs.push_back({n.onset_s, 1, 0x90, static_cast<unsigned char>(n.pitch), static_cast<unsigned char>(std::clamp(n.velocity, 1, 127))});
+      msgs.push_back({n.onset_s, 1, 0x90, static_cast<unsigned char>(n.pitch),
+                      static_cast<unsigned char>(std::clamp(n.velocity, 1, 127))});
       msgs.push_back({n.onset_s + n.duration_s, 0, 0x80, static_cast<unsigned char>(n.pitch), 0});
     }
-  std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) { return a.t != b.t ? a.t < b.t : a.order < b.order; });
+  std::stable_sort(msgs.begin(), msgs.end(),
+                   [](const Msg& a, const Msg& b) { return a.t != b.t ? a.t < b.t : a.order < b.order; });
   // What the simulated clock makes of the same messages (the command's defaults).
   const Fretboard board;
-  perform::LivePerformer sim(board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate), {}, true, false);
+  perform::LivePerformer sim(board, fingering::HandrixOptions::preset(fingering::Skill::kIntermediate), {}, true,
+                             false);
   perform::LivePerformer::Step step;
   for (const Msg& m : msgs) sim.on_message(m.status, m.key, m.vel, m.t, step);
   const std::size_t notes = sim.ledger().counts().notes, sim_hits = sim.ledger().counts().hits;
@@ -307,7 +313,8 @@ TEST(LiveCommand, ARealPieceAtItsWrittenTempoIsPlayedAsTheSimulatedClockPlaysIt)
   }
   // The keys arrive on JACK's cycles (64 frames), not at the file's exact times: the same figure
   // as the simulated clock within a note or two.
-  EXPECT_GE(hits + 2, sim_hits) << "simulated " << sim_hits << " of " << notes << ", live " << hits << "; stderr:\n" << err;
+  EXPECT_GE(hits + 2, sim_hits) << "simulated " << sim_hits << " of " << notes << ", live " << hits << "; stderr:\n"
+                                << err;
   EXPECT_GE(static_cast<double>(hits), 0.98 * static_cast<double>(notes));
   // And the guitar was heard: the recording is loud where the notes were played.
   std::size_t heard = 0;
@@ -329,7 +336,8 @@ TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecordin
   // not latency).
   auto pitch_at = [](const std::vector<float>& x, std::size_t sent_at) {
     const std::size_t onset = note_onset(x, sent_at, x.size());
-    const double hz = test::yin_hz(x, onset + static_cast<std::size_t>(0.025 * 48000), static_cast<std::size_t>(0.085 * 48000), 48000);
+    const double hz = test::yin_hz(x, onset + static_cast<std::size_t>(0.025 * 48000),
+                                   static_cast<std::size_t>(0.085 * 48000), 48000);
     return hz > 0 ? test::hz_to_midi(hz) : 0.0;
   };
   EXPECT_NEAR(pitch_at(run.rec->samples(), sent.back().frame), 67, 0.35)
@@ -339,7 +347,8 @@ TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecordin
   // What the JACK client heard of the stream: from the moment it was connected (it counts frames
   // from its own activation, which comes before guitarist's stream starts) to the server's end.
   const std::size_t connected = run.rec->connected_at(), recorded = run.rec->frames();
-  const std::vector<float> heard(run.rec->samples().begin(), run.rec->samples().begin() + static_cast<std::ptrdiff_t>(recorded));
+  const std::vector<float> heard(run.rec->samples().begin(),
+                                 run.rec->samples().begin() + static_cast<std::ptrdiff_t>(recorded));
   run.rec.reset();
   int status = 0;
   ASSERT_TRUE(run.live->wait(15000ms, status)) << "guitarist live kept running without its JACK server";
@@ -372,7 +381,8 @@ TEST(LiveCommand, KillingTheJackServerEndsItWithAClearMessageAndKeepsTheRecordin
       << "the recording stops " << (file_of_heard_end - cut.samples.size()) << " frames before the stream did";
   // And the last note is in the file, at its pitch.
   const std::size_t last_in_file = in_file + (sent.back().frame - in_heard);
-  EXPECT_NEAR(pitch_at(cut.samples, last_in_file > 960 ? last_in_file - 960 : 0), 67, 0.35) << "level " << test::rms(cut.samples, last_in_file, static_cast<std::size_t>(0.2 * 48000));
+  EXPECT_NEAR(pitch_at(cut.samples, last_in_file > 960 ? last_in_file - 960 : 0), 67, 0.35)
+      << "level " << test::rms(cut.samples, last_in_file, static_cast<std::size_t>(0.2 * 48000));
 }
 
 // A note that needs the hand to move sounds when the finger arrives, but never later than
@@ -389,11 +399,12 @@ TEST(LiveCommand, NoNoteSoundsLaterThanMaxDelayPlusOnePeriod) {
   for (const int max_delay_ms : {50, 20}) {
     SCOPED_TRACE("--max-delay " + std::to_string(max_delay_ms));
     const std::string report_path = scratch / ("delay" + std::to_string(max_delay_ms) + ".json");
-    test::Child live({test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window", "--max-delay",
-                      std::to_string(max_delay_ms), "--report", report_path},
+    test::Child live({test::guitarist_binary(), "live", "--midi-api", "jack", "--audio-api", "jack", "--no-window",
+                      "--max-delay", std::to_string(max_delay_ms), "--report", report_path},
                      scratch / "stderr.txt");
     ASSERT_TRUE(live.started());
-    for (int i = 0; i < 2000 && live.stderr_text().find("Ctrl-C stops") == std::string::npos; ++i) std::this_thread::sleep_for(10ms);
+    for (int i = 0; i < 2000 && live.stderr_text().find("Ctrl-C stops") == std::string::npos; ++i)
+      std::this_thread::sleep_for(10ms);
     test::JackProbe probe;
     ASSERT_TRUE(probe.ok());
     ASSERT_TRUE(probe.connect("guitarist-01:midi_in", "guitarist:out_left")) << live.stderr_text();
@@ -412,10 +423,11 @@ TEST(LiveCommand, NoNoteSoundsLaterThanMaxDelayPlusOnePeriod) {
         std::ifstream r(report_path);
         std::stringstream ss;
         ss << r.rdbuf();
-        FAIL() << "note " << i << " (" << melody[i] << ") never sounded; report " << ss.str() << "\n" << live.stderr_text();
+        FAIL() << "note " << i << " (" << melody[i] << ") never sounded; report " << ss.str() << "\n"
+               << live.stderr_text();
       }
-      EXPECT_LE(heard - on, bound) << "note " << i << " (" << melody[i] << ") sounded " << 1000.0 * double(heard - on) / probe.rate()
-                                   << " ms after its note-on";
+      EXPECT_LE(heard - on, bound) << "note " << i << " (" << melody[i] << ") sounded "
+                                   << 1000.0 * double(heard - on) / probe.rate() << " ms after its note-on";
       std::this_thread::sleep_for(150ms);
       probe.send(0x80, key, 0);
     }

@@ -190,7 +190,8 @@ TEST(LiveHands, PastTheMaxDelayTheFingerSoundsWhereItIsAWrongNote) {
   EXPECT_EQ(pluck->pitch, n.sounded_pitch);  // the synth gets what the hand did, not the key
   EXPECT_DOUBLE_EQ(pluck->time_s, 2.050);
   // The wrong fret matches the hand's path at the deadline, the finger stretched toward its fret.
-  const double y = hands.hand_y_mm(2.050) + hands.options().limits.finger_reach_mm + board.press_point(1, 12).y - board.fret_y_mm(12);
+  const double y = hands.hand_y_mm(2.050) + hands.options().limits.finger_reach_mm + board.press_point(1, 12).y -
+                   board.fret_y_mm(12);
   EXPECT_GE(board.fret_y_mm(n.sounded_fret), y);
   EXPECT_LT(board.fret_y_mm(n.sounded_fret - 1), y);
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "shared_data.h"
 #include "gtr/core/error.h"
 #include "gtr/midi/smf_reader.h"
 #include "gtr/midi/smf_writer.h"
+#include "shared_data.h"
 
 namespace gtr::midi {
 namespace {

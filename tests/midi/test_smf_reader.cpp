@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "band_midi.h"
 #include "gtr/core/error.h"
 #include "gtr/midi/smf_reader.h"
-#include "band_midi.h"
 #include "smf_bytes.h"
 
 namespace gtr::midi {
@@ -68,7 +68,8 @@ TEST(SmfReader, NoteOnVelocityZeroIsNoteOff) {
 
 TEST(SmfReader, RunningStatus) {
   // One 0x90 status, then note pairs in running status.
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0, 0x00, 62, 80, 0x60, 62, 0}))});
+  const Bytes f =
+      concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0, 0x00, 62, 80, 0x60, 62, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NEAR(s.notes[1].onset_s, 0.5, kEps);
@@ -77,9 +78,9 @@ TEST(SmfReader, RunningStatus) {
 
 TEST(SmfReader, RunningStatusKeptAcrossMetaEvent) {
   // A Text meta event between two notes; the second note goes on in running status.
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0,  //
-                                                          0x00, 0xFF, 0x01, 0x02, 'h', 'i',  //
-                                                          0x00, 62, 80, 0x60, 62, 0}))});
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0,   //
+                                                         0x00, 0xFF, 0x01, 0x02, 'h', 'i',  //
+                                                         0x00, 62, 80, 0x60, 62, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_EQ(s.notes[1].pitch, 62);
@@ -87,11 +88,11 @@ TEST(SmfReader, RunningStatusKeptAcrossMetaEvent) {
 }
 
 TEST(SmfReader, RunningStatusKeptAcrossSysexAndEscape) {
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0,                   //
-                                                          0x00, 0xF0, 0x05, 0x7E, 0x7F, 0x06, 0x01, 0xF7,  //
-                                                          0x00, 62, 80, 0x60, 62, 0,                       //
-                                                          0x00, 0xF7, 0x02, 0xF8, 0xFA,                    //
-                                                          0x00, 64, 80, 0x60, 64, 0}))});
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60,   80,   0x60, 60,   0,           //
+                                                         0x00, 0xF0, 0x05, 0x7E, 0x7F, 0x06, 0x01, 0xF7,  //
+                                                         0x00, 62,   80,   0x60, 62,   0,                 //
+                                                         0x00, 0xF7, 0x02, 0xF8, 0xFA,                    //
+                                                         0x00, 64,   80,   0x60, 64,   0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 3u);
   EXPECT_EQ(s.notes[2].pitch, 64);
@@ -100,8 +101,8 @@ TEST(SmfReader, RunningStatusKeptAcrossSysexAndEscape) {
 TEST(SmfReader, SysexAndEscapeDataAreNotEvents) {
   // Sysex data that looks like note-ons must be skipped by its length, F0 and F7 alike.
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xF0, 0x04, 0x90, 0x40, 0x7F, 0xF7,  //
-                                                          0x00, 0xF7, 0x03, 0x90, 0x41, 0x7F,        //
-                                                          0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+                                                         0x00, 0xF7, 0x03, 0x90, 0x41, 0x7F,        //
+                                                         0x00, 0x90, 60,   80,   0x60, 0x80, 60,   0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_EQ(s.notes[0].pitch, 60);
@@ -110,8 +111,8 @@ TEST(SmfReader, SysexAndEscapeDataAreNotEvents) {
 TEST(SmfReader, SysexSplitIntoPacketsWithF7Continuation) {
   // F0 without its closing F7, then the rest in an F7 packet 48 ticks later.
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xF0, 0x03, 0x43, 0x12, 0x00,  //
-                                                          0x30, 0xF7, 0x02, 0x07, 0xF7,        //
-                                                          0x30, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+                                                         0x30, 0xF7, 0x02, 0x07, 0xF7,        //
+                                                         0x30, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_NEAR(s.notes[0].onset_s, 0.5, kEps);  // the deltas of both packets count
@@ -119,15 +120,15 @@ TEST(SmfReader, SysexSplitIntoPacketsWithF7Continuation) {
 }
 
 TEST(SmfReader, ProgramChangeAndChannelPressureTakeOneDataByte) {
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xC0, 24, 0x00, 0xD0, 50, 0x00, 0xE0, 0x00, 0x40,
-                                                          0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xC0, 24, 0x00, 0xD0, 50, 0x00, 0xE0, 0x00, 0x40, 0x00,
+                                                         0x90, 60, 80, 0x60, 0x80, 60, 0}))});
   ASSERT_EQ(read(f).notes.size(), 1u);
 }
 
 TEST(SmfReader, TempoChangeMidTrack) {
   // 120 bpm, then 60 bpm (1,000,000 us/quarter) from tick 96: a note at tick 192 starts at 0.5 + 1.0 s.
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x60, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40,  //
-                                                          0x60, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+                                                         0x60, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_NEAR(s.notes[0].onset_s, 1.5, kEps);
@@ -139,8 +140,8 @@ TEST(SmfReader, TempoChangeMidTrack) {
 
 TEST(SmfReader, SeveralTempoEventsAtOneTickLastWins) {
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40,  // 60 bpm
-                                                          0x00, 0xFF, 0x51, 0x03, 0x03, 0xD0, 0x90,  // 240 bpm
-                                                          0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+                                                         0x00, 0xFF, 0x51, 0x03, 0x03, 0xD0, 0x90,  // 240 bpm
+                                                         0x00, 0x90, 60,   80,   0x60, 0x80, 60,   0}))});
   const Score s = read(f);
   EXPECT_NEAR(s.notes.at(0).duration_s, 0.25, kEps);
   ASSERT_EQ(s.tempo.size(), 1u);
@@ -149,9 +150,9 @@ TEST(SmfReader, SeveralTempoEventsAtOneTickLastWins) {
 
 TEST(SmfReader, Format1TempoFromAnyTrackAppliesToAll) {
   // Track 0 holds notes; track 1 (not the first!) sets 60 bpm at tick 96.
-  const Bytes f = concat({mthd(1, 2, 96),                                                               //
-                          mtrk(with_eot({0x00, 0x90, 60, 80, 0x81, 0x40, 0x80, 60, 0,                   //
-                                         0x00, 0x90, 62, 80, 0x60, 0x80, 62, 0})),                      //
+  const Bytes f = concat({mthd(1, 2, 96),                                              //
+                          mtrk(with_eot({0x00, 0x90, 60, 80, 0x81, 0x40, 0x80, 60, 0,  //
+                                         0x00, 0x90, 62, 80, 0x60, 0x80, 62, 0})),     //
                           mtrk(with_eot({0x60, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
@@ -195,9 +196,10 @@ TEST(SmfReader, Format2SequencesPlayOneAfterAnother) {
 TEST(SmfReader, Format2TempoIsPerSequenceAndCarriesOn) {
   // Sequence 0 sets 60 bpm; sequence 1 has no tempo of its own and goes on at 60 bpm; its own
   // tempo events do not reach back into sequence 0.
-  const Bytes f = concat({mthd(2, 2, 96),
-                          mtrk(with_eot({0x00, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40, 0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0})),
-                          mtrk(with_eot({0x00, 0x90, 62, 80, 0x60, 0x80, 62, 0, 0x00, 0xFF, 0x51, 0x03, 0x03, 0xD0, 0x90}))});
+  const Bytes f =
+      concat({mthd(2, 2, 96),
+              mtrk(with_eot({0x00, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40, 0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0})),
+              mtrk(with_eot({0x00, 0x90, 62, 80, 0x60, 0x80, 62, 0, 0x00, 0xFF, 0x51, 0x03, 0x03, 0xD0, 0x90}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NEAR(s.notes[0].duration_s, 1.0, kEps);
@@ -208,8 +210,8 @@ TEST(SmfReader, Format2TempoIsPerSequenceAndCarriesOn) {
 TEST(SmfReader, SmpteTimeDivision) {
   // Division E7 28: -25 frames/s x 40 ticks/frame = 1000 ticks/s. Set Tempo does not change it.
   const Bytes f = concat({mthd(0, 1, 0xE728), mtrk(with_eot({0x00, 0xFF, 0x51, 0x03, 0x0F, 0x42, 0x40,  //
-                                                              0x83, 0x74, 0x90, 60, 80,                 // 500 ticks
-                                                              0x87, 0x68, 0x80, 60, 0}))});            // +1000
+                                                             0x83, 0x74, 0x90, 60, 80,                  // 500 ticks
+                                                             0x87, 0x68, 0x80, 60, 0}))});              // +1000
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_NEAR(s.notes[0].onset_s, 0.5, kEps);
@@ -239,7 +241,7 @@ TEST(SmfReader, BadSmpteDivisionRejected) {
 TEST(SmfReader, OverlappingNotesOfOnePitchPairFifo) {
   // on@0, on@48, off@96, off@192: the first off ends the oldest note.
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 100, 0x30, 0x90, 60, 50,  //
-                                                          0x30, 0x80, 60, 0, 0x60, 0x80, 60, 0}))});
+                                                         0x30, 0x80, 60, 0, 0x60, 0x80, 60, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NEAR(s.notes[0].onset_s, 0.0, kEps);
@@ -252,14 +254,15 @@ TEST(SmfReader, OverlappingNotesOfOnePitchPairFifo) {
 
 TEST(SmfReader, SamePitchOnOtherChannelIsAnotherNote) {
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x00, 0x91, 60, 80,  //
-                                                          0x60, 0x81, 60, 0, 0x60, 0x80, 60, 0}))});
+                                                         0x60, 0x81, 60, 0, 0x60, 0x80, 60, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   for (const Note& n : s.notes) EXPECT_NEAR(n.duration_s, n.channel == 1 ? 0.5 : 1.0, kEps);
 }
 
 TEST(SmfReader, NotesOpenAtEndOfTrackEndThere) {
-  const Bytes f = concat({mthd(0, 1, 96), mtrk({0x00, 0x90, 60, 80, 0x30, 0x90, 64, 80, 0x81, 0x10, 0xFF, 0x2F, 0x00})});
+  const Bytes f =
+      concat({mthd(0, 1, 96), mtrk({0x00, 0x90, 60, 80, 0x30, 0x90, 64, 80, 0x81, 0x10, 0xFF, 0x2F, 0x00})});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   for (const Note& n : s.notes) EXPECT_NEAR(n.onset_s + n.duration_s, 1.0, kEps);
@@ -319,10 +322,10 @@ TEST(SmfReader, StrayBytesAfterLastChunk) {
 
 TEST(SmfReader, IllegalSystemMessagesSkippedByTheirLength) {
   // F1 xx, F2 xx xx, F3 xx, F6, F8, FE in a track; running status goes on after them.
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 60, 0,  //
-                                                          0x00, 0xF1, 0x7F, 0x00, 0xF2, 0x7F, 0x7F, 0x00, 0xF3, 0x05,
-                                                          0x00, 0xF6, 0x00, 0xF8, 0x00, 0xFE, 0x00, 0xF4, 0x00, 0xFD,  //
-                                                          0x00, 62, 80, 0x60, 62, 0}))});
+  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60,   80,   0x60, 60,   0,  //
+                                                         0x00, 0xF1, 0x7F, 0x00, 0xF2, 0x7F, 0x7F, 0x00, 0xF3, 0x05,
+                                                         0x00, 0xF6, 0x00, 0xF8, 0x00, 0xFE, 0x00, 0xF4, 0x00, 0xFD,  //
+                                                         0x00, 62,   80,   0x60, 62,   0}))});
   const Score s = read(f);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NEAR(s.notes[1].onset_s, 0.5, kEps);
@@ -348,7 +351,7 @@ TEST(SmfReader, MoreTrackChunksThanDeclaredAllRead) {
 
 TEST(SmfReader, SmpteOffsetNotAppliedButWarned) {
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x54, 0x05, 0x61, 0x01, 0x00, 0x00, 0x00,  //
-                                                          0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
+                                                         0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
   const Score s = read(f);
   EXPECT_NEAR(s.notes.at(0).onset_s, 0.0, kEps);
   EXPECT_TRUE(has_warning(s, "SMPTE Offset"));
@@ -433,14 +436,16 @@ TEST(SmfReader, TitleFromFirstTrackName) {
 
 // Meta text is decoded once, here: the SMF leaves its encoding open (issue 21).
 TEST(SmfReader, Latin1TrackNameBecomesAUtf8Title) {
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x03, 0x0C, 'N', 'u', 'e', 'v', 'o', ' ', 'M', 0xE9,
-                                                        't', 'o', 'd', 'o'}))});
+  const Bytes f =
+      concat({mthd(0, 1, 96),
+              mtrk(with_eot({0x00, 0xFF, 0x03, 0x0C, 'N', 'u', 'e', 'v', 'o', ' ', 'M', 0xE9, 't', 'o', 'd', 'o'}))});
   EXPECT_EQ(read(f).title, "Nuevo M\xC3\xA9todo");
 }
 
 TEST(SmfReader, ShiftJisTrackNameBecomesAUtf8Title) {
   // "ギター" in Shift-JIS, with a trailing CR as some sequencers write it.
-  const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x03, 0x07, 0x83, 0x4D, 0x83, 0x5E, 0x81, 0x5B, '\r'}))});
+  const Bytes f =
+      concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0xFF, 0x03, 0x07, 0x83, 0x4D, 0x83, 0x5E, 0x81, 0x5B, '\r'}))});
   EXPECT_EQ(read(f).title, "\xE3\x82\xAE\xE3\x82\xBF\xE3\x83\xBC");
 }
 
@@ -498,7 +503,8 @@ TEST(SmfReader, PartsChosenByNumberOrName) {
     read(test::band_midi(), o);
     ADD_FAILURE() << "no error for a part the file lacks";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("test.mid: no part named 'banjo' (the file has 4: 1 'Piano'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("test.mid: no part named 'banjo' (the file has 4: 1 'Piano'"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -506,9 +512,9 @@ TEST(SmfReader, PartsChosenByNumberOrName) {
 TEST(SmfReader, ProgramFromAnotherTrackAndAfterTheFirstNote) {
   // Format 1: the conductor track sets channel 1 to program 24; track 2 sets channel 2 only after its
   // first note. Both count.
-  const Bytes f = concat({mthd(1, 3, 96), mtrk(with_eot({0x00, 0xC0, 24})),
-                          mtrk(with_eot({0x00, 0x90, 60, 90, 0x60, 0x80, 60, 0})),
-                          mtrk(with_eot({0x00, 0x91, 50, 90, 0x10, 0xC1, 30, 0x50, 0x81, 50, 0}))});
+  const Bytes f =
+      concat({mthd(1, 3, 96), mtrk(with_eot({0x00, 0xC0, 24})), mtrk(with_eot({0x00, 0x90, 60, 90, 0x60, 0x80, 60, 0})),
+              mtrk(with_eot({0x00, 0x91, 50, 90, 0x10, 0xC1, 30, 0x50, 0x81, 50, 0}))});
   const Score s = read(f);
   ASSERT_EQ(s.parts.size(), 2u);
   EXPECT_EQ(s.parts[0].program, 24);
@@ -535,8 +541,8 @@ TEST(SmfReader, LengthIsLaterOfLastNoteEndAndLastEndOfTrack) {
   const Bytes f = concat({mthd(0, 1, 96), mtrk({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0, 0x82, 0x20, 0xFF, 0x2F, 0x00})});
   EXPECT_NEAR(read(f).length_s, 2.0, kEps);
   // Track 1 ends at 0.5 s, the note of track 2 ends at 1 s.
-  const Bytes g = concat({mthd(1, 2, 96), mtrk({0x60, 0xFF, 0x2F, 0x00}),
-                          mtrk(with_eot({0x00, 0x90, 60, 80, 0x81, 0x40, 0x80, 60, 0}))});
+  const Bytes g = concat(
+      {mthd(1, 2, 96), mtrk({0x60, 0xFF, 0x2F, 0x00}), mtrk(with_eot({0x00, 0x90, 60, 80, 0x81, 0x40, 0x80, 60, 0}))});
   EXPECT_NEAR(read(g).length_s, 1.0, kEps);
   // A drum track left out still counts for the length in format 1: the piece lasts as long.
   const Bytes h = concat({mthd(1, 1, 96), mtrk(with_eot({0x00, 0x99, 36, 80, 0x83, 0x00, 0x89, 36, 0}))});
@@ -556,7 +562,8 @@ TEST(SmfReader, HugeTickCountTimesSlowTempoStaysFinite) {
 }
 
 TEST(SmfReader, OverlongVlqEndsTrackWithWarning) {
-  const Bytes f = concat({mthd(0, 1, 96), mtrk({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0, 0x81, 0x81, 0x81, 0x81, 0x01, 0x90})});
+  const Bytes f =
+      concat({mthd(0, 1, 96), mtrk({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0, 0x81, 0x81, 0x81, 0x81, 0x01, 0x90})});
   const Score s = read(f);
   EXPECT_EQ(s.notes.size(), 1u);
   EXPECT_TRUE(has_warning(s, "longer than 4 bytes"));
@@ -575,8 +582,12 @@ TEST(SmfReader, RiffRmidWrapper) {
     return Bytes{static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v >> 16),
                  static_cast<std::uint8_t>(v >> 24)};
   };
-  const Bytes f = concat({{'R', 'I', 'F', 'F'}, le(static_cast<std::uint32_t>(smf.size() + 12)), {'R', 'M', 'I', 'D'},
-                          {'d', 'a', 't', 'a'}, le(static_cast<std::uint32_t>(smf.size())), smf});
+  const Bytes f = concat({{'R', 'I', 'F', 'F'},
+                          le(static_cast<std::uint32_t>(smf.size() + 12)),
+                          {'R', 'M', 'I', 'D'},
+                          {'d', 'a', 't', 'a'},
+                          le(static_cast<std::uint32_t>(smf.size())),
+                          smf});
   EXPECT_EQ(read(f).notes.size(), 1u);
 }
 
@@ -644,7 +655,8 @@ TEST(SmfReaderFile, ReadsFileAndNamesItInErrors) {
   const auto good = dir / "good_piece.mid";
   const auto bad = dir / "bad_piece.mid";
   const Bytes f = concat({mthd(0, 1, 96), mtrk(with_eot({0x00, 0x90, 60, 80, 0x60, 0x80, 60, 0}))});
-  std::ofstream(good, std::ios::binary).write(reinterpret_cast<const char*>(f.data()), static_cast<std::streamsize>(f.size()));
+  std::ofstream(good, std::ios::binary)
+      .write(reinterpret_cast<const char*>(f.data()), static_cast<std::streamsize>(f.size()));
   std::ofstream(bad, std::ios::binary) << "not midi at all";
   const Score s = read_smf_file(good.string());
   EXPECT_EQ(s.notes.size(), 1u);

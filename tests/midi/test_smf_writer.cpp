@@ -27,8 +27,10 @@ Score sample() {
   Score s;
   s.title = "Sample";
   s.tempo = {{0.0, 90.0}};
-  s.notes = {note(0.0, 0.5, 64), note(0.0, 1.0, 40, 0, 1, 100), note(0.25, 0.5, 64),  // overlap of one pitch
-             note(1.0, 0.25, 59, 2, 2, 1), note(1.5, 0.0, 55), note(2.0, 1.0, 36, 9, 1)};
+  s.notes = {note(0.0, 0.5, 64),           note(0.0, 1.0, 40, 0, 1, 100),
+             note(0.25, 0.5, 64),  // overlap of one pitch
+             note(1.0, 0.25, 59, 2, 2, 1), note(1.5, 0.0, 55),
+             note(2.0, 1.0, 36, 9, 1)};
   s.length_s = 4.0;
   sort_notes(s);
   return s;
@@ -89,8 +91,8 @@ std::vector<std::uint8_t> rich_file() {
   // Find the first MTrk and splice in, fixing its length.
   for (std::size_t i = 14; i + 8 <= f.size(); ++i) {
     if (f[i] == 'M' && f[i + 1] == 'T' && f[i + 2] == 'r' && f[i + 3] == 'k') {
-      const std::uint32_t len = (std::uint32_t{f[i + 4]} << 24) | (std::uint32_t{f[i + 5]} << 16) |
-                                (std::uint32_t{f[i + 6]} << 8) | f[i + 7];
+      const std::uint32_t len =
+          (std::uint32_t{f[i + 4]} << 24) | (std::uint32_t{f[i + 5]} << 16) | (std::uint32_t{f[i + 6]} << 8) | f[i + 7];
       const std::vector<std::uint8_t> sysex{0x00, 0xF0, 0x03, 0x7E, 0x7F, 0xF7};
       f.insert(f.begin() + static_cast<std::ptrdiff_t>(i + 8), sysex.begin(), sysex.end());
       const std::uint32_t n = len + static_cast<std::uint32_t>(sysex.size());

@@ -40,11 +40,13 @@ void connect_and_wait(RtMidiOut& out, unsigned port, midi::LiveMidiInput& in) {
   out.openPort(port);
   const std::size_t before = in.received();
   std::vector<unsigned char> probe{0x90, 0, 1};
-  const bool through = wait_for([&] {
-    out.sendMessage(&probe);
-    std::this_thread::sleep_for(8ms);
-    return in.received() > before;
-  }, 5000ms);
+  const bool through = wait_for(
+      [&] {
+        out.sendMessage(&probe);
+        std::this_thread::sleep_for(8ms);
+        return in.received() > before;
+      },
+      5000ms);
   ASSERT_TRUE(through) << "no message came through the JACK connection in 5 s";
   std::this_thread::sleep_for(30ms);  // probes still in flight
   midi::LiveMidiMessage m;
@@ -82,7 +84,8 @@ TEST(LiveInput, MessagesFromAnotherJackClientArriveInOrder) {
     midi::LiveMidiMessage m;
     while (in.pop(m)) got.push_back(m);
     return got.size() >= 40;
-  })) << "got " << got.size();
+  })) << "got "
+      << got.size();
   for (int i = 0; i < 20; ++i) {
     EXPECT_EQ(got[2 * i].status, 0x90);
     EXPECT_EQ(got[2 * i].data1, 60 + i);

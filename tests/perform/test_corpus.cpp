@@ -38,14 +38,16 @@ TEST(Corpus, GuitarPiecesHitAtLeast99PercentOfTheNotesTheModelCanPlay) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".mid" && !ensemble_arrangement(e.path().filename().string())) files.push_back(e.path());
+    if (e.path().extension() == ".mid" && !ensemble_arrangement(e.path().filename().string()))
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 50u);
   const Fretboard board;
   std::size_t notes = 0, hits = 0, cannot = 0;
   for (const fs::path& file : files) {
     const Score score = test::midi_piece(file, board);
-    const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, kRenderRehearsalRounds);
+    const perform::Rehearsal r =
+        perform::rehearse(score, board, fingering::Method::kWindow, {}, kRenderRehearsalRounds);
     std::size_t file_cannot = 0;
     for (std::size_t i = 0; i < r.performance.notes.size(); ++i)
       if (const char* why = perform::cannot_play(r.plan.notes[i], r.performance.notes[i])) {
@@ -55,13 +57,14 @@ TEST(Corpus, GuitarPiecesHitAtLeast99PercentOfTheNotesTheModelCanPlay) {
     notes += score.notes.size();
     hits += r.performance.summary.hits;
     cannot += file_cannot;
-    std::printf("%-55s %5zu notes %5zu hit, %3zu cannot be played as written\n", file.filename().c_str(), score.notes.size(),
-                r.performance.summary.hits, file_cannot);
+    std::printf("%-55s %5zu notes %5zu hit, %3zu cannot be played as written\n", file.filename().c_str(),
+                score.notes.size(), r.performance.summary.hits, file_cannot);
   }
   const double playable = static_cast<double>(notes - cannot);
-  std::printf("%zu pieces, %zu notes: %.2f %% hit; %zu the model cannot play as written; of the other %.0f, %.2f %% hit\n",
-              files.size(), notes, 100.0 * static_cast<double>(hits) / static_cast<double>(notes), cannot, playable,
-              100.0 * static_cast<double>(hits) / playable);
+  std::printf(
+      "%zu pieces, %zu notes: %.2f %% hit; %zu the model cannot play as written; of the other %.0f, %.2f %% hit\n",
+      files.size(), notes, 100.0 * static_cast<double>(hits) / static_cast<double>(notes), cannot, playable,
+      100.0 * static_cast<double>(hits) / playable);
   EXPECT_GE(static_cast<double>(hits) / playable, 0.99);
   // And of all the notes, near the figure measured: 99.00 % on 2026-12-19 at 6 rounds with the
   // hand-set fingering weights; 98.79 % with the weights fitted to human tabs (2026-12-24: more

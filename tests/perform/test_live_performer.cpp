@@ -1,7 +1,5 @@
 // perform::LivePerformer: MIDI bytes -> the live fingering -> the live hands -> sound events and the
 // ledger, without a device or a thread (what `guitarist live`'s performer loop does per message).
-#include "gtr/perform/live_performer.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,13 +7,13 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "gtr/midi/smf_reader.h"
+#include "gtr/perform/live_performer.h"
 #include "shared_data.h"
 
 namespace gtr::perform {
@@ -31,12 +29,14 @@ int count_kind(const LiveEvents& ev, SoundKind kind) {
 // on_time(now)): a key is played once no other key of its instant can come, and (a chord whose
 // hand must move stays open until its fingers can press) once the clock reaches its press. What
 // all of these played.
-void press(LivePerformer& p, std::uint8_t status, std::uint8_t key, std::uint8_t velocity, double t, LivePerformer::Step& step) {
+void press(LivePerformer& p, std::uint8_t status, std::uint8_t key, std::uint8_t velocity, double t,
+           LivePerformer::Step& step) {
   p.on_message(status, key, velocity, t, step);
   LivePerformer::Step later;
   for (double at = t; at < std::numeric_limits<double>::infinity(); at = p.next_deadline_s()) {
     p.on_time(at, later);
-    for (int k = 0; k < later.note_count; ++k) step.notes[static_cast<std::size_t>(step.note_count++)] = later.notes[static_cast<std::size_t>(k)];
+    for (int k = 0; k < later.note_count; ++k)
+      step.notes[static_cast<std::size_t>(step.note_count++)] = later.notes[static_cast<std::size_t>(k)];
     for (int i = 0; i < later.events.count; ++i) step.events.add(later.events.items[static_cast<std::size_t>(i)]);
   }
 }
@@ -85,7 +85,7 @@ TEST(LivePerformer, ThePedalHoldsReleasedNotesAndAllNotesOffDampsEveryString) {
   p.on_message(0x90, 59, 90, 0.1, step);
   p.on_message(0x80, 64, 0, 0.5, step);
   EXPECT_EQ(count_kind(step.events, SoundKind::kDamp), 0);  // held by the pedal
-  p.on_message(0xB0, 64, 0, 0.8, step);  // pedal up: the released note stops
+  p.on_message(0xB0, 64, 0, 0.8, step);                     // pedal up: the released note stops
   EXPECT_EQ(count_kind(step.events, SoundKind::kDamp), 1);
   p.on_message(0xB0, 123, 0, 1.0, step);  // all notes off: the one still held
   EXPECT_EQ(count_kind(step.events, SoundKind::kDamp), 1);
@@ -113,7 +113,6 @@ TEST(LivePerformer, TheLedgerWritesAskedAgainstSoundedAsThePerformReport) {
   EXPECT_FALSE(j["notes"][0]["sounded_onset_s"].is_null());
   EXPECT_EQ(j["summary"]["hit"], 1);
 }
-
 
 // Plays one message (a chord's notes may come back later, from on_time) and collects what it played.
 struct Played {
@@ -230,8 +229,10 @@ TEST(LivePerformer, ASimulatedClockAndTheRealTimeLoopsPollingGiveTheSameEvents) 
   double t = 0.0;
   const int phrase[][3] = {{81, 0, 0}, {48, 55, 64}, {76, 0, 0}, {45, 57, 64}, {79, 0, 0}, {40, 59, 67}, {71, 74, 0}};
   for (const auto& ev : phrase) {
-    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k) msgs.push_back({t + 0.0015 * k, 0x90, static_cast<std::uint8_t>(ev[k]), 90});
-    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k) msgs.push_back({t + 0.21, 0x80, static_cast<std::uint8_t>(ev[k]), 0});
+    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k)
+      msgs.push_back({t + 0.0015 * k, 0x90, static_cast<std::uint8_t>(ev[k]), 90});
+    for (int k = 0; k < 3 && (k == 0 || ev[k] > 0); ++k)
+      msgs.push_back({t + 0.21, 0x80, static_cast<std::uint8_t>(ev[k]), 0});
     t += 0.25;
   }
   msgs.push_back({t, 0xB0, 64, 127});
@@ -250,7 +251,8 @@ TEST(LivePerformer, ASimulatedClockAndTheRealTimeLoopsPollingGiveTheSameEvents) 
   a.take(step);
   std::size_t i = 0;  // real time: a pass every 0.2 ms pops what has come, then on_time(now)
   for (double now = 0.0; now < t + 1.0; now += 0.0002) {
-    while (i < msgs.size() && msgs[i].t <= now) rt.on_message(msgs[i].status, msgs[i].key, msgs[i].vel, msgs[i].t, step), b.take(step), ++i;
+    while (i < msgs.size() && msgs[i].t <= now)
+      rt.on_message(msgs[i].status, msgs[i].key, msgs[i].vel, msgs[i].t, step), b.take(step), ++i;
     rt.on_time(now, step);
     b.take(step);
   }
@@ -293,7 +295,7 @@ TEST(LivePerformer, APhrasePlayedAgainFindsTheHandAlreadyWhereItWentBefore) {
   }
   EXPECT_EQ(jumps[0].status, NoteStatus::kWrong);  // the first time nothing says where it goes
   EXPECT_EQ(jumps[0].cause, MissCause::kTooFast);
-  EXPECT_EQ(jumps[1].status, NoteStatus::kHit);    // the second time the hand went in the rest
+  EXPECT_EQ(jumps[1].status, NoteStatus::kHit);  // the second time the hand went in the rest
   EXPECT_LT(jumps[1].sounded_s - jumps[1].asked_s, 0.010);
 }
 
@@ -365,7 +367,7 @@ TEST(LivePerformer, ANoteSoundedTooLateDoesNotHoldItsChordWhereItWasAsked) {
   EXPECT_EQ(step.notes[0].status, NoteStatus::kWrong);
   EXPECT_EQ(step.notes[0].cause, MissCause::kTooFast);
   EXPECT_EQ(step.notes[1].status, NoteStatus::kHit);  // played where the hand reaches
-  EXPECT_NE(step.notes[1].fingering.string, 1);  // C6 took string 1
+  EXPECT_NE(step.notes[1].fingering.string, 1);       // C6 took string 1
   EXPECT_LT(step.notes[1].fingering.hand_position, 10);
 }
 
@@ -448,7 +450,8 @@ Played play_all(LivePerformer& p, std::vector<Msg> msgs) {
 void strike(std::vector<Msg>& msgs, const std::vector<int>& chord, double t, double spread_s, double hold_s = 0.4) {
   const double n = static_cast<double>(chord.size());
   for (std::size_t k = 0; k < chord.size(); ++k)
-    msgs.push_back({t + (n > 1 ? spread_s * static_cast<double>(k) / (n - 1.0) : 0.0), 0x90, static_cast<std::uint8_t>(chord[k]), 90});
+    msgs.push_back({t + (n > 1 ? spread_s * static_cast<double>(k) / (n - 1.0) : 0.0), 0x90,
+                    static_cast<std::uint8_t>(chord[k]), 90});
   for (int pitch : chord) msgs.push_back({t + hold_s, 0x80, static_cast<std::uint8_t>(pitch), 0});
 }
 
@@ -512,7 +515,8 @@ TEST(LivePerformer, AChordThePieceLedToBeforeWaitsForItsKeysStruckOver5msAndIsVo
       std::size_t j = i;
       while (j < notes.size() && notes[j]->onset_s - notes[i]->onset_s < 1e-6) ++j;
       for (std::size_t k = i; k < j; ++k) {
-        const double on = notes[k]->onset_s + (j - i > 1 ? spread_s * static_cast<double>(k - i) / static_cast<double>(j - i - 1) : 0.0);
+        const double on = notes[k]->onset_s +
+                          (j - i > 1 ? spread_s * static_cast<double>(k - i) / static_cast<double>(j - i - 1) : 0.0);
         const auto key = static_cast<std::uint8_t>(notes[k]->pitch);
         msgs.push_back({on, 0x90, key, static_cast<std::uint8_t>(std::clamp(notes[k]->velocity, 1, 127))});
         msgs.push_back({std::max(on, notes[k]->onset_s + notes[k]->duration_s), 0x80, key, 0});

@@ -28,7 +28,8 @@ double pitch_energy(const std::vector<float>& x, double rate, double t0, double 
     const double w = 2 * std::numbers::pi * f0 * h / rate;
     const double c = 2 * std::cos(w);
     double s1 = 0, s2 = 0;
-    const auto a = static_cast<std::size_t>(t0 * rate), b = std::min(x.size(), static_cast<std::size_t>((t0 + len) * rate));
+    const auto a = static_cast<std::size_t>(t0 * rate),
+               b = std::min(x.size(), static_cast<std::size_t>((t0 + len) * rate));
     for (std::size_t i = a; i < b; ++i) {
       const double s0 = x[i] + c * s1 - s2;
       s2 = s1;
@@ -61,8 +62,9 @@ TEST(Performance, ThePassageNoHandCanPlayIsHeardWrongAndTheRestIsHit) {
       }
     } else {
       EXPECT_EQ(perf.notes[i].status, perform::NoteStatus::kHit)
-          << "ordinary note " << note_name(score.notes[i].pitch) << " at " << score.notes[i].onset_s << " s: "
-          << perform::to_string(perf.notes[i].status) << " (" << perform::to_string(perf.notes[i].cause) << ")";
+          << "ordinary note " << note_name(score.notes[i].pitch) << " at " << score.notes[i].onset_s
+          << " s: " << perform::to_string(perf.notes[i].status) << " (" << perform::to_string(perf.notes[i].cause)
+          << ")";
     }
   }
   ASSERT_EQ(trap_indices.size(), 2u);
@@ -86,11 +88,12 @@ TEST(Performance, ThePassageNoHandCanPlayIsHeardWrongAndTheRestIsHit) {
     if (o.sounded_pitch && !o.sounded_muted) {
       // The wrong note is really in the audio.
       const double wrong_now = pitch_energy(audio, config.sample_rate, n.onset_s + 0.02, 0.3, *o.sounded_pitch);
-      EXPECT_GT(wrong_now, 5.0 * intended_now) << "the wrong pitch " << note_name(*o.sounded_pitch) << " is not audible";
+      EXPECT_GT(wrong_now, 5.0 * intended_now)
+          << "the wrong pitch " << note_name(*o.sounded_pitch) << " is not audible";
     }
   }
   const std::string json = perform::report_json(score, plan, perf);
-  EXPECT_NE(json.find("\"status\": \"wrong\""), std::string::npos) ;
+  EXPECT_NE(json.find("\"status\": \"wrong\""), std::string::npos);
 
   // The trap's chord is marked on its notes in the plan, so the report names them among the notes
   // the model cannot play as written (span too wide); no ordinary note is.
@@ -131,7 +134,8 @@ TEST(Performance, TheBuiltInPieceIsPlayedAlmostEntirely) {
     const fingering::Plan plan = fingering::plan_window(score, board);
     ik::Motion motion(score, plan, board);
     const perform::Performance perf = perform::perform(score, plan, motion, board);
-    EXPECT_GE(perf.summary.hits + 2, perf.summary.notes) << perf.summary.hits << " of " << perf.summary.notes << " hit (window)";
+    EXPECT_GE(perf.summary.hits + 2, perf.summary.notes)
+        << perf.summary.hits << " of " << perf.summary.notes << " hit (window)";
     for (std::size_t i = 0; i < perf.notes.size(); ++i) {
       const double t = score.notes[i].onset_s;
       if (std::abs(t - 14.524) < 0.01 || std::abs(t - 19.286) < 0.01) continue;
@@ -191,8 +195,8 @@ TEST(Performance, AUnisonIsSoundedOnceAndItsCopyReportedAsAUnisonTheRestHit) {
       continue;
     }
     EXPECT_EQ(perf.notes[i].status, perform::NoteStatus::kHit)
-        << note_name(score.notes[i].pitch) << " at " << score.notes[i].onset_s << " s: " << perform::to_string(perf.notes[i].status)
-        << " (" << perform::to_string(perf.notes[i].cause) << ")";
+        << note_name(score.notes[i].pitch) << " at " << score.notes[i].onset_s
+        << " s: " << perform::to_string(perf.notes[i].status) << " (" << perform::to_string(perf.notes[i].cause) << ")";
   }
   EXPECT_EQ(unison_hits, 1u);
   EXPECT_EQ(unison_copies, 1u);
@@ -202,6 +206,7 @@ TEST(Performance, AUnisonIsSoundedOnceAndItsCopyReportedAsAUnisonTheRestHit) {
   EXPECT_NE(json.find("\"cannot_play\": 1,"), std::string::npos);
   std::ostringstream text;
   perform::print_summary(text, score, plan, perf);
-  EXPECT_NE(text.str().find("1 of the misses are notes the model cannot play as written: 1 unison on one string"), std::string::npos)
+  EXPECT_NE(text.str().find("1 of the misses are notes the model cannot play as written: 1 unison on one string"),
+            std::string::npos)
       << text.str();
 }

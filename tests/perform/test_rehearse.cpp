@@ -9,8 +9,8 @@
 #include "gtr/core/builtin_piece.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/handrix.h"
-#include "midi_piece.h"
 #include "gtr/perform/rehearse.h"
+#include "midi_piece.h"
 #include "shared_data.h"
 #include "trap_passage.h"
 
@@ -67,11 +67,13 @@ TEST(Rehearse, StretchesTheHandCannotMakeAreFingeredAnotherWayAndThenHit) {
   const std::size_t before = misses(plain.performance);
   ASSERT_GE(before, 20u) << "the first plan was expected to miss its stretched chords";
   std::size_t out_of_reach = 0;
-  for (const perform::NoteOutcome& o : plain.performance.notes) out_of_reach += o.cause == perform::MissCause::kOutOfReach;
+  for (const perform::NoteOutcome& o : plain.performance.notes)
+    out_of_reach += o.cause == perform::MissCause::kOutOfReach;
   EXPECT_GE(out_of_reach, 20u);
   const perform::Rehearsal r = perform::rehearse(score, board, fingering::Method::kWindow, {}, 4);
   EXPECT_EQ(r.first_hits, plain.performance.summary.hits);
-  EXPECT_LE(misses(r.performance), before / 4) << "rehearsal mended too few: " << misses(r.performance) << " of " << before;
+  EXPECT_LE(misses(r.performance), before / 4)
+      << "rehearsal mended too few: " << misses(r.performance) << " of " << before;
   EXPECT_GE(r.kept_round, 1);
   // What is reported is what the kept take's hands did: its plan and motion, judged again, agree.
   const perform::Performance again = perform::perform(score, r.plan, *r.motion, board);
@@ -101,9 +103,12 @@ static void expect_kept_warnings(const std::filesystem::path& file, std::size_t 
     ++flagged_events;
     char at[32];
     std::snprintf(at, sizeof at, " at %.3f s: ", score.notes[ev.front()].onset_s);
-    EXPECT_TRUE(std::any_of(r.plan.warnings.begin(), r.plan.warnings.end(), [&](const std::string& w) {
-      return w.find(at) != std::string::npos && w.find(fingering::to_string(why)) != std::string::npos;
-    })) << file.filename() << ": no warning for the chord" << at;
+    EXPECT_TRUE(std::any_of(r.plan.warnings.begin(), r.plan.warnings.end(),
+                            [&](const std::string& w) {
+                              return w.find(at) != std::string::npos &&
+                                     w.find(fingering::to_string(why)) != std::string::npos;
+                            }))
+        << file.filename() << ": no warning for the chord" << at;
   }
   EXPECT_EQ(r.plan.warnings.size(), 1 + flagged_events) << file.filename();
 }
@@ -165,7 +170,8 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
   std::printf("%zu too fast and %zu hits at the plan's price, %zu and %zu at the rehearsal's\n", too_fast(before),
               before.performance.summary.hits, too_fast(now), now.performance.summary.hits);
   EXPECT_GE(now.performance.summary.hits, before.performance.summary.hits + 5)
-      << "hits: " << now.performance.summary.hits << " now, " << before.performance.summary.hits << " at the plan's price";
+      << "hits: " << now.performance.summary.hits << " now, " << before.performance.summary.hits
+      << " at the plan's price";
 }
 
 // Dowland's Lachrimae at 6.67 s: E minor with the index as a barre on strings 4-5 at fret 2 under
@@ -201,7 +207,8 @@ TEST(Rehearse, AnOpenStringABarreLayAcrossAvoidsTheBarreToo) {
   perf.notes.push_back(later);
   const auto failed = perform::failed_fingerings(score, plan, perf, 0.025);
   auto avoided = [&](std::size_t note) {
-    return std::count_if(failed.begin(), failed.end(), [&](const fingering::AvoidedFingering& a) { return a.note == note; });
+    return std::count_if(failed.begin(), failed.end(),
+                         [&](const fingering::AvoidedFingering& a) { return a.note == note; });
   };
   for (std::size_t k : {0u, 1u, 2u, 6u}) EXPECT_EQ(avoided(k), 1) << "the missed note " << k;
   // The barre's two notes, once for each open string it lay across.
@@ -279,7 +286,8 @@ TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
   EXPECT_GE(a.passages_kept, 1u);
   EXPECT_EQ(a.passages_tried, b.passages_tried);
   EXPECT_EQ(a.passage_notes, b.passage_notes);
-  EXPECT_LT(b.passage_notes, 200u) << "the passages played " << b.passage_notes << " notes of " << long_piece.notes.size();
+  EXPECT_LT(b.passage_notes, 200u) << "the passages played " << b.passage_notes << " notes of "
+                                   << long_piece.notes.size();
   // Away from the passage the plan is the first plan's (the right hand's fingers aside).
   const fingering::Plan first = fingering::plan_window(long_piece, board, o);
   std::size_t changed = 0;

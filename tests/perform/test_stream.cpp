@@ -24,7 +24,8 @@ using namespace gtr;
 namespace {
 
 bool same(const SoundEvent& a, const SoundEvent& b) {
-  return a.time_s == b.time_s && a.string == b.string && a.pitch == b.pitch && a.kind == b.kind && a.velocity == b.velocity;
+  return a.time_s == b.time_s && a.string == b.string && a.pitch == b.pitch && a.kind == b.kind &&
+         a.velocity == b.velocity;
 }
 
 // Every window of the stream, the motion of each kept only while it is the newest (as play does).
@@ -64,8 +65,8 @@ Walk walk(const Score& score, const Fretboard& board, int rounds, const perform:
       if (sp.ratio > w.worst_seam_ratio) {
         w.worst_seam_ratio = sp.ratio;
         char at[96];
-        std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)", chunk.motion->skeleton().joint(sp.joint).name.c_str(), sp.dof,
-                      sp.time_s, chunk.from_s);
+        std::snprintf(at, sizeof at, "%s dof %d at %.3f s (seam %.3f s)",
+                      chunk.motion->skeleton().joint(sp.joint).name.c_str(), sp.dof, sp.time_s, chunk.from_s);
         w.worst_seam = at;
       }
       w.worst_tip_mm_s = std::max(w.worst_tip_mm_s, sp.tip_mm_s);
@@ -85,7 +86,8 @@ TEST(Stream, WindowsTakenOneByOneGiveTheEventsRenderWrites) {
   so.window_s = 3.0;
   const Walk w = walk(score, board, 6, so);
   const fingering::HandrixOptions o;
-  const perform::Rehearsal offline = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
+  const perform::Rehearsal offline =
+      perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
   ASSERT_EQ(w.events.size(), offline.performance.events.size());
   for (std::size_t i = 0; i < w.events.size(); ++i) EXPECT_TRUE(same(w.events[i], offline.performance.events[i])) << i;
   EXPECT_EQ(w.notes, score.notes.size());
@@ -107,21 +109,22 @@ TEST(Stream, ChunksHandedOverAndForgottenGiveTheSameEventsAndSummary) {
   perform::StreamOptions so;
   so.window_s = 2.5;
   const fingering::HandrixOptions o;
-  const perform::Rehearsal kept = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
+  const perform::Rehearsal kept =
+      perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
   so.keep_events = false;
   std::vector<SoundEvent> handed;
   std::vector<perform::NoteOutcome> outcomes;
   double horizon = -1e300;
   std::size_t chunks = 0;
-  const perform::Rehearsal dropped = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so,
-                                                               [&](const perform::StreamChunk& c) {
-                                                                 ++chunks;
-                                                                 for (const SoundEvent& e : c.events) EXPECT_GE(e.time_s, horizon);
-                                                                 for (const SoundEvent& e : c.events) EXPECT_LT(e.time_s, c.events_until_s);
-                                                                 horizon = c.events_until_s;
-                                                                 handed.insert(handed.end(), c.events.begin(), c.events.end());
-                                                                 outcomes.insert(outcomes.end(), c.outcomes.begin(), c.outcomes.end());
-                                                               });
+  const perform::Rehearsal dropped = perform::perform_streamed(
+      score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so, [&](const perform::StreamChunk& c) {
+        ++chunks;
+        for (const SoundEvent& e : c.events) EXPECT_GE(e.time_s, horizon);
+        for (const SoundEvent& e : c.events) EXPECT_LT(e.time_s, c.events_until_s);
+        horizon = c.events_until_s;
+        handed.insert(handed.end(), c.events.begin(), c.events.end());
+        outcomes.insert(outcomes.end(), c.outcomes.begin(), c.outcomes.end());
+      });
   // The outcomes the record returns (the stream's own) are those the chunks handed over.
   ASSERT_EQ(dropped.performance.notes.size(), outcomes.size());
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
@@ -134,7 +137,8 @@ TEST(Stream, ChunksHandedOverAndForgottenGiveTheSameEventsAndSummary) {
   EXPECT_GE(chunks, 8u);
   ASSERT_EQ(handed.size(), kept.performance.events.size());
   for (std::size_t i = 0; i < handed.size(); ++i) EXPECT_TRUE(same(handed[i], kept.performance.events[i])) << i;
-  const perform::Summary whole = perform::score_events(score, kept.performance.events, perform::PerformOptions{}.onset_tolerance_s);
+  const perform::Summary whole =
+      perform::score_events(score, kept.performance.events, perform::PerformOptions{}.onset_tolerance_s);
   const perform::Summary& a = dropped.performance.summary;
   EXPECT_EQ(a.sounded, whole.sounded);
   EXPECT_EQ(a.precision, whole.precision);
@@ -157,10 +161,12 @@ TEST(Stream, TheScoreOfEventsAStretchAtATimeIsTheWholeListsScore) {
     // Most on time, some late, some on the wrong pitch, some muted, a few missing.
     if (k % 11 == 5) continue;
     const double t = n.onset_s + (k % 5 == 1 ? 0.049 : k % 13 == 2 ? 0.08 : 0.003);
-    events.push_back({t, 1, k % 17 == 3 ? n.pitch + 1 : n.pitch, 0.5f, k % 19 == 4 ? SoundKind::kMute : SoundKind::kPluck});
+    events.push_back(
+        {t, 1, k % 17 == 3 ? n.pitch + 1 : n.pitch, 0.5f, k % 19 == 4 ? SoundKind::kMute : SoundKind::kPluck});
     events.push_back({t + 0.02, 1, n.pitch, 0.0f, SoundKind::kDamp});
   }
-  std::stable_sort(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   const perform::Summary whole = perform::score_events(score, events, 0.05);
   for (double stretch : {0.01, 0.37, 50.0}) {
     perform::EventScorer scorer(score, 0.05);
@@ -187,7 +193,8 @@ TEST(Stream, OneWindowIsTheWholePiecePerformance) {
   perform::StreamOptions so;
   so.first_window_s = 1e6;
   const fingering::HandrixOptions o;
-  const perform::Rehearsal streamed = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 0, {}, {}, {}, so);
+  const perform::Rehearsal streamed =
+      perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 0, {}, {}, {}, so);
   const perform::Rehearsal whole = perform::rehearse(score, board, fingering::Method::kWindow, o, 0);
   ASSERT_EQ(streamed.performance.events.size(), whole.performance.events.size());
   for (std::size_t i = 0; i < streamed.performance.events.size(); ++i)
@@ -205,8 +212,9 @@ TEST(Stream, AWindowsMotionHoldsOnlyItsSurroundings) {
   perform::StreamOptions so;
   so.window_s = 2.0;
   const Walk w = walk(score, board, 3, so);
-  std::printf("%zu windows, fastest joint across a seam %.0f %% of its limit (%s), at most %zu fretted targets in a window\n",
-              w.windows, 100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.max_targets);
+  std::printf(
+      "%zu windows, fastest joint across a seam %.0f %% of its limit (%s), at most %zu fretted targets in a window\n",
+      w.windows, 100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.max_targets);
   EXPECT_GE(w.windows, 40u);
   EXPECT_LE(w.max_targets, 60u) << "a window's motion should hold a few seconds of notes";
   EXPECT_GE(w.hits + 4, w.notes);
@@ -225,8 +233,10 @@ TEST(Stream, NoJointJumpsAtASeam) {
   perform::StreamOptions so;
   so.window_s = 2.0;
   const Walk w = walk(four_romances(), board, 3, so);
-  std::printf("fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s; a seam adds at most %.0f %%\n",
-              100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.worst_tip_mm_s, 100 * w.worst_added);
+  std::printf(
+      "fastest joint across a seam %.0f %% of its limit (%s); fastest fingertip %.0f mm/s; a seam adds at most %.0f "
+      "%%\n",
+      100 * w.worst_seam_ratio, w.worst_seam.c_str(), w.worst_tip_mm_s, 100 * w.worst_added);
   EXPECT_LE(w.worst_seam_ratio, 1.0) << w.worst_seam;
   EXPECT_LE(w.worst_added, ik::Motion::kLeadInSpeedShare + 1e-6);
   const HandLimits limits;
@@ -241,7 +251,8 @@ TEST(Stream, RehearsalWindowByWindowMendsAsTheWholePieceDoes) {
   const Score score = test::midi_piece(dir / "ff_28_06.mid", board);
   const fingering::HandrixOptions o;
   const perform::Rehearsal whole = perform::rehearse(score, board, fingering::Method::kWindow, o, 6);
-  const perform::Rehearsal streamed = perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6);
+  const perform::Rehearsal streamed =
+      perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 6);
   std::printf("ff_28_06: %zu hits streamed, %zu whole; first plan %zu and %zu\n", streamed.performance.summary.hits,
               whole.performance.summary.hits, streamed.first_hits, whole.first_hits);
   EXPECT_GE(streamed.performance.summary.hits + 3, whole.performance.summary.hits);

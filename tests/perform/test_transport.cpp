@@ -8,8 +8,10 @@ using namespace gtr::perform;
 namespace {
 
 std::vector<SoundEvent> four_notes() {
-  return {{0.0, 1, 64, 0.5f, SoundKind::kPluck}, {1.0, 2, 60, 0.5f, SoundKind::kPluck},
-          {2.0, 3, 55, 0.5f, SoundKind::kPluck}, {3.0, 4, 50, 0.5f, SoundKind::kPluck}};
+  return {{0.0, 1, 64, 0.5f, SoundKind::kPluck},
+          {1.0, 2, 60, 0.5f, SoundKind::kPluck},
+          {2.0, 3, 55, 0.5f, SoundKind::kPluck},
+          {3.0, 4, 50, 0.5f, SoundKind::kPluck}};
 }
 
 bool time_ordered(const std::vector<SoundEvent>& v) {
@@ -45,7 +47,7 @@ TEST(Transport, PauseDampsEveryStringAndHoldsPieceTime) {
   t.take_due(100.0, out);
   EXPECT_EQ(out.size(), 8u);  // nothing while paused
   t.resume(5.0);
-  t.take_due(5.6, out);       // the note at piece 2.0 is due at stream 5.5
+  t.take_due(5.6, out);  // the note at piece 2.0 is due at stream 5.5
   ASSERT_EQ(out.size(), 9u);
   EXPECT_DOUBLE_EQ(out.back().time_s, 5.5);
   EXPECT_TRUE(time_ordered(out));
@@ -56,8 +58,8 @@ TEST(Transport, SeekAndTempoKeepTheQueueTimeOrdered) {
   Transport t(ev, 4.0);
   t.start(0.0);
   std::vector<SoundEvent> out;
-  t.take_due(2.2, out);  // handed out up to stream 2.0
-  t.seek(0.5, 0.0, out); // a seek requested "earlier" than what was handed out stays ordered
+  t.take_due(2.2, out);   // handed out up to stream 2.0
+  t.seek(0.5, 0.0, out);  // a seek requested "earlier" than what was handed out stays ordered
   t.set_tempo(2.0, 2.0);
   t.take_due(10.0, out);
   EXPECT_TRUE(time_ordered(out));

@@ -42,7 +42,8 @@ TEST(Ideal, EveryPlannedNoteSoundsAtItsOnsetWithItsPitch) {
 TEST(Scoring, WrongPitchAndLateOnsetAreNotHits) {
   Score s;
   s.notes = {{0.0, 0.5, 64}, {1.0, 0.5, 60}};
-  std::vector<SoundEvent> events{{0.0, 1, 64, 0.5f, SoundKind::kPluck}, {1.0, 2, 61, 0.5f, SoundKind::kPluck},
+  std::vector<SoundEvent> events{{0.0, 1, 64, 0.5f, SoundKind::kPluck},
+                                 {1.0, 2, 61, 0.5f, SoundKind::kPluck},
                                  {1.2, 2, 60, 0.5f, SoundKind::kPluck}};
   Summary sum = score_events(s, events, 0.05);
   EXPECT_EQ(sum.hits, 1u);

@@ -7,8 +7,8 @@
 #include "gtr/midi/smf_reader.h"
 #include "gtr/tabs/musicxml.h"
 #include "gtr/tabs/tab_reader.h"
-#include "tfjs_graph.h"
 #include "shared_data.h"
+#include "tfjs_graph.h"
 
 namespace fs = std::filesystem;
 
@@ -37,12 +37,15 @@ void replay(const std::string& target, F read) {
         EXPECT_TRUE(n.pitch >= 0 && n.pitch <= 127) << p;
       }
     } catch (const gtr::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "error does not name the file: " << e.what();
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos)
+          << "error does not name the file: " << e.what();
     }
   }
 }
 
-std::string_view text(const std::vector<std::uint8_t>& b) { return {reinterpret_cast<const char*>(b.data()), b.size()}; }
+std::string_view text(const std::vector<std::uint8_t>& b) {
+  return {reinterpret_cast<const char*>(b.data()), b.size()};
+}
 
 }  // namespace
 
@@ -71,7 +74,8 @@ TEST(FuzzRegressions, TfjsGraph) {
       x.f.assign(16, 0.25f);
       for (const auto& t : g.run(x, g.node_names())) EXPECT_EQ(t.size(), t.is_int ? t.i.size() : t.f.size()) << p;
     } catch (const gtr::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << "error does not name the file: " << e.what();
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos)
+          << "error does not name the file: " << e.what();
     }
   }
 }

@@ -16,9 +16,9 @@
 
 namespace gtr::render::test {
 
-#define GTR_REQUIRE_DISPLAY()                                                                          \
-  do {                                                                                                 \
-    if (!::gtr::render::display_available())                                                           \
+#define GTR_REQUIRE_DISPLAY()                                                                           \
+  do {                                                                                                  \
+    if (!::gtr::render::display_available())                                                            \
       GTEST_SKIP() << "no display: run under xvfb-run -a -s \"-screen 0 1920x1080x24\" to test pixels"; \
   } while (0)
 
@@ -27,7 +27,8 @@ struct Piece {
   Fretboard board;
   Score score;
   fingering::Plan plan;
-  void add(int string, int fret, int finger, double onset_s, double duration_s, fingering::PluckFinger pluck = fingering::PluckFinger::kIndex) {
+  void add(int string, int fret, int finger, double onset_s, double duration_s,
+           fingering::PluckFinger pluck = fingering::PluckFinger::kIndex) {
     Note n;
     n.onset_s = onset_s;
     n.duration_s = duration_s;

@@ -115,7 +115,8 @@ TEST(FrameBuilder, WindowsAddedOneByOneShowWhatTheWholePerformanceShows) {
   PerformanceView backwards(p.score, p.plan, p.board, {}, {});
   backwards.add_sounded(second);
   backwards.add_sounded(first);
-  for (int s = 1; s <= kStrings; ++s) EXPECT_EQ(backwards.string_at(s, 1.2).amplitude_mm, whole.string_at(s, 1.2).amplitude_mm) << s;
+  for (int s = 1; s <= kStrings; ++s)
+    EXPECT_EQ(backwards.string_at(s, 1.2).amplitude_mm, whole.string_at(s, 1.2).amplitude_mm) << s;
 }
 
 TEST(FrameBuilder, HitsMissesTargetsAndTab) {

@@ -19,7 +19,9 @@ bool skin_like(const std::uint8_t* p) {
   // The skin albedo is warm and light: red well above blue, brighter than the rosewood board.
   return p[0] > 90 && p[0] > p[1] && p[1] > p[2] && p[0] - p[2] > 35;
 }
-int diff(const std::uint8_t* a, const std::uint8_t* b) { return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]); }
+int diff(const std::uint8_t* a, const std::uint8_t* b) {
+  return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+}
 
 TEST(Pixels, EmptySceneIsNotBlack) {
   GTR_REQUIRE_DISPLAY();
@@ -43,7 +45,8 @@ TEST(Pixels, EmptySceneIsNotBlack) {
   // lighter than the background just outside the body.
   const Camera cam = camera_preset(CameraPreset::kAudience, scene, {});
   const double hole_y = p.board.spec().scale_length_mm * 0.5 + 0.26 * p.board.spec().scale_length_mm;
-  const glm::vec3 top_px = cam.project_px(glm::vec3(scene.to_world(ik::FretboardPoint(-90.0, hole_y, -6.5)).mm), img.width, img.height);
+  const glm::vec3 top_px =
+      cam.project_px(glm::vec3(scene.to_world(ik::FretboardPoint(-90.0, hole_y, -6.5)).mm), img.width, img.height);
   const auto* wood = img.pixel(static_cast<int>(top_px.x), static_cast<int>(top_px.y));
   EXPECT_GT(wood[0], 80) << "soundboard pixel " << int(wood[0]) << "," << int(wood[1]) << "," << int(wood[2]);
   EXPECT_GT(wood[0], wood[2] + 30);
@@ -82,9 +85,12 @@ TEST(Pixels, FrettingFingertipAppearsWhereTheFretGeometryProjects) {
   EXPECT_GT(diff(c, bare.pixel(x, y)), 30);
   // Far from the hand (the first fret, string 5) the board shows in both pictures.
   const Vec2mm far = p.board.press_point(5, 1);
-  const glm::vec3 fpx = cam.project_px(glm::vec3(scene.to_world(ik::FretboardPoint(far.x, far.y, 0.0)).mm), img.width, img.height);
+  const glm::vec3 fpx =
+      cam.project_px(glm::vec3(scene.to_world(ik::FretboardPoint(far.x, far.y, 0.0)).mm), img.width, img.height);
   if (fpx.x >= 0 && fpx.y >= 0 && fpx.x < img.width && fpx.y < img.height) {
-    EXPECT_LT(diff(img.pixel(static_cast<int>(fpx.x), static_cast<int>(fpx.y)), bare.pixel(static_cast<int>(fpx.x), static_cast<int>(fpx.y))), 12);
+    EXPECT_LT(diff(img.pixel(static_cast<int>(fpx.x), static_cast<int>(fpx.y)),
+                   bare.pixel(static_cast<int>(fpx.x), static_cast<int>(fpx.y))),
+              12);
   }
 }
 
@@ -131,14 +137,16 @@ TEST(Pixels, GuitaristFromTheFrontLooksLikeOne) {
   p.add(5, 3, 2, 0.5, 1.0, fingering::PluckFinger::kThumb);
   ik::Motion motion(p.score, p.plan, p.board);
   const ik::Scene& scene = motion.scene();
-  std::vector<SoundEvent> ev{{0.5, 2, p.board.pitch(2, 5), 0.8f, SoundKind::kPluck}, {0.5, 5, p.board.pitch(5, 3), 0.8f, SoundKind::kPluck}};
+  std::vector<SoundEvent> ev{{0.5, 2, p.board.pitch(2, 5), 0.8f, SoundKind::kPluck},
+                             {0.5, 5, p.board.pitch(5, 3), 0.8f, SoundKind::kPluck}};
   PerformanceView view(p.score, p.plan, p.board, ev, {"Two notes", "intermediate", 3, "window"});
   FrameInput f;
   view.build(0.6, f);
   add_guitarist(scene, motion.pose(0.6).state, motion.options().fingertip_radius_mm, f);
   OffscreenRenderer gl(scene, 1280, 720);
-  for (auto [preset, name] : {std::pair{CameraPreset::kAudience, "audience"}, std::pair{CameraPreset::kPlayer, "player"},
-                              std::pair{CameraPreset::kCloseUp, "closeup"}, std::pair{CameraPreset::kSide, "side"}}) {
+  for (auto [preset, name] :
+       {std::pair{CameraPreset::kAudience, "audience"}, std::pair{CameraPreset::kPlayer, "player"},
+        std::pair{CameraPreset::kCloseUp, "closeup"}, std::pair{CameraPreset::kSide, "side"}}) {
     const Camera cam = camera_preset(preset, scene, f.fretting_hand_world_mm);
     const RgbImage img = gl.render(f, cam);
     write_png((out_dir() / (std::string("view_") + name + ".png")).string(), img);
@@ -159,7 +167,8 @@ TEST(Pixels, TargetsGlowAndMissesFlashWhereTheNoteBelongs) {
   ik::Skeleton sk;
   ik::Scene scene(sk, p.board);
   const Vec2mm tp = p.board.press_point(4, 3), mp = p.board.press_point(2, 8);
-  const glm::vec3 tw(scene.to_world(ik::FretboardPoint(tp.x, tp.y, 0.3)).mm), mw(scene.to_world(ik::FretboardPoint(mp.x, mp.y, 0.4)).mm);
+  const glm::vec3 tw(scene.to_world(ik::FretboardPoint(tp.x, tp.y, 0.3)).mm),
+      mw(scene.to_world(ik::FretboardPoint(mp.x, mp.y, 0.4)).mm);
   const glm::vec3 normal(scene.world_from_fretboard().linear[2]);
   const glm::vec3 centre = 0.5f * (tw + mw);
   const Camera cam = Camera::looking(centre + 450.0f * normal, centre, 0.6f);

@@ -11,7 +11,8 @@ namespace {
 std::uint32_t be32(const std::string& s, std::size_t at) {
   return (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at])) << 24) |
          (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 1])) << 16) |
-         (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 2])) << 8) | static_cast<unsigned char>(s[at + 3]);
+         (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 2])) << 8) |
+         static_cast<unsigned char>(s[at + 3]);
 }
 
 // Decodes our own output with zlib: signature, IHDR fields, chunk CRCs, and the pixels round trip.
@@ -30,7 +31,8 @@ TEST(Png, EncodesPixelsThatInflateBack) {
     const std::string type = png.substr(at + 4, 4);
     const std::string data = png.substr(at + 8, len);
     const std::uint32_t crc = be32(png, at + 8 + len);
-    EXPECT_EQ(crc, static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(png.data() + at + 4), len + 4))) << type;
+    EXPECT_EQ(crc, static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(png.data() + at + 4), len + 4)))
+        << type;
     if (type == "IHDR") {
       EXPECT_EQ(be32(data, 0), 7u);
       EXPECT_EQ(be32(data, 4), 3u);
@@ -44,7 +46,9 @@ TEST(Png, EncodesPixelsThatInflateBack) {
   EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
   std::vector<std::uint8_t> raw(static_cast<std::size_t>((7 * 3 + 1) * 3));
   uLongf raw_len = static_cast<uLongf>(raw.size());
-  ASSERT_EQ(uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(idat.data()), static_cast<uLong>(idat.size())), Z_OK);
+  ASSERT_EQ(
+      uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(idat.data()), static_cast<uLong>(idat.size())),
+      Z_OK);
   ASSERT_EQ(raw_len, raw.size());
   for (int y = 0; y < 3; ++y) {
     EXPECT_EQ(raw[static_cast<std::size_t>(y * 22)], 0);  // filter: none

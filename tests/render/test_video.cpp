@@ -1,11 +1,11 @@
 // The video job end to end: frames from the posed performance, the synth's audio, ffmpeg, ffprobe.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "gtr/core/error.h"
 #include "gtr/perform/ideal_performance.h"
@@ -31,7 +31,9 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+bool have(const char* tool) {
+  return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
 
 Piece three_notes() {
   Piece p;
@@ -66,7 +68,8 @@ TEST(Video, Mp4HasH264AndAacOfTheMusicsLength) {
   const long expected_frames = static_cast<long>(std::ceil(duration * o.fps - 1e-6));
   EXPECT_EQ(st.frames, expected_frames);
 
-  const auto info = nlohmann::json::parse(run("ffprobe -v error -count_frames -show_streams -show_format -of json '" + o.output_path + "'"));
+  const auto info = nlohmann::json::parse(
+      run("ffprobe -v error -count_frames -show_streams -show_format -of json '" + o.output_path + "'"));
   ASSERT_EQ(info["streams"].size(), 2u);
   bool saw_video = false, saw_audio = false;
   for (const auto& s : info["streams"]) {

@@ -31,9 +31,11 @@ inline std::vector<std::uint8_t> band_midi() {
                   bool together) {
     Bytes b = name(track_name);
     const auto ch = static_cast<std::uint8_t>(channel);
-    if (program >= 0) b.insert(b.end(), {0x00, static_cast<std::uint8_t>(0xC0 | ch), static_cast<std::uint8_t>(program)});
+    if (program >= 0)
+      b.insert(b.end(), {0x00, static_cast<std::uint8_t>(0xC0 | ch), static_cast<std::uint8_t>(program)});
     if (together) {
-      for (int p : pitches) b.insert(b.end(), {0x00, static_cast<std::uint8_t>(0x90 | ch), static_cast<std::uint8_t>(p), 90});
+      for (int p : pitches)
+        b.insert(b.end(), {0x00, static_cast<std::uint8_t>(0x90 | ch), static_cast<std::uint8_t>(p), 90});
       bool first = true;
       for (int p : pitches) {
         b.insert(b.end(), {static_cast<std::uint8_t>(first ? 0x60 : 0x00), static_cast<std::uint8_t>(0x80 | ch),
@@ -51,8 +53,9 @@ inline std::vector<std::uint8_t> band_midi() {
   Bytes f = chunk("MThd", {0, 1, 0, 5, 0, 96});
   Bytes conductor = name("Band");
   conductor.insert(conductor.end(), {0x00, 0xFF, 0x2F, 0x00});
-  for (const Bytes& c : {chunk("MTrk", conductor), part("Piano", 0, 0, {60, 64, 67}, true), part("Bass", 1, 33, {33, 40}, false),
-                         part("Lead", 2, 27, {64, 67, 71}, false), part("Kit", 9, -1, {36, 36}, false)})
+  for (const Bytes& c :
+       {chunk("MTrk", conductor), part("Piano", 0, 0, {60, 64, 67}, true), part("Bass", 1, 33, {33, 40}, false),
+        part("Lead", 2, 27, {64, 67, 71}, false), part("Kit", 9, -1, {36, 36}, false)})
     f.insert(f.end(), c.begin(), c.end());
   return f;
 }

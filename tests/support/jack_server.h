@@ -74,7 +74,8 @@ class JackServer {
     std::string p = std::to_string(period_frames), r = std::to_string(rate);
     // --sync: the server waits for every client each cycle, so a client that is late on a loaded
     // machine delays the cycle instead of having its MIDI and audio for that cycle dropped.
-    const char* argv[] = {"jackd", "--no-realtime", "--sync", "-n", name_.c_str(), "-d", "dummy", "-r", r.c_str(), "-p", p.c_str(), nullptr};
+    const char* argv[] = {"jackd", "--no-realtime", "--sync", "-n",      name_.c_str(), "-d", "dummy",
+                          "-r",    r.c_str(),       "-p",     p.c_str(), nullptr};
     ok_ = spawn_server(argv);
     if (!ok_) return;
     // jack_wait -w blocks until the server answers (or times out).

@@ -34,8 +34,8 @@ inline std::filesystem::path guitarist_binary() { return std::filesystem::path(G
 }  // namespace gtr::test
 
 // Skips the current test when the shared folder is absent, saying which path was looked at.
-#define GTR_REQUIRE_SHARED(var, name)                                                         \
-  const std::filesystem::path var = ::gtr::test::shared_folder(name);                        \
-  if (var.empty())                                                                            \
-  GTEST_SKIP() << "shared data folder '" << name << "' not found under "                      \
-               << ::gtr::test::shared_data_dir() << " (set GTR_SHARED_DATA); skipping"
+#define GTR_REQUIRE_SHARED(var, name)                                                                      \
+  const std::filesystem::path var = ::gtr::test::shared_folder(name);                                      \
+  if (var.empty())                                                                                         \
+  GTEST_SKIP() << "shared data folder '" << name << "' not found under " << ::gtr::test::shared_data_dir() \
+               << " (set GTR_SHARED_DATA); skipping"

@@ -78,7 +78,8 @@ inline double windowed_magnitude(const std::vector<double>& windowed, double rat
 inline double fundamental_hz(const float* x, std::size_t n, double rate, double rough_hz) {
   std::vector<double> windowed(n);
   for (std::size_t i = 0; i < n; ++i)
-    windowed[i] = x[i] * (0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1)));
+    windowed[i] =
+        x[i] * (0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1)));
   double lo = rough_hz * std::pow(2.0, -50.0 / 1200.0), hi = rough_hz * std::pow(2.0, 50.0 / 1200.0);
   const double g = (std::sqrt(5.0) - 1.0) / 2.0;
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);

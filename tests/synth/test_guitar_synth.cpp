@@ -183,7 +183,8 @@ TEST(GuitarSynth, NewPluckEndsThePreviousNoteWithACrossfade) {
   const auto both = render({pluck(0.0, 1, 64, 1.0f), pluck(0.0, 6, 40, 1.0f), pluck(0.5, 6, 47, 0.0f)}, config, 0.5);
   const auto alone = render({pluck(0.0, 1, 64, 1.0f)}, config, 1.0);
   double worst = 0.0;
-  for (std::size_t i = at + 480; i < at + 4800; ++i) worst = std::max(worst, static_cast<double>(std::fabs(both[i] - alone[i])));
+  for (std::size_t i = at + 480; i < at + 4800; ++i)
+    worst = std::max(worst, static_cast<double>(std::fabs(both[i] - alone[i])));
   EXPECT_LT(worst, 1e-6);
   // With the body on, still no click.
   config.body = true;
@@ -217,7 +218,8 @@ TEST(GuitarSynth, LouderPlucksAndNailsAreBrighter) {
   };
   synth::SynthConfig finger, nail;
   nail.attack = synth::Attack::kNail;
-  const auto soft = render({pluck(0.0, 3, 57, 0.3f)}, finger, 0.2), loud = render({pluck(0.0, 3, 57, 1.0f)}, finger, 0.2);
+  const auto soft = render({pluck(0.0, 3, 57, 0.3f)}, finger, 0.2),
+             loud = render({pluck(0.0, 3, 57, 1.0f)}, finger, 0.2);
   const auto loud_nail = render({pluck(0.0, 3, 57, 1.0f)}, nail, 0.2);
   EXPECT_GT(brightness(loud), 1.2 * brightness(soft));
   EXPECT_GT(brightness(loud_nail), 1.2 * brightness(loud));
@@ -307,8 +309,11 @@ TEST(GuitarSynth, SilentVoicesSwitchOff) {
 
 TEST(GuitarSynth, DeterministicWhateverTheBlockSize) {
   synth::SynthConfig config;
-  std::vector<SoundEvent> events{pluck(0.0, 1, 64), pluck(0.1, 6, 40), {0.5, 1, 64, 0.0f, SoundKind::kDamp},
-                                 {0.61, 3, 57, 0.7f, SoundKind::kMute}, pluck(0.7, 6, 45, 1.0f)};
+  std::vector<SoundEvent> events{pluck(0.0, 1, 64),
+                                 pluck(0.1, 6, 40),
+                                 {0.5, 1, 64, 0.0f, SoundKind::kDamp},
+                                 {0.61, 3, 57, 0.7f, SoundKind::kMute},
+                                 pluck(0.7, 6, 45, 1.0f)};
   const auto a = synth::render_offline(events, config, 1.5, 256);
   EXPECT_EQ(a, synth::render_offline(events, config, 1.5, 256));
   EXPECT_EQ(a, synth::render_offline(events, config, 1.5, 1));
@@ -322,10 +327,15 @@ TEST(GuitarSynth, DeterministicWhateverTheBlockSize) {
 // (smaller than, dividing, not dividing, larger than a chunk) and however the piece ends in a chunk.
 TEST(GuitarSynth, StreamedRenderIsTheInMemoryRenderBitForBit) {
   synth::SynthConfig config;
-  std::vector<SoundEvent> events{pluck(0.0, 1, 64), pluck(0.1, 6, 40), {0.5, 1, 64, 0.0f, SoundKind::kDamp},
-                                 {0.61, 3, 57, 0.7f, SoundKind::kMute}, pluck(0.7, 6, 45, 1.0f), pluck(1.2, 2, 59)};
+  std::vector<SoundEvent> events{pluck(0.0, 1, 64),
+                                 pluck(0.1, 6, 40),
+                                 {0.5, 1, 64, 0.0f, SoundKind::kDamp},
+                                 {0.61, 3, 57, 0.7f, SoundKind::kMute},
+                                 pluck(0.7, 6, 45, 1.0f),
+                                 pluck(1.2, 2, 59)};
   for (double tail : {1.5, 0.0}) {
-    for (std::size_t block : {std::size_t{256}, std::size_t{1}, std::size_t{97}, std::size_t{5000}, std::size_t{40000}}) {
+    for (std::size_t block :
+         {std::size_t{256}, std::size_t{1}, std::size_t{97}, std::size_t{5000}, std::size_t{40000}}) {
       SCOPED_TRACE("tail " + std::to_string(tail) + " block " + std::to_string(block));
       const auto whole = synth::render_offline(events, config, tail, block);
       std::vector<float> streamed;
@@ -358,14 +368,17 @@ TEST(GuitarSynth, EventsAddedAStretchAtATimeRenderTheSameSamplesAndChunks) {
     events.push_back(pluck(0.05 * k * k / 4.0, 1 + k % 6, 40 + (k * 7) % 30));
     if (k % 3 == 0) events.push_back({0.05 * k * k / 4.0 + 0.04, 1 + k % 6, 40, 0.0f, SoundKind::kDamp});
   }
-  std::stable_sort(events.begin(), events.end(), [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const SoundEvent& a, const SoundEvent& b) { return a.time_s < b.time_s; });
   for (std::size_t block : {std::size_t{256}, std::size_t{97}}) {
     std::vector<std::vector<float>> whole;
-    synth::render_offline_stream(events, config, [&](std::span<const float> c) { whole.emplace_back(c.begin(), c.end()); }, 2.0, block);
+    synth::render_offline_stream(
+        events, config, [&](std::span<const float> c) { whole.emplace_back(c.begin(), c.end()); }, 2.0, block);
     for (double stretch : {0.013, 0.7, 5.0}) {
       SCOPED_TRACE("block " + std::to_string(block) + " stretch " + std::to_string(stretch));
       std::vector<std::vector<float>> parts;
-      synth::OfflineRenderer r(config, [&](std::span<const float> c) { parts.emplace_back(c.begin(), c.end()); }, 2.0, block);
+      synth::OfflineRenderer r(
+          config, [&](std::span<const float> c) { parts.emplace_back(c.begin(), c.end()); }, 2.0, block);
       std::size_t next = 0;
       for (double until = stretch; next < events.size(); until += stretch) {
         const std::size_t begin = next;
@@ -402,7 +415,9 @@ TEST(GuitarSynth, AStreamedRenderStopsAtTheSinksException) {
 
 TEST(GuitarSynth, NothingToRenderStreamsNothing) {
   int calls = 0;
-  EXPECT_EQ(synth::render_offline_stream({}, synth::SynthConfig{}, [&](std::span<const float>) { ++calls; }, 0.0), 0u);
+  EXPECT_EQ(synth::render_offline_stream(
+                {}, synth::SynthConfig{}, [&](std::span<const float>) { ++calls; }, 0.0),
+            0u);
   EXPECT_EQ(calls, 0);
 }
 

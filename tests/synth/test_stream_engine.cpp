@@ -72,11 +72,11 @@ void count(std::atomic<long>& counter) {
 }
 }  // namespace
 
-#define GTR_FORWARD(counter, ret, name, params, args)             \
-  extern "C" ret name params {                                     \
-    count(counter);                                                \
-    static std::atomic<void*> slot{nullptr};                       \
-    return real<ret(*) params>(slot, #name) args;                  \
+#define GTR_FORWARD(counter, ret, name, params, args) \
+  extern "C" ret name params {                        \
+    count(counter);                                   \
+    static std::atomic<void*> slot{nullptr};          \
+    return real<ret(*) params>(slot, #name) args;     \
   }
 GTR_FORWARD(g_locks, int, pthread_mutex_lock, (pthread_mutex_t * m), (m))
 GTR_FORWARD(g_locks, int, pthread_mutex_trylock, (pthread_mutex_t * m), (m))

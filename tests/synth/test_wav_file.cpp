@@ -2,6 +2,7 @@
 // however the samples arrive, nothing under the final name until commit(), nothing left behind
 // when it is abandoned.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@
 #include <iterator>
 #include <span>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "gtr/core/error.h"
@@ -73,7 +73,8 @@ TEST(WavWriter, UnevenPiecesGiveTheBytesOfOneWrite) {
   const auto back = synth::read_audio((dir / "pieces.wav").string());
   ASSERT_EQ(back.samples.size(), x.size());
   EXPECT_EQ(back.sample_rate, 44100.0);
-  for (std::size_t i = 0; i < x.size(); i += 997) EXPECT_NEAR(back.samples[i], std::clamp(x[i], -1.0f, 1.0f), 1.0 / 16384) << i;
+  for (std::size_t i = 0; i < x.size(); i += 997)
+    EXPECT_NEAR(back.samples[i], std::clamp(x[i], -1.0f, 1.0f), 1.0 / 16384) << i;
   fs::remove_all(dir);
 }
 

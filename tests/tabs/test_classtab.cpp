@@ -96,8 +96,10 @@ TEST(ClassTab, ReadsAndAgreesWithTruth) {
     ++with_truth;
     auto truth = read_truth(truth_path);
     std::vector<double> mine_t, truth_t;
-    auto mine_e = events_of(score.notes, [](const gtr::Note& n) { return std::tuple(n.onset_s, n.string, n.fret); }, &mine_t);
-    auto truth_e = events_of(truth, [](const Row& r) { return std::tuple(r.onset_s, r.string, r.fret); }, &truth_t);
+    auto mine_e = events_of(
+        score.notes, [](const gtr::Note& n) { return std::tuple(n.onset_s, n.string, n.fret); }, &mine_t);
+    auto truth_e = events_of(
+        truth, [](const Row& r) { return std::tuple(r.onset_s, r.string, r.fret); }, &truth_t);
     if (mine_e == truth_e) {
       ++agree;
       bool times = true;
@@ -111,9 +113,10 @@ TEST(ClassTab, ReadsAndAgreesWithTruth) {
         for (auto [a, b] : s) o += std::to_string(a) + ":" + std::to_string(b) + " ";
         return o;
       };
-      std::printf("DIFF %s: events mine %zu truth %zu, first difference at event %zu (truth t=%.3f): mine {%s} truth {%s}\n",
-                  name.c_str(), mine_e.size(), truth_e.size(), i, i < truth_t.size() ? truth_t[i] : -1.0,
-                  i < mine_e.size() ? show(mine_e[i]).c_str() : "", i < truth_e.size() ? show(truth_e[i]).c_str() : "");
+      std::printf(
+          "DIFF %s: events mine %zu truth %zu, first difference at event %zu (truth t=%.3f): mine {%s} truth {%s}\n",
+          name.c_str(), mine_e.size(), truth_e.size(), i, i < truth_t.size() ? truth_t[i] : -1.0,
+          i < mine_e.size() ? show(mine_e[i]).c_str() : "", i < truth_e.size() ? show(truth_e[i]).c_str() : "");
     }
     // Fingers, where the truth has them and the notes line up.
     bool truth_fingers = std::any_of(truth.begin(), truth.end(), [](const Row& r) { return r.finger >= 0; });
@@ -125,10 +128,12 @@ TEST(ClassTab, ReadsAndAgreesWithTruth) {
     }
   }
   const double read_pct = 100.0 * static_cast<double>(read) / static_cast<double>(tabs.size());
-  const double agree_pct = 100.0 * static_cast<double>(agree) / static_cast<double>(std::max<std::size_t>(with_truth, 1));
-  std::printf("classtab: read %zu/%zu tabs (%.1f%%); events agree with truth in %zu/%zu (%.1f%%); "
-              "onsets within 1 ms in %zu of those; fingers identical in %zu/%zu fingered tabs\n",
-              read, tabs.size(), read_pct, agree, with_truth, agree_pct, timing_ok, finger_ok, finger_files);
+  const double agree_pct =
+      100.0 * static_cast<double>(agree) / static_cast<double>(std::max<std::size_t>(with_truth, 1));
+  std::printf(
+      "classtab: read %zu/%zu tabs (%.1f%%); events agree with truth in %zu/%zu (%.1f%%); "
+      "onsets within 1 ms in %zu of those; fingers identical in %zu/%zu fingered tabs\n",
+      read, tabs.size(), read_pct, agree, with_truth, agree_pct, timing_ok, finger_ok, finger_files);
   EXPECT_GE(read_pct, 95.0);
   EXPECT_GE(agree_pct, 90.0);
 }

@@ -1,6 +1,7 @@
 // MusicXML out and in: round trip, ties, staves, bad input, and MuseScore 3 (when installed)
 // opening our file and re-exporting it.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +9,6 @@
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "gtr/core/error.h"
 #include "gtr/tabs/musicxml.h"
@@ -24,7 +24,7 @@ gtr::Score grid_score() {
   struct N {
     int step, len, string, fret, finger;
   };
-  const N ns[] = {{0, 4, 6, 3, 3}, {0, 2, 2, 1, 1}, {2, 2, 3, 0, 0},  {4, 4, 1, 0, 0},   {8, 12, 4, 7, 2},
+  const N ns[] = {{0, 4, 6, 3, 3},   {0, 2, 2, 1, 1},  {2, 2, 3, 0, 0},  {4, 4, 1, 0, 0},  {8, 12, 4, 7, 2},
                   {8, 12, 1, 12, 4}, {20, 6, 4, 2, 1}, {26, 1, 3, 2, 2}, {30, 2, 2, 3, 3}, {32, 16, 6, 0, 0}};
   for (const N& n : ns) {
     gtr::Note x;
@@ -160,9 +160,15 @@ TEST(MusicXml, MutatedBytesNeverCrash) {
     for (int k = 0, n = 1 + static_cast<int>(rng() % 6); k < n; ++k) {
       std::size_t at = rng() % t.size();
       switch (rng() % 3) {
-        case 0: t[at] = static_cast<char>(rng() % 256); break;
-        case 1: t.erase(at, 1 + rng() % 20); break;
-        default: t.insert(at, 1, "<>/&;\"0123456789-"[rng() % 17]); break;
+        case 0:
+          t[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          t.erase(at, 1 + rng() % 20);
+          break;
+        default:
+          t.insert(at, 1, "<>/&;\"0123456789-"[rng() % 17]);
+          break;
       }
       if (t.empty()) t = "<";
     }
@@ -224,12 +230,13 @@ TEST(MusicXml, MuseScoreOpensRendersAndReexports) {
   // What our own reader gets from our file: the reference for MuseScore's re-export (one voice of
   // chords already cut each note at the next event).
   const gtr::Score expect = gtr::tabs::read_musicxml(ours, "in.musicxml");
-  const std::string env = "QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR='" + dir.string() + "' HOME='" + dir.string() + "' ";
+  const std::string env =
+      "QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR='" + dir.string() + "' HOME='" + dir.string() + "' ";
   const std::string log = " >> '" + (dir / "log.txt").string() + "' 2>&1";
   auto convert = [&](const std::string& out_name) {
-    return std::system((env + "mscore3 -r 100 -o '" + (dir / out_name).string() + "' '" + (dir / "in.musicxml").string() +
-                        "'" + log)
-                           .c_str());
+    return std::system(
+        (env + "mscore3 -r 100 -o '" + (dir / out_name).string() + "' '" + (dir / "in.musicxml").string() + "'" + log)
+            .c_str());
   };
   const std::string version = run_output(env + "mscore3 --version 2>/dev/null");
   ASSERT_EQ(convert("out.pdf"), 0);
@@ -305,7 +312,8 @@ std::string latin1_score(const std::string& declaration) {
 }  // namespace
 
 TEST(MusicXml, DeclaredLatin1IsReadAsLatin1) {
-  const gtr::Score s = gtr::tabs::read_musicxml(latin1_score("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"), "l.xml");
+  const gtr::Score s =
+      gtr::tabs::read_musicxml(latin1_score("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"), "l.xml");
   EXPECT_EQ(s.title, "Nuevo M\xC3\xA9todo");
   EXPECT_TRUE(s.warnings.empty());
   ASSERT_EQ(s.notes.size(), 1u);
@@ -334,7 +342,8 @@ TEST(MusicXml, UnknownEncodingAndForbiddenCharacterReferencesAreRefused) {
     gtr::tabs::read_musicxml(latin1_score("<?xml version=\"1.0\" encoding=\"x-klingon\"?>\n"), "k.xml");
     ADD_FAILURE() << "x-klingon accepted";
   } catch (const gtr::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("k.xml: line 1: the XML declaration's encoding 'x-klingon'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("k.xml: line 1: the XML declaration's encoding 'x-klingon'"),
+              std::string::npos)
         << e.what();
   }
   std::string nul = latin1_score("<?xml version=\"1.0\"?>\n");

@@ -2,6 +2,7 @@
 // container's rootfile, bad archives named by byte offset, mutated bytes, and an .mxl that
 // MuseScore 3 writes (when installed).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cstdint>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "gtr/core/error.h"
 #include "gtr/tabs/musicxml.h"
@@ -53,16 +53,20 @@ class ZipBuilder {
       packed.resize(z.total_out);
       deflateEnd(&z);
     }
-    const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size())));
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size())));
     const auto at = static_cast<std::uint32_t>(body_.size());
     const std::uint16_t method = compress ? 8 : 0;
     put32(body_, 0x04034b50), put16(body_, 20), put16(body_, 0), put16(body_, method), put32(body_, 0);
-    put32(body_, crc), put32(body_, static_cast<std::uint32_t>(packed.size())), put32(body_, static_cast<std::uint32_t>(data.size()));
+    put32(body_, crc), put32(body_, static_cast<std::uint32_t>(packed.size())),
+        put32(body_, static_cast<std::uint32_t>(data.size()));
     put16(body_, static_cast<std::uint16_t>(name.size())), put16(body_, 0);
     body_ += name + packed;
     put32(dir_, 0x02014b50), put16(dir_, 20), put16(dir_, 20), put16(dir_, 0), put16(dir_, method), put32(dir_, 0);
-    put32(dir_, crc), put32(dir_, static_cast<std::uint32_t>(packed.size())), put32(dir_, static_cast<std::uint32_t>(data.size()));
-    put16(dir_, static_cast<std::uint16_t>(name.size())), put16(dir_, 0), put16(dir_, 0), put16(dir_, 0), put16(dir_, 0);
+    put32(dir_, crc), put32(dir_, static_cast<std::uint32_t>(packed.size())),
+        put32(dir_, static_cast<std::uint32_t>(data.size()));
+    put16(dir_, static_cast<std::uint16_t>(name.size())), put16(dir_, 0), put16(dir_, 0), put16(dir_, 0),
+        put16(dir_, 0);
     put32(dir_, 0), put32(dir_, at);
     dir_ += name;
     ++count_;
@@ -70,13 +74,18 @@ class ZipBuilder {
   std::string bytes() const {
     std::string out = body_ + dir_;
     put32(out, 0x06054b50), put16(out, 0), put16(out, 0), put16(out, count_), put16(out, count_);
-    put32(out, static_cast<std::uint32_t>(dir_.size())), put32(out, static_cast<std::uint32_t>(body_.size())), put16(out, 0);
+    put32(out, static_cast<std::uint32_t>(dir_.size())), put32(out, static_cast<std::uint32_t>(body_.size())),
+        put16(out, 0);
     return out;
   }
 
  private:
-  static void put16(std::string& s, std::uint16_t v) { s += static_cast<char>(v & 0xFF), s += static_cast<char>(v >> 8); }
-  static void put32(std::string& s, std::uint32_t v) { put16(s, static_cast<std::uint16_t>(v & 0xFFFF)), put16(s, static_cast<std::uint16_t>(v >> 16)); }
+  static void put16(std::string& s, std::uint16_t v) {
+    s += static_cast<char>(v & 0xFF), s += static_cast<char>(v >> 8);
+  }
+  static void put32(std::string& s, std::uint32_t v) {
+    put16(s, static_cast<std::uint16_t>(v & 0xFFFF)), put16(s, static_cast<std::uint16_t>(v >> 16));
+  }
   std::string body_, dir_;
   std::uint16_t count_ = 0;
 };
@@ -206,9 +215,15 @@ TEST(Mxl, MutatedBytesNeverCrash) {
     for (int k = 0, n = 1 + static_cast<int>(rng() % 4); k < n; ++k) {
       std::size_t at = rng() % t.size();
       switch (rng() % 3) {
-        case 0: t[at] = static_cast<char>(rng() % 256); break;
-        case 1: t.erase(at, 1 + rng() % 8); break;
-        default: t.insert(at, 1, static_cast<char>(rng() % 256)); break;
+        case 0:
+          t[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          t.erase(at, 1 + rng() % 8);
+          break;
+        default:
+          t.insert(at, 1, static_cast<char>(rng() % 256));
+          break;
       }
       if (t.empty()) t = "P";
     }
@@ -232,9 +247,13 @@ TEST(Mxl, ReadsMuseScoresMxl) {
     std::ofstream f(dir / "in.musicxml");
     f << kScore;
   }
-  const std::string env = "QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR='" + dir.string() + "' HOME='" + dir.string() + "' ";
+  const std::string env =
+      "QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR='" + dir.string() + "' HOME='" + dir.string() + "' ";
   for (const char* out : {"out.mxl", "out.musicxml"})
-    ASSERT_EQ(std::system((env + "mscore3 -o '" + (dir / out).string() + "' '" + (dir / "in.musicxml").string() + "' > /dev/null 2>&1").c_str()), 0);
+    ASSERT_EQ(std::system((env + "mscore3 -o '" + (dir / out).string() + "' '" + (dir / "in.musicxml").string() +
+                           "' > /dev/null 2>&1")
+                              .c_str()),
+              0);
   std::ifstream f(dir / "out.mxl", std::ios::binary);
   const std::string bytes{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
   ASSERT_EQ(bytes.compare(0, 4, "PK\x03\x04"), 0) << "MuseScore's .mxl is not a zip";

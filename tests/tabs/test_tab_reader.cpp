@@ -48,8 +48,8 @@ TEST(TabReader, LabelledSystemNotesAndSpacingTiming) {
   EXPECT_NEAR(s.notes[2].onset_s, 0.24, 1e-9);
   EXPECT_NEAR(s.notes[3].onset_s, 0.66, 1e-9);
   EXPECT_DOUBLE_EQ(s.notes[3].onset_s, s.notes[4].onset_s);  // 12 and 0 overlap: one event
-  EXPECT_EQ(s.notes[0].pitch, 43);  // E2 + 3
-  EXPECT_EQ(s.notes[3].pitch, 76);  // E4 + 12
+  EXPECT_EQ(s.notes[0].pitch, 43);                           // E2 + 3
+  EXPECT_EQ(s.notes[3].pitch, 76);                           // E4 + 12
   // Lasts until the next event on its string, clamped to [0.08, 1.0].
   EXPECT_NEAR(s.notes[1].duration_s, 0.66 - 0.12, 1e-9);
   EXPECT_NEAR(s.notes[0].duration_s, 0.66, 1e-9);
@@ -122,8 +122,7 @@ TEST(TabReader, RowsOfChordDiagramsAreSkipped) {
 }
 
 TEST(TabReader, ThreeDigitRunsFollowThePiece) {
-  const char* two =
-      "e|--108--10--|\n|-----------|\n|-----------|\n|-----------|\n|-----------|\n|-----------|\n";
+  const char* two = "e|--108--10--|\n|-----------|\n|-----------|\n|-----------|\n|-----------|\n|-----------|\n";
   using P = std::vector<std::pair<int, int>>;
   EXPECT_EQ(sf(read_ascii_tab(two, "a")), (P{{1, 10}, {1, 8}, {1, 10}}));
   const char* one = "e|--108--1--|\n|----------|\n|----------|\n|----------|\n|----------|\n|----------|\n";
@@ -248,7 +247,8 @@ TEST(TabReader, UnreadableTabsNameTheLine) {
             "bad.txt: line 1: no six-line tab system found (expected lines such as e|--0--3--|)");
   EXPECT_EQ(message("intro\n\nG|--0--|\nD|--2--|\nA|-----|\nE|--3--|\n"),
             "bad.txt: line 3: 4 tab lines where a system needs six strings");
-  EXPECT_EQ(message(std::string("e|---|\nB|---|\nG|-\0-|\n", 21)), "bad.txt: line 3: binary data (a NUL byte), not a text tab");
+  EXPECT_EQ(message(std::string("e|---|\nB|---|\nG|-\0-|\n", 21)),
+            "bad.txt: line 3: binary data (a NUL byte), not a text tab");
   EXPECT_EQ(message(""), "bad.txt: line 1: no six-line tab system found (expected lines such as e|--0--3--|)");
 }
 
@@ -261,9 +261,15 @@ TEST(TabReader, MutatedBytesNeverCrash) {
     for (int k = 0; k < edits; ++k) {
       std::size_t at = rng() % t.size();
       switch (rng() % 3) {
-        case 0: t[at] = static_cast<char>(rng() % 256); break;
-        case 1: t.erase(at, 1 + rng() % 5); break;
-        default: t.insert(at, 1, "-|0123456789\n<>xbh( "[rng() % 20]); break;
+        case 0:
+          t[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          t.erase(at, 1 + rng() % 5);
+          break;
+        default:
+          t.insert(at, 1, "-|0123456789\n<>xbh( "[rng() % 20]);
+          break;
       }
       if (t.empty()) t = "x";
     }
@@ -284,7 +290,8 @@ TEST(TabReader, MutatedBytesNeverCrash) {
 
 // A tab's title line in Latin-1 becomes UTF-8, and a long one is cut between characters.
 TEST(TabReader, TitleIsDecodedAndCutBetweenCharacters) {
-  const std::string tab = std::string("Lagrima - Francisco T\xe1rrega\n\n") + (kLabelled + std::string(kLabelled).find("e|"));
+  const std::string tab =
+      std::string("Lagrima - Francisco T\xe1rrega\n\n") + (kLabelled + std::string(kLabelled).find("e|"));
   EXPECT_EQ(read_ascii_tab(tab, "t.txt").title, "Lagrima - Francisco T\xC3\xA1rrega");
   std::string long_title(79, 'x');
   long_title += "\xC3\xA9 and more";  // é straddles byte 80

@@ -17,8 +17,8 @@ gtr::Score sample() {
     double t;
     int s, f, fi;
   };
-  const N ns[] = {{0.0, 6, 3, 3}, {0.0, 2, 1, 1}, {0.25, 3, 0, 0}, {0.5, 1, 0, 0},  {0.75, 2, 3, 4},
-                  {1.0, 5, 2, 2}, {1.0, 1, 12, 4}, {1.5, 3, 2, 1}, {1.5, 4, 2, 2}, {1.5, 5, 0, 0}};
+  const N ns[] = {{0.0, 6, 3, 3}, {0.0, 2, 1, 1},  {0.25, 3, 0, 0}, {0.5, 1, 0, 0}, {0.75, 2, 3, 4},
+                  {1.0, 5, 2, 2}, {1.0, 1, 12, 4}, {1.5, 3, 2, 1},  {1.5, 4, 2, 2}, {1.5, 5, 0, 0}};
   gtr::Tuning t;
   for (const N& n : ns) {
     gtr::Note x;
@@ -125,8 +125,11 @@ TEST(TabWriter, BarsFromTheScoresTimeSignature) {
     std::vector<int> counts;
     int n = 0;
     for (std::size_t i = 2; i < line.size(); ++i) {
-      if (line[i] == '|') counts.push_back(n), n = 0;
-      else if (std::isdigit(static_cast<unsigned char>(line[i])) && !std::isdigit(static_cast<unsigned char>(line[i - 1]))) ++n;
+      if (line[i] == '|')
+        counts.push_back(n), n = 0;
+      else if (std::isdigit(static_cast<unsigned char>(line[i])) &&
+               !std::isdigit(static_cast<unsigned char>(line[i - 1])))
+        ++n;
     }
     for (std::size_t b = 1; b + 1 < counts.size(); ++b) {
       EXPECT_EQ(counts[b], 3) << line;
@@ -147,8 +150,10 @@ TEST(TabWriter, BarsFromTheScoresTimeSignature) {
   for (int off : {0, 1}) {
     gtr::Score u = s;
     gtr::tabs::AsciiTabOptions o;
-    if (off) o.beats_per_bar = -1;
-    else u.time_signature = {};
+    if (off)
+      o.beats_per_bar = -1;
+    else
+      u.time_signature = {};
     std::ostringstream plain;
     gtr::tabs::write_ascii_tab(plain, u, t, o);
     EXPECT_EQ(plain.str().find("Time:"), std::string::npos);

@@ -35,8 +35,8 @@ void trim_silent_tail(MonoAudio& audio, double threshold_db = -60.0, double keep
 MonoAudio load_audio(const std::string& path);
 
 // Semitone bands of the analysis: MIDI pitches kLowestBand..kHighestBand.
-inline constexpr int kLowestBand = 24;   // C1, 32.7 Hz
-inline constexpr int kHighestBand = 120; // C9, 8.4 kHz
+inline constexpr int kLowestBand = 24;    // C1, 32.7 Hz
+inline constexpr int kHighestBand = 120;  // C9, 8.4 kHz
 inline constexpr int kBands = kHighestBand - kLowestBand + 1;
 // Pitches a note may have (templates): E1 .. C7.
 inline constexpr int kLowestPitch = 28;
@@ -44,19 +44,19 @@ inline constexpr int kHighestPitch = 96;
 inline constexpr int kPitches = kHighestPitch - kLowestPitch + 1;
 
 struct AnalysisOptions {
-  double pitch_window_s = 0.085;   // long frame for pitch (a power of two near this many seconds)
-  double onset_window_s = 0.021;   // short frame for onset detection
-  double onset_hop_s = 0.005;      // onset function resolution
-  double onset_min_gap_s = 0.03;   // two detected onsets are at least this far apart
-  double onset_threshold = 0.08;   // peak height over the local mean, as a share of the 99th percentile
-  double display_hop_s = 0.02;     // spectrogram frames for pictures and alignment
+  double pitch_window_s = 0.085;  // long frame for pitch (a power of two near this many seconds)
+  double onset_window_s = 0.021;  // short frame for onset detection
+  double onset_hop_s = 0.005;     // onset function resolution
+  double onset_min_gap_s = 0.03;  // two detected onsets are at least this far apart
+  double onset_threshold = 0.08;  // peak height over the local mean, as a share of the 99th percentile
+  double display_hop_s = 0.02;    // spectrogram frames for pictures and alignment
 };
 
 // A magnitude spectrogram on semitone bands (bands kLowestBand..), in dB re full scale.
 struct Spectrogram {
-  double hop_s = 0.02;                // frame i is centred on i * hop_s
+  double hop_s = 0.02;  // frame i is centred on i * hop_s
   std::size_t frames = 0;
-  std::vector<float> db;              // frames * kBands, frame-major
+  std::vector<float> db;  // frames * kBands, frame-major
   float at(std::size_t frame, int band) const { return db[frame * kBands + static_cast<std::size_t>(band)]; }
 };
 

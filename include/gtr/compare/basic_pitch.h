@@ -42,7 +42,7 @@ struct Posteriorgrams {
 struct NoteCreationOptions {
   float onset_threshold = 0.5f;
   float frame_threshold = 0.3f;
-  int min_note_frames = 11;   // predict()'s minimum_note_length 127.70 ms, in frames
+  int min_note_frames = 11;  // predict()'s minimum_note_length 127.70 ms, in frames
   bool infer_onsets = true;
   bool melodia_trick = true;
   int energy_tolerance = 11;

@@ -31,7 +31,7 @@ enum class NoteStatus { kMatched, kWrong, kMissing, kExtra };
 const char* to_string(ErrorKind kind);
 
 struct NoteError {
-  double time_s = 0.0;      // reference time: the expected onset (wrong, missing) or the found one (extra)
+  double time_s = 0.0;  // reference time: the expected onset (wrong, missing) or the found one (extra)
   ErrorKind kind = ErrorKind::kMissing;
   int expected_pitch = -1;  // MIDI; -1 for extra notes
   int found_pitch = -1;     // MIDI; -1 for missing notes
@@ -40,16 +40,16 @@ struct NoteError {
 // A note heard in the audio, in reference time.
 struct FoundNote {
   double onset_s = 0.0;
-  double offset_s = 0.0;   // where its band falls 14 dB below its peak (or the next onset of that pitch)
+  double offset_s = 0.0;  // where its band falls 14 dB below its peak (or the next onset of that pitch)
   int pitch = 60;
-  float strength = 0.0f;   // template amplitude relative to the piece's typical note
+  float strength = 0.0f;  // template amplitude relative to the piece's typical note
 };
 
 struct CompareOptions {
-  MatchOptions match;              // mir_eval tolerances
+  MatchOptions match;  // mir_eval tolerances
   AnalysisOptions analysis;
-  bool estimate_lag = true;        // against a score: find the audio's delay (up to max_lag_s), slowly varying
-                                   // (FluidSynth drifts on pieces with many tempo changes)
+  bool estimate_lag = true;  // against a score: find the audio's delay (up to max_lag_s), slowly varying
+                             // (FluidSynth drifts on pieces with many tempo changes)
   // Against a score: notes of one pitch starting within `unison_window_s` of each other (a part
   // doubled in unison, e.g. cello and violone, or two tracks of one line) sound as one note, and
   // no analysis of the audio can tell how many were meant; they are scored as one reference note
@@ -58,30 +58,30 @@ struct CompareOptions {
   double max_lag_s = 0.3;
   // Thresholds, as shares of the piece's typical note strength (median of the strongest pitch
   // at each detected onset).
-  float expected_threshold = 0.06f;  // an expected note is heard above this
-  float extra_threshold = 0.40f;     // an unexpected note: harmonic salience, share of the typical onset's
-  float transcribe_threshold = 0.2f; // a transcribed note (audio reference): salience share, as above
+  float expected_threshold = 0.06f;   // an expected note is heard above this
+  float extra_threshold = 0.40f;      // an unexpected note: harmonic salience, share of the typical onset's
+  float transcribe_threshold = 0.2f;  // a transcribed note (audio reference): salience share, as above
   // Audio reference, learned transcriber: one of our notes is in the reference when Basic Pitch's
   // onset posterior of its pitch peaks above this within the onset tolerance (0: blind notes only).
   float learned_evidence = 0.3f;
 };
 
 struct Comparison {
-  std::string reference_kind;            // "midi" or "audio"
-  std::string transcriber;               // audio references: "templates" or "basic-pitch"
-  Scores scores;                         // onset + pitch
-  std::optional<Scores> with_offsets;    // when options.match.use_offsets
-  std::vector<NoteError> errors;         // by time
-  std::vector<TimedPitch> reference;     // reference notes (from the score, or transcribed), reference time
-  std::vector<FoundNote> found;          // notes heard in the audio, reference time
-  std::vector<long> reference_match;     // per reference note: index into found, or -1
-  std::vector<long> found_match;         // per found note: index into reference, or -1
-  std::vector<NoteStatus> reference_status;  // kMatched, kWrong or kMissing
-  std::vector<NoteStatus> found_status;      // kMatched, kWrong or kExtra
-  Spectrogram audio_spectrogram;         // of the audio, audio time
-  Spectrogram reference_spectrogram;     // of the reference audio, or a picture of the score's harmonics
-  double lag_s = 0.0;                    // against a score: audio time = reference time + lag_s (the median
-                                         // of the delay curve, which moves by at most 30 ms per 4 s)
+  std::string reference_kind;                        // "midi" or "audio"
+  std::string transcriber;                           // audio references: "templates" or "basic-pitch"
+  Scores scores;                                     // onset + pitch
+  std::optional<Scores> with_offsets;                // when options.match.use_offsets
+  std::vector<NoteError> errors;                     // by time
+  std::vector<TimedPitch> reference;                 // reference notes (from the score, or transcribed), reference time
+  std::vector<FoundNote> found;                      // notes heard in the audio, reference time
+  std::vector<long> reference_match;                 // per reference note: index into found, or -1
+  std::vector<long> found_match;                     // per found note: index into reference, or -1
+  std::vector<NoteStatus> reference_status;          // kMatched, kWrong or kMissing
+  std::vector<NoteStatus> found_status;              // kMatched, kWrong or kExtra
+  Spectrogram audio_spectrogram;                     // of the audio, audio time
+  Spectrogram reference_spectrogram;                 // of the reference audio, or a picture of the score's harmonics
+  double lag_s = 0.0;                                // against a score: audio time = reference time + lag_s (the median
+                                                     // of the delay curve, which moves by at most 30 ms per 4 s)
   std::vector<std::pair<double, double>> alignment;  // against audio: (audio s, reference s) along the path
   double audio_duration_s = 0.0, reference_duration_s = 0.0;
 };
@@ -112,7 +112,8 @@ Comparison compare_to_audio_learned(const MonoAudio& audio, const MonoAudio& ref
                                     const std::vector<TimedPitch>& audio_notes, const CompareOptions& options = {});
 // The scoring behind it, with both note lists given (audio time and reference time): the
 // alignment, the audio's notes carried into reference time, mir_eval matching, the errors.
-Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference, const std::vector<TimedPitch>& audio_notes,
+Comparison compare_note_lists(const MonoAudio& audio, const MonoAudio& reference,
+                              const std::vector<TimedPitch>& audio_notes,
                               const std::vector<TimedPitch>& reference_notes, const CompareOptions& options = {});
 
 // The notes of a recording (onset detection + template decomposition), audio time.

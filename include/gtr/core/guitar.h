@@ -33,11 +33,11 @@ std::optional<int> parse_note_name(std::string_view text);
 std::string note_name(int pitch);  // 60 -> "C4"
 
 struct GuitarSpec {
-  double scale_length_mm = 650.0;      // classical; 647.7 for the electric preset
-  double nut_string_span_mm = 43.0;    // string 6 to string 1 at the nut
-  double bridge_string_span_mm = 58.0; // string 6 to string 1 at the saddle
-  int frets = 20;                      // highest playable fret (positions 0..frets)
-  int capo = 0;                        // fret of the capo, 0 = none
+  double scale_length_mm = 650.0;       // classical; 647.7 for the electric preset
+  double nut_string_span_mm = 43.0;     // string 6 to string 1 at the nut
+  double bridge_string_span_mm = 58.0;  // string 6 to string 1 at the saddle
+  int frets = 20;                       // highest playable fret (positions 0..frets)
+  int capo = 0;                         // fret of the capo, 0 = none
   Tuning tuning;
 
   static GuitarSpec classical() { return {}; }

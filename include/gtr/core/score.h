@@ -34,12 +34,12 @@ struct TimeSignature {
 
 // One voice of a multi-part file as the reader found it: a MIDI track and channel that hold notes.
 struct Part {
-  int track = 0;        // track chunk, 0-based
-  int channel = 0;      // 0..15 (drums are 9)
-  int program = -1;     // GM program 0..127 in force at its first note; -1 = the file sets none
-  std::string name;     // the track's name (meta 0x03), UTF-8; may be empty
-  int notes = 0;        // in the file, whether played or not
-  int lowest = 0;       // pitch range, MIDI numbers
+  int track = 0;     // track chunk, 0-based
+  int channel = 0;   // 0..15 (drums are 9)
+  int program = -1;  // GM program 0..127 in force at its first note; -1 = the file sets none
+  std::string name;  // the track's name (meta 0x03), UTF-8; may be empty
+  int notes = 0;     // in the file, whether played or not
+  int lowest = 0;    // pitch range, MIDI numbers
   int highest = 0;
   bool played = false;  // its notes are in Score::notes
 };

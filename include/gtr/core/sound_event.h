@@ -14,9 +14,9 @@ enum class SoundKind : std::uint8_t {
 
 struct SoundEvent {
   double time_s = 0.0;
-  int string = 1;          // 1..6
-  int pitch = 64;          // MIDI number the string sounds (for kPluck / kMute)
-  float velocity = 0.6f;   // 0..1
+  int string = 1;         // 1..6
+  int pitch = 64;         // MIDI number the string sounds (for kPluck / kMute)
+  float velocity = 0.6f;  // 0..1
   SoundKind kind = SoundKind::kPluck;
 };
 

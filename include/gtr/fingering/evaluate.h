@@ -19,9 +19,9 @@ namespace gtr::fingering {
 struct TruthNote {
   double onset_s = 0.0;
   int pitch = 0;
-  int string = 0;    // 1..6
-  int fret = 0;      // 0 = open
-  int finger = -1;   // 0..4, -1 where the tab gives none
+  int string = 0;   // 1..6
+  int fret = 0;     // 0 = open
+  int finger = -1;  // 0..4, -1 where the tab gives none
 };
 
 // A truth note matches a score note of its pitch at this key: onsets in the data are whole MIDI
@@ -62,11 +62,15 @@ struct Tally {
   long pieces = 0;
 
   Tally& operator+=(const Tally& o);
-  double string_pct() const { return matched ? 100.0 * static_cast<double>(string_ok) / static_cast<double>(matched) : 0.0; }
+  double string_pct() const {
+    return matched ? 100.0 * static_cast<double>(string_ok) / static_cast<double>(matched) : 0.0;
+  }
   double string_fret_pct() const {
     return matched ? 100.0 * static_cast<double>(string_fret_ok) / static_cast<double>(matched) : 0.0;
   }
-  double finger_pct() const { return fingered ? 100.0 * static_cast<double>(finger_ok) / static_cast<double>(fingered) : 0.0; }
+  double finger_pct() const {
+    return fingered ? 100.0 * static_cast<double>(finger_ok) / static_cast<double>(fingered) : 0.0;
+  }
 };
 
 // Scores `plan` (parallel to score.notes) against the truth.
@@ -79,7 +83,8 @@ Tally score_truth(const std::vector<TruthNote>& truth);
 std::map<std::string, std::string> piece_lengths(const std::filesystem::path& dir);
 
 struct EvalOptions {
-  std::vector<Method> methods{Method::kLowest, Method::kWindow, Method::kGlobal, Method::kLive};  // planners (plan_with)
+  std::vector<Method> methods{Method::kLowest, Method::kWindow, Method::kGlobal,
+                              Method::kLive};  // planners (plan_with)
   HandrixOptions handrix;
   bool include_tune = true, include_held_out = true;
 };

@@ -17,13 +17,13 @@
 namespace gtr::fingering {
 
 struct FitOptions {
-  int folds = 5;            // K: piece p is in fold name_hash(name) % K
-  int epochs = 6;           // passes over the training pieces
-  double step = 0.05;       // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
-  double margin = 1.0;      // loss augmentation: in training, each note off the tab's string is this much cheaper
+  int folds = 5;               // K: piece p is in fold name_hash(name) % K
+  int epochs = 6;              // passes over the training pieces
+  double step = 0.05;          // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
+  double margin = 1.0;         // loss augmentation: in training, each note off the tab's string is this much cheaper
   double finger_margin = 1.0;  // ... and each note with a finger other than the tab's
-  double finger_price = 2.0;  // the tab's path: a finger other than the tab's costs this (where it gives one)
-  int jobs = 2;             // folds fitted side by side
+  double finger_price = 2.0;   // the tab's path: a finger other than the tab's costs this (where it gives one)
+  int jobs = 2;                // folds fitted side by side
 };
 
 // One piece in one kind of note lengths, with its truth per score note.
@@ -40,13 +40,14 @@ struct FitPiece {
 std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir);
 
 // The weights (detail::model_weights) fitted on `train`, starting from `start`.
-HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& options);
+HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start,
+                           const FitOptions& options);
 
 // Cross-validated figures per kind of note lengths.
 struct FitRow {
   std::string lengths;
   Tally lowest, window_start, global_start, window_fit, global_fit;  // start = the options before the fit
-  FitRow& operator+=(const FitRow& o);  // pools the tallies (same lengths)
+  FitRow& operator+=(const FitRow& o);                               // pools the tallies (same lengths)
 };
 struct FitReport {
   std::vector<FitRow> rows;  // real, gap, legato (those present)

@@ -75,25 +75,28 @@ struct HandModel {
                                       {fitted::finger2_alpha, fitted::finger2_beta, 1.05, 2.0, fitted::finger2_use},
                                       {fitted::finger3_alpha, fitted::finger3_beta, 1.10, 2.0, fitted::finger3_use},
                                       {fitted::finger4_alpha, fitted::finger4_beta, 1.25, 2.0, fitted::finger4_use}}};
-  double hand_size_mm = 190.0;       // hand length, wrist crease to middle fingertip (adult mean ~190)
-  double span_fraction = 0.62;       // widest index-to-little stretch along the neck / hand length
-  double press_cost = fitted::press_cost;           // stopping a string at all (an open string costs nothing)
-  double barre_cost = fitted::barre_cost;           // laying the index flat across strings
-  double barre_per_string = fitted::barre_per_string;    // ... and for each string it covers
-  double height_cost_per_cm = fitted::height_cost_per_cm;  // the hand sitting up the neck, per cm of the index from the nut
-  double open_in_position_cost = fitted::open_in_position_cost;  // an open string while the hand is at fret >= 5 (timbre, legato)
-  double shift_cost_per_cm = fitted::shift_cost_per_cm;   // f_wrist: moving the hand along the neck, per cm
-  double shift_cost_fixed = fitted::shift_cost_fixed;     // f_wrist: any shift at all (the hand lifts and lands)
-  std::array<double, kShiftBands> shift_distance_cost = fitted::shift_distance_cost;  // ... learned, by shift_band of its length
+  double hand_size_mm = 190.0;             // hand length, wrist crease to middle fingertip (adult mean ~190)
+  double span_fraction = 0.62;             // widest index-to-little stretch along the neck / hand length
+  double press_cost = fitted::press_cost;  // stopping a string at all (an open string costs nothing)
+  double barre_cost = fitted::barre_cost;  // laying the index flat across strings
+  double barre_per_string = fitted::barre_per_string;  // ... and for each string it covers
+  double height_cost_per_cm =
+      fitted::height_cost_per_cm;  // the hand sitting up the neck, per cm of the index from the nut
+  double open_in_position_cost =
+      fitted::open_in_position_cost;  // an open string while the hand is at fret >= 5 (timbre, legato)
+  double shift_cost_per_cm = fitted::shift_cost_per_cm;  // f_wrist: moving the hand along the neck, per cm
+  double shift_cost_fixed = fitted::shift_cost_fixed;    // f_wrist: any shift at all (the hand lifts and lands)
+  std::array<double, kShiftBands> shift_distance_cost =
+      fitted::shift_distance_cost;  // ... learned, by shift_band of its length
   // The treble strings lie nearest the palm, so the fingers curl more to stop them and their
   // spread along the neck narrows: a first-position G or D on strings 1-2 falls to the little
   // finger, the same fret on the bass strings to the ring finger (as in the tabs). How far the
   // little finger's rest point moves toward the nut on string 1, in frets (the ring finger 2/3 of
   // it, the middle 1/3; nothing on the middle and bass strings).
   double finger_curl_frets = 1.0;
-  double finger_move_cost = fitted::finger_move_cost;     // a finger that was down elsewhere moves to a new spot
-  double finger_slide_cost = fitted::finger_slide_cost;   // ... along its string (a guide finger)
-  double finger_cross_cost = fitted::finger_cross_cost;   // ... to another string at the same fret
+  double finger_move_cost = fitted::finger_move_cost;    // a finger that was down elsewhere moves to a new spot
+  double finger_slide_cost = fitted::finger_slide_cost;  // ... along its string (a guide finger)
+  double finger_cross_cost = fitted::finger_cross_cost;  // ... to another string at the same fret
   // Time: a shift along the neck takes the fastest minimum-jerk move the hands can make (`limits`,
   // the HandLimits the motion holds too: peak speed 1.875 D/T, peak acceleration 5.774 D/T^2, never
   // under min_shift_s; a change of the wrist's flexion between the bass-only and the treble-only
@@ -140,20 +143,22 @@ struct HandModel {
   // 672 with no such way, 599 at 3, 579 at 8 (both losing two-string unisons the hand held), 580
   // at 20 with no file worse.
   double unison_cost = fitted::unison_cost;
-  double cut_sustain_cost = fitted::cut_sustain_cost;     // a still-sounding note cut short by a new note on its string
+  double cut_sustain_cost = fitted::cut_sustain_cost;  // a still-sounding note cut short by a new note on its string
   // Terms learned from the human tabs (gtr/fingering/fit.h) beside the hand's own; 0 leaves one out.
-  double open_cost = fitted::open_cost;                          // any open string (open_in_position_cost adds to it)
-  std::array<double, kStrings> string_cost = fitted::string_cost;  // a note on string s (index s - 1): the bass low, the melody high
+  double open_cost = fitted::open_cost;  // any open string (open_in_position_cost adds to it)
+  std::array<double, kStrings> string_cost =
+      fitted::string_cost;  // a note on string s (index s - 1): the bass low, the melody high
   std::array<double, kPositionBands> position_band_cost = fitted::position_band_cost;  // the hand in position_band(c)
   // Where each string is played: a note on string s with the hand in band b, [(s - 1) * kPositionBands + b].
-  std::array<double, kStrings * kPositionBands> string_band_cost = fitted::string_band_cost;
+  std::array<double, kStrings* kPositionBands> string_band_cost = fitted::string_band_cost;
   // Finger i pressing fret f with the hand at c: f - (c + i - 1) frets off its rest, clamped to -2..2,
   // [(i - 1) * 5 + offset + 2] (index reaching back, little finger stretching: the players' habits).
   std::array<double, 4 * 5> finger_offset_cost = fitted::finger_offset_cost;
-  double span_cost_per_fret = fitted::span_cost_per_fret;                 // a chord's stopped notes spread over frets (fmax - fmin)
-  double quick_shift_cost = fitted::quick_shift_cost;                   // a shift into an event under quick_shift_gap_s after the last
-  double quick_shift_gap_s = 0.25;                 //   (players shift at rests and long notes)
-  double top_string_change_cost = fitted::top_string_change_cost;             // per string the event's highest string moves (a melody kept on one string)
+  double span_cost_per_fret = fitted::span_cost_per_fret;  // a chord's stopped notes spread over frets (fmax - fmin)
+  double quick_shift_cost = fitted::quick_shift_cost;  // a shift into an event under quick_shift_gap_s after the last
+  double quick_shift_gap_s = 0.25;                     //   (players shift at rests and long notes)
+  double top_string_change_cost =
+      fitted::top_string_change_cost;  // per string the event's highest string moves (a melody kept on one string)
   // The hand where the phrase around it does not fit: per kReachEvents scale, times the share of
   // its notes neither an open string nor a stop within reach plays (a position held across a
   // phrase; detail::EventTable::unreached says what is within reach).
@@ -165,7 +170,7 @@ struct HandModel {
   // Since unisons played once and the rehearsal's time price (--rehearse 3): 533 at 5, 504 at 8,
   // 493 at 12, 490 at 16, 498 at 24.
   double avoid_cost = 16.0;
-  double large_cost = 1e6;           // L: an impossible assignment
+  double large_cost = 1e6;  // L: an impossible assignment
   // Options of an event costing more than its best by this much are dropped before the search
   // (bigger than any context cost can be: a shift across the neck plus six cut notes).
   double prune_margin = 30.0;
@@ -185,7 +190,7 @@ struct HandrixOptions {
   // Rehearsal feedback: window and global modes price every option that plays one of these notes
   // the avoided way HandModel::avoid_cost more (the live mode decides before any rehearsal).
   std::vector<AvoidedFingering> avoid;
-  int lookahead = 6;              // W: note events read ahead (window mode)
+  int lookahead = 6;  // W: note events read ahead (window mode)
   // Window mode: each event's options extend only the previous event's this many cheapest ways
   // to get there (a beam; the global mode reads them all). 4 keeps the ClassTab figures of reading
   // them all at half the time.

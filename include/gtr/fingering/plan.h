@@ -19,13 +19,13 @@ enum class Unplayable : char { kNone, kSpan, kFingers, kStrings };
 const char* to_string(Unplayable u);  // "" for kNone
 
 struct NoteFingering {
-  int string = 1;           // 1 (high E) .. 6 (low E)
-  int fret = 0;             // 0 = open, counted from the capo
-  int finger = 0;           // left hand: 0 open string, 1 index .. 4 little
-  int hand_position = 1;    // fret under the index finger when this note sounds
-  bool barre = false;       // the index lies across several strings at this note's fret
-  PluckFinger pluck = PluckFinger::kIndex;  // right hand
-  double cost = 0.0;        // the optimiser's cost share of this note (0 for baselines)
+  int string = 1;                             // 1 (high E) .. 6 (low E)
+  int fret = 0;                               // 0 = open, counted from the capo
+  int finger = 0;                             // left hand: 0 open string, 1 index .. 4 little
+  int hand_position = 1;                      // fret under the index finger when this note sounds
+  bool barre = false;                         // the index lies across several strings at this note's fret
+  PluckFinger pluck = PluckFinger::kIndex;    // right hand
+  double cost = 0.0;                          // the optimiser's cost share of this note (0 for baselines)
   Unplayable unplayable = Unplayable::kNone;  // its chord as the optimiser found it (window, global)
 };
 

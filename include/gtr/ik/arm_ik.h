@@ -30,7 +30,6 @@
 #pragma once
 
 #include <array>
-
 #include <glm/glm.hpp>
 
 #include "gtr/ik/frames.h"
@@ -52,7 +51,7 @@ struct FingerTarget {
   // its tip (a barre: along the fret wire, across the strings). Zero = any direction. The palm's
   // sub-base steps then put the base where the straight finger lies on that line through the tip.
   glm::dvec3 line_dir_world{0.0};
-  double weight = 1.0;   // kPress: its share in the palm's centroid (0..1; ramps keep the palm smooth)
+  double weight = 1.0;  // kPress: its share in the palm's centroid (0..1; ramps keep the palm smooth)
   // The finger's plane (its MCP abduction). By default the plane through the target, which is exact
   // wherever the target is reachable; but near the abduction axis (a curled fingertip under its
   // knuckle, at distance rho from the axis) that plane turns at v / rho for a target moving at v, and
@@ -65,21 +64,21 @@ struct FingerTarget {
 };
 
 struct FingerSolve {
-  WorldPoint tip_world;        // where the fingertip really is (forward kinematics)
-  double distance_mm = 0.0;    // to its target (0 for relaxed fingers)
-  double line_miss_mm = 0.0;   // a flat finger with a line: its base from where the line wants it (else 0)
+  WorldPoint tip_world;              // where the fingertip really is (forward kinematics)
+  double distance_mm = 0.0;          // to its target (0 for relaxed fingers)
+  double line_miss_mm = 0.0;         // a flat finger with a line: its base from where the line wants it (else 0)
   double plane_abduction_rad = 0.0;  // abduction of the plane it was solved in (before the elliptic cone)
-  int iterations = 0;          // FABRIK iterations of the last finger solve
-  bool reached = false;        // distance_mm <= reach_tolerance_mm
+  int iterations = 0;                // FABRIK iterations of the last finger solve
+  bool reached = false;              // distance_mm <= reach_tolerance_mm
 };
 
 struct ArmSolve {
   std::array<FingerSolve, kFingers> fingers{};
-  WorldPoint wrist_world;            // where the wrist really is
-  WorldPoint wrist_target_world;     // the wrist target of the final arm solve (after the sub-base steps)
-  double palm_shift_mm = 0.0;        // |wrist_target_world - job's wrist_world|: how far the sub-base moved it
-  double wrist_error_mm = 0.0;       // |wrist_world - wrist_target_world|: the arm's joint limits
-  int palm_iterations = 0;           // sub-base (centroid) iterations run
+  WorldPoint wrist_world;         // where the wrist really is
+  WorldPoint wrist_target_world;  // the wrist target of the final arm solve (after the sub-base steps)
+  double palm_shift_mm = 0.0;     // |wrist_target_world - job's wrist_world|: how far the sub-base moved it
+  double wrist_error_mm = 0.0;    // |wrist_world - wrist_target_world|: the arm's joint limits
+  int palm_iterations = 0;        // sub-base (centroid) iterations run
 };
 
 enum class FingerSolver {
@@ -97,15 +96,15 @@ struct ArmIkJob {
   glm::dvec3 elbow_hint_world{0, -1, 0};
   std::array<FingerTarget, kFingers> fingers{};
   FingerSolver solver = FingerSolver::kClosedForm;
-  double tolerance_mm = 0.01;        // FABRIK tolerance for each finger chain (kFabrik)
-  double reach_tolerance_mm = 0.5;   // a pressing finger closer than this has reached
-  int finger_iterations = 32;        // FABRIK cap per finger solve (kFabrik)
+  double tolerance_mm = 0.01;       // FABRIK tolerance for each finger chain (kFabrik)
+  double reach_tolerance_mm = 0.5;  // a pressing finger closer than this has reached
+  int finger_iterations = 32;       // FABRIK cap per finger solve (kFabrik)
   // Cap on sub-base iterations: while a pressing finger (weight > 0) misses, the wrist moves to the
   // weighted centroid of every pressing finger's proposal (its base moved by its miss), the arm
   // follows and the fingers reach again. 0 = the wrist stays where asked.
   int palm_iterations = 12;
-  Pose* pose = nullptr;              // required: this arm's joints are overwritten
-  ArmSolve* result = nullptr;        // required
+  Pose* pose = nullptr;        // required: this arm's joints are overwritten
+  ArmSolve* result = nullptr;  // required
 
   bool Validate() const;
   bool Run() const;
@@ -113,15 +112,16 @@ struct ArmIkJob {
 
 // Forward kinematics of one arm's shoulder-elbow-wrist chain in `pose`: the wrist joint's world
 // rotation and position (the palm frame the fingers are solved from).
-void wrist_frame(const Skeleton& skeleton, Side side, const Pose& pose, glm::dmat3& rotation_world, glm::dvec3& wrist_world);
+void wrist_frame(const Skeleton& skeleton, Side side, const Pose& pose, glm::dmat3& rotation_world,
+                 glm::dvec3& wrist_world);
 
 // The plane of a long finger (1..4) toward `target_world`, seen from the palm frame (wrist rotation
 // and position): the MCP abduction (rad) whose plane holds the target, as ArmIkJob's default where
 // that is within the range; beyond it a continuous function of the target (from one limit to the
 // other around the rest of the half turn) where the job's default clamps to the nearer limit and so
-// jumps where the target passes straight beside the knuckle. `behind_mm` > 0 measures the plane from a point that far proximal of the knuckle along the palm
-// instead: not exact, but well conditioned however near the knuckle the target passes (the plane
-// turns at most at v / behind_mm for a target moving at v).
+// jumps where the target passes straight beside the knuckle. `behind_mm` > 0 measures the plane from a point that far
+// proximal of the knuckle along the palm instead: not exact, but well conditioned however near the knuckle the target
+// passes (the plane turns at most at v / behind_mm for a target moving at v).
 double finger_plane_rad(const Skeleton& skeleton, Side side, int finger, const glm::dmat3& wrist_rotation_world,
                         const glm::dvec3& wrist_world, const glm::dvec3& target_world, double behind_mm = 0.0);
 

@@ -17,11 +17,10 @@
 #pragma once
 
 #include <cstdio>
+#include <glm/glm.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "gtr/ik/motion.h"
 #include "gtr/ik/motion_sequence.h"
@@ -66,7 +65,8 @@ class BvhStreamWriter {
 // One frame's channel values (the MOTION line) of a pose, in HIERARCHY order, in degrees.
 // `previous`: the frame before (same layout), whose values the Euler triples are chosen nearest
 // to; without it, each triple has its middle (X) angle within +-90 and the others within +-180.
-std::vector<double> bvh_channels(const Skeleton& skeleton, const Pose& pose, const std::vector<double>* previous = nullptr);
+std::vector<double> bvh_channels(const Skeleton& skeleton, const Pose& pose,
+                                 const std::vector<double>* previous = nullptr);
 
 // A parsed BVH file (enough of the format to check what we write and to read others' files).
 struct BvhJoint {

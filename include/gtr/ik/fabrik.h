@@ -17,9 +17,8 @@
 // Thread safety: a job touches only its own inputs and outputs.
 #pragma once
 
-#include <span>
-
 #include <glm/glm.hpp>
+#include <span>
 
 namespace gtr::ik {
 
@@ -37,10 +36,10 @@ class FabrikConstraint {
 };
 
 struct FabrikResult {
-  int iterations = 0;         // forward+backward pairs run (0 for the unreachable stretch)
-  double distance_mm = 0.0;   // |p_{n-1} - target| at the end
-  bool reachable = false;     // |target - base| <= total length
-  bool converged = false;     // distance_mm <= tolerance
+  int iterations = 0;        // forward+backward pairs run (0 for the unreachable stretch)
+  double distance_mm = 0.0;  // |p_{n-1} - target| at the end
+  bool reachable = false;    // |target - base| <= total length
+  bool converged = false;    // distance_mm <= tolerance
 };
 
 struct FabrikChainJob {

@@ -56,15 +56,15 @@
 namespace gtr::ik {
 
 struct MotionOptions {
-  double press_s = 0.030;          // hover -> pressed
-  double press_lead_s = 0.010;     // pressed this long before the onset
-  double lift_s = 0.025;           // pressed -> hover after the note
+  double press_s = 0.030;               // hover -> pressed
+  double press_lead_s = 0.010;          // pressed this long before the onset
+  double lift_s = 0.025;                // pressed -> hover after the note
   double press_during_shift_s = 0.030;  // a press may begin this long before its hand shift ends (the
-                                       // fingertip reaches over the shift's last few mm)
-  double hover_mm = 8.0;           // fingertip pad above its string while hovering
-  double fingertip_radius_mm = 6.0;  // pad radius: the chain's tip is the pad centre
-  double fret_height_mm = 1.2;     // a pressed string touches the fret wire at this height
-  double press_tolerance_mm = 0.6; // pad within this of the wire height counts as pressing
+                                        // fingertip reaches over the shift's last few mm)
+  double hover_mm = 8.0;                // fingertip pad above its string while hovering
+  double fingertip_radius_mm = 6.0;     // pad radius: the chain's tip is the pad centre
+  double fret_height_mm = 1.2;          // a pressed string touches the fret wire at this height
+  double press_tolerance_mm = 0.6;      // pad within this of the wire height counts as pressing
   // How fast the hand shifts, a fingertip travels between hover points and the palm moves (the
   // same limits the fingering's optimiser and the live hands hold).
   HandLimits limits;
@@ -73,13 +73,13 @@ struct MotionOptions {
   double approach_s = 0.120;          // plucking finger: rest -> stroke start, stroke end -> rest
   double strum_spread_s = 0.008;      // one finger sweeping several strings: about this apart
   double held_weight = 0.25;          // a finger holding an earlier note, in the palm's centroid (new = 1)
-  double barre_weight = 50.0;         // a new barre in the palm's centroid: it holds several strings, so the others give way
-  double palm_move_max_s = 0.250;     // a palm correction takes the time there is since the last onset, up to this
+  double barre_weight = 50.0;  // a new barre in the palm's centroid: it holds several strings, so the others give way
+  double palm_move_max_s = 0.250;  // a palm correction takes the time there is since the last onset, up to this
   // Notes pressed this soon after an onset (a grace note, a rolled chord, a fast arpeggio) are
   // placed for with that onset's: no palm move of at least min_palm_move_s fits between them.
   double palm_group_s = 0.060;
-  int palm_plan_iterations = 40;      // sub-base iterations of the per-event static solve
-  double palm_turn_max_deg = 24.0;    // the planned palm may also turn this much when fingers cannot reach
+  int palm_plan_iterations = 40;    // sub-base iterations of the per-event static solve
+  double palm_turn_max_deg = 24.0;  // the planned palm may also turn this much when fingers cannot reach
   FingerSolver finger_solver = FingerSolver::kClosedForm;
   // A fretting finger's plane off the string (see PlanePlan, motion_schedule.h): measured from this far behind
   // its knuckle (a fingertip sweeping past its knuckle at ~1 m/s would otherwise turn the abduction
@@ -96,10 +96,10 @@ enum class PressState { kNone, kTouching, kPressing };
 
 // What the fretting hand does to one string at time t.
 struct StringContact {
-  int finger = 0;                   // 1 index .. 4 little; 0 = no finger on this string
-  int fret = 0;                     // the fret space the fingertip is in (counted from the capo)
+  int finger = 0;  // 1 index .. 4 little; 0 = no finger on this string
+  int fret = 0;    // the fret space the fingertip is in (counted from the capo)
   PressState state = PressState::kNone;
-  double target_distance_mm = -1.0; // fingertip to its planned target on this string; -1 if none
+  double target_distance_mm = -1.0;  // fingertip to its planned target on this string; -1 if none
 };
 
 struct Contact {
@@ -124,8 +124,8 @@ struct Crossings {
 struct MotionFrame {
   double time_s = 0.0;
   Pose pose;
-  PoseState state;                    // forward kinematics of `pose` (world frame)
-  std::array<ArmSolve, 2> solve{};    // [Side]: per finger where it is and how far from its target
+  PoseState state;                  // forward kinematics of `pose` (world frame)
+  std::array<ArmSolve, 2> solve{};  // [Side]: per finger where it is and how far from its target
   std::array<std::array<FingerTarget, kFingers>, 2> targets{};  // what each finger aimed at
 };
 
@@ -164,7 +164,7 @@ class Motion {
   static constexpr double kLeadInSpeedShare = 0.5, kMinLeadInS = 0.040, kMaxLeadInS = 0.400;
   void take_over_from(const Pose& from, double seam_s);
   double lead_in_end_s() const { return lead_in_from_s_ + lead_in_s_; }  // no lead-in: 0
-  void own_pose(double t, MotionFrame& out) const;  // the pose without the lead-in (as planned)
+  void own_pose(double t, MotionFrame& out) const;                       // the pose without the lead-in (as planned)
   Contact contact(double t) const;
   Contact contact(const MotionFrame& frame) const;
   // Strings the plucking fingers cross in [t0, t1), measured on the posed fingertips at the planned
@@ -218,7 +218,8 @@ class Motion {
   glm::dvec3 hand_ref(double t) const;
   // An arm job for `side` from the given wrist frame, no finger targets yet (`palm_iterations` 0:
   // the wrist stays where asked).
-  ArmIkJob arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations = 0) const;
+  ArmIkJob arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world,
+                   int palm_iterations = 0) const;
   // The fretting hand's arm job at t (the hand and its planned palm), no finger targets yet.
   ArmIkJob fretting_job(double t) const;
   FingerTarget plucking_target(int finger, double t) const;

@@ -23,7 +23,9 @@ class MotionSequence {
   };
 
   MotionSequence() = default;
-  explicit MotionSequence(std::shared_ptr<const Motion> whole) { add(-std::numeric_limits<double>::infinity(), std::move(whole)); }
+  explicit MotionSequence(std::shared_ptr<const Motion> whole) {
+    add(-std::numeric_limits<double>::infinity(), std::move(whole));
+  }
 
   // Appends a motion taking over at from_s (after the last one's); the same motion as the last
   // again (a window without notes) extends it. Throws std::invalid_argument out of order or null.
@@ -66,8 +68,8 @@ class MotionSequence {
     double ratio = 0.0;  // the fastest joint's speed over its limit
     double time_s = 0.0;
     int joint = -1, dof = -1;
-    double tip_mm_s = 0.0;      // the fastest fingertip (either hand)
-    double added_ratio = 0.0;   // the most the seam adds to a joint's own speed, over its limit
+    double tip_mm_s = 0.0;     // the fastest fingertip (either hand)
+    double added_ratio = 0.0;  // the most the seam adds to a joint's own speed, over its limit
   };
   SeamSpeed seam_speed(double dt = 1.0 / 240.0) const;
 

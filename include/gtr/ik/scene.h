@@ -30,22 +30,23 @@ struct HandFrame {
 
 struct HandPlacement {
   // Fretting hand: its knuckle (MCP) line, relative to the board.
-  double knuckle_height_mm = 30.0;    // above the board (fretboard z)
-  double knuckle_outside_mm = 20.0;   // beyond string 1 (fretboard x past string 1)
-  double palm_tilt_deg = 30.0;        // the hand's distal axis rises this much out of the board plane
+  double knuckle_height_mm = 30.0;   // above the board (fretboard z)
+  double knuckle_outside_mm = 20.0;  // beyond string 1 (fretboard x past string 1)
+  double palm_tilt_deg = 30.0;       // the hand's distal axis rises this much out of the board plane
   // Wrist flexion(+)/extension(-) blended from the strings played (the design's heuristic):
   // `high_strings_deg` when only string 1 is played, `low_strings_deg` when only string 6.
   double high_strings_deg = -10.0;
   double low_strings_deg = 15.0;
   // Plucking hand: its knuckle line above the strings over the sound hole.
-  double pluck_y_fraction = 0.82;       // where the strings are plucked, fraction of scale length from the nut
+  double pluck_y_fraction = 0.82;  // where the strings are plucked, fraction of scale length from the nut
   double pluck_knuckle_height_mm = 50.0;
-  double pluck_knuckle_x_mm = -14.0;    // fretboard x of the middle MCP
+  double pluck_knuckle_x_mm = -14.0;  // fretboard x of the middle MCP
 };
 
 class Scene {
  public:
-  Scene(const Skeleton& skeleton, const Fretboard& board, const GuitarPlacement& guitar = {}, const HandPlacement& hands = {});
+  Scene(const Skeleton& skeleton, const Fretboard& board, const GuitarPlacement& guitar = {},
+        const HandPlacement& hands = {});
 
   const Skeleton& skeleton() const { return *skeleton_; }
   const Fretboard& board() const { return *board_; }

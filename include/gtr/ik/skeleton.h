@@ -29,9 +29,8 @@
 #pragma once
 
 #include <array>
-#include <string>
-
 #include <glm/glm.hpp>
+#include <string>
 
 #include "gtr/ik/frames.h"
 
@@ -53,7 +52,9 @@ inline constexpr int kJoints = 1 + 2 * kArmJoints;  // chest + two arms
 
 constexpr int joint_index(Side side, int arm_joint) { return 1 + static_cast<int>(side) * kArmJoints + arm_joint; }
 // finger 0 (thumb): k = 0 CMC, 1 MCP, 2 IP; fingers 1..4: k = 0 MCP, 1 PIP, 2 DIP.
-constexpr int finger_joint(Side side, int finger, int k) { return joint_index(side, kFirstFingerJoint + 3 * finger + k); }
+constexpr int finger_joint(Side side, int finger, int k) {
+  return joint_index(side, kFirstFingerJoint + 3 * finger + k);
+}
 
 enum class JointKind {
   kFixed,         // no DoF (the chest)
@@ -81,7 +82,7 @@ struct JointDef {
   bool has_tip = false;           // the last joint of a finger: an end site at bone_dir * bone_length
   int coupled_to = -1;            // kCoupledHinge: the joint whose angle drives this one
   double coupling_ratio = 0.0;
-  double max_speed_rad_s = 0.0;   // fastest a human turns this joint (per DoF)
+  double max_speed_rad_s = 0.0;  // fastest a human turns this joint (per DoF)
 };
 
 // Joint angles (radians), up to three per joint in the order of JointDef::dof.

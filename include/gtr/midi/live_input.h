@@ -19,7 +19,7 @@
 namespace gtr::midi {
 
 struct LiveMidiMessage {
-  double arrival_s = 0.0;  // seconds on the monotonic clock (steady_clock) when RtMidi handed it over
+  double arrival_s = 0.0;   // seconds on the monotonic clock (steady_clock) when RtMidi handed it over
   std::uint8_t status = 0;  // with the channel in the low nibble
   std::uint8_t data1 = 0;
   std::uint8_t data2 = 0;

@@ -39,17 +39,17 @@
 #include <cstdint>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/core/sound_event.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
-#include "gtr/core/hand_limits.h"
 #include "gtr/perform/performance.h"
 
 namespace gtr::perform {
 
 struct LiveHandsOptions {
-  double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
-  double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
+  double max_delay_s = 0.050;        // a note sounds at most this long after its note-on
+  double onset_tolerance_s = 0.050;  // right pitch within this of the note-on: a hit (mir_eval); later: late
   // LivePerformer: a note that cannot sound at once (its hand must move) waits up to this long for
   // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
   // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
@@ -94,14 +94,14 @@ struct LiveEvents {
 
 // What became of one note-on.
 struct LiveNote {
-  double asked_s = 0.0;       // the note-on
-  int pitch = 60;             // asked
+  double asked_s = 0.0;  // the note-on
+  int pitch = 60;        // asked
   int velocity = 80;
   fingering::NoteFingering fingering;  // the LiveFingerer's decision (fret -1: no string plays it)
-  bool needs_shift = false;   // the hand had to move along the neck
-  double arrival_s = 0.0;     // when the finger is (or would have been) on its fret
-  double sounded_s = 0.0;     // when the string is plucked: min(arrival, asked + max_delay)
-  int sounded_fret = 0;       // what the finger frets at sounded_s (== fingering.fret unless wrong)
+  bool needs_shift = false;            // the hand had to move along the neck
+  double arrival_s = 0.0;              // when the finger is (or would have been) on its fret
+  double sounded_s = 0.0;              // when the string is plucked: min(arrival, asked + max_delay)
+  int sounded_fret = 0;                // what the finger frets at sounded_s (== fingering.fret unless wrong)
   int sounded_pitch = 60;
   NoteStatus status = NoteStatus::kHit;  // kHit, kLate (right pitch past the tolerance), kWrong, kMissed (no string)
   MissCause cause = MissCause::kNone;    // kTooFast for a shift that could not arrive in time
@@ -179,8 +179,8 @@ class LiveHands {
   int target_position_ = -1;
   bool sustain_ = false;
   struct StringState {
-    int pitch = -1;         // asked pitch the string is sounding for, -1 silent
-    int fret = 0;           // fret it sounds at (0 open)
+    int pitch = -1;  // asked pitch the string is sounding for, -1 silent
+    int fret = 0;    // fret it sounds at (0 open)
     double plucked_s = 0.0;
     bool held_by_pedal = false;  // its key is up, the pedal keeps it ringing
   };

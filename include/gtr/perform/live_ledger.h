@@ -19,9 +19,9 @@ class LiveLedger {
  public:
   explicit LiveLedger(bool keep) : keep_(keep) {}
 
-  void add(const LiveNote& n);                 // a note-on, as the live hands played it
-  void note_off(int pitch, double t_s);        // its key released (the asked note's length)
-  void sounded(const SoundEvent& e) {          // an event handed to the stream
+  void add(const LiveNote& n);           // a note-on, as the live hands played it
+  void note_off(int pitch, double t_s);  // its key released (the asked note's length)
+  void sounded(const SoundEvent& e) {    // an event handed to the stream
     if (keep_) performance_.events.push_back(e);
   }
   // Ends the notes still held at `end_s` and writes the report to `path` (atomically).

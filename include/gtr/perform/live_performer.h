@@ -29,8 +29,8 @@ class LivePerformer {
   // `transpose`: keys outside the guitar's range are moved by octaves into it (--out-of-range
   // transpose); otherwise the fingerer finds them no string. `keep_report`: the ledger keeps the
   // notes and events for a report. `board` must outlive this object.
-  LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands, bool transpose,
-                bool keep_report);
+  LivePerformer(const Fretboard& board, const fingering::HandrixOptions& fingering, const LiveHandsOptions& hands,
+                bool transpose, bool keep_report);
 
   // What one call decided: the notes played (a chord gathered over LiveHandsOptions::gather_s is
   // played at once, so one call may play several notes, or none) and their sound events (a delayed
@@ -80,7 +80,8 @@ class LivePerformer {
   LiveNote& next_note(Step& out) { return out.notes[static_cast<std::size_t>(out.note_count++)]; }
   // Chord note k played by the hands (from `start_s`, -1: at once); a unison copy takes its first
   // note's outcome (LiveFingerer::chord_lead) and sounds no stroke of its own.
-  void play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out, double start_s);
+  void play(int k, int pitch, int velocity, const fingering::NoteFingering& f, double t, LiveNote& note, Step& out,
+            double start_s);
 
   // Where the hand went after the same three events the last time (the piece's own repetitions: a
   // phrase played again goes where it went before). Keyed by the pitch sets of the last three
@@ -106,18 +107,21 @@ class LivePerformer {
     std::array<std::int8_t, kSlots> shape_first{};
     std::array<float, kSlots> shape_span_s{};
     std::array<float, kSlots> shape_gap_s{};  // from its first key to its second
-    std::uint64_t prev2 = 0, prev = 0, cur = 0;  // pitch-set hashes of the two events before and the current one (0: none)
-    std::uint64_t learn_key = 0;      // the context the current event's position is to be stored under
-    std::uint64_t event_key = 0;      // the current event's context (its shape is stored under it)
-    std::uint64_t event_key2 = 0;     // a shorter one: the event before and this one's first key
-    bool loose = false;               // LiveHandsOptions::expect_after_one_event: event_key2 too
+    std::uint64_t prev2 = 0, prev = 0,
+                  cur = 0;         // pitch-set hashes of the two events before and the current one (0: none)
+    std::uint64_t learn_key = 0;   // the context the current event's position is to be stored under
+    std::uint64_t event_key = 0;   // the current event's context (its shape is stored under it)
+    std::uint64_t event_key2 = 0;  // a shorter one: the event before and this one's first key
+    bool loose = false;            // LiveHandsOptions::expect_after_one_event: event_key2 too
     int event_keys = 0, event_first = -1;
     double event_first_s = 0.0, event_last_s = 0.0, event_second_s = 0.0;
-    static std::uint64_t context(std::uint64_t a, std::uint64_t b) { return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull); }
+    static std::uint64_t context(std::uint64_t a, std::uint64_t b) {
+      return (a * 0x9E3779B97F4A7C15ull) ^ (b + 0x632BE59BD9B4E019ull);
+    }
     void new_event(double t_s);
     void add_pitch(int pitch, double t_s);
     void played_at(int hand_position);  // the current event's first stopped note's hand position
-    int predict() const;           // where the next event is likely played (0: no idea)
+    int predict() const;                // where the next event is likely played (0: no idea)
     // The current event's keys as they came after its context the last time, when it began with
     // the same key and had more than one: how many, over how long. False: no such chord known.
     bool expect(int& keys, double& span_s) const;
@@ -141,8 +145,8 @@ class LivePerformer {
   bool gathered_ = false;     // the waiting chord waits for its gather window (gather_s)
   bool set_off_ = false;
   double press_until_s_ = 0.0;
-  bool expect_ = true;        // LiveHandsOptions::expect_chords
-  bool pressing_ = false;     // the waiting chord's hand is on its way: it waits for the press
+  bool expect_ = true;     // LiveHandsOptions::expect_chords
+  bool pressing_ = false;  // the waiting chord's hand is on its way: it waits for the press
   fingering::LiveReach reach_;
   Memory memory_;  // the hands' state handed to the fingering at each note-on
 };

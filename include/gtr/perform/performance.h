@@ -40,15 +40,26 @@ const char* to_string(NoteStatus s);
 // pitch, in a chord of more notes than free strings). The live path leaves such notes out as a
 // guitarist does (fingering::HandrixOptions::live_as_played): kSharedString, and kSpan / kNoFinger
 // for a note no hand holds with its chord's other notes (beyond the span, no finger left).
-enum class MissCause { kNone, kOutOfReach, kTooFast, kJointLimit, kCollision, kNotPlucked, kUnison, kSharedString, kSpan, kNoFinger };
+enum class MissCause {
+  kNone,
+  kOutOfReach,
+  kTooFast,
+  kJointLimit,
+  kCollision,
+  kNotPlucked,
+  kUnison,
+  kSharedString,
+  kSpan,
+  kNoFinger
+};
 const char* to_string(MissCause c);
 
 struct NoteOutcome {
   NoteStatus status = NoteStatus::kMissed;
-  std::optional<int> sounded_pitch;        // what sounded on the planned string near the onset
+  std::optional<int> sounded_pitch;  // what sounded on the planned string near the onset
   std::optional<double> sounded_onset_s;
-  bool sounded_muted = false;              // a dead thud rather than a pitch
-  double fingertip_error_mm = 0.0;         // fretting fingertip to its target at the onset (0 open)
+  bool sounded_muted = false;       // a dead thud rather than a pitch
+  double fingertip_error_mm = 0.0;  // fretting fingertip to its target at the onset (0 open)
   MissCause cause = MissCause::kNone;
 };
 
@@ -58,13 +69,13 @@ struct Summary {
 };
 
 struct Performance {
-  std::vector<SoundEvent> events;     // for the synth, sorted by time
-  std::vector<NoteOutcome> notes;     // parallel to Score::notes
+  std::vector<SoundEvent> events;  // for the synth, sorted by time
+  std::vector<NoteOutcome> notes;  // parallel to Score::notes
   Summary summary;
 };
 
-Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion,
-                    const Fretboard& board, const PerformOptions& options = {});
+Performance perform(const Score& score, const fingering::Plan& plan, const ik::Motion& motion, const Fretboard& board,
+                    const PerformOptions& options = {});
 
 // Why a note that was not hit is one the model cannot play as written, or nullptr when the hands
 // could have: a unison on one string, a string shared in the chord (MissCause), or a chord the

@@ -34,15 +34,16 @@ struct Rehearsal {
   fingering::Plan plan;                // the kept round's plan (warnings: the first plan's that are not
                                        // about its chords, then the kept notes' chord warnings)
   std::unique_ptr<ik::Motion> motion;  // ... its motion (perform::rehearse)
-  std::unique_ptr<ik::MotionSequence> windows;  // perform_streamed with StreamOptions::keep_motion: every window's hands
-  Performance performance;             // ... and what it sounded
-  int rounds_played = 1;               // rounds with something new to try, and the first (1 = the first plan only)
-  int kept_round = 0;                  // the last round a kept passage came from (0 = the first plan)
-  std::size_t first_hits = 0;          // notes the first plan hit
-  std::size_t passages_tried = 0;      // passages re-planned and played again, over all rounds
-  std::size_t passages_kept = 0;       // ... of them kept
-  std::size_t passage_notes = 0;       // notes those passages' takes played (warm-up included): what the
-                                       // rounds cost, growing with the misses, not the piece's length
+  std::unique_ptr<ik::MotionSequence>
+      windows;                     // perform_streamed with StreamOptions::keep_motion: every window's hands
+  Performance performance;         // ... and what it sounded
+  int rounds_played = 1;           // rounds with something new to try, and the first (1 = the first plan only)
+  int kept_round = 0;              // the last round a kept passage came from (0 = the first plan)
+  std::size_t first_hits = 0;      // notes the first plan hit
+  std::size_t passages_tried = 0;  // passages re-planned and played again, over all rounds
+  std::size_t passages_kept = 0;   // ... of them kept
+  std::size_t passage_notes = 0;   // notes those passages' takes played (warm-up included): what the
+                                   // rounds cost, growing with the misses, not the piece's length
 };
 
 // Notes of `performance` that a re-fingering could save: the fretting hand missed them (and, for

@@ -66,9 +66,10 @@ class PerformanceStream {
  public:
   // `first`: the whole piece's plan (its method is re-planned with); `rounds`: rehearsal rounds
   // per window (0..16; 0 plays the plan as it is).
-  PerformanceStream(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options, int rounds,
-                    const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
-                    const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {});
+  PerformanceStream(const Score& score, const Fretboard& board, fingering::Plan first,
+                    fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body = {},
+                    const PerformOptions& perform_options = {}, const ik::MotionOptions& motion_options = {},
+                    const StreamOptions& stream = {});
   ~PerformanceStream();
   PerformanceStream(const PerformanceStream&) = delete;
   PerformanceStream& operator=(const PerformanceStream&) = delete;
@@ -96,8 +97,8 @@ class PerformanceStream {
 // plan the stream starts from (its warnings); the score outlives the record.
 class StreamRecord {
  public:
-  StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s, const PerformOptions& perform_options = {},
-               const StreamOptions& stream = {});
+  StreamRecord(const Score& score, const fingering::Plan& first, double chord_tolerance_s,
+               const PerformOptions& perform_options = {}, const StreamOptions& stream = {});
   void add(const StreamChunk& chunk);
   // Once `stream` is done (it gives up its plan): Rehearsal's fields as perform_streamed fills them.
   Rehearsal finish(PerformanceStream& stream);
@@ -115,9 +116,9 @@ class StreamRecord {
 // stream.keep_events) and outcomes (summary over the piece), the windows' motions with
 // stream.keep_motion. Rehearsal's fields as perform::rehearse fills them (`motion` stays null).
 // `each` sees every chunk as it is done (e.g. to render its events).
-Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
-                           int rounds, const ik::Anthropometry& body = {}, const PerformOptions& perform_options = {},
-                           const ik::MotionOptions& motion_options = {}, const StreamOptions& stream = {},
-                           const std::function<void(const StreamChunk&)>& each = {});
+Rehearsal perform_streamed(const Score& score, const Fretboard& board, fingering::Plan first,
+                           fingering::HandrixOptions options, int rounds, const ik::Anthropometry& body = {},
+                           const PerformOptions& perform_options = {}, const ik::MotionOptions& motion_options = {},
+                           const StreamOptions& stream = {}, const std::function<void(const StreamChunk&)>& each = {});
 
 }  // namespace gtr::perform

@@ -2,10 +2,9 @@
 // presets the window switches between with keys 1-4. All lengths mm, angles radians.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <optional>
 #include <string_view>
-
-#include <glm/glm.hpp>
 
 #include "gtr/ik/scene.h"
 

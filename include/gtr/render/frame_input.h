@@ -6,10 +6,9 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "gtr/core/guitar.h"
 
@@ -37,15 +36,15 @@ struct Sphere {
 struct StringVibration {
   float amplitude_mm = 0.0f;  // envelope (0 = still), already including the decay
   float phase_rad = 0.0f;
-  int stopped_fret = 0;       // absolute fret the string is stopped at (0 = nut)
+  int stopped_fret = 0;  // absolute fret the string is stopped at (0 = nut)
 };
 
 // A coming fretting target: glows on the board, brighter as its onset nears.
 struct TargetMark {
   int string = 1;
-  int fret = 0;        // counted from the capo; 0 = open string (marked at the nut)
-  float lead_s = 0.0f; // onset minus now (>= 0)
-  int finger = 0;      // left-hand finger 1..4, 0 open
+  int fret = 0;         // counted from the capo; 0 = open string (marked at the nut)
+  float lead_s = 0.0f;  // onset minus now (>= 0)
+  int finger = 0;       // left-hand finger 1..4, 0 open
 };
 
 // A note that just happened: hit (it sounded as written) or missed (it did not, or sounded wrong);
@@ -67,17 +66,17 @@ struct TabNote {
 
 struct FrameInput {
   double time_s = 0.0;
-  std::vector<Capsule> capsules;  // arms, fingers, torso, legs
-  std::vector<Sphere> spheres;    // joints, head
+  std::vector<Capsule> capsules;                    // arms, fingers, torso, legs
+  std::vector<Sphere> spheres;                      // joints, head
   std::array<StringVibration, kStrings> strings{};  // index 0 = string 1
   std::vector<TargetMark> targets;
   std::vector<NoteMark> marks;
-  std::vector<TabNote> tab;           // notes around time_s (the strip shows a window of them)
-  double tab_past_s = 1.0;            // the strip shows [time_s - tab_past_s, time_s + tab_future_s]
+  std::vector<TabNote> tab;  // notes around time_s (the strip shows a window of them)
+  double tab_past_s = 1.0;   // the strip shows [time_s - tab_past_s, time_s + tab_future_s]
   double tab_future_s = 4.0;
-  std::vector<std::string> hud;       // lines of text, top left
+  std::vector<std::string> hud;            // lines of text, top left
   glm::vec3 fretting_hand_world_mm{0.0f};  // what the close-up camera follows
-  float progress = -1.0f;             // 0..1 draws a progress line under the tab strip; < 0 none
+  float progress = -1.0f;                  // 0..1 draws a progress line under the tab strip; < 0 none
 };
 
 }  // namespace gtr::render

@@ -19,9 +19,9 @@ class PerformanceFrames {
   // `hands` may be null (e.g. the ideal performance): one motion is built from score, plan and
   // board with `motion_options`. `outcomes`: per score note +1 hit, -1 missed (the perform stage's
   // verdict); empty = matched from `sounded`. score, plan, board and hands must outlive this object.
-  PerformanceFrames(const Score& score, const fingering::Plan& plan, const Fretboard& board, const ik::MotionSequence* hands,
-                    std::vector<SoundEvent> sounded, HudInfo hud, std::vector<int> outcomes = {},
-                    const ik::MotionOptions& motion_options = {});
+  PerformanceFrames(const Score& score, const fingering::Plan& plan, const Fretboard& board,
+                    const ik::MotionSequence* hands, std::vector<SoundEvent> sounded, HudInfo hud,
+                    std::vector<int> outcomes = {}, const ik::MotionOptions& motion_options = {});
 
   const ik::Scene& scene() const { return motion_->scene(); }
   const ik::MotionSequence& hands() const { return *motion_; }

@@ -13,7 +13,9 @@ struct RgbImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;  // width * height * 3
 
-  const std::uint8_t* pixel(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3]; }
+  const std::uint8_t* pixel(int x, int y) const {
+    return &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+  }
 };
 
 // The PNG file's bytes. `level` is zlib's 0 (stored, fastest) .. 9.

@@ -27,7 +27,7 @@ struct VideoOptions {
   double duration_s = 0.0;  // > 0: the length of the music
   CameraPreset camera = CameraPreset::kAudience;
   std::string ffmpeg = "ffmpeg";
-  int crf = 20;                         // x264 quality
+  int crf = 20;  // x264 quality
   std::string x264_preset = "veryfast";
   int msaa_samples = 4;
   bool progress = true;  // the bar on stderr

@@ -66,15 +66,15 @@ struct SynthConfig {
   // Open-string pitches including any capo: the synth tells the fret from (string, pitch) to know
   // the vibrating length (pluck position, decay time).
   Tuning tuning;
-  double scale_length_mm = 650.0;      // nut to saddle
-  double pluck_from_bridge_mm = 110.0; // where the right hand plucks, measured from the saddle
-  bool body = true;                    // the body resonances (off: the bare strings)
+  double scale_length_mm = 650.0;       // nut to saddle
+  double pluck_from_bridge_mm = 110.0;  // where the right hand plucks, measured from the saddle
+  bool body = true;                     // the body resonances (off: the bare strings)
 };
 
 // Decay times of one string set, index 0 = string 1. Exposed for the tests and the docs.
 struct StringSetDecay {
-  std::array<double, kStrings> t60_open_s;   // T60 of the open string's fundamental
-  std::array<double, kStrings> t60_high_s;   // T60 of partials near kHighHz
+  std::array<double, kStrings> t60_open_s;  // T60 of the open string's fundamental
+  std::array<double, kStrings> t60_high_s;  // T60 of partials near kHighHz
   static constexpr double kHighHz = 2500.0;
 };
 const StringSetDecay& decay_times(StringSet set);
@@ -159,8 +159,8 @@ class GuitarSynth {
 
 // Renders the events (sorted by time) to mono samples, `tail_s` seconds past the last event,
 // through GuitarSynth::render in blocks of `block_frames`.
-std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config,
-                                  double tail_s = 2.0, std::size_t block_frames = 256);
+std::vector<float> render_offline(const std::vector<SoundEvent>& events, const SynthConfig& config, double tail_s = 2.0,
+                                  std::size_t block_frames = 256);
 
 // The same samples as render_offline (bit for bit, for the same tail and block size), handed to
 // `sink` a chunk at a time (in order; kOfflineChunkFrames rounded to whole blocks, the last one shorter)

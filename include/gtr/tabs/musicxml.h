@@ -37,7 +37,8 @@ struct MusicXmlWriteOptions {
 // (Debian 12's musescore3) opens the file, draws the tablature staff and re-exports the same
 // pitches, rhythm, ties and fingering, but its MusicXML import does not apply <string>/<fret>
 // (not even from its own exports) and lays each note out at its lowest fret.
-void write_musicxml(std::ostream& out, const Score& score, const Tuning& tuning, const MusicXmlWriteOptions& options = {});
+void write_musicxml(std::ostream& out, const Score& score, const Tuning& tuning,
+                    const MusicXmlWriteOptions& options = {});
 
 // Throws InputError naming `source` and the line of the problem (bad XML, a note without a
 // duration, a file that is not score-partwise).

@@ -46,11 +46,11 @@
 namespace gtr::tabs {
 
 struct TabReadOptions {
-  std::optional<Tuning> tuning;        // overrides whatever the tab declares
-  std::vector<double> durations_beats; // one length per note event, in beats; empty = none
-  bool use_rhythm_line = true;         // rule 2 above
-  bool read_fingers = true;            // honour a "left hand fingering below" legend
-  double bpm = 120.0;                  // beats (quarter notes) per minute for rules 1 and 2
+  std::optional<Tuning> tuning;         // overrides whatever the tab declares
+  std::vector<double> durations_beats;  // one length per note event, in beats; empty = none
+  bool use_rhythm_line = true;          // rule 2 above
+  bool read_fingers = true;             // honour a "left hand fingering below" legend
+  double bpm = 120.0;                   // beats (quarter notes) per minute for rules 1 and 2
   // Rule 3 (seconds).
   double seconds_per_column = 0.06;
   double min_step_s = 0.10;
@@ -62,12 +62,12 @@ struct TabReadOptions {
 
 // What the reader found besides the notes (for tools and tests).
 struct TabInfo {
-  Tuning tuning;            // the tuning the pitches were computed with
-  int capo = 0;             // fret of a declared capo
-  int systems = 0;          // six-line systems read
-  int events = 0;           // note events (columns holding notes)
-  bool fingers_below = false;  // the legend announced a left-hand finger row
-  std::string timing;       // "durations", "rhythm line" or "spacing"
+  Tuning tuning;                         // the tuning the pitches were computed with
+  int capo = 0;                          // fret of a declared capo
+  int systems = 0;                       // six-line systems read
+  int events = 0;                        // note events (columns holding notes)
+  bool fingers_below = false;            // the legend announced a left-hand finger row
+  std::string timing;                    // "durations", "rhythm line" or "spacing"
   int beats_per_bar = 0, beat_type = 0;  // a "time: 3/4" header, 0 = unknown
 };
 

@@ -10,8 +10,8 @@
 namespace gtr::tabs {
 
 struct AsciiTabOptions {
-  int width = 80;                // wrap systems at this many columns
-  bool left_fingers = true;      // rows of left-hand finger numbers under the staff (as ClassTab)
+  int width = 80;                       // wrap systems at this many columns
+  bool left_fingers = true;             // rows of left-hand finger numbers under the staff (as ClassTab)
   const char* right_fingers = nullptr;  // per note p/i/m/a letters to print above the staff, or null
   // Bar lines: with a time signature (these two, else the score's Score::time_signature) and a
   // tempo (`bpm`, else the score's first tempo) a '|' is drawn before the first event of every
