@@ -2,12 +2,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.h"
-#include "signals.h"
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
 #include "gtr/core/text.h"
@@ -16,19 +14,22 @@
 #include "gtr/tabs/tab_writer.h"
 #include "options.h"
 #include "pipeline.h"
+#include "signals.h"
 
 namespace gtr::app {
 
 namespace {
 
 struct TabOptions {
-  InputOptions input;
-  GuitarOptions guitar;
-  FingeringOptions fingering;
+  // The optimiser's plan as it is, unless asked (render and play rehearse by default).
+  PipelineOptions pipeline = [] {
+    PipelineOptions p;
+    p.performance.rehearse = 0;
+    return p;
+  }();
   std::string format = "ascii";
-  std::string output;  // empty = stdout
+  std::string output;       // empty = stdout
   bool right_hand = false;  // ascii: p/i/m/a letters above the staff
-  int rehearse = 0;  // the optimiser's plan as it is, unless asked (render and play rehearse by default)
   bool list_parts = false;
 };
 
@@ -36,14 +37,17 @@ struct TabOptions {
 void list_parts(const InputOptions& in) {
   if (in.file.empty()) throw InputError("--list-parts needs a MIDI file");
   if (!is_midi_file(in.file))
-    throw InputError(in.file + ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
+    throw InputError(
+        in.file +
+        ": --list-parts lists the tracks and channels of a MIDI file (.mid); a tab or MusicXML file is one part");
   const Score score = midi::read_smf_file(in.file, midi_read_options(in));
   std::ostringstream out;
   out << "part  track  channel  program                          notes  range        plays  name\n";
   char row[160];
   for (std::size_t i = 0; i < score.parts.size(); ++i) {
     const Part& p = score.parts[i];
-    const std::string program = p.channel == 9 ? program_name(p) : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + program_name(p);
+    const std::string program =
+        p.channel == 9 ? program_name(p) : (p.program < 0 ? "-" : std::to_string(p.program)) + " " + program_name(p);
     const std::string range = note_name(p.lowest) + "-" + note_name(p.highest);
     std::snprintf(row, sizeof row, "%-4zu  %-5d  %-7d  %-31s  %5d  %-11s  %-5s  ", i + 1, p.track, p.channel + 1,
                   program.c_str(), p.notes, range.c_str(), p.played ? "yes" : "no");
@@ -51,7 +55,8 @@ void list_parts(const InputOptions& in) {
   }
   if (score.parts.empty()) out << "(no notes)\n";
   std::cout << out.str() << std::flush;
-  if (const std::string line = part_selection_line(score); !line.empty()) std::cerr << "guitarist: parts: " << line << '\n';
+  if (const std::string line = part_selection_line(score); !line.empty())
+    std::cerr << "guitarist: parts: " << line << '\n';
 }
 
 // Everything the plan knows, one object per note (for tools and the viewer).
@@ -93,16 +98,16 @@ void write_json(std::ostream& out, const Score& score, const fingering::Plan& pl
 }
 
 void run_tab(const TabOptions& o) {
-  if (o.list_parts) return list_parts(o.input);
+  if (o.list_parts) return list_parts(o.pipeline.input);
   if (!o.output.empty()) check_output_path(o.output), set_interrupted_output(o.output);
-  const Fretboard board = make_fretboard(o.guitar);
-  Score score = load_score(o.input, board, o.guitar.out_of_range);
-  const std::string source = o.input.file.empty() ? "built-in piece" : o.input.file;
+  const Fretboard board = make_fretboard(o.pipeline.guitar);
+  Score score = load_score(o.pipeline.input, board, o.pipeline.guitar.out_of_range);
+  const std::string source = o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file;
   fingering::Plan plan;
-  if (o.rehearse > 0) {  // the fingering the hands played best, as render would play it
-    plan = std::move(plan_and_stream(score, board, o.fingering, o.rehearse, make_body(o.fingering), source).plan);
+  if (o.pipeline.performance.rehearse > 0) {  // the fingering the hands played best, as render would play it
+    plan = std::move(plan_and_stream(score, board, o.pipeline, make_body(o.pipeline.fingering), source).plan);
   } else {
-    plan = make_plan(score, board, o.fingering);
+    plan = make_plan(score, board, o.pipeline.fingering);
     print_warnings(source, plan.warnings);
   }
   apply_plan(score, plan);
@@ -123,8 +128,10 @@ void run_tab(const TabOptions& o) {
     if (o.right_hand) ao.right_fingers = picks.c_str();
     tabs::write_ascii_tab(text, score, board.spec().tuning, ao);
   }
-  if (o.output.empty()) std::cout << text.str() << std::flush;
-  else write_file_atomically(o.output, text.str());
+  if (o.output.empty())
+    std::cout << text.str() << std::flush;
+  else
+    write_file_atomically(o.output, text.str());
 }
 
 }  // namespace
@@ -132,10 +139,10 @@ void run_tab(const TabOptions& o) {
 void register_tab_command(CLI::App& app) {
   auto o = std::make_shared<TabOptions>();
   CLI::App* cmd = app.add_subcommand("tab", "Print the fingering as tablature (ascii) or one row per note (csv)");
-  add_input_options(*cmd, o->input);
-  add_guitar_options(*cmd, o->guitar);
-  add_fingering_options(*cmd, o->fingering);
-  add_rehearse_option(*cmd, o->rehearse);
+  add_input_options(*cmd, o->pipeline.input);
+  add_guitar_options(*cmd, o->pipeline.guitar);
+  add_fingering_options(*cmd, o->pipeline.fingering);
+  add_rehearse_option(*cmd, o->pipeline.performance.rehearse);
   cmd->add_option("--format", o->format,
                   "ascii, csv (onset_s,pitch,string,fret,finger), json (everything the plan holds) or musicxml "
                   "(a tablature staff, rhythm quantised to 16ths)")

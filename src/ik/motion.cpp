@@ -1,12 +1,12 @@
 #include "gtr/ik/motion.h"
 
-#include "motion_schedule.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <unordered_map>
+
+#include "motion_schedule.h"
 
 namespace gtr::ik {
 
@@ -18,7 +18,11 @@ glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a +
 
 Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
                const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
-    : skeleton_(body), board_(&board), scene_(skeleton_, board, guitar, hands), options_(options), s_(std::make_unique<MotionSchedule>()) {
+    : skeleton_(body),
+      board_(&board),
+      scene_(skeleton_, board, guitar, hands),
+      options_(options),
+      s_(std::make_unique<MotionSchedule>()) {
   const MotionOptions& o = options_;
   const auto events = fingering::group_events(score);
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
@@ -40,23 +44,25 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   // The plucking hand stays put; its relaxed fingertips are where strokes start from and end at.
   s_->plucking_hand = scene_.plucking_hand();
   Pose rest;
-  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, scene_.elbow_hint(Side::kRight), rest);
+  solve_arm(skeleton_, Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist,
+            scene_.elbow_hint(Side::kRight), rest);
   skeleton_.relax_fingers(rest, Side::kRight);
   PoseState st;
   skeleton_.forward(rest, st);
   for (int f = 0; f < kFingers; ++f)
-    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] = scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
+    s_->pluck_rest_fretboard[static_cast<std::size_t>(f)] =
+        scene_.to_fretboard(WorldPoint(st.tip_world_mm[1][static_cast<std::size_t>(f)])).mm;
 
   std::vector<double> onsets;
   onsets.reserve(events.size());
   for (const auto& ev : events) onsets.push_back(score.notes[ev[0]].onset_s);
-  plan_palm(onsets);
+  plan_palm(*this, onsets);
 
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
     for (Press& p : s_->presses[static_cast<std::size_t>(f)]) p.plane_on = plane_through_press(f, p, p.pressed_at);
-  plan_held_planes();
-  plan_joint_moves();
+  plan_held_planes(*this);
+  plan_joint_moves(*this);
 }
 
 Motion::~Motion() = default;
@@ -80,58 +86,15 @@ double Motion::held_plane_at(const Press& p, double t) const {
   if (k.empty()) return p.plane_on;
   if (t <= k.front().first) return k.front().second;
   if (t >= k.back().first) return k.back().second;
-  auto it = std::upper_bound(k.begin(), k.end(), t, [](double v, const std::pair<double, double>& s) { return v < s.first; });
+  auto it =
+      std::upper_bound(k.begin(), k.end(), t, [](double v, const std::pair<double, double>& s) { return v < s.first; });
   const auto& [t1, q1] = *it;
   const auto& [t0, q0] = *(it - 1);
   return q0 + (q1 - q0) * (t - t0) / std::max(1e-9, t1 - t0);
 }
 
-void Motion::plan_held_planes() {
-  // A held finger keeps the plane it came down in (Press::plane_on) while the palm stays. When the
-  // hand or the palm moves on during the hold (for another finger's note), that plane no longer
-  // passes through the press point: the fingertip was dragged off its string (dyens, Tango en skai
-  // at 25.17 s: 17.7 mm, the palm placed for the little finger's new note). So the plane follows the
-  // one through the press point, no faster than 70 % of the abduction's top speed (the plane through
-  // a point near the knuckle's axis turns at v / rho: followed exactly, it would turn too fast).
-  constexpr double kStep = 0.005;
-  // Whether any key of a list (sorted by t0) moves within (a, b): the keys starting before b, walked
-  // back while the latest end among them (a running maximum: ends need not be sorted) is past a.
-  // A binary search and a few steps per press, not a scan of every key (linear in the piece).
-  auto overlaps = [](const auto& keys, const std::vector<double>& max_end, double a, double b) {
-    auto k = static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), b, [](const auto& key, double v) { return key.t0 < v; }) - keys.begin());
-    for (; k > 0 && max_end[k - 1] > a; --k)
-      if (keys[k - 1].t1 > a) return true;
-    return false;
-  };
-  auto running_max_end = [](const auto& keys) {
-    std::vector<double> m(keys.size());
-    double top = -1e300;
-    for (std::size_t i = 0; i < keys.size(); ++i) m[i] = top = std::max(top, keys[i].t1);
-    return m;
-  };
-  const auto& palm_keys = s_->palm[static_cast<std::size_t>(Side::kLeft)].keys();
-  const auto& hand_keys = s_->hand.keys();
-  const std::vector<double> palm_end = running_max_end(palm_keys), hand_end = running_max_end(hand_keys);
-  auto moves_during = [&](double a, double b) { return overlaps(palm_keys, palm_end, a, b) || overlaps(hand_keys, hand_end, a, b); };
-  for (int f = 1; f < kFingers; ++f) {
-    const double max_step = 0.7 * skeleton_.joint(finger_joint(Side::kLeft, f, 0)).max_speed_rad_s * kStep;
-    for (Press& p : s_->presses[static_cast<std::size_t>(f)]) {
-      if (p.release_start <= p.pressed_at || !moves_during(p.pressed_at, p.release_start)) continue;
-      double q = p.plane_on;
-      p.plane_track.emplace_back(p.pressed_at, q);
-      for (double t = p.pressed_at + kStep;; t += kStep) {
-        const double at = std::min(t, p.release_start);
-        const double exact = plane_through_press(f, p, at);
-        const double step = max_step * (at - p.plane_track.back().first) / kStep;
-        q += std::clamp(exact - q, -step, step);
-        p.plane_track.emplace_back(at, q);
-        if (at >= p.release_start) break;
-      }
-    }
-  }
-}
-
-ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world, int palm_iterations) const {
+ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const WorldPoint& wrist_world,
+                         int palm_iterations) const {
   ArmIkJob job;
   job.skeleton = &skeleton_;
   job.side = side;
@@ -152,300 +115,18 @@ ArmIkJob Motion::fretting_job(double t) const {
                  WorldPoint(h.wrist.mm + scene_.world_from_fretboard()(palm_offset(Side::kLeft, t)).v));
 }
 
-void Motion::plan_palm(const std::vector<double>& onsets) {
-  const MotionOptions& o = options_;
-  const glm::dmat3 to_board = glm::transpose(scene_.world_from_fretboard().linear);
-  struct Want {
-    double onset, arrive_by;
-    glm::dvec3 offset;  // fretboard frame
-    glm::dvec2 turn;    // palm turn (deg) about the board normal and the neck axis
-  };
-  std::array<std::vector<Want>, 2> wants;
-  Pose pose;
-  // Each plucking finger's strokes by onset (s_->strokes is sorted by start, which a strum's spread can
-  // reorder): one binary search per onset instead of a scan over every stroke.
-  std::array<std::vector<std::size_t>, 4> strokes_by_onset;
-  for (std::size_t f = 0; f < 4; ++f) {
-    strokes_by_onset[f].resize(s_->strokes[f].size());
-    for (std::size_t k = 0; k < s_->strokes[f].size(); ++k) strokes_by_onset[f][k] = k;
-    std::stable_sort(strokes_by_onset[f].begin(), strokes_by_onset[f].end(),
-                     [&](std::size_t a, std::size_t b) { return s_->strokes[f][a].onset < s_->strokes[f][b].onset; });
-  }
-  // The last onset whose palm was placed for the notes just after it too (see palm_group_s).
-  struct Group {
-    bool valid = false;
-    double t = 0.0, fret = 0.0, blend = 0.0;
-    std::array<bool, kFingers> placed{};  // fingers whose notes the placement covers
-    std::array<double, kFingers> miss_mm{};
-    bool clamped = false;
-    Want want{};
-  } group;
-  struct PluckGroup {
-    bool valid = false;
-    double t = 0.0;
-    std::array<bool, 4> placed{};  // plucking fingers whose next stroke the placement covers
-  } pluck_group;
-  for (const double t : onsets) {
-    // Fretting hand: the fingers pressing a note of this onset must reach; held notes if they can.
-    do {  // (a do-while so that an onset the palm is already placed for can leave early)
-      double fret, blend;
-      hand_at(t, fret, blend);
-      const HandFrame h = scene_.fretting_hand(fret, blend);
-      // An onset whose notes the palm was already placed for, so soon after that onset that no palm
-      // move fits between them: the palm stays where that placement put it.
-      if (group.valid && t - group.t <= o.palm_group_s + 1e-9 && std::abs(fret - group.fret) < 1e-9 &&
-          std::abs(blend - group.blend) < 1e-9) {
-        bool covered = true, any = false;
-        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6,
-                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
-        for (auto k = ft; k != fret_targets_.end() && k->onset_s <= t + 1e-6; ++k)
-          covered &= group.placed[static_cast<std::size_t>(k->finger)], any = true;
-        if (covered && any) {
-          wants[0].push_back({t, t - o.press_lead_s, group.want.offset, group.want.turn});
-          for (; ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft) {
-            ft->settled_miss_mm = group.miss_mm[static_cast<std::size_t>(ft->finger)];
-            ft->arm_clamped = group.clamped;
-          }
-          break;
-        }
-      }
-      group.valid = false;
-      // The hand where the schedule puts it, the palm free to move (no planned correction yet).
-      ArmIkJob job = arm_job(Side::kLeft, h.rotation, h.wrist, o.palm_plan_iterations);
-      job.pose = &pose;
-      std::array<bool, kFingers> is_new{}, soon_included{};
-      bool any_new = false;
-      // The fingers with a note at this onset (a press held on through repeated notes has several).
-      std::array<bool, kFingers> sounds_now{};
-      for (auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6, [](const FretTarget& a, double v) { return a.onset_s < v; });
-           ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft)
-        sounds_now[static_cast<std::size_t>(ft->finger)] = true;
-      for (int f = 1; f < kFingers; ++f) {
-        FingerTarget ft = fretting_target(f, t, fret);
-        const auto& list = s_->presses[static_cast<std::size_t>(f)];
-        auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
-        const Press* cur = it == list.begin() ? nullptr : &*(it - 1);
-        ft.weight = 0.0;
-        if (ft.goal == FingerGoal::kPress && cur && t < cur->release_start) {
-          // A barre holds several strings: when not every finger can be had, it keeps the palm.
-          if (sounds_now[static_cast<std::size_t>(f)]) ft.weight = cur->barre ? o.barre_weight : 1.0, is_new[static_cast<std::size_t>(f)] = any_new = true;
-          else if (cur->onset < t) ft.weight = o.held_weight;
-        }
-        if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
-        // A note this finger presses very soon after this onset (a grace note, a rolled chord, an
-        // arpeggio at speed): no palm move fits between the two, so the palm is placed for both now.
-        const Press* next = it == list.end() ? nullptr : &*it;
-        const Press* soon = nullptr;
-        if (cur && cur->onset > t + 1e-6 && cur->onset <= t + o.palm_group_s) soon = cur;
-        else if (next && (!cur || t >= cur->release_start) && next->onset <= t + o.palm_group_s) soon = next;
-        if (!is_new[static_cast<std::size_t>(f)] && soon) {
-          ft.goal = FingerGoal::kPress;
-          ft.tip_world = scene_.to_world(pad_point(*soon));
-          ft.flat = soon->barre;
-          ft.line_dir_world = soon->barre ? scene_.world_from_fretboard().linear * glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0);
-          ft.weight = soon->barre ? o.barre_weight : 1.0;
-          is_new[static_cast<std::size_t>(f)] = soon_included[static_cast<std::size_t>(f)] = true;
-        }
-        ft.fixed_plane = false;  // a settled hand: every finger in the plane through its target
-        job.fingers[static_cast<std::size_t>(f)] = ft;
-      }
-      if (any_new) {
-        ArmSolve r;
-        job.result = &r;
-        job.Run();
-        bool new_missed = false;
-        for (int f = 1; f < kFingers; ++f)
-          new_missed |= is_new[static_cast<std::size_t>(f)] && r.fingers[static_cast<std::size_t>(f)].distance_mm > job.reach_tolerance_mm;
-        if (new_missed) {  // the note pressed now comes first: held fingers lift if they must
-          for (int f = 1; f < kFingers; ++f) {
-            FingerTarget& ft = job.fingers[static_cast<std::size_t>(f)];
-            if (!is_new[static_cast<std::size_t>(f)] && ft.goal == FingerGoal::kPress) ft.weight = 0.0, ft.goal = FingerGoal::kHover;
-          }
-          job.wrist_world = r.wrist_target_world;
-          job.Run();
-        }
-        // Still short: let the palm turn too (about the board's normal and along the neck: the
-        // forearm's pronation/supination and the wrist's deviation), within the limits solve_arm
-        // clamps to; keep the turn that brings the farthest new finger closest.
-        // The new fingers' misses (a barre's line counts), and a turn's score: first how many of them
-        // miss, then by how much in all.
-        auto miss_of = [&](const ArmSolve& a, int f) {
-          return std::max(a.fingers[static_cast<std::size_t>(f)].distance_mm, a.fingers[static_cast<std::size_t>(f)].line_miss_mm);
-        };
-        auto worst_new = [&](const ArmSolve& a) {
-          double w = 0.0;
-          for (int f = 1; f < kFingers; ++f)
-            if (is_new[static_cast<std::size_t>(f)]) w = std::max(w, miss_of(a, f));
-          return w;
-        };
-        auto score = [&](const ArmSolve& a) {
-          double sc = 0.0;
-          for (int f = 1; f < kFingers; ++f)
-            if (is_new[static_cast<std::size_t>(f)]) sc += miss_of(a, f) + (miss_of(a, f) > job.reach_tolerance_mm ? 1000.0 : 0.0);
-          return sc;
-        };
-        bool barre = false;
-        for (int f = 1; f < kFingers; ++f) barre |= is_new[static_cast<std::size_t>(f)] && job.fingers[static_cast<std::size_t>(f)].flat;
-        glm::dvec2 turn(0.0);
-        if (worst_new(r) > job.reach_tolerance_mm && o.palm_turn_max_deg > 0.0) {
-          const WorldPoint wrist0 = job.wrist_world;
-          // Worth turning for when one more finger reaches, or when it gains half a millimetre.
-          double best = score(r);
-          auto better = [&](double sc) { return sc < best - 0.5; };
-          ArmSolve trial;
-          const double a = o.palm_turn_max_deg;
-          std::array<glm::dvec2, 49> cands{};
-          std::size_t n_cands = 0;
-          if (barre) {  // a barre wants the knuckle line turned against the neck: search both turns together
-            for (int i = -3; i <= 3; ++i)
-              for (int k = -3; k <= 3; ++k) cands[n_cands++] = glm::dvec2(a * i / 3.0, a * k / 3.0);
-          } else {
-            for (const glm::dvec2 c : {glm::dvec2(a, 0), glm::dvec2(-a, 0), glm::dvec2(0, a), glm::dvec2(0, -a),
-                                       glm::dvec2(0.5 * a, 0), glm::dvec2(-0.5 * a, 0), glm::dvec2(0, 0.5 * a), glm::dvec2(0, -0.5 * a)})
-              cands[n_cands++] = c;
-          }
-          for (std::size_t c = 0; c < n_cands; ++c) {
-            if (glm::length(cands[c]) == 0.0) continue;
-            job.hand_rotation_world = palm_turn_world(cands[c]) * h.rotation;
-            job.wrist_world = wrist0;
-            job.result = &trial;
-            job.Run();
-            if (better(score(trial))) best = score(trial), turn = cands[c], r = trial;
-          }
-          job.result = &r;
-        }
-        wants[0].push_back({t, t - o.press_lead_s, to_board * (r.wrist_target_world.mm - h.wrist.mm), turn});
-        if (std::find(soon_included.begin(), soon_included.end(), true) != soon_included.end()) {
-          group.valid = true;
-          group.t = t, group.fret = fret, group.blend = blend;
-          group.placed = is_new;
-          for (int f = 1; f < kFingers; ++f) group.miss_mm[static_cast<std::size_t>(f)] = r.fingers[static_cast<std::size_t>(f)].distance_mm;
-          group.clamped = r.wrist_error_mm > 1.0;
-          group.want = wants[0].back();
-        }
-        // What the settled hand could reach, for the fret targets of this onset (miss causes).
-        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), t - 1e-6,
-                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
-        for (; ft != fret_targets_.end() && ft->onset_s <= t + 1e-6; ++ft) {
-          ft->settled_miss_mm = r.fingers[static_cast<std::size_t>(ft->finger)].distance_mm;
-          ft->arm_clamped = r.wrist_error_mm > 1.0;
-        }
-      }
-    } while (false);
-    // Plucking hand: every finger stroking at this onset must cross its string.
-    {
-      // This finger's strokes of onsets in [from, to] (by_onset: its strokes' indices sorted by onset).
-      auto strokes_in = [&](int f, double from, double to) {
-        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
-        const auto& idx = strokes_by_onset[static_cast<std::size_t>(f)];
-        auto k0 = std::lower_bound(idx.begin(), idx.end(), from - 1e-6, [&](std::size_t a, double v) { return list[a].onset < v; });
-        auto k1 = k0;
-        while (k1 != idx.end() && list[*k1].onset < to + 1e-6) ++k1;
-        return std::pair(k0, k1);
-      };
-      std::array<bool, 4> strokes_now{};
-      bool covered = pluck_group.valid && t - pluck_group.t <= o.palm_group_s + 1e-9;
-      for (int f = 0; f < 4; ++f) {
-        const auto [k0, k1] = strokes_in(f, t, t);
-        strokes_now[static_cast<std::size_t>(f)] = k0 != k1;
-        if (k0 != k1) covered &= pluck_group.placed[static_cast<std::size_t>(f)];
-      }
-      // Strokes the palm was already placed for with an earlier onset, too soon after it for a move.
-      if (covered) continue;
-      pluck_group.valid = false;
-      ArmIkJob job = arm_job(Side::kRight, s_->plucking_hand.rotation, s_->plucking_hand.wrist, o.palm_plan_iterations);
-      job.pose = &pose;
-      double first_start = t;
-      bool any = false, any_soon = false;
-      std::array<bool, 4> placed{};
-      for (int f = 0; f < 4; ++f) {
-        FingerTarget ft = plucking_target(f, t);
-        ft.weight = 0.0;
-        const auto& list = s_->strokes[static_cast<std::size_t>(f)];
-        // Its strokes of this onset; a finger with none here is placed for its first stroke within
-        // palm_group_s (a bass and a treble note a few ms apart: no palm move fits between them).
-        auto [k0, k1] = strokes_in(f, t, t);
-        if (k0 == k1) {
-          std::tie(k0, k1) = strokes_in(f, t, t + o.palm_group_s);
-          if (k0 != k1) k1 = k0 + 1, any_soon = true;
-        }
-        for (auto k = k0; k != k1; ++k) {
-          const Stroke& st = list[*k];
-          // Halfway between the stroke's start (its outermost point) and its first crossing.
-          ft.goal = FingerGoal::kPress;
-          const double x_cross = board_->string_x_mm(st.strings[0], st.y);
-          ft.tip_world = scene_.to_world(FretboardPoint(0.5 * (st.x0 + x_cross), st.y, st.z));
-          ft.weight = 1.0;
-          any = placed[static_cast<std::size_t>(f)] = true;
-          first_start = std::min(first_start, st.start);
-        }
-        if (ft.weight <= 0.0 && ft.goal == FingerGoal::kPress) ft.goal = FingerGoal::kHover;
-        job.fingers[static_cast<std::size_t>(f)] = ft;
-      }
-      if (any_soon) pluck_group = {true, t, placed};
-      if (any) {
-        ArmSolve r;
-        job.result = &r;
-        job.Run();
-        wants[1].push_back({t, first_start - 0.005, to_board * (r.wrist_target_world.mm - s_->plucking_hand.wrist.mm), glm::dvec2(0.0)});
-      }
-    }
-  }
-  // Minimum-jerk moves between the planned offsets, as fast as needed but no faster than allowed.
-  for (int s = 0; s < 2; ++s) {
-    auto& keys = s_->palm[static_cast<std::size_t>(s)];
-    glm::dvec3 prev(0.0);
-    glm::dvec2 prev_turn(0.0);
-    double prev_onset = -1e9, last_end = -1e9;
-    for (const Want& w : wants[static_cast<std::size_t>(s)]) {
-      if (glm::length(w.offset - prev) > 1e-6 || glm::length(w.turn - prev_turn) > 1e-6) {
-        // The turn is bounded by the wrist's speed as the blend is (70 % of its top speed).
-        const double wrist_speed = skeleton_.joint(joint_index(Side::kLeft, kWrist)).max_speed_rad_s;
-        auto duration = [&](double d, const glm::dvec2& dturn) {
-          return std::max(o.limits.palm_move_s(d), kMinJerkPeakSpeed * glm::length(dturn) * std::numbers::pi / 180.0 / (0.7 * wrist_speed));
-        };
-        const double earliest = std::max(prev_onset + 0.005, keys.empty() ? -1e9 : keys.back().t0 + 1e-6);
-        // Unhurried when there is time: over the whole gap since the last onset, up to palm_move_max_s
-        // (a palm moving at its top speed drags the fingers held on it, and those reaching from it,
-        // faster than fingers turn).
-        auto unhurried = [&](double d, const glm::dvec2& dturn) {
-          return std::max(duration(d, dturn), std::min(o.palm_move_max_s, w.arrive_by - earliest));
-        };
-        double start = std::max(w.arrive_by - unhurried(glm::length(w.offset - prev), w.turn - prev_turn), earliest);
-        // Still moving toward the previous offset (late): change course from where the palm is.
-        glm::dvec3 from = prev;
-        glm::dvec2 from_turn = prev_turn;
-        auto where = [&](double at) {
-          if (at < last_end) from = palm_offset(static_cast<Side>(s), at).v, from_turn = palm_turn_deg(static_cast<Side>(s), at);
-        };
-        where(start);
-        start = std::max(w.arrive_by - unhurried(glm::length(w.offset - from), w.turn - from_turn), earliest);
-        where(start);
-        const double arrive = std::max(w.arrive_by, start + duration(glm::length(w.offset - from), w.turn - from_turn));  // late when held back
-        keys.add({start, arrive, {from, from_turn}, {w.offset, w.turn}});
-        prev = w.offset;
-        prev_turn = w.turn;
-        last_end = arrive;
-      }
-      prev_onset = w.onset;
-      if (s == 0) {  // the fretting palm is where this event wants it from `last_end` on
-        auto ft = std::lower_bound(fret_targets_.begin(), fret_targets_.end(), w.onset - 1e-6,
-                                   [](const FretTarget& a, double v) { return a.onset_s < v; });
-        for (; ft != fret_targets_.end() && ft->onset_s <= w.onset + 1e-6; ++ft) ft->palm_arrival_s = last_end;
-      }
-    }
-  }
-}
-
 FretboardVector Motion::palm_offset(Side side, double t) const {
   return FretboardVector(s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).offset);
 }
 
-glm::dvec2 Motion::palm_turn_deg(Side side, double t) const { return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn; }
+glm::dvec2 Motion::palm_turn_deg(Side side, double t) const {
+  return s_->palm[static_cast<std::size_t>(side)].at(t, PalmPose{}).turn;
+}
 
 glm::dmat3 Motion::palm_turn_world(const glm::dvec2& turn_deg) const {
   const glm::dmat3& m = scene_.world_from_fretboard().linear;
-  return axis_angle(m[2], turn_deg.x * std::numbers::pi / 180.0) * axis_angle(m[1], turn_deg.y * std::numbers::pi / 180.0);
+  return axis_angle(m[2], turn_deg.x * std::numbers::pi / 180.0) *
+         axis_angle(m[1], turn_deg.y * std::numbers::pi / 180.0);
 }
 
 glm::dvec3 Motion::hand_ref(double t) const {
@@ -504,7 +185,8 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     out.weight = 1.0 - min_jerk((t - (cur->release_start - kLetGo)) / kLetGo);
     if (t < cur->pressed_at) {
       // With the hand (a press may begin before the hand's shift or the palm's move ends).
-      at = lerp(H, P, min_jerk((t - cur->press_start) / (cur->pressed_at - cur->press_start))) + hand_ref(t) - hand_ref(cur->pressed_at);
+      at = lerp(H, P, min_jerk((t - cur->press_start) / (cur->pressed_at - cur->press_start))) + hand_ref(t) -
+           hand_ref(cur->pressed_at);
     } else if (t < cur->release_start) {
       at = P;
     } else {
@@ -518,7 +200,8 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     glm::dvec3 from = home();
     // The drift home takes as long as a fingertip transit of that distance (after a hand shift home
     // can be far from the last press).
-    const double drift_s = cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
+    const double drift_s =
+        cur ? std::max(0.15, o.limits.finger_travel_s(glm::length(home() - hover(cur->x_mm, cur->y_mm)))) : 0.15;
     // Points on the board off the press being held are taken along with the hand as it moves on
     // (a finger travels with its hand during a shift: aiming at the board instead, the fingertip
     // would sweep past its knuckle at the hand's speed).
@@ -622,7 +305,9 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
     std::array<PlanePlan, kFingers> planes{};
     for (int f = 0; f < kFingers; ++f)
       targets[static_cast<std::size_t>(f)] =
-          side == Side::kLeft ? (f == 0 ? FingerTarget{} : fretting_target(f, t, fret, &planes[static_cast<std::size_t>(f)])) : plucking_target(f, t);
+          side == Side::kLeft
+              ? (f == 0 ? FingerTarget{} : fretting_target(f, t, fret, &planes[static_cast<std::size_t>(f)]))
+              : plucking_target(f, t);
     ArmIkJob job;
     if (side == Side::kLeft) {
       job = fretting_job(t);
@@ -648,7 +333,8 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       }
     } else {
       // The palm correction is planned (plan_palm), not searched per query.
-      job = arm_job(side, s_->plucking_hand.rotation, WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
+      job = arm_job(side, s_->plucking_hand.rotation,
+                    WorldPoint(s_->plucking_hand.wrist.mm + scene_.world_from_fretboard()(palm_offset(side, t)).v));
     }
     job.fingers = targets;
     job.pose = &out.pose;
@@ -664,17 +350,22 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
       for (int f = 1; f < kFingers; ++f) {
         const double d = res.fingers[static_cast<std::size_t>(f)].distance_mm;
         if (targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed || d <= 2.5) continue;
-        job.fingers[static_cast<std::size_t>(f)].tip_world.mm += up * std::min(options_.hover_mm + 4.0, 1.5 * (d - 2.5));
+        job.fingers[static_cast<std::size_t>(f)].tip_world.mm +=
+            up * std::min(options_.hover_mm + 4.0, 1.5 * (d - 2.5));
         // In the plane it was aiming in: the raised target must not turn the plane.
         job.fingers[static_cast<std::size_t>(f)].fixed_plane = true;
-        job.fingers[static_cast<std::size_t>(f)].plane_abduction_rad = res.fingers[static_cast<std::size_t>(f)].plane_abduction_rad;
+        job.fingers[static_cast<std::size_t>(f)].plane_abduction_rad =
+            res.fingers[static_cast<std::size_t>(f)].plane_abduction_rad;
         lifted = true;
       }
       if (lifted) {
         job.Run();
         for (int f = 1; f < kFingers; ++f)
           res.fingers[static_cast<std::size_t>(f)].distance_mm =
-              targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed ? 0.0 : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm - targets[static_cast<std::size_t>(f)].tip_world.mm);
+              targets[static_cast<std::size_t>(f)].goal == FingerGoal::kRelaxed
+                  ? 0.0
+                  : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm -
+                                targets[static_cast<std::size_t>(f)].tip_world.mm);
       }
       // Where the fingertip-target solve would turn a finger too fast, it moves in joint space.
       if (joint_moves)
@@ -688,7 +379,8 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
         }
     }
   }
-  const bool lead_in = with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
+  const bool lead_in =
+      with_lead_in && joint_moves && !left_only && t >= lead_in_from_s_ && t < lead_in_from_s_ + lead_in_s_;
   if (lead_in) add_lead_in(t, out.pose);
   skeleton_.forward(out.pose, out.state);
   // Where the finger is not where the solve put it (a joint move, the lead-in), the solve's report
@@ -715,7 +407,8 @@ void Motion::take_over_from(const Pose& from, double seam_s) {
       const auto J = static_cast<std::size_t>(j), K = static_cast<std::size_t>(k);
       lead_in_delta_.q[J][K] = from.q[J][K] - own.pose.q[J][K];
       if (d.max_speed_rad_s > 0.0)
-        longest = std::max(longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
+        longest = std::max(
+            longest, kMinJerkPeakSpeed * std::abs(lead_in_delta_.q[J][K]) / (kLeadInSpeedShare * d.max_speed_rad_s));
     }
   }
   lead_in_from_s_ = seam_s;
@@ -729,8 +422,8 @@ void Motion::add_lead_in(double t, Pose& pose) const {
     for (int k = 0; k < d.dof_count; ++k) {
       double& q = pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
       // Both poses are within the joint's range; the sum may not be where this one nears a limit.
-      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)], d.dof[static_cast<std::size_t>(k)].min_rad,
-                     d.dof[static_cast<std::size_t>(k)].max_rad);
+      q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)],
+                     d.dof[static_cast<std::size_t>(k)].min_rad, d.dof[static_cast<std::size_t>(k)].max_rad);
     }
   }
 }
@@ -740,155 +433,6 @@ bool Motion::joint_move_angles(int finger, double t, std::array<double, 4>& q) c
   if (!m || t >= m->t1) return false;
   q = m->at(t);
   return true;
-}
-
-void Motion::plan_joint_moves() {
-  // Where the fingertip-target solve turns a fretting finger's joint faster than kShare of its limit
-  // off the string (a fingertip stretched toward a point at the edge of its reach, near the straight
-  // finger where the PIP turns fastest for the least fingertip motion; a transit timed by fingertip
-  // distance whose joints turn far; a lift from a held note the palm dragged out of reach), that
-  // stretch is grown, within the time from the note's lift to the next press being down, until a
-  // minimum-jerk move in joint space between the solve's poses at its ends peaks at kPeak of every
-  // joint's limit (or the whole time is used), and the finger makes that move instead. The ends are
-  // the solve's own poses, so a press still lands exactly where and when the schedule has it; and
-  // nothing is made later: only the path between is changed.
-  constexpr double kStep = 0.005;  // the solve sampled this often (finer than any frame rate shows)
-  constexpr double kShare = 0.9;   // faster than this share of a joint's limit: replaced
-  constexpr double kPeak = 0.8;    // the joint move's peak, share of each joint's limit, where time allows
-  constexpr double kAfter = 0.05;  // sampled: a lift and this long after it,
-  constexpr double kBefore = 0.12; // and a press and this long before it (a transit's fast part)
-  // The solve's angles of every fretting finger at a time on the kStep grid (memoised: the fingers of
-  // a chord lift and press together), or at any other time.
-  MotionFrame f;
-  std::unordered_map<long long, std::array<std::array<double, 4>, kFingers>> memo;
-  auto angles = [&](int finger, double t) {
-    const double g = std::round(t / kStep);
-    const bool on_grid = std::abs(t - g * kStep) < 1e-12;
-    auto solve = [&](std::array<std::array<double, 4>, kFingers>& all) {
-      pose_impl(t, f, false, true, false);
-      for (int h = 1; h < kFingers; ++h) {
-        const auto& q0 = f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 0))];
-        all[static_cast<std::size_t>(h)] = {q0[0], q0[1], f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 1))][0],
-                                            f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, h, 2))][0]};
-      }
-    };
-    if (!on_grid) {
-      std::array<std::array<double, 4>, kFingers> all{};
-      solve(all);
-      return all[static_cast<std::size_t>(finger)];
-    }
-    auto [it, fresh] = memo.try_emplace(static_cast<long long>(g));
-    if (fresh) solve(it->second);
-    return it->second[static_cast<std::size_t>(finger)];
-  };
-  std::array<double, 4> limit{};
-  // Pad clearance over the strings (mm) of `finger` at t as the solve poses it, and with its angles
-  // set to q instead (the rest of the hand as the solve has it there).
-  auto pad_clearance = [&](int finger) {
-    const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(f.state.tip_world_mm[0][static_cast<std::size_t>(finger)])).mm;
-    return tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
-  };
-  auto clearances = [&](int finger, double t, const std::array<double, 4>& q, double& solved, double& with_q) {
-    pose_impl(t, f, false, true, false);
-    solved = pad_clearance(finger);
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};
-    f.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, finger, 2))] = {q[3], 0.0, 0.0};
-    skeleton_.forward(f.pose, f.state);
-    with_q = pad_clearance(finger);
-  };
-  constexpr double kDip = 1.0;
-  constexpr int kVias = 2;
-  // Peak speed share of a joint-space minimum-jerk move from a to b over T (of `limit`'s finger).
-  auto peak = [&](const std::array<double, 4>& a, const std::array<double, 4>& b, double T) {
-    double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) r = std::max(r, kMinJerkPeakSpeed * std::abs(b[k] - a[k]) / (std::max(1e-9, T) * limit[k]));
-    return r;
-  };
-  using Moves = MinJerkTrack<std::array<double, 4>>;
-  std::function<void(int, double, double, const std::array<double, 4>&, const std::array<double, 4>&, Moves&, int)> split;
-  split = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb, Moves& moves,
-              int depth) {
-    double worst = kDip, at = 0.0;
-    if (depth < kVias)
-      for (double g = std::floor(a / kStep) + 1; g * kStep < b - 1e-9; g += 1) {
-        const double t = g * kStep, u = min_jerk((t - a) / (b - a));
-        std::array<double, 4> q{};
-        for (std::size_t k = 0; k < 4; ++k) q[k] = qa[k] + (qb[k] - qa[k]) * u;
-        double solved = 0.0, on_line = 0.0;
-        clearances(finger, t, q, solved, on_line);
-        const double dip = std::min(options_.hover_mm, solved) - on_line;
-        if (dip > worst) worst = dip, at = t;
-      }
-    if (worst > kDip) {
-      const std::array<double, 4> qm = angles(finger, at);
-      if (peak(qa, qm, at - a) <= 1.0 && peak(qm, qb, b - at) <= 1.0) {
-        split(finger, a, at, qa, qm, moves, depth + 1);
-        split(finger, at, b, qm, qb, moves, depth + 1);
-        return;
-      }
-    }
-    moves.add({a, b, qa, qb});
-  };
-  auto add_with_vias = [&](int finger, double a, double b, const std::array<double, 4>& qa, const std::array<double, 4>& qb,
-                           Moves& moves) { split(finger, a, b, qa, qb, moves, 0); };
-  for (int finger = 1; finger < kFingers; ++finger) {
-    for (int j = 0; j < 4; ++j) limit[static_cast<std::size_t>(j)] = skeleton_.joint(finger_joint(Side::kLeft, finger, j < 2 ? 0 : j - 1)).max_speed_rad_s;
-    const auto& list = s_->presses[static_cast<std::size_t>(finger)];
-    auto& moves = s_->joint_moves[static_cast<std::size_t>(finger)];
-    // The stretches between one press being lifted (lo) and the next being down (hi); the first press
-    // from kBefore before its press starts, the last one until kAfter after its lift ends.
-    for (std::size_t k = 0; k <= list.size(); ++k) {
-      if (list.empty()) break;
-      const double lo = k == 0 ? list[0].press_start - kBefore : list[k - 1].release_start;
-      // (A late press is still on its way down at its onset: the fingertip-target solve's press, which
-      // is nearest the string there, is kept from the onset on.)
-      const double hi = k == list.size() ? list[k - 1].release_end + kAfter : std::min(list[k].pressed_at, list[k].onset - 0.002);
-      if (hi - lo < 1e-4) continue;
-      // Sampled on the grid: the lift and after it, the transit's end and the press.
-      const double lift_end = k == 0 ? lo : list[k - 1].release_end + kAfter;
-      const double press_from = k == list.size() ? hi : list[k].press_start - kBefore;
-      std::vector<std::pair<double, double>> spans;
-      if (press_from <= lift_end) spans.emplace_back(lo, hi);
-      else spans = {{lo, lift_end}, {press_from, hi}};
-      for (const auto& [s0, s1] : spans) {
-        // Grid times inside (s0, s1), and the ends themselves.
-        std::vector<double> ts{s0};
-        for (double g = std::floor(s0 / kStep) + 1; g * kStep < s1 - 1e-9; g += 1) ts.push_back(g * kStep);
-        ts.push_back(s1);
-        std::vector<std::array<double, 4>> qs(ts.size());
-        for (std::size_t i = 0; i < ts.size(); ++i) qs[i] = angles(finger, ts[i]);
-        const int n = static_cast<int>(ts.size()) - 1;
-        for (int i = 1; i <= n; ++i) {
-          if (!moves.empty() && ts[static_cast<std::size_t>(i)] <= moves.back().t1) continue;
-          double r = 0.0;
-          for (std::size_t q = 0; q < 4; ++q)
-            r = std::max(r, std::abs(qs[static_cast<std::size_t>(i)][q] - qs[static_cast<std::size_t>(i) - 1][q]) / (ts[static_cast<std::size_t>(i)] - ts[static_cast<std::size_t>(i) - 1]) / limit[q]);
-          if (r <= kShare) continue;
-          // Grow [a, b] around the fast sample until the joint move is slow enough.
-          const double floor_t = moves.empty() ? lo : std::max(lo, moves.back().t1);
-          double a = std::max(floor_t, ts[static_cast<std::size_t>(i) - 1]), b = ts[static_cast<std::size_t>(i)];
-          std::array<double, 4> qa = angles(finger, a), qb = angles(finger, b);
-          // Grown a grid step at a time either way: first over the time off the string (a joint-space
-          // path during a lift or a press leaves the string aslant and may brush its neighbours),
-          // then into the lift and the press if it must.
-          const double air_lo = std::max(floor_t, std::min(a, lift_end - kAfter)), air_hi = std::min(hi, std::max(b, k == list.size() ? hi : list[k].press_start));
-          for (const auto& [from, to] : {std::pair{air_lo, air_hi}, std::pair{floor_t, hi}})
-            for (int grow = 0; grow < 200 && peak(qa, qb, b - a) > kPeak; ++grow) {
-              const bool can_a = a > from + 1e-9, can_b = b < to - 1e-9;
-              if (!can_a && !can_b) break;
-              if (can_a) a = std::max(from, (std::ceil(a / kStep - 1e-9) - 1) * kStep), qa = angles(finger, a);
-              if (can_b) b = std::min(to, (std::floor(b / kStep + 1e-9) + 1) * kStep), qb = angles(finger, b);
-            }
-          // A straight line in joint space can carry the fingertip lower over the strings than the
-          // fingertip-target solve would (which keeps it at its hover height): where it dips more than
-          // kDip below that (or below the hover height), the move passes through the solve's pose
-          // there instead (two moves, within the limits), at most kVias times.
-          add_with_vias(finger, a, b, qa, qb, moves);
-        }
-      }
-    }
-  }
 }
 
 Contact Motion::contact(double t) const { return contact(pose(t)); }
@@ -912,7 +456,8 @@ Contact Motion::contact(const MotionFrame& frame) const {
   };
   for (int f = 1; f < kFingers; ++f) {
     const auto& list = s_->presses[static_cast<std::size_t>(f)];
-    auto it = std::upper_bound(list.begin(), list.end(), frame.time_s, [](double v, const Press& p) { return v < p.press_start; });
+    auto it = std::upper_bound(list.begin(), list.end(), frame.time_s,
+                               [](double v, const Press& p) { return v < p.press_start; });
     const Press* cur = (it != list.begin() && frame.time_s < (it - 1)->release_end) ? &*(it - 1) : nullptr;
     auto check_point = [&](const glm::dvec3& p, bool tip) {
       int best = 1;
@@ -925,8 +470,10 @@ Contact Motion::contact(const MotionFrame& frame) const {
       if (best_d > half_spacing) return;
       const double bottom = p.z - pad;
       PressState state = PressState::kNone;
-      if (bottom <= o.fret_height_mm + o.press_tolerance_mm) state = PressState::kPressing;
-      else if (bottom <= scene_.string_height_mm(p.y)) state = PressState::kTouching;
+      if (bottom <= o.fret_height_mm + o.press_tolerance_mm)
+        state = PressState::kPressing;
+      else if (bottom <= scene_.string_height_mm(p.y))
+        state = PressState::kTouching;
       if (state == PressState::kNone) return;
       double dist = -1.0;
       if (tip && cur && cur->string == best)
@@ -938,7 +485,10 @@ Contact Motion::contact(const MotionFrame& frame) const {
     if (cur && cur->barre) {
       // The flat index presses every string its phalanges lie on (string 1 lies under the proximal one).
       auto joint_at = [&](int k) {
-        return scene_.to_fretboard(WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, k))])).mm;
+        return scene_
+            .to_fretboard(
+                WorldPoint(frame.state.world_position_mm[static_cast<std::size_t>(finger_joint(Side::kLeft, f, k))]))
+            .mm;
       };
       const glm::dvec3 m = joint_at(0), a = joint_at(1), b = joint_at(2);
       for (int s = 1; s < cur->string; ++s)
@@ -959,7 +509,8 @@ Crossings Motion::crossings(double t0, double t1) const {
   MotionFrame a, b;
   for (int f = 0; f < 4; ++f) {
     const auto& list = s_->strokes[static_cast<std::size_t>(f)];
-    auto it = std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
+    auto it =
+        std::lower_bound(list.begin(), list.end(), t0 - 1.0, [](const Stroke& s, double v) { return s.start < v; });
     for (; it != list.end() && it->start < t1; ++it) {
       for (int j = 0; j < it->string_count; ++j) {
         const double tc = it->cross_time[static_cast<std::size_t>(j)];
@@ -985,8 +536,10 @@ Crossings Motion::crossings(double t0, double t1) const {
             const double tm = 0.5 * (ta + tb);
             const glm::dvec3 pm = tip_at(tm, a);
             const double dm = side_of(pm);
-            if (da * dm <= 0 && da != dm) tb = tm, pb = pm, db = dm;
-            else ta = tm, pa = pm, da = dm;
+            if (da * dm <= 0 && da != dm)
+              tb = tm, pb = pm, db = dm;
+            else
+              ta = tm, pa = pm, da = dm;
           }
         }
         if (da * db > 0 || da == db) continue;
@@ -999,7 +552,8 @@ Crossings Motion::crossings(double t0, double t1) const {
       }
     }
   }
-  std::sort(out.items.begin(), out.items.begin() + out.count, [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
+  std::sort(out.items.begin(), out.items.begin() + out.count,
+            [](const Crossing& x, const Crossing& y) { return x.time_s < y.time_s; });
   return out;
 }
 

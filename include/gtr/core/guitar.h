@@ -23,7 +23,7 @@ struct Tuning {
   static Tuning standard() { return {}; }
   // "E2,A2,D3,G3,B3,E4" or "40,45,50,55,59,64" (low to high, as guitarists say them),
   // or "DADGBE"-style letters low to high. Throws InputError naming `what` on bad text.
-  static Tuning parse(std::string_view text, std::string_view what = "--tuning");
+  static Tuning parse(std::string_view text, std::string_view what = "tuning");
   int open(int string) const { return open_pitch[static_cast<std::size_t>(string - 1)]; }
   std::string to_string() const;  // "E2,A2,D3,G3,B3,E4"
 };
@@ -33,11 +33,11 @@ std::optional<int> parse_note_name(std::string_view text);
 std::string note_name(int pitch);  // 60 -> "C4"
 
 struct GuitarSpec {
-  double scale_length_mm = 650.0;      // classical; 647.7 for the electric preset
-  double nut_string_span_mm = 43.0;    // string 6 to string 1 at the nut
-  double bridge_string_span_mm = 58.0; // string 6 to string 1 at the saddle
-  int frets = 20;                      // highest playable fret (positions 0..frets)
-  int capo = 0;                        // fret of the capo, 0 = none
+  double scale_length_mm = 650.0;       // classical; 647.7 for the electric preset
+  double nut_string_span_mm = 43.0;     // string 6 to string 1 at the nut
+  double bridge_string_span_mm = 58.0;  // string 6 to string 1 at the saddle
+  int frets = 20;                       // highest playable fret (positions 0..frets)
+  int capo = 0;                         // fret of the capo, 0 = none
   Tuning tuning;
 
   static GuitarSpec classical() { return {}; }

@@ -39,17 +39,17 @@
 #include <cstdint>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/hand_limits.h"
 #include "gtr/core/sound_event.h"
 #include "gtr/fingering/handrix.h"
 #include "gtr/fingering/plan.h"
-#include "gtr/core/hand_limits.h"
 #include "gtr/perform/performance.h"
 
 namespace gtr::perform {
 
 struct LiveHandsOptions {
-  double max_delay_s = 0.050;         // a note sounds at most this long after its note-on
-  double onset_tolerance_s = 0.050;   // right pitch within this of the note-on: a hit (mir_eval); later: late
+  double max_delay_s = 0.050;        // a note sounds at most this long after its note-on
+  double onset_tolerance_s = 0.050;  // right pitch within this of the note-on: a hit (mir_eval); later: late
   // LivePerformer: a note that cannot sound at once (its hand must move) waits up to this long for
   // the rest of its chord, so the chord gets one shape, not its first note's (the hand starts
   // moving at once). Counts toward the note's delay; never more than max_delay_s. 0: no waiting.
@@ -60,6 +60,22 @@ struct LiveHandsOptions {
   // its notes are played as they came, each around those sounded. false: each key on arrival.
   // live_sweep (all files / first 45 s): 97.69 / 98.32 % hit one by one, 98.11 / 98.63 together.
   bool same_instant_chords = true;
+  // LivePerformer (with same_instant_chords): a chord whose hand must move is not pressed before
+  // the hand gets there, so until then it stays open: the hand sets off at once toward its shape,
+  // and a key of the same chord that comes meanwhile (a keyboard's chord arrives over a few ms) is
+  // voiced with it, the hand turning if the new shape lies elsewhere. Adds no delay: the chord
+  // sounds when its fingers can press, as it would have. false: decided at its instant.
+  bool revoice_until_pressed = true;
+  // LivePerformer (with same_instant_chords): where the same context (the last three events) led
+  // to a chord before, and this event begins with the same key, its keys wait for the rest of it
+  // (up to as long as they took then, 1 ms more, at most 15 ms) and are decided together. A key
+  // no chord is known to follow waits for nothing, so a single note has no added latency.
+  bool expect_chords = true;
+  // With expect_chords: a context of the last event alone (and the chord's first key) also
+  // names an expected chord where the last three events are new. More chords gathered, more
+  // single notes kept waiting for a chord that does not come (live_sweep --spread 5: 97.97 ->
+  // 98.04 % hit; single notes needing no shift sounded later than asked 58 -> 415 of 14,720).
+  bool expect_after_one_event = false;
   // The hand's human limits, the offline motion's (hand_speed_mm_s, hand_accel_mm_s2, min_shift_s for
   // the shift; finger_reach_mm, how far a fingertip stretches beyond its place in the hand).
   HandLimits limits;
@@ -78,14 +94,14 @@ struct LiveEvents {
 
 // What became of one note-on.
 struct LiveNote {
-  double asked_s = 0.0;       // the note-on
-  int pitch = 60;             // asked
+  double asked_s = 0.0;  // the note-on
+  int pitch = 60;        // asked
   int velocity = 80;
   fingering::NoteFingering fingering;  // the LiveFingerer's decision (fret -1: no string plays it)
-  bool needs_shift = false;   // the hand had to move along the neck
-  double arrival_s = 0.0;     // when the finger is (or would have been) on its fret
-  double sounded_s = 0.0;     // when the string is plucked: min(arrival, asked + max_delay)
-  int sounded_fret = 0;       // what the finger frets at sounded_s (== fingering.fret unless wrong)
+  bool needs_shift = false;            // the hand had to move along the neck
+  double arrival_s = 0.0;              // when the finger is (or would have been) on its fret
+  double sounded_s = 0.0;              // when the string is plucked: min(arrival, asked + max_delay)
+  int sounded_fret = 0;                // what the finger frets at sounded_s (== fingering.fret unless wrong)
   int sounded_pitch = 60;
   NoteStatus status = NoteStatus::kHit;  // kHit, kLate (right pitch past the tolerance), kWrong, kMissed (no string)
   MissCause cause = MissCause::kNone;    // kTooFast for a shift that could not arrive in time
@@ -163,8 +179,8 @@ class LiveHands {
   int target_position_ = -1;
   bool sustain_ = false;
   struct StringState {
-    int pitch = -1;         // asked pitch the string is sounding for, -1 silent
-    int fret = 0;           // fret it sounds at (0 open)
+    int pitch = -1;  // asked pitch the string is sounding for, -1 silent
+    int fret = 0;    // fret it sounds at (0 open)
     double plucked_s = 0.0;
     bool held_by_pedal = false;  // its key is up, the pedal keeps it ringing
   };
