@@ -200,7 +200,7 @@ class Motion {
   // (palm.cpp), the held fingers' planes (held_planes.cpp), the joint moves (joint_moves.cpp).
   friend class PalmPlanner;
   friend void plan_held_planes(Motion& motion);
-  friend void plan_joint_moves(Motion& motion);
+  friend class JointMovePlanner;
   void hand_at(double t, double& fret, double& blend) const;
   FretboardPoint pad_point(const Press& p) const;  // the fingertip pad's centre pressing there
   // The plane (MCP abduction) through the press point with the hand and palm where they are at t.
