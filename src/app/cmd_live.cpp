@@ -146,7 +146,7 @@ void run_live(const LiveOptions& o) {
   // Audio first, so the JACK client "guitarist" is the one with the output ports (the MIDI client
   // gets the next free name JACK gives, guitarist-01).
   std::unique_ptr<synth::RealtimeOutput> out =
-      open_output(config, o.audio_api, o.buffer, o.device, "guitarist", false,
+      open_output(config, o.audio_api, o.buffer, o.device, false,
                   o.audio_api == "jack" ? "; is a JACK server running (e.g. `jackd -d dummy`)?" : "");
   midi::LiveMidiInput in(midi_api, "guitarist", o.midi_queue);
   if (o.port.empty())

@@ -276,7 +276,7 @@ void run_play(const PlayOptions& o) {
   const Score& score = source.score();
   const synth::SynthConfig config = make_synth_config(source.board(), o.rate, o.pipeline.performance);
   const std::unique_ptr<synth::RealtimeOutput> out = open_output(
-      config, o.audio_api, o.buffer, o.device, "", true, "; use `guitarist render FILE -o out.wav` to get a file");
+      config, o.audio_api, o.buffer, o.device, true, "; use `guitarist render FILE -o out.wav` to get a file");
   set_soft_stop(true);
   TerminalKeys keys;
   // Streamed, the last events are not known yet: a stroke sounds at most late_limit_s after its note.

@@ -29,13 +29,11 @@ void set_output_device(const std::string& device, synth::AudioOutputOptions& opt
 }
 
 std::unique_ptr<synth::RealtimeOutput> open_output(const synth::SynthConfig& config, const std::string& api,
-                                                   unsigned buffer_frames, const std::string& device,
-                                                   const std::string& stream_name, bool start,
+                                                   unsigned buffer_frames, const std::string& device, bool start,
                                                    const std::string& advice) {
   synth::AudioOutputOptions ao;
   ao.api = api;
   ao.buffer_frames = buffer_frames;
-  if (!stream_name.empty()) ao.stream_name = stream_name;
   set_output_device(device, ao);
   try {
     auto out = std::make_unique<synth::RealtimeOutput>(config, ao);

@@ -21,11 +21,10 @@ namespace gtr::app {
 void set_output_device(const std::string& device, synth::AudioOutputOptions& options);
 
 // The output stream of `play` and `live`: `config` through the API, buffer and --device asked for
-// (`stream_name` names the client where the API has clients, empty keeps the default), started
-// when `start`. A failure is an InputError "no audio output (why)" and `advice` (what to try).
+// (the JACK client "guitarist"), started when `start`. A failure is an InputError "no audio output (why)" and `advice`
+// (what to try).
 std::unique_ptr<synth::RealtimeOutput> open_output(const synth::SynthConfig& config, const std::string& api,
-                                                   unsigned buffer_frames, const std::string& device,
-                                                   const std::string& stream_name, bool start,
+                                                   unsigned buffer_frames, const std::string& device, bool start,
                                                    const std::string& advice);
 
 // Ends a performance on `out`: damps every string at `damp_at_s` (stream clock; pushed after
