@@ -19,6 +19,7 @@ CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo 
 cmake --build build-fuzz --target $(for t in $targets; do printf "fuzz_%s " "$t"; done) -j "${GTR_JOBS:-$(nproc)}"
 shared=${GTR_SHARED_DATA:-../shared/data}
 mkdir -p build-fuzz/artifacts
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 # The targets run at once (one process each; on 2 cores three 60 s runs take 60 s, not 180 s):
 # each still gets its full time. GTR_FUZZ_SERIAL=1 runs them one after another (long local runs).
 fuzz_one() {
@@ -38,7 +39,14 @@ fuzz_one() {
   ./build-fuzz/fuzz/fuzz_$target "$corpus" "${seeds[@]}" -max_total_time="$seconds" -runs="$runs" -timeout="$timeout" \
      -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$target- "${extra[@]}" \
      2>build-fuzz/$target.log || ok=1
-  [[ $ok == 0 ]] || echo "fuzz: $target FAILED, see build-fuzz/$target.log and build-fuzz/artifacts/"
+  if [[ $ok != 0 ]]; then
+    echo "fuzz: $target FAILED, see build-fuzz/$target.log and build-fuzz/artifacts/"
+    # What CI's log must show: the error, its stack, and the input that did it.
+    grep -E -A40 "==ERROR|runtime error|deadly signal|Timeout|out-of-memory" build-fuzz/$target.log | head -60 | sed "s/^/fuzz: $target /"
+    find build-fuzz/artifacts -name "$target-*" -newermt "@$start" | while read -r a; do
+      echo "fuzz: $target input $a (base64):"; base64 -w 0 "$a" | head -c 4000; echo
+    done
+  fi
   echo "fuzz: $target wall $(( $(date +%s) - start )) s"
   grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb" build-fuzz/$target.log | sed "s/^/fuzz: $target /"
   return $ok

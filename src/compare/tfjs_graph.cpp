@@ -296,7 +296,7 @@ Tensor binary(const Tensor& a, const Tensor& b, const std::function<float(float,
   std::copy(b.shape.begin(), b.shape.end(), bs.begin() + static_cast<long>(rank - b.shape.size()));
   for (std::size_t k = 0; k < rank; ++k) {
     if (as[k] != bs[k] && as[k] != 1 && bs[k] != 1) throw std::runtime_error("shapes do not broadcast");
-    os[k] = std::max(as[k], bs[k]);
+    os[k] = as[k] == 1 ? bs[k] : as[k];  // an empty axis against 1 stays empty
   }
   auto ast = strides_of(as), bst = strides_of(bs);
   for (std::size_t k = 0; k < rank; ++k) {

@@ -61,6 +61,20 @@ TEST(TfjsGraph, TinyModelRuns) {
   EXPECT_NEAR(out[1].f[5], 3.5f, 1e-6);
 }
 
+// Broadcasting follows numpy: an empty axis against a 1 stays empty (it was widened to 1 and
+// read an element the empty tensor does not have; fuzz/regressions/tfjs_graph/empty_axis_broadcast).
+TEST(TfjsGraph, AnEmptyAxisBroadcastAgainstOneStaysEmpty) {
+  const Graph g = parse(tiny());
+  Tensor x;
+  x.shape = {1, 0, 1};
+  const auto out = g.run(x, {"y", "z"});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].shape, (std::vector<long>{1, 0, 1}));
+  EXPECT_TRUE(out[0].f.empty());
+  EXPECT_EQ(out[1].shape, (std::vector<long>{1, 0, 2}));
+  EXPECT_TRUE(out[1].f.empty());
+}
+
 TEST(TfjsGraph, HugeShapeIsRefusedNotAllocated) {
   Bundle b = tiny();
   b.model["weightsManifest"][0]["weights"][0]["shape"] = {1000000, 1000000};  // 1e12 elements
