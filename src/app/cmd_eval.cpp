@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "commands.h"
@@ -56,6 +57,7 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     std::string kind;
     std::vector<fingering::Tally> t;
     std::array<double, 3> cv;
+    double cv_fingers;
   };
   std::vector<Row> rows;
   const auto lengths = fingering::piece_lengths(dir);
@@ -67,14 +69,16 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     ++real_pieces;
     for (std::size_t m = 0; m < real.size(); ++m) real[m] += p.per_method[m];
   }
-  if (real_pieces > 0) rows.push_back({"real", real, fingering::fitted::cv_real});
-  for (const auto& [kind, cv] :
-       {std::pair{"gap", fingering::fitted::cv_gap}, std::pair{"legato", fingering::fitted::cv_legato}}) {
+  const auto& cvf = fingering::fitted::cv_fingers;
+  if (real_pieces > 0) rows.push_back({"real", real, fingering::fitted::cv_real, cvf[0]});
+  for (const auto& [kind, cv, fingers] : {std::tuple{"gap", fingering::fitted::cv_gap, cvf[1]},
+                                          std::tuple{"legato", fingering::fitted::cv_legato, cvf[2]}}) {
     if (!fs::is_directory(fs::path(dir) / kind)) continue;
-    rows.push_back({kind, fingering::evaluate_folder(fs::path(dir) / kind, eo).pooled_all(), cv});
+    rows.push_back({kind, fingering::evaluate_folder(fs::path(dir) / kind, eo).pooled_all(), cv, fingers});
   }
   if (rows.empty()) return;
-  out << "\nstring% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: lowest window "
+  out << "\nstring% and left-hand finger% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: "
+         "lowest window "
          "global)\n";
   out << "lengths  pieces   notes";
   for (const auto& m : main.methods) {
@@ -82,7 +86,13 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     std::snprintf(buf, sizeof buf, " %7s", fingering::to_string(m));
     out << buf;
   }
-  out << "    cv-lowest cv-window cv-global\n";
+  out << "    cv-lowest cv-window cv-global   finger%";
+  for (const auto& m : main.methods) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %7s", fingering::to_string(m));
+    out << buf;
+  }
+  out << " cv-window\n";
   for (const Row& row : rows) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%-8s %6ld %7ld", row.kind.c_str(), row.t.empty() ? 0L : row.t[0].pieces,
@@ -92,7 +102,13 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
       std::snprintf(buf, sizeof buf, " %7.2f", t.string_pct());
       out << buf;
     }
-    std::snprintf(buf, sizeof buf, "    %9.2f %9.2f %9.2f\n", row.cv[0], row.cv[1], row.cv[2]);
+    std::snprintf(buf, sizeof buf, "    %9.2f %9.2f %9.2f          ", row.cv[0], row.cv[1], row.cv[2]);
+    out << buf;
+    for (const auto& t : row.t) {
+      std::snprintf(buf, sizeof buf, " %7.2f", t.finger_pct());
+      out << buf;
+    }
+    std::snprintf(buf, sizeof buf, " %9.2f\n", row.cv_fingers);
     out << buf;
   }
 }
@@ -203,10 +219,14 @@ void register_eval_command(CLI::App& app) {
       ->check(CLI::Range(1, 100));
   cmd->add_option("--step", o->fit_options.step, "With --fit: the perceptron's step (default 0.05)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--pass-margin", o->fit_options.pass_margin,
+                  "With --fit: the finger pass's loss augmentation per finger other than the tab's (default 6)");
+  cmd->add_option("--pass-step", o->fit_options.pass_step,
+                  "With --fit: the finger pass's perceptron step (default 0.1)");
   cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--finger-margin", o->fit_options.finger_margin,
-                  "With --fit: loss augmentation per finger other than the tab's (default 1)");
+                  "With --fit: loss augmentation per finger other than the tab's (default 6)");
   cmd->add_option(
          "--finger-price", o->fit_options.finger_price,
          "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cost_model.h"
+#include "finger_pass.h"
 #include "gtr/core/error.h"
 #include "gtr/fingering/lowest_fret.h"
 #include "gtr/midi/smf_reader.h"
@@ -215,6 +216,84 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
   return o;
 }
 
+std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<const FitPiece*>& train,
+                                                          const HandrixOptions& o, const FitOptions& fo) {
+  const Fretboard board;
+  const CostModel model(board, o.hand);
+  // The pass reads strings, frets and onsets only: each piece once (its kinds of lengths differ
+  // in durations alone), the tab's strings and frets as the plan it fingers.
+  struct PassExample {
+    std::vector<detail::HeldShape> shapes;
+    std::vector<std::array<std::int8_t, detail::kFingers>> truth;  // per shape and spot, 0 = not given
+  };
+  std::vector<PassExample> examples;
+  std::vector<std::string> names;
+  for (const FitPiece* p : train) {
+    if (std::find(names.begin(), names.end(), p->name) != names.end()) continue;
+    names.push_back(p->name);
+    const auto truth = truth_per_note(*p);
+    Plan plan;
+    plan.notes.resize(p->score.notes.size());
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      plan.notes[i].string = std::max<int>(1, truth[i].string);
+      plan.notes[i].fret = truth[i].string == 0 ? 0 : truth[i].fret;
+      plan.notes[i].finger = std::max<int>(0, truth[i].finger);
+    }
+    PassExample ex;
+    ex.shapes =
+        detail::held_shapes(p->score, plan, group_events(p->score, o.chord_tolerance_s), o.finger_pass.held_shape_s);
+    bool any = false;
+    for (const auto& s : ex.shapes) {
+      std::array<std::int8_t, detail::kFingers> t{};
+      for (int k = 0; k < s.n; ++k) {
+        std::array<int, 5> votes{};
+        for (std::size_t i : s.notes[static_cast<std::size_t>(k)])
+          if (truth[i].finger >= 1 && truth[i].finger <= 4) ++votes[static_cast<std::size_t>(truth[i].finger)];
+        const auto best = std::max_element(votes.begin() + 1, votes.end());
+        if (*best > 0) t[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(best - votes.begin()), any = true;
+      }
+      ex.truth.push_back(t);
+    }
+    if (any) examples.push_back(std::move(ex));
+  }
+  FingerPassOptions po = o.finger_pass;
+  po.weights.fill(0.0);  // from nothing: refitting the same data gives the same weights
+  std::array<double, finger_pass::kWeights> sum{};
+  std::size_t updates = 0;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> order(examples.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (int epoch = 0; epoch < fo.epochs; ++epoch) {
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return name_hash(names[a] + std::to_string(epoch)) < name_hash(names[b] + std::to_string(epoch));
+    });
+    for (std::size_t i : order) {
+      const PassExample& ex = examples[i];
+      auto wrong = [&](std::size_t si, const detail::ShapeFingers& f) {
+        int n = 0;
+        for (int k = 0; k < ex.shapes[si].n; ++k) {
+          const int t = ex.truth[si][static_cast<std::size_t>(k)];
+          n += t != 0 && t != f[static_cast<std::size_t>(k)];
+        }
+        return n;
+      };
+      std::vector<double> gold, pred;
+      detail::finger_shapes(
+          ex.shapes, model, po, [&](std::size_t si, const detail::ShapeFingers& f) { return wrong(si, f) ? inf : 0.0; },
+          &gold);
+      detail::finger_shapes(
+          ex.shapes, model, po,
+          [&](std::size_t si, const detail::ShapeFingers& f) { return -fo.pass_margin * wrong(si, f); }, &pred);
+      for (std::size_t k = 0; k < finger_pass::kWeights; ++k) po.weights[k] -= fo.pass_step * (gold[k] - pred[k]);
+      for (std::size_t k = 0; k < finger_pass::kWeights; ++k) sum[k] += po.weights[k];
+      ++updates;
+    }
+  }
+  if (updates > 0)
+    for (std::size_t k = 0; k < finger_pass::kWeights; ++k) po.weights[k] = sum[k] / static_cast<double>(updates);
+  return po.weights;
+}
+
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
   if (fo.folds < 2) throw InputError("FitOptions::folds: at least 2");
   const Fretboard board;
@@ -223,7 +302,8 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     std::vector<const FitPiece*> train, test;
     for (const FitPiece& p : pieces)
       (static_cast<int>(name_hash(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
-    const HandrixOptions fitted = fit_weights(train, start, fo);
+    HandrixOptions fitted = fit_weights(train, start, fo);
+    fitted.finger_pass.weights = fit_finger_pass(train, fitted, fo);
     std::map<std::string, FitRow> rows;
     for (const FitPiece* p : test) {
       FitRow r{p->lengths,
@@ -251,6 +331,7 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
   std::vector<const FitPiece*> all;
   for (const FitPiece& p : pieces) all.push_back(&p);
   report.fitted = fit_weights(all, start, fo);
+  report.fitted.finger_pass.weights = fit_finger_pass(all, report.fitted, fo);
   return report;
 }
 
@@ -286,6 +367,11 @@ std::string fitted_model_header(const FitReport& report, const std::string& prov
     for (std::size_t j = 0; j < values.size(); ++j) out << (j ? ", " : "") << values[j];
     out << "};\n";
   }
+  out << "\n// The finger pass's weights (gtr/fingering/finger_pass.h gives their order).\n"
+      << "inline constexpr std::array<double, " << finger_pass::kWeights << "> finger_pass{";
+  for (int k = 0; k < finger_pass::kWeights; ++k)
+    out << (k ? ", " : "") << report.fitted.finger_pass.weights[static_cast<std::size_t>(k)];
+  out << "};\n";
   out << "\n// String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,\n"
       << "// window, global (what `guitarist eval` prints beside its own figures).\n";
   for (const char* kind : {"real", "gap", "legato"}) {
@@ -295,6 +381,12 @@ std::string fitted_model_header(const FitReport& report, const std::string& prov
     out << "inline constexpr std::array<double, 3> cv_" << kind << "{" << cv[0] << ", " << cv[1] << ", " << cv[2]
         << "};\n";
   }
+  out << "// Left-hand finger agreement (%) of the window mode on the same folds: real, gap, legato.\n";
+  std::array<double, 3> fingers{};
+  for (const FitRow& r : report.rows)
+    fingers[r.lengths == "real" ? 0 : r.lengths == "gap" ? 1 : 2] = r.window_fit.finger_pct();
+  out << "inline constexpr std::array<double, 3> cv_fingers{" << fingers[0] << ", " << fingers[1] << ", " << fingers[2]
+      << "};\n";
   out << "\n}  // namespace gtr::fingering::fitted\n";
   return out.str();
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cost_model.h"
+#include "finger_pass.h"
 #include "gtr/core/error.h"
 #include "linear_model.h"
 #include "viterbi.h"
@@ -143,6 +144,7 @@ Plan plan_of_path(Method method, const Score& score, const EventTable& table, co
     detail::commit(plan, table, e, o, trans);
     detail::warn_if_impossible(plan, score, table, e, o, options.hand);
   }
+  detail::assign_fingers(score, plan, table.events, model, options);
   assign_right_hand(score, plan, options.chord_tolerance_s);
   return plan;
 }

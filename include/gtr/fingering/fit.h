@@ -5,6 +5,7 @@
 // Plain functions; main thread or any.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -21,8 +22,11 @@ struct FitOptions {
   int epochs = 6;              // passes over the training pieces
   double step = 0.05;          // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
   double margin = 1.0;         // loss augmentation: in training, each note off the tab's string is this much cheaper
-  double finger_margin = 1.0;  // ... and each note with a finger other than the tab's
+  double finger_margin = 6.0;  // ... and each note with a finger other than the tab's
   double finger_price = 2.0;   // the tab's path: a finger other than the tab's costs this (where it gives one)
+  double pass_margin = 6.0;    // the finger pass's fit: loss augmentation per finger other than the tab's
+  double pass_step = 0.1;      // ... its perceptron step per feature count (its weights then stand beside
+                               //     the hands' time prices, too_fast_cost 1 + 20/s, as the main model's do)
   int jobs = 2;                // folds fitted side by side
 };
 
@@ -42,6 +46,11 @@ std::vector<FitPiece> load_fit_pieces(const std::filesystem::path& dir);
 // The weights (detail::model_weights) fitted on `train`, starting from `start`.
 HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const HandrixOptions& start,
                            const FitOptions& options);
+
+// The finger pass's weights (gtr/fingering/finger_pass.h) fitted on `train`'s fingered notes: a
+// structured perceptron over the pass's own search, on the tabs' own strings and frets, from zero.
+std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<const FitPiece*>& train,
+                                                          const HandrixOptions& o, const FitOptions& options);
 
 // Cross-validated figures per kind of note lengths.
 struct FitRow {

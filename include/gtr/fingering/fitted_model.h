@@ -6,47 +6,52 @@
 
 namespace gtr::fingering::fitted {
 
-inline constexpr double finger1_alpha = 1.79605;
-inline constexpr double finger2_alpha = 1.17088;
-inline constexpr double finger3_alpha = 2.51076;
-inline constexpr double finger4_alpha = 0.65032;
-inline constexpr double finger1_beta = 0.89173;
-inline constexpr double finger2_beta = 0.674558;
-inline constexpr double finger3_beta = 0.212783;
-inline constexpr double finger4_beta = 0.222884;
-inline constexpr double finger1_use = -0.022035;
-inline constexpr double finger2_use = 0.0647498;
-inline constexpr double finger3_use = 0.02022;
-inline constexpr double finger4_use = 0.432222;
-inline constexpr double press_cost = 0.16258;
-inline constexpr double barre_cost = 0.0649283;
-inline constexpr double barre_per_string = 0.116398;
-inline constexpr double height_cost_per_cm = 0.0333137;
-inline constexpr double open_in_position_cost = 0.800313;
-inline constexpr double open_cost = 0.0174635;
-inline constexpr std::array<double, 6> string_cost{-0.419577, -0.359479, -0.212523, 0.248919, 0.883623, 1.14384};
-inline constexpr std::array<double, 7> position_band_cost{-0.0339501, -0.0678368, -0.172591, -0.458672, -0.779079, -0.491812, 0.0404394};
-inline constexpr std::array<double, 42> string_band_cost{-0.840341, -0.820411, -0.755944, -0.29387, 0.523362, 1.09326, 0.904171, -0.753649, -0.687941, -0.387276, -0.153025, 0.513573, 0.743303, 1.19267, -0.379418, -0.129729, -0.0426621, -0.0485261, 0.0628718, 0.878559, 1.32926, 0.0620561, -0.078647, -0.0365908, 0.0631056, 0.141158, 0.434907, 2.17999, -0.0753181, -0.0812267, 0.267027, 0.25896, 0.232653, 0.241183, 1.26256, 0.504315, 0.394246, 0.722571, 0.497786, 0.914711, 0.796916, 1.61573};
-inline constexpr std::array<double, 20> finger_offset_cost{0, 0.694179, 0, 0.257605, 0.269476, 0, 0.0930674, 0, 0.0956979, 0.364994, 1.97059, 0.35131, 0, 0.394727, 0.499496, 0.0683521, 0.0189277, 0, 0.488953, 0.289631};
-inline constexpr double span_cost_per_fret = 0.229567;
+inline constexpr double finger1_alpha = 0.20143;
+inline constexpr double finger2_alpha = 0.522143;
+inline constexpr double finger3_alpha = 0.415404;
+inline constexpr double finger4_alpha = 0.0979621;
+inline constexpr double finger1_beta = 2.61752;
+inline constexpr double finger2_beta = 1.66233;
+inline constexpr double finger3_beta = 0.840463;
+inline constexpr double finger4_beta = 0.603091;
+inline constexpr double finger1_use = 0.301761;
+inline constexpr double finger2_use = 0.173151;
+inline constexpr double finger3_use = -0.242614;
+inline constexpr double finger4_use = 0.418413;
+inline constexpr double press_cost = 0.170421;
+inline constexpr double barre_cost = 0.079783;
+inline constexpr double barre_per_string = 0.10205;
+inline constexpr double height_cost_per_cm = 0.0306734;
+inline constexpr double open_in_position_cost = 0.800353;
+inline constexpr double open_cost = 0.0267531;
+inline constexpr std::array<double, 6> string_cost{-0.398911, -0.314272, -0.0546235, 0.112288, 0.645231, 1.17256};
+inline constexpr std::array<double, 7> position_band_cost{-0.0426237, 0.718479, -0.277694, -0.522877, -0.720724, -0.538238, 0.205777};
+inline constexpr std::array<double, 42> string_band_cost{-0.583664, -1.15888, -0.491484, -0.0484306, 0.689534, 1.34161, 0.703481, -0.785778, -0.12339, -0.118688, 0.165697, 0.762084, 0.784476, 1.30736, -0.57074, 1.48854, -0.185856, -0.0194648, 0.106395, 1.0174, 1.21243, -0.538451, 0.574535, 0.148481, -0.00437524, 0.43453, 0.8431, 2.27531, -0.727988, 1.39601, 0.196106, 0.235855, 0.195885, 0.357228, 1.38828, -0.306865, 2.58543, 0.207595, 0.173197, 0.931917, 0.857421, 1.44849};
+inline constexpr std::array<double, 20> finger_offset_cost{0, 1.35325, 0, 0.08408, 0.1207, 0, 0.470248, 0, 0.109047, 0.33076, 1.32775, 0.429149, 0, 0.417112, 0.375999, 0.251905, 0.00665372, 0, 0.392221, 1.37757};
+inline constexpr double span_cost_per_fret = 0.221377;
 inline constexpr double unison_cost = 20;
 inline constexpr double shift_cost_fixed = 0.4;
-inline constexpr double shift_cost_per_cm = 0.0218693;
-inline constexpr std::array<double, 5> shift_distance_cost{0.0329164, 0.184768, 0.768547, 0.985972, 0.608848};
-inline constexpr double quick_shift_cost = 0.0798098;
-inline constexpr double top_string_change_cost = 0.0299944;
-inline constexpr std::array<double, 4> phrase_reach_cost{1.94062, 0.986872, 0.65933, 0.942954};
+inline constexpr double shift_cost_per_cm = 0.0470368;
+inline constexpr std::array<double, 5> shift_distance_cost{4.06858, 0.182792, 0.335271, 0.639136, 0.135934};
+inline constexpr double quick_shift_cost = 0.117374;
+inline constexpr double top_string_change_cost = 0.0296573;
+inline constexpr std::array<double, 4> phrase_reach_cost{1.92495, 0.774265, 0.733381, 1.20551};
 inline constexpr double too_fast_cost = 1;
 inline constexpr double too_fast_cost_per_s = 20;
-inline constexpr double cut_sustain_cost = 0.0921501;
-inline constexpr double finger_move_cost = 0.0405724;
-inline constexpr double finger_slide_cost = 0.0110775;
-inline constexpr double finger_cross_cost = 0.103033;
+inline constexpr double cut_sustain_cost = 0.089648;
+inline constexpr double finger_move_cost = 0.0125039;
+inline constexpr double finger_slide_cost = 0.0130687;
+inline constexpr double finger_cross_cost = 0.0355699;
+
+// The finger pass's weights (gtr/fingering/finger_pass.h gives their order).
+inline constexpr std::array<double, 85> finger_pass{-1.95775, -1.62287, -0.226744, 0.0217054, -0.770155, 1.35969, -0.452326, -1.10155, 0.784109, -0.0352713, -0.28876, 0.0112403, 1.9438, 0.29845, 0.967829, 1.0686, -1.7155, 0.382171, -0.355426, -1.4593, 0.353876, -0.991473, 3.3907, 0.562791, -1.66705, -2.32248, -1.62209, 0.693798, 3.98527, 4.20388, -0.0620155, -2.00736, -2.6376, -3.01085, -5.66047, -5.14884, 2.0845, 5.78915, 3.90581, 3.30853, 0, 0, -1.52209, -0.900775, -1.36279, 0, 0, 1.45698, -1.91628, -0.505039, 0, 0, 0.135659, -4.2155, 4.55116, 0, 0, 3.11512, 1.24302, -0.0794574, -1.42674, -0.775969, -0.326357, -4.57364, -5.30465, 8.53488, 5.54961, 1.86395, -7.26473, -0.535271, 1.07791, -0.651938, 0.109302, -6.43682, -3.53837, 1.77016, 5.06899, 5.88256, 7.38062, 6.53837, 0.389147, 1.85388, 1.71163, 5.33992, 3.16279};
 
 // String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,
 // window, global (what `guitarist eval` prints beside its own figures).
-inline constexpr std::array<double, 3> cv_real{82.5989, 86.0651, 86.0004};
-inline constexpr std::array<double, 3> cv_gap{79.3607, 82.8937, 82.8452};
-inline constexpr std::array<double, 3> cv_legato{79.3607, 82.9479, 82.9252};
+inline constexpr std::array<double, 3> cv_real{82.5989, 86.3903, 86.3773};
+inline constexpr std::array<double, 3> cv_gap{79.3607, 83.0778, 83.0942};
+inline constexpr std::array<double, 3> cv_legato{79.3607, 83.1207, 83.1308};
+// Left-hand finger agreement (%) of the window mode on the same folds: real, gap, legato.
+inline constexpr std::array<double, 3> cv_fingers{59.2241, 58.5878, 58.3969};
 
 }  // namespace gtr::fingering::fitted

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "gtr/core/hand_limits.h"
+#include "gtr/fingering/finger_pass.h"
 #include "gtr/fingering/fitted_model.h"
 #include "gtr/fingering/plan.h"
 
@@ -209,6 +210,9 @@ struct HandrixOptions {
   // could not press it in time (reach) sounded wrong anyway: it no longer holds the hand where it
   // was asked, the rest of the chord is placed where the hand reaches. Up to kMaxChordKeys keys.
   bool live_as_played = false;
+  // Window and global modes: the fingers chosen again over the planned strings and frets, a held
+  // hand shape at a time (gtr/fingering/finger_pass.h).
+  FingerPassOptions finger_pass;
 
   // Presets: novice prefers the open position, reads little ahead, stretches little; expert reads
   // far ahead, shifts cheaply and is at home high on the neck. `hand_size_mm` overrides the preset's.

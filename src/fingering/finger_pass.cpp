@@ -1,0 +1,414 @@
+#include "finger_pass.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace gtr::fingering {
+
+namespace finger_pass {
+
+std::string weight_name(int k) {
+  auto idx = [](int v) { return "[" + std::to_string(v) + "]"; };
+  if (k < kFingerString) return "finger_band" + idx(k / 4 + 1) + idx(k % 4);
+  if (k < kFingerOffset) return "finger_string" + idx((k - kFingerString) / 6 + 1) + idx((k - kFingerString) % 6 + 1);
+  if (k < kBarre) return "finger_offset" + idx((k - kFingerOffset) / 5 + 1) + idx((k - kFingerOffset) % 5 - 2);
+  if (k == kBarre) return "barre";
+  if (k < kSameFretOrder) return "pair_stretch" + idx(k - kPairStretch - 3);
+  if (k < kPositionBand) return "same_fret_order" + idx(k - kSameFretOrder);
+  if (k < kShift) return "position_band" + idx(k - kPositionBand);
+  if (k < kQuickShift) return "shift" + idx(k - kShift);
+  switch (k) {
+    case kQuickShift:
+      return "quick_shift";
+    case kKeep:
+      return "keep";
+    case kSlide:
+      return "slide";
+    case kAcross:
+      return "across";
+    case kMove:
+      return "move";
+    case kSwap:
+      return "swap";
+    default:
+      return "?";
+  }
+}
+
+}  // namespace finger_pass
+
+namespace detail {
+
+namespace {
+
+using namespace finger_pass;
+
+int fret_band(int fret) { return fret <= 4 ? 0 : fret <= 8 ? 1 : fret <= 12 ? 2 : 3; }
+
+// The index's position a fingering implies: the lowest fret - finger + 1 over its spots.
+int position_of(const HeldShape& s, const ShapeFingers& f) {
+  int p = 1 << 20;
+  for (int k = 0; k < s.n; ++k) p = std::min(p, s.fret[static_cast<std::size_t>(k)] - f[static_cast<std::size_t>(k)] + 1);
+  return p;
+}
+
+// Where each finger is after a shape, what the next shape's features read.
+struct PassState {
+  std::array<std::int16_t, kFingers> spot{-1, -1, -1, -1};        // the last shape's, -1 = not in it
+  std::array<std::int16_t, kFingers> last_spot{-1, -1, -1, -1};   // each finger's last press, any shape
+  std::array<double, kFingers> last_press_s{-1e300, -1e300, -1e300, -1e300};
+  int position = 0;  // 0: no shape yet
+  double last_onset_s = -1e300;
+};
+
+// Adds the features of fingering `f` of shape `s` after state `prev` to add(index).
+template <class Add>
+void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
+  const int p = position_of(s, f);
+  for (int k = 0; k < s.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int fi = f[ks], fret = s.fret[ks], str = s.string[ks];
+    add(kFingerBand + (fi - 1) * 4 + fret_band(fret));
+    add(kFingerString + (fi - 1) * 6 + str - 1);
+    add(kFingerOffset + (fi - 1) * 5 + std::clamp(fret - (p + fi - 1), -2, 2) + 2);
+  }
+  if (s.n > 1) {
+    bool barre = false;
+    for (int a = 0; a < s.n; ++a)
+      for (int b = 0; b < s.n; ++b) {
+        const auto as = static_cast<std::size_t>(a), bs = static_cast<std::size_t>(b);
+        if (a != b && f[as] == f[bs]) barre = true;
+        if (f[as] >= f[bs]) continue;
+        const int d = s.fret[bs] - s.fret[as], di = f[bs] - f[as];
+        add(kPairStretch + std::clamp(d - di, -3, 2) + 3);
+        if (d == 0) add(kSameFretOrder + (s.string[as] > s.string[bs] ? 1 : 0));
+      }
+    if (barre) add(kBarre);
+  }
+  add(kPositionBand + fret_band(std::max(p, 1)));
+  if (prev.position == 0) return;
+  const int shift = std::abs(p - prev.position);
+  add(kShift + std::min(shift, 5));
+  if (shift > 0 && s.start_s - prev.last_onset_s < 0.2) add(kQuickShift);
+  for (int k = 0; k < s.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int fi = f[ks];
+    const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+    const std::int16_t was = prev.spot[static_cast<std::size_t>(fi - 1)];
+    if (was >= 0) {
+      if (was == here)
+        add(kKeep);
+      else if ((was >> 5) == (here >> 5))
+        add(kSlide);
+      else if ((was & 31) == (here & 31))
+        add(kAcross);
+      else
+        add(kMove);
+    }
+    for (int j = 0; j < kFingers; ++j)
+      if (j != fi - 1 && prev.spot[static_cast<std::size_t>(j)] == here) add(kSwap);
+  }
+}
+
+// What the hands' time limits charge for fingering `f` after `prev` (the optimiser's own prices).
+double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
+  double cost = 0.0;
+  const int p = std::clamp(position_of(s, f), 1, model.positions());
+  if (prev.position > 0 && p != prev.position)
+    cost += model.too_fast_price(model.shift_lacking_s(std::clamp(prev.position, 1, model.positions()), 0.5f, p, 0.5f,
+                                                       s.start_s - prev.last_onset_s));
+  for (int k = 0; k < s.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const auto fi = static_cast<std::size_t>(f[ks] - 1);
+    cost += model.finger_too_fast(prev.last_spot[fi], spot_code(s.string[ks], s.fret[ks]),
+                                  s.first_s[ks] - prev.last_press_s[fi]);
+  }
+  return cost;
+}
+
+PassState after(const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
+  PassState next = prev;
+  next.spot = {-1, -1, -1, -1};
+  for (int k = 0; k < s.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const auto fi = static_cast<std::size_t>(f[ks] - 1);
+    next.spot[fi] = spot_code(s.string[ks], s.fret[ks]);
+    next.last_spot[fi] = next.spot[fi];
+    next.last_press_s[fi] = s.first_s[ks];
+  }
+  next.position = position_of(s, f);
+  return next;
+}
+
+}  // namespace
+
+std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
+                                   const std::vector<std::vector<std::size_t>>& events, double held_shape_s) {
+  std::vector<HeldShape> out;
+  HeldShape cur;
+  auto close = [&] {
+    if (cur.n > 0 || cur.fixed) out.push_back(std::move(cur));
+    cur = HeldShape{};
+  };
+  for (const auto& ev : events) {
+    // The event's stopped notes by string.
+    std::array<int, kStrings + 1> fret_on{};
+    bool doubled = false;
+    int stopped = 0;
+    for (std::size_t i : ev) {
+      const NoteFingering& nf = plan.notes[i];
+      if (nf.fret <= 0 || nf.string < 1 || nf.string > kStrings) continue;
+      int& fo = fret_on[static_cast<std::size_t>(nf.string)];
+      if (fo != 0 && fo != nf.fret) doubled = true;
+      if (fo == 0) ++stopped;
+      fo = nf.fret;
+    }
+    // An open string where the shape stops one: that finger has lifted, the shape is let go.
+    for (std::size_t i : ev) {
+      const NoteFingering& nf = plan.notes[i];
+      if (nf.fret != 0) continue;
+      for (int k = 0; k < cur.n; ++k)
+        if (cur.string[static_cast<std::size_t>(k)] == nf.string) {
+          close();
+          break;
+        }
+    }
+    if (stopped == 0) continue;  // other open strings need no finger and leave the shape held
+    const double onset = score.notes[ev.front()].onset_s;
+    auto fits = [&](const HeldShape& s) {
+      int n = s.n, lo = 99, hi = 0;
+      for (int k = 0; k < s.n; ++k) lo = std::min<int>(lo, s.fret[static_cast<std::size_t>(k)]), hi = std::max<int>(hi, s.fret[static_cast<std::size_t>(k)]);
+      for (int str = 1; str <= kStrings; ++str) {
+        const int f = fret_on[static_cast<std::size_t>(str)];
+        if (f == 0) continue;
+        bool on = false;
+        for (int k = 0; k < s.n; ++k)
+          if (s.string[static_cast<std::size_t>(k)] == str) {
+            if (s.fret[static_cast<std::size_t>(k)] != f) return false;
+            on = true;
+          }
+        if (!on) ++n;
+        lo = std::min(lo, f), hi = std::max(hi, f);
+      }
+      return n <= kFingers && hi - lo <= 3;
+    };
+    const bool alone_fits = !doubled && fits(HeldShape{});
+    if (!alone_fits) {  // no hand shape holds it: the plan's fingers stay
+      close();
+      cur.fixed = true;
+      cur.start_s = onset;
+      for (std::size_t i : ev)
+        if (plan.notes[i].fret > 0) cur.fixed_notes.push_back(i);
+      close();
+      continue;
+    }
+    if (cur.n > 0 && !(fits(cur) && onset - cur.start_s <= held_shape_s)) close();
+    if (cur.n == 0) cur.start_s = onset;
+    for (std::size_t i : ev) {
+      const NoteFingering& nf = plan.notes[i];
+      if (nf.fret <= 0 || nf.string < 1 || nf.string > kStrings) continue;
+      int k = 0;
+      while (k < cur.n && cur.string[static_cast<std::size_t>(k)] != nf.string) ++k;
+      const auto ks = static_cast<std::size_t>(k);
+      if (k == cur.n) {
+        ++cur.n;
+        cur.string[ks] = static_cast<std::int8_t>(nf.string);
+        cur.fret[ks] = static_cast<std::int8_t>(nf.fret);
+        cur.first_s[ks] = score.notes[i].onset_s;
+        cur.planned[ks] = static_cast<std::int8_t>(nf.finger);
+        cur.notes.emplace_back();
+      } else if (cur.planned[ks] != nf.finger) {
+        cur.planned[ks] = 0;
+      }
+      cur.notes[ks].push_back(i);
+    }
+  }
+  close();
+  return out;
+}
+
+std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
+  std::vector<ShapeFingers> out;
+  const int n = s.n;
+  auto ordered = [&](const ShapeFingers& f) {
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        const auto as = static_cast<std::size_t>(a), bs = static_cast<std::size_t>(b);
+        if (f[as] >= f[bs]) continue;
+        const int d = s.fret[bs] - s.fret[as];
+        if (d < 0 || d > f[bs] - f[as] + 2) return false;
+      }
+    return true;
+  };
+  // One finger per spot: every injective choice of fingers in the hand's order.
+  ShapeFingers f{};
+  auto pick = [&](auto&& self, int k, unsigned used) -> void {
+    if (k == n) {
+      if (ordered(f)) out.push_back(f);
+      return;
+    }
+    for (int i = 1; i <= kFingers; ++i) {
+      if (used & (1u << i)) continue;
+      f[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(i);
+      self(self, k + 1, used | (1u << i));
+    }
+  };
+  pick(pick, 0, 0u);
+  // A barre: the index across the spots of the lowest fret, the others on the fingers above.
+  int fmin = 99, at_min = 0;
+  for (int k = 0; k < n; ++k) fmin = std::min<int>(fmin, s.fret[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < n; ++k) at_min += s.fret[static_cast<std::size_t>(k)] == fmin;
+  if (at_min >= 2) {
+    std::vector<int> rest;
+    for (int k = 0; k < n; ++k)
+      if (s.fret[static_cast<std::size_t>(k)] == fmin)
+        f[static_cast<std::size_t>(k)] = 1;
+      else
+        rest.push_back(k);
+    auto pick_rest = [&](auto&& self, std::size_t j, unsigned used) -> void {
+      if (j == rest.size()) {
+        if (ordered(f)) out.push_back(f);
+        return;
+      }
+      for (int i = 2; i <= kFingers; ++i) {
+        if (used & (1u << i)) continue;
+        f[static_cast<std::size_t>(rest[j])] = static_cast<std::int8_t>(i);
+        self(self, j + 1, used | (1u << i));
+      }
+    };
+    pick_rest(pick_rest, 0, 0u);
+  }
+  // The plan's own fingers, when they are one fingering of the whole shape.
+  ShapeFingers planned{};
+  bool whole = true;
+  for (int k = 0; k < n; ++k) {
+    planned[static_cast<std::size_t>(k)] = s.planned[static_cast<std::size_t>(k)];
+    if (s.planned[static_cast<std::size_t>(k)] < 1 || s.planned[static_cast<std::size_t>(k)] > kFingers) whole = false;
+  }
+  if (whole && std::find(out.begin(), out.end(), planned) == out.end()) out.push_back(planned);
+  if (out.empty()) {  // never for a shape held_shapes makes; kept total anyway
+    for (int k = 0; k < n; ++k) planned[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(std::min(k + 1, kFingers));
+    out.push_back(planned);
+  }
+  return out;
+}
+
+std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, const CostModel& model,
+                                        const FingerPassOptions& options, const ShapeAdjust& adjust,
+                                        std::vector<double>* phi) {
+  struct Hyp {
+    double cost;
+    PassState state;
+    std::uint32_t back;  // index into the previous shape's kept hypotheses
+    std::uint32_t cand;
+  };
+  const std::size_t beam = static_cast<std::size_t>(std::max(1, options.beam));
+  std::vector<std::vector<Hyp>> kept(shapes.size());
+  std::vector<std::vector<ShapeFingers>> cands(shapes.size());
+  std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}}, next;
+  std::size_t last_live = shapes.size();
+  for (std::size_t si = 0; si < shapes.size(); ++si) {
+    const HeldShape& s = shapes[si];
+    if (s.fixed) continue;
+    cands[si] = shape_fingerings(s);
+    next.clear();
+    for (std::uint32_t h = 0; h < prev.size(); ++h)
+      for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
+        const ShapeFingers& f = cands[si][c];
+        double cost = prev[h].cost + time_cost(model, s, f, prev[h].state);
+        shape_features(s, f, prev[h].state, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+        if (adjust) cost += adjust(si, f);
+        if (!std::isfinite(cost)) continue;
+        next.push_back(Hyp{cost, {}, h, c});
+      }
+    if (next.empty()) {  // every way was ruled out: the first stays, at no price
+      for (std::uint32_t h = 0; h < prev.size(); ++h) next.push_back(Hyp{prev[h].cost, {}, h, 0});
+    }
+    std::stable_sort(next.begin(), next.end(), [](const Hyp& a, const Hyp& b) { return a.cost < b.cost; });
+    std::vector<Hyp>& keep = kept[si];
+    for (const Hyp& hyp : next) {
+      PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
+      st.last_onset_s = s.start_s;
+      bool same = false;  // one hypothesis per way the fingers stand after the shape
+      for (const Hyp& k : keep)
+        if (k.state.spot == st.spot && k.state.position == st.position) same = true;
+      if (same) continue;
+      keep.push_back(Hyp{hyp.cost, st, hyp.back, hyp.cand});
+      if (keep.size() >= beam) break;
+    }
+    prev = keep;
+    last_live = si;
+  }
+  std::vector<ShapeFingers> chosen(shapes.size());
+  if (last_live == shapes.size()) return chosen;
+  // Back along the best hypothesis.
+  std::uint32_t h = 0;
+  std::vector<std::size_t> live;
+  for (std::size_t si = 0; si < shapes.size(); ++si)
+    if (!shapes[si].fixed) live.push_back(si);
+  for (std::size_t j = live.size(); j-- > 0;) {
+    const Hyp& hyp = kept[live[j]][h];
+    chosen[live[j]] = cands[live[j]][hyp.cand];
+    h = hyp.back;
+  }
+  if (phi) {
+    phi->assign(kWeights, 0.0);
+    PassState st;
+    for (std::size_t si : live) {
+      shape_features(shapes[si], chosen[si], st, [&](int k) { (*phi)[static_cast<std::size_t>(k)] += 1.0; });
+      st = after(shapes[si], chosen[si], st);
+      st.last_onset_s = shapes[si].start_s;
+    }
+  }
+  return chosen;
+}
+
+void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<ShapeFingers>& fingers, Plan& plan) {
+  for (std::size_t si = 0; si < shapes.size(); ++si) {
+    const HeldShape& s = shapes[si];
+    if (s.fixed) continue;
+    const ShapeFingers& f = fingers[si];
+    const int p = std::max(1, position_of(s, f));
+    int index_spots = 0;
+    for (int k = 0; k < s.n; ++k) index_spots += f[static_cast<std::size_t>(k)] == 1;
+    for (int k = 0; k < s.n; ++k)
+      for (std::size_t i : s.notes[static_cast<std::size_t>(k)]) {
+        NoteFingering& nf = plan.notes[i];
+        nf.finger = f[static_cast<std::size_t>(k)];
+        nf.hand_position = p;
+        nf.barre = nf.finger == 1 && index_spots >= 2;
+      }
+  }
+}
+
+void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events,
+                    const CostModel& model, const HandrixOptions& options) {
+  if (!options.finger_pass.enabled) return;
+  const auto shapes = held_shapes(score, plan, events, options.finger_pass.held_shape_s);
+  ShapeAdjust adjust;
+  if (!options.avoid.empty()) {
+    std::multimap<std::size_t, const AvoidedFingering*> by_note;
+    for (const AvoidedFingering& a : options.avoid) by_note.emplace(a.note, &a);
+    const double price = options.hand.avoid_cost;
+    adjust = [&shapes, by_note, price](std::size_t si, const ShapeFingers& f) {
+      double cost = 0.0;
+      const HeldShape& s = shapes[si];
+      for (int k = 0; k < s.n; ++k)
+        for (std::size_t i : s.notes[static_cast<std::size_t>(k)]) {
+          auto [lo, hi] = by_note.equal_range(i);
+          for (auto it = lo; it != hi; ++it)
+            if (it->second->string == s.string[static_cast<std::size_t>(k)] &&
+                it->second->fret == s.fret[static_cast<std::size_t>(k)] && it->second->finger == f[static_cast<std::size_t>(k)])
+              cost += price;
+        }
+      return cost;
+    };
+  }
+  apply_fingers(shapes, finger_shapes(shapes, model, options.finger_pass, adjust), plan);
+}
+
+}  // namespace detail
+
+}  // namespace gtr::fingering

@@ -1,0 +1,55 @@
+// Private: the finger pass's shapes, features and beam search, shared by planning (handrix.cpp)
+// and fitting (fit.cpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "cost_model.h"
+#include "gtr/fingering/finger_pass.h"
+#include "gtr/fingering/handrix.h"
+
+namespace gtr::fingering::detail {
+
+// Stopped notes held as one hand shape: its spots (one per string, at most four), and per spot
+// the score notes on it and its first onset.
+struct HeldShape {
+  int n = 0;
+  std::array<std::int8_t, kFingers> string{}, fret{};
+  std::array<double, kFingers> first_s{};
+  std::vector<std::vector<std::size_t>> notes;  // per spot
+  double start_s = 0.0;
+  // The plan's own fingers per spot when they agree within the shape (0: they do not), and
+  // fixed: more spots or frets than a hand holds, the plan's fingers are kept as they are.
+  std::array<std::int8_t, kFingers> planned{};
+  bool fixed = false;
+  std::vector<std::size_t> fixed_notes;
+};
+
+// The plan's stopped notes (events: note indices per event, onset order) cut into held shapes.
+std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan, const std::vector<std::vector<std::size_t>>& events,
+                                   double held_shape_s);
+
+// One way to finger a shape: the finger of each spot (index may repeat on the lowest fret: a barre).
+using ShapeFingers = std::array<std::int8_t, kFingers>;
+std::vector<ShapeFingers> shape_fingerings(const HeldShape& s);
+
+// Per candidate of shape `shape` (its index in shape_fingerings): an extra cost the search adds
+// (the fit's loss and truth constraint; the rehearsal's avoided fingers). +inf drops it.
+using ShapeAdjust = std::function<double(std::size_t shape, const ShapeFingers& f)>;
+
+// The cheapest chain of fingerings (one per shape) under `weights`, and its features if `phi`.
+std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, const CostModel& model,
+                                        const FingerPassOptions& options, const ShapeAdjust& adjust,
+                                        std::vector<double>* phi = nullptr);
+
+// Writes the chosen fingers into the plan (finger, hand_position, barre of each stopped note).
+void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<ShapeFingers>& fingers, Plan& plan);
+
+// The pass on a planned score: shapes, search (avoiding `avoid`'s fingers), apply.
+void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events,
+                    const CostModel& model, const HandrixOptions& options);
+
+}  // namespace gtr::fingering::detail
