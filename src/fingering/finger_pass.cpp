@@ -47,17 +47,10 @@ using namespace finger_pass;
 
 int fret_band(int fret) { return fret <= 4 ? 0 : fret <= 8 ? 1 : fret <= 12 ? 2 : 3; }
 
-// The index's position a fingering implies: the lowest fret - finger + 1 over its spots.
-int position_of(const HeldShape& s, const ShapeFingers& f) {
-  int p = 1 << 20;
-  for (int k = 0; k < s.n; ++k) p = std::min(p, s.fret[static_cast<std::size_t>(k)] - f[static_cast<std::size_t>(k)] + 1);
-  return p;
-}
-
 // Where each finger is after a shape, what the next shape's features read.
 struct PassState {
-  std::array<std::int16_t, kFingers> spot{-1, -1, -1, -1};        // the last shape's, -1 = not in it
-  std::array<std::int16_t, kFingers> last_spot{-1, -1, -1, -1};   // each finger's last press, any shape
+  std::array<std::int16_t, kFingers> spot{-1, -1, -1, -1};       // the last shape's, -1 = not in it
+  std::array<std::int16_t, kFingers> last_spot{-1, -1, -1, -1};  // each finger's last press, any shape
   std::array<double, kFingers> last_press_s{-1e300, -1e300, -1e300, -1e300};
   int position = 0;  // 0: no shape yet
   double last_onset_s = -1e300;
@@ -66,7 +59,7 @@ struct PassState {
 // Adds the features of fingering `f` of shape `s` after state `prev` to add(index).
 template <class Add>
 void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
-  const int p = position_of(s, f);
+  const int p = f.position;
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const int fi = f[ks], fret = s.fret[ks], str = s.string[ks];
@@ -115,7 +108,7 @@ void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& 
 // What the hands' time limits charge for fingering `f` after `prev` (the optimiser's own prices).
 double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
   double cost = 0.0;
-  const int p = std::clamp(position_of(s, f), 1, model.positions());
+  const int p = std::clamp(f.position, 1, model.positions());
   if (prev.position > 0 && p != prev.position)
     cost += model.too_fast_price(model.shift_lacking_s(std::clamp(prev.position, 1, model.positions()), 0.5f, p, 0.5f,
                                                        s.start_s - prev.last_onset_s));
@@ -136,9 +129,9 @@ PassState after(const HeldShape& s, const ShapeFingers& f, const PassState& prev
     const auto fi = static_cast<std::size_t>(f[ks] - 1);
     next.spot[fi] = spot_code(s.string[ks], s.fret[ks]);
     next.last_spot[fi] = next.spot[fi];
-    next.last_press_s[fi] = s.first_s[ks];
+    next.last_press_s[fi] = s.last_s[ks];  // the finger is needed there until its last note
   }
-  next.position = position_of(s, f);
+  next.position = f.position;
   return next;
 }
 
@@ -179,7 +172,9 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
     const double onset = score.notes[ev.front()].onset_s;
     auto fits = [&](const HeldShape& s) {
       int n = s.n, lo = 99, hi = 0;
-      for (int k = 0; k < s.n; ++k) lo = std::min<int>(lo, s.fret[static_cast<std::size_t>(k)]), hi = std::max<int>(hi, s.fret[static_cast<std::size_t>(k)]);
+      for (int k = 0; k < s.n; ++k)
+        lo = std::min<int>(lo, s.fret[static_cast<std::size_t>(k)]),
+        hi = std::max<int>(hi, s.fret[static_cast<std::size_t>(k)]);
       for (int str = 1; str <= kStrings; ++str) {
         const int f = fret_on[static_cast<std::size_t>(str)];
         if (f == 0) continue;
@@ -217,12 +212,14 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
         cur.string[ks] = static_cast<std::int8_t>(nf.string);
         cur.fret[ks] = static_cast<std::int8_t>(nf.fret);
         cur.first_s[ks] = score.notes[i].onset_s;
+        cur.last_s[ks] = score.notes[i].onset_s;
         cur.planned[ks] = static_cast<std::int8_t>(nf.finger);
         cur.notes.emplace_back();
       } else if (cur.planned[ks] != nf.finger) {
         cur.planned[ks] = 0;
       }
       cur.notes[ks].push_back(i);
+      cur.last_s[ks] = score.notes[i].onset_s;
     }
   }
   close();
@@ -232,6 +229,24 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
 std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
   std::vector<ShapeFingers> out;
   const int n = s.n;
+  // Each hand position that leaves every finger within a fret of its rest (c + finger - 1), or the
+  // one the fingers imply when none does (a stretch).
+  auto with_positions = [&](ShapeFingers f) {
+    int lo = 1, hi = 1 << 20, implied = 1 << 20;
+    for (int k = 0; k < n; ++k) {
+      const int rest_c = s.fret[static_cast<std::size_t>(k)] - f[static_cast<std::size_t>(k)] + 1;
+      lo = std::max(lo, rest_c - 1), hi = std::min(hi, rest_c + 1), implied = std::min(implied, rest_c);
+    }
+    if (lo > hi) {
+      f.position = std::max(1, implied);
+      out.push_back(f);
+      return;
+    }
+    for (int c = lo; c <= hi; ++c) {
+      f.position = c;
+      out.push_back(f);
+    }
+  };
   auto ordered = [&](const ShapeFingers& f) {
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b) {
@@ -246,7 +261,7 @@ std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
   ShapeFingers f{};
   auto pick = [&](auto&& self, int k, unsigned used) -> void {
     if (k == n) {
-      if (ordered(f)) out.push_back(f);
+      if (ordered(f)) with_positions(f);
       return;
     }
     for (int i = 1; i <= kFingers; ++i) {
@@ -269,7 +284,7 @@ std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
         rest.push_back(k);
     auto pick_rest = [&](auto&& self, std::size_t j, unsigned used) -> void {
       if (j == rest.size()) {
-        if (ordered(f)) out.push_back(f);
+        if (ordered(f)) with_positions(f);
         return;
       }
       for (int i = 2; i <= kFingers; ++i) {
@@ -287,10 +302,12 @@ std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
     planned[static_cast<std::size_t>(k)] = s.planned[static_cast<std::size_t>(k)];
     if (s.planned[static_cast<std::size_t>(k)] < 1 || s.planned[static_cast<std::size_t>(k)] > kFingers) whole = false;
   }
-  if (whole && std::find(out.begin(), out.end(), planned) == out.end()) out.push_back(planned);
+  if (whole && std::none_of(out.begin(), out.end(), [&](const ShapeFingers& o) { return o.finger == planned.finger; }))
+    with_positions(planned);
   if (out.empty()) {  // never for a shape held_shapes makes; kept total anyway
-    for (int k = 0; k < n; ++k) planned[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(std::min(k + 1, kFingers));
-    out.push_back(planned);
+    for (int k = 0; k < n; ++k)
+      planned[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(std::min(k + 1, kFingers));
+    with_positions(planned);
   }
   return out;
 }
@@ -370,7 +387,7 @@ void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<Shape
     const HeldShape& s = shapes[si];
     if (s.fixed) continue;
     const ShapeFingers& f = fingers[si];
-    const int p = std::max(1, position_of(s, f));
+    const int p = std::max(1, f.position);
     int index_spots = 0;
     for (int k = 0; k < s.n; ++k) index_spots += f[static_cast<std::size_t>(k)] == 1;
     for (int k = 0; k < s.n; ++k)
@@ -400,7 +417,8 @@ void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vecto
           auto [lo, hi] = by_note.equal_range(i);
           for (auto it = lo; it != hi; ++it)
             if (it->second->string == s.string[static_cast<std::size_t>(k)] &&
-                it->second->fret == s.fret[static_cast<std::size_t>(k)] && it->second->finger == f[static_cast<std::size_t>(k)])
+                it->second->fret == s.fret[static_cast<std::size_t>(k)] &&
+                it->second->finger == f[static_cast<std::size_t>(k)])
               cost += price;
         }
       return cost;

@@ -14,12 +14,12 @@
 namespace gtr::fingering::detail {
 
 // Stopped notes held as one hand shape: its spots (one per string, at most four), and per spot
-// the score notes on it and its first onset.
+// the score notes on it.
 struct HeldShape {
   int n = 0;
   std::array<std::int8_t, kFingers> string{}, fret{};
-  std::array<double, kFingers> first_s{};
-  std::vector<std::vector<std::size_t>> notes;  // per spot
+  std::array<double, kFingers> first_s{}, last_s{};  // per spot: its first and last onset in the shape
+  std::vector<std::vector<std::size_t>> notes;       // per spot
   double start_s = 0.0;
   // The plan's own fingers per spot when they agree within the shape (0: they do not), and
   // fixed: more spots or frets than a hand holds, the plan's fingers are kept as they are.
@@ -29,11 +29,18 @@ struct HeldShape {
 };
 
 // The plan's stopped notes (events: note indices per event, onset order) cut into held shapes.
-std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                                   double held_shape_s);
+std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
+                                   const std::vector<std::vector<std::size_t>>& events, double held_shape_s);
 
-// One way to finger a shape: the finger of each spot (index may repeat on the lowest fret: a barre).
-using ShapeFingers = std::array<std::int8_t, kFingers>;
+// One way to finger a shape: the finger of each spot (index may repeat on the lowest fret: a barre)
+// and the hand's position (the fret under the index; each finger within a fret of its rest there).
+struct ShapeFingers {
+  std::array<std::int8_t, kFingers> finger{};
+  int position = 1;
+  std::int8_t& operator[](std::size_t k) { return finger[k]; }
+  std::int8_t operator[](std::size_t k) const { return finger[k]; }
+  bool operator==(const ShapeFingers&) const = default;
+};
 std::vector<ShapeFingers> shape_fingerings(const HeldShape& s);
 
 // Per candidate of shape `shape` (its index in shape_fingerings): an extra cost the search adds

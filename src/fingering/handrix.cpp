@@ -104,6 +104,14 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
     o.lookahead = static_cast<int>(value);
     return;
   }
+  if (name == "finger_pass") {  // 0 turns the finger pass off
+    o.finger_pass.enabled = value != 0.0;
+    return;
+  }
+  if (name == "held_shape_s") {
+    o.finger_pass.held_shape_s = value;
+    return;
+  }
   if (name == "window_beam") {
     o.window_beam = static_cast<int>(value);
     return;

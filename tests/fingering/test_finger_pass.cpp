@@ -71,8 +71,12 @@ TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
   s.fret = {2, 2, 1, 0};
   s.notes.resize(3);
   const auto all = detail::shape_fingerings(s);
-  const detail::ShapeFingers a_minor{2, 3, 1, 0};
-  EXPECT_NE(std::find(all.begin(), all.end(), a_minor), all.end());
+  auto has = [](const std::vector<detail::ShapeFingers>& ways, std::array<std::int8_t, 4> fingers, int position) {
+    return std::any_of(ways.begin(), ways.end(),
+                       [&](const detail::ShapeFingers& w) { return w.finger == fingers && w.position == position; });
+  };
+  EXPECT_TRUE(has(all, {2, 3, 1, 0}, 1)) << "the A-minor shape in first position";
+  EXPECT_FALSE(has(all, {2, 3, 1, 0}, 3)) << "no finger two frets from its rest";
   for (const auto& f : all) {
     EXPECT_LT(f[2], std::min(f[0], f[1])) << "the fret-1 note takes a lower finger than the fret-2 notes";
   }
@@ -83,7 +87,7 @@ TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
   b.fret = {5, 5, 0, 0};
   b.notes.resize(2);
   const auto both = detail::shape_fingerings(b);
-  EXPECT_NE(std::find(both.begin(), both.end(), detail::ShapeFingers{1, 1, 0, 0}), both.end());
+  EXPECT_TRUE(has(both, {1, 1, 0, 0}, 5));
 }
 
 // What guitarists do and the fitted weights learned: the A-minor shape is middle on the D string,
@@ -136,7 +140,8 @@ TEST(FingerPass, TheFitLearnsTheTabsFingers) {
       const NoteFingering& f = w.plan.notes[i];
       int finger = f.fret == 0 ? -1 : 0;
       if (i + 4 < w.score.notes.size()) finger = f.fret == 0 ? -1 : (i % 5 == 1 ? 3 : i % 5 == 2 ? 4 : 1);
-      p.truth.push_back({w.score.notes[i].onset_s, w.score.notes[i].pitch, f.string, f.fret, finger <= 0 ? -1 : finger});
+      p.truth.push_back(
+          {w.score.notes[i].onset_s, w.score.notes[i].pitch, f.string, f.fret, finger <= 0 ? -1 : finger});
     }
     pieces.push_back(std::move(p));
   }

@@ -17,20 +17,21 @@ namespace gtr::fingering {
 
 // The features the weights price, in order (a fitted array in fitted_model.h follows it).
 namespace finger_pass {
-inline constexpr int kFingerBand = 0;    // finger i on a fret of band b (1-4, 5-8, 9-12, 13+): [(i-1)*4 + b]
+inline constexpr int kFingerBand = 0;     // finger i on a fret of band b (1-4, 5-8, 9-12, 13+): [(i-1)*4 + b]
 inline constexpr int kFingerString = 16;  // finger i on string s: [(i-1)*6 + s-1]
 inline constexpr int kFingerOffset = 40;  // finger i this many frets off its rest in the shape (-2..2): [(i-1)*5 + d+2]
 inline constexpr int kBarre = 60;         // the index across two or more notes of the shape's lowest fret
 inline constexpr int kPairStretch = 61;   // two fingers' fret distance minus their finger distance (-3..2): [d+3]
-inline constexpr int kSameFretOrder = 67;  // two fingers on one fret: the lower finger on the higher string (0) or lower (1)
-inline constexpr int kPositionBand = 69;   // the shape's index position by band: [b]
-inline constexpr int kShift = 73;          // the position moved this many frets from the last shape (0..5+): [n]
-inline constexpr int kQuickShift = 79;     // ... within 0.2 s of it
-inline constexpr int kKeep = 80;           // a finger pressing the spot it held in the last shape
-inline constexpr int kSlide = 81;          // ... a spot on the same string
-inline constexpr int kAcross = 82;         // ... a spot on the same fret
-inline constexpr int kMove = 83;           // ... elsewhere
-inline constexpr int kSwap = 84;           // a spot the last shape held with another finger
+inline constexpr int kSameFretOrder =
+    67;  // two fingers on one fret: the lower finger on the higher string (0) or lower (1)
+inline constexpr int kPositionBand = 69;  // the shape's index position by band: [b]
+inline constexpr int kShift = 73;         // the position moved this many frets from the last shape (0..5+): [n]
+inline constexpr int kQuickShift = 79;    // ... within 0.2 s of it
+inline constexpr int kKeep = 80;          // a finger pressing the spot it held in the last shape
+inline constexpr int kSlide = 81;         // ... a spot on the same string
+inline constexpr int kAcross = 82;        // ... a spot on the same fret
+inline constexpr int kMove = 83;          // ... elsewhere
+inline constexpr int kSwap = 84;          // a spot the last shape held with another finger
 inline constexpr int kWeights = 85;
 // "finger_band[2][0]"-style names, for the generated header and --param.
 std::string weight_name(int k);
