@@ -5,12 +5,15 @@
 //     minutes: `render -o out.wav` and `pose --bvh out.bvh`; the 40-minute peak over the 5-minute
 //     one (issue 19's target: <= 1.25x);
 //   - scale_bench's chord piece with a million notes (about 4.3 hours): `render -o out.wav --rate
-//     8000` (target: < 300 MB); the sample rate only sizes the synth's buffers and the WAV.
+//     8000` (target: < 300 MB); the sample rate only sizes the synth's buffers and the WAV. Its
+//     rehearsal costs ~6.5 ms a note (~1.5 h of CPU); `--million-piece arpeggio` renders the
+//     arpeggio study of as many notes instead (~0.75 ms a note, 0.2 s apart: ~55 hours of music).
 //
 // --peer PATH runs the same with another build's guitarist (e.g. main's) for a before/after in the
 // same run. The outputs are deleted as soon as they are measured.
 //
-//   memory_bench [--million N (0: skip)] [--commands render,pose] [--peer PATH] [--guitarist PATH] [--dir DIR]
+//   memory_bench [--million N (0: skip)] [--million-piece chords|arpeggio] [--commands render,pose] [--peer PATH]
+//                [--guitarist PATH] [--dir DIR]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -74,6 +77,7 @@ std::vector<std::string> split(const std::string& text) {
 
 int main(int argc, char** argv) {
   long million = 1000000;
+  std::string million_piece = "chords";
   std::vector<std::string> commands{"render", "pose"};
   std::string bin = GTR_GUITARIST, peer,
               dir = (fs::temp_directory_path() / ("gtr-memory-" + std::to_string(getpid()))).string();
@@ -82,6 +86,9 @@ int main(int argc, char** argv) {
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--million")
       million = std::atol(next().c_str());
+    else if (a == "--million-piece" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "chords" || std::string(argv[i + 1]) == "arpeggio"))
+      million_piece = next();
     else if (a == "--commands")
       commands = split(next());
     else if (a == "--peer")
@@ -92,34 +99,41 @@ int main(int argc, char** argv) {
       dir = next();
     else {
       std::fprintf(stderr,
-                   "usage: %s [--million N] [--commands render,pose] [--peer PATH] [--guitarist PATH] [--dir DIR]\n",
+                   "usage: %s [--million N] [--million-piece chords|arpeggio] [--commands render,pose] [--peer PATH] "
+                   "[--guitarist PATH] [--dir DIR]\n",
                    argv[0]);
       return 2;
     }
   }
   fs::create_directories(dir);
   const fs::path p5 = fs::path(dir) / "arpeggio_5min.mid", p40 = fs::path(dir) / "arpeggio_40min.mid",
-                 pm = fs::path(dir) / "chords_million.mid";
+                 pm = fs::path(dir) / (million_piece + "_million.mid");
+  const double bar_s = bench::kStepS * static_cast<double>(bench::kPattern.size());
+  // The arpeggio study of whole bars holding at least `million` notes.
+  const double million_minutes =
+      std::ceil(static_cast<double>(million) / static_cast<double>(bench::kPattern.size())) * bar_s / 60.0;
   // The pieces are made in a child of their own: a child's peak RSS counts what it held before its
   // exec (a copy of this process), so this one stays small.
   std::fflush(stdout);
   if (const pid_t maker = fork(); maker == 0) {
     write_midi(bench::arpeggio_study(5.0), p5);
     write_midi(bench::arpeggio_study(40.0), p40);
-    if (million > 0) write_midi(bench::chord_piece(million), pm);
+    if (million > 0)
+      write_midi(million_piece == "chords" ? bench::chord_piece(million) : bench::arpeggio_study(million_minutes), pm);
     std::_Exit(0);
   } else {
     int st = 0;
     if (maker < 0 || waitpid(maker, &st, 0) != maker || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
       return std::fprintf(stderr, "memory_bench: could not write the pieces\n"), 1;
   }
-  auto arpeggio_notes = [](double minutes) {  // whole bars of bench::arpeggio_study
-    const double bar_s = bench::kStepS * static_cast<double>(bench::kPattern.size());
+  auto arpeggio_notes = [&](double minutes) {  // whole bars of bench::arpeggio_study
     return static_cast<std::size_t>(std::ceil(minutes * 60.0 / bar_s)) * bench::kPattern.size();
   };
   std::printf("pieces: arpeggio study 5 min (%zu notes), 40 min (%zu notes)", arpeggio_notes(5.0),
               arpeggio_notes(40.0));
-  if (million > 0) std::printf(", chord piece %ld notes", million);
+  if (million > 0 && million_piece == "chords") std::printf(", chord piece %ld notes", million);
+  if (million > 0 && million_piece == "arpeggio")
+    std::printf(", arpeggio study %.0f min (%zu notes)", million_minutes, arpeggio_notes(million_minutes));
   std::printf("\n\n%-8s %-7s %10s %10s %9s %10s %9s\n", "binary", "command", "5 min MB", "40 min MB", "40/5", "1M MB",
               "1M cpu s");
   int failures = 0;
