@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "gtr/ik/fabrik.h"
+#include "solve_memo.h"
 
 namespace gtr::ik {
 
@@ -594,8 +595,36 @@ bool ArmIkJob::Validate() const {
   return std::isfinite(wrist_world.mm.x) && std::isfinite(wrist_world.mm.y) && std::isfinite(wrist_world.mm.z);
 }
 
+SolveMemo::SolveMemo(std::size_t capacity) : impl_(std::make_unique<Impl>(capacity)) {}
+SolveMemo::~SolveMemo() = default;
+std::size_t SolveMemo::hits() const { return impl_->runs.hits() + impl_->placements.hits(); }
+std::size_t SolveMemo::misses() const { return impl_->runs.misses() + impl_->placements.misses(); }
+
 bool ArmIkJob::Run() const {
   if (!Validate()) return false;
+  if (!memo) return solve();
+  // The solve reads the job, the chest and the skeleton and writes this arm's joints (every one of
+  // them, whatever they were) and the result: the same bits in, the same joints and result out.
+  MemoKey<SolveMemo::Impl::kRunWords> key;
+  add_job(key, *this);
+  for (const double q : pose->q[0]) key.add(q);
+  key.add(skeleton->shoulder_world(side).mm);
+  const auto first = static_cast<std::ptrdiff_t>(joint_index(side, 0));
+  auto& runs = memo->impl().runs;
+  if (const auto hit = runs.find(key)) {
+    *result = hit->solve;
+    std::copy(hit->joints.begin(), hit->joints.end(), pose->q.begin() + first);
+    return true;
+  }
+  solve();
+  SolveMemo::Impl::Run solved;
+  solved.solve = *result;
+  std::copy_n(pose->q.begin() + first, kArmJoints, solved.joints.begin());
+  runs.put(key, solved);
+  return true;
+}
+
+bool ArmIkJob::solve() const {
   ArmSolve& out = *result;
   out = {};
   solve_arm(*skeleton, side, hand_rotation_world, wrist_world, elbow_hint_world, *pose);

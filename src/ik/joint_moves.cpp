@@ -11,7 +11,9 @@
 // the solve's own poses, so a press still lands exactly where and when the schedule has it; and
 // nothing is made later: only the path between is changed.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -149,8 +151,12 @@ class JointMovePlanner {
       return all[u(finger)];
     }
     auto [it, fresh] = memo_.try_emplace(static_cast<long long>(g));
-    if (fresh) solve(t, it->second);
-    return it->second[u(finger)];
+    if (fresh) {
+      solve(t, it->second.angles);
+      it->second.t = t;
+      it->second.pose = f_.pose;
+    }
+    return it->second.angles[u(finger)];
   }
   void solve(double t, std::array<Angles, kFingers>& all) {
     m_.pose_impl(t, f_, false, true, false);
@@ -164,7 +170,15 @@ class JointMovePlanner {
   // Pad clearance over the strings (mm) of `finger` at t as the solve poses it (`solved`), and with
   // its angles set to q instead (`with_q`; the rest of the hand as the solve has it there).
   void clearances(int finger, double t, const Angles& q, double& solved, double& with_q) {
-    m_.pose_impl(t, f_, false, true, false);
+    // The solve at a grid time angles() already made is its pose again (the solve's state is the
+    // forward kinematics of its pose): the same numbers without a second arm and finger solve.
+    const auto it = memo_.find(static_cast<long long>(std::round(t / kStep)));
+    if (it != memo_.end() && std::bit_cast<std::uint64_t>(it->second.t) == std::bit_cast<std::uint64_t>(t)) {
+      f_.pose = it->second.pose;
+      m_.skeleton_.forward(f_.pose, f_.state);
+    } else {
+      m_.pose_impl(t, f_, false, true, false);
+    }
     solved = pad_clearance(finger);
     f_.pose.q[u(finger_joint(Side::kLeft, finger, 0))] = {q[0], q[1], 0.0};
     f_.pose.q[u(finger_joint(Side::kLeft, finger, 1))] = {q[2], 0.0, 0.0};
@@ -187,7 +201,13 @@ class JointMovePlanner {
 
   Motion& m_;
   MotionFrame f_;  // the solve's working frame
-  std::unordered_map<long long, std::array<Angles, kFingers>> memo_;
+  // A grid time's solve: every fretting finger's angles and the pose, at the time it was solved at.
+  struct Solved {
+    double t = 0.0;
+    std::array<Angles, kFingers> angles{};
+    Pose pose;
+  };
+  std::unordered_map<long long, Solved> memo_;
   Angles limit_{};  // the finger being planned: each angle's speed limit
 };
 

@@ -103,6 +103,7 @@ ArmIkJob Motion::arm_job(Side side, const glm::dmat3& hand_rotation_world, const
   job.solver = options_.finger_solver;
   job.palm_iterations = palm_iterations;
   job.elbow_hint_world = scene_.elbow_hint(side);
+  job.memo = options_.solve_memo.get();
   return job;
 }
 

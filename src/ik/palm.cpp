@@ -5,10 +5,12 @@
 // is a friend of Motion rather than a free function.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <utility>
 
 #include "motion_schedule.h"
+#include "solve_memo.h"
 
 namespace gtr::ik {
 
@@ -91,7 +93,7 @@ class PalmPlanner {
     const NewFingers nf = aim_fretting_fingers(t, fret, job);
     if (!nf.any) return;
     ArmSolve r;
-    const glm::dvec2 turn = solve_fretting(job, h, nf.is_new, r);
+    const glm::dvec2 turn = memo_solve_fretting(job, h, nf.is_new, r);
     wants_[0].push_back({t, t - o_.press_lead_s, to_board() * (r.wrist_target_world.mm - h.wrist.mm), turn});
     if (std::find(nf.soon_included.begin(), nf.soon_included.end(), true) != nf.soon_included.end()) {
       group_.valid = true;
@@ -169,6 +171,31 @@ class PalmPlanner {
       job.fingers[u(f)] = ft;
     }
     return nf;
+  }
+
+  // solve_fretting, or what it gave for the same inputs before (o_.solve_memo). Its working pose
+  // is not read after (every solve writes the joints it reads), so the memo need not keep it.
+  glm::dvec2 memo_solve_fretting(ArmIkJob& job, const HandFrame& h, const std::array<bool, kFingers>& is_new,
+                                 ArmSolve& r) const {
+    SolveMemo* memo = o_.solve_memo.get();
+    job.memo = nullptr;  // the placement is remembered whole, not its palm-turn search's trials
+    if (!memo) return solve_fretting(job, h, is_new, r);
+    MemoKey<SolveMemo::Impl::kPlacementWords> key;
+    add_job(key, job);
+    key.add(h.rotation);
+    std::uint64_t news = 0;
+    for (int f = 0; f < kFingers; ++f) news |= static_cast<std::uint64_t>(is_new[u(f)]) << f;
+    key.word(news);
+    key.add(m_.scene_.world_from_fretboard().linear);
+    key.add(o_.palm_turn_max_deg);
+    auto& placements = memo->impl().placements;
+    if (const auto hit = placements.find(key)) {
+      r = hit->solve;
+      return hit->turn;
+    }
+    const glm::dvec2 turn = solve_fretting(job, h, is_new, r);
+    placements.put(key, {turn, r});
+    return turn;
   }
 
   // Solves the placement into `r`; returns the palm turn it needs (0 when the fingers reach

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <future>
 #include <limits>
 #include <memory>
 #include <set>
@@ -199,7 +200,12 @@ class PassageRehearsal {
     for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i)
       after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
     fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
-    const Performance old_take = play(passage, before), new_take = play(passage, after);
+    // The two takes are independent (each its own Motion of const inputs): the old one on a thread
+    // of its own, the same takes sooner where there is a second core (the first window's rehearsal
+    // is what `play` waits for before it sounds).
+    std::future<Performance> old_future = std::async(std::launch::async, [&] { return play(passage, before); });
+    const Performance new_take = play(passage, after);
+    const Performance old_take = old_future.get();
     ++account.passages_tried;
     account.passage_notes += 2 * passage.notes.size();
     const std::size_t j0 = ev_.first[a] - base, j1 = ev_.first[judge_end] - base;

@@ -15,6 +15,14 @@ using namespace detail;
 
 namespace {
 constexpr double kSeamMarginS = 0.010;  // events this close before a window's end wait for the next
+
+// The stream's Motions are all of one body, board and options: they share their solves (a
+// passage rehearsed is played again and again, its take and the alternative share most of their
+// hands; the same Motions, sooner: a third of the first window's time on avrv356p's barres).
+ik::MotionOptions with_solve_memo(ik::MotionOptions o) {
+  o.solve_memo = std::make_shared<ik::SolveMemo>();
+  return o;
+}
 }  // namespace
 
 struct PerformanceStream::State {
@@ -24,7 +32,7 @@ struct PerformanceStream::State {
         board(b),
         body(bd),
         perform_options(po),
-        motion_options(mo),
+        motion_options(with_solve_memo(mo)),
         stream(so),
         rounds(r),
         plan(std::move(first)),

@@ -2,6 +2,9 @@
 // for the notes of an onset, when it gets there, and how fast it moves.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+
 #include "gtr/ik/motion.h"
 
 namespace gtr::ik {
@@ -78,6 +81,64 @@ TEST(PlanPalm, ANoteRightAfterAChordIsPlacedForWithItAndThePalmDoesNotMoveBetwee
   const Motion m2(p.score, p.plan, p.board, {}, apart);
   EXPECT_GT(glm::length(m2.palm_offset(Side::kLeft, to).v - m2.palm_offset(Side::kLeft, from).v), 0.1)
       << "the passage no longer needs the grouping";
+}
+
+// A passage with a stretch, a barre and a shift: the palm-turn search and the arm solves all run.
+Passage memo_passage(bool variant) {
+  Passage p;
+  p.add(0.0, 3, 1, 1, 1, fingering::PluckFinger::kIndex);
+  p.add(0.5, 6, 1, 1, 1, fingering::PluckFinger::kThumb);
+  p.add(0.5, 1, 4, 4, 1, fingering::PluckFinger::kRing);
+  for (int s = 1; s <= 6; ++s) {
+    p.add(1.0, s, s == 3 ? 5 : 3, s == 3 ? 3 : 1, 3,
+          s > 3 ? fingering::PluckFinger::kThumb : fingering::PluckFinger::kIndex);
+    p.plan.notes.back().barre = s != 3;
+  }
+  p.add(1.4, 2, variant ? 8 : 5, variant ? 2 : 2, variant ? 7 : 4, fingering::PluckFinger::kMiddle);
+  p.add(1.8, 1, 7, 4, 4, fingering::PluckFinger::kRing);
+  return p;
+}
+
+// Every joint angle, the palm and the per-target solve outcomes, bit for bit.
+void expect_same_motion(const Motion& a, const Motion& b, const std::string& what) {
+  MotionFrame fa, fb;
+  for (double t = 0.0; t < 2.6; t += 0.0125) {
+    a.pose(t, fa), b.pose(t, fb);
+    for (int j = 0; j < kJoints; ++j)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_EQ(fa.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)],
+                  fb.pose.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)])
+            << what << " at " << t << " s, joint " << j;
+    for (int s = 0; s < 2; ++s)
+      ASSERT_EQ(glm::length(a.palm_offset(static_cast<Side>(s), t).v - b.palm_offset(static_cast<Side>(s), t).v), 0.0)
+          << what << " at " << t;
+  }
+  ASSERT_EQ(a.fret_targets().size(), b.fret_targets().size());
+  for (std::size_t i = 0; i < a.fret_targets().size(); ++i) {
+    EXPECT_EQ(a.fret_targets()[i].settled_miss_mm, b.fret_targets()[i].settled_miss_mm) << what << " target " << i;
+    EXPECT_EQ(a.fret_targets()[i].palm_arrival_s, b.fret_targets()[i].palm_arrival_s) << what << " target " << i;
+  }
+}
+
+TEST(SolveMemo, MotionsMadeWithAMemoAreTheMotionsMadeWithoutOne) {
+  const Passage p = memo_passage(false), q = memo_passage(true);
+  const Motion plain(p.score, p.plan, p.board), plain_q(q.score, q.plan, q.board);
+  MotionOptions o;
+  o.solve_memo = std::make_shared<SolveMemo>();
+  const Motion first(p.score, p.plan, p.board, {}, o);
+  expect_same_motion(plain, first, "first with the memo");
+  const std::size_t hits_before = o.solve_memo->hits();
+  // The same passage again, and one that differs from 1.4 s on: solves found, the same motion.
+  const Motion again(p.score, p.plan, p.board, {}, o);
+  EXPECT_GT(o.solve_memo->hits(), hits_before + 50) << "the second Motion found nothing in the memo";
+  expect_same_motion(plain, again, "again with the memo");
+  const Motion other(q.score, q.plan, q.board, {}, o);
+  expect_same_motion(plain_q, other, "a variant with the memo");
+  // A memo too small to hold a Motion's solves is emptied as it goes: still the same motion.
+  MotionOptions tiny;
+  tiny.solve_memo = std::make_shared<SolveMemo>(8);
+  const Motion t1(p.score, p.plan, p.board, {}, tiny), t2(p.score, p.plan, p.board, {}, tiny);
+  expect_same_motion(plain, t2, "with a tiny memo");
 }
 
 }  // namespace

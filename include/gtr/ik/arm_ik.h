@@ -30,7 +30,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <glm/glm.hpp>
+#include <memory>
 
 #include "gtr/ik/frames.h"
 #include "gtr/ik/skeleton.h"
@@ -86,6 +88,29 @@ enum class FingerSolver {
   kFabrik,      // Aristidou & Lasenby's FABRIK with the finger constraints inside each pass
 };
 
+// Solves remembered for Motions made again of the same notes (rehearsal plays a passage's onsets
+// again and again; a take and its alternative share their warm-up and most of their hands): arm
+// solves (ArmIkJob::Run) and the palm planner's fretting placements with their palm-turn search
+// (most of a Motion's cost on barres and stretches). A solve is looked up by the bits of all of its
+// inputs, so what comes out is the same with or without a memo. Only for the solves of one body
+// (the skeleton is not in the key: its owner makes one for one body, board, placement and options,
+// as perform::PerformanceStream does). Bounded (each kind is emptied when full); thread-safe.
+class SolveMemo {
+ public:
+  explicit SolveMemo(std::size_t capacity = 4096);
+  ~SolveMemo();
+  SolveMemo(const SolveMemo&) = delete;
+  SolveMemo& operator=(const SolveMemo&) = delete;
+  std::size_t hits() const;    // both kinds
+  std::size_t misses() const;  // both kinds
+
+  struct Impl;  // src/ik/solve_memo.h
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 struct ArmIkJob {
   const Skeleton* skeleton = nullptr;  // required
   Side side = Side::kLeft;
@@ -105,9 +130,13 @@ struct ArmIkJob {
   int palm_iterations = 12;
   Pose* pose = nullptr;        // required: this arm's joints are overwritten
   ArmSolve* result = nullptr;  // required
+  SolveMemo* memo = nullptr;   // optional: Run looks its solve up there first
 
   bool Validate() const;
   bool Run() const;
+
+ private:
+  bool solve() const;  // Run without the memo
 };
 
 // Forward kinematics of one arm's shoulder-elbow-wrist chain in `pose`: the wrist joint's world

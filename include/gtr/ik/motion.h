@@ -90,6 +90,9 @@ struct MotionOptions {
   // next note, with the onsets closer than a lift and a press again take, is played with the finger
   // held down (one press through both: the pluck sounds the string again).
   bool hold_repeated_notes = true;
+  // Not an option: a memo of solves shared by the Motions made with these options (null: none).
+  // See SolveMemo (arm_ik.h).
+  std::shared_ptr<SolveMemo> solve_memo;
 };
 
 enum class PressState { kNone, kTouching, kPressing };
