@@ -202,8 +202,9 @@ class PassageRehearsal {
     fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
     // The two takes are independent (each its own Motion of const inputs): the old one on a thread
     // of its own, the same takes sooner where there is a second core (the first window's rehearsal
-    // is what `play` waits for before it sounds).
-    std::future<Performance> old_future = std::async(std::launch::async, [&] { return play(passage, before); });
+    // is what `play` waits for before it sounds); played here at get() when no thread can be had.
+    std::future<Performance> old_future =
+        std::async(std::launch::async | std::launch::deferred, [&] { return play(passage, before); });
     const Performance new_take = play(passage, after);
     const Performance old_take = old_future.get();
     ++account.passages_tried;
