@@ -326,34 +326,39 @@ TEST(StreamEngine, LateEventsAreAppliedAtTheNextBlockAndCounted) {
 // when the client is deactivated or closed, wherever it is (RtAudio's stop; RtAudio's own close when
 // the JACK server dies). A cancel landing inside the noexcept render ended the program with
 // std::terminate. Here a thread set up like JACK's renders block after block and is cancelled at a
-// different moment each time: every time it must end cancelled, the program still running.
+// different moment each time: every time it must end cancelled, the program still running. With
+// 256-frame blocks the cancel nearly always finds the thread inside the (deferred) render; with
+// empty blocks, in the callback's own code around the render, which runs asynchronously
+// cancellable: a cancel there ended the program under ASan (its use-after-scope cleanup gave that
+// frame an exception table) once in ~40 runs of the 256-frame trials, and in 10 runs of 10 of these.
 namespace {
 struct AudioThread {
   synth::StreamEngine* engine;
   float* out;
+  unsigned frames;
   std::atomic<long> blocks{0};
 };
 void* jack_like_process_thread(void* p) {
   auto* a = static_cast<AudioThread*>(p);
   ::pthread_setcanceltype(PTHREAD_CANCEL_ASYNCHRONOUS, nullptr);  // as JACK2's JackPosixThread
   for (;;) {
-    synth::rtaudio_render_callback(a->out, nullptr, 256, 0.0, 0, a->engine);
+    synth::rtaudio_render_callback(a->out, nullptr, a->frames, 0.0, 0, a->engine);
     a->blocks.fetch_add(1, std::memory_order_relaxed);
   }
 }
 // The number of trials whose thread did not end cancelled (if the program survives at all).
-int cancel_the_audio_thread_mid_stream(int trials) {
+int cancel_the_audio_thread_mid_stream(int trials, unsigned frames) {
   synth::SynthConfig config;
   std::vector<float> out(2 * 256);
   int failures = 0;
   for (int trial = 0; trial < trials; ++trial) {
     synth::StreamEngine engine(config, synth::StreamOptions{4096, 512, 2, 8192});
     for (int s = 1; s <= 6; ++s) engine.push({0.0, s, 40 + 5 * s, 0.8f, SoundKind::kPluck});  // strings ringing
-    AudioThread audio{&engine, out.data()};
+    AudioThread audio{&engine, out.data(), frames};
     pthread_t thread;
     if (::pthread_create(&thread, nullptr, jack_like_process_thread, &audio) != 0) return trials;
     while (audio.blocks.load() < 1 + trial % 7) std::this_thread::yield();
-    std::this_thread::sleep_for(std::chrono::microseconds(37 * trial));
+    std::this_thread::sleep_for(std::chrono::microseconds(37 * (trial % 60)));
     ::pthread_cancel(thread);
     void* result = nullptr;
     ::pthread_join(thread, &result);
@@ -365,5 +370,6 @@ int cancel_the_audio_thread_mid_stream(int trials) {
 
 TEST(StreamEngineDeathTest, AJackStyleCancelOfTheAudioThreadNeverLandsInsideTheRender) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_EXIT(std::exit(cancel_the_audio_thread_mid_stream(60)), ::testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(std::exit(cancel_the_audio_thread_mid_stream(60, 256)), ::testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(std::exit(cancel_the_audio_thread_mid_stream(200, 0)), ::testing::ExitedWithCode(0), "");
 }
