@@ -12,6 +12,11 @@ option(GTR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(GTR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GTR_FUZZ "Build the libFuzzer targets of fuzz/ (clang; implies the sanitizers)" OFF)
 option(GTR_SANITIZE_THREAD "Build with ThreadSanitizer (not with GTR_SANITIZE or GTR_FUZZ)" OFF)
+# Compile time (CI's three builds): GoogleTest parsed once for all the suites; the app's files, each
+# of which builds CLI11's validator objects (code generated in every file that includes it), in
+# batches of files (CI turns it on; off, an edit recompiles one file, not its batch).
+option(GTR_PCH "Precompiled GoogleTest and standard headers for the test suites" ON)
+option(GTR_UNITY_APP "Compile the app's files in a few batches (unity build): CLI11 once per batch" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

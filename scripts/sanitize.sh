@@ -22,8 +22,9 @@ if command -v ccache >/dev/null; then
 fi
 # -O1 -g1: the sanitizers' own advice (fast enough, whole stacks, line numbers) and about half the
 # compile time of -O2 -g; NDEBUG as in the plain build, so the tests check the same code.
+# GTR_UNITY_APP as in scripts/test.sh (CLI11 costs ~18 s of CPU per file under ASan).
 opt=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
+     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DGTR_UNITY_APP=ON)
 
 if [[ $job == asan || $job == all ]]; then
   start=$(date +%s)
