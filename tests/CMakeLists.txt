@@ -6,6 +6,9 @@ set(GTR_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 function(gtr_test_flags target)
   target_include_directories(${target} PRIVATE ${GTR_TEST_SUPPORT_DIR})
+  # -pthread (it defines _REENTRANT) on every suite, as RtMidi's and RtAudio's flags put it on the
+  # live suites: the shared precompiled header is used only where the macros it saw are the same.
+  target_compile_options(${target} PRIVATE -pthread)
   target_compile_definitions(${target} PRIVATE
     GTR_SHARED_DATA_DIR="${GTR_SHARED_DATA_DIR}"
     GTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
