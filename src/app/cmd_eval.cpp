@@ -226,7 +226,7 @@ void register_eval_command(CLI::App& app) {
   cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--finger-margin", o->fit_options.finger_margin,
-                  "With --fit: loss augmentation per finger other than the tab's (default 6)");
+                  "With --fit: loss augmentation per finger other than the tab's (default 1)");
   cmd->add_option(
          "--finger-price", o->fit_options.finger_price,
          "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")

@@ -105,7 +105,7 @@ void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& 
   }
 }
 
-// What the hands' time limits charge for fingering `f` after `prev` (the optimiser's own prices).
+// What the hands' reach and time limits charge for fingering `f` after `prev` (the optimiser's own prices).
 double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
   double cost = 0.0;
   const int p = std::clamp(f.position, 1, model.positions());
@@ -115,6 +115,8 @@ double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers&
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const auto fi = static_cast<std::size_t>(f[ks] - 1);
+    // The stretch from the finger's rest to its fret in the board's real geometry (what reaches).
+    cost += model.finger_cost(f[ks], p, s.string[ks], s.fret[ks]);
     cost += model.finger_too_fast(prev.last_spot[fi], spot_code(s.string[ks], s.fret[ks]),
                                   s.first_s[ks] - prev.last_press_s[fi]);
   }

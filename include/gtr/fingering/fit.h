@@ -22,7 +22,7 @@ struct FitOptions {
   int epochs = 6;              // passes over the training pieces
   double step = 0.05;          // AdaGrad step, in cost units per event (each weight scaled by its feature's size)
   double margin = 1.0;         // loss augmentation: in training, each note off the tab's string is this much cheaper
-  double finger_margin = 6.0;  // ... and each note with a finger other than the tab's
+  double finger_margin = 1.0;  // ... and each note with a finger other than the tab's
   double finger_price = 2.0;   // the tab's path: a finger other than the tab's costs this (where it gives one)
   double pass_margin = 6.0;    // the finger pass's fit: loss augmentation per finger other than the tab's
   double pass_step = 0.1;      // ... its perceptron step per feature count (its weights then stand beside

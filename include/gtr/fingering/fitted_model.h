@@ -6,52 +6,52 @@
 
 namespace gtr::fingering::fitted {
 
-inline constexpr double finger1_alpha = 0.20143;
-inline constexpr double finger2_alpha = 0.522143;
-inline constexpr double finger3_alpha = 0.415404;
-inline constexpr double finger4_alpha = 0.0979621;
-inline constexpr double finger1_beta = 2.61752;
-inline constexpr double finger2_beta = 1.66233;
-inline constexpr double finger3_beta = 0.840463;
-inline constexpr double finger4_beta = 0.603091;
-inline constexpr double finger1_use = 0.301761;
-inline constexpr double finger2_use = 0.173151;
-inline constexpr double finger3_use = -0.242614;
-inline constexpr double finger4_use = 0.418413;
-inline constexpr double press_cost = 0.170421;
-inline constexpr double barre_cost = 0.079783;
-inline constexpr double barre_per_string = 0.10205;
-inline constexpr double height_cost_per_cm = 0.0306734;
-inline constexpr double open_in_position_cost = 0.800353;
-inline constexpr double open_cost = 0.0267531;
-inline constexpr std::array<double, 6> string_cost{-0.398911, -0.314272, -0.0546235, 0.112288, 0.645231, 1.17256};
-inline constexpr std::array<double, 7> position_band_cost{-0.0426237, 0.718479, -0.277694, -0.522877, -0.720724, -0.538238, 0.205777};
-inline constexpr std::array<double, 42> string_band_cost{-0.583664, -1.15888, -0.491484, -0.0484306, 0.689534, 1.34161, 0.703481, -0.785778, -0.12339, -0.118688, 0.165697, 0.762084, 0.784476, 1.30736, -0.57074, 1.48854, -0.185856, -0.0194648, 0.106395, 1.0174, 1.21243, -0.538451, 0.574535, 0.148481, -0.00437524, 0.43453, 0.8431, 2.27531, -0.727988, 1.39601, 0.196106, 0.235855, 0.195885, 0.357228, 1.38828, -0.306865, 2.58543, 0.207595, 0.173197, 0.931917, 0.857421, 1.44849};
-inline constexpr std::array<double, 20> finger_offset_cost{0, 1.35325, 0, 0.08408, 0.1207, 0, 0.470248, 0, 0.109047, 0.33076, 1.32775, 0.429149, 0, 0.417112, 0.375999, 0.251905, 0.00665372, 0, 0.392221, 1.37757};
-inline constexpr double span_cost_per_fret = 0.221377;
+inline constexpr double finger1_alpha = 1.79605;
+inline constexpr double finger2_alpha = 1.17088;
+inline constexpr double finger3_alpha = 2.51076;
+inline constexpr double finger4_alpha = 0.65032;
+inline constexpr double finger1_beta = 0.89173;
+inline constexpr double finger2_beta = 0.674558;
+inline constexpr double finger3_beta = 0.212783;
+inline constexpr double finger4_beta = 0.222884;
+inline constexpr double finger1_use = -0.022035;
+inline constexpr double finger2_use = 0.0647498;
+inline constexpr double finger3_use = 0.02022;
+inline constexpr double finger4_use = 0.432222;
+inline constexpr double press_cost = 0.16258;
+inline constexpr double barre_cost = 0.0649283;
+inline constexpr double barre_per_string = 0.116398;
+inline constexpr double height_cost_per_cm = 0.0333137;
+inline constexpr double open_in_position_cost = 0.800313;
+inline constexpr double open_cost = 0.0174635;
+inline constexpr std::array<double, 6> string_cost{-0.419577, -0.359479, -0.212523, 0.248919, 0.883623, 1.14384};
+inline constexpr std::array<double, 7> position_band_cost{-0.0339501, -0.0678368, -0.172591, -0.458672, -0.779079, -0.491812, 0.0404394};
+inline constexpr std::array<double, 42> string_band_cost{-0.840341, -0.820411, -0.755944, -0.29387, 0.523362, 1.09326, 0.904171, -0.753649, -0.687941, -0.387276, -0.153025, 0.513573, 0.743303, 1.19267, -0.379418, -0.129729, -0.0426621, -0.0485261, 0.0628718, 0.878559, 1.32926, 0.0620561, -0.078647, -0.0365908, 0.0631056, 0.141158, 0.434907, 2.17999, -0.0753181, -0.0812267, 0.267027, 0.25896, 0.232653, 0.241183, 1.26256, 0.504315, 0.394246, 0.722571, 0.497786, 0.914711, 0.796916, 1.61573};
+inline constexpr std::array<double, 20> finger_offset_cost{0, 0.694179, 0, 0.257605, 0.269476, 0, 0.0930674, 0, 0.0956979, 0.364994, 1.97059, 0.35131, 0, 0.394727, 0.499496, 0.0683521, 0.0189277, 0, 0.488953, 0.289631};
+inline constexpr double span_cost_per_fret = 0.229567;
 inline constexpr double unison_cost = 20;
 inline constexpr double shift_cost_fixed = 0.4;
-inline constexpr double shift_cost_per_cm = 0.0470368;
-inline constexpr std::array<double, 5> shift_distance_cost{4.06858, 0.182792, 0.335271, 0.639136, 0.135934};
-inline constexpr double quick_shift_cost = 0.117374;
-inline constexpr double top_string_change_cost = 0.0296573;
-inline constexpr std::array<double, 4> phrase_reach_cost{1.92495, 0.774265, 0.733381, 1.20551};
+inline constexpr double shift_cost_per_cm = 0.0218693;
+inline constexpr std::array<double, 5> shift_distance_cost{0.0329164, 0.184768, 0.768547, 0.985972, 0.608848};
+inline constexpr double quick_shift_cost = 0.0798098;
+inline constexpr double top_string_change_cost = 0.0299944;
+inline constexpr std::array<double, 4> phrase_reach_cost{1.94062, 0.986872, 0.65933, 0.942954};
 inline constexpr double too_fast_cost = 1;
 inline constexpr double too_fast_cost_per_s = 20;
-inline constexpr double cut_sustain_cost = 0.089648;
-inline constexpr double finger_move_cost = 0.0125039;
-inline constexpr double finger_slide_cost = 0.0130687;
-inline constexpr double finger_cross_cost = 0.0355699;
+inline constexpr double cut_sustain_cost = 0.0921501;
+inline constexpr double finger_move_cost = 0.0405724;
+inline constexpr double finger_slide_cost = 0.0110775;
+inline constexpr double finger_cross_cost = 0.103033;
 
 // The finger pass's weights (gtr/fingering/finger_pass.h gives their order).
-inline constexpr std::array<double, 85> finger_pass{-1.54147, -1.57132, -0.585659, 0.751163, -0.716279, 0.606202, -0.620155, -1.38953, 0.240698, -0.42907, -0.325581, 0.446899, 2.01705, 1.39419, 1.5314, 0.191473, -1.91473, 1.22016, 0.88062, -0.834884, 0.382558, -2.68101, 3.13217, -0.775194, -1.37868, -1.78876, -1.68915, 0.379845, 3.15465, 3.28178, -0.679457, -2.05504, -2.66357, -1.10543, -4.37209, -3.72674, 1.17752, 4.67868, 3.97016, 3.40659, 0, 3.79535, -5.77636, -1.16822, 0.201938, 0, 3.97791, -4.69186, -1.11705, -0.28876, 3.66705, 2.60039, -7.86202, 1.52752, 0, 7.26202, -4.26628, -1.85155, 3.98992, 0, -1.86047, -1.4155, -1.08605, -3.4469, -1.8876, 6.2845, 1.73178, 0.698062, -8.63101, -0.401163, 0.186434, -0.304264, 0.518992, -8.92403, -3.19845, 0.40814, 4.46512, 3.38876, 3.86047, 3.01667, -2.06318, 1.11357, 1.8186, 3.45039, 0.745349};
+inline constexpr std::array<double, 85> finger_pass{-2.09884, -2.63798, -0.507364, 1.71938, -0.566279, 1.02093, -0.613566, -1.48876, 0.0635659, -0.212403, -0.336822, 0.328295, 2.60155, 1.82946, 1.45775, -0.558915, -1.77597, 1.17752, 0.650388, -0.733721, 0.0232558, -2.86628, 3.11744, -0.68876, -1.32868, -1.88605, -1.52403, 0.662403, 2.64922, 3.02558, -0.604264, -2.01124, -2.30388, -0.912791, -3.9907, -3.51434, 1.28256, 4.63101, 3.80465, 3.11667, 0, 4.24031, -4.04186, -0.942248, -2.78101, 0, 3.70349, -3.14147, -0.983333, -1.22636, 2.10543, 3.84109, -6.64651, 0.542636, 0, 7.45659, -3.39612, -2.16783, 3.43721, 0, -0.704651, -4.12016, -0.234496, -2.17054, -0.393798, 6.10543, 1.08333, 0.513953, -8.28256, -0.344574, 0.318605, -1.15116, 1.17713, -9.18333, -2.93682, 0.343411, 4.43527, 3.33256, 4.00891, 3.64729, -1.96085, 1.11667, 1.73876, 3.48372, 1.02093};
 
 // String agreement (%) on the held-out folds of the fit, per kind of note lengths: lowest-fret,
 // window, global (what `guitarist eval` prints beside its own figures).
-inline constexpr std::array<double, 3> cv_real{82.5989, 86.3903, 86.3773};
-inline constexpr std::array<double, 3> cv_gap{79.3607, 83.0778, 83.0942};
-inline constexpr std::array<double, 3> cv_legato{79.3607, 83.1207, 83.1308};
+inline constexpr std::array<double, 3> cv_real{82.5989, 86.0651, 86.0004};
+inline constexpr std::array<double, 3> cv_gap{79.3607, 82.8937, 82.8452};
+inline constexpr std::array<double, 3> cv_legato{79.3607, 82.9479, 82.9252};
 // Left-hand finger agreement (%) of the window mode on the same folds: real, gap, legato.
-inline constexpr std::array<double, 3> cv_fingers{59.7783, 61.4504, 61.3788};
+inline constexpr std::array<double, 3> cv_fingers{59.9762, 62.3092, 62.4523};
 
 }  // namespace gtr::fingering::fitted
