@@ -144,7 +144,9 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
   out << '\n';
   std::cout << out.str() << std::flush;
   if (!o.write_defaults.empty()) {
-    write_file_atomically(o.write_defaults, fingering::fitted_model_header(r, "guitarist eval " + o.dir + " --fit"));
+    write_file_atomically(o.write_defaults, fingering::fitted_model_header(
+                                                r, "guitarist eval " + o.dir + " --fit" +
+                                                       (start.finger_pass.enabled ? " --param finger_pass=1" : "")));
     std::cerr << "eval: wrote " << o.write_defaults << "\n";
   }
 }

@@ -381,7 +381,8 @@ std::string fitted_model_header(const FitReport& report, const std::string& prov
     out << "inline constexpr std::array<double, 3> cv_" << kind << "{" << cv[0] << ", " << cv[1] << ", " << cv[2]
         << "};\n";
   }
-  out << "// Left-hand finger agreement (%) of the window mode on the same folds: real, gap, legato.\n";
+  out << "// Left-hand finger agreement (%) of the window mode on the same folds: real, gap, legato"
+      << (report.fitted.finger_pass.enabled ? " (with the finger pass)" : "") << ".\n";
   std::array<double, 3> fingers{};
   for (const FitRow& r : report.rows)
     fingers[r.lengths == "real" ? 0 : r.lengths == "gap" ? 1 : 2] = r.window_fit.finger_pct();

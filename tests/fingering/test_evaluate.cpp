@@ -22,7 +22,7 @@ struct Pinned {
 };
 constexpr Pinned kPinned[] = {
     {"real", 82.60, 86.19, 86.26, 85.01}, {"gap", 79.36, 83.01, 82.97, 81.60}, {"legato", 79.36, 83.08, 83.02, 81.61}};
-constexpr double kPinnedWindowFinger = 63.53;  // window, fingered notes, real + gap pieces of the folder
+constexpr double kPinnedWindowFinger = 58.90;  // window, fingered notes, real + gap pieces of the folder
 
 fs::path write_temp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("gtr_fing_" + std::to_string(::getpid()) + "_" + name);

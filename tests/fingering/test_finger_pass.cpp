@@ -94,7 +94,9 @@ TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
 // ring on the G, index on the B, held through the arpeggio (not a finger per note on arrival).
 TEST(FingerPass, TheFittedWeightsHoldTheAMinorShape) {
   const Written w = a_minor_then_c(2, 0.125);
-  const Plan plan = fingered(w, HandrixOptions{});
+  HandrixOptions o;
+  o.finger_pass.enabled = true;
+  const Plan plan = fingered(w, o);
   for (std::size_t b = 0; b < 2; ++b) {
     EXPECT_EQ(plan.notes[b * 5 + 1].finger, 2) << "E3, bar " << b;
     EXPECT_EQ(plan.notes[b * 5 + 2].finger, 3) << "A3, bar " << b;
@@ -115,6 +117,7 @@ TEST(FingerPass, TheFittedWeightsHoldTheAMinorShape) {
 TEST(FingerPass, ARehearsalsAvoidedFingerIsNotChosenAgain) {
   const Written w = a_minor_then_c(2, 0.125);
   HandrixOptions o;
+  o.finger_pass.enabled = true;
   const Plan first = fingered(w, o);
   o.avoid.push_back({1, first.notes[1].string, first.notes[1].fret, first.notes[1].finger});
   const Plan again = fingered(w, o);
@@ -148,6 +151,7 @@ TEST(FingerPass, TheFitLearnsTheTabsFingers) {
   std::vector<const FitPiece*> train;
   for (const FitPiece& p : pieces) train.push_back(&p);
   HandrixOptions o;
+  o.finger_pass.enabled = true;
   FitOptions fo;
   o.finger_pass.weights = fit_finger_pass(train, o, fo);
   const Plan plan = fingered(a_minor_then_c(4, 0.3), o);

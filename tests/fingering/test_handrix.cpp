@@ -46,7 +46,6 @@ HandModel hand_set() {
 HandrixOptions hand_set_options() {
   HandrixOptions o;
   o.hand = hand_set();
-  o.finger_pass.enabled = false;  // the design's model alone: the learned finger pass is fitted too
   return o;
 }
 

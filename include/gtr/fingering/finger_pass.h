@@ -38,7 +38,11 @@ std::string weight_name(int k);
 }  // namespace finger_pass
 
 struct FingerPassOptions {
-  bool enabled = true;
+  // Off by default: its fingers agree with the players' more (cross-validated 59.98 / 62.31 / 62.45 %
+  // on real / gap / legato lengths against 55.9 / 56.5 / 56.7) but the hands, tuned on the main
+  // search's fingers, sound fewer of them (ClassTab MIDI 98.55 % against 98.79 %) and move some
+  // joints faster (a 36-degree step between 60-fps frames in ticotico's BVH).
+  bool enabled = false;
   int beam = 8;               // shapes' fingerings kept per step
   double held_shape_s = 1.5;  // a shape lasts at most this long from its first onset
   std::array<double, finger_pass::kWeights> weights = fitted::finger_pass;
