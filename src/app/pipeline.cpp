@@ -1,6 +1,7 @@
 #include "pipeline.h"
 
 #include <cctype>
+#include <future>
 #include <iostream>
 #include <span>
 
@@ -67,6 +68,14 @@ std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motio
 
 namespace {
 
+// A rehearsed passage's two takes side by side (perform::StreamOptions::run_both): the second on a
+// thread of its own, or after the first when no thread can be had.
+void run_on_two_threads(const std::function<void()>& a, const std::function<void()>& b) {
+  std::future<void> other = std::async(std::launch::async | std::launch::deferred, b);
+  a();
+  other.get();
+}
+
 void print_rehearsal(const perform::Rehearsal& r, std::size_t notes) {
   if (r.rounds_played > 1)
     std::cerr << "guitarist: rehearsal: the first fingering hit " << r.first_hits << " of " << notes << " notes; "
@@ -89,6 +98,7 @@ perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, c
   // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::StreamOptions stream;
+  stream.run_both = run_on_two_threads;
   stream.keep_motion = keep_motion;
   stream.keep_events = keep_events;
   perform::Rehearsal r =
@@ -117,8 +127,11 @@ std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
   if (!perf.report.empty())
     p->record =
         std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
-  p->stream = std::make_unique<perform::PerformanceStream>(
-      p->score, p->board, std::move(plan), make_handrix_options(fingering), rounds, body, o.perform, p->motion_options);
+  perform::StreamOptions stream;
+  stream.run_both = run_on_two_threads;
+  p->stream =
+      std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering),
+                                                   rounds, body, o.perform, p->motion_options, stream);
   return p;
 }
 

@@ -7,38 +7,6 @@
 
 namespace gtr::fingering {
 
-namespace finger_pass {
-
-std::string weight_name(int k) {
-  auto idx = [](int v) { return "[" + std::to_string(v) + "]"; };
-  if (k < kFingerString) return "finger_band" + idx(k / 4 + 1) + idx(k % 4);
-  if (k < kFingerOffset) return "finger_string" + idx((k - kFingerString) / 6 + 1) + idx((k - kFingerString) % 6 + 1);
-  if (k < kBarre) return "finger_offset" + idx((k - kFingerOffset) / 5 + 1) + idx((k - kFingerOffset) % 5 - 2);
-  if (k == kBarre) return "barre";
-  if (k < kSameFretOrder) return "pair_stretch" + idx(k - kPairStretch - 3);
-  if (k < kPositionBand) return "same_fret_order" + idx(k - kSameFretOrder);
-  if (k < kShift) return "position_band" + idx(k - kPositionBand);
-  if (k < kQuickShift) return "shift" + idx(k - kShift);
-  switch (k) {
-    case kQuickShift:
-      return "quick_shift";
-    case kKeep:
-      return "keep";
-    case kSlide:
-      return "slide";
-    case kAcross:
-      return "across";
-    case kMove:
-      return "move";
-    case kSwap:
-      return "swap";
-    default:
-      return "?";
-  }
-}
-
-}  // namespace finger_pass
-
 namespace detail {
 
 namespace {
@@ -52,8 +20,8 @@ struct PassState {
   std::array<std::int16_t, kFingers> spot{-1, -1, -1, -1};       // the last shape's, -1 = not in it
   std::array<std::int16_t, kFingers> last_spot{-1, -1, -1, -1};  // each finger's last press, any shape
   std::array<double, kFingers> last_press_s{-1e300, -1e300, -1e300, -1e300};
-  int position = 0;  // 0: no shape yet
-  double last_onset_s = -1e300;
+  int position = 0;         // 0: no shape yet
+  double start_s = -1e300;  // the last shape's first onset
 };
 
 // Adds the features of fingering `f` of shape `s` after state `prev` to add(index).
@@ -84,7 +52,7 @@ void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& 
   if (prev.position == 0) return;
   const int shift = std::abs(p - prev.position);
   add(kShift + std::min(shift, 5));
-  if (shift > 0 && s.start_s - prev.last_onset_s < 0.2) add(kQuickShift);
+  if (shift > 0 && s.start_s - prev.start_s < 0.2) add(kQuickShift);
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const int fi = f[ks];
@@ -111,7 +79,7 @@ double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers&
   const int p = std::clamp(f.position, 1, model.positions());
   if (prev.position > 0 && p != prev.position)
     cost += model.too_fast_price(model.shift_lacking_s(std::clamp(prev.position, 1, model.positions()), 0.5f, p, 0.5f,
-                                                       s.start_s - prev.last_onset_s));
+                                                       s.start_s - prev.start_s));
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const auto fi = static_cast<std::size_t>(f[ks] - 1);
@@ -134,6 +102,7 @@ PassState after(const HeldShape& s, const ShapeFingers& f, const PassState& prev
     next.last_press_s[fi] = s.last_s[ks];  // the finger is needed there until its last note
   }
   next.position = f.position;
+  next.start_s = s.start_s;
   return next;
 }
 
@@ -144,7 +113,7 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
   std::vector<HeldShape> out;
   HeldShape cur;
   auto close = [&] {
-    if (cur.n > 0 || cur.fixed) out.push_back(std::move(cur));
+    if (cur.n > 0) out.push_back(std::move(cur));
     cur = HeldShape{};
   };
   for (const auto& ev : events) {
@@ -192,12 +161,7 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
       return n <= kFingers && hi - lo <= 3;
     };
     const bool alone_fits = !doubled && fits(HeldShape{});
-    if (!alone_fits) {  // no hand shape holds it: the plan's fingers stay
-      close();
-      cur.fixed = true;
-      cur.start_s = onset;
-      for (std::size_t i : ev)
-        if (plan.notes[i].fret > 0) cur.fixed_notes.push_back(i);
+    if (!alone_fits) {  // no hand shape holds it: in no shape, the plan's fingers stay
       close();
       continue;
     }
@@ -327,10 +291,8 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
   std::vector<std::vector<Hyp>> kept(shapes.size());
   std::vector<std::vector<ShapeFingers>> cands(shapes.size());
   std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}}, next;
-  std::size_t last_live = shapes.size();
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
-    if (s.fixed) continue;
     cands[si] = shape_fingerings(s);
     next.clear();
     for (std::uint32_t h = 0; h < prev.size(); ++h)
@@ -348,8 +310,7 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     std::stable_sort(next.begin(), next.end(), [](const Hyp& a, const Hyp& b) { return a.cost < b.cost; });
     std::vector<Hyp>& keep = kept[si];
     for (const Hyp& hyp : next) {
-      PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
-      st.last_onset_s = s.start_s;
+      const PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
       bool same = false;  // one hypothesis per way the fingers stand after the shape
       for (const Hyp& k : keep)
         if (k.state.spot == st.spot && k.state.position == st.position) same = true;
@@ -358,27 +319,21 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       if (keep.size() >= beam) break;
     }
     prev = keep;
-    last_live = si;
   }
-  std::vector<ShapeFingers> chosen(shapes.size());
-  if (last_live == shapes.size()) return chosen;
   // Back along the best hypothesis.
+  std::vector<ShapeFingers> chosen(shapes.size());
   std::uint32_t h = 0;
-  std::vector<std::size_t> live;
-  for (std::size_t si = 0; si < shapes.size(); ++si)
-    if (!shapes[si].fixed) live.push_back(si);
-  for (std::size_t j = live.size(); j-- > 0;) {
-    const Hyp& hyp = kept[live[j]][h];
-    chosen[live[j]] = cands[live[j]][hyp.cand];
+  for (std::size_t si = shapes.size(); si-- > 0;) {
+    const Hyp& hyp = kept[si][h];
+    chosen[si] = cands[si][hyp.cand];
     h = hyp.back;
   }
   if (phi) {
     phi->assign(kWeights, 0.0);
     PassState st;
-    for (std::size_t si : live) {
+    for (std::size_t si = 0; si < shapes.size(); ++si) {
       shape_features(shapes[si], chosen[si], st, [&](int k) { (*phi)[static_cast<std::size_t>(k)] += 1.0; });
       st = after(shapes[si], chosen[si], st);
-      st.last_onset_s = shapes[si].start_s;
     }
   }
   return chosen;
@@ -387,7 +342,6 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
 void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<ShapeFingers>& fingers, Plan& plan) {
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
-    if (s.fixed) continue;
     const ShapeFingers& f = fingers[si];
     const int p = std::max(1, f.position);
     int index_spots = 0;

@@ -21,14 +21,12 @@ struct HeldShape {
   std::array<double, kFingers> first_s{}, last_s{};  // per spot: its first and last onset in the shape
   std::vector<std::vector<std::size_t>> notes;       // per spot
   double start_s = 0.0;
-  // The plan's own fingers per spot when they agree within the shape (0: they do not), and
-  // fixed: more spots or frets than a hand holds, the plan's fingers are kept as they are.
+  // The plan's own fingers per spot when they agree within the shape (0: they do not).
   std::array<std::int8_t, kFingers> planned{};
-  bool fixed = false;
-  std::vector<std::size_t> fixed_notes;
 };
 
-// The plan's stopped notes (events: note indices per event, onset order) cut into held shapes.
+// The plan's stopped notes (events: note indices per event, onset order) cut into held shapes; an
+// event no hand shape holds (more spots or frets than a hand spans) is in none, its fingers stay.
 std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
                                    const std::vector<std::vector<std::size_t>>& events, double held_shape_s);
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <future>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
@@ -98,6 +98,8 @@ class PassageRehearsal {
   }
 
   const Events& events() const { return ev_; }
+  // How a passage's two takes are played (StreamOptions::run_both; empty: one after the other).
+  void run_takes_with(RunBoth run_both) { run_both_ = std::move(run_both); }
   // Hands too slow for a shift the plan thought it could make: the re-plans price lack of time as
   // these hands need it (HandModel::rehearsal_too_fast_cost).
   void price_time_as_the_hands_need_it() {
@@ -200,13 +202,15 @@ class PassageRehearsal {
     for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i)
       after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
     fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
-    // The two takes are independent (each its own Motion of const inputs): the old one on a thread
-    // of its own, the same takes sooner where there is a second core (the first window's rehearsal
-    // is what `play` waits for before it sounds); played here at get() when no thread can be had.
-    std::future<Performance> old_future =
-        std::async(std::launch::async | std::launch::deferred, [&] { return play(passage, before); });
-    const Performance new_take = play(passage, after);
-    const Performance old_take = old_future.get();
+    // The two takes are independent (each its own Motion of const inputs): run_both_ may play them
+    // side by side (StreamOptions::run_both).
+    Performance old_take, new_take;
+    const std::function<void()> play_old = [&] { old_take = play(passage, before); };
+    const std::function<void()> play_new = [&] { new_take = play(passage, after); };
+    if (run_both_)
+      run_both_(play_old, play_new);
+    else
+      play_old(), play_new();
     ++account.passages_tried;
     account.passage_notes += 2 * passage.notes.size();
     const std::size_t j0 = ev_.first[a] - base, j1 = ev_.first[judge_end] - base;
@@ -302,6 +306,7 @@ class PassageRehearsal {
   using Key = std::tuple<std::size_t, int, int, int>;
   static Key key(const fingering::AvoidedFingering& a) { return Key(a.note, a.string, a.fret, a.finger); }
   std::set<Key> known_;
+  RunBoth run_both_;
 };
 
 }  // namespace gtr::perform::detail

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <initializer_list>
+#include <utility>
 
 #include "cost_model.h"
 #include "finger_pass.h"
@@ -41,6 +43,18 @@ std::vector<std::vector<std::size_t>> one_note_events(const Score& s) {
   return ev;
 }
 
+// A held shape of the given (string, fret) spots, one note on each.
+detail::HeldShape shape_of(std::initializer_list<std::pair<int, int>> spots) {
+  detail::HeldShape s;
+  for (const auto& [string, fret] : spots) {
+    s.string[static_cast<std::size_t>(s.n)] = static_cast<std::int8_t>(string);
+    s.fret[static_cast<std::size_t>(s.n)] = static_cast<std::int8_t>(fret);
+    ++s.n;
+  }
+  s.notes.resize(static_cast<std::size_t>(s.n));
+  return s;
+}
+
 // The written plan's strings and frets fingered again by the pass under `o`.
 Plan fingered(const Written& w, const HandrixOptions& o) {
   Plan plan = w.plan;
@@ -65,12 +79,7 @@ TEST(FingerPass, AnArpeggioIsHeldAsOneShapeAndAChangedStringFretStartsTheNext) {
 }
 
 TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
-  detail::HeldShape s;
-  s.n = 3;
-  s.string = {4, 3, 2, 0};
-  s.fret = {2, 2, 1, 0};
-  s.notes.resize(3);
-  const auto all = detail::shape_fingerings(s);
+  const auto all = detail::shape_fingerings(shape_of({{4, 2}, {3, 2}, {2, 1}}));
   auto has = [](const std::vector<detail::ShapeFingers>& ways, std::array<std::int8_t, 4> fingers, int position) {
     return std::any_of(ways.begin(), ways.end(),
                        [&](const detail::ShapeFingers& w) { return w.finger == fingers && w.position == position; });
@@ -81,12 +90,7 @@ TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
     EXPECT_LT(f[2], std::min(f[0], f[1])) << "the fret-1 note takes a lower finger than the fret-2 notes";
   }
   // Two spots on one fret: the index may lie across both.
-  detail::HeldShape b;
-  b.n = 2;
-  b.string = {3, 1, 0, 0};
-  b.fret = {5, 5, 0, 0};
-  b.notes.resize(2);
-  const auto both = detail::shape_fingerings(b);
+  const auto both = detail::shape_fingerings(shape_of({{3, 5}, {1, 5}}));
   EXPECT_TRUE(has(both, {1, 1, 0, 0}, 5));
 }
 

@@ -7,9 +7,6 @@
 #pragma once
 
 #include <array>
-#include <cstddef>
-#include <string>
-#include <vector>
 
 #include "gtr/fingering/fitted_model.h"
 
@@ -33,8 +30,6 @@ inline constexpr int kAcross = 82;        // ... a spot on the same fret
 inline constexpr int kMove = 83;          // ... elsewhere
 inline constexpr int kSwap = 84;          // a spot the last shape held with another finger
 inline constexpr int kWeights = 85;
-// "finger_band[2][0]"-style names, for the generated header and --param.
-std::string weight_name(int k);
 }  // namespace finger_pass
 
 struct FingerPassOptions {

@@ -49,6 +49,9 @@ struct StreamOptions {
   // perform_streamed keeps the whole piece's sound events (Performance::events); without, the
   // caller takes them chunk by chunk (a WAV rendered as the stream goes: memory stays flat).
   bool keep_events = true;
+  // How a rehearsed passage's two takes are played (empty: one after the other); the app plays
+  // them side by side: the first window's rehearsal is what `play` waits for before it sounds.
+  RunBoth run_both;
 };
 
 struct StreamChunk {
