@@ -108,6 +108,10 @@ void set_parameter(HandrixOptions& o, std::string_view name, double value) {
     o.finger_pass.enabled = value != 0.0;
     return;
   }
+  if (name == "finger_pass_in_rehearsal") {
+    o.finger_pass.in_rehearsal = value != 0.0;
+    return;
+  }
   if (name == "held_shape_s") {
     o.finger_pass.held_shape_s = value;
     return;

@@ -288,6 +288,7 @@ class PassageRehearsal {
     const Score passage = passage_score(score_, ev_, e0, e1);
     fingering::HandrixOptions o = options_;
     o.avoid.clear();
+    o.finger_pass.enabled = o.finger_pass.enabled && o.finger_pass.in_rehearsal;
     const std::size_t lo = ev_.first[e0], hi = ev_.first[e1];
     for (const fingering::AvoidedFingering& x : options_.avoid)
       if (x.note >= lo && x.note < hi) o.avoid.push_back({x.note - lo, x.string, x.fret, x.finger});

@@ -91,11 +91,12 @@ static void expect_kept_warnings(const std::filesystem::path& file, std::size_t 
   const fingering::HandrixOptions o;
   fingering::Plan first = fingering::plan_window(score, board, o);
   EXPECT_GE(first.warnings.size(), min_chord_warnings) << file.filename();
-  first.warnings.insert(first.warnings.begin(), "the caller's own warning");
+  const std::string own = "the caller's own warning";  // (a named string: GCC 12 warns of a bound on the literal's)
+  first.warnings.insert(first.warnings.begin(), own);
   const perform::Rehearsal r = perform::rehearse(score, board, std::move(first), o, 3);
   ASSERT_GE(r.kept_round, 1) << file.filename();
   ASSERT_FALSE(r.plan.warnings.empty()) << file.filename();
-  EXPECT_EQ(r.plan.warnings.front(), "the caller's own warning") << file.filename();
+  EXPECT_EQ(r.plan.warnings.front(), own) << file.filename();
   std::size_t flagged_events = 0;
   for (const auto& ev : fingering::group_events(score, o.chord_tolerance_s)) {
     const fingering::Unplayable why = r.plan.notes[ev.front()].unplayable;
@@ -130,6 +131,34 @@ TEST(Rehearse, NoTakeIsKeptThatHitsLessThanTheFirst) {
     EXPECT_EQ(r.first_hits, plain.performance.summary.hits);
     // The trap (F2 with G#5) has no other way to be played: it stays wrong whatever is rehearsed.
   }
+}
+
+// With the finger pass on, a passage the hands missed is re-planned with the main search's fingers
+// (the hands were tuned on those); what was hit keeps the pass's fingers. On these ClassTab pieces
+// the pass's own re-plans leave notes missed that the fall-back mends.
+TEST(Rehearse, WithTheFingerPassAMissedPassageFallsBackToTheMainSearchsFingers) {
+  GTR_REQUIRE_SHARED(dir, "classtab-midi");
+  const Fretboard board;
+  fingering::HandrixOptions pass;
+  pass.finger_pass.enabled = true;
+  fingering::HandrixOptions pass_kept = pass;
+  pass_kept.finger_pass.in_rehearsal = true;
+  std::size_t fallback_hits = 0, kept_hits = 0, notes = 0, same = 0;
+  for (const char* name : {"giuliani_op048_05.mid", "domeniconi_op020_24_praludien_24_il_mercato.mid"}) {
+    const Score score = test::midi_piece(dir / name, board);
+    const perform::Rehearsal fallback = perform::rehearse(score, board, fingering::Method::kWindow, pass, 6);
+    const perform::Rehearsal kept = perform::rehearse(score, board, fingering::Method::kWindow, pass_kept, 6);
+    const fingering::Plan first = fingering::plan_window(score, board, pass);
+    std::printf("%s: first plan %zu hit, rehearsed %zu (the pass kept in its re-plans: %zu) of %zu\n", name,
+                fallback.first_hits, fallback.performance.summary.hits, kept.performance.summary.hits,
+                score.notes.size());
+    EXPECT_EQ(fallback.first_hits, kept.first_hits) << name;
+    fallback_hits += fallback.performance.summary.hits, kept_hits += kept.performance.summary.hits;
+    notes += score.notes.size();
+    for (std::size_t i = 0; i < score.notes.size(); ++i) same += fallback.plan.notes[i].finger == first.notes[i].finger;
+  }
+  EXPECT_GT(fallback_hits, kept_hits);
+  EXPECT_GE(same * 10, notes * 8) << same << " of " << notes;  // 88 % (2026-12-25)
 }
 
 TEST(Rehearse, RefusesWhatItCannotRehearse) {

@@ -34,10 +34,13 @@ inline constexpr int kWeights = 85;
 
 struct FingerPassOptions {
   // Off by default: its fingers agree with the players' more (cross-validated 59.98 / 62.31 / 62.45 %
-  // on real / gap / legato lengths against 55.9 / 56.5 / 56.7) but the hands, tuned on the main
-  // search's fingers, sound fewer of them (ClassTab MIDI 98.55 % against 98.79 %) and move some
-  // joints faster (a 36-degree step between 60-fps frames in ticotico's BVH).
+  // on real / gap / legato lengths against 55.9 / 56.5 / 56.7), but the posed hands collide on some
+  // of its shapes (three fingers on one fret) and turn finger joints faster than their limits there.
   bool enabled = false;
+  // Whether a rehearsal's re-plans of the passages the hands missed keep the pass; false: they fall
+  // back to the main search's fingers there, which the hands were tuned on (ClassTab MIDI sweep
+  // 98.78 % hit against 98.55 % keeping the pass, 98.79 % without it).
+  bool in_rehearsal = false;
   int beam = 8;               // shapes' fingerings kept per step
   double held_shape_s = 1.5;  // a shape lasts at most this long from its first onset
   std::array<double, finger_pass::kWeights> weights = fitted::finger_pass;
