@@ -37,7 +37,7 @@ MidiApi parse_midi_api(const std::string& text) {
 }
 
 LiveMidiInput::LiveMidiInput(MidiApi api, const std::string& client_name, std::size_t queue_capacity)
-    : impl_(std::make_unique<Impl>()), queue_(queue_capacity) {
+    : impl_(std::make_unique<Impl>()), sink_(queue_capacity) {
   const RtMidi::Api rt = api == MidiApi::kJack ? RtMidi::UNIX_JACK : RtMidi::LINUX_ALSA;
   try {
     impl_->in = std::make_unique<RtMidiIn>(rt, client_name, 1024);
@@ -46,13 +46,13 @@ LiveMidiInput::LiveMidiInput(MidiApi api, const std::string& client_name, std::s
   }
   impl_->in->setErrorCallback(&on_error, impl_.get());
   impl_->in->ignoreTypes(true, true, true);  // sysex, timing clock, active sensing: not ours
-  impl_->in->setCallback(&LiveMidiInput::on_message, this);
+  impl_->in->setCallback(&rtmidi_input_callback, &sink_);
 }
 
 LiveMidiInput::~LiveMidiInput() {
   // RtMidi's cancelCallback() and closePort() only set flags its input thread may be past already
-  // (JACK's process thread can still be inside on_message, pushing into queue_). Destroying the
-  // RtMidiIn closes its client, which stops and joins that thread: only then may queue_ go. Found by
+  // (JACK's process thread can still be inside the callback, pushing into sink_). Destroying the
+  // RtMidiIn closes its client, which stops and joins that thread: only then may sink_ go. Found by
   // ThreadSanitizer (the queue's delete[] racing a push at `live` shutdown).
   if (impl_ && impl_->in) {
     impl_->in->cancelCallback();
@@ -101,22 +101,30 @@ std::string LiveMidiInput::last_error() const {
   return impl_->last_error;
 }
 
-void LiveMidiInput::on_message(double, std::vector<unsigned char>* message, void* user) {
-  // RtMidi's thread (over JACK, JACK's process thread, which JACK cancels asynchronously when the
-  // client closes: never in the middle of a push). Copy into a plain struct at once; no allocation,
-  // no locks.
-  auto* self = static_cast<LiveMidiInput*>(user);
+void LiveMidiSink::push(const unsigned char* bytes, std::size_t size, double arrival_s) noexcept {
+  LiveMidiMessage m;  // a plain copy at once: nothing downstream touches RtMidi's vector
+  m.arrival_s = arrival_s;
+  m.size = static_cast<std::uint8_t>(size > 3 ? 3 : size);
+  m.status = bytes[0];
+  if (m.size > 1) m.data1 = bytes[1];
+  if (m.size > 2) m.data2 = bytes[2];
+  received_.fetch_add(1, std::memory_order_relaxed);
+  if (!queue_.push(m)) dropped_.fetch_add(1, std::memory_order_relaxed);
+}
+
+namespace {
+
+// Runs with cancellation deferred, so it may have any frame. No allocation, no locks.
+[[gnu::noinline]] void push_deferred(LiveMidiSink* sink, const std::vector<unsigned char>* message) noexcept {
   if (!message || message->empty()) return;
-  run_uncancellable([&]() noexcept {
-    LiveMidiMessage m;
-    m.arrival_s = monotonic_s();
-    m.size = static_cast<std::uint8_t>(message->size() > 3 ? 3 : message->size());
-    m.status = (*message)[0];
-    if (m.size > 1) m.data1 = (*message)[1];
-    if (m.size > 2) m.data2 = (*message)[2];
-    self->received_.fetch_add(1, std::memory_order_relaxed);
-    if (!self->queue_.push(m)) self->dropped_.fetch_add(1, std::memory_order_relaxed);
-  });
+  sink->push(message->data(), message->size(), monotonic_s());
+}
+
+}  // namespace
+
+void rtmidi_input_callback(double, std::vector<unsigned char>* message, void* sink) {
+  call_uncancellable(&push_deferred, static_cast<LiveMidiSink*>(sink),
+                     static_cast<const std::vector<unsigned char>*>(message));
 }
 
 }  // namespace gtr::midi

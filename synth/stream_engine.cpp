@@ -1,9 +1,9 @@
 #include "gtr/synth/stream_engine.h"
 
-#include <pthread.h>
-
 #include <algorithm>
 #include <span>
+
+#include "gtr/core/uncancellable.h"
 
 namespace gtr::synth {
 
@@ -55,12 +55,7 @@ void StreamEngine::render_interleaved(float* out, std::size_t frames) noexcept {
 
 namespace {
 
-// The thread's cancellation type on entry to the callback. Thread-local, not a local: a local whose
-// address is taken (pthread_setcanceltype writes it) gets an exception-table cleanup under ASan
-// (use-after-scope), and see below why this frame must have none.
-thread_local int t_type_on_entry = PTHREAD_CANCEL_DEFERRED;
-
-// Runs with cancellation deferred, so it may have any frame, noexcept included.
+// Runs with cancellation deferred (gtr/core/uncancellable.h), so it may have any frame.
 [[gnu::noinline]] void render_deferred(StreamEngine* engine, float* output, unsigned int frames) noexcept {
   engine->render_interleaved(output, frames);
 }
@@ -70,17 +65,9 @@ thread_local int t_type_on_entry = PTHREAD_CANCEL_DEFERRED;
 int rtaudio_render_callback(void* output, void* /*input*/, unsigned int frames, double /*stream_time_s*/,
                             unsigned int /*status*/, void* user_data) {
   // An underflow (status) is the device's business; the synth keeps its own clock.
-  // JACK cancels this thread asynchronously when the stream stops: never inside the render. The
-  // code of this frame before the first call and after the last runs with the thread's
-  // asynchronous type, so a cancel can land on any of its instructions. The unwinder passes a frame
-  // without an exception table, but one with a table (a cleanup, a noexcept region, ASan's
-  // use-after-scope) ends the program there, std::terminate, wherever the instruction is outside the
-  // table's call sites: so no locals with addresses, no objects with destructors, the render in its
-  // own function (tests/synth, StreamEngineDeathTest, cancels it around empty blocks).
-  ::pthread_setcanceltype(PTHREAD_CANCEL_DEFERRED, &t_type_on_entry);
-  render_deferred(static_cast<StreamEngine*>(user_data), static_cast<float*>(output), frames);
-  // A cancel requested meanwhile acts here, inside pthread_setcanceltype, and unwinds out through us.
-  if (t_type_on_entry != PTHREAD_CANCEL_DEFERRED) ::pthread_setcanceltype(t_type_on_entry, nullptr);
+  // JACK cancels this thread asynchronously when the stream stops: never inside the render; this
+  // frame has no exception table (tests/synth, StreamEngineDeathTest, cancels it around empty blocks).
+  call_uncancellable(&render_deferred, static_cast<StreamEngine*>(user_data), static_cast<float*>(output), frames);
   return 0;
 }
 

@@ -1,13 +1,19 @@
 // Live MIDI input over a real (dummy-driver) JACK server: messages sent by a second client arrive
-// as plain structs through the queue, in order, and a full queue counts drops instead of blocking.
+// as plain structs through the queue, in order, and a full queue counts drops instead of blocking;
+// and the callback alone, as a JACK-like thread calls and cancels it.
 #include <gtest/gtest.h>
+#include <pthread.h>
 #include <rtmidi/RtMidi.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <thread>
+#include <vector>
 
 #include "gtr/core/error.h"
 #include "gtr/midi/live_input.h"
+#include "jack_cancel.h"
 #include "jack_server.h"
 #include "never_destroyed.h"
 
@@ -121,4 +127,58 @@ TEST(LiveInput, AFullQueueCountsDropsAndNeverBlocks) {
   while (in.pop(m)) ++popped;
   EXPECT_EQ(popped, 16u);
   EXPECT_EQ(in.dropped() - dropped_before, 100u - 16u);
+}
+
+// The callback alone, no server: the first three bytes of a message are copied at once, empty and
+// null messages ignored, a full queue counted.
+TEST(LiveInput, TheCallbackCopiesAMessageAndCountsWhatAFullQueueDrops) {
+  midi::LiveMidiSink sink(2);
+  std::vector<unsigned char> on{0x91, 60, 100, 7};
+  std::vector<unsigned char> empty;
+  midi::rtmidi_input_callback(0.0, &on, &sink);
+  midi::rtmidi_input_callback(0.0, &empty, &sink);
+  midi::rtmidi_input_callback(0.0, nullptr, &sink);
+  on[1] = 61;
+  midi::rtmidi_input_callback(0.0, &on, &sink);
+  midi::rtmidi_input_callback(0.0, &on, &sink);
+  EXPECT_EQ(sink.received(), 3u);
+  EXPECT_EQ(sink.dropped(), 1u);
+  midi::LiveMidiMessage m;
+  ASSERT_TRUE(sink.pop(m));
+  EXPECT_EQ(m.size, 3u);
+  EXPECT_EQ(m.status, 0x91);
+  EXPECT_EQ(m.data1, 60);
+  EXPECT_EQ(m.data2, 100);
+  EXPECT_GT(m.arrival_s, 0.0);
+  ASSERT_TRUE(sink.pop(m));
+  EXPECT_EQ(m.data1, 61);
+  EXPECT_FALSE(sink.pop(m));
+}
+
+// JACK cancels a client's process thread asynchronously when the client closes, wherever it is; a
+// cancel landing in a frame with an exception table ends the program (std::terminate; the audio
+// callback's StreamEngineDeathTest). Here a thread set up like JACK's calls the MIDI callback over
+// and over (full and empty messages, a queue nobody drains) and is cancelled at a different moment
+// each time: every time it must end cancelled, the program still running.
+namespace {
+struct MidiState {
+  midi::LiveMidiSink sink{64};  // nobody drains it: most pushes find it full
+  std::vector<unsigned char> message;
+};
+int cancel_the_midi_thread_mid_message(int trials, bool empty) {
+  return test::cancel_jack_like_threads(
+      trials, 13,
+      [empty] {
+        auto s = std::make_unique<MidiState>();
+        if (!empty) s->message = {0x90, 64, 90};
+        return s;
+      },
+      +[](MidiState* s) { midi::rtmidi_input_callback(0.0, &s->message, &s->sink); });
+}
+}  // namespace
+
+TEST(LiveInputDeathTest, AJackStyleCancelOfTheMidiThreadNeverLandsInsideThePush) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(cancel_the_midi_thread_mid_message(100, false)), ::testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(std::exit(cancel_the_midi_thread_mid_message(100, true)), ::testing::ExitedWithCode(0), "");
 }

@@ -17,6 +17,7 @@
 
 #include "gtr/core/spsc_queue.h"
 #include "gtr/synth/stream_engine.h"
+#include "jack_cancel.h"
 
 // Global operator new/delete replaced for this test program: allocations made on a thread while
 // its flag is set are counted, so a test can prove the audio callback never allocates.
@@ -332,39 +333,21 @@ TEST(StreamEngine, LateEventsAreAppliedAtTheNextBlockAndCounted) {
 // cancellable: a cancel there ended the program under ASan (its use-after-scope cleanup gave that
 // frame an exception table) once in ~40 runs of the 256-frame trials, and in 10 runs of 10 of these.
 namespace {
-struct AudioThread {
-  synth::StreamEngine* engine;
-  float* out;
-  unsigned frames;
-  std::atomic<long> blocks{0};
+struct AudioState {
+  synth::StreamEngine engine{synth::SynthConfig{}, synth::StreamOptions{4096, 512, 2, 8192}};
+  std::vector<float> out = std::vector<float>(2 * 256);
+  unsigned frames = 0;
 };
-void* jack_like_process_thread(void* p) {
-  auto* a = static_cast<AudioThread*>(p);
-  ::pthread_setcanceltype(PTHREAD_CANCEL_ASYNCHRONOUS, nullptr);  // as JACK2's JackPosixThread
-  for (;;) {
-    synth::rtaudio_render_callback(a->out, nullptr, a->frames, 0.0, 0, a->engine);
-    a->blocks.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-// The number of trials whose thread did not end cancelled (if the program survives at all).
 int cancel_the_audio_thread_mid_stream(int trials, unsigned frames) {
-  synth::SynthConfig config;
-  std::vector<float> out(2 * 256);
-  int failures = 0;
-  for (int trial = 0; trial < trials; ++trial) {
-    synth::StreamEngine engine(config, synth::StreamOptions{4096, 512, 2, 8192});
-    for (int s = 1; s <= 6; ++s) engine.push({0.0, s, 40 + 5 * s, 0.8f, SoundKind::kPluck});  // strings ringing
-    AudioThread audio{&engine, out.data(), frames};
-    pthread_t thread;
-    if (::pthread_create(&thread, nullptr, jack_like_process_thread, &audio) != 0) return trials;
-    while (audio.blocks.load() < 1 + trial % 7) std::this_thread::yield();
-    std::this_thread::sleep_for(std::chrono::microseconds(37 * (trial % 60)));
-    ::pthread_cancel(thread);
-    void* result = nullptr;
-    ::pthread_join(thread, &result);
-    failures += result == PTHREAD_CANCELED ? 0 : 1;
-  }
-  return failures;
+  return test::cancel_jack_like_threads(
+      trials, 37,
+      [frames] {
+        auto s = std::make_unique<AudioState>();
+        s->frames = frames;
+        for (int k = 1; k <= 6; ++k) s->engine.push({0.0, k, 40 + 5 * k, 0.8f, SoundKind::kPluck});  // strings ringing
+        return s;
+      },
+      +[](AudioState* s) { synth::rtaudio_render_callback(s->out.data(), nullptr, s->frames, 0.0, 0, &s->engine); });
 }
 }  // namespace
 

@@ -17,18 +17,30 @@
 
 #include <pthread.h>
 
-#include <utility>
-
 namespace gtr {
 
-// Calls f() with this thread's cancellation deferred. Deliberately not noexcept: a pending cancel
-// unwinds out through this frame when the old type is restored.
-template <typename F>
-void run_uncancellable(F&& f) {
-  int old_type = PTHREAD_CANCEL_DEFERRED;
-  ::pthread_setcanceltype(PTHREAD_CANCEL_DEFERRED, &old_type);
-  std::forward<F>(f)();
-  if (old_type != PTHREAD_CANCEL_DEFERRED) ::pthread_setcanceltype(old_type, nullptr);
+namespace detail {
+// The thread's cancellation type on entry to a callback. Thread-local, not a local: a local whose
+// address is taken (pthread_setcanceltype writes it) gets an exception-table cleanup under ASan
+// (use-after-scope), and see below why the calling frame must have none.
+inline thread_local int t_cancel_type_on_entry = PTHREAD_CANCEL_DEFERRED;
+}  // namespace detail
+
+// Calls fn(args...) with this thread's cancellation deferred: the whole body of a callback that a
+// foreign thread calls. The code of the calling frame before the call and after it runs with the
+// thread's asynchronous type, so a cancel can land on any of its instructions. The unwinder passes
+// a frame without an exception table, but one with a table (an object with a destructor, a
+// noexcept region, ASan's use-after-scope) ends the program there (std::terminate) wherever the
+// instruction is outside the table's call sites. So the caller keeps no locals with addresses and
+// no objects with destructors, and does all its work in fn: a [[gnu::noinline]] noexcept function
+// taking its arguments by value. Not noexcept itself: a cancel requested meanwhile acts when the
+// old type is restored, inside pthread_setcanceltype, and unwinds out through the caller.
+template <typename... A>
+[[gnu::always_inline]] inline void call_uncancellable(void (*fn)(A...) noexcept, A... args) {
+  ::pthread_setcanceltype(PTHREAD_CANCEL_DEFERRED, &detail::t_cancel_type_on_entry);
+  fn(args...);
+  if (detail::t_cancel_type_on_entry != PTHREAD_CANCEL_DEFERRED)
+    ::pthread_setcanceltype(detail::t_cancel_type_on_entry, nullptr);
 }
 
 }  // namespace gtr

@@ -26,6 +26,32 @@ struct LiveMidiMessage {
   std::uint8_t size = 0;  // 1..3 bytes used
 };
 
+// Where RtMidi's thread leaves the messages: a lock-free single-producer single-consumer queue and
+// its counts. Exactly one producer (the callback below) and one consumer thread.
+class LiveMidiSink {
+ public:
+  explicit LiveMidiSink(std::size_t queue_capacity) : queue_(queue_capacity) {}
+  // Producer: the first three bytes of a message that arrived at `arrival_s` (steady clock), counted
+  // as received, and as dropped when the queue is full (never blocked on).
+  void push(const unsigned char* bytes, std::size_t size, double arrival_s) noexcept;
+  // Consumer.
+  bool pop(LiveMidiMessage& out) noexcept { return queue_.pop(out); }
+  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  std::uint64_t received() const noexcept { return received_.load(std::memory_order_relaxed); }
+
+ private:
+  SpscQueue<LiveMidiMessage> queue_;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<std::uint64_t> received_{0};
+};
+
+// RtMidi's input callback (RtMidiIn::RtMidiCallback's signature): `sink` is a LiveMidiSink*; an
+// empty or null message is ignored. It runs on RtMidi's thread, over JACK the client's process
+// thread, which JACK cancels asynchronously when the client closes: the push runs with
+// cancellation deferred (gtr/core/uncancellable.h) and this frame has no exception table. Declared
+// here, without RtMidi, so tests drive it with no server.
+void rtmidi_input_callback(double delta_s, std::vector<unsigned char>* message, void* sink);
+
 enum class MidiApi { kJack, kAlsa };
 MidiApi parse_midi_api(const std::string& text);  // "jack" | "alsa"; throws InputError otherwise
 
@@ -45,20 +71,17 @@ class LiveMidiInput {
   void open_port(const std::string& name_or_index);
 
   // Consumer thread only.
-  bool pop(LiveMidiMessage& out) noexcept { return queue_.pop(out); }
-  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
-  std::uint64_t received() const noexcept { return received_.load(std::memory_order_relaxed); }
+  bool pop(LiveMidiMessage& out) noexcept { return sink_.pop(out); }
+  std::uint64_t dropped() const noexcept { return sink_.dropped(); }
+  std::uint64_t received() const noexcept { return sink_.received(); }
   // The last error RtMidi reported through its error callback (main thread reads it).
   std::string last_error() const;
 
   struct Impl;  // RtMidi lives only in the .cpp
 
  private:
-  static void on_message(double delta_s, std::vector<unsigned char>* message, void* self);
   std::unique_ptr<Impl> impl_;
-  SpscQueue<LiveMidiMessage> queue_;
-  std::atomic<std::uint64_t> dropped_{0};
-  std::atomic<std::uint64_t> received_{0};
+  LiveMidiSink sink_;
 };
 
 }  // namespace gtr::midi

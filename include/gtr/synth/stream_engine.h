@@ -68,7 +68,7 @@ class StreamEngine {
 // Never throws, but not noexcept: the render runs with thread cancellation deferred (JACK cancels
 // its process thread asynchronously, see gtr/core/uncancellable.h) and a cancel requested meanwhile
 // unwinds out through this function once it is done; its own frame, which runs asynchronously
-// cancellable, has no exception table (see stream_engine.cpp).
+// cancellable, has no exception table (gtr/core/uncancellable.h).
 int rtaudio_render_callback(void* output, void* input, unsigned int frames, double stream_time_s, unsigned int status,
                             void* user_data);
 
