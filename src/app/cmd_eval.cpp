@@ -78,8 +78,7 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
   }
   if (rows.empty()) return;
   out << "\nstring% and left-hand finger% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: "
-         "lowest window "
-         "global)\n";
+         "lowest window global; cv-pass: the window mode's fingers with the finger pass, --finger-pass)\n";
   out << "lengths  pieces   notes";
   for (const auto& m : main.methods) {
     char buf[32];
@@ -92,7 +91,7 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
     std::snprintf(buf, sizeof buf, " %7s", fingering::to_string(m));
     out << buf;
   }
-  out << " cv-window\n";
+  out << "   cv-pass\n";
   for (const Row& row : rows) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%-8s %6ld %7ld", row.kind.c_str(), row.t.empty() ? 0L : row.t[0].pieces,
