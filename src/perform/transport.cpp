@@ -66,7 +66,10 @@ void Transport::toggle_pause(double stream_s, std::vector<SoundEvent>& out) {
 }
 
 void Transport::seek(double stream_s, double piece_s, std::vector<SoundEvent>& out) {
-  piece_s = std::clamp(piece_s, 0.0, end_s_);
+  // The piece starts at 0 or at its first event, whichever is earlier (a chord's strokes at 0 s
+  // cross their strings a hair before).
+  const double start_s = events_->empty() ? 0.0 : std::min(0.0, events_->front().time_s);
+  piece_s = std::clamp(piece_s, start_s, std::max(start_s, end_s_));
   damp_all(stream_s, out);
   const bool was_paused = paused_;
   start(stream_s, piece_s);

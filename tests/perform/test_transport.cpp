@@ -70,3 +70,23 @@ TEST(Transport, SeekAndTempoKeepTheQueueTimeOrdered) {
   EXPECT_DOUBLE_EQ(t.tempo(), 2.0);
   EXPECT_TRUE(t.finished(10.0));
 }
+
+// A chord's strokes cross their strings a hair before its onset, so a chord at 0 s has events at a
+// negative piece time: seeking back to the start plays them again, as the start did.
+TEST(Transport, SeekingBackToTheStartPlaysTheEventsBeforeZeroToo) {
+  const std::vector<SoundEvent> ev = {{-0.00005, 6, 40, 0.5f, SoundKind::kPluck},
+                                      {0.0, 5, 45, 0.5f, SoundKind::kPluck},
+                                      {1.0, 1, 64, 0.5f, SoundKind::kPluck}};
+  Transport t(ev, 2.0);
+  t.start(0.0, -0.05);
+  std::vector<SoundEvent> out;
+  t.take_due(1.5, out);
+  ASSERT_EQ(out.size(), 3u);
+  out.clear();
+  t.seek(1.5, -5.0, out);  // five seconds back from near the start: clamped to the piece's start
+  t.take_due(10.0, out);
+  std::size_t plucks = 0;
+  for (const auto& e : out) plucks += e.kind == SoundKind::kPluck;
+  EXPECT_EQ(plucks, 3u);
+  EXPECT_TRUE(time_ordered(out));
+}

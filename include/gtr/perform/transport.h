@@ -26,7 +26,8 @@ class Transport {
   void pause(double stream_s, std::vector<SoundEvent>& out);
   void resume(double stream_s);
   void toggle_pause(double stream_s, std::vector<SoundEvent>& out);
-  // Jumps to `piece_s` (clamped to the piece), damping what rings.
+  // Jumps to `piece_s` (clamped to the piece, which starts at 0 or at its first event if that is
+  // earlier), damping what rings.
   void seek(double stream_s, double piece_s, std::vector<SoundEvent>& out);
   // Tempo factor (1 = as written, 2 = twice as fast), from `stream_s` on.
   void set_tempo(double stream_s, double factor);
