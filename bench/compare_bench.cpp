@@ -1,6 +1,7 @@
 // How long `compare` takes on a 3-minute piece (the target: under 5 s). The piece is a chord and
 // melody study of ~2.6 notes a second, repeated to 180 s, rendered once by our synth.
-// CPU time is the whole process's (compare_to_audio analyses the reference on a second thread).
+// CPU time is the whole process's (compare_to_audio analyses the reference on a second thread, as
+// `guitarist compare` runs it).
 // For medians: --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; the score
 // compare is the peer to quote the audio compare against (same machine load, same run).
 #include <benchmark/benchmark.h>
@@ -56,9 +57,11 @@ BENCHMARK(BM_CompareToScore_3min)->Unit(benchmark::kMillisecond)->Iterations(3)-
 
 void BM_CompareToAudio_3min(benchmark::State& state) {
   const auto& a = audio();
+  gtr::compare::CompareOptions options;
+  options.run_both_sides = gtr::on_threads(2);
   double f1 = 0.0;
   for (auto _ : state) {
-    auto c = gtr::compare::compare_to_audio(a, a);
+    auto c = gtr::compare::compare_to_audio(a, a, options);
     f1 = c.scores.f1;
     benchmark::DoNotOptimize(c.scores.matched);
   }

@@ -37,6 +37,7 @@ bool is_midi(const std::string& path) {
 void run_compare(const CompareCommandOptions& o) {
   if (!o.report.empty()) check_output_path(o.report);  // refuse before the work, not after it
   compare::CompareOptions options;
+  options.run_both_sides = gtr::on_threads(2);
   options.match.onset_tolerance_s = o.onset_tolerance_s;
   options.match.use_offsets = o.offsets;
   const compare::MonoAudio audio = compare::load_audio(o.audio);

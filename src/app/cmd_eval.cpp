@@ -30,6 +30,7 @@ struct EvalCmdOptions {
   std::vector<std::string> params;  // name=value
   bool fit = false;
   fingering::FitOptions fit_options;
+  int jobs = 2;                // --jobs
   std::string write_defaults;  // the generated header, with --fit
 };
 
@@ -117,7 +118,9 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
 void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
   if (!o.write_defaults.empty()) check_output_path(o.write_defaults);
   const auto pieces = fingering::load_fit_pieces(o.dir);
-  const fingering::FitReport r = fingering::cross_validate(pieces, start, o.fit_options);
+  fingering::FitOptions fo = o.fit_options;
+  fo.run_folds = gtr::on_threads(o.jobs);
+  const fingering::FitReport r = fingering::cross_validate(pieces, start, fo);
   std::ostringstream out;
   char buf[200];
   std::snprintf(buf, sizeof buf,
@@ -224,8 +227,7 @@ void register_eval_command(CLI::App& app) {
                   "With --fit: the finger pass's loss augmentation per finger other than the tab's (default 6)");
   cmd->add_option("--pass-step", o->fit_options.pass_step,
                   "With --fit: the finger pass's perceptron step (default 0.1)");
-  cmd->add_option("--jobs", o->fit_options.jobs, "With --fit: folds fitted side by side (default 2)")
-      ->check(CLI::Range(1, 64));
+  cmd->add_option("--jobs", o->jobs, "With --fit: folds fitted side by side (default 2)")->check(CLI::Range(1, 64));
   cmd->add_option("--finger-margin", o->fit_options.finger_margin,
                   "With --fit: loss augmentation per finger other than the tab's (default 1)");
   cmd->add_option(

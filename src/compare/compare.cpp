@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
 #include <iterator>
 #include <limits>
 #include <utility>
@@ -740,24 +739,21 @@ Comparison compare_to_score(const MonoAudio& audio, const Score& score, const Co
 // evidence rules, whatever the audio's instrument.
 Comparison compare_to_audio(const MonoAudio& audio, const MonoAudio& reference, const CompareOptions& o) {
   const Analyser a(audio, o.analysis), r(reference, o.analysis);
-  // The two recordings are analysed at once: the reference (spectrogram, transcription) on a
-  // second thread, the audio (spectrogram, onsets) on this one. Each analyser is used by one
-  // thread only; an exception on the second thread comes out of get().
-  auto reference_side = std::async(std::launch::async, [&r, &o] {
-    Spectrogram spec = r.spectrogram();
-    std::vector<FoundNote> notes = transcribe_with(r, spec, o);
-    return std::make_pair(std::move(spec), std::move(notes));
-  });
-  Spectrogram audio_spec;
+  // The two recordings are analysed apart (side by side where o.run_both_sides has threads): the
+  // reference (spectrogram, transcription) and the audio (spectrogram, onsets). Each analyser is
+  // used by one task only.
+  Spectrogram audio_spec, reference_spec;
   std::vector<double> audio_onsets;
-  try {
-    audio_spec = a.spectrogram();
-    audio_onsets = a.onsets();
-  } catch (...) {
-    reference_side.wait();
-    throw;
-  }
-  auto [reference_spec, ref_notes] = reference_side.get();
+  std::vector<FoundNote> ref_notes;
+  run_tasks(o.run_both_sides, 2, [&](std::size_t side) {
+    if (side == 0) {
+      reference_spec = r.spectrogram();
+      ref_notes = transcribe_with(r, reference_spec, o);
+    } else {
+      audio_spec = a.spectrogram();
+      audio_onsets = a.onsets();
+    }
+  });
   const auto coarse = align_by_chroma(audio_spec, reference_spec);
   std::vector<double> ref_onsets;
   for (const FoundNote& n : ref_notes) ref_onsets.push_back(n.onset_s);

@@ -1,1 +1,1 @@
-gtr_add_stage(core SOURCES atomic_file.cpp builtin_piece.cpp guitar.cpp hand_limits.cpp score.cpp text.cpp)
+gtr_add_stage(core SOURCES atomic_file.cpp builtin_piece.cpp guitar.cpp hand_limits.cpp run_tasks.cpp score.cpp text.cpp)

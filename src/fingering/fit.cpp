@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <future>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -297,7 +296,7 @@ std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<cons
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
   if (fo.folds < 2) throw InputError("FitOptions::folds: at least 2");
   const Fretboard board;
-  // One fold: fitted on the others, scored on its own pieces. Folds share nothing: run side by side.
+  // One fold: fitted on the others, scored on its own pieces. Folds share nothing they write.
   auto run_fold = [&](int fold) {
     std::vector<const FitPiece*> train, test;
     for (const FitPiece& p : pieces)
@@ -316,15 +315,11 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     }
     return rows;
   };
+  std::vector<std::map<std::string, FitRow>> by_fold(static_cast<std::size_t>(fo.folds));
+  run_tasks(fo.run_folds, by_fold.size(), [&](std::size_t fold) { by_fold[fold] = run_fold(static_cast<int>(fold)); });
   std::map<std::string, FitRow> rows;
-  const int jobs = std::max(1, fo.jobs);
-  for (int first = 0; first < fo.folds; first += jobs) {
-    std::vector<std::future<std::map<std::string, FitRow>>> running;
-    for (int fold = first; fold < std::min(fo.folds, first + jobs); ++fold)
-      running.push_back(std::async(std::launch::async, run_fold, fold));
-    for (auto& f : running)
-      for (const auto& [kind, r] : f.get()) pool(rows, r);
-  }
+  for (const auto& fold_rows : by_fold)
+    for (const auto& [kind, r] : fold_rows) pool(rows, r);
   FitReport report;
   for (const char* kind : {"real", "gap", "legato"})
     if (auto it = rows.find(kind); it != rows.end()) report.rows.push_back(it->second);

@@ -22,6 +22,7 @@
 
 #include "gtr/compare/analysis.h"
 #include "gtr/compare/metrics.h"
+#include "gtr/core/run_tasks.h"
 #include "gtr/core/score.h"
 
 namespace gtr::compare {
@@ -64,6 +65,9 @@ struct CompareOptions {
   // Audio reference, learned transcriber: one of our notes is in the reference when Basic Pitch's
   // onset posterior of its pitch peaks above this within the onset tolerance (0: blind notes only).
   float learned_evidence = 0.3f;
+  // Against audio: how the two recordings' analyses run (side by side when the caller has threads;
+  // empty: one after the other).
+  RunTasks run_both_sides;
 };
 
 struct Comparison {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "gtr/core/run_tasks.h"
 #include "gtr/core/score.h"
 #include "gtr/fingering/evaluate.h"
 #include "gtr/fingering/handrix.h"
@@ -27,7 +28,7 @@ struct FitOptions {
   double pass_margin = 6.0;    // the finger pass's fit: loss augmentation per finger other than the tab's
   double pass_step = 0.1;      // ... its perceptron step per feature count (its weights then stand beside
                                //     the hands' time prices, too_fast_cost 1 + 20/s, as the main model's do)
-  int jobs = 2;                // folds fitted side by side
+  RunTasks run_folds;          // how the folds run (side by side when the caller has threads; empty: in turn)
 };
 
 // One piece in one kind of note lengths, with its truth per score note.
