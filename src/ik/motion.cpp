@@ -19,8 +19,9 @@ glm::dvec3 lerp(const glm::dvec3& a, const glm::dvec3& b, double s) { return a +
 Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard& board, const Anthropometry& body,
                const MotionOptions& options, const GuitarPlacement& guitar, const HandPlacement& hands)
     : skeleton_(body),
-      board_(&board),
-      scene_(skeleton_, board, guitar, hands),
+      own_board_(board),
+      board_(&own_board_),
+      scene_(skeleton_, own_board_, guitar, hands),
       options_(options),
       s_(std::make_unique<MotionSchedule>()) {
   const MotionOptions& o = options_;

@@ -538,4 +538,30 @@ TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
 }
 
 }  // namespace
+// A Motion keeps its own copy of the board it was planned on: a stream hands its windows' motions on
+// (the picture, the BVH writer) past the life of the board they were made with. Here the caller's
+// board is replaced after the motion was made (a capo put on): the motion still plays the board it
+// was planned on.
+TEST(Motion, AMotionDoesNotReadTheCallersBoardAfterItIsMade) {
+  const Score score = builtin_romance();
+  const Fretboard kept;
+  const fingering::Plan plan = fingering::plan_window(score, kept);
+  const Motion reference(score, plan, kept);
+  Fretboard board;
+  const Motion m(score, plan, board);
+  GuitarSpec capo = GuitarSpec::classical();
+  capo.capo = 5;
+  board = Fretboard(capo);
+  int compared = 0;
+  for (double t = 0.5; t < 30.0; t += 0.25) {
+    const Contact a = m.contact(t), b = reference.contact(t);
+    for (std::size_t s = 0; s < a.strings.size(); ++s) {
+      EXPECT_EQ(a.strings[s].finger, b.strings[s].finger) << t;
+      EXPECT_EQ(a.strings[s].fret, b.strings[s].fret) << t;
+      compared += b.strings[s].finger != 0;
+    }
+  }
+  EXPECT_GT(compared, 50);
+}
+
 }  // namespace gtr::ik

@@ -230,6 +230,7 @@ class Motion {
   void add_lead_in(double t, Pose& pose) const;
 
   Skeleton skeleton_;
+  Fretboard own_board_;  // a copy: a Motion handed on (a stream's windows) outlives the caller's board
   const Fretboard* board_;
   Scene scene_;
   MotionOptions options_;
