@@ -79,6 +79,15 @@ inline fingering::Plan passage_plan(const fingering::Plan& plan, const Events& e
   return p;
 }
 
+// The Motions of a stream or of a whole-piece rehearsal are all of one body, board and options:
+// they share their solves (a passage rehearsed is played again and again, its take and the
+// alternative share most of their hands; the same Motions, sooner: a third of the first window's
+// time on avrv356p's barres).
+inline ik::MotionOptions with_solve_memo(ik::MotionOptions o) {
+  o.solve_memo = std::make_shared<ik::SolveMemo>();
+  return o;
+}
+
 // Rehearsal by passage: a miss re-plans the events around it, not the piece, so a round costs what
 // its misses need, whatever the piece's length.
 class PassageRehearsal {

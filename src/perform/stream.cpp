@@ -15,14 +15,6 @@ using namespace detail;
 
 namespace {
 constexpr double kSeamMarginS = 0.010;  // events this close before a window's end wait for the next
-
-// The stream's Motions are all of one body, board and options: they share their solves (a
-// passage rehearsed is played again and again, its take and the alternative share most of their
-// hands; the same Motions, sooner: a third of the first window's time on avrv356p's barres).
-ik::MotionOptions with_solve_memo(ik::MotionOptions o) {
-  o.solve_memo = std::make_shared<ik::SolveMemo>();
-  return o;
-}
 }  // namespace
 
 struct PerformanceStream::State {
@@ -57,6 +49,7 @@ struct PerformanceStream::State {
   bool time_priced = false;
   std::size_t next_note = 0;
   double from_s = 0.0;
+  double last_length_s = 0.0;  // the last window's length (the next grows from it)
   int window = 0;
   bool finished = false;
 
@@ -90,6 +83,8 @@ PerformanceStream::PerformanceStream(const Score& score, const Fretboard& board,
                      " fingering takes no rehearsal (window or global do)");
   if (!(stream.first_window_s > 0.0) || !(stream.window_s > 0.0) || stream.context_s < 0.0 || stream.ahead_s < 0.0)
     throw InputError("stream: windows must be longer than 0 s, context and look-ahead at least 0 s");
+  if (!(stream.growth == 0.0 || stream.growth >= 1.0))
+    throw InputError("stream: windows grow by a factor of at least 1 (or 0: window_s at once)");
   s_ = std::make_unique<State>(score, board, std::move(first), options, rounds, body, perform_options, motion_options,
                                stream);
   s_->account.plan.method = s_->plan.method;
@@ -116,13 +111,26 @@ bool PerformanceStream::next(StreamChunk& out) {
   const Events& ev = s.passages.events();
   const std::size_t n = score.notes.size(), E = ev.size();
   const std::size_t lo = s.next_note;
-  const double to_s = s.from_s + (s.window == 0 ? s.stream.first_window_s : s.stream.window_s);
+  const StreamOptions& so = s.stream;
+  // The first window is timed from the first note (a piece may open with a rest).
+  const double start_s = s.window == 0 && lo < n ? std::max(s.from_s, score.notes[lo].onset_s) : s.from_s;
+  double to_s = start_s + (s.window == 0     ? so.first_window_s
+                           : so.growth > 0.0 ? std::min(so.window_s, so.growth * s.last_length_s)
+                                             : so.window_s);
   // The window's notes: those whose event begins before to_s.
   std::size_t hi = static_cast<std::size_t>(std::lower_bound(score.notes.begin() + static_cast<std::ptrdiff_t>(lo),
                                                              score.notes.end(), to_s,
                                                              [](const Note& a, double t) { return a.onset_s < t; }) -
                                             score.notes.begin());
   if (hi > lo) hi = ev.first[ev.of_note[hi - 1] + 1];
+  // The first window ends early where its events are many: at the onset of the first past the cap
+  // (every note before it begins earlier: a chord's notes are one event).
+  if (s.window == 0 && so.first_window_events > 0 && hi > lo &&
+      ev.of_note[hi - 1] + 1 > ev.of_note[lo] + so.first_window_events) {
+    hi = ev.first[ev.of_note[lo] + so.first_window_events];
+    to_s = score.notes[hi].onset_s;
+  }
+  s.last_length_s = to_s - start_s;
   const bool last = hi == n;
   out = StreamChunk{};
   out.from_s = s.from_s;

@@ -192,6 +192,7 @@ TEST(Stream, OneWindowIsTheWholePiecePerformance) {
   const Score score = builtin_romance();
   perform::StreamOptions so;
   so.first_window_s = 1e6;
+  so.first_window_events = 0;
   const fingering::HandrixOptions o;
   const perform::Rehearsal streamed =
       perform::perform_streamed(score, board, fingering::plan_window(score, board, o), o, 0, {}, {}, {}, so);
@@ -199,6 +200,51 @@ TEST(Stream, OneWindowIsTheWholePiecePerformance) {
   ASSERT_EQ(streamed.performance.events.size(), whole.performance.events.size());
   for (std::size_t i = 0; i < streamed.performance.events.size(); ++i)
     EXPECT_TRUE(same(streamed.performance.events[i], whole.performance.events[i])) << i;
+}
+
+// The first window (what the first sound waits for) holds at most first_window_events events and
+// first_window_s from the first note (a piece may open with a rest); each later one is at most
+// `growth` times as long as the one before, up to window_s, so a window is performed in the time
+// the one before takes to play.
+TEST(Stream, TheFirstWindowHoldsAFewEventsAndTheLaterOnesGrow) {
+  const Fretboard board;
+  Score score = test::repeated_romance(2);
+  for (Note& n : score.notes) n.onset_s += 2.5;  // a rest first
+  update_length(score);
+  const fingering::HandrixOptions o;
+  const auto events = fingering::group_events(score, o.chord_tolerance_s);
+  perform::StreamOptions so;
+  so.window_s = 6.0;
+  ASSERT_EQ(so.first_window_events, 3u);
+  ASSERT_EQ(so.growth, 2.0);
+  perform::PerformanceStream stream(score, board, fingering::plan_window(score, board, o), o, 6, {}, {}, {}, so);
+  std::vector<perform::StreamChunk> chunks;
+  for (perform::StreamChunk c; stream.next(c);) chunks.push_back(std::move(c));
+  ASSERT_GE(chunks.size(), 5u);
+  // The first: the first three events, to the fourth's onset (the built-in piece's first second holds more).
+  EXPECT_EQ(chunks[0].from_s, 0.0);
+  EXPECT_EQ(chunks[0].first_note, 0u);
+  EXPECT_EQ(chunks[0].end_note, events[3].front());
+  EXPECT_EQ(chunks[0].to_s, score.notes[events[3].front()].onset_s);
+  EXPECT_LT(chunks[0].to_s, score.notes.front().onset_s + so.first_window_s);
+  double last = chunks[0].to_s - score.notes.front().onset_s;
+  bool reached = false;
+  for (std::size_t k = 1; k + 1 < chunks.size(); ++k) {
+    const double length = chunks[k].to_s - chunks[k].from_s;
+    EXPECT_EQ(chunks[k].from_s, chunks[k - 1].to_s) << k;
+    EXPECT_NEAR(length, std::min(so.window_s, so.growth * last), 1e-9) << k;
+    reached = reached || std::abs(length - so.window_s) < 1e-9;
+    last = length;
+  }
+  EXPECT_TRUE(reached) << "the windows grow to window_s";
+  EXPECT_EQ(chunks.back().end_note, score.notes.size());
+  // growth 0: every later window window_s at once.
+  so.growth = 0.0;
+  perform::PerformanceStream flat(score, board, fingering::plan_window(score, board, o), o, 0, {}, {}, {}, so);
+  perform::StreamChunk c;
+  ASSERT_TRUE(flat.next(c));
+  ASSERT_TRUE(flat.next(c));
+  EXPECT_NEAR(c.to_s - c.from_s, so.window_s, 1e-9);
 }
 
 // A long piece (the built-in piece four times, 2-second windows): each window's motion plans only

@@ -2,8 +2,9 @@
 // motion and the contact check on a horizon of a few seconds, handing over the sound events, the
 // notes' outcomes and the hands for each window as it is done, and keeping nothing of it after.
 // `play` takes the windows as the music needs them (it sounds once the first short window is
-// done); `render` runs the same stream as fast as it goes (perform_streamed), so what `render`
-// writes is what `play` plays.
+// done: a few events, whatever the piece; the windows after it grow, each performed while the one
+// before plays, up to window_s); `render` runs the same stream as fast as it goes
+// (perform_streamed), so what `render` writes is what `play` plays.
 //
 // A window's hands are a Motion of its notes and of the notes around it: from `context_s` before
 // (at least three events: what the hands last played shapes how they come into the window) to
@@ -40,9 +41,16 @@ namespace gtr::perform {
 
 struct StreamOptions {
   double first_window_s = 1.0;  // the first window (short: the first sound waits for it)
-  double window_s = 16.0;       // every later one (longer: less of each motion is context)
-  double context_s = 1.5;       // a window's motion starts this long before it
-  double ahead_s = 1.5;         // ... and reads this long past it
+  // ... and at most this many note events (chords; 0: no cap): the first sound waits for its
+  // rehearsal, whose cost follows its notes, not its length (a dense start is a long wait).
+  std::size_t first_window_events = 3;
+  double window_s = 16.0;  // the longest later one (longer: less of each motion is context)
+  // Each later window is at most this many times as long as the one before (up to window_s; 0:
+  // window_s at once): a window is performed while the one before plays, so it must not take
+  // longer than that one lasts (a late window is a dropout in `play`).
+  double growth = 2.0;
+  double context_s = 1.5;  // a window's motion starts this long before it
+  double ahead_s = 1.5;    // ... and reads this long past it
   // perform_streamed keeps every window's hands (Rehearsal::windows) for the picture, the video
   // and the BVH; memory then grows with the piece.
   bool keep_motion = false;
