@@ -68,7 +68,8 @@ bool rehearsable(fingering::Method method) {
 
 Rehearsal rehearse(const Score& score, const Fretboard& board, fingering::Plan first, fingering::HandrixOptions options,
                    int rounds, const ik::Anthropometry& body, const PerformOptions& perform_options,
-                   const ik::MotionOptions& motion_options) {
+                   const ik::MotionOptions& caller_motion_options) {
+  const ik::MotionOptions motion_options = with_solve_memo(caller_motion_options);
   const fingering::Method method = first.method;
   if (rounds < 0 || rounds > 16) throw InputError("rehearse: rounds " + std::to_string(rounds) + " (0..16)");
   if (rounds > 0 && !rehearsable(method))
