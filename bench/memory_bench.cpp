@@ -4,6 +4,9 @@
 //   - the six-string arpeggio study of piece_render_bench (one note every 0.2 s) at 5 and at 40
 //     minutes: `render -o out.wav` and `pose --bvh out.bvh`; the 40-minute peak over the 5-minute
 //     one (issue 19's target: <= 1.25x);
+//   - the same two pieces' video, `render -o out.mp4` (`--commands video`; needs a display, e.g.
+//     under xvfb-run): a small picture at one frame a second, so the frames are cheap and what
+//     grows, if anything, is the hands kept for them;
 //   - scale_bench's chord piece with a million notes (about 4.3 hours): `render -o out.wav --rate
 //     8000` (target: < 300 MB); the sample rate only sizes the synth's buffers and the WAV. Its
 //     rehearsal costs ~6.5 ms a note (~1.5 h of CPU); `--million-piece arpeggio` renders the
@@ -12,7 +15,7 @@
 // --peer PATH runs the same with another build's guitarist (e.g. main's) for a before/after in the
 // same run. The outputs are deleted as soon as they are measured.
 //
-//   memory_bench [--million N (0: skip)] [--million-piece chords|arpeggio] [--commands render,pose] [--peer PATH]
+//   memory_bench [--million N (0: skip)] [--million-piece chords|arpeggio] [--commands render,pose,video] [--peer PATH]
 //                [--guitarist PATH] [--dir DIR]
 #include <cmath>
 #include <cstdio>
@@ -42,13 +45,16 @@ struct Measured {
   bool ok = false;
 };
 
-// `command` on `midi` with `bin`: render (a WAV at `rate`) or pose (a BVH).
+// `command` on `midi` with `bin`: render (a WAV at `rate`), pose (a BVH) or video (an MP4 of 96x54
+// at 1 fps).
 Measured measure(const std::string& bin, const std::string& command, const fs::path& midi, const std::string& rate,
                  const fs::path& dir) {
-  const fs::path out = dir / (command == "pose" ? "out.bvh" : "out.wav");
-  std::vector<std::string> args{bin, command, midi.string()};
+  const fs::path out = dir / (command == "pose" ? "out.bvh" : command == "video" ? "out.mp4" : "out.wav");
+  std::vector<std::string> args{bin, command == "video" ? "render" : command, midi.string()};
   if (command == "pose") {
     args.insert(args.end(), {"--bvh", out.string()});
+  } else if (command == "video") {
+    args.insert(args.end(), {"-o", out.string(), "--resolution", "96x54", "--fps", "1"});
   } else {
     args.insert(args.end(), {"-o", out.string(), "--rate", rate});
   }
@@ -98,10 +104,11 @@ int main(int argc, char** argv) {
     else if (a == "--dir")
       dir = next();
     else {
-      std::fprintf(stderr,
-                   "usage: %s [--million N] [--million-piece chords|arpeggio] [--commands render,pose] [--peer PATH] "
-                   "[--guitarist PATH] [--dir DIR]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--million N] [--million-piece chords|arpeggio] [--commands render,pose,video] [--peer PATH] "
+          "[--guitarist PATH] [--dir DIR]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -140,8 +147,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> bins{{"this", bin}};
   if (!peer.empty()) bins.push_back({"peer", peer});
   for (const std::string& command : commands) {
-    if (command != "render" && command != "pose") {
-      std::fprintf(stderr, "memory_bench: --commands takes render and pose\n");
+    if (command != "render" && command != "pose" && command != "video") {
+      std::fprintf(stderr, "memory_bench: --commands takes render, pose and video\n");
       return 2;
     }
     for (const auto& [name, path] : bins) {

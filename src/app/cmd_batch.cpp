@@ -252,12 +252,13 @@ std::string jams_text(const Item& it, const Pipeline& p, const GuitarOptions& gu
 double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, const std::string& fingerprint) {
   PipelineOptions run = o.pipeline;
   run.input.file = it.path;
-  // The BVH alone is written as the stream goes (the video needs the windows' motions whole).
+  // The BVH is written as the stream goes; the video performs the hands again as its frames reach
+  // them (write_video): no window is kept for either.
   std::unique_ptr<StreamedBvh> bvh;
-  if (o.bvh && !o.video) bvh = std::make_unique<StreamedBvh>((tmp / (it.name + ".bvh")).string(), o.fps);
+  if (o.bvh) bvh = std::make_unique<StreamedBvh>((tmp / (it.name + ".bvh")).string(), o.fps);
   ChunkSink each;
   if (bvh) each = [&](const perform::StreamChunk& c) { bvh->add(c); };
-  const auto p = run_pipeline(run, o.video, each);
+  const auto p = run_pipeline(run, false, each);
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   const double audio_s =
       static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;
@@ -269,14 +270,11 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   write_file_atomically((tmp / (it.name + ".report.json")).string(),
                         perform::report_json(p->score, p->plan, p->performance));
   write_file_atomically((tmp / (it.name + ".jams")).string(), jams_text(it, *p, o.pipeline.guitar, audio_s));
-  if (bvh)
-    bvh->commit();
-  else if (o.bvh)
-    ik::write_bvh((tmp / (it.name + ".bvh")).string(), *p->hands, o.fps);
+  if (bvh) bvh->commit();
   if (o.video) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, it.path,
-                o.pipeline.fingering, *p, config);
+    write_video(VideoOutput{(tmp / (it.name + ".mp4")).string(), o.rate, o.resolution, o.fps, "", o.camera}, run, *p,
+                config);
 #endif
   }
   write_file_atomically((tmp / ".done").string(), status_text(it, fingerprint, o, audio_s));  // last

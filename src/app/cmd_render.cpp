@@ -39,8 +39,8 @@ void run_render(const RenderOptions& o) {
     throw InputError("render: give -o FILE (.wav, .mp4, .mkv, .mov) or --frames DIR");
   if (!o.output.empty()) check_output_path(o.output);  // refuse before the work, not after it
   set_interrupted_output(o.output.empty() ? o.frames_dir : o.output);
-  // A WAV alone: the hands play a window at a time, as `play` does (the picture needs them whole),
-  // and the synth renders each window's events into the file as they come.
+  // A WAV alone: the hands play a window at a time, as `play` does, and the synth renders each
+  // window's events into the file as they come.
   const bool picture = is_video(o.output) || !o.frames_dir.empty();
   if (!picture && o.pipeline.performance.mode == PerformanceMode::kHands) {
     const synth::SynthConfig config =
@@ -54,13 +54,13 @@ void run_render(const RenderOptions& o) {
     print_written(o, p->score, frames);
     return;
   }
-  const auto p = run_pipeline(o.pipeline, picture);
+  // The video performs the hands again as its frames reach them (write_video): none kept here.
+  const auto p = run_pipeline(o.pipeline, false);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   if (is_video(o.output) || !o.frames_dir.empty()) {
 #ifdef GTR_WITH_RENDER
-    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.pipeline.input.file,
-                o.pipeline.fingering, *p, config);
+    write_video(VideoOutput{o.output, o.rate, o.resolution, o.fps, o.frames_dir, o.camera}, o.pipeline, *p, config);
     if (is_video(o.output) || o.output.empty()) return;
 #else
     throw InputError("render: video and --frames need a build with GTR_WITH_RENDER=ON");

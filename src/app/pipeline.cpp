@@ -109,7 +109,7 @@ perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, c
   return r;
 }
 
-std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o, bool print_plan_warnings) {
   const InputOptions& in = o.input;
   const FingeringOptions& fingering = o.fingering;
   const PerformanceOptions& perf = o.performance;
@@ -121,7 +121,7 @@ std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
   p->score = load_score(in, p->board, o.guitar.out_of_range);
   const ik::Anthropometry body = make_body(fingering);
   fingering::Plan plan = make_plan(p->score, p->board, fingering);
-  print_warnings(source, plan.warnings);
+  if (print_plan_warnings) print_warnings(source, plan.warnings);
   const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
   p->plan = plan;
   if (!perf.report.empty())

@@ -118,7 +118,7 @@ struct StreamedPipeline {
   std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
   std::unique_ptr<perform::StreamRecord> record;       // with --report: the chunks, for the report at the end
 };
-std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o);
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o, bool print_plan_warnings = true);
 
 // The report of a stream run to its end, every chunk added to p.record (the same JSON as
 // `render --report`'s); prints the one-screen summary.
@@ -144,8 +144,10 @@ struct VideoOutput {
 };
 // The picture of the same performance the samples are rendered from (video_output.cpp, in builds
 // with GTR_WITH_RENDER); for a video file the audio reaches ffmpeg through a temporary WAV beside
-// the output. `source` names the input on the picture's HUD. Throws InputError.
-void write_video(const VideoOutput& o, const std::string& source, const FingeringOptions& fingering, const Pipeline& p,
-                 const synth::SynthConfig& config);
+// the output. `run`: the options `p` was made with (its input names the piece on the HUD). In hands
+// mode without p.hands the hands are performed again as the frames reach them (the same stream,
+// so the same hands) and each window is dropped once the frames are past it, as the BVH's are:
+// memory follows the window, not the piece. Throws InputError.
+void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipeline& p, const synth::SynthConfig& config);
 
 }  // namespace gtr::app

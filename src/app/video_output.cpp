@@ -1,6 +1,8 @@
 // The video path of `render -o out.mp4` and `batch --video`: the animated guitarist through ffmpeg.
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <memory>
 
 #include "gtr/core/atomic_file.h"
 #include "gtr/core/error.h"
@@ -10,10 +12,52 @@
 
 namespace gtr::app {
 
+namespace {
+
+// The hands of a video in hands mode, performed again as the frames reach them (the stream is
+// deterministic: the same windows the samples were rendered from), the windows behind the frames
+// dropped.
+class StreamedHands {
+ public:
+  explicit StreamedHands(const PipelineOptions& run) {
+    PipelineOptions o = run;
+    o.performance.report.clear();  // written by the first performance
+    sp_ = start_stream(o, false);  // (and its warnings printed)
+    while (hands_.empty() && pull()) {
+    }
+    // The renderer keeps the first motion's scene (every window shares the body and the guitar).
+    if (!hands_.empty()) first_ = hands_.segments().front().motion;
+  }
+  const ik::MotionSequence* hands() const { return hands_.empty() ? nullptr : &hands_; }
+  // Before the frame at t: the windows performed past t, those before t's dropped.
+  void reach(double t) {
+    while (computed_to_s_ <= t && pull()) {
+    }
+    hands_.drop_before(t);
+  }
+
+ private:
+  bool pull() {
+    if (!sp_->stream->next(chunk_)) return false;
+    if (chunk_.motion) hands_.add(chunk_.from_s, chunk_.motion);
+    computed_to_s_ = chunk_.to_s;
+    return true;
+  }
+  std::unique_ptr<StreamedPipeline> sp_;
+  perform::StreamChunk chunk_;
+  ik::MotionSequence hands_;
+  std::shared_ptr<const ik::Motion> first_;
+  double computed_to_s_ = -std::numeric_limits<double>::infinity();
+};
+
+}  // namespace
+
 // The picture of the same performance the samples are rendered from; for a video file the audio
 // reaches ffmpeg through a temporary WAV beside the output, streamed like a WAV output.
-void write_video(const VideoOutput& o, const std::string& source, const FingeringOptions& fingering, const Pipeline& p,
+void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipeline& p,
                  const synth::SynthConfig& config) {
+  const std::string& source = run.input.file;
+  const FingeringOptions& fingering = run.fingering;
   render::VideoOptions v;
   if (std::sscanf(o.resolution.c_str(), "%dx%d", &v.width, &v.height) != 2)
     throw InputError("--resolution: expected WxH such as 1280x720, got '" + o.resolution + "'");
@@ -43,9 +87,20 @@ void write_video(const VideoOutput& o, const std::string& source, const Fingerin
                       fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0,
                       fingering::to_string(fingering.method)};
   try {
-    const render::PerformanceFrames frames(p.score, p.plan, p.board, p.hands.get(), p.performance.events, hud, outcomes,
+    std::unique_ptr<StreamedHands> streamed;
+    const ik::MotionSequence* hands = p.hands.get();
+    if (!hands && run.performance.mode == PerformanceMode::kHands) {
+      streamed = std::make_unique<StreamedHands>(run);
+      hands = streamed->hands();
+    }
+    const render::PerformanceFrames frames(p.score, p.plan, p.board, hands, p.performance.events, hud, outcomes,
                                            p.motion_options);
-    const render::VideoStats st = render::render_performance_video(frames, v);
+    const render::VideoStats st = streamed && hands ? render::render_video(frames.scene(), v,
+                                                                           [&](double t, render::FrameInput& out) {
+                                                                             streamed->reach(t);
+                                                                             frames.frame(t, out);
+                                                                           })
+                                                    : render::render_performance_video(frames, v);
     std::cerr << "guitarist: wrote " << (v.output_path.empty() ? v.frames_dir : v.output_path) << " (" << st.frames
               << " frames " << v.width << "x" << v.height << " at " << v.fps << " fps, " << v.duration_s
               << " s, rendered in " << st.wall_s << " s: " << v.duration_s / st.wall_s << "x real time)\n";
