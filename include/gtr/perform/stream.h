@@ -51,8 +51,8 @@ struct StreamOptions {
   double growth = 2.0;
   double context_s = 1.5;  // a window's motion starts this long before it
   double ahead_s = 1.5;    // ... and reads this long past it
-  // perform_streamed keeps every window's hands (Rehearsal::windows) for the picture, the video
-  // and the BVH; memory then grows with the piece.
+  // perform_streamed keeps every window's hands (Rehearsal::windows); memory then grows with the
+  // piece (the app's picture, video and BVH take the windows as they come instead).
   bool keep_motion = false;
   // perform_streamed keeps the whole piece's sound events (Performance::events); without, the
   // caller takes them chunk by chunk (a WAV rendered as the stream goes: memory stays flat).
