@@ -109,7 +109,16 @@ perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, c
   return r;
 }
 
-std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o, bool print_plan_warnings) {
+std::unique_ptr<perform::PerformanceStream> make_stream(const Score& score, const Fretboard& board,
+                                                        const PipelineOptions& o, fingering::Plan plan) {
+  const int rounds = perform::rehearsable(plan.method) ? o.performance.rehearse : 0;
+  perform::StreamOptions stream;
+  stream.run_both = run_on_two_threads;
+  return std::make_unique<perform::PerformanceStream>(score, board, std::move(plan), make_handrix_options(o.fingering),
+                                                      rounds, make_body(o.fingering), o.perform, o.motion, stream);
+}
+
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o) {
   const InputOptions& in = o.input;
   const FingeringOptions& fingering = o.fingering;
   const PerformanceOptions& perf = o.performance;
@@ -119,19 +128,13 @@ std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o, bool pr
   p->board = make_fretboard(o.guitar);
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
   p->score = load_score(in, p->board, o.guitar.out_of_range);
-  const ik::Anthropometry body = make_body(fingering);
   fingering::Plan plan = make_plan(p->score, p->board, fingering);
-  if (print_plan_warnings) print_warnings(source, plan.warnings);
-  const int rounds = perform::rehearsable(plan.method) ? perf.rehearse : 0;
+  print_warnings(source, plan.warnings);
   p->plan = plan;
   if (!perf.report.empty())
     p->record =
         std::make_unique<perform::StreamRecord>(p->score, plan, make_handrix_options(fingering).chord_tolerance_s);
-  perform::StreamOptions stream;
-  stream.run_both = run_on_two_threads;
-  p->stream =
-      std::make_unique<perform::PerformanceStream>(p->score, p->board, std::move(plan), make_handrix_options(fingering),
-                                                   rounds, body, o.perform, p->motion_options, stream);
+  p->stream = make_stream(p->score, p->board, o, std::move(plan));
   return p;
 }
 

@@ -118,7 +118,11 @@ struct StreamedPipeline {
   std::unique_ptr<perform::PerformanceStream> stream;  // refers to score and board
   std::unique_ptr<perform::StreamRecord> record;       // with --report: the chunks, for the report at the end
 };
-std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o, bool print_plan_warnings = true);
+std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o);
+// The stream of the score's performance from `plan` (the optimiser's first; its method's rehearsal
+// rounds), with o's options, a rehearsed passage's two takes side by side. Refers to score and board.
+std::unique_ptr<perform::PerformanceStream> make_stream(const Score& score, const Fretboard& board,
+                                                        const PipelineOptions& o, fingering::Plan plan);
 
 // The report of a stream run to its end, every chunk added to p.record (the same JSON as
 // `render --report`'s); prints the one-screen summary.

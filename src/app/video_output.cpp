@@ -19,10 +19,9 @@ namespace {
 // dropped.
 class StreamedHands {
  public:
-  explicit StreamedHands(const PipelineOptions& run) {
-    PipelineOptions o = run;
-    o.performance.report.clear();  // written by the first performance
-    sp_ = start_stream(o, false);  // (and its warnings printed)
+  // `p`: the pipeline `run` made (its score and board; the first plan is made again, quietly).
+  StreamedHands(const PipelineOptions& run, const Pipeline& p)
+      : stream_(make_stream(p.score, p.board, run, make_plan(p.score, p.board, run.fingering))) {
     while (hands_.empty() && pull()) {
     }
     // The renderer keeps the first motion's scene (every window shares the body and the guitar).
@@ -38,12 +37,12 @@ class StreamedHands {
 
  private:
   bool pull() {
-    if (!sp_->stream->next(chunk_)) return false;
+    if (!stream_->next(chunk_)) return false;
     if (chunk_.motion) hands_.add(chunk_.from_s, chunk_.motion);
     computed_to_s_ = chunk_.to_s;
     return true;
   }
-  std::unique_ptr<StreamedPipeline> sp_;
+  std::unique_ptr<perform::PerformanceStream> stream_;
   perform::StreamChunk chunk_;
   ik::MotionSequence hands_;
   std::shared_ptr<const ik::Motion> first_;
@@ -90,7 +89,7 @@ void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipelin
     std::unique_ptr<StreamedHands> streamed;
     const ik::MotionSequence* hands = p.hands.get();
     if (!hands && run.performance.mode == PerformanceMode::kHands) {
-      streamed = std::make_unique<StreamedHands>(run);
+      streamed = std::make_unique<StreamedHands>(run, p);
       hands = streamed->hands();
     }
     const render::PerformanceFrames frames(p.score, p.plan, p.board, hands, p.performance.events, hud, outcomes,
