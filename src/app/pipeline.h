@@ -119,6 +119,10 @@ struct StreamedPipeline {
   std::unique_ptr<perform::StreamRecord> record;       // with --report: the chunks, for the report at the end
 };
 std::unique_ptr<StreamedPipeline> start_stream(const PipelineOptions& o);
+// The stream of the score's performance from `plan` (the optimiser's first; its method's rehearsal
+// rounds), with o's options, a rehearsed passage's two takes side by side. Refers to score and board.
+std::unique_ptr<perform::PerformanceStream> make_stream(const Score& score, const Fretboard& board,
+                                                        const PipelineOptions& o, fingering::Plan plan);
 
 // The report of a stream run to its end, every chunk added to p.record (the same JSON as
 // `render --report`'s); prints the one-screen summary.
@@ -144,8 +148,10 @@ struct VideoOutput {
 };
 // The picture of the same performance the samples are rendered from (video_output.cpp, in builds
 // with GTR_WITH_RENDER); for a video file the audio reaches ffmpeg through a temporary WAV beside
-// the output. `source` names the input on the picture's HUD. Throws InputError.
-void write_video(const VideoOutput& o, const std::string& source, const FingeringOptions& fingering, const Pipeline& p,
-                 const synth::SynthConfig& config);
+// the output. `run`: the options `p` was made with (its input names the piece on the HUD). In hands
+// mode without p.hands the hands are performed again as the frames reach them (the same stream,
+// so the same hands) and each window is dropped once the frames are past it, as the BVH's are:
+// memory follows the window, not the piece. Throws InputError.
+void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipeline& p, const synth::SynthConfig& config);
 
 }  // namespace gtr::app
