@@ -8,13 +8,17 @@
 // it: time to first sound minus that onset is what the program itself adds (reading, planning,
 // opening the stream). Then the command is stopped (SIGINT). The real `play` path end to end.
 // `--window`: with the picture (no --no-window; needs a display, e.g. under xvfb-run).
+// `--late S`: the command plays on until S seconds after launch (or its end) before it is stopped,
+// and the events that reached the synth after their block had sounded are counted (play's own
+// "late events": a window of the stream performed too late for the playhead, a dropout).
 //
-//   play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...   (default: the built-in
-//   piece)
+//   play_first_sound [--runs N] [--timeout S] [--late S] [--guitarist PATH] [--window] FILE.mid ...
+//   (default: the built-in piece)
 #include <jack/jack.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -91,11 +95,21 @@ double first_onset_s(const std::string& file) {
   return s.notes.empty() ? 0.0 : s.notes.front().onset_s;
 }
 
+// play's own count of late events, from its last line ("...; N late events, M dropped"); -1 if absent.
+long late_events(const std::string& text) {
+  const std::size_t at = text.rfind(" late events");
+  if (at == std::string::npos) return -1;
+  std::size_t b = at;
+  while (b > 0 && std::isdigit(static_cast<unsigned char>(text[b - 1]))) --b;
+  return b < at ? std::atol(text.substr(b, at - b).c_str()) : -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = 3;
   double timeout_s = 120.0;
+  double late_s = 0.0;
   std::vector<std::string> files;
   std::string guitarist = gtr::test::guitarist_binary();
   bool window = false;
@@ -105,14 +119,16 @@ int main(int argc, char** argv) {
       runs = std::max(1, std::atoi(argv[++i]));
     else if (a == "--timeout" && i + 1 < argc)
       timeout_s = std::atof(argv[++i]);
+    else if (a == "--late" && i + 1 < argc)
+      late_s = std::atof(argv[++i]);
     else if (a == "--guitarist" && i + 1 < argc)
       guitarist = argv[++i];
     else if (a == "--window")
       window = true;
     else if (!a.empty() && a[0] == '-')
-      return std::fprintf(
-                 stderr,
-                 "usage: play_first_sound [--runs N] [--timeout S] [--guitarist PATH] [--window] FILE.mid ...\n"),
+      return std::fprintf(stderr,
+                          "usage: play_first_sound [--runs N] [--timeout S] [--late S] [--guitarist PATH] [--window] "
+                          "FILE.mid ...\n"),
              2;
     else
       files.push_back(a);
@@ -126,7 +142,9 @@ int main(int argc, char** argv) {
   std::printf(
       "guitarist play%s to the first sample above -40 dBFS (dummy JACK driver, 256-frame period), median of %d runs\n",
       window ? " with its window" : "", runs);
-  std::printf("%-56s %9s %9s %9s %9s\n", "piece", "first s", "median s", "min s", "max s");
+  if (late_s > 0) std::printf("late: events late for their block over the first %.0f s of play, per run\n", late_s);
+  std::printf("%-56s %9s %9s %9s %9s%s\n", "piece", "first s", "median s", "min s", "max s",
+              late_s > 0 ? "  late" : "");
   int failures = 0;
   for (const std::string& file : files) {
     double onset = 0.0;
@@ -138,6 +156,7 @@ int main(int argc, char** argv) {
       continue;
     }
     std::vector<double> took;
+    std::string lates;
     for (int r = 0; r < runs; ++r) {
       std::vector<std::string> args = {guitarist, "play"};
       if (!file.empty()) args.push_back(file);
@@ -154,9 +173,14 @@ int main(int argc, char** argv) {
         if (play.wait(5ms, status)) break;  // it ended (an error, or a piece shorter than the wait)
       }
       const long long heard = listener.heard_ns();
-      play.signal(SIGINT);
       int status = 0;
-      if (!play.wait(5000ms, status)) play.signal(SIGKILL), play.wait(2000ms, status);
+      bool ended = false;
+      if (late_s > 0 && heard != 0)
+        while (!ended && Clock::now() < launched + std::chrono::duration<double>(late_s))
+          ended = play.wait(20ms, status);
+      if (!ended) play.signal(SIGINT);
+      if (!ended && !play.wait(5000ms, status)) play.signal(SIGKILL), play.wait(2000ms, status);
+      if (late_s > 0) lates += " " + std::to_string(late_events(play.stderr_text()));
       listener.disconnect();
       if (heard == 0) {
         std::fprintf(stderr, "%s: nothing heard within %.0f s: %s\n", file.c_str(), timeout_s,
@@ -173,8 +197,8 @@ int main(int argc, char** argv) {
     if (took.empty()) continue;
     std::sort(took.begin(), took.end());
     const std::string name = file.empty() ? "built-in piece" : std::filesystem::path(file).filename().string();
-    std::printf("%-56s %9.3f %9.3f %9.3f %9.3f\n", name.c_str(), onset, took[took.size() / 2], took.front(),
-                took.back());
+    std::printf("%-56s %9.3f %9.3f %9.3f %9.3f %s\n", name.c_str(), onset, took[took.size() / 2], took.front(),
+                took.back(), lates.c_str());
     std::fflush(stdout);
   }
   return failures ? 1 : 0;
