@@ -258,7 +258,7 @@ double render_item(const Item& it, const BatchOptions& o, const fs::path& tmp, c
   if (o.bvh) bvh = std::make_unique<StreamedBvh>((tmp / (it.name + ".bvh")).string(), o.fps);
   ChunkSink each;
   if (bvh) each = [&](const perform::StreamChunk& c) { bvh->add(c); };
-  const auto p = run_pipeline(run, false, each);
+  const auto p = run_pipeline(run, each);
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   const double audio_s =
       static_cast<double>(stream_wav((tmp / (it.name + ".wav")).string(), *p, config, o.rate)) / o.rate;

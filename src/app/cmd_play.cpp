@@ -138,7 +138,7 @@ class PlaySource {
       sp_ = start_stream(o.pipeline);
       feed_ = std::make_unique<Feed>(*sp_->stream);  // planning while the device opens
     } else {
-      p_ = run_pipeline(o.pipeline, want_window);
+      p_ = run_pipeline(o.pipeline);
     }
   }
   bool streamed() const { return feed_ != nullptr; }
@@ -226,7 +226,7 @@ class PlayPicture {
       const Pipeline& p = *source_.whole();
       std::vector<int> outcomes;
       for (const auto& n : p.performance.notes) outcomes.push_back(n.status == perform::NoteStatus::kHit ? 1 : -1);
-      frames_ = std::make_unique<render::PerformanceFrames>(score, p.plan, source_.board(), p.hands.get(),
+      frames_ = std::make_unique<render::PerformanceFrames>(score, p.plan, source_.board(), nullptr,
                                                             p.performance.events, hud, outcomes, p.motion_options);
     }
     for (const perform::StreamChunk& c : unseen_) show(c);

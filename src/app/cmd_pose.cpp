@@ -53,7 +53,7 @@ void run_pose(const PoseOptions& o) {
     }
   });
   plan_and_stream(
-      score, board, o.pipeline, body, o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file, false,
+      score, board, o.pipeline, body, o.pipeline.input.file.empty() ? "built-in piece" : o.pipeline.input.file,
       [&](const perform::StreamChunk& c) { bvh.add(c); }, false);
   bvh.commit();
   const ik::MotionSequence& hands = bvh.hands();

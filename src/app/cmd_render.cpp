@@ -48,14 +48,14 @@ void run_render(const RenderOptions& o) {
     synth::WavWriter wav(o.output, o.rate);
     synth::OfflineRenderer synth(config, [&](std::span<const float> chunk) { wav.write(chunk); });
     const auto p = run_pipeline(
-        o.pipeline, false, [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
+        o.pipeline, [&](const perform::StreamChunk& c) { synth.add(c.events, c.events_until_s); }, false);
     const std::size_t frames = synth.finish();
     wav.commit();
     print_written(o, p->score, frames);
     return;
   }
   // The video performs the hands again as its frames reach them (write_video): none kept here.
-  const auto p = run_pipeline(o.pipeline, false);
+  const auto p = run_pipeline(o.pipeline);
   const Score& score = p->score;
   const synth::SynthConfig config = make_synth_config(p->board, o.rate, o.pipeline.performance);
   if (is_video(o.output) || !o.frames_dir.empty()) {

@@ -1,7 +1,6 @@
 #include "pipeline.h"
 
 #include <cctype>
-#include <future>
 #include <iostream>
 #include <span>
 
@@ -38,12 +37,11 @@ void add_performance_options(CLI::App& cmd, PerformanceOptions& o) {
       ->check(CLI::IsMember({"finger", "nail"}));
 }
 
-std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion, const ChunkSink& each,
-                                       bool keep_events) {
+std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, const ChunkSink& each, bool keep_events) {
   const InputOptions& in = o.input;
   const PerformanceOptions& perf = o.performance;
   if (!perf.report.empty()) check_output_path(perf.report);
-  auto p = std::make_unique<Pipeline>(Pipeline{o.motion, make_fretboard(o.guitar), {}, {}, nullptr, {}});
+  auto p = std::make_unique<Pipeline>(Pipeline{o.motion, make_fretboard(o.guitar), {}, {}, {}});
   const std::string source = in.file.empty() ? "built-in piece" : in.file;
   p->score = load_score(in, p->board, o.guitar.out_of_range);
   if (perf.mode == PerformanceMode::kIdeal) {
@@ -55,10 +53,8 @@ std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motio
     p->performance.notes.assign(p->score.notes.size(), as_planned);
     p->performance.summary = perform::score_events(p->score, p->performance.events, 0.05);
   } else {
-    perform::Rehearsal r =
-        plan_and_stream(p->score, p->board, o, make_body(o.fingering), source, with_motion, each, keep_events);
+    perform::Rehearsal r = plan_and_stream(p->score, p->board, o, make_body(o.fingering), source, each, keep_events);
     p->plan = std::move(r.plan);
-    p->hands = std::move(r.windows);
     p->performance = std::move(r.performance);
     perform::print_summary(std::cerr, p->score, p->plan, p->performance);
   }
@@ -67,14 +63,6 @@ std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motio
 }
 
 namespace {
-
-// A rehearsed passage's two takes side by side (perform::StreamOptions::run_both): the second on a
-// thread of its own, or after the first when no thread can be had.
-void run_on_two_threads(const std::function<void()>& a, const std::function<void()>& b) {
-  std::future<void> other = std::async(std::launch::async | std::launch::deferred, b);
-  a();
-  other.get();
-}
 
 void print_rehearsal(const perform::Rehearsal& r, std::size_t notes) {
   if (r.rounds_played > 1)
@@ -92,14 +80,13 @@ ik::Anthropometry make_body(const FingeringOptions& fingering) {
 }
 
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o,
-                                   const ik::Anthropometry& body, const std::string& source, bool keep_motion,
-                                   const ChunkSink& each, bool keep_events) {
+                                   const ik::Anthropometry& body, const std::string& source, const ChunkSink& each,
+                                   bool keep_events) {
   fingering::Plan plan = make_plan(score, board, o.fingering);
   // A file's own fingering ("given") and the baselines are played as they are.
   const bool rehearsable = perform::rehearsable(plan.method);
   perform::StreamOptions stream;
-  stream.run_both = run_on_two_threads;
-  stream.keep_motion = keep_motion;
+  stream.run_takes = on_threads(2);  // a rehearsed passage's two takes side by side
   stream.keep_events = keep_events;
   perform::Rehearsal r =
       perform::perform_streamed(score, board, std::move(plan), make_handrix_options(o.fingering),
@@ -113,7 +100,7 @@ std::unique_ptr<perform::PerformanceStream> make_stream(const Score& score, cons
                                                         const PipelineOptions& o, fingering::Plan plan) {
   const int rounds = perform::rehearsable(plan.method) ? o.performance.rehearse : 0;
   perform::StreamOptions stream;
-  stream.run_both = run_on_two_threads;
+  stream.run_takes = on_threads(2);
   return std::make_unique<perform::PerformanceStream>(score, board, std::move(plan), make_handrix_options(o.fingering),
                                                       rounds, make_body(o.fingering), o.perform, o.motion, stream);
 }

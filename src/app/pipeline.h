@@ -62,33 +62,31 @@ ik::Anthropometry make_body(const FingeringOptions& fingering);
 
 // The plan, the hands and what they sounded: the file's own fingering when it states one (played
 // as given, never rehearsed), else the optimiser's, rehearsed o.performance.rehearse times in the window and
-// global modes; the hands play a window at a time (perform::perform_streamed), keeping every
-// window's motion with `keep_motion` (Rehearsal::windows). Prints the plan's warnings and the
-// rehearsal's line.
+// global modes; the hands play a window at a time (perform::perform_streamed), none kept (the
+// picture, the video and the BVH take the windows as they come). Prints the plan's warnings and
+// the rehearsal's line.
 // With `each`, every chunk goes to it as it is done; without `keep_events` Performance::events
 // stays empty (`each` took them).
 using ChunkSink = std::function<void(const perform::StreamChunk&)>;
 perform::Rehearsal plan_and_stream(const Score& score, const Fretboard& board, const PipelineOptions& o,
-                                   const ik::Anthropometry& body, const std::string& source, bool keep_motion = false,
-                                   const ChunkSink& each = {}, bool keep_events = true);
+                                   const ik::Anthropometry& body, const std::string& source, const ChunkSink& each = {},
+                                   bool keep_events = true);
 
 struct Pipeline {
   ik::MotionOptions motion_options;  // the hands' timing and limits, for every Motion of the run (and the video's)
   Fretboard board;
   Score score;
   fingering::Plan plan;
-  std::unique_ptr<ik::MotionSequence> hands;  // every window's motion (with_motion in hands mode), else null
-  perform::Performance performance;           // events for the synth, and per-note outcomes
+  perform::Performance performance;  // events for the synth, and per-note outcomes
 };
 
 // Runs every stage up to the synth's input; prints warnings and, in hands mode, the one-screen
 // summary on stderr; writes the JSON report when asked. Throws InputError. The hands play a
 // window at a time (perform::perform_streamed, as `play` does), so the WAV, the video and the
-// picture have the same events; without `with_motion` (a WAV, no picture) `hands` stays null and
-// memory follows the window, not the piece. `each` and `keep_events` (hands mode): as
-// plan_and_stream's, so a WAV or a BVH is written as the stream goes.
-std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, bool with_motion = true, const ChunkSink& each = {},
-                                       bool keep_events = true);
+// picture have the same events, and memory follows the window, not the piece (no window's hands
+// are kept). `each` and `keep_events` (hands mode): as plan_and_stream's, so a WAV or a BVH is
+// written as the stream goes.
+std::unique_ptr<Pipeline> run_pipeline(const PipelineOptions& o, const ChunkSink& each = {}, bool keep_events = true);
 
 // `pose` and `batch --bvh`: the BVH written as the stream's windows come (ik::BvhStreamWriter),
 // keeping only the windows whose frames are still to be written. `window_done(hands, k)`: segment
@@ -149,7 +147,7 @@ struct VideoOutput {
 // The picture of the same performance the samples are rendered from (video_output.cpp, in builds
 // with GTR_WITH_RENDER); for a video file the audio reaches ffmpeg through a temporary WAV beside
 // the output. `run`: the options `p` was made with (its input names the piece on the HUD). In hands
-// mode without p.hands the hands are performed again as the frames reach them (the same stream,
+// mode the hands are performed again as the frames reach them (the same stream,
 // so the same hands) and each window is dropped once the frames are past it, as the BVH's are:
 // memory follows the window, not the piece. Throws InputError.
 void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipeline& p, const synth::SynthConfig& config);

@@ -86,9 +86,11 @@ void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipelin
                       fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0,
                       fingering::to_string(fingering.method)};
   try {
+    // Hands mode: the hands performed again as the frames reach them; ideal: PerformanceFrames
+    // poses the plan itself.
     std::unique_ptr<StreamedHands> streamed;
-    const ik::MotionSequence* hands = p.hands.get();
-    if (!hands && run.performance.mode == PerformanceMode::kHands) {
+    const ik::MotionSequence* hands = nullptr;
+    if (run.performance.mode == PerformanceMode::kHands) {
       streamed = std::make_unique<StreamedHands>(run, p);
       hands = streamed->hands();
     }

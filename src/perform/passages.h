@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
 #include <tuple>
 #include <vector>
 
+#include "gtr/core/run_tasks.h"
 #include "gtr/fingering/planner.h"
 #include "gtr/perform/rehearse.h"
 
@@ -107,8 +107,8 @@ class PassageRehearsal {
   }
 
   const Events& events() const { return ev_; }
-  // How a passage's two takes are played (StreamOptions::run_both; empty: one after the other).
-  void run_takes_with(RunBoth run_both) { run_both_ = std::move(run_both); }
+  // How a passage's two takes are played (StreamOptions::run_takes; empty: one after the other).
+  void run_takes_with(RunTasks runner) { run_takes_ = std::move(runner); }
   // Hands too slow for a shift the plan thought it could make: the re-plans price lack of time as
   // these hands need it (HandModel::rehearsal_too_fast_cost).
   void price_time_as_the_hands_need_it() {
@@ -211,15 +211,11 @@ class PassageRehearsal {
     for (std::size_t i = ev_.first[a]; i < ev_.first[b]; ++i)
       after.notes[i - base] = replanned.notes[i - ev_.first[p0]];
     fingering::assign_right_hand(passage, after, options_.chord_tolerance_s);
-    // The two takes are independent (each its own Motion of const inputs): run_both_ may play them
-    // side by side (StreamOptions::run_both).
+    // The two takes are independent (each its own Motion of const inputs): run_takes_ may play them
+    // side by side (StreamOptions::run_takes).
     Performance old_take, new_take;
-    const std::function<void()> play_old = [&] { old_take = play(passage, before); };
-    const std::function<void()> play_new = [&] { new_take = play(passage, after); };
-    if (run_both_)
-      run_both_(play_old, play_new);
-    else
-      play_old(), play_new();
+    run_tasks(run_takes_, 2,
+              [&](std::size_t k) { (k == 0 ? old_take : new_take) = play(passage, k == 0 ? before : after); });
     ++account.passages_tried;
     account.passage_notes += 2 * passage.notes.size();
     const std::size_t j0 = ev_.first[a] - base, j1 = ev_.first[judge_end] - base;
@@ -316,7 +312,7 @@ class PassageRehearsal {
   using Key = std::tuple<std::size_t, int, int, int>;
   static Key key(const fingering::AvoidedFingering& a) { return Key(a.note, a.string, a.fret, a.finger); }
   std::set<Key> known_;
-  RunBoth run_both_;
+  RunTasks run_takes_;
 };
 
 }  // namespace gtr::perform::detail

@@ -29,7 +29,7 @@ struct PerformanceStream::State {
         rounds(r),
         plan(std::move(first)),
         passages(sc, b, plan.method, o, body, perform_options, motion_options) {
-    passages.run_takes_with(stream.run_both);
+    passages.run_takes_with(stream.run_takes);
     judged.notes.resize(score.notes.size());
   }
   const Score& score;

@@ -17,7 +17,6 @@
 // Plain functions over plain data; any thread.
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <string_view>
 
@@ -30,11 +29,6 @@
 #include "gtr/perform/performance.h"
 
 namespace gtr::perform {
-
-// Runs two independent jobs and returns once both are done (rehearsal's two takes of a passage).
-// The stages start no threads: an empty one runs them one after the other, the app hands in one
-// that runs them side by side.
-using RunBoth = std::function<void(const std::function<void()>&, const std::function<void()>&)>;
 
 struct Rehearsal {
   fingering::Plan plan;                // the kept round's plan (warnings: the first plan's that are not

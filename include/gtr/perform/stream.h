@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "gtr/core/guitar.h"
+#include "gtr/core/run_tasks.h"
 #include "gtr/core/score.h"
 #include "gtr/core/sound_event.h"
 #include "gtr/fingering/handrix.h"
@@ -57,9 +58,10 @@ struct StreamOptions {
   // perform_streamed keeps the whole piece's sound events (Performance::events); without, the
   // caller takes them chunk by chunk (a WAV rendered as the stream goes: memory stays flat).
   bool keep_events = true;
-  // How a rehearsed passage's two takes are played (empty: one after the other); the app plays
-  // them side by side: the first window's rehearsal is what `play` waits for before it sounds.
-  RunBoth run_both;
+  // How a rehearsed passage's two takes are played (gtr/core/run_tasks.h; empty: one after the
+  // other); the app plays them side by side: the first window's rehearsal is what `play` waits for
+  // before it sounds.
+  RunTasks run_takes;
 };
 
 struct StreamChunk {
