@@ -234,6 +234,11 @@ void register_eval_command(CLI::App& app) {
          "--finger-price", o->fit_options.finger_price,
          "With --fit: what a finger other than the tab's costs the tab's own path, where the tab gives one (default 2)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->fit_options.seed,
+                  "With --fit: another order of the training passes (default 0, the committed one)");
+  cmd->add_option("--restarts", o->fit_options.restarts,
+                  "With --fit: fits with that many seeds, their weights averaged (default 1)")
+      ->check(CLI::Range(1, 20));
   cmd->add_option("--margin", o->fit_options.margin,
                   "With --fit: loss augmentation per note off the tab's string (default 1)");
   cmd->add_option("--write-defaults", o->write_defaults,

@@ -190,10 +190,11 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
   std::vector<std::size_t> order(train.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return name_hash(train[a]->name + train[a]->lengths + std::to_string(epoch)) <
-             name_hash(train[b]->name + train[b]->lengths + std::to_string(epoch));
-    });
+    auto key = [&](std::size_t i) {
+      return name_hash(train[i]->name + train[i]->lengths + std::to_string(epoch) +
+                       (fo.seed ? "@" + std::to_string(fo.seed) : std::string()));
+    };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
     for (std::size_t i : order) {
       const Example ex = example(*train[i], truths[i], o, board, fo);
       if (ex.events == 0) continue;
@@ -264,7 +265,8 @@ std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<cons
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return name_hash(names[a] + std::to_string(epoch)) < name_hash(names[b] + std::to_string(epoch));
+      const std::string salt = std::to_string(epoch) + (fo.seed ? "@" + std::to_string(fo.seed) : std::string());
+      return name_hash(names[a] + salt) < name_hash(names[b] + salt);
     });
     for (std::size_t i : order) {
       const PassExample& ex = examples[i];
@@ -293,6 +295,26 @@ std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<cons
   return po.weights;
 }
 
+HandrixOptions fit_model(const std::vector<const FitPiece*>& train, const HandrixOptions& start, const FitOptions& fo) {
+  HandrixOptions out = fit_weights(train, start, fo);
+  if (fo.restarts > 1) {
+    const std::vector<detail::Weight> w = detail::model_weights(out.hand);
+    std::vector<double> sum(w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) sum[k] = *w[k].value;
+    for (int r = 1; r < fo.restarts; ++r) {
+      FitOptions other = fo;
+      other.seed = fo.seed + r;
+      HandrixOptions fitted = fit_weights(train, start, other);
+      const std::vector<detail::Weight> wr = detail::model_weights(fitted.hand);
+      for (std::size_t k = 0; k < w.size(); ++k) sum[k] += *wr[k].value;
+    }
+    for (std::size_t k = 0; k < w.size(); ++k) *w[k].value = sum[k] / fo.restarts;
+  }
+  // The pass fingers the strings the averaged model plays: fitted once, beside its final weights.
+  out.finger_pass.weights = fit_finger_pass(train, out, fo);
+  return out;
+}
+
 FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptions& start, const FitOptions& fo) {
   if (fo.folds < 2) throw InputError("FitOptions::folds: at least 2");
   const Fretboard board;
@@ -301,8 +323,7 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     std::vector<const FitPiece*> train, test;
     for (const FitPiece& p : pieces)
       (static_cast<int>(name_hash(p.name) % static_cast<std::uint32_t>(fo.folds)) == fold ? test : train).push_back(&p);
-    HandrixOptions fitted = fit_weights(train, start, fo);
-    fitted.finger_pass.weights = fit_finger_pass(train, fitted, fo);
+    const HandrixOptions fitted = fit_model(train, start, fo);
     std::map<std::string, FitRow> rows;
     for (const FitPiece* p : test) {
       FitRow r{p->lengths,
@@ -325,8 +346,7 @@ FitReport cross_validate(const std::vector<FitPiece>& pieces, const HandrixOptio
     if (auto it = rows.find(kind); it != rows.end()) report.rows.push_back(it->second);
   std::vector<const FitPiece*> all;
   for (const FitPiece& p : pieces) all.push_back(&p);
-  report.fitted = fit_weights(all, start, fo);
-  report.fitted.finger_pass.weights = fit_finger_pass(all, report.fitted, fo);
+  report.fitted = fit_model(all, start, fo);
   return report;
 }
 

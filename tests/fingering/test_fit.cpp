@@ -101,9 +101,10 @@ TEST(LinearModel, EveryWeightHasANameSetParameterTakes) {
   }
 }
 
-// On pieces whose human fingering is the lowest-fret one but for a habit the defaults do not have
-// (every note that could be open is played fretted on the next string), the fit learns the habit.
-TEST(Fit, LearnsAHabitTheDefaultsLackAndCrossValidationSeesIt) {
+// Pieces whose human fingering is the lowest-fret one but for a habit the defaults do not have:
+// every note that could be open is played fretted on the next string (with_fingers: by the
+// finger of its fret).
+std::vector<FitPiece> fretted_habit_pieces(bool with_fingers = false) {
   const Fretboard board;
   std::vector<FitPiece> pieces;
   for (unsigned seed = 1; seed <= 12; ++seed) {
@@ -121,10 +122,16 @@ TEST(Fit, LearnsAHabitTheDefaultsLackAndCrossValidationSeesIt) {
         const int f = pitch - board.open_pitch(s);
         if (f >= 1 && f < best_f) best_f = f, best_s = s;
       }
-      p.truth.push_back({t, pitch, best_s, best_f, -1});
+      p.truth.push_back({t, pitch, best_s, best_f, with_fingers ? std::min(best_f, 4) : -1});
     }
     pieces.push_back(std::move(p));
   }
+  return pieces;
+}
+
+// The fit learns the habit, and cross-validation sees it.
+TEST(Fit, LearnsAHabitTheDefaultsLackAndCrossValidationSeesIt) {
+  const std::vector<FitPiece> pieces = fretted_habit_pieces();
   FitOptions fo;
   fo.folds = 3;
   fo.epochs = 4;
@@ -132,4 +139,33 @@ TEST(Fit, LearnsAHabitTheDefaultsLackAndCrossValidationSeesIt) {
   ASSERT_EQ(r.rows.size(), 1u);
   EXPECT_GT(r.rows[0].global_fit.string_pct(), r.rows[0].global_start.string_pct() + 10.0);
   EXPECT_GT(r.fitted.hand.open_cost, HandrixOptions{}.hand.open_cost) << "open strings learned to be avoided";
+}
+
+// Restarts average the main model's weights of fits made in other orders (the seed changes the
+// order, so the single fits differ); the finger pass is fitted once, on the average.
+TEST(Fit, RestartsAverageTheWeightsOfFitsInOtherOrders) {
+  const std::vector<FitPiece> pieces = fretted_habit_pieces(true);
+  std::vector<const FitPiece*> train;
+  for (const FitPiece& p : pieces) train.push_back(&p);
+  FitOptions fo;
+  fo.epochs = 2;
+  HandrixOptions one[2];
+  for (int seed = 0; seed < 2; ++seed) {
+    fo.seed = seed;
+    one[seed] = fit_weights(train, HandrixOptions{}, fo);
+  }
+  fo.seed = 0;
+  fo.restarts = 2;
+  const HandrixOptions both = fit_model(train, HandrixOptions{}, fo);
+  const auto a = model_parameters(one[0].hand), b = model_parameters(one[1].hand), m = model_parameters(both.hand);
+  ASSERT_EQ(a.size(), m.size());
+  int differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    differ += a[k].second != b[k].second;
+    EXPECT_NEAR(m[k].second, 0.5 * (a[k].second + b[k].second), 1e-12) << a[k].first;
+  }
+  EXPECT_GT(differ, 5) << "another seed, another order, other weights";
+  const auto pass = fit_finger_pass(train, both, fo);
+  for (std::size_t k = 0; k < finger_pass::kWeights; ++k) EXPECT_DOUBLE_EQ(both.finger_pass.weights[k], pass[k]);
+  EXPECT_NE(both.finger_pass.weights, HandrixOptions{}.finger_pass.weights) << "the pass was fitted";
 }

@@ -25,10 +25,16 @@ struct FitOptions {
   double margin = 1.0;         // loss augmentation: in training, each note off the tab's string is this much cheaper
   double finger_margin = 1.0;  // ... and each note with a finger other than the tab's
   double finger_price = 2.0;   // the tab's path: a finger other than the tab's costs this (where it gives one)
-  double pass_margin = 6.0;    // the finger pass's fit: loss augmentation per finger other than the tab's
-  double pass_step = 0.1;      // ... its perceptron step per feature count (its weights then stand beside
-                               //     the hands' time prices, too_fast_cost 1 + 20/s, as the main model's do)
-  RunTasks run_folds;          // how the folds run (side by side when the caller has threads; empty: in turn)
+  // Another order of the training passes (0: the committed one): refits with other seeds show how
+  // much of a figure is the order's luck.
+  int seed = 0;
+  // The main model's weights: the average of fits made with seeds seed .. seed + restarts - 1 (the
+  // order's luck moves a single fit's held-out strings by about half a point).
+  int restarts = 1;
+  double pass_margin = 6.0;  // the finger pass's fit: loss augmentation per finger other than the tab's
+  double pass_step = 0.1;    // ... its perceptron step per feature count (its weights then stand beside
+                             //     the hands' time prices, too_fast_cost 1 + 20/s, as the main model's do)
+  RunTasks run_folds;        // how the folds run (side by side when the caller has threads; empty: in turn)
 };
 
 // One piece in one kind of note lengths, with its truth per score note.
@@ -52,6 +58,10 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
 // structured perceptron over the pass's own search, on the tabs' own strings and frets, from zero.
 std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<const FitPiece*>& train,
                                                           const HandrixOptions& o, const FitOptions& options);
+
+// fit_weights (averaged over FitOptions::restarts), then fit_finger_pass on its answer.
+HandrixOptions fit_model(const std::vector<const FitPiece*>& train, const HandrixOptions& start,
+                         const FitOptions& options);
 
 // Cross-validated figures per kind of note lengths.
 struct FitRow {
