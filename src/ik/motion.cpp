@@ -58,6 +58,7 @@ Motion::Motion(const Score& score, const fingering::Plan& plan, const Fretboard&
   onsets.reserve(events.size());
   for (const auto& ev : events) onsets.push_back(score.notes[ev[0]].onset_s);
   plan_palm(*this, onsets);
+  lift_held_off_palm_moves(s_->palm[static_cast<std::size_t>(Side::kLeft)], o, *s_, fret_targets_);
 
   // Each press's plane, as pose(pressed_at) computes it (so the plane is continuous there).
   for (int f = 1; f < kFingers; ++f)
@@ -236,6 +237,7 @@ FingerTarget Motion::fretting_target(int finger, double t, double hand_fret, Pla
     const Press* prev = cur && t >= cur->pressed_at ? cur : (cur && it - 1 != list.begin() ? &*(it - 2) : nullptr);
     const Press* to = cur && t < cur->pressed_at ? cur : next;
     *plane = {};
+    plane->idle = !(cur && t < cur->release_end);
     plane->held = cur && t >= cur->pressed_at && t < cur->release_start;
     if (plane->held) plane->held_plane = held_plane_at(*cur, t);
     const double W = o.plane_blend_s;
@@ -369,6 +371,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
                   : glm::length(res.fingers[static_cast<std::size_t>(f)].tip_world.mm -
                                 targets[static_cast<std::size_t>(f)].tip_world.mm);
       }
+      keep_idle_fingers_clear(planes.data(), job, res);
       // Where the fingertip-target solve would turn a finger too fast, it moves in joint space.
       if (joint_moves)
         for (int f = 1; f < kFingers; ++f) {
@@ -379,6 +382,7 @@ void Motion::pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_o
           out.pose.q[static_cast<std::size_t>(finger_joint(side, f, 1))] = {q[2], 0.0, 0.0};
           out.pose.q[static_cast<std::size_t>(finger_joint(side, f, 2))] = {q[3], 0.0, 0.0};
         }
+      if (joint_moves) keep_joint_moves_clear(t, in_air, job, out);
     }
   }
   const bool lead_in =
@@ -426,6 +430,74 @@ void Motion::add_lead_in(double t, Pose& pose) const {
       // Both poses are within the joint's range; the sum may not be where this one nears a limit.
       q = std::clamp(q + keep * lead_in_delta_.q[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)],
                      d.dof[static_cast<std::size_t>(k)].min_rad, d.dof[static_cast<std::size_t>(k)].max_rad);
+    }
+  }
+}
+
+void Motion::keep_idle_fingers_clear(const PlanePlan* planes, ArmIkJob& job, ArmSolve& res) const {
+  const glm::dvec3 up = scene_.world_from_fretboard().linear[2];
+  std::array<bool, kFingers> raised{};
+  std::array<glm::dvec3, kFingers> aim{};
+  bool any = false;
+  for (int f = 1; f < kFingers; ++f) {
+    const auto F = static_cast<std::size_t>(f);
+    if (!planes[F].idle || job.fingers[F].goal == FingerGoal::kRelaxed) continue;
+    const glm::dvec3 tip = scene_.to_fretboard(res.fingers[F].tip_world).mm;
+    const double clearance = tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
+    if (clearance >= kIdleClearanceMm) continue;
+    // From where it is, straight up by what it lacks (continuous in its pose, so no joint jumps),
+    // in the plane it was solved in.
+    aim[F] = job.fingers[F].tip_world.mm;
+    job.fingers[F].tip_world = WorldPoint(res.fingers[F].tip_world.mm + up * (kIdleClearanceMm - clearance));
+    job.fingers[F].fixed_plane = true;
+    job.fingers[F].plane_abduction_rad = res.fingers[F].plane_abduction_rad;
+    raised[F] = any = true;
+  }
+  if (!any) return;
+  std::array<double, kFingers> distance{};
+  for (std::size_t f = 0; f < kFingers; ++f) distance[f] = res.fingers[f].distance_mm;
+  job.Run();
+  // The report stays against each finger's own target (the raised one is only a means).
+  for (std::size_t f = 0; f < kFingers; ++f)
+    res.fingers[f].distance_mm = raised[f] ? glm::length(res.fingers[f].tip_world.mm - aim[f]) : distance[f];
+}
+
+void Motion::keep_joint_moves_clear(double t, const std::array<bool, kFingers>& in_air, const ArmIkJob& job,
+                                    MotionFrame& out) const {
+  if (std::find(in_air.begin(), in_air.end(), true) == in_air.end()) return;
+  // Near its own spots a pad is on its own string (lifting, pressing): the clearance asked for
+  // grows from nothing there to kIdleClearanceMm over a few mm, so the correction starts smoothly.
+  constexpr double kOwnSpotMm = 2.0, kRampMm = 3.0;
+  skeleton_.forward(out.pose, out.state);
+  const glm::dvec3 up = scene_.world_from_fretboard().linear[2];
+  for (int f = 1; f < kFingers; ++f) {
+    const auto F = static_cast<std::size_t>(f);
+    if (!in_air[F]) continue;
+    const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(out.state.tip_world_mm[0][F])).mm;
+    const double clearance = tip.z - options_.fingertip_radius_mm - scene_.string_height_mm(tip.y);
+    if (clearance >= kIdleClearanceMm) continue;
+    const auto& list = s_->presses[F];
+    auto it = std::upper_bound(list.begin(), list.end(), t, [](double v, const Press& p) { return v < p.press_start; });
+    double near = 1e9;
+    if (it != list.begin()) near = std::hypot(tip.x - (it - 1)->x_mm, tip.y - (it - 1)->y_mm);
+    if (it != list.end()) near = std::min(near, std::hypot(tip.x - it->x_mm, tip.y - it->y_mm));
+    const double need = kIdleClearanceMm * std::clamp((near - kOwnSpotMm) / kRampMm, 0.0, 1.0);
+    if (clearance >= need) continue;
+    ArmIkJob one = job;
+    one.fingers = {};
+    FingerTarget& ft = one.fingers[F];
+    ft.goal = FingerGoal::kHover;
+    ft.tip_world = WorldPoint(out.state.tip_world_mm[0][F] + up * (need - clearance));
+    ft.fixed_plane = true;
+    ft.plane_abduction_rad = out.pose.q[static_cast<std::size_t>(finger_joint(Side::kLeft, f, 0))][0];
+    Pose tmp = out.pose;
+    ArmSolve r;
+    one.pose = &tmp;
+    one.result = &r;
+    one.Run();
+    for (int k = 0; k < 3; ++k) {
+      const auto J = static_cast<std::size_t>(finger_joint(Side::kLeft, f, k));
+      out.pose.q[J] = tmp.q[J];
     }
   }
 }

@@ -47,6 +47,7 @@ struct Press {
 // press it lifts from (`lift_weight`) and into the plane of the press it heads for
 // (`press_weight`, 1 when it is down).
 struct PlanePlan {
+  bool idle = false;  // between two presses (drifting home, heading for the next): off the strings
   bool held = false;
   double held_plane = 0.0;
   double lift_weight = 0.0, lift_plane = 0.0;
@@ -130,6 +131,15 @@ std::array<std::vector<Stroke>, 4> plan_strokes(const Score& score, const finger
 // the palm) so the fingers playing it reach; fills schedule.palm with minimum-jerk moves between
 // those placements, and each fret target's settled_miss_mm, arm_clamped and palm_arrival_s.
 void plan_palm(Motion& motion, const std::vector<double>& onsets);
+
+// Held fingers off the palm's moves (presses.cpp), after the palm: a press held while the palm
+// moves on for a later event it is not held through (its finger's next press, another finger's
+// note) lifts before that move takes the palm more than 1 mm off where it was (the held
+// fingertip would be dragged along its string and across the next one while still pressing: the
+// built-in piece at 26.7 s). Moves its release_start, release_end and its fret targets' released_s
+// earlier, never before the note has been plucked.
+void lift_held_off_palm_moves(const MinJerkTrack<PalmPose>& palm, const MotionOptions& options,
+                              MotionSchedule& schedule, std::vector<Motion::FretTarget>& fret_targets);
 
 // The held fingers' planes (held_planes.cpp), after each press's plane_on: a held finger keeps the
 // plane it came down in while the palm stays; where the hand or the palm moves on during the hold,

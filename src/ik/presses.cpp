@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "motion_schedule.h"
@@ -225,6 +226,46 @@ void plan_presses(const Score& score, const fingering::Plan& plan, const std::ve
     fret_targets[i].pressed_at_s = p.pressed_at;
     fret_targets[i].released_s = p.release_end;
   }
+}
+
+void lift_held_off_palm_moves(const MinJerkTrack<PalmPose>& palm, const MotionOptions& o, MotionSchedule& schedule,
+                              std::vector<Motion::FretTarget>& fret_targets) {
+  // How far the palm may move under a held fingertip before it slides off its spot: the finger's
+  // plane follows the press point no faster than the abduction turns (plan_held_planes), so the
+  // fingertip goes with the palm across the strings; a palm sinking toward the board holds a
+  // lifting finger down on them (the built-in piece with the finger pass, 16.98 s). A turn counts
+  // at a fingertip's distance from the wrist.
+  constexpr double kPalmDragMm = 1.0, kTurnArmMm = 100.0, kStep = 0.0025;
+  auto drift = [&](const PalmPose& a, const PalmPose& b) {
+    const PalmPose d = b - a;
+    return glm::length(d.offset) + kTurnArmMm * glm::length(d.turn) * std::numbers::pi / 180.0;
+  };
+  const auto& keys = palm.keys();
+  for (int f = 1; f < kFingers; ++f)
+    for (Press& p : schedule.presses[u(f)]) {
+      const double hold_until = std::max(p.pressed_at, p.onset) + 0.005;
+      if (p.release_start <= hold_until) continue;
+      // The palm's moves starting during the hold toward an event the press is not held through
+      // (one held through it was placed for with the held finger: plan_palm).
+      auto k = std::upper_bound(keys.begin(), keys.end(), p.onset,
+                                [](double v, const MinJerkKey<PalmPose>& key) { return v < key.t0; });
+      for (; k != keys.end() && k->t0 < p.release_start; ++k) {
+        if (p.release_start > k->t1 + o.press_lead_s + 1e-9) continue;
+        const PalmPose from = palm.at(k->t0, PalmPose{});
+        double lift_at = -1.0;
+        for (double t = k->t0; t < p.release_start + kStep; t += kStep)
+          if (drift(from, palm.at(std::min(t, p.release_start), PalmPose{})) > kPalmDragMm) {
+            lift_at = t;
+            break;
+          }
+        if (lift_at < 0.0) continue;
+        // Off the string (the pad a few ms into its lift) by the time the palm has moved that far.
+        p.release_start = std::max(hold_until, std::min(p.release_start, lift_at - 0.005));
+        p.release_end = std::min(p.release_end, p.release_start + o.lift_s);
+        break;
+      }
+      for (const std::size_t t : p.targets) fret_targets[t].released_s = p.release_end;
+    }
 }
 
 }  // namespace gtr::ik

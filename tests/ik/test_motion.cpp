@@ -419,6 +419,57 @@ TEST(Motion, PlucksAFewMillisecondsApartArePlacedForTogether) {
   EXPECT_EQ(fr.violations[1], 0);
 }
 
+// Stray presses: frames (every 10 ms) in which a fretting fingertip presses a string it has no
+// target on (no planned press of that finger on that string from its press's start to its
+// release; a barre's flat index plans the strings above its tip's too). Such a finger stops or mutes a string that
+// should ring: a held finger dragged across the next string by the palm moving on for a later note, an idle finger left
+// lying on the strings.
+struct StrayFigures {
+  int frames = 0, stray_frames = 0;
+};
+
+StrayFigures stray_presses(const Motion& m) {
+  StrayFigures fig;
+  const auto& targets = m.fret_targets();
+  for (int k = 0; k * 0.01 < m.duration_s(); ++k) {
+    const double t = k * 0.01;
+    const Contact c = m.contact(t);
+    bool stray = false;
+    for (int s = 1; s <= kStrings; ++s) {
+      const StringContact& sc = c.strings[static_cast<std::size_t>(s - 1)];
+      if (sc.finger == 0 || sc.state != PressState::kPressing) continue;
+      bool planned = false;
+      for (const auto& ft : targets)
+        planned |= ft.finger == sc.finger && (ft.string == s || (ft.barre && s < ft.string)) &&
+                   t >= ft.pressed_at_s - m.options().press_s - 1e-9 && t < ft.released_s + 1e-9;
+      if (!planned && std::getenv("GTR_IK_VERBOSE"))
+        std::printf("  stray: finger %d presses string %d at fret %d at %.2f s\n", sc.finger, s, sc.fret, t);
+      stray |= !planned;
+    }
+    ++fig.frames;
+    fig.stray_frames += stray;
+  }
+  return fig;
+}
+
+// The built-in piece, with the main search's fingers and with the finger pass's: no fingertip
+// presses a string it has no target on. Before the motion lifted held fingers as the palm moves
+// off them and kept idle fingers above the strings: 55 of 3,500 frames with the main search's
+// fingers, 226 with the pass's (2026-12-25).
+TEST(Motion, NoFingertipPressesAStringItHasNoTargetOn) {
+  const Score score = builtin_romance();
+  const Fretboard board;
+  for (const bool pass : {false, true}) {
+    fingering::HandrixOptions o = fingering::HandrixOptions::preset(fingering::Skill::kIntermediate);
+    o.finger_pass.enabled = pass;
+    const Motion m(score, fingering::plan_with(fingering::Method::kWindow, score, board, o), board);
+    const StrayFigures f = stray_presses(m);
+    std::printf("romance (%s): %d of %d frames with a stray press\n", pass ? "finger pass" : "main search",
+                f.stray_frames, f.frames);
+    EXPECT_EQ(f.stray_frames, 0) << (pass ? "finger pass" : "main search");
+  }
+}
+
 // A chord built up note by note high on the neck (dyens, Tango en skai at 25.0 s: D3, then B3 and
 // G#3 added, then F5, each 86 ms apart, the earlier notes repeated, so held down through the later
 // onsets). Each new finger moves the palm; the held fingers must stay on their strings. They used to

@@ -9,8 +9,10 @@
 //    press late — the pose shows where they really are.
 //  - A fretting finger hovers over its next target (anticipation), presses in `press_s` (minimum
 //    jerk) so that it is down `press_lead_s` before the onset, holds until the note ends (or until
-//    the finger or the hand is needed elsewhere), and lifts in `lift_s`. Idle fingers hover over
-//    their home fret (one finger per fret from the hand position).
+//    the finger or the hand is needed elsewhere, or the palm moves on under it for a later note:
+//    lift_held_off_palm_moves), and lifts in `lift_s`. Idle fingers hover over their home fret (one
+//    finger per fret from the hand position), and where that is out of their reach stay
+//    kIdleClearanceMm above the strings rather than lying on them (keep_idle_fingers_clear).
 //  - The palm (both hands): where the fingers cannot reach a note's targets from the hand's planned
 //    frame, the wrist is moved — planned once per note event, not per query. At each onset the
 //    static arm solve (arm_ik.h, the palm as FABRIK's sub-base) finds the wrist offset from which
@@ -213,6 +215,17 @@ class Motion {
   // (what the joint moves' end poses are taken from and checked against).
   void pose_impl(double t, MotionFrame& out, bool joint_moves, bool left_only, bool with_lead_in) const;
   bool joint_move_angles(int finger, double t, std::array<double, 4>& q) const;
+  // A fretting finger between presses whose solve leaves its pad lower over the strings than
+  // kIdleClearanceMm (its hover point out of reach: a stretch, a palm turned for the others) is
+  // solved again for a point that much above where it is, so it presses no string it has no note on.
+  static constexpr double kIdleClearanceMm = 4.0;
+  void keep_idle_fingers_clear(const PlanePlan* planes, ArmIkJob& job, ArmSolve& res) const;
+  // A finger on a joint move (plan_joint_moves: a straight line in joint space, the palm moving
+  // under it) whose pad comes lower over the strings than kIdleClearanceMm away from its own spots
+  // (the press it lifts from, the one it heads for) is solved, in the plane it moves in, for a point
+  // that much above where the move puts it: a lift dragged aslant across the next string.
+  void keep_joint_moves_clear(double t, const std::array<bool, kFingers>& in_air, const ArmIkJob& job,
+                              MotionFrame& out) const;
   glm::dvec2 palm_turn_deg(Side side, double t) const;
   glm::dmat3 palm_turn_world(const glm::dvec2& turn_deg) const;  // world-frame rotation of a turn
   FingerTarget fretting_target(int finger, double t, double hand_fret, PlanePlan* plane = nullptr) const;
