@@ -81,9 +81,9 @@ void add_fingering_options(CLI::App& cmd, FingeringOptions& o) {
   cmd.add_option("--lookahead", o.lookahead, "Note events the window mode reads ahead (W; skill default 3/8/12)")
       ->check(CLI::Range(1, 256));
   cmd.add_flag("--refinger", o.refinger, "Choose string/fret/finger anew even where the tab or MusicXML gives them");
-  cmd.add_flag("--finger-pass", o.finger_pass,
+  cmd.add_flag("--finger-pass,!--no-finger-pass", o.finger_pass,
                "Window/global: choose the left hand's fingers again a held hand shape at a time (closer to players' "
-               "fingers; the hands miss a few more notes)");
+               "fingers; on by default, --no-finger-pass: the main search's fingers)");
 }
 
 fingering::HandrixOptions make_handrix_options(const FingeringOptions& f) {

@@ -57,7 +57,8 @@ struct FingeringOptions {
   std::optional<double> hand_size_mm;                     // overrides the skill preset's hand length
   std::optional<int> lookahead;                           // W, overrides the skill preset's
   bool refinger = false;                                  // --refinger: optimise even where the file gives string/fret
-  bool finger_pass = false;  // --finger-pass: the left hand's fingers a held shape at a time
+  // --finger-pass / --no-finger-pass: the left hand's fingers a held shape at a time (the library's default)
+  bool finger_pass = fingering::FingerPassOptions{}.enabled;
 };
 // The optimiser's settings from the options (skill preset, then --hand-size and --lookahead).
 fingering::HandrixOptions make_handrix_options(const FingeringOptions& f);

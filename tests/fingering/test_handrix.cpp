@@ -236,7 +236,10 @@ TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
   // First position: G and D at the 3rd fret of strings 1 and 2 take the little finger, G and C at
   // the 3rd fret of strings 6 and 5 the ring finger (as the tabs finger them).
   Score s = make_score({{0.0, 67}, {0.3, 43}, {0.6, 62}, {0.9, 48}}, 0.3);
-  for (const Plan& p : {plan_window(s, board, hand_set_options()), plan_global(s, board, hand_set_options())}) {
+  // The main search's fingers (the finger pass, on by default, chooses them again from the tabs' habits).
+  HandrixOptions curl = hand_set_options();
+  curl.finger_pass.enabled = false;
+  for (const Plan& p : {plan_window(s, board, curl), plan_global(s, board, curl)}) {
     for (const auto& n : p.notes) {
       EXPECT_EQ(n.fret, 3) << to_string(p.method);
       EXPECT_EQ(n.hand_position, 1) << to_string(p.method);
@@ -244,7 +247,7 @@ TEST(Handrix, OnTheTrebleStringsTheCurledFingersSitCloserToTheNut) {
     }
   }
   // Without the curl the one-finger-per-fret rule gives the ring finger everywhere.
-  HandrixOptions flat = hand_set_options();
+  HandrixOptions flat = curl;
   flat.hand.finger_curl_frets = 0.0;
   for (const auto& n : plan_window(s, board, flat).notes) EXPECT_EQ(n.finger, 3) << n.string;
 }

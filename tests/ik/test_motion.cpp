@@ -455,7 +455,7 @@ StrayFigures stray_presses(const Motion& m) {
 // The built-in piece, with the main search's fingers and with the finger pass's: no fingertip
 // presses a string it has no target on. Before the motion lifted held fingers as the palm moves
 // off them and kept idle fingers above the strings: 55 of 3,500 frames with the main search's
-// fingers, 226 with the pass's (2026-12-25).
+// fingers, 206 with the pass's (2026-12-25; main's binary).
 TEST(Motion, NoFingertipPressesAStringItHasNoTargetOn) {
   const Score score = builtin_romance();
   const Fretboard board;

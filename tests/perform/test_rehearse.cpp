@@ -188,11 +188,16 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
     for (const perform::NoteOutcome& o : p.notes) n += o.cause == perform::MissCause::kTooFast;
     return n;
   };
-  fingering::HandrixOptions as_planned;
+  // On the main search's first plan: the finger pass's (the default) leaves fewer shifts short of
+  // time here, and both prices end alike (39 too fast and 1,154 hits at the plan's price, 38 and
+  // 1,153 at the rehearsal's, 2026-12-25), so it cannot show what the price does.
+  fingering::HandrixOptions priced;
+  priced.finger_pass.enabled = false;
+  fingering::HandrixOptions as_planned = priced;
   as_planned.hand.rehearsal_too_fast_cost = as_planned.hand.too_fast_cost;
   as_planned.hand.rehearsal_too_fast_cost_per_s = as_planned.hand.too_fast_cost_per_s;
   const perform::Rehearsal before = perform::rehearse(score, board, fingering::Method::kWindow, as_planned, 3);
-  const perform::Rehearsal now = perform::rehearse(score, board, fingering::Method::kWindow, {}, 3);
+  const perform::Rehearsal now = perform::rehearse(score, board, fingering::Method::kWindow, priced, 3);
   EXPECT_EQ(now.first_hits, before.first_hits) << "the first plan is the optimiser's, priced as before";
   EXPECT_GE(too_fast(before), 8u);
   EXPECT_LE(too_fast(now) + 5, too_fast(before)) << too_fast(now) << " too fast of " << too_fast(before);
@@ -258,7 +263,10 @@ TEST(Rehearse, DowlandsOpenStringsUnderABarreSoundOpenOnceRehearsed) {
   for (const perform::NoteOutcome& o : r.performance.notes) collisions += o.cause == perform::MissCause::kCollision;
   std::printf("dowland: %zu of %zu hit, %zu collisions\n", r.performance.summary.hits, score.notes.size(), collisions);
   EXPECT_LE(collisions, 2u) << "7 when the barre was not avoided";
-  EXPECT_GE(r.performance.summary.hits, score.notes.size() - 6);
+  // 842 with the main search's fingers (1 collision, 5 too fast), 841 with the finger pass's (the
+  // default: no collision, 7 too fast: F#3 at 126.7 s and C#4 at 159.9 s are shifts its fingers leave
+  // short of time that 3 rounds do not mend; 6 rounds hit 842), 2026-12-25.
+  EXPECT_GE(r.performance.summary.hits, score.notes.size() - 7);
 }
 
 // The built-in piece at 1.72 times its tempo (every time x 0.58), read 3 events ahead: the plan's

@@ -33,10 +33,11 @@ inline constexpr int kWeights = 85;
 }  // namespace finger_pass
 
 struct FingerPassOptions {
-  // Off by default: its fingers agree with the players' more (cross-validated 59.98 / 62.31 / 62.45 %
-  // on real / gap / legato lengths against 55.9 / 56.5 / 56.7), but the posed hands collide on some
-  // of its shapes (three fingers on one fret) and turn finger joints faster than their limits there.
-  bool enabled = false;
+  // On by default: its fingers agree with the players' more (cross-validated 59.98 / 62.31 / 62.45 %
+  // on real / gap / legato lengths against 55.9 / 56.5 / 56.7), and the hands play its shapes as
+  // cleanly as the main search's (ik::Motion lifts held fingers off the palm's moves and keeps idle
+  // fingers above the strings).
+  bool enabled = true;
   // Whether a rehearsal's re-plans of the passages the hands missed keep the pass; false: they fall
   // back to the main search's fingers there, which the hands were tuned on (ClassTab MIDI sweep
   // 98.78 % hit against 98.55 % keeping the pass, 98.79 % without it).
