@@ -79,7 +79,7 @@ void print_by_lengths(std::ostream& out, const std::string& dir, const fingering
   }
   if (rows.empty()) return;
   out << "\nstring% and left-hand finger% by note lengths (all pieces; cv = cross-validated at fit time, `eval --fit`: "
-         "lowest window global; cv-pass: the window mode's fingers with the finger pass, --finger-pass)\n";
+         "lowest window global; cv-pass: the window mode's fingers with the finger pass, on by default)\n";
   out << "lengths  pieces   notes";
   for (const auto& m : main.methods) {
     char buf[32];
@@ -146,9 +146,26 @@ void run_fit(const EvalCmdOptions& o, const fingering::HandrixOptions& start) {
   out << '\n';
   std::cout << out.str() << std::flush;
   if (!o.write_defaults.empty()) {
-    write_file_atomically(o.write_defaults, fingering::fitted_model_header(
-                                                r, "guitarist eval " + o.dir + " --fit" +
-                                                       (start.finger_pass.enabled ? " --param finger_pass=1" : "")));
+    // The command that rewrites this header: the fit's options that are not their defaults.
+    const fingering::FitOptions d;
+    std::string cmd = "guitarist eval " + o.dir + " --fit";
+    if (fo.restarts != d.restarts) cmd += " --restarts " + std::to_string(fo.restarts);
+    if (fo.seed != d.seed) cmd += " --seed " + std::to_string(fo.seed);
+    if (fo.epochs != d.epochs) cmd += " --epochs " + std::to_string(fo.epochs);
+    if (fo.folds != d.folds) cmd += " --folds " + std::to_string(fo.folds);
+    for (auto [flag, v, dv] : {std::tuple{" --finger-margin ", fo.finger_margin, d.finger_margin},
+                               {" --finger-price ", fo.finger_price, d.finger_price},
+                               {" --margin ", fo.margin, d.margin},
+                               {" --step ", fo.step, d.step},
+                               {" --pass-margin ", fo.pass_margin, d.pass_margin},
+                               {" --pass-step ", fo.pass_step, d.pass_step}})
+      if (v != dv) {
+        std::snprintf(buf, sizeof buf, "%g", v);
+        cmd += flag + std::string(buf);
+      }
+    if (start.finger_pass.enabled != fingering::FingerPassOptions{}.enabled)
+      cmd += start.finger_pass.enabled ? " --param finger_pass=1" : " --param finger_pass=0";
+    write_file_atomically(o.write_defaults, fingering::fitted_model_header(r, cmd));
     std::cerr << "eval: wrote " << o.write_defaults << "\n";
   }
 }
