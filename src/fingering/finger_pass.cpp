@@ -24,9 +24,9 @@ struct PassState {
   double start_s = -1e300;  // the last shape's first onset
 };
 
-// Adds the features of fingering `f` of shape `s` after state `prev` to add(index).
+// Adds the features of fingering `f` of shape `s` that do not depend on the shape before to add(index).
 template <class Add>
-void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
+void own_features(const HeldShape& s, const ShapeFingers& f, Add&& add) {
   const int p = f.position;
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
@@ -49,6 +49,12 @@ void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& 
     if (barre) add(kBarre);
   }
   add(kPositionBand + fret_band(std::max(p, 1)));
+}
+
+// ... and those after state `prev`.
+template <class Add>
+void context_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
+  const int p = f.position;
   if (prev.position == 0) return;
   const int shift = std::abs(p - prev.position);
   add(kShift + std::min(shift, 5));
@@ -73,7 +79,25 @@ void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& 
   }
 }
 
-// What the hands' reach and time limits charge for fingering `f` after `prev` (the optimiser's own prices).
+template <class Add>
+void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
+  own_features(s, f, add);
+  context_features(s, f, prev, add);
+}
+
+// What the hands' reach charges for fingering `f`: each finger's stretch from its rest to its fret
+// in the board's real geometry (the optimiser's own price).
+double reach_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f) {
+  double cost = 0.0;
+  const int p = std::clamp(f.position, 1, model.positions());
+  for (int k = 0; k < s.n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    cost += model.finger_cost(f[ks], p, s.string[ks], s.fret[ks]);
+  }
+  return cost;
+}
+
+// ... and the hands' time limits, after `prev`.
 double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
   double cost = 0.0;
   const int p = std::clamp(f.position, 1, model.positions());
@@ -83,8 +107,6 @@ double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers&
   for (int k = 0; k < s.n; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const auto fi = static_cast<std::size_t>(f[ks] - 1);
-    // The stretch from the finger's rest to its fret in the board's real geometry (what reaches).
-    cost += model.finger_cost(f[ks], p, s.string[ks], s.fret[ks]);
     cost += model.finger_too_fast(prev.last_spot[fi], spot_code(s.string[ks], s.fret[ks]),
                                   s.first_s[ks] - prev.last_press_s[fi]);
   }
@@ -290,26 +312,62 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
   const std::size_t beam = static_cast<std::size_t>(std::max(1, options.beam));
   std::vector<std::vector<Hyp>> kept(shapes.size());
   std::vector<std::vector<ShapeFingers>> cands(shapes.size());
-  std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}}, next;
+  struct Step {  // a way into the shape, before its state is worked out
+    double cost;
+    std::uint32_t back, cand;
+  };
+  std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}};
+  std::vector<Step> next;
+  std::vector<std::uint32_t> order;
+  std::vector<double> own;
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
     cands[si] = shape_fingerings(s);
-    next.clear();
-    for (std::uint32_t h = 0; h < prev.size(); ++h)
-      for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
-        const ShapeFingers& f = cands[si][c];
-        double cost = prev[h].cost + time_cost(model, s, f, prev[h].state);
-        shape_features(s, f, prev[h].state, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
-        if (adjust) cost += adjust(si, f);
-        if (!std::isfinite(cost)) continue;
-        next.push_back(Hyp{cost, {}, h, c});
-      }
-    if (next.empty()) {  // every way was ruled out: the first stays, at no price
-      for (std::uint32_t h = 0; h < prev.size(); ++h) next.push_back(Hyp{prev[h].cost, {}, h, 0});
+    // What each way costs whatever came before: once per way, not once per hypothesis.
+    own.resize(cands[si].size());
+    for (std::size_t c = 0; c < own.size(); ++c) {
+      double cost = reach_cost(model, s, cands[si][c]);
+      own_features(s, cands[si][c], [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+      if (adjust) cost += adjust(si, cands[si][c]);
+      own[c] = cost;
     }
-    std::stable_sort(next.begin(), next.end(), [](const Hyp& a, const Hyp& b) { return a.cost < b.cost; });
+    // Where the fingers stand after a way of the shape depends on the way alone (not on the
+    // hypothesis before it), and the beam keeps one hypothesis per such state: each way needs only
+    // its cheapest way in (ties to the earliest hypothesis).
+    next.clear();
+    for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
+      if (!std::isfinite(own[c])) continue;
+      const ShapeFingers& f = cands[si][c];
+      Step best{std::numeric_limits<double>::infinity(), 0, c};
+      for (std::uint32_t h = 0; h < prev.size(); ++h) {
+        double cost = prev[h].cost + own[c] + time_cost(model, s, f, prev[h].state);
+        context_features(s, f, prev[h].state, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+        if (cost < best.cost) best.cost = cost, best.back = h;
+      }
+      if (std::isfinite(best.cost)) next.push_back(best);
+    }
+    if (next.empty()) {  // every way was ruled out: the first stays, at no price
+      for (std::uint32_t h = 0; h < prev.size(); ++h) next.push_back(Step{prev[h].cost, h, 0});
+    }
+    // The ways cheapest first, ties by hypothesis then way (the order a stable sort of every
+    // (hypothesis, way) pair gives), sorted only as far as the beam reads.
+    order.resize(next.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto cheaper = [&](std::uint32_t a, std::uint32_t b) {
+      const Step &x = next[a], &y = next[b];
+      if (x.cost != y.cost) return x.cost < y.cost;
+      return x.back != y.back ? x.back < y.back : x.cand < y.cand;
+    };
     std::vector<Hyp>& keep = kept[si];
-    for (const Hyp& hyp : next) {
+    for (std::size_t i = 0, sorted = 0; i < order.size(); ++i) {
+      if (i == sorted) {
+        sorted = std::min(order.size(), std::max(2 * sorted, 4 * beam));
+        const auto from = order.begin() + static_cast<std::ptrdiff_t>(i),
+                   upto = order.begin() + static_cast<std::ptrdiff_t>(sorted);
+        std::nth_element(from, upto, order.end(), cheaper);
+        std::sort(from, upto, cheaper);
+      }
+      const Step& hyp = next[order[i]];
       const PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
       bool same = false;  // one hypothesis per way the fingers stand after the shape
       for (const Hyp& k : keep)
