@@ -51,38 +51,41 @@ void own_features(const HeldShape& s, const ShapeFingers& f, Add&& add) {
   add(kPositionBand + fret_band(std::max(p, 1)));
 }
 
-// ... and those after state `prev`.
+// ... and those after state `prev`: of the hand's shift to position p,
 template <class Add>
-void context_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
-  const int p = f.position;
+void shift_features(const HeldShape& s, int p, const PassState& prev, Add&& add) {
   if (prev.position == 0) return;
   const int shift = std::abs(p - prev.position);
   add(kShift + std::min(shift, 5));
   if (shift > 0 && s.start_s - prev.start_s < 0.2) add(kQuickShift);
-  for (int k = 0; k < s.n; ++k) {
-    const auto ks = static_cast<std::size_t>(k);
-    const int fi = f[ks];
-    const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
-    const std::int16_t was = prev.spot[static_cast<std::size_t>(fi - 1)];
-    if (was >= 0) {
-      if (was == here)
-        add(kKeep);
-      else if ((was >> 5) == (here >> 5))
-        add(kSlide);
-      else if ((was & 31) == (here & 31))
-        add(kAcross);
-      else
-        add(kMove);
-    }
-    for (int j = 0; j < kFingers; ++j)
-      if (j != fi - 1 && prev.spot[static_cast<std::size_t>(j)] == here) add(kSwap);
+}
+
+// ... and of note k of the shape on finger fi.
+template <class Add>
+void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add&& add) {
+  if (prev.position == 0) return;
+  const auto ks = static_cast<std::size_t>(k);
+  const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+  const std::int16_t was = prev.spot[static_cast<std::size_t>(fi - 1)];
+  if (was >= 0) {
+    if (was == here)
+      add(kKeep);
+    else if ((was >> 5) == (here >> 5))
+      add(kSlide);
+    else if ((was & 31) == (here & 31))
+      add(kAcross);
+    else
+      add(kMove);
   }
+  for (int j = 0; j < kFingers; ++j)
+    if (j != fi - 1 && prev.spot[static_cast<std::size_t>(j)] == here) add(kSwap);
 }
 
 template <class Add>
 void shape_features(const HeldShape& s, const ShapeFingers& f, const PassState& prev, Add&& add) {
   own_features(s, f, add);
-  context_features(s, f, prev, add);
+  shift_features(s, f.position, prev, add);
+  for (int k = 0; k < s.n; ++k) note_features(s, k, f[static_cast<std::size_t>(k)], prev, add);
 }
 
 // What the hands' reach charges for fingering `f`: each finger's stretch from its rest to its fret
@@ -97,20 +100,20 @@ double reach_cost(const CostModel& model, const HeldShape& s, const ShapeFingers
   return cost;
 }
 
-// ... and the hands' time limits, after `prev`.
-double time_cost(const CostModel& model, const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
-  double cost = 0.0;
-  const int p = std::clamp(f.position, 1, model.positions());
-  if (prev.position > 0 && p != prev.position)
-    cost += model.too_fast_price(model.shift_lacking_s(std::clamp(prev.position, 1, model.positions()), 0.5f, p, 0.5f,
-                                                       s.start_s - prev.start_s));
-  for (int k = 0; k < s.n; ++k) {
-    const auto ks = static_cast<std::size_t>(k);
-    const auto fi = static_cast<std::size_t>(f[ks] - 1);
-    cost += model.finger_too_fast(prev.last_spot[fi], spot_code(s.string[ks], s.fret[ks]),
-                                  s.first_s[ks] - prev.last_press_s[fi]);
-  }
-  return cost;
+// ... and the hands' time limits, after `prev`: the shift to position f.position,
+double shift_time_cost(const CostModel& model, const HeldShape& s, int position, const PassState& prev) {
+  const int p = std::clamp(position, 1, model.positions());
+  if (prev.position <= 0 || p == prev.position) return 0.0;
+  return model.too_fast_price(
+      model.shift_lacking_s(std::clamp(prev.position, 1, model.positions()), 0.5f, p, 0.5f, s.start_s - prev.start_s));
+}
+
+// ... and finger fi reaching note k's spot from its last press.
+double note_time_cost(const CostModel& model, const HeldShape& s, int k, int fi, const PassState& prev) {
+  const auto ks = static_cast<std::size_t>(k);
+  const auto i = static_cast<std::size_t>(fi - 1);
+  return model.finger_too_fast(prev.last_spot[i], spot_code(s.string[ks], s.fret[ks]),
+                               s.first_s[ks] - prev.last_press_s[i]);
 }
 
 PassState after(const HeldShape& s, const ShapeFingers& f, const PassState& prev) {
@@ -320,6 +323,7 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
   std::vector<Step> next;
   std::vector<std::uint32_t> order;
   std::vector<double> own;
+  std::vector<std::array<std::array<double, kFingers>, kFingers>> note_cost;  // [hypothesis][note][finger - 1]
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
     cands[si] = shape_fingerings(s);
@@ -334,14 +338,26 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     // Where the fingers stand after a way of the shape depends on the way alone (not on the
     // hypothesis before it), and the beam keeps one hypothesis per such state: each way needs only
     // its cheapest way in (ties to the earliest hypothesis).
+    // What each note costs on each finger after each hypothesis (its time and its move).
+    note_cost.resize(prev.size());
+    for (std::size_t h = 0; h < prev.size(); ++h)
+      for (int k = 0; k < s.n; ++k)
+        for (int fi = 1; fi <= kFingers; ++fi) {
+          double cost = note_time_cost(model, s, k, fi, prev[h].state);
+          note_features(s, k, fi, prev[h].state, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
+          note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
+        }
     next.clear();
     for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
       if (!std::isfinite(own[c])) continue;
       const ShapeFingers& f = cands[si][c];
       Step best{std::numeric_limits<double>::infinity(), 0, c};
       for (std::uint32_t h = 0; h < prev.size(); ++h) {
-        double cost = prev[h].cost + own[c] + time_cost(model, s, f, prev[h].state);
-        context_features(s, f, prev[h].state, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+        const PassState& st = prev[h].state;
+        double cost = prev[h].cost + own[c] + shift_time_cost(model, s, f.position, st);
+        shift_features(s, f.position, st, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+        for (int k = 0; k < s.n; ++k)
+          cost += note_cost[h][static_cast<std::size_t>(k)][f[static_cast<std::size_t>(k)] - 1];
         if (cost < best.cost) best.cost = cost, best.back = h;
       }
       if (std::isfinite(best.cost)) next.push_back(best);
