@@ -321,7 +321,6 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
   };
   std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}};
   std::vector<Step> next;
-  std::vector<std::uint32_t> order;
   std::vector<double> own;
   std::vector<std::array<std::array<double, kFingers>, kFingers>> note_cost;  // [hypothesis][note][finger - 1]
   for (std::size_t si = 0; si < shapes.size(); ++si) {
@@ -335,9 +334,6 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       if (adjust) cost += adjust(si, cands[si][c]);
       own[c] = cost;
     }
-    // Where the fingers stand after a way of the shape depends on the way alone (not on the
-    // hypothesis before it), and the beam keeps one hypothesis per such state: each way needs only
-    // its cheapest way in (ties to the earliest hypothesis).
     // What each note costs on each finger after each hypothesis (its time and its move).
     note_cost.resize(prev.size());
     for (std::size_t h = 0; h < prev.size(); ++h)
@@ -347,6 +343,9 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
           note_features(s, k, fi, prev[h].state, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
           note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
         }
+    // Where the fingers stand after a way of the shape depends on the way alone (not on the
+    // hypothesis before it), and the beam keeps one hypothesis per such state: each way needs only
+    // its cheapest way in (ties to the earliest hypothesis).
     next.clear();
     for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
       if (!std::isfinite(own[c])) continue;
@@ -366,24 +365,13 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       for (std::uint32_t h = 0; h < prev.size(); ++h) next.push_back(Step{prev[h].cost, h, 0});
     }
     // The ways cheapest first, ties by hypothesis then way (the order a stable sort of every
-    // (hypothesis, way) pair gives), sorted only as far as the beam reads.
-    order.resize(next.size());
-    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-    auto cheaper = [&](std::uint32_t a, std::uint32_t b) {
-      const Step &x = next[a], &y = next[b];
+    // (hypothesis, way) pair gives).
+    std::sort(next.begin(), next.end(), [](const Step& x, const Step& y) {
       if (x.cost != y.cost) return x.cost < y.cost;
       return x.back != y.back ? x.back < y.back : x.cand < y.cand;
-    };
+    });
     std::vector<Hyp>& keep = kept[si];
-    for (std::size_t i = 0, sorted = 0; i < order.size(); ++i) {
-      if (i == sorted) {
-        sorted = std::min(order.size(), std::max(2 * sorted, 4 * beam));
-        const auto from = order.begin() + static_cast<std::ptrdiff_t>(i),
-                   upto = order.begin() + static_cast<std::ptrdiff_t>(sorted);
-        std::nth_element(from, upto, order.end(), cheaper);
-        std::sort(from, upto, cheaper);
-      }
-      const Step& hyp = next[order[i]];
+    for (const Step& hyp : next) {
       const PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
       bool same = false;  // one hypothesis per way the fingers stand after the shape
       for (const Hyp& k : keep)

@@ -118,6 +118,19 @@ void pool(std::map<std::string, FitRow>& rows, const FitRow& r) {
   into += r;
 }
 
+// The order of one training pass over n examples: by a hash of each one's name, the epoch and the
+// seed (0: none), so the same data gives the same weights and another seed another order.
+template <class Name>
+std::vector<std::size_t> epoch_order(std::size_t n, int epoch, int seed, Name&& name) {
+  const std::string salt = std::to_string(epoch) + (seed ? "@" + std::to_string(seed) : std::string());
+  std::vector<std::pair<std::uint32_t, std::size_t>> keyed(n);
+  for (std::size_t i = 0; i < n; ++i) keyed[i] = {name_hash(name(i) + salt), i};
+  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
+  return order;
+}
+
 Tally score_with(const FitPiece& p, Method method, const HandrixOptions& o, const Fretboard& board) {
   return score_plan(p.score, plan_with(method, p.score, board, o), p.truth);
 }
@@ -187,14 +200,9 @@ HandrixOptions fit_weights(const std::vector<const FitPiece*>& train, const Hand
   std::vector<double> g2(K, 1e-12), avg(K, 0.0);
   std::size_t updates = 0;
   // A fixed order, shuffled per epoch by a fixed rule: the same data gives the same weights.
-  std::vector<std::size_t> order(train.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
-    auto key = [&](std::size_t i) {
-      return name_hash(train[i]->name + train[i]->lengths + std::to_string(epoch) +
-                       (fo.seed ? "@" + std::to_string(fo.seed) : std::string()));
-    };
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    const auto order =
+        epoch_order(train.size(), epoch, fo.seed, [&](std::size_t i) { return train[i]->name + train[i]->lengths; });
     for (std::size_t i : order) {
       const Example ex = example(*train[i], truths[i], o, board, fo);
       if (ex.events == 0) continue;
@@ -261,13 +269,8 @@ std::array<double, finger_pass::kWeights> fit_finger_pass(const std::vector<cons
   std::array<double, finger_pass::kWeights> sum{};
   std::size_t updates = 0;
   constexpr double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::size_t> order(examples.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (int epoch = 0; epoch < fo.epochs; ++epoch) {
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      const std::string salt = std::to_string(epoch) + (fo.seed ? "@" + std::to_string(fo.seed) : std::string());
-      return name_hash(names[a] + salt) < name_hash(names[b] + salt);
-    });
+    const auto order = epoch_order(examples.size(), epoch, fo.seed, [&](std::size_t i) { return names[i]; });
     for (std::size_t i : order) {
       const PassExample& ex = examples[i];
       auto wrong = [&](std::size_t si, const detail::ShapeFingers& f) {
