@@ -549,10 +549,16 @@ Contact Motion::contact(const MotionFrame& frame) const {
       else if (bottom <= scene_.string_height_mm(p.y))
         state = PressState::kTouching;
       if (state == PressState::kNone) return;
+      const bool on_pair = tip && cur && cur->two_strings && (best == cur->string || best == cur->string - 1);
       double dist = -1.0;
-      if (tip && cur && cur->string == best)
+      if (tip && cur && (cur->string == best || on_pair))
         dist = glm::length(p - glm::dvec3(cur->x_mm, cur->y_mm, o.fret_height_mm + pad));
       record(best, f, fret_space(p.y), state, dist);
+      // A pad between two strings presses the other one too while that string lies under it.
+      if (on_pair) {
+        const int other = best == cur->string ? cur->string - 1 : cur->string;
+        if (std::abs(p.x - board_->string_x_mm(other, p.y)) <= pad) record(other, f, fret_space(p.y), state, dist);
+      }
     };
     const glm::dvec3 tip = scene_.to_fretboard(WorldPoint(frame.state.tip_world_mm[0][static_cast<std::size_t>(f)])).mm;
     check_point(tip, true);

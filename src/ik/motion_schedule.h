@@ -36,6 +36,9 @@ struct Press {
   std::vector<std::pair<double, double>> plane_track{};
   std::vector<std::size_t> targets{};  // the fret targets it plays (Motion::fret_targets(): a barre's
                                        // strings, a note held on through its repeats)
+  // One curled fingertip on two neighbouring strings at one fret (its pad, centred between them,
+  // covers string - 1 and string), as players take a two-string partial barre; not flat.
+  bool two_strings = false;
 };
 // How a fretting finger's plane (its MCP abduction) is chosen at t (see fretting_target). Held
 // down: the plane it came down in, through the press point (Press::plane_on: exact while the palm

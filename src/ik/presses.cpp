@@ -17,7 +17,9 @@ using EventPresses = std::vector<std::pair<int, std::size_t>>;
 using StringOnsets = std::array<std::vector<std::pair<double, int>>, kStrings + 1>;
 
 // One event's fret targets and presses (a barre: one press of the index, its tip on the barre's
-// lowest-pitched string, for all its strings); `hand_fret`, `hand_blend`: the hand once arrived.
+// lowest-pitched string, for all its strings; a finger's two notes at one fret on neighbouring
+// strings: one press of its pad between them, Press::two_strings); `hand_fret`, `hand_blend`: the
+// hand once arrived.
 EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, const std::vector<std::size_t>& event,
                                double arrival, double hand_fret, double hand_blend, const Fretboard& board,
                                const MotionOptions& o, MotionSchedule& schedule,
@@ -25,6 +27,24 @@ EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, 
   const std::size_t n_notes = std::min(score.notes.size(), plan.notes.size());
   const double onset = score.notes[event[0]].onset_s;
   EventPresses in_event;
+  auto finger_of = [](const fingering::NoteFingering& f) {
+    return f.finger >= 1 && f.finger <= 4 ? f.finger : std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
+  };
+  // Each finger's fretted notes of the event: how many, at which frets, on which strings.
+  std::array<int, kFingers> count{}, fret_lo{}, fret_hi{}, string_lo{}, string_hi{};
+  for (std::size_t idx : event) {
+    if (idx >= n_notes || plan.notes[idx].fret <= 0) continue;
+    const auto& f = plan.notes[idx];
+    const std::size_t k = u(finger_of(f));
+    const bool first = count[k]++ == 0;
+    fret_lo[k] = first ? f.fret : std::min(fret_lo[k], f.fret), fret_hi[k] = std::max(fret_hi[k], f.fret);
+    string_lo[k] = first ? f.string : std::min(string_lo[k], f.string);
+    string_hi[k] = std::max(string_hi[k], f.string);
+  }
+  auto two_strings = [&](int finger) {
+    const std::size_t k = u(finger);
+    return count[k] == 2 && fret_lo[k] == fret_hi[k] && string_hi[k] - string_lo[k] == 1;
+  };
   int barre_fret = -1, barre_string = 0;
   for (std::size_t idx : event) {
     if (idx >= n_notes) continue;
@@ -38,25 +58,32 @@ EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, 
     if (idx >= n_notes) continue;
     const auto& f = plan.notes[idx];
     if (f.fret <= 0) continue;
-    int finger = f.finger;
-    if (finger < 1 || finger > 4) finger = std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
-    const bool barre = f.barre && f.fret == barre_fret && finger == 1;
+    const int finger = finger_of(f);
+    const bool two = two_strings(finger);
+    const bool barre = !two && f.barre && f.fret == barre_fret && finger == 1;
     const Note& note = score.notes[idx];
     fret_targets.push_back({finger, f.string, f.fret, onset, note.onset_s + note.duration_s, barre, hand_fret,
                             hand_blend, 0.0, 0.0, arrival, -1e9, 0.0, false});
-    if (barre) {
-      auto it = std::find_if(in_event.begin(), in_event.end(),
-                             [&](auto& p) { return p.first == 1 && schedule.presses[1][p.second].barre; });
+    if (barre || two) {
+      auto it = std::find_if(in_event.begin(), in_event.end(), [&](auto& p) {
+        const Press& q = schedule.presses[u(p.first)][p.second];
+        return p.first == finger && (barre ? q.barre : q.two_strings);
+      });
       if (it != in_event.end()) {
-        Press& b = schedule.presses[1][it->second];
+        Press& b = schedule.presses[u(finger)][it->second];
         b.end = std::max(b.end, note.onset_s + note.duration_s);
         b.targets.push_back(fret_targets.size() - 1);
         continue;
       }
     }
-    const int string = barre ? barre_string : f.string;
-    const Vec2mm pp = board.press_point(string, f.fret);
+    const int string = barre ? barre_string : two ? string_hi[u(finger)] : f.string;
+    Vec2mm pp = board.press_point(string, f.fret);
+    if (two) {
+      const Vec2mm other = board.press_point(string - 1, f.fret);
+      pp = {0.5 * (pp.x + other.x), 0.5 * (pp.y + other.y)};
+    }
     Press p{finger, string, f.fret, barre, pp.x, pp.y, 0, 0, 0, 0, onset, note.onset_s + note.duration_s};
+    p.two_strings = two;
     p.targets.push_back(fret_targets.size() - 1);
     p.pressed_at = std::max(onset - o.press_lead_s, arrival + std::max(0.0, o.press_s - o.press_during_shift_s));
     p.press_start = p.pressed_at - o.press_s;
@@ -122,8 +149,8 @@ void hold_repeated_notes(std::vector<Press>& list, const StringOnsets& string_on
       // palm moves for them and would drag the held finger.
       const auto na = std::upper_bound(all_onsets.begin(), all_onsets.end(), chain_onset + 1e-6);
       const bool next_at_all = na != all_onsets.end() && std::abs(*na - p.onset) < 1e-6;
-      const bool same =
-          p.string == held.string && p.fret == held.fret && p.barre == held.barre && next_on_string && next_at_all;
+      const bool same = p.string == held.string && p.fret == held.fret && p.barre == held.barre &&
+                        p.two_strings == held.two_strings && next_on_string && next_at_all;
       // No time: the onsets closer than the shortest hold, a lift, a transit and a press take.
       const bool no_time = p.onset > chain_onset + 1e-6 && p.onset - chain_onset < repress_s;
       if (same && no_time && hand_stays(hand, chain_onset, p.onset)) {
@@ -153,8 +180,8 @@ void time_releases(std::vector<Press>& list, const StringOnsets& string_onsets, 
     const double min_end = hold_until + 0.012;
     p.release_start = std::max(p.end, p.pressed_at);
     p.release_end = p.release_start + o.lift_s;
-    // Off the string (lifted) before that string's next pluck; the strings a barre covers too.
-    for (int s = p.barre ? 1 : p.string; s <= p.string; ++s) {
+    // Off the string (lifted) before that string's next pluck; the strings a barre or a pad covers too.
+    for (int s = p.barre ? 1 : p.two_strings ? p.string - 1 : p.string; s <= p.string; ++s) {
       const auto& on = string_onsets[u(s)];
       auto nx = std::upper_bound(on.begin(), on.end(), std::pair{p.onset + 1e-6, -1});
       while (nx != on.end() && nx->second >= p.fret && nx->first < p.release_end) ++nx;

@@ -2,6 +2,7 @@
 // faster than a hand, contact() and crossings() measured on the posed fingertips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -428,10 +429,10 @@ struct StrayFigures {
   int frames = 0, stray_frames = 0;
 };
 
-StrayFigures stray_presses(const Motion& m) {
+StrayFigures stray_presses(const Motion& m, double until_s = 1e9) {
   StrayFigures fig;
   const auto& targets = m.fret_targets();
-  for (int k = 0; k * 0.01 < m.duration_s(); ++k) {
+  for (int k = 0; k * 0.01 < std::min(m.duration_s(), until_s); ++k) {
     const double t = k * 0.01;
     const Contact c = m.contact(t);
     bool stray = false;
@@ -589,6 +590,56 @@ TEST(Motion, AFingertipIsContinuousWhereTheNextWindowTakesOver) {
 }
 
 }  // namespace
+// Two notes of one chord at one fret on neighbouring strings, under one finger: its pad, between
+// the strings, presses both (as players take a two-string partial barre), and the fingers beyond
+// them reach theirs. Giuliani, Op. 48 No. 21 at 62 s: A3, E3 under the index at fret 2 (the plan's
+// barre), C#3 s5f4 with the ring, A2 s6f5 with the little finger, four times. The index used to
+// lie flat from string 1 to string 4, and from that palm the ring and little fingers missed by
+// 13.6 and 49.3 mm in all four. The second chord is the finger pass's (the ring on s4-s5 at
+// fret 7, the barre not set): one fingertip for two strings used to press only one of them.
+TEST(Motion, TwoNotesUnderOneFingertipAtOneFretArePressedTogether) {
+  const Fretboard board;
+  struct Spot {
+    int string, fret, finger;
+  };
+  const std::vector<std::pair<std::vector<Spot>, bool>> chords = {
+      {{{3, 2, 1}, {4, 2, 1}, {5, 4, 3}, {6, 5, 4}}, true}, {{{2, 5, 1}, {3, 6, 2}, {4, 7, 3}, {5, 7, 3}}, false}};
+  for (const auto& [chord, barre] : chords) {
+    Score score;
+    fingering::Plan plan;
+    for (int k = 0; k < 4; ++k)
+      for (const Spot& sp : chord) {
+        Note n;
+        n.onset_s = 1.0 + 0.667 * k;
+        n.duration_s = 0.667;
+        n.pitch = board.pitch(sp.string, sp.fret);
+        score.notes.push_back(n);
+        fingering::NoteFingering f;
+        f.string = sp.string, f.fret = sp.fret, f.finger = sp.finger, f.hand_position = chord[0].fret;
+        f.barre = barre && sp.finger == 1;
+        f.pluck = sp.string >= 4 ? fingering::PluckFinger::kThumb : fingering::PluckFinger::kIndex;
+        plan.notes.push_back(f);
+      }
+    score.length_s = 4.0;
+    const Motion m(score, plan, board);
+    int pressing = 0;
+    for (std::size_t i = 0; i < score.notes.size(); ++i) {
+      const Contact c = m.contact(score.notes[i].onset_s);
+      const StringContact& sc = c.strings[static_cast<std::size_t>(plan.notes[i].string - 1)];
+      const bool ok =
+          sc.state == PressState::kPressing && sc.finger == plan.notes[i].finger && sc.fret == plan.notes[i].fret;
+      pressing += ok;
+      EXPECT_TRUE(ok) << "string " << plan.notes[i].string << " fret " << plan.notes[i].fret << " at "
+                      << score.notes[i].onset_s << ": finger " << sc.finger << " fret " << sc.fret;
+    }
+    std::printf("%s: %d of %zu notes pressed at their onsets\n", barre ? "partial barre" : "ring on two strings",
+                pressing, score.notes.size());
+    // Until the last chord has been let go (after it, the fingers drifting home can lie on the
+    // strings: noticed, not part of this test).
+    EXPECT_EQ(stray_presses(m, 3.7).stray_frames, 0);
+  }
+}
+
 // A Motion keeps its own copy of the board it was planned on: a stream hands its windows' motions on
 // (the picture, the BVH writer) past the life of the board they were made with. Here the caller's
 // board is replaced after the motion was made (a capo put on): the motion still plays the board it
