@@ -84,7 +84,7 @@ void write_video(const VideoOutput& o, const PipelineOptions& run, const Pipelin
   const fingering::HandrixOptions h = make_handrix_options(fingering);
   render::HudInfo hud{p.score.title.empty() ? (source.empty() ? "built-in piece" : source) : p.score.title,
                       fingering.skill, fingering.method == fingering::Method::kWindow ? h.lookahead : 0,
-                      fingering::to_string(fingering.method)};
+                      fingering::to_string(fingering.method), v.duration_s};
   try {
     // Hands mode: the hands performed again as the frames reach them; ideal: PerformanceFrames
     // poses the plan itself.

@@ -262,7 +262,8 @@ void PerformanceView::build(double t, FrameInput& out, double lead_s) const {
       std::snprintf(line, sizeof line, "Skill %s", hud_.skill.c_str());
     out.hud.emplace_back(line);
   }
-  const double len = score_->length_s;
+  // Without the video's length (a live window), past the last note the total is the clock itself.
+  const double len = hud_.length_s > 0.0 ? hud_.length_s : std::max(score_->length_s, t);
   std::snprintf(line, sizeof line, "%d:%04.1f / %d:%04.1f", static_cast<int>(t / 60), std::fmod(std::max(0.0, t), 60.0),
                 static_cast<int>(len / 60), std::fmod(len, 60.0));
   out.hud.emplace_back(line);

@@ -143,6 +143,15 @@ TEST(FrameBuilder, HitsMissesTargetsAndTab) {
   EXPECT_EQ(in.tab[1].state, -1);
   EXPECT_EQ(in.hud[0], "Test piece");
   EXPECT_NE(in.hud[2].find("hit 1  missed 1"), std::string::npos) << in.hud[2];
+  // The clock counts against the score's length, or the video's when given (its ring-out after the
+  // last note): a video used to show 0:06.2 / 0:04.3 in its last two seconds.
+  EXPECT_EQ(in.hud.back(), "0:01.1 / 0:01.5");
+  PerformanceView video(p.score, p.plan, p.board, ev, {"Test piece", "novice", 2, "window", 3.5});
+  video.build(3.2, in);
+  EXPECT_EQ(in.hud.back(), "0:03.2 / 0:03.5");
+  EXPECT_NEAR(in.progress, 3.2 / 3.5, 1e-6);
+  view.build(2.0, in);
+  EXPECT_EQ(in.hud.back(), "0:02.0 / 0:02.0");
 }
 
 }  // namespace

@@ -28,10 +28,12 @@ glm::dvec3 keep_above_board(const ik::Scene& scene, const glm::dvec3& p_world_mm
 void add_guitarist(const ik::Scene& scene, const ik::PoseState& state, double fingertip_radius_mm, FrameInput& out);
 
 struct HudInfo {
-  std::string piece;   // title shown on the first line
-  std::string skill;   // e.g. "intermediate"
-  int lookahead = 0;   // W, notes; 0 = not shown
-  std::string method;  // the fingering method
+  std::string piece;      // title shown on the first line
+  std::string skill;      // e.g. "intermediate"
+  int lookahead = 0;      // W, notes; 0 = not shown
+  std::string method;     // the fingering method
+  double length_s = 0.0;  // the clock's total: the video's (the strings ringing out after the last
+                          // note included); 0: the score's length, or the clock once past it
 };
 
 // Everything about the piece that does not depend on the pose, indexed once. Keeps pointers to
