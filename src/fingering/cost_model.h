@@ -296,11 +296,15 @@ struct EventTable {
     if (o.v.fretted == 0) return o.c;
     return positions + 1 + std::clamp((o.v.fmin + o.v.fmax + 1) / 2, 1, positions);
   }
-  double reach_cost(std::size_t e, const Option& o) const {
-    if (lazy_reach) return lazy_reach->prices(*this, e)[static_cast<std::size_t>(reach_key(o))];
-    return reach_price.empty() ? 0.0
-                               : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) +
-                                             static_cast<std::size_t>(reach_key(o))];
+  double reach_cost(std::size_t e, const Option& o) const { return reach_cost_from(reach_costs(e), o); }
+  // ... from event e's row of prices, per reach key (nullptr: none priced), for a search pricing
+  // many options of one event.
+  const double* reach_costs(std::size_t e) const {
+    if (lazy_reach) return lazy_reach->prices(*this, e);
+    return reach_price.empty() ? nullptr : &reach_price[e * static_cast<std::size_t>(reach_keys(positions))];
+  }
+  double reach_cost_from(const double* prices, const Option& o) const {
+    return prices ? prices[static_cast<std::size_t>(reach_key(o))] : 0.0;
   }
   const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
   std::uint32_t c_begin(std::size_t e, int c) const {

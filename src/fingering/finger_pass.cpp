@@ -217,8 +217,8 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
   return out;
 }
 
-std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
-  std::vector<ShapeFingers> out;
+void shape_fingerings(const HeldShape& s, std::vector<ShapeFingers>& out) {
+  out.clear();
   const int n = s.n;
   // Each hand position that leaves every finger within a fret of its rest (c + finger - 1), or the
   // one the fingers imply when none does (a stretch).
@@ -267,14 +267,15 @@ std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
   for (int k = 0; k < n; ++k) fmin = std::min<int>(fmin, s.fret[static_cast<std::size_t>(k)]);
   for (int k = 0; k < n; ++k) at_min += s.fret[static_cast<std::size_t>(k)] == fmin;
   if (at_min >= 2) {
-    std::vector<int> rest;
+    std::array<int, kFingers> rest{};
+    std::size_t n_rest = 0;
     for (int k = 0; k < n; ++k)
       if (s.fret[static_cast<std::size_t>(k)] == fmin)
         f[static_cast<std::size_t>(k)] = 1;
       else
-        rest.push_back(k);
+        rest[n_rest++] = k;
     auto pick_rest = [&](auto&& self, std::size_t j, unsigned used) -> void {
-      if (j == rest.size()) {
+      if (j == n_rest) {
         if (ordered(f)) with_positions(f);
         return;
       }
@@ -300,7 +301,6 @@ std::vector<ShapeFingers> shape_fingerings(const HeldShape& s) {
       planned[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(std::min(k + 1, kFingers));
     with_positions(planned);
   }
-  return out;
 }
 
 std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, const CostModel& model,
@@ -310,51 +310,81 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     double cost;
     PassState state;
     std::uint32_t back;  // index into the previous shape's kept hypotheses
-    std::uint32_t cand;
+    ShapeFingers fingers;
+  };
+  // What the way back needs of a kept hypothesis, every shape's in one array.
+  struct Trail {
+    std::uint32_t back;
+    ShapeFingers fingers;
   };
   const std::size_t beam = static_cast<std::size_t>(std::max(1, options.beam));
-  std::vector<std::vector<Hyp>> kept(shapes.size());
-  std::vector<std::vector<ShapeFingers>> cands(shapes.size());
+  std::vector<Trail> trail;
+  std::vector<std::size_t> trail_start(shapes.size());
   struct Step {  // a way into the shape, before its state is worked out
     double cost;
     std::uint32_t back, cand;
   };
-  std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, 0}};
+  // The shift's part of a way's cost after a hypothesis, per hand position: its time cost and the
+  // weights of its features (`adds` of them), added in the order shift_features gives them.
+  struct ShiftPart {
+    double time;
+    int adds;
+    std::array<double, 2> weight;
+  };
+  std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, ShapeFingers{}}}, keep;
   std::vector<Step> next;
+  std::vector<ShapeFingers> ways;
   std::vector<double> own;
   std::vector<std::array<std::array<double, kFingers>, kFingers>> note_cost;  // [hypothesis][note][finger - 1]
+  std::vector<ShiftPart> shift_part;                                          // [hypothesis][position - lowest]
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
-    cands[si] = shape_fingerings(s);
+    shape_fingerings(s, ways);
     // What each way costs whatever came before: once per way, not once per hypothesis.
-    own.resize(cands[si].size());
+    own.resize(ways.size());
+    int lowest = ways[0].position, highest = ways[0].position;
     for (std::size_t c = 0; c < own.size(); ++c) {
-      double cost = reach_cost(model, s, cands[si][c]);
-      own_features(s, cands[si][c], [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
-      if (adjust) cost += adjust(si, cands[si][c]);
+      double cost = reach_cost(model, s, ways[c]);
+      own_features(s, ways[c], [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+      if (adjust) cost += adjust(si, ways[c]);
       own[c] = cost;
+      lowest = std::min(lowest, ways[c].position), highest = std::max(highest, ways[c].position);
     }
-    // What each note costs on each finger after each hypothesis (its time and its move).
+    // What each note costs on each finger after each hypothesis (its time and its move), and what
+    // the shift to each of the ways' positions costs: once per hypothesis, not once per way.
+    const auto positions = static_cast<std::size_t>(highest - lowest + 1);
     note_cost.resize(prev.size());
-    for (std::size_t h = 0; h < prev.size(); ++h)
+    shift_part.resize(prev.size() * positions);
+    for (std::size_t h = 0; h < prev.size(); ++h) {
+      const PassState& st = prev[h].state;
       for (int k = 0; k < s.n; ++k)
         for (int fi = 1; fi <= kFingers; ++fi) {
-          double cost = note_time_cost(model, s, k, fi, prev[h].state);
-          note_features(s, k, fi, prev[h].state, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
+          double cost = note_time_cost(model, s, k, fi, st);
+          note_features(s, k, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
           note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
         }
+      for (int p = lowest; p <= highest; ++p) {
+        ShiftPart& part = shift_part[h * positions + static_cast<std::size_t>(p - lowest)];
+        part.time = shift_time_cost(model, s, p, st);
+        part.adds = 0;
+        shift_features(s, p, st, [&](int k) {
+          part.weight[static_cast<std::size_t>(part.adds++)] = options.weights[static_cast<std::size_t>(k)];
+        });
+      }
+    }
     // Where the fingers stand after a way of the shape depends on the way alone (not on the
     // hypothesis before it), and the beam keeps one hypothesis per such state: each way needs only
     // its cheapest way in (ties to the earliest hypothesis).
     next.clear();
-    for (std::uint32_t c = 0; c < cands[si].size(); ++c) {
+    for (std::uint32_t c = 0; c < ways.size(); ++c) {
       if (!std::isfinite(own[c])) continue;
-      const ShapeFingers& f = cands[si][c];
+      const ShapeFingers& f = ways[c];
+      const auto p = static_cast<std::size_t>(f.position - lowest);
       Step best{std::numeric_limits<double>::infinity(), 0, c};
       for (std::uint32_t h = 0; h < prev.size(); ++h) {
-        const PassState& st = prev[h].state;
-        double cost = prev[h].cost + own[c] + shift_time_cost(model, s, f.position, st);
-        shift_features(s, f.position, st, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+        const ShiftPart& part = shift_part[h * positions + p];
+        double cost = prev[h].cost + own[c] + part.time;
+        for (int a = 0; a < part.adds; ++a) cost += part.weight[static_cast<std::size_t>(a)];
         for (int k = 0; k < s.n; ++k)
           cost += note_cost[h][static_cast<std::size_t>(k)][f[static_cast<std::size_t>(k)] - 1];
         if (cost < best.cost) best.cost = cost, best.back = h;
@@ -370,25 +400,27 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       if (x.cost != y.cost) return x.cost < y.cost;
       return x.back != y.back ? x.back < y.back : x.cand < y.cand;
     });
-    std::vector<Hyp>& keep = kept[si];
+    keep.clear();
     for (const Step& hyp : next) {
-      const PassState st = after(s, cands[si][hyp.cand], prev[hyp.back].state);
+      const PassState st = after(s, ways[hyp.cand], prev[hyp.back].state);
       bool same = false;  // one hypothesis per way the fingers stand after the shape
       for (const Hyp& k : keep)
         if (k.state.spot == st.spot && k.state.position == st.position) same = true;
       if (same) continue;
-      keep.push_back(Hyp{hyp.cost, st, hyp.back, hyp.cand});
+      keep.push_back(Hyp{hyp.cost, st, hyp.back, ways[hyp.cand]});
       if (keep.size() >= beam) break;
     }
-    prev = keep;
+    trail_start[si] = trail.size();
+    for (const Hyp& k : keep) trail.push_back(Trail{k.back, k.fingers});
+    std::swap(prev, keep);
   }
   // Back along the best hypothesis.
   std::vector<ShapeFingers> chosen(shapes.size());
   std::uint32_t h = 0;
   for (std::size_t si = shapes.size(); si-- > 0;) {
-    const Hyp& hyp = kept[si][h];
-    chosen[si] = cands[si][hyp.cand];
-    h = hyp.back;
+    const Trail& t = trail[trail_start[si] + h];
+    chosen[si] = t.fingers;
+    h = t.back;
   }
   if (phi) {
     phi->assign(kWeights, 0.0);

@@ -39,7 +39,8 @@ struct ShapeFingers {
   std::int8_t operator[](std::size_t k) const { return finger[k]; }
   bool operator==(const ShapeFingers&) const = default;
 };
-std::vector<ShapeFingers> shape_fingerings(const HeldShape& s);
+// Every way to finger shape `s`, into `out` (cleared first; a buffer reused shape after shape).
+void shape_fingerings(const HeldShape& s, std::vector<ShapeFingers>& out);
 
 // Per candidate of shape `shape` (its index in shape_fingerings): an extra cost the search adds
 // (the fit's loss and truth constraint; the rehearsal's avoided fingers). +inf drops it.

@@ -28,25 +28,31 @@ class ForwardStep {
     constexpr double inf = std::numeric_limits<double>::infinity();
     const auto& prev = table.options(e - 1);
     const auto& cur = table.options(e);
-    rings_.resize(prev.size());
-    order_.clear();
-    for (std::size_t i = 0; i < prev.size(); ++i) {
-      rings_[i] = table.rings_mask(e - 1, prev[i]);
-      if (acc_prev[i] < inf) order_.push_back(static_cast<std::uint32_t>(i));
-    }
     const bool prune = model.transitions_non_negative();
     auto cheaper = [&](std::uint32_t x, std::uint32_t y) {
       return acc_prev[x] < acc_prev[y] || (acc_prev[x] == acc_prev[y] && x < y);
     };
-    if (beam_ < order_.size()) {
-      std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(beam_), order_.end(), cheaper);
-      order_.resize(beam_);
-    } else if (prune) {
-      std::sort(order_.begin(), order_.end(), cheaper);
+    order_.clear();
+    if (beam_ < prev.size()) {
+      // The beam's few cheapest, kept in order as they come: an insertion each, no heap.
+      for (std::uint32_t i = 0; i < prev.size(); ++i) {
+        if (!(acc_prev[i] < inf) || (order_.size() == beam_ && !cheaper(i, order_.back()))) continue;
+        if (order_.size() == beam_) order_.pop_back();
+        auto at = order_.end();
+        while (at != order_.begin() && cheaper(i, *(at - 1))) --at;
+        order_.insert(at, i);
+      }
+    } else {
+      for (std::uint32_t i = 0; i < prev.size(); ++i)
+        if (acc_prev[i] < inf) order_.push_back(i);
+      if (prune) std::sort(order_.begin(), order_.end(), cheaper);
     }
+    rings_.resize(prev.size());
+    for (const std::uint32_t i : order_) rings_[i] = table.rings_mask(e - 1, prev[i]);
     acc_cur.assign(cur.size(), inf);
     from.assign(cur.size(), -1);
     const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
+    const double* reach = table.reach_costs(e);
     for (std::size_t j = 0; j < cur.size(); ++j) {
       const double x = extra(j);
       if (x == inf) continue;
@@ -58,7 +64,7 @@ class ForwardStep {
         const double v = acc_prev[i] + transition_cost(model, prev[i], rings_[i], cur[j], gap_s);
         if (v < best || (v == best && static_cast<int>(i) < arg)) best = v, arg = static_cast<int>(i);
       }
-      acc_cur[j] = best + cur[j].cost + table.reach_cost(e, cur[j]) + x;
+      acc_cur[j] = best + cur[j].cost + table.reach_cost_from(reach, cur[j]) + x;
       from[j] = arg;
     }
   }

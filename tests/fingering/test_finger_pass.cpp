@@ -79,7 +79,8 @@ TEST(FingerPass, AnArpeggioIsHeldAsOneShapeAndAChangedStringFretStartsTheNext) {
 }
 
 TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
-  const auto all = detail::shape_fingerings(shape_of({{4, 2}, {3, 2}, {2, 1}}));
+  std::vector<detail::ShapeFingers> all;
+  detail::shape_fingerings(shape_of({{4, 2}, {3, 2}, {2, 1}}), all);
   auto has = [](const std::vector<detail::ShapeFingers>& ways, std::array<std::int8_t, 4> fingers, int position) {
     return std::any_of(ways.begin(), ways.end(),
                        [&](const detail::ShapeFingers& w) { return w.finger == fingers && w.position == position; });
@@ -90,7 +91,8 @@ TEST(FingerPass, ShapeFingeringsFollowTheHandsOrderAndOfferTheBarre) {
     EXPECT_LT(f[2], std::min(f[0], f[1])) << "the fret-1 note takes a lower finger than the fret-2 notes";
   }
   // Two spots on one fret: the index may lie across both.
-  const auto both = detail::shape_fingerings(shape_of({{3, 5}, {1, 5}}));
+  std::vector<detail::ShapeFingers> both;
+  detail::shape_fingerings(shape_of({{3, 5}, {1, 5}}), both);
   EXPECT_TRUE(has(both, {1, 1, 0, 0}, 5));
 }
 
