@@ -560,14 +560,30 @@ bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& aroun
 const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
   double* price = &rows_[(e % kRows) * row_];
   if (row_event_[e % kRows] == e) return price;
-  std::fill_n(price, row_, 0.0);
-  for (int k = 0; k < kReachScales; ++k) {
-    double around = 0.0;
-    const std::int32_t* reached = nullptr;
-    if (!scale(t, e, k, around, reached)) continue;
-    const double inv = 1.0 / around;
-    const double weight = model_->hand().phrase_reach_cost[static_cast<std::size_t>(k)];
-    for (std::size_t key = 0; key < row_; ++key) price[key] += weight - weight * inv * reached[key];
+  // scale()'s counts for every scale in one pass over the keys, each price summed in scale order
+  // as one pass per scale would. A scale with no notes around adds +0.0 (its weights zero), which
+  // leaves a sum that started at +0.0 as it was.
+  const std::size_t E = t.events.size(), far = kReachEvents.back();
+  cover(t, e > far ? e - far : 0, std::min(E, e + far + 1));
+  const std::uint32_t *r_after = sums(e + 1), *r_at = sums(e);
+  std::array<const std::uint32_t*, kReachScales> r_hi{}, r_lo{};
+  std::array<double, kReachScales> weight{}, weight_per_note{};
+  for (std::size_t k = 0; k < kReachScales; ++k) {
+    const std::size_t w = kReachEvents[k];
+    r_hi[k] = sums(std::min(E, e + w + 1)), r_lo[k] = sums(e > w ? e - w : 0);
+    const double around = r_hi[k][row_] - r_lo[k][row_] - (r_after[row_] - r_at[row_]);
+    if (around <= 0) continue;
+    weight[k] = model_->hand().phrase_reach_cost[k];
+    weight_per_note[k] = weight[k] * (1.0 / around);
+  }
+  for (std::size_t key = 0; key < row_; ++key) {
+    const std::uint32_t own = r_after[key] - r_at[key];
+    double p = 0.0;
+    for (std::size_t k = 0; k < kReachScales; ++k) {
+      const auto reached = static_cast<std::int32_t>(r_hi[k][key] - r_lo[k][key] - own);
+      p += weight[k] - weight_per_note[k] * reached;
+    }
+    price[key] = p;
   }
   row_event_[e % kRows] = e;
   return price;

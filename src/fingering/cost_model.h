@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -401,9 +402,21 @@ inline double transition_cost(const CostModel& model, const Option& a, unsigned 
   double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
   cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
   cost += hm.cut_sustain_cost * strings_in(a_rings & b.v.string_mask);
-  for (std::size_t i = 0; i < kFingers; ++i)
-    if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i])
-      cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+  // The fingers down in both that move, found without a branch per finger (in the searches' hot
+  // loop which fingers move is a coin toss to the branch predictor): per 16-bit lane i (finger
+  // i + 1) of the spots packed in one word, its top bit set when the finger moves.
+  auto packed = [](const FingerSpots& s) {
+    std::uint64_t w = 0;
+    for (std::size_t i = 0; i < kFingers; ++i) w |= std::uint64_t{static_cast<std::uint16_t>(s[i])} << (16 * i);
+    return w;
+  };
+  constexpr std::uint64_t kTop = 0x8000800080008000u, kLow = ~kTop;
+  const std::uint64_t pa = packed(a.spot), pb = packed(b.spot), differ = pa ^ pb;
+  std::uint64_t moved = ~(pa | pb) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
+  for (; moved; moved &= moved - 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(moved) / 16);
+    cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+  }
   return cost;
 }
 
