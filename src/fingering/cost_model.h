@@ -154,8 +154,15 @@ class CostModel {
     return finger_too_fast(h.last_spot[is], to, onset_s - h.last_press_s[is]);
   }
   // ... a finger pressing `to` `gap` seconds after it pressed `from` (-1: none).
+  // Worked out without branches (the searches price many fingers whose moves and gaps vary at
+  // random): the time finger_lacking_s gives, but <= 0 rather than 0 after a long gap (the travel
+  // is at most finger_travel_max_s_), which prices the same.
   double finger_too_fast(std::int16_t from, std::int16_t to, double gap) const {
-    return too_fast_price(finger_lacking_s(from, to, gap));
+    const bool moves = (from >= 0) & (from != to);
+    const std::size_t at = moves ? static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to) : 0;
+    const double lacking = hand_.finger_reuse_s + finger_travel_s_[at] - gap;
+    const double price = hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking;
+    return moves & (lacking > 0.0) ? price : 0.0;
   }
   // ... the time it lacks (<= 0: none).
   double finger_lacking_s(std::int16_t from, std::int16_t to, double gap) const {

@@ -77,8 +77,9 @@ void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add
     else
       add(kMove);
   }
-  for (int j = 0; j < kFingers; ++j)
-    if (j != fi - 1 && prev.spot[static_cast<std::size_t>(j)] == here) add(kSwap);
+  int swaps = 0;  // counted without a branch per finger: which fingers hold the spot varies at random
+  for (int j = 0; j < kFingers; ++j) swaps += (j != fi - 1) & (prev.spot[static_cast<std::size_t>(j)] == here);
+  for (; swaps > 0; --swaps) add(kSwap);
 }
 
 template <class Add>
