@@ -403,8 +403,8 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
 // change of position, also into an event of open strings (the motion would make it later, before
 // the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
-inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b,
-                              double gap_s) {
+[[gnu::always_inline]] inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings,
+                                                     const Option& b, double gap_s) {
   const HandModel& hm = model.hand();
   double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
   cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
