@@ -1,6 +1,7 @@
 #include "finger_pass.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -332,25 +333,52 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     int adds;
     std::array<double, 2> weight;
   };
+  // Pieces repeat their hand shapes: a shape's ways, and what each costs whatever came before
+  // (reach and own features, before `adjust`), are worked out once per distinct shape (its spots
+  // and the plan's fingers, all that they read).
+  struct Ways {
+    std::vector<ShapeFingers> ways;
+    std::vector<double> own;
+    std::array<unsigned, kFingers> fingers_of{};  // per note, bit fi: some way puts it on finger fi
+    int lowest = 0, highest = 0;                  // the ways' hand positions
+  };
+  std::vector<Ways> known;
+  std::map<std::array<std::int8_t, 3 * kFingers + 1>, std::uint32_t> known_of;
+  auto ways_of = [&](const HeldShape& s) -> const Ways& {
+    std::array<std::int8_t, 3 * kFingers + 1> key{};
+    key[0] = static_cast<std::int8_t>(s.n);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(s.n); ++k)
+      key[1 + 3 * k] = s.string[k], key[2 + 3 * k] = s.fret[k], key[3 + 3 * k] = s.planned[k];
+    const auto [it, fresh] = known_of.try_emplace(key, static_cast<std::uint32_t>(known.size()));
+    if (!fresh) return known[it->second];
+    Ways& w = known.emplace_back();
+    shape_fingerings(s, w.ways);
+    w.own.resize(w.ways.size());
+    w.lowest = w.highest = w.ways[0].position;
+    for (std::size_t c = 0; c < w.ways.size(); ++c) {
+      const ShapeFingers& f = w.ways[c];
+      for (int k = 0; k < s.n; ++k) w.fingers_of[static_cast<std::size_t>(k)] |= 1u << f[static_cast<std::size_t>(k)];
+      double cost = reach_cost(model, s, f);
+      own_features(s, f, [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
+      w.own[c] = cost;
+      w.lowest = std::min(w.lowest, f.position), w.highest = std::max(w.highest, f.position);
+    }
+    return w;
+  };
   std::vector<Hyp> prev{Hyp{0.0, PassState{}, 0, ShapeFingers{}}}, keep;
   std::vector<Step> next;
-  std::vector<ShapeFingers> ways;
   std::vector<double> own;
   std::vector<std::array<std::array<double, kFingers>, kFingers>> note_cost;  // [hypothesis][note][finger - 1]
   std::vector<ShiftPart> shift_part;                                          // [hypothesis][position - lowest]
   for (std::size_t si = 0; si < shapes.size(); ++si) {
     const HeldShape& s = shapes[si];
-    shape_fingerings(s, ways);
-    // What each way costs whatever came before: once per way, not once per hypothesis.
-    own.resize(ways.size());
-    int lowest = ways[0].position, highest = ways[0].position;
-    for (std::size_t c = 0; c < own.size(); ++c) {
-      double cost = reach_cost(model, s, ways[c]);
-      own_features(s, ways[c], [&](int k) { cost += options.weights[static_cast<std::size_t>(k)]; });
-      if (adjust) cost += adjust(si, ways[c]);
-      own[c] = cost;
-      lowest = std::min(lowest, ways[c].position), highest = std::max(highest, ways[c].position);
-    }
+    const Ways& shape_ways = ways_of(s);
+    const std::vector<ShapeFingers>& ways = shape_ways.ways;
+    const std::array<unsigned, kFingers>& fingers_of = shape_ways.fingers_of;
+    const int lowest = shape_ways.lowest, highest = shape_ways.highest;
+    own = shape_ways.own;
+    if (adjust)
+      for (std::size_t c = 0; c < own.size(); ++c) own[c] += adjust(si, ways[c]);
     // What each note costs on each finger after each hypothesis (its time and its move), and what
     // the shift to each of the ways' positions costs: once per hypothesis, not once per way.
     const auto positions = static_cast<std::size_t>(highest - lowest + 1);
@@ -360,6 +388,7 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       const PassState& st = prev[h].state;
       for (int k = 0; k < s.n; ++k)
         for (int fi = 1; fi <= kFingers; ++fi) {
+          if (!(fingers_of[static_cast<std::size_t>(k)] & (1u << fi))) continue;
           double cost = note_time_cost(model, s, k, fi, st);
           note_features(s, k, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
           note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
@@ -405,8 +434,9 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     for (const Step& hyp : next) {
       const PassState st = after(s, ways[hyp.cand], prev[hyp.back].state);
       bool same = false;  // one hypothesis per way the fingers stand after the shape
+      const auto spots = std::bit_cast<std::uint64_t>(st.spot);  // the four spots compared at once
       for (const Hyp& k : keep)
-        if (k.state.spot == st.spot && k.state.position == st.position) same = true;
+        if (std::bit_cast<std::uint64_t>(k.state.spot) == spots && k.state.position == st.position) same = true;
       if (same) continue;
       keep.push_back(Hyp{hyp.cost, st, hyp.back, ways[hyp.cand]});
       if (keep.size() >= beam) break;
