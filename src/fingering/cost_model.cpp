@@ -491,6 +491,11 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     price_phrase_reach(t, model, reach);
   } else if (priced) {
     t.lazy_reach = std::make_shared<PhraseReach>(score, model, C);
+    if (EventTable::reach_keys(C) <= 64) {
+      t.proto_reach_keys.assign(t.protos.size(), 0);
+      for (std::size_t p = 0; p < t.protos.size(); ++p)
+        for (const Option& o : t.protos[p]) t.proto_reach_keys[p] |= std::uint64_t{1} << t.reach_key(o);
+    }
   }
   return t;
 }
@@ -576,7 +581,10 @@ const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
     weight[k] = model_->hand().phrase_reach_cost[k];
     weight_per_note[k] = weight[k] * (1.0 / around);
   }
+  const bool every_key = t.proto_reach_keys.empty();
+  const std::uint64_t keys = every_key ? 0 : t.proto_reach_keys[t.proto[e]];
   for (std::size_t key = 0; key < row_; ++key) {
+    if (!every_key && !((keys >> key) & 1u)) continue;
     const std::uint32_t own = r_after[key] - r_at[key];
     double p = 0.0;
     for (std::size_t k = 0; k < kReachScales; ++k) {

@@ -255,7 +255,8 @@ class PhraseReach {
   // The notes of the events within kReachEvents[k] of e (not e's own): how many (`around`, false
   // when none), and of those how many each reach key reaches (`reached`, reach_keys of them).
   bool scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached);
-  // reach_cost of every reach key at event e (reach_keys doubles, valid until the next call).
+  // reach_cost of the reach keys at event e (reach_keys doubles, valid until the next call): those
+  // of the event's options (EventTable::proto_reach_keys), every key when the table has none.
   const double* prices(const EventTable& t, std::size_t e);
 
  private:
@@ -299,6 +300,9 @@ struct EventTable {
   std::vector<float> unreached;
   std::vector<double> reach_price;
   std::shared_ptr<PhraseReach> lazy_reach;
+  // Per proto with lazy_reach, bit key: some option has that reach_key (all lazy_reach prices; the
+  // others are never read). Empty when the keys do not fit one word.
+  std::vector<std::uint64_t> proto_reach_keys;
   static int reach_keys(int positions) { return 2 * (positions + 1); }
   int reach_key(const Option& o) const {
     if (o.v.fretted == 0) return o.c;
