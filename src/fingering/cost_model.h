@@ -417,6 +417,7 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
   // loop which fingers move is a coin toss to the branch predictor): per 16-bit lane i (finger
   // i + 1) of the spots packed in one word, its top bit set when the finger moves.
   auto packed = [](const FingerSpots& s) {
+    if constexpr (std::endian::native == std::endian::little) return std::bit_cast<std::uint64_t>(s);  // one load
     std::uint64_t w = 0;
     for (std::size_t i = 0; i < kFingers; ++i) w |= std::uint64_t{static_cast<std::uint16_t>(s[i])} << (16 * i);
     return w;
