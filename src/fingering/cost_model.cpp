@@ -508,7 +508,9 @@ PhraseReach::PhraseReach(const Score& score, const CostModel& model, int positio
       rows_(kRows * row_, 0.0),
       row_event_(kRows, SIZE_MAX),
       reached_(row_),
-      at_(row_) {}
+      at_(row_),
+      reaching_(kPitches * row_),
+      pitch_reached_(kPitches, -1) {}
 
 void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
   // Differences of sums from any common start are the same counts: restart where the ring has no
@@ -518,33 +520,42 @@ void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
     std::fill_n(sums(a), row_ + 1, 0u);
     any_ = true;
   }
-  const int C = t.positions;
-  std::array<StringFret, kStrings> cands{};
   while (hi_ < b) {
     const std::uint32_t* prev = sums(hi_);
     std::uint32_t* next = sums(hi_ + 1);
     std::copy_n(prev, row_ + 1, next);
     for (std::size_t idx : t.events[hi_]) {
-      const int n = model_->candidates(score_->notes[idx].pitch, cands);
-      if (n == 0) continue;
+      const char* at = keys_reaching(score_->notes[idx].pitch, t.positions);
+      if (!at) continue;
       ++next[row_];
-      std::fill(at_.begin(), at_.end(), 0);
-      for (int k = 0; k < n; ++k) {
-        const int f = cands[static_cast<std::size_t>(k)].fret;
-        if (f == 0) {
-          std::fill(at_.begin(), at_.end(), 1);
-          break;
-        }
-        // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
-        for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at_[static_cast<std::size_t>(c)] = 1;
-        // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
-        for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at_[static_cast<std::size_t>(C + 1 + m)] = 1;
-      }
-      for (std::size_t key = 0; key < row_; ++key) next[key] += static_cast<std::uint32_t>(at_[key]);
+      for (std::size_t key = 0; key < row_; ++key) next[key] += static_cast<std::uint32_t>(at[key]);
     }
     ++hi_;
     if (hi_ - lo_ >= kSums) ++lo_;
   }
+}
+
+const char* PhraseReach::keys_reaching(int pitch, int C) {
+  const bool cached = pitch >= 0 && pitch < kPitches;
+  char* at = cached ? &reaching_[static_cast<std::size_t>(pitch) * row_] : at_.data();
+  if (cached && pitch_reached_[static_cast<std::size_t>(pitch)] >= 0)
+    return pitch_reached_[static_cast<std::size_t>(pitch)] ? at : nullptr;
+  std::array<StringFret, kStrings> cands{};
+  const int n = model_->candidates(pitch, cands);
+  std::fill_n(at, row_, 0);
+  for (int k = 0; k < n; ++k) {
+    const int f = cands[static_cast<std::size_t>(k)].fret;
+    if (f == 0) {
+      std::fill_n(at, row_, 1);
+      break;
+    }
+    // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
+    for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at[static_cast<std::size_t>(c)] = 1;
+    // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
+    for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
+  }
+  if (cached) pitch_reached_[static_cast<std::size_t>(pitch)] = n > 0;
+  return n > 0 ? at : nullptr;
 }
 
 bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached) {

@@ -261,6 +261,9 @@ class PhraseReach {
 
  private:
   void cover(const EventTable& t, std::size_t a, std::size_t b);  // running sums for events a..b
+  // Per reach key, 1 if a note of `pitch` is within its reach (a row of reach_keys), nullptr when no
+  // string plays the pitch; a MIDI pitch's row is worked out once.
+  const char* keys_reaching(int pitch, int C);
   std::uint32_t* sums(std::size_t j) { return &sums_[(j % kSums) * (row_ + 1)]; }
 
   static constexpr std::size_t kSums = 64;   // > 2 * kReachEvents.back() + 2
@@ -276,7 +279,10 @@ class PhraseReach {
   std::vector<double> rows_;
   std::vector<std::size_t> row_event_;
   std::vector<std::int32_t> reached_;
-  std::vector<char> at_;
+  std::vector<char> at_;  // keys_reaching's row for a pitch outside MIDI's
+  static constexpr int kPitches = 128;
+  std::vector<char> reaching_;              // [pitch * row_ + key]
+  std::vector<std::int8_t> pitch_reached_;  // per pitch: -1 not yet worked out, 0 no string plays it, 1 a row
 };
 
 // The events of a score with every option of each. Built once per plan.
