@@ -491,6 +491,11 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     price_phrase_reach(t, model, reach);
   } else if (priced) {
     t.lazy_reach = std::make_shared<PhraseReach>(score, model, C);
+    if (EventTable::reach_keys(C) <= 64) {
+      t.proto_reach_keys.assign(t.protos.size(), 0);
+      for (std::size_t p = 0; p < t.protos.size(); ++p)
+        for (const Option& o : t.protos[p]) t.proto_reach_keys[p] |= std::uint64_t{1} << t.reach_key(o);
+    }
   }
   return t;
 }
@@ -503,7 +508,9 @@ PhraseReach::PhraseReach(const Score& score, const CostModel& model, int positio
       rows_(kRows * row_, 0.0),
       row_event_(kRows, SIZE_MAX),
       reached_(row_),
-      at_(row_) {}
+      at_(row_),
+      reaching_(kPitches * row_),
+      pitch_reached_(kPitches, -1) {}
 
 void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
   // Differences of sums from any common start are the same counts: restart where the ring has no
@@ -513,33 +520,42 @@ void PhraseReach::cover(const EventTable& t, std::size_t a, std::size_t b) {
     std::fill_n(sums(a), row_ + 1, 0u);
     any_ = true;
   }
-  const int C = t.positions;
-  std::array<StringFret, kStrings> cands{};
   while (hi_ < b) {
     const std::uint32_t* prev = sums(hi_);
     std::uint32_t* next = sums(hi_ + 1);
     std::copy_n(prev, row_ + 1, next);
     for (std::size_t idx : t.events[hi_]) {
-      const int n = model_->candidates(score_->notes[idx].pitch, cands);
-      if (n == 0) continue;
+      const char* at = keys_reaching(score_->notes[idx].pitch, t.positions);
+      if (!at) continue;
       ++next[row_];
-      std::fill(at_.begin(), at_.end(), 0);
-      for (int k = 0; k < n; ++k) {
-        const int f = cands[static_cast<std::size_t>(k)].fret;
-        if (f == 0) {
-          std::fill(at_.begin(), at_.end(), 1);
-          break;
-        }
-        // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
-        for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at_[static_cast<std::size_t>(c)] = 1;
-        // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
-        for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at_[static_cast<std::size_t>(C + 1 + m)] = 1;
-      }
-      for (std::size_t key = 0; key < row_; ++key) next[key] += static_cast<std::uint32_t>(at_[key]);
+      for (std::size_t key = 0; key < row_; ++key) next[key] += static_cast<std::uint32_t>(at[key]);
     }
     ++hi_;
     if (hi_ - lo_ >= kSums) ++lo_;
   }
+}
+
+const char* PhraseReach::keys_reaching(int pitch, int C) {
+  const bool cached = pitch >= 0 && pitch < kPitches;
+  char* at = cached ? &reaching_[static_cast<std::size_t>(pitch) * row_] : at_.data();
+  if (cached && pitch_reached_[static_cast<std::size_t>(pitch)] >= 0)
+    return pitch_reached_[static_cast<std::size_t>(pitch)] ? at : nullptr;
+  std::array<StringFret, kStrings> cands{};
+  const int n = model_->candidates(pitch, cands);
+  std::fill_n(at, row_, 0);
+  for (int k = 0; k < n; ++k) {
+    const int f = cands[static_cast<std::size_t>(k)].fret;
+    if (f == 0) {
+      std::fill_n(at, row_, 1);
+      break;
+    }
+    // The hand at c: frets c - 1 .. c + 4 (its four and a fret of stretch either side).
+    for (int c = std::max(1, f - 4); c <= std::min(f + 1, C); ++c) at[static_cast<std::size_t>(c)] = 1;
+    // A stopped voicing whose middle fret is m: m - 3 .. m + 3.
+    for (int m = std::max(1, f - 3); m <= std::min(f + 3, C); ++m) at[static_cast<std::size_t>(C + 1 + m)] = 1;
+  }
+  if (cached) pitch_reached_[static_cast<std::size_t>(pitch)] = n > 0;
+  return n > 0 ? at : nullptr;
 }
 
 bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached) {
@@ -560,14 +576,33 @@ bool PhraseReach::scale(const EventTable& t, std::size_t e, int k, double& aroun
 const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
   double* price = &rows_[(e % kRows) * row_];
   if (row_event_[e % kRows] == e) return price;
-  std::fill_n(price, row_, 0.0);
-  for (int k = 0; k < kReachScales; ++k) {
-    double around = 0.0;
-    const std::int32_t* reached = nullptr;
-    if (!scale(t, e, k, around, reached)) continue;
-    const double inv = 1.0 / around;
-    const double weight = model_->hand().phrase_reach_cost[static_cast<std::size_t>(k)];
-    for (std::size_t key = 0; key < row_; ++key) price[key] += weight - weight * inv * reached[key];
+  // scale()'s counts for every scale in one pass over the keys, each price summed in scale order
+  // as one pass per scale would. A scale with no notes around adds +0.0 (its weights zero), which
+  // leaves a sum that started at +0.0 as it was.
+  const std::size_t E = t.events.size(), far = kReachEvents.back();
+  cover(t, e > far ? e - far : 0, std::min(E, e + far + 1));
+  const std::uint32_t *r_after = sums(e + 1), *r_at = sums(e);
+  std::array<const std::uint32_t*, kReachScales> r_hi{}, r_lo{};
+  std::array<double, kReachScales> weight{}, weight_per_note{};
+  for (std::size_t k = 0; k < kReachScales; ++k) {
+    const std::size_t w = kReachEvents[k];
+    r_hi[k] = sums(std::min(E, e + w + 1)), r_lo[k] = sums(e > w ? e - w : 0);
+    const double around = r_hi[k][row_] - r_lo[k][row_] - (r_after[row_] - r_at[row_]);
+    if (around <= 0) continue;
+    weight[k] = model_->hand().phrase_reach_cost[k];
+    weight_per_note[k] = weight[k] * (1.0 / around);
+  }
+  const bool every_key = t.proto_reach_keys.empty();
+  const std::uint64_t keys = every_key ? 0 : t.proto_reach_keys[t.proto[e]];
+  for (std::size_t key = 0; key < row_; ++key) {
+    if (!every_key && !((keys >> key) & 1u)) continue;
+    const std::uint32_t own = r_after[key] - r_at[key];
+    double p = 0.0;
+    for (std::size_t k = 0; k < kReachScales; ++k) {
+      const auto reached = static_cast<std::int32_t>(r_hi[k][key] - r_lo[k][key] - own);
+      p += weight[k] - weight_per_note[k] * reached;
+    }
+    price[key] = p;
   }
   row_event_[e % kRows] = e;
   return price;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -153,8 +154,15 @@ class CostModel {
     return finger_too_fast(h.last_spot[is], to, onset_s - h.last_press_s[is]);
   }
   // ... a finger pressing `to` `gap` seconds after it pressed `from` (-1: none).
+  // Worked out without branches (the searches price many fingers whose moves and gaps vary at
+  // random): the time finger_lacking_s gives, but <= 0 rather than 0 after a long gap (the travel
+  // is at most finger_travel_max_s_), which prices the same.
   double finger_too_fast(std::int16_t from, std::int16_t to, double gap) const {
-    return too_fast_price(finger_lacking_s(from, to, gap));
+    const bool moves = (from >= 0) & (from != to);
+    const std::size_t at = moves ? static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to) : 0;
+    const double lacking = hand_.finger_reuse_s + finger_travel_s_[at] - gap;
+    const double price = hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking;
+    return moves & (lacking > 0.0) ? price : 0.0;
   }
   // ... the time it lacks (<= 0: none).
   double finger_lacking_s(std::int16_t from, std::int16_t to, double gap) const {
@@ -247,11 +255,15 @@ class PhraseReach {
   // The notes of the events within kReachEvents[k] of e (not e's own): how many (`around`, false
   // when none), and of those how many each reach key reaches (`reached`, reach_keys of them).
   bool scale(const EventTable& t, std::size_t e, int k, double& around, const std::int32_t*& reached);
-  // reach_cost of every reach key at event e (reach_keys doubles, valid until the next call).
+  // reach_cost of the reach keys at event e (reach_keys doubles, valid until the next call): those
+  // of the event's options (EventTable::proto_reach_keys), every key when the table has none.
   const double* prices(const EventTable& t, std::size_t e);
 
  private:
   void cover(const EventTable& t, std::size_t a, std::size_t b);  // running sums for events a..b
+  // Per reach key, 1 if a note of `pitch` is within its reach (a row of reach_keys), nullptr when no
+  // string plays the pitch; a MIDI pitch's row is worked out once.
+  const char* keys_reaching(int pitch, int C);
   std::uint32_t* sums(std::size_t j) { return &sums_[(j % kSums) * (row_ + 1)]; }
 
   static constexpr std::size_t kSums = 64;   // > 2 * kReachEvents.back() + 2
@@ -267,7 +279,10 @@ class PhraseReach {
   std::vector<double> rows_;
   std::vector<std::size_t> row_event_;
   std::vector<std::int32_t> reached_;
-  std::vector<char> at_;
+  std::vector<char> at_;  // keys_reaching's row for a pitch outside MIDI's
+  static constexpr int kPitches = 128;
+  std::vector<char> reaching_;              // [pitch * row_ + key]
+  std::vector<std::int8_t> pitch_reached_;  // per pitch: -1 not yet worked out, 0 no string plays it, 1 a row
 };
 
 // The events of a score with every option of each. Built once per plan.
@@ -291,16 +306,23 @@ struct EventTable {
   std::vector<float> unreached;
   std::vector<double> reach_price;
   std::shared_ptr<PhraseReach> lazy_reach;
+  // Per proto with lazy_reach, bit key: some option has that reach_key (all lazy_reach prices; the
+  // others are never read). Empty when the keys do not fit one word.
+  std::vector<std::uint64_t> proto_reach_keys;
   static int reach_keys(int positions) { return 2 * (positions + 1); }
   int reach_key(const Option& o) const {
     if (o.v.fretted == 0) return o.c;
     return positions + 1 + std::clamp((o.v.fmin + o.v.fmax + 1) / 2, 1, positions);
   }
-  double reach_cost(std::size_t e, const Option& o) const {
-    if (lazy_reach) return lazy_reach->prices(*this, e)[static_cast<std::size_t>(reach_key(o))];
-    return reach_price.empty() ? 0.0
-                               : reach_price[e * static_cast<std::size_t>(reach_keys(positions)) +
-                                             static_cast<std::size_t>(reach_key(o))];
+  double reach_cost(std::size_t e, const Option& o) const { return reach_cost_from(reach_costs(e), o); }
+  // ... from event e's row of prices, per reach key (nullptr: none priced), for a search pricing
+  // many options of one event.
+  const double* reach_costs(std::size_t e) const {
+    if (lazy_reach) return lazy_reach->prices(*this, e);
+    return reach_price.empty() ? nullptr : &reach_price[e * static_cast<std::size_t>(reach_keys(positions))];
+  }
+  double reach_cost_from(const double* prices, const Option& o) const {
+    return prices ? prices[static_cast<std::size_t>(reach_key(o))] : 0.0;
   }
   const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
   std::uint32_t c_begin(std::size_t e, int c) const {
@@ -391,15 +413,28 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
 // change of position, also into an event of open strings (the motion would make it later, before
 // the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
-inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b,
-                              double gap_s) {
+[[gnu::always_inline]] inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings,
+                                                     const Option& b, double gap_s) {
   const HandModel& hm = model.hand();
   double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
   cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
   cost += hm.cut_sustain_cost * strings_in(a_rings & b.v.string_mask);
-  for (std::size_t i = 0; i < kFingers; ++i)
-    if (b.spot[i] >= 0 && a.spot[i] >= 0 && a.spot[i] != b.spot[i])
-      cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+  // The fingers down in both that move, found without a branch per finger (in the searches' hot
+  // loop which fingers move is a coin toss to the branch predictor): per 16-bit lane i (finger
+  // i + 1) of the spots packed in one word, its top bit set when the finger moves.
+  auto packed = [](const FingerSpots& s) {
+    if constexpr (std::endian::native == std::endian::little) return std::bit_cast<std::uint64_t>(s);  // one load
+    std::uint64_t w = 0;
+    for (std::size_t i = 0; i < kFingers; ++i) w |= std::uint64_t{static_cast<std::uint16_t>(s[i])} << (16 * i);
+    return w;
+  };
+  constexpr std::uint64_t kTop = 0x8000800080008000u, kLow = ~kTop;
+  const std::uint64_t pa = packed(a.spot), pb = packed(b.spot), differ = pa ^ pb;
+  std::uint64_t moved = ~(pa | pb) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
+  for (; moved; moved &= moved - 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(moved) / 16);
+    cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+  }
   return cost;
 }
 
