@@ -208,7 +208,13 @@ Score load_score(const InputOptions& in, const Fretboard& board, OutOfRange poli
 fingering::Plan make_plan(const Score& score, const Fretboard& board, const FingeringOptions& f) {
   if (!f.refinger) {
     std::string why;
-    if (auto given = plan_from_score(score, board, &why)) return *given;
+    if (auto given = plan_from_score(score, board, &why)) {
+      // Strings and frets from the file; fingers too when it gives any, else the finger pass's.
+      const bool fingers =
+          std::any_of(score.notes.begin(), score.notes.end(), [](const Note& n) { return n.finger >= 0; });
+      if (!fingers) fingering::finger_given(score, board, *given, make_handrix_options(f));
+      return *given;
+    }
     if (!why.empty()) {
       fingering::Plan p = fingering::plan_with(f.method, score, board, make_handrix_options(f));
       p.warnings.insert(p.warnings.begin(), "the file's fingering is not used: " + why);

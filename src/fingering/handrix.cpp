@@ -172,6 +172,13 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
   return plan_of_path(Method::kWindow, score, table, model, path, options);
 }
 
+void finger_given(const Score& score, const Fretboard& board, Plan& plan, const HandrixOptions& options) {
+  check(options);
+  const CostModel model(board, options.hand);
+  detail::assign_fingers(score, plan, group_events(score, options.chord_tolerance_s), model, options);
+  assign_right_hand(score, plan, options.chord_tolerance_s);
+}
+
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);

@@ -155,6 +155,31 @@ INSTANTIATE_TEST_SUITE_P(Cli, EveryClassTabMidiFile, ::testing::ValuesIn(classta
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryClassTabMidiFile);  // the shared data is absent
 
+// A tab gives strings and frets; where it gives no fingers, the hands' fingers are the finger
+// pass's (and the right hand's alternation), not one finger per fret from the chord's lowest fret,
+// which put one fingertip on two strings at a fret. Three ClassTab tabs without fingers, as given:
+// 693 of 988 notes hit that way, 942 now.
+TEST(Cli, ATabWithoutFingersIsFingeredAsThePlannerFingersItsStrings) {
+  GTR_REQUIRE_SHARED(dir, "classtab");
+  int notes = 0, hits = 0;
+  for (const char* name : {"abreu_ticotico", "allison_almain", "amik_ace"}) {
+    const fs::path tab = dir / (std::string(name) + ".txt");
+    ASSERT_TRUE(fs::exists(tab)) << tab;
+    const fs::path wav = fs::temp_directory_path() / ("gtr_tab_" + std::to_string(::getpid()) + ".wav");
+    Result r = run("render '" + tab.string() + "' -o " + wav.string());
+    ASSERT_EQ(r.status, 0) << tab << ": " << r.err;
+    fs::remove(wav);
+    int n = 0, h = 0;
+    const auto at = r.err.find(" notes: ");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const auto from = r.err.rfind(' ', at - 1) + 1;
+    ASSERT_EQ(std::sscanf(r.err.c_str() + from, "%d notes: %d hit", &n, &h), 2) << r.err;
+    std::printf("%s: %d of %d notes hit\n", name, h, n);
+    notes += n, hits += h;
+  }
+  EXPECT_GE(hits, 0.9 * notes) << hits << " of " << notes;
+}
+
 TEST(Cli, TheClassTabMidiFilesAreThere) {
   GTR_REQUIRE_SHARED(dir, "classtab-midi");
   EXPECT_GE(classtab_midi_files().size(), 1u);

@@ -167,3 +167,23 @@ TEST(FingerPass, TheFitLearnsTheTabsFingers) {
     EXPECT_EQ(plan.notes[b * 5 + 3].finger, 1) << "bar " << b;
   }
 }
+
+// A tab's strings and frets fingered by finger_given: the pass's left hand (the A-minor shape as the
+// fitted weights hold it), the right hand's alternation, strings and frets kept.
+TEST(FingerPass, FingerGivenFingersATabsStringsAndFrets) {
+  const Written w = a_minor_then_c(2, 0.125);
+  Plan plan = w.plan;
+  finger_given(w.score, Fretboard{}, plan);
+  EXPECT_EQ(plan.notes[1].finger, 2) << "E3";
+  EXPECT_EQ(plan.notes[2].finger, 3) << "A3";
+  EXPECT_EQ(plan.notes[3].finger, 1) << "C4";
+  for (std::size_t i = 0; i < plan.notes.size(); ++i) {
+    EXPECT_EQ(plan.notes[i].string, w.plan.notes[i].string);
+    EXPECT_EQ(plan.notes[i].fret, w.plan.notes[i].fret);
+    if (plan.notes[i].string >= 4) {
+      EXPECT_EQ(plan.notes[i].pluck, PluckFinger::kThumb) << i;
+    }
+  }
+  // The treble strings alternate: no finger plucks two notes in a row.
+  EXPECT_NE(plan.notes[2].pluck, plan.notes[3].pluck);
+}

@@ -230,6 +230,11 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
 // Every note decided on arrival by a LiveFingerer, in onset order (method "live").
 Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
 
+// The hands' fingers for a plan whose strings and frets are given (a tab's): the left hand's by the
+// finger pass (when options.finger_pass.enabled), the right hand's by assign_right_hand. Strings
+// and frets stay.
+void finger_given(const Score& score, const Fretboard& board, Plan& plan, const HandrixOptions& options = {});
+
 // The plucking hand: thumb (p) for strings 4-6, i m a on the treble with alternation (no finger
 // plucks twice in a row where another can), chords one finger per string. Fills Plan::notes[].pluck.
 void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s = 0.025);
