@@ -30,8 +30,10 @@ EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, 
   auto finger_of = [](const fingering::NoteFingering& f) {
     return f.finger >= 1 && f.finger <= 4 ? f.finger : std::clamp(f.fret - std::max(1, f.hand_position) + 1, 1, 4);
   };
-  // Each finger's fretted notes of the event: how many, at which frets, on which strings.
+  // Each finger's fretted notes of the event (how many, at which frets, on which strings), and the
+  // barre's fret and lowest-pitched string.
   std::array<int, kFingers> count{}, fret_lo{}, fret_hi{}, string_lo{}, string_hi{};
+  int barre_fret = -1, barre_string = 0;
   for (std::size_t idx : event) {
     if (idx >= n_notes || plan.notes[idx].fret <= 0) continue;
     const auto& f = plan.notes[idx];
@@ -40,20 +42,13 @@ EventPresses add_event_presses(const Score& score, const fingering::Plan& plan, 
     fret_lo[k] = first ? f.fret : std::min(fret_lo[k], f.fret), fret_hi[k] = std::max(fret_hi[k], f.fret);
     string_lo[k] = first ? f.string : std::min(string_lo[k], f.string);
     string_hi[k] = std::max(string_hi[k], f.string);
+    if (f.barre && (f.finger == 1 || f.finger == 0) && f.string > barre_string)
+      barre_fret = f.fret, barre_string = f.string;
   }
   auto two_strings = [&](int finger) {
     const std::size_t k = u(finger);
     return count[k] == 2 && fret_lo[k] == fret_hi[k] && string_hi[k] - string_lo[k] == 1;
   };
-  int barre_fret = -1, barre_string = 0;
-  for (std::size_t idx : event) {
-    if (idx >= n_notes) continue;
-    const auto& f = plan.notes[idx];
-    if (f.barre && f.fret > 0 && (f.finger == 1 || f.finger == 0) && f.string > barre_string) {
-      barre_fret = f.fret;
-      barre_string = f.string;
-    }
-  }
   for (std::size_t idx : event) {
     if (idx >= n_notes) continue;
     const auto& f = plan.notes[idx];
