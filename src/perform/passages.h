@@ -294,6 +294,9 @@ class PassageRehearsal {
     fingering::HandrixOptions o = options_;
     o.avoid.clear();
     o.finger_pass.enabled = o.finger_pass.enabled && o.finger_pass.in_rehearsal;
+    // Every way to each option, not the window's beam of the few cheapest: the way around a miss
+    // (a shift made events earlier, as time is priced here) is seldom among them where it starts.
+    o.window_beam = std::numeric_limits<int>::max();
     const std::size_t lo = ev_.first[e0], hi = ev_.first[e1];
     for (const fingering::AvoidedFingering& x : options_.avoid)
       if (x.note >= lo && x.note < hi) o.avoid.push_back({x.note - lo, x.string, x.fret, x.finger});

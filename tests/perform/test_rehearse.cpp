@@ -334,3 +334,28 @@ TEST(Rehearse, APassageIsReplannedAroundItsMissesNotThePiece) {
   EXPECT_GE(changed, 1u);
   EXPECT_LE(changed, 40u);
 }
+
+// Dyens, Tango en Skai at 23.7 s (re-timed from 0): D minor at fret 10, A4 + F4 twice, then D4 and
+// a chord built up on it (B4 G#4 D4, then with F5) 86 ms apart, which only frets 12-13 and up play.
+// The plan's fingers change between those chords faster than fingers move (5 notes missed), and a
+// way the hands make differs from it events before the misses, where the window's beam of the
+// four cheapest ways had dropped it: the re-plans read every way (with the beam: still 5 missed).
+TEST(Rehearse, TheWayAroundATooFastChangeIsFoundWhereItStartsEventsBefore) {
+  const Fretboard board;
+  Score s;
+  auto chord = [&](double t, double d, std::initializer_list<int> pitches) {
+    for (const int p : pitches) s.notes.push_back({t, d, p, 90});
+  };
+  chord(0.0, 0.5, {74, 69, 65});
+  chord(0.517, 0.25, {69, 65});
+  chord(1.034, 0.25, {69, 65});
+  chord(1.293, 0.078, {62});
+  chord(1.379, 0.078, {71, 68, 62});
+  chord(1.465, 0.078, {77, 71, 68, 62});
+  chord(1.551, 0.25, {77, 71, 68, 62});
+  const fingering::HandrixOptions o;
+  const perform::Rehearsal plain = perform::rehearse(s, board, fingering::Method::kWindow, o, 0);
+  ASSERT_GE(misses(plain.performance), 4u) << "the plan was expected to change fingers too fast";
+  const perform::Rehearsal r = perform::rehearse(s, board, fingering::Method::kWindow, o, 6);
+  EXPECT_EQ(r.performance.summary.hits, r.performance.summary.notes) << misses(r.performance) << " missed";
+}

@@ -193,8 +193,8 @@ struct HandrixOptions {
   std::vector<AvoidedFingering> avoid;
   int lookahead = 6;  // W: note events read ahead (window mode)
   // Window mode: each event's options extend only the previous event's this many cheapest ways
-  // to get there (a beam; the global mode reads them all). 4 keeps the ClassTab figures of reading
-  // them all at half the time.
+  // to get there (a beam; the global mode and the rehearsal's re-plans read them all). 4 keeps
+  // the ClassTab figures of reading them all at half the time.
   int window_beam = 4;
   double chord_tolerance_s = 0.025;  // notes whose onsets lie this close form one event
   // Live mode: each chord note re-solves the chord so far as one event (all its voicings and hand
