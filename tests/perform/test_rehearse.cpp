@@ -188,9 +188,8 @@ TEST(Rehearse, OnceTheHandsWereTooSlowTheReplansPriceLackOfTimeAsTheHandsNeedIt)
     for (const perform::NoteOutcome& o : p.notes) n += o.cause == perform::MissCause::kTooFast;
     return n;
   };
-  // On the main search's first plan: the finger pass's (the default) leaves fewer shifts short of
-  // time here, and both prices end alike (39 too fast and 1,154 hits at the plan's price, 38 and
-  // 1,153 at the rehearsal's, 2026-12-25), so it cannot show what the price does.
+  // On the main search's first plan, whose shifts the price was measured on (13 too fast and
+  // 1,171 hits at the plan's price, 6 and 1,190 at the rehearsal's, 2026-12-25).
   fingering::HandrixOptions priced;
   priced.finger_pass.enabled = false;
   fingering::HandrixOptions as_planned = priced;
