@@ -209,10 +209,11 @@ fingering::Plan make_plan(const Score& score, const Fretboard& board, const Fing
   if (!f.refinger) {
     std::string why;
     if (auto given = plan_from_score(score, board, &why)) {
-      // Strings and frets from the file; fingers too when it gives any, else the finger pass's.
-      const bool fingers =
-          std::any_of(score.notes.begin(), score.notes.end(), [](const Note& n) { return n.finger >= 0; });
-      if (!fingers) fingering::finger_given(score, board, *given, make_handrix_options(f));
+      // Strings and frets from the file, and the fingers it gives; the stopped notes it gives none
+      // are fingered by the finger pass around those.
+      const bool unfingered =
+          std::any_of(score.notes.begin(), score.notes.end(), [](const Note& n) { return n.fret > 0 && n.finger < 1; });
+      if (unfingered) fingering::finger_given(score, board, *given, make_handrix_options(f));
       return *given;
     }
     if (!why.empty()) {

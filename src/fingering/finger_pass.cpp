@@ -482,11 +482,23 @@ void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<Shape
 }
 
 void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                    const CostModel& model, const HandrixOptions& options) {
+                    const CostModel& model, const HandrixOptions& options, const std::vector<std::int8_t>* kept) {
   if (!options.finger_pass.enabled) return;
   const auto shapes = held_shapes(score, plan, events, options.finger_pass.held_shape_s);
   ShapeAdjust adjust;
-  if (!options.avoid.empty()) {
+  if (kept) {
+    // A way that moves a kept finger costs an impossible assignment's price per such note (not
+    // +inf: a shape whose kept fingers no way holds still gets one).
+    const double price = options.hand.large_cost;
+    adjust = [&shapes, kept, price](std::size_t si, const ShapeFingers& f) {
+      double cost = 0.0;
+      const HeldShape& s = shapes[si];
+      for (int k = 0; k < s.n; ++k)
+        for (std::size_t i : s.notes[static_cast<std::size_t>(k)])
+          if ((*kept)[i] > 0 && (*kept)[i] != f[static_cast<std::size_t>(k)]) cost += price;
+      return cost;
+    };
+  } else if (!options.avoid.empty()) {
     std::multimap<std::size_t, const AvoidedFingering*> by_note;
     for (const AvoidedFingering& a : options.avoid) by_note.emplace(a.note, &a);
     const double price = options.hand.avoid_cost;
@@ -506,6 +518,9 @@ void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vecto
     };
   }
   apply_fingers(shapes, finger_shapes(shapes, model, options.finger_pass, adjust), plan);
+  if (kept)
+    for (std::size_t i = 0; i < plan.notes.size(); ++i)
+      if ((*kept)[i] > 0 && plan.notes[i].fret > 0) plan.notes[i].finger = (*kept)[i];
 }
 
 }  // namespace detail

@@ -54,8 +54,12 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
 // Writes the chosen fingers into the plan (finger, hand_position, barre of each stopped note).
 void apply_fingers(const std::vector<HeldShape>& shapes, const std::vector<ShapeFingers>& fingers, Plan& plan);
 
-// The pass on a planned score: shapes, search (avoiding `avoid`'s fingers), apply.
+// The pass on a planned score: shapes, search (avoiding `avoid`'s fingers), apply. With `kept`
+// (per note: a finger 1-4 to keep, else 0), the ways that keep those fingers are searched for, and
+// the kept fingers stand whatever the search found (then `avoid` is not read: a file's given
+// fingering is not rehearsed).
 void assign_fingers(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events,
-                    const CostModel& model, const HandrixOptions& options);
+                    const CostModel& model, const HandrixOptions& options,
+                    const std::vector<std::int8_t>* kept = nullptr);
 
 }  // namespace gtr::fingering::detail

@@ -175,7 +175,15 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
 void finger_given(const Score& score, const Fretboard& board, Plan& plan, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);
-  detail::assign_fingers(score, plan, group_events(score, options.chord_tolerance_s), model, options);
+  std::vector<std::int8_t> kept(score.notes.size(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < score.notes.size(); ++i)
+    if (score.notes[i].finger >= 1 && score.notes[i].finger <= detail::kFingers) {
+      kept[i] = static_cast<std::int8_t>(score.notes[i].finger);
+      any = true;
+    }
+  detail::assign_fingers(score, plan, group_events(score, options.chord_tolerance_s), model, options,
+                         any ? &kept : nullptr);
   assign_right_hand(score, plan, options.chord_tolerance_s);
 }
 

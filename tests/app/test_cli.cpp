@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "band_midi.h"
@@ -159,25 +160,46 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryClassTabMidiFile);  // the sh
 // pass's (and the right hand's alternation), not one finger per fret from the chord's lowest fret,
 // which put one fingertip on two strings at a fret. Three ClassTab tabs without fingers, as given:
 // 693 of 988 notes hit that way, 942 now.
-TEST(Cli, ATabWithoutFingersIsFingeredAsThePlannerFingersItsStrings) {
-  GTR_REQUIRE_SHARED(dir, "classtab");
+namespace {
+
+// Renders ClassTab tabs as written (their strings and frets): how many of their notes the hands hit.
+std::pair<int, int> hits_rendering_tabs(const fs::path& dir, std::initializer_list<const char*> names) {
   int notes = 0, hits = 0;
-  for (const char* name : {"abreu_ticotico", "allison_almain", "amik_ace"}) {
+  for (const char* name : names) {
     const fs::path tab = dir / (std::string(name) + ".txt");
-    ASSERT_TRUE(fs::exists(tab)) << tab;
+    EXPECT_TRUE(fs::exists(tab)) << tab;
     const fs::path wav = fs::temp_directory_path() / ("gtr_tab_" + std::to_string(::getpid()) + ".wav");
     Result r = run("render '" + tab.string() + "' -o " + wav.string());
-    ASSERT_EQ(r.status, 0) << tab << ": " << r.err;
+    EXPECT_EQ(r.status, 0) << tab << ": " << r.err;
     fs::remove(wav);
     int n = 0, h = 0;
     const auto at = r.err.find(" notes: ");
-    ASSERT_NE(at, std::string::npos) << r.err;
+    EXPECT_NE(at, std::string::npos) << r.err;
+    if (at == std::string::npos) continue;
     const auto from = r.err.rfind(' ', at - 1) + 1;
-    ASSERT_EQ(std::sscanf(r.err.c_str() + from, "%d notes: %d hit", &n, &h), 2) << r.err;
+    EXPECT_EQ(std::sscanf(r.err.c_str() + from, "%d notes: %d hit", &n, &h), 2) << r.err;
     std::printf("%s: %d of %d notes hit\n", name, h, n);
     notes += n, hits += h;
   }
+  return {hits, notes};
+}
+
+}  // namespace
+
+TEST(Cli, ATabWithoutFingersIsFingeredAsThePlannerFingersItsStrings) {
+  GTR_REQUIRE_SHARED(dir, "classtab");
+  const auto [hits, notes] = hits_rendering_tabs(dir, {"abreu_ticotico", "allison_almain", "amik_ace"});
   EXPECT_GE(hits, 0.9 * notes) << hits << " of " << notes;
+}
+
+// A tab that fingers some of its notes keeps those fingers, and the finger pass fingers the rest
+// around them (it did one finger per fret from the chord's lowest: 1,320 of these 1,981 notes hit,
+// 2026-12-25; now 1,785).
+TEST(Cli, ATabWithSomeFingersIsFingeredAroundThem) {
+  GTR_REQUIRE_SHARED(dir, "classtab");
+  const auto [hits, notes] =
+      hits_rendering_tabs(dir, {"sor_op06_no10_etude_in_c", "giuliani_op048_16", "ponce_prelude_24_in_dm"});
+  EXPECT_GE(hits, 0.85 * notes) << hits << " of " << notes;
 }
 
 TEST(Cli, TheClassTabMidiFilesAreThere) {

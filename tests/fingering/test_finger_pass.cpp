@@ -187,3 +187,20 @@ TEST(FingerPass, FingerGivenFingersATabsStringsAndFrets) {
   // The treble strings alternate: no finger plucks two notes in a row.
   EXPECT_NE(plan.notes[2].pluck, plan.notes[3].pluck);
 }
+
+// A tab that gives some fingers keeps them, and its other stopped notes are fingered around them:
+// A minor held over two bars (one shape), the file giving E3 the ring and A3 the middle in bar 1
+// only (the pass alone gives 2 and 3): bar 2's E3 and A3 take those fingers too.
+TEST(FingerPass, FingerGivenKeepsTheFingersTheFileGivesAndFingersTheRestAroundThem) {
+  Written w = a_minor_then_c(2, 0.125);
+  w.score.notes[1].finger = 3;
+  w.score.notes[2].finger = 2;
+  Plan plan = w.plan;
+  finger_given(w.score, Fretboard{}, plan);
+  EXPECT_EQ(plan.notes[1].finger, 3) << "E3, given";
+  EXPECT_EQ(plan.notes[2].finger, 2) << "A3, given";
+  EXPECT_EQ(plan.notes[6].finger, 3) << "E3 in bar 2";
+  EXPECT_EQ(plan.notes[7].finger, 2) << "A3 in bar 2";
+  EXPECT_EQ(plan.notes[3].finger, 1) << "C4";
+  EXPECT_EQ(plan.notes[8].finger, 1) << "C4 in bar 2";
+}

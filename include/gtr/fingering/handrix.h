@@ -231,8 +231,8 @@ Plan plan_global(const Score& score, const Fretboard& board, const HandrixOption
 Plan plan_live(const Score& score, const Fretboard& board, const HandrixOptions& options = {});
 
 // The hands' fingers for a plan whose strings and frets are given (a tab's): the left hand's by the
-// finger pass (when options.finger_pass.enabled), the right hand's by assign_right_hand. Strings
-// and frets stay.
+// finger pass (when options.finger_pass.enabled) around the fingers the score's notes give, which
+// stay, the right hand's by assign_right_hand. Strings and frets stay.
 void finger_given(const Score& score, const Fretboard& board, Plan& plan, const HandrixOptions& options = {});
 
 // The plucking hand: thumb (p) for strings 4-6, i m a on the treble with alternation (no finger
