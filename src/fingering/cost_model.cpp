@@ -1,6 +1,7 @@
 #include "cost_model.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -592,10 +593,7 @@ const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
     weight[k] = model_->hand().phrase_reach_cost[k];
     weight_per_note[k] = weight[k] * (1.0 / around);
   }
-  const bool every_key = t.proto_reach_keys.empty();
-  const std::uint64_t keys = every_key ? 0 : t.proto_reach_keys[t.proto[e]];
-  for (std::size_t key = 0; key < row_; ++key) {
-    if (!every_key && !((keys >> key) & 1u)) continue;
+  auto price_key = [&](std::size_t key) {
     const std::uint32_t own = r_after[key] - r_at[key];
     double p = 0.0;
     for (std::size_t k = 0; k < kReachScales; ++k) {
@@ -603,6 +601,12 @@ const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
       p += weight[k] - weight_per_note[k] * reached;
     }
     price[key] = p;
+  };
+  if (t.proto_reach_keys.empty()) {
+    for (std::size_t key = 0; key < row_; ++key) price_key(key);
+  } else {  // the event's options use a few of the keys: only their bits are visited
+    for (std::uint64_t keys = t.proto_reach_keys[t.proto[e]]; keys; keys &= keys - 1)
+      price_key(static_cast<std::size_t>(std::countr_zero(keys)));
   }
   row_event_[e % kRows] = e;
   return price;
