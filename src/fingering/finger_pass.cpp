@@ -61,12 +61,16 @@ void shift_features(const HeldShape& s, int p, const PassState& prev, Add&& add)
   if (shift > 0 && s.start_s - prev.start_s < 0.2) add(kQuickShift);
 }
 
-// ... and of note k of the shape on finger fi.
+// ... and of a note at spot `here` on finger fi, when `holders` of the fingers held that spot in
+// `prev` (holders_of: the same for every finger, so counted once per note).
+int holders_of(std::int16_t here, const PassState& prev) {
+  int holders = 0;  // counted without a branch per finger: which fingers hold the spot varies at random
+  for (std::size_t j = 0; j < kFingers; ++j) holders += prev.spot[j] == here;
+  return holders;
+}
 template <class Add>
-void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add&& add) {
+void note_features(std::int16_t here, int holders, int fi, const PassState& prev, Add&& add) {
   if (prev.position == 0) return;
-  const auto ks = static_cast<std::size_t>(k);
-  const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
   const std::int16_t was = prev.spot[static_cast<std::size_t>(fi - 1)];
   if (was >= 0) {
     if (was == here)
@@ -78,9 +82,14 @@ void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add
     else
       add(kMove);
   }
-  int swaps = 0;  // counted without a branch per finger: which fingers hold the spot varies at random
-  for (int j = 0; j < kFingers; ++j) swaps += (j != fi - 1) & (prev.spot[static_cast<std::size_t>(j)] == here);
-  for (; swaps > 0; --swaps) add(kSwap);
+  for (int swaps = holders - (was == here); swaps > 0; --swaps) add(kSwap);  // other fingers on the spot
+}
+// ... of note k of the shape on finger fi.
+template <class Add>
+void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add&& add) {
+  const auto ks = static_cast<std::size_t>(k);
+  const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+  note_features(here, holders_of(here, prev), fi, prev, add);
 }
 
 template <class Add>
@@ -386,13 +395,17 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     shift_part.resize(prev.size() * positions);
     for (std::size_t h = 0; h < prev.size(); ++h) {
       const PassState& st = prev[h].state;
-      for (int k = 0; k < s.n; ++k)
+      for (int k = 0; k < s.n; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+        const int holders = holders_of(here, st);
         for (int fi = 1; fi <= kFingers; ++fi) {
-          if (!(fingers_of[static_cast<std::size_t>(k)] & (1u << fi))) continue;
+          if (!(fingers_of[ks] & (1u << fi))) continue;
           double cost = note_time_cost(model, s, k, fi, st);
-          note_features(s, k, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
-          note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
+          note_features(here, holders, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
+          note_cost[h][ks][static_cast<std::size_t>(fi - 1)] = cost;
         }
+      }
       for (int p = lowest; p <= highest; ++p) {
         ShiftPart& part = shift_part[h * positions + static_cast<std::size_t>(p - lowest)];
         part.time = shift_time_cost(model, s, p, st);
