@@ -8,6 +8,7 @@
 #include "finger_pass.h"
 #include "gtr/core/error.h"
 #include "linear_model.h"
+#include "right_hand.h"
 #include "viterbi.h"
 
 namespace gtr::fingering {
@@ -157,7 +158,7 @@ Plan plan_of_path(Method method, const Score& score, const EventTable& table, co
     detail::warn_if_impossible(plan, score, table, e, o, options.hand);
   }
   detail::assign_fingers(score, plan, table.events, model, options);
-  assign_right_hand(score, plan, options.chord_tolerance_s);
+  detail::assign_right_hand(score, plan, table.events);
   return plan;
 }
 
@@ -175,8 +176,9 @@ Plan plan_window(const Score& score, const Fretboard& board, const HandrixOption
 void finger_given(const Score& score, const Fretboard& board, Plan& plan, const HandrixOptions& options) {
   check(options);
   const CostModel model(board, options.hand);
-  detail::assign_fingers(score, plan, group_events(score, options.chord_tolerance_s), model, options);
-  assign_right_hand(score, plan, options.chord_tolerance_s);
+  const auto events = group_events(score, options.chord_tolerance_s);
+  detail::assign_fingers(score, plan, events, model, options);
+  detail::assign_right_hand(score, plan, events);
 }
 
 Plan plan_global(const Score& score, const Fretboard& board, const HandrixOptions& options) {

@@ -66,13 +66,11 @@ void RightHand::chord(const int* strings, int n, PluckFinger* out, std::optional
   last_ = rest > 0 ? out[order[static_cast<std::size_t>(m - 1)]] : PluckFinger::kThumb;
 }
 
-}  // namespace detail
-
-void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s) {
-  detail::RightHand rh;
+void assign_right_hand(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events) {
+  RightHand rh;
   std::array<int, 16> strings{};
   std::array<PluckFinger, 16> fingers{};
-  for (const auto& ev : group_events(score, chord_tolerance_s)) {
+  for (const auto& ev : events) {
     const int n = static_cast<int>(std::min<std::size_t>(ev.size(), strings.size()));
     for (int k = 0; k < n; ++k)
       strings[static_cast<std::size_t>(k)] = plan.notes[ev[static_cast<std::size_t>(k)]].string;
@@ -80,6 +78,12 @@ void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s)
     for (std::size_t k = 0; k < ev.size(); ++k)
       plan.notes[ev[k]].pluck = k < strings.size() ? fingers[k] : PluckFinger::kThumb;
   }
+}
+
+}  // namespace detail
+
+void assign_right_hand(const Score& score, Plan& plan, double chord_tolerance_s) {
+  detail::assign_right_hand(score, plan, group_events(score, chord_tolerance_s));
 }
 
 }  // namespace gtr::fingering

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "gtr/fingering/plan.h"
 
@@ -26,5 +27,8 @@ class RightHand {
   PluckFinger last_ = PluckFinger::kThumb;  // the treble finger that plucked last (p = none yet)
   double last_s_ = -1e300;                  // ... and when
 };
+
+// assign_right_hand with the score's events already grouped (group_events at the same tolerance).
+void assign_right_hand(const Score& score, Plan& plan, const std::vector<std::vector<std::size_t>>& events);
 
 }  // namespace gtr::fingering::detail
