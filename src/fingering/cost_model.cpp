@@ -62,6 +62,10 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
               std::clamp(kMinJerkPeakSpeed * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s,
                          hand_.finger_travel_min_s, finger_travel_max_s_);
         }
+  move_cost_[0] = hand_.finger_move_cost;
+  move_cost_[1] = hand_.finger_move_cost + hand_.finger_slide_cost;
+  move_cost_[2] = hand_.finger_move_cost + hand_.finger_cross_cost;
+  move_cost_[3] = move_cost_[1] + hand_.finger_cross_cost;
   const auto row = static_cast<std::size_t>(positions_ + 1);
   shift_cost_.assign(row * row, 0.0);
   for (int a = 1; a <= positions_; ++a)
@@ -485,6 +489,9 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
+  t.proto_views.resize(t.protos.size());
+  for (std::size_t p = 0; p < t.protos.size(); ++p)
+    for (const Option& o : t.protos[p]) t.proto_views[p].push_back(view_of(o));
   bool priced = false;
   for (double w : model.hand().phrase_reach_cost) priced = priced || w != 0.0;
   if (phrase_features) {

@@ -118,13 +118,14 @@ class CostModel {
            h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
            h.finger_slide_cost >= 0 && h.finger_cross_cost >= 0;
   }
+  // f_wrist's row from position `from` (> 0), for a search that tests `from != to` itself.
+  const double* shift_cost_row(int from) const {
+    return &shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1)];
+  }
   // A finger that was down at spot `from` (-1: none) pressing `to` instead.
   double finger_move_cost(std::int16_t from, std::int16_t to) const {
     if (from < 0 || from == to) return 0.0;
-    double cost = hand_.finger_move_cost;
-    if ((from >> 5) == (to >> 5)) cost += hand_.finger_slide_cost;
-    if ((from & 31) == (to & 31)) cost += hand_.finger_cross_cost;
-    return cost;
+    return move_cost_[static_cast<std::size_t>(((from >> 5) == (to >> 5)) | (((from & 31) == (to & 31)) << 1))];
   }
 
   // The fastest shift of the hand from position `from` to `to` (s), as the motion makes it.
@@ -140,8 +141,12 @@ class CostModel {
   // ... the time it lacks (<= 0: none).
   double shift_lacking_s(int from, float from_blend, int to, float to_blend, double available_s) const {
     if (from <= 0 || from == to) return 0.0;
-    const double need =
-        std::max(shift_time_s(from, to), hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
+    return shift_lacking_s(true, from, from_blend, to, to_blend, available_s);
+  }
+  // ... when `shifts` (from > 0, from != to); else a price never charged.
+  double shift_lacking_s(bool shifts, int from, float from_blend, int to, float to_blend, double available_s) const {
+    const double need = std::max(shifts ? shift_time_s(from, to) : 0.0,
+                                 hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
     return need - (available_s - hand_.shift_lost_s);
   }
   double too_fast_price(double lacking_s) const {
@@ -174,11 +179,10 @@ class CostModel {
 
   // The learned phrase terms between events: a shift from `from_c` into option `o` sooner than
   // quick_shift_gap_s after the last event, and the highest string moving from `from_top`.
-  template <class OptionT>
-  double phrase_cost(int from_c, int from_top, const OptionT& o, double gap_s) const {
+  double phrase_cost(int from_c, int from_top, int to_c, int to_top, double gap_s) const {
     double cost = 0.0;
-    if (from_c > 0 && from_c != o.c && gap_s < hand_.quick_shift_gap_s) cost += hand_.quick_shift_cost;
-    if (from_top > 0) cost += hand_.top_string_change_cost * std::abs(from_top - o.v.top_string);
+    if (from_c > 0 && from_c != to_c && gap_s < hand_.quick_shift_gap_s) cost += hand_.quick_shift_cost;
+    if (from_top > 0) cost += hand_.top_string_change_cost * std::abs(from_top - to_top);
     return cost;
   }
 
@@ -231,6 +235,9 @@ class CostModel {
   std::vector<double> finger_travel_s_;  // [from * kSpotCodes + to] a fingertip's travel between spots (s)
   std::vector<double> shift_cost_;       // [from * (C + 1) + to] f_wrist
   static constexpr double finger_travel_max_s_ = 0.30;
+  // finger_move_cost by [same string | same fret << 1]: finger_move_cost plus finger_slide_cost
+  // and finger_cross_cost, as they apply, summed in that order (a table, not two branches).
+  std::array<double, 4> move_cost_{};
 };
 
 // One way to play an event: a voicing at a hand position, its fingers and costs.
@@ -241,6 +248,27 @@ struct Option {
   double cost = 0.0;                 // static: resolveFingers + position; + L if not holdable
   FingerSpots spot{-1, -1, -1, -1};  // fingers down after this event
 };
+
+// What transition_cost reads of an option, packed in 16 bytes: the searches' hot loop reads these,
+// not the 100-byte Option.
+struct TransitionView {
+  std::uint64_t spots = 0;  // Option::spot, finger i + 1's code in bits 16 i .. 16 i + 15
+  float blend = 0.5f;       // Voicing::blend
+  std::int16_t c = 1;
+  std::int8_t top_string = 0;
+  std::uint8_t string_mask = 0;
+  std::int16_t spot(std::size_t i) const { return static_cast<std::int16_t>(spots >> (16 * i)); }
+};
+inline TransitionView view_of(const Option& o) {
+  TransitionView t;
+  for (std::size_t i = 0; i < kFingers; ++i)
+    t.spots |= std::uint64_t{static_cast<std::uint16_t>(o.spot[i])} << (16 * i);
+  t.blend = o.v.blend;
+  t.c = static_cast<std::int16_t>(o.c);
+  t.top_string = o.v.top_string;
+  t.string_mask = o.v.string_mask;
+  return t;
+}
 
 struct EventTable;
 
@@ -325,6 +353,8 @@ struct EventTable {
     return prices ? prices[static_cast<std::size_t>(reach_key(o))] : 0.0;
   }
   const std::vector<Option>& options(std::size_t e) const { return protos[proto[e]]; }
+  std::vector<std::vector<TransitionView>> proto_views;  // per proto, view_of each option
+  const TransitionView* views(std::size_t e) const { return proto_views[proto[e]].data(); }
   std::uint32_t c_begin(std::size_t e, int c) const {
     return proto_c_start[static_cast<std::size_t>(proto[e]) * static_cast<std::size_t>(positions + 2) +
                          static_cast<std::size_t>(c)];
@@ -365,7 +395,8 @@ inline unsigned ringing_mask(const HandState& h, double onset_s) {
 inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o,
                            double onset_s) {
   const HandModel& hand = model.hand();
-  double cost = model.shift_cost(h.c, o.c) + model.phrase_cost(h.c, h.top_string, o, onset_s - h.last_onset_s);
+  double cost =
+      model.shift_cost(h.c, o.c) + model.phrase_cost(h.c, h.top_string, o.c, o.v.top_string, onset_s - h.last_onset_s);
   if (o.v.fretted > 0) cost += model.too_fast(h.fretted_c, h.fretted_blend, o.c, o.v.blend, onset_s - h.last_onset_s);
   if (ringing & o.v.string_mask) cost += hand.cut_sustain_cost * strings_in(ringing & o.v.string_mask);
   for (int i = 0; i < kFingers; ++i) {
@@ -413,29 +444,36 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
 // change of position, also into an event of open strings (the motion would make it later, before
 // the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
-[[gnu::always_inline]] inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings,
-                                                     const Option& b, double gap_s) {
+[[gnu::always_inline]] inline double transition_cost(const CostModel& model, const TransitionView& a, unsigned a_rings,
+                                                     const TransitionView& b, double gap_s) {
   const HandModel& hm = model.hand();
-  double cost = model.shift_cost(a.c, b.c) + model.phrase_cost(a.c, a.v.top_string, b, gap_s);
-  cost += model.too_fast(a.c, a.v.blend, b.c, b.v.blend, gap_s);
-  cost += hm.cut_sustain_cost * strings_in(a_rings & b.v.string_mask);
-  // The fingers down in both that move, found without a branch per finger (in the searches' hot
-  // loop which fingers move is a coin toss to the branch predictor): per 16-bit lane i (finger
-  // i + 1) of the spots packed in one word, its top bit set when the finger moves.
-  auto packed = [](const FingerSpots& s) {
-    if constexpr (std::endian::native == std::endian::little) return std::bit_cast<std::uint64_t>(s);  // one load
-    std::uint64_t w = 0;
-    for (std::size_t i = 0; i < kFingers; ++i) w |= std::uint64_t{static_cast<std::uint16_t>(s[i])} << (16 * i);
-    return w;
-  };
+  // shift_cost + phrase_cost + too_fast, summed as they would be, with the shift tested once and
+  // the prices chosen rather than branched to (in the searches' hot loop which options shift, and
+  // which shifts are too fast, is a coin toss to the branch predictor).
+  const bool shifts = a.c > 0 && a.c != b.c;
+  const double shift = shifts ? model.shift_cost_row(a.c)[b.c] : 0.0;
+  double phrase = shifts && gap_s < hm.quick_shift_gap_s ? 0.0 + hm.quick_shift_cost : 0.0;
+  if (a.top_string > 0) phrase += hm.top_string_change_cost * std::abs(a.top_string - b.top_string);
+  double cost = shift + phrase;
+  const double lacking = model.shift_lacking_s(shifts, a.c, a.blend, b.c, b.blend, gap_s);
+  const double price = hm.too_fast_cost + hm.too_fast_cost_per_s * lacking;
+  cost += shifts && lacking > 0.0 ? price : 0.0;
+  cost += hm.cut_sustain_cost * strings_in(a_rings & b.string_mask);
+  // The fingers down in both that move, found without a branch per finger: per 16-bit lane i
+  // (finger i + 1), its top bit set when the finger moves.
   constexpr std::uint64_t kTop = 0x8000800080008000u, kLow = ~kTop;
-  const std::uint64_t pa = packed(a.spot), pb = packed(b.spot), differ = pa ^ pb;
-  std::uint64_t moved = ~(pa | pb) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
+  const std::uint64_t differ = a.spots ^ b.spots;
+  std::uint64_t moved =
+      ~(a.spots | b.spots) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
   for (; moved; moved &= moved - 1) {
     const auto i = static_cast<std::size_t>(std::countr_zero(moved) / 16);
-    cost += model.finger_move_cost(a.spot[i], b.spot[i]) + model.finger_too_fast(a.spot[i], b.spot[i], gap_s);
+    cost += model.finger_move_cost(a.spot(i), b.spot(i)) + model.finger_too_fast(a.spot(i), b.spot(i), gap_s);
   }
   return cost;
+}
+inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b,
+                              double gap_s) {
+  return transition_cost(model, view_of(a), a_rings, view_of(b), gap_s);
 }
 
 // Why no hand plays a voicing as it stands (large_cost): a string doubled, a span too wide, or

@@ -47,22 +47,28 @@ class ForwardStep {
         if (acc_prev[i] < inf) order_.push_back(i);
       if (prune) std::sort(order_.begin(), order_.end(), cheaper);
     }
-    rings_.resize(prev.size());
-    for (const std::uint32_t i : order_) rings_[i] = table.rings_mask(e - 1, prev[i]);
+    // The kept predecessors, in the order they are read, with what the loop reads of each packed
+    // in one record (gathered once per event, not once per option).
+    const TransitionView* prev_view = table.views(e - 1);
+    preds_.clear();
+    for (const std::uint32_t i : order_)
+      preds_.push_back(Predecessor{acc_prev[i], prev_view[i], table.rings_mask(e - 1, prev[i]), static_cast<int>(i)});
     acc_cur.assign(cur.size(), inf);
     from.assign(cur.size(), -1);
     const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
     const double* reach = table.reach_costs(e);
+    const TransitionView* cur_view = table.views(e);
     for (std::size_t j = 0; j < cur.size(); ++j) {
       const double x = extra(j);
       if (x == inf) continue;
+      const TransitionView b = cur_view[j];
       double best = inf;
       int arg = -1;
-      for (const std::uint32_t i : order_) {
-        if (prune && acc_prev[i] > best) break;
-        if (prune && acc_prev[i] + model.shift_cost(prev[i].c, cur[j].c) > best) continue;
-        const double v = acc_prev[i] + transition_cost(model, prev[i], rings_[i], cur[j], gap_s);
-        if (v < best || (v == best && static_cast<int>(i) < arg)) best = v, arg = static_cast<int>(i);
+      for (const Predecessor& p : preds_) {
+        if (prune && p.acc > best) break;
+        if (prune && p.acc + model.shift_cost(p.view.c, b.c) > best) continue;
+        const double v = p.acc + transition_cost(model, p.view, p.rings, b, gap_s);
+        if (v < best || (v == best && p.index < arg)) best = v, arg = p.index;
       }
       acc_cur[j] = best + cur[j].cost + table.reach_cost_from(reach, cur[j]) + x;
       from[j] = arg;
@@ -70,9 +76,15 @@ class ForwardStep {
   }
 
  private:
+  struct Predecessor {
+    double acc;  // acc_prev
+    TransitionView view;
+    unsigned rings;  // EventTable::rings_mask
+    int index;
+  };
   std::size_t beam_;
-  std::vector<unsigned> rings_;
   std::vector<std::uint32_t> order_;
+  std::vector<Predecessor> preds_;
 };
 
 // The option index per event of the cheapest path: sum of Option::cost + adjust(e, j) and of
@@ -143,14 +155,16 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
             std::min(ahead[static_cast<std::size_t>(t)], last[k] - at[static_cast<std::size_t>(t)]);
     }
     const Option& p = table.options(T - 1)[static_cast<std::size_t>(path[T - 1])];
+    const TransitionView& p_view = table.views(T - 1)[static_cast<std::size_t>(path[T - 1])];
+    const TransitionView* view = table.views(T);
     const unsigned rings = table.rings_mask(T - 1, p);
     const double gap_s = table.onset_s[T] - table.onset_s[T - 1];
     double cheapest = inf;
     int pick = 0;
     for (std::size_t j = 0; j < opts.size(); ++j) {
       if (ahead[j] == inf) continue;
-      const double v =
-          transition_cost(model, p, rings, opts[j], gap_s) + opts[j].cost + table.reach_cost(T, opts[j]) + ahead[j];
+      const double v = transition_cost(model, p_view, rings, view[j], gap_s) + opts[j].cost +
+                       table.reach_cost(T, opts[j]) + ahead[j];
       if (v < cheapest) cheapest = v, pick = static_cast<int>(j);
     }
     path[T] = pick;
