@@ -336,10 +336,11 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     std::uint32_t back, cand;
   };
   // The shift's part of a way's cost after a hypothesis, per hand position: its time cost and the
-  // weights of its features (`adds` of them), added in the order shift_features gives them.
+  // weights of its features, added in the order shift_features gives them; +0.0 where it gives
+  // fewer than two. (Every way's cost is a sum from the first hypothesis's +0.0, never -0.0, so
+  // adding +0.0 leaves it as it is, and each way adds both without a loop.)
   struct ShiftPart {
     double time;
-    int adds;
     std::array<double, 2> weight;
   };
   // Pieces repeat their hand shapes: a shape's ways, and what each costs whatever came before
@@ -409,10 +410,9 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       for (int p = lowest; p <= highest; ++p) {
         ShiftPart& part = shift_part[h * positions + static_cast<std::size_t>(p - lowest)];
         part.time = shift_time_cost(model, s, p, st);
-        part.adds = 0;
-        shift_features(s, p, st, [&](int k) {
-          part.weight[static_cast<std::size_t>(part.adds++)] = options.weights[static_cast<std::size_t>(k)];
-        });
+        part.weight = {0.0, 0.0};
+        std::size_t adds = 0;
+        shift_features(s, p, st, [&](int k) { part.weight[adds++] = options.weights[static_cast<std::size_t>(k)]; });
       }
     }
     // Where the fingers stand after a way of the shape depends on the way alone (not on the
@@ -426,8 +426,7 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       Step best{std::numeric_limits<double>::infinity(), 0, c};
       for (std::uint32_t h = 0; h < prev.size(); ++h) {
         const ShiftPart& part = shift_part[h * positions + p];
-        double cost = prev[h].cost + own[c] + part.time;
-        for (int a = 0; a < part.adds; ++a) cost += part.weight[static_cast<std::size_t>(a)];
+        double cost = prev[h].cost + own[c] + part.time + part.weight[0] + part.weight[1];
         for (int k = 0; k < s.n; ++k)
           cost += note_cost[h][static_cast<std::size_t>(k)][f[static_cast<std::size_t>(k)] - 1];
         if (cost < best.cost) best.cost = cost, best.back = h;
