@@ -66,6 +66,9 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
   move_cost_[1] = hand_.finger_move_cost + hand_.finger_slide_cost;
   move_cost_[2] = hand_.finger_move_cost + hand_.finger_cross_cost;
   move_cost_[3] = move_cost_[1] + hand_.finger_cross_cost;
+  for (int d = -kStrings; d <= kStrings; ++d)
+    top_change_cost_[static_cast<std::size_t>(d + kStrings)] = hand_.top_string_change_cost * std::abs(d);
+  for (unsigned m = 0; m < 64; ++m) cut_cost_[m] = hand_.cut_sustain_cost * strings_in(m);
   const auto row = static_cast<std::size_t>(positions_ + 1);
   shift_cost_.assign(row * row, 0.0);
   for (int a = 1; a <= positions_; ++a)

@@ -107,6 +107,10 @@ class CostModel {
     return shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1) +
                        static_cast<std::size_t>(to)];
   }
+  // f_wrist's row from position `from` (> 0), for a search that tests `from != to` itself.
+  const double* shift_cost_row(int from) const {
+    return &shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1)];
+  }
 
   // Every transition_cost is >= 0 (true of the fitted and the hand-set weights; a --param may
   // break it): a search may then stop reading predecessors once their cost alone is too high.
@@ -117,10 +121,6 @@ class CostModel {
            h.quick_shift_cost >= 0 && h.top_string_change_cost >= 0 && h.too_fast_cost >= 0 &&
            h.too_fast_cost_per_s >= 0 && h.cut_sustain_cost >= 0 && h.finger_move_cost >= 0 &&
            h.finger_slide_cost >= 0 && h.finger_cross_cost >= 0;
-  }
-  // f_wrist's row from position `from` (> 0), for a search that tests `from != to` itself.
-  const double* shift_cost_row(int from) const {
-    return &shift_cost_[static_cast<std::size_t>(from) * static_cast<std::size_t>(positions_ + 1)];
   }
   // A finger that was down at spot `from` (-1: none) pressing `to` instead.
   double finger_move_cost(std::int16_t from, std::int16_t to) const {
@@ -177,12 +177,18 @@ class CostModel {
            finger_travel_s_[static_cast<std::size_t>(from) * kSpotCodes + static_cast<std::size_t>(to)] - gap;
   }
 
+  // HandModel::top_string_change_cost times the strings the highest one moves (from a table).
+  double top_string_change_cost(int from_top, int to_top) const {
+    return top_change_cost_[static_cast<std::size_t>(from_top - to_top + kStrings)];
+  }
+  // HandModel::cut_sustain_cost times the strings (bit s - 1) a new note cuts (from a table).
+  double cut_sustain_cost(unsigned strings) const { return cut_cost_[strings & 63u]; }
   // The learned phrase terms between events: a shift from `from_c` into option `o` sooner than
   // quick_shift_gap_s after the last event, and the highest string moving from `from_top`.
   double phrase_cost(int from_c, int from_top, int to_c, int to_top, double gap_s) const {
     double cost = 0.0;
     if (from_c > 0 && from_c != to_c && gap_s < hand_.quick_shift_gap_s) cost += hand_.quick_shift_cost;
-    if (from_top > 0) cost += hand_.top_string_change_cost * std::abs(from_top - to_top);
+    if (from_top > 0) cost += top_string_change_cost(from_top, to_top);
     return cost;
   }
 
@@ -238,6 +244,8 @@ class CostModel {
   // finger_move_cost by [same string | same fret << 1]: finger_move_cost plus finger_slide_cost
   // and finger_cross_cost, as they apply, summed in that order (a table, not two branches).
   std::array<double, 4> move_cost_{};
+  std::array<double, 2 * kStrings + 1> top_change_cost_{};  // [from - to + kStrings]
+  std::array<double, 64> cut_cost_{};                       // [string mask]
 };
 
 // One way to play an event: a voicing at a hand position, its fingers and costs.
@@ -394,11 +402,10 @@ inline unsigned ringing_mask(const HandState& h, double onset_s) {
 // their string would cut. Inline: the hot loop of every mode.
 inline double context_cost(const CostModel& model, const HandState& h, unsigned ringing, const Option& o,
                            double onset_s) {
-  const HandModel& hand = model.hand();
   double cost =
       model.shift_cost(h.c, o.c) + model.phrase_cost(h.c, h.top_string, o.c, o.v.top_string, onset_s - h.last_onset_s);
   if (o.v.fretted > 0) cost += model.too_fast(h.fretted_c, h.fretted_blend, o.c, o.v.blend, onset_s - h.last_onset_s);
-  if (ringing & o.v.string_mask) cost += hand.cut_sustain_cost * strings_in(ringing & o.v.string_mask);
+  if (ringing & o.v.string_mask) cost += model.cut_sustain_cost(ringing & o.v.string_mask);
   for (int i = 0; i < kFingers; ++i) {
     const auto is = static_cast<std::size_t>(i);
     if (o.spot[is] < 0) continue;
@@ -453,12 +460,12 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
   const bool shifts = a.c > 0 && a.c != b.c;
   const double shift = shifts ? model.shift_cost_row(a.c)[b.c] : 0.0;
   double phrase = shifts && gap_s < hm.quick_shift_gap_s ? 0.0 + hm.quick_shift_cost : 0.0;
-  if (a.top_string > 0) phrase += hm.top_string_change_cost * std::abs(a.top_string - b.top_string);
+  if (a.top_string > 0) phrase += model.top_string_change_cost(a.top_string, b.top_string);
   double cost = shift + phrase;
   const double lacking = model.shift_lacking_s(shifts, a.c, a.blend, b.c, b.blend, gap_s);
   const double price = hm.too_fast_cost + hm.too_fast_cost_per_s * lacking;
   cost += shifts && lacking > 0.0 ? price : 0.0;
-  cost += hm.cut_sustain_cost * strings_in(a_rings & b.string_mask);
+  cost += model.cut_sustain_cost(a_rings & b.string_mask);
   // The fingers down in both that move, found without a branch per finger: per 16-bit lane i
   // (finger i + 1), its top bit set when the finger moves.
   constexpr std::uint64_t kTop = 0x8000800080008000u, kLow = ~kTop;
