@@ -446,6 +446,13 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
   }
 }
 
+// CostModel::shift_cost from `a` to `b`, as transition_cost computes it (a search that prunes by it
+// first then shares it with transition_cost: the compiler sees one expression).
+[[gnu::always_inline]] inline double shift_cost(const CostModel& model, const TransitionView& a,
+                                                const TransitionView& b) {
+  return a.c > 0 && a.c != b.c ? model.shift_cost_row(a.c)[b.c] : 0.0;
+}
+
 // What playing option `b` right after option `a` costs (a_rings: the strings `a` leaves sounding,
 // EventTable::rings_mask; gap_s: b's onset - a's): the context costs of the window mode with the
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
@@ -458,7 +465,7 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
   // the prices chosen rather than branched to (in the searches' hot loop which options shift, and
   // which shifts are too fast, is a coin toss to the branch predictor).
   const bool shifts = a.c > 0 && a.c != b.c;
-  const double shift = shifts ? model.shift_cost_row(a.c)[b.c] : 0.0;
+  const double shift = shift_cost(model, a, b);
   double phrase = shifts && gap_s < hm.quick_shift_gap_s ? 0.0 + hm.quick_shift_cost : 0.0;
   if (a.top_string > 0) phrase += model.top_string_change_cost(a.top_string, b.top_string);
   double cost = shift + phrase;

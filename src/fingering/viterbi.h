@@ -66,7 +66,7 @@ class ForwardStep {
       int arg = -1;
       for (const Predecessor& p : preds_) {
         if (prune && p.acc > best) break;
-        if (prune && p.acc + model.shift_cost(p.view.c, b.c) > best) continue;
+        if (prune && p.acc + shift_cost(model, p.view, b) > best) continue;
         const double v = p.acc + transition_cost(model, p.view, p.rings, b, gap_s);
         if (v < best || (v == best && p.index < arg)) best = v, arg = p.index;
       }
