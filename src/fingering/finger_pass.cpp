@@ -202,7 +202,10 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
       continue;
     }
     if (cur.n > 0 && !(fits(cur) && onset - cur.start_s <= held_shape_s)) close();
-    if (cur.n == 0) cur.start_s = onset;
+    if (cur.n == 0) {
+      cur.start_s = onset;
+      cur.notes.reserve(kFingers);  // one allocation for the shape's spots, not one per doubling
+    }
     for (std::size_t i : ev) {
       const NoteFingering& nf = plan.notes[i];
       if (nf.fret <= 0 || nf.string < 1 || nf.string > kStrings) continue;
