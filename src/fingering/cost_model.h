@@ -145,9 +145,12 @@ class CostModel {
   }
   // ... when `shifts` (from > 0, from != to); else a price never charged.
   double shift_lacking_s(bool shifts, int from, float from_blend, int to, float to_blend, double available_s) const {
-    const double need = std::max(shifts ? shift_time_s(from, to) : 0.0,
-                                 hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
-    return need - (available_s - hand_.shift_lost_s);
+    return shift_need_s(shifts, from, from_blend, to, to_blend) - (available_s - hand_.shift_lost_s);
+  }
+  // ... the time the shift needs (the same proviso).
+  double shift_need_s(bool shifts, int from, float from_blend, int to, float to_blend) const {
+    return std::max(shifts ? shift_time_s(from, to) : 0.0,
+                    hand_.wrist_turn_s * std::abs(static_cast<double>(to_blend - from_blend)));
   }
   double too_fast_price(double lacking_s) const {
     return lacking_s > 0.0 ? hand_.too_fast_cost + hand_.too_fast_cost_per_s * lacking_s : 0.0;
@@ -453,23 +456,35 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
   return a.c > 0 && a.c != b.c ? model.shift_cost_row(a.c)[b.c] : 0.0;
 }
 
+// What transition_cost reads of the time between two events (gap_s: the later onset - the earlier),
+// worked out once per pair of events rather than once per pair of options.
+struct EventGap {
+  double s;
+  double quick_shift_cost;  // phrase_cost's price of a shift in this gap: 0 unless it is quick
+  double available_s;       // what shift_lacking_s subtracts from a shift's need
+};
+inline EventGap event_gap(const CostModel& model, double gap_s) {
+  const HandModel& hm = model.hand();
+  return {gap_s, gap_s < hm.quick_shift_gap_s ? 0.0 + hm.quick_shift_cost : 0.0, gap_s - hm.shift_lost_s};
+}
+
 // What playing option `b` right after option `a` costs (a_rings: the strings `a` leaves sounding,
-// EventTable::rings_mask; gap_s: b's onset - a's): the context costs of the window mode with the
+// EventTable::rings_mask; gap: event_gap of b's onset - a's): the context costs of the window mode with the
 // hand state that `a` leaves behind. The state is one option, so a shift's time is checked at every
 // change of position, also into an event of open strings (the motion would make it later, before
 // the next stopped note): stricter than the motion needs, never looser. The global mode's edge.
 [[gnu::always_inline]] inline double transition_cost(const CostModel& model, const TransitionView& a, unsigned a_rings,
-                                                     const TransitionView& b, double gap_s) {
+                                                     const TransitionView& b, const EventGap& gap) {
   const HandModel& hm = model.hand();
   // shift_cost + phrase_cost + too_fast, summed as they would be, with the shift tested once and
   // the prices chosen rather than branched to (in the searches' hot loop which options shift, and
   // which shifts are too fast, is a coin toss to the branch predictor).
   const bool shifts = a.c > 0 && a.c != b.c;
   const double shift = shift_cost(model, a, b);
-  double phrase = shifts && gap_s < hm.quick_shift_gap_s ? 0.0 + hm.quick_shift_cost : 0.0;
+  double phrase = shifts ? gap.quick_shift_cost : 0.0;
   if (a.top_string > 0) phrase += model.top_string_change_cost(a.top_string, b.top_string);
   double cost = shift + phrase;
-  const double lacking = model.shift_lacking_s(shifts, a.c, a.blend, b.c, b.blend, gap_s);
+  const double lacking = model.shift_need_s(shifts, a.c, a.blend, b.c, b.blend) - gap.available_s;
   const double price = hm.too_fast_cost + hm.too_fast_cost_per_s * lacking;
   cost += shifts && lacking > 0.0 ? price : 0.0;
   cost += model.cut_sustain_cost(a_rings & b.string_mask);
@@ -481,13 +496,13 @@ inline void advance(HandState& h, const Option& o, const Score& score, const std
       ~(a.spots | b.spots) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
   for (; moved; moved &= moved - 1) {
     const auto i = static_cast<std::size_t>(std::countr_zero(moved) / 16);
-    cost += model.finger_move_cost(a.spot(i), b.spot(i)) + model.finger_too_fast(a.spot(i), b.spot(i), gap_s);
+    cost += model.finger_move_cost(a.spot(i), b.spot(i)) + model.finger_too_fast(a.spot(i), b.spot(i), gap.s);
   }
   return cost;
 }
 inline double transition_cost(const CostModel& model, const Option& a, unsigned a_rings, const Option& b,
                               double gap_s) {
-  return transition_cost(model, view_of(a), a_rings, view_of(b), gap_s);
+  return transition_cost(model, view_of(a), a_rings, view_of(b), event_gap(model, gap_s));
 }
 
 // Why no hand plays a voicing as it stands (large_cost): a string doubled, a span too wide, or

@@ -55,7 +55,7 @@ class ForwardStep {
       preds_.push_back(Predecessor{acc_prev[i], prev_view[i], table.rings_mask(e - 1, prev[i]), static_cast<int>(i)});
     acc_cur.assign(cur.size(), inf);
     from.assign(cur.size(), -1);
-    const double gap_s = table.onset_s[e] - table.onset_s[e - 1];
+    const EventGap gap = event_gap(model, table.onset_s[e] - table.onset_s[e - 1]);
     const double* reach = table.reach_costs(e);
     const TransitionView* cur_view = table.views(e);
     for (std::size_t j = 0; j < cur.size(); ++j) {
@@ -67,7 +67,7 @@ class ForwardStep {
       for (const Predecessor& p : preds_) {
         if (prune && p.acc > best) break;
         if (prune && p.acc + shift_cost(model, p.view, b) > best) continue;
-        const double v = p.acc + transition_cost(model, p.view, p.rings, b, gap_s);
+        const double v = p.acc + transition_cost(model, p.view, p.rings, b, gap);
         if (v < best || (v == best && p.index < arg)) best = v, arg = p.index;
       }
       acc_cur[j] = best + cur[j].cost + table.reach_cost_from(reach, cur[j]) + x;
@@ -158,13 +158,13 @@ inline std::vector<int> fixed_lag_path(const EventTable& table, const CostModel&
     const TransitionView& p_view = table.views(T - 1)[static_cast<std::size_t>(path[T - 1])];
     const TransitionView* view = table.views(T);
     const unsigned rings = table.rings_mask(T - 1, p);
-    const double gap_s = table.onset_s[T] - table.onset_s[T - 1];
+    const EventGap gap = event_gap(model, table.onset_s[T] - table.onset_s[T - 1]);
     double cheapest = inf;
     int pick = 0;
     for (std::size_t j = 0; j < opts.size(); ++j) {
       if (ahead[j] == inf) continue;
-      const double v = transition_cost(model, p_view, rings, view[j], gap_s) + opts[j].cost +
-                       table.reach_cost(T, opts[j]) + ahead[j];
+      const double v =
+          transition_cost(model, p_view, rings, view[j], gap) + opts[j].cost + table.reach_cost(T, opts[j]) + ahead[j];
       if (v < cheapest) cheapest = v, pick = static_cast<int>(j);
     }
     path[T] = pick;
