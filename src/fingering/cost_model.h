@@ -125,6 +125,13 @@ class CostModel {
   // A finger that was down at spot `from` (-1: none) pressing `to` instead.
   double finger_move_cost(std::int16_t from, std::int16_t to) const {
     if (from < 0 || from == to) return 0.0;
+    double cost = hand_.finger_move_cost;
+    if ((from >> 5) == (to >> 5)) cost += hand_.finger_slide_cost;
+    if ((from & 31) == (to & 31)) cost += hand_.finger_cross_cost;
+    return cost;
+  }
+  // ... when it was down (from >= 0) at another spot: the same price from a table, without a branch.
+  double moved_finger_cost(std::int16_t from, std::int16_t to) const {
     return move_cost_[static_cast<std::size_t>(((from >> 5) == (to >> 5)) | (((from & 31) == (to & 31)) << 1))];
   }
 
@@ -244,8 +251,8 @@ class CostModel {
   std::vector<double> finger_travel_s_;  // [from * kSpotCodes + to] a fingertip's travel between spots (s)
   std::vector<double> shift_cost_;       // [from * (C + 1) + to] f_wrist
   static constexpr double finger_travel_max_s_ = 0.30;
-  // finger_move_cost by [same string | same fret << 1]: finger_move_cost plus finger_slide_cost
-  // and finger_cross_cost, as they apply, summed in that order (a table, not two branches).
+  // moved_finger_cost by [same string | same fret << 1]: HandModel::finger_move_cost plus
+  // finger_slide_cost and finger_cross_cost, as they apply, summed in finger_move_cost's order.
   std::array<double, 4> move_cost_{};
   std::array<double, 2 * kStrings + 1> top_change_cost_{};  // [from - to + kStrings]
   std::array<double, 64> cut_cost_{};                       // [string mask]
@@ -496,7 +503,7 @@ inline EventGap event_gap(const CostModel& model, double gap_s) {
       ~(a.spots | b.spots) & (((differ & kLow) + kLow) | differ) & kTop;  // both down (>= 0), not equal
   for (; moved; moved &= moved - 1) {
     const auto i = static_cast<std::size_t>(std::countr_zero(moved) / 16);
-    cost += model.finger_move_cost(a.spot(i), b.spot(i)) + model.finger_too_fast(a.spot(i), b.spot(i), gap.s);
+    cost += model.moved_finger_cost(a.spot(i), b.spot(i)) + model.finger_too_fast(a.spot(i), b.spot(i), gap.s);
   }
   return cost;
 }
