@@ -1,6 +1,7 @@
 #include "cost_model.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -61,6 +62,13 @@ CostModel::CostModel(const Fretboard& board, const HandModel& hand)
               std::clamp(kMinJerkPeakSpeed * std::sqrt(dx * dx + dy * dy) / hand_.finger_speed_mm_s,
                          hand_.finger_travel_min_s, finger_travel_max_s_);
         }
+  move_cost_[0] = hand_.finger_move_cost;
+  move_cost_[1] = hand_.finger_move_cost + hand_.finger_slide_cost;
+  move_cost_[2] = hand_.finger_move_cost + hand_.finger_cross_cost;
+  move_cost_[3] = move_cost_[1] + hand_.finger_cross_cost;
+  for (int d = -kStrings; d <= kStrings; ++d)
+    top_change_cost_[static_cast<std::size_t>(d + kStrings)] = hand_.top_string_change_cost * std::abs(d);
+  for (unsigned m = 0; m < 64; ++m) cut_cost_[m] = hand_.cut_sustain_cost * strings_in(m);
   const auto row = static_cast<std::size_t>(positions_ + 1);
   shift_cost_.assign(row * row, 0.0);
   for (int a = 1; a <= positions_; ++a)
@@ -484,6 +492,9 @@ EventTable build_event_table(const Score& score, const CostModel& model, double 
     t.ringing_notes[e] = static_cast<std::uint8_t>(ringing);
   }
   if (!avoid.empty()) price_avoided(t, score, model.hand().avoid_cost, avoid);
+  t.proto_views.resize(t.protos.size());
+  for (std::size_t p = 0; p < t.protos.size(); ++p)
+    for (const Option& o : t.protos[p]) t.proto_views[p].push_back(view_of(o));
   bool priced = false;
   for (double w : model.hand().phrase_reach_cost) priced = priced || w != 0.0;
   if (phrase_features) {
@@ -592,10 +603,7 @@ const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
     weight[k] = model_->hand().phrase_reach_cost[k];
     weight_per_note[k] = weight[k] * (1.0 / around);
   }
-  const bool every_key = t.proto_reach_keys.empty();
-  const std::uint64_t keys = every_key ? 0 : t.proto_reach_keys[t.proto[e]];
-  for (std::size_t key = 0; key < row_; ++key) {
-    if (!every_key && !((keys >> key) & 1u)) continue;
+  auto price_key = [&](std::size_t key) {
     const std::uint32_t own = r_after[key] - r_at[key];
     double p = 0.0;
     for (std::size_t k = 0; k < kReachScales; ++k) {
@@ -603,6 +611,12 @@ const double* PhraseReach::prices(const EventTable& t, std::size_t e) {
       p += weight[k] - weight_per_note[k] * reached;
     }
     price[key] = p;
+  };
+  if (t.proto_reach_keys.empty()) {
+    for (std::size_t key = 0; key < row_; ++key) price_key(key);
+  } else {  // the event's options use a few of the keys: only their bits are visited
+    for (std::uint64_t keys = t.proto_reach_keys[t.proto[e]]; keys; keys &= keys - 1)
+      price_key(static_cast<std::size_t>(std::countr_zero(keys)));
   }
   row_event_[e % kRows] = e;
   return price;

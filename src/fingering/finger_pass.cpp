@@ -61,12 +61,16 @@ void shift_features(const HeldShape& s, int p, const PassState& prev, Add&& add)
   if (shift > 0 && s.start_s - prev.start_s < 0.2) add(kQuickShift);
 }
 
-// ... and of note k of the shape on finger fi.
+// ... and of a note at spot `here` on finger fi, when `holders` of the fingers held that spot in
+// `prev` (holders_of: the same for every finger, so counted once per note).
+int holders_of(std::int16_t here, const PassState& prev) {
+  int holders = 0;  // counted without a branch per finger: which fingers hold the spot varies at random
+  for (std::size_t j = 0; j < kFingers; ++j) holders += prev.spot[j] == here;
+  return holders;
+}
 template <class Add>
-void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add&& add) {
+void note_features(std::int16_t here, int holders, int fi, const PassState& prev, Add&& add) {
   if (prev.position == 0) return;
-  const auto ks = static_cast<std::size_t>(k);
-  const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
   const std::int16_t was = prev.spot[static_cast<std::size_t>(fi - 1)];
   if (was >= 0) {
     if (was == here)
@@ -78,9 +82,14 @@ void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add
     else
       add(kMove);
   }
-  int swaps = 0;  // counted without a branch per finger: which fingers hold the spot varies at random
-  for (int j = 0; j < kFingers; ++j) swaps += (j != fi - 1) & (prev.spot[static_cast<std::size_t>(j)] == here);
-  for (; swaps > 0; --swaps) add(kSwap);
+  for (int swaps = holders - (was == here); swaps > 0; --swaps) add(kSwap);  // other fingers on the spot
+}
+// ... of note k of the shape on finger fi.
+template <class Add>
+void note_features(const HeldShape& s, int k, int fi, const PassState& prev, Add&& add) {
+  const auto ks = static_cast<std::size_t>(k);
+  const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+  note_features(here, holders_of(here, prev), fi, prev, add);
 }
 
 template <class Add>
@@ -193,7 +202,10 @@ std::vector<HeldShape> held_shapes(const Score& score, const Plan& plan,
       continue;
     }
     if (cur.n > 0 && !(fits(cur) && onset - cur.start_s <= held_shape_s)) close();
-    if (cur.n == 0) cur.start_s = onset;
+    if (cur.n == 0) {
+      cur.start_s = onset;
+      cur.notes.reserve(kFingers);  // one allocation for the shape's spots, not one per doubling
+    }
     for (std::size_t i : ev) {
       const NoteFingering& nf = plan.notes[i];
       if (nf.fret <= 0 || nf.string < 1 || nf.string > kStrings) continue;
@@ -327,10 +339,11 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     std::uint32_t back, cand;
   };
   // The shift's part of a way's cost after a hypothesis, per hand position: its time cost and the
-  // weights of its features (`adds` of them), added in the order shift_features gives them.
+  // weights of its features, added in the order shift_features gives them; +0.0 where it gives
+  // fewer than two. (Every way's cost is a sum from the first hypothesis's +0.0, never -0.0, so
+  // adding +0.0 leaves it as it is, and each way adds both without a loop.)
   struct ShiftPart {
     double time;
-    int adds;
     std::array<double, 2> weight;
   };
   // Pieces repeat their hand shapes: a shape's ways, and what each costs whatever came before
@@ -386,20 +399,23 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
     shift_part.resize(prev.size() * positions);
     for (std::size_t h = 0; h < prev.size(); ++h) {
       const PassState& st = prev[h].state;
-      for (int k = 0; k < s.n; ++k)
+      for (int k = 0; k < s.n; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        const std::int16_t here = spot_code(s.string[ks], s.fret[ks]);
+        const int holders = holders_of(here, st);
         for (int fi = 1; fi <= kFingers; ++fi) {
-          if (!(fingers_of[static_cast<std::size_t>(k)] & (1u << fi))) continue;
+          if (!(fingers_of[ks] & (1u << fi))) continue;
           double cost = note_time_cost(model, s, k, fi, st);
-          note_features(s, k, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
-          note_cost[h][static_cast<std::size_t>(k)][static_cast<std::size_t>(fi - 1)] = cost;
+          note_features(here, holders, fi, st, [&](int j) { cost += options.weights[static_cast<std::size_t>(j)]; });
+          note_cost[h][ks][static_cast<std::size_t>(fi - 1)] = cost;
         }
+      }
       for (int p = lowest; p <= highest; ++p) {
         ShiftPart& part = shift_part[h * positions + static_cast<std::size_t>(p - lowest)];
         part.time = shift_time_cost(model, s, p, st);
-        part.adds = 0;
-        shift_features(s, p, st, [&](int k) {
-          part.weight[static_cast<std::size_t>(part.adds++)] = options.weights[static_cast<std::size_t>(k)];
-        });
+        part.weight = {0.0, 0.0};
+        std::size_t adds = 0;
+        shift_features(s, p, st, [&](int k) { part.weight[adds++] = options.weights[static_cast<std::size_t>(k)]; });
       }
     }
     // Where the fingers stand after a way of the shape depends on the way alone (not on the
@@ -413,8 +429,7 @@ std::vector<ShapeFingers> finger_shapes(const std::vector<HeldShape>& shapes, co
       Step best{std::numeric_limits<double>::infinity(), 0, c};
       for (std::uint32_t h = 0; h < prev.size(); ++h) {
         const ShiftPart& part = shift_part[h * positions + p];
-        double cost = prev[h].cost + own[c] + part.time;
-        for (int a = 0; a < part.adds; ++a) cost += part.weight[static_cast<std::size_t>(a)];
+        double cost = prev[h].cost + own[c] + part.time + part.weight[0] + part.weight[1];
         for (int k = 0; k < s.n; ++k)
           cost += note_cost[h][static_cast<std::size_t>(k)][f[static_cast<std::size_t>(k)] - 1];
         if (cost < best.cost) best.cost = cost, best.back = h;
