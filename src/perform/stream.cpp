@@ -45,6 +45,8 @@ struct PerformanceStream::State {
   Performance judged;  // outcomes, parallel to the score's notes (what the passages are judged against)
   Rehearsal account;
   VoiceStream voices;
+  // The last chunk's events_until_s: no event is handed out before it again.
+  double released_s = -std::numeric_limits<double>::infinity();
   std::shared_ptr<const ik::Motion> hands;  // the last window's motion (what posed the hands at from_s)
   bool time_priced = false;
   std::size_t next_note = 0;
@@ -190,7 +192,11 @@ bool PerformanceStream::next(StreamChunk& out) {
       if (snd.note != SIZE_MAX) snd.note += take.base;
       const bool mine = snd.note != SIZE_MAX ? snd.note >= lo && snd.note < hi
                                              : snd.start.time_s >= out.from_s && snd.start.time_s < out.to_s;
-      if (mine) s.voices.add(snd);
+      if (!mine) continue;
+      // A stroke may cross its string a little before its note's onset (sooner than the seam's
+      // margin, which an earlier chunk's events were handed out up to): it sounds at the seam.
+      snd.start.time_s = std::max(snd.start.time_s, s.released_s);
+      s.voices.add(snd);
     }
     out.fingering.assign(s.plan.notes.begin() + static_cast<std::ptrdiff_t>(lo),
                          s.plan.notes.begin() + static_cast<std::ptrdiff_t>(hi));
@@ -203,6 +209,7 @@ bool PerformanceStream::next(StreamChunk& out) {
   // after, and a stroke crosses its string at its onset (rounding may put it a few microseconds early).
   out.events_until_s = last ? out.to_s : out.to_s - kSeamMarginS;
   s.voices.take_before(out.events_until_s, out.events);
+  s.released_s = out.events_until_s;
   s.next_note = hi;
   s.from_s = to_s;
   ++s.window;

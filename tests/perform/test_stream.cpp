@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <span>
 
 #include "gtr/core/builtin_piece.h"
@@ -303,4 +304,56 @@ TEST(Stream, RehearsalWindowByWindowMendsAsTheWholePieceDoes) {
               whole.performance.summary.hits, streamed.first_hits, whole.first_hits);
   EXPECT_GE(streamed.performance.summary.hits + 3, whole.performance.summary.hits);
   EXPECT_GT(streamed.performance.summary.hits, streamed.first_hits);
+}
+
+// Aguado's study (Nuevo método, part 2, ex. 7) as its tab fingers it: the first window ends at
+// 0.75 s, the second at 1.5 s, and the open G of 1.5 s crosses its string 11.7 ms before its onset,
+// sooner than the seam's margin that the second chunk's events were handed out up to. It sounds
+// at the seam: every chunk's events lie at or after what the one before promised (the render
+// refused the piece: "an event at 1.488321 s, out of order").
+TEST(Stream, AStrokeEarlierThanTheSeamsMarginSoundsAtTheSeam) {
+  const Fretboard board;
+  struct Written {
+    double onset_s, duration_s;
+    int pitch, string, fret, finger, position;
+    char pluck;
+  };
+  const Written tab[] = {{0.0, 0.25, 64, 1, 0, 0, 1, 'a'},      {0.0, 0.25, 60, 2, 1, 1, 1, 'm'},
+                         {0.0, 0.25, 48, 5, 3, 3, 1, 'p'},      {0.25, 0.1875, 48, 5, 3, 3, 1, 'p'},
+                         {0.4375, 0.0625, 47, 5, 2, 2, 1, 'p'}, {0.5, 0.25, 48, 5, 3, 3, 1, 'p'},
+                         {0.75, 0.1875, 64, 1, 0, 0, 1, 'a'},   {0.75, 0.1875, 60, 2, 1, 1, 1, 'm'},
+                         {0.75, 0.1875, 48, 5, 3, 3, 1, 'p'},   {0.9375, 0.0625, 52, 4, 2, 2, 1, 'p'},
+                         {1.0, 0.25, 64, 1, 0, 0, 1, 'a'},      {1.0, 0.25, 60, 2, 1, 1, 1, 'm'},
+                         {1.0, 0.25, 55, 3, 0, 0, 1, 'i'},      {1.25, 0.1875, 55, 3, 0, 0, 1, 'i'},
+                         {1.4375, 0.0625, 54, 4, 4, 4, 1, 'p'}, {1.5, 0.25, 55, 3, 0, 0, 1, 'i'},
+                         {1.75, 0.25, 65, 1, 1, 1, 1, 'a'},     {1.75, 0.25, 62, 2, 3, 3, 1, 'm'},
+                         {1.75, 0.25, 55, 3, 0, 0, 1, 'i'},     {2.0, 0.1875, 53, 4, 3, 3, 1, 'p'},
+                         {2.1875, 0.0625, 52, 4, 2, 2, 1, 'p'}, {2.25, 0.25, 50, 4, 0, 0, 1, 'p'}};
+  Score score;
+  fingering::Plan plan;
+  plan.method = fingering::Method::kGiven;
+  for (const Written& w : tab) {
+    score.notes.push_back({w.onset_s, w.duration_s, w.pitch, 80});
+    fingering::NoteFingering f;
+    f.string = w.string, f.fret = w.fret, f.finger = w.finger, f.hand_position = w.position;
+    f.pluck = static_cast<fingering::PluckFinger>(w.pluck);
+    plan.notes.push_back(f);
+  }
+  const fingering::HandrixOptions o;
+  perform::StreamOptions so;
+  so.keep_events = false;
+  perform::PerformanceStream stream(score, board, plan, o, 0, {}, {}, {}, so);
+  perform::StreamChunk chunk;
+  double promised = -std::numeric_limits<double>::infinity(), last = promised;
+  std::size_t events = 0;
+  while (stream.next(chunk)) {
+    for (const SoundEvent& e : chunk.events) {
+      EXPECT_GE(e.time_s, promised) << "an event before what the last chunk promised, at " << e.time_s << " s";
+      EXPECT_GE(e.time_s, last);
+      last = e.time_s;
+      ++events;
+    }
+    promised = chunk.events_until_s;
+  }
+  EXPECT_GE(events, score.notes.size());
 }
