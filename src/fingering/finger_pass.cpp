@@ -311,8 +311,10 @@ void shape_fingerings(const HeldShape& s, std::vector<ShapeFingers>& out) {
   if (whole && std::none_of(out.begin(), out.end(), [&](const ShapeFingers& o) { return o.finger == planned.finger; }))
     with_positions(planned);
   if (out.empty()) {  // never for a shape held_shapes makes; kept total anyway
-    for (int k = 0; k < n; ++k)
-      planned[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(std::min(k + 1, kFingers));
+    // Over the whole array, not up to n: GCC 12 (-O3 under TSan) misreads the shorter loop as
+    // writing past it (-Wstringop-overflow).
+    for (std::size_t k = 0; k < planned.finger.size(); ++k)
+      if (static_cast<int>(k) < n) planned[k] = static_cast<std::int8_t>(k + 1);
     with_positions(planned);
   }
 }
