@@ -135,8 +135,8 @@ std::vector<Sounded> sounded_strings(const Score& score, const ik::Motion& motio
                                      const NotesByString& by_string, const PerformOptions& options) {
   std::vector<Sounded> sounded;
   const double end_s = std::max(motion.duration_s(), score.length_s) + options.late_limit_s;
-  // From the window before the first note's (no stroke crosses a string before its note's onset; a
-  // passage of a long piece is not scanned from the piece's start).
+  // From the window before the first note's, late_limit_s earlier (a stroke crosses its string
+  // about its note's onset; a passage of a long piece is not scanned from the piece's start).
   const double first_onset_s = score.notes.empty() ? 0.0 : score.notes.front().onset_s;
   const double scan_from_s =
       std::max(0.0, std::floor((first_onset_s - options.late_limit_s) / options.scan_window_s) * options.scan_window_s);

@@ -206,7 +206,8 @@ bool PerformanceStream::next(StreamChunk& out) {
   }
   out.motion = s.hands;  // a window without notes: the hands as the last one left them
   // Every stroke before to_s is known now, but for a hair: later windows' notes begin at to_s or
-  // after, and a stroke crosses its string at its onset (rounding may put it a few microseconds early).
+  // after, and a stroke crosses its string at about its onset (a later window's stroke sooner than
+  // the margin sounds at released_s, above).
   out.events_until_s = last ? out.to_s : out.to_s - kSeamMarginS;
   s.voices.take_before(out.events_until_s, out.events);
   s.released_s = out.events_until_s;
